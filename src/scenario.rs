@@ -1,0 +1,514 @@
+//! The checked scenario: the output of `check`, the input of `model`.
+//!
+//! Every value here has passed the checker, so later phases never re-validate:
+//! probabilities are in [0, 1] and sum to 1, cells are inside the grid, names are
+//! resolved to indices, and every learner setting is in range. Spans are kept only
+//! where a later phase reports against the source (expectations, learner names).
+
+use crate::ast::Span;
+
+/// A cell as `(row, col)`, row 0 at the top.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Cell {
+    pub row: usize,
+    pub col: usize,
+}
+
+/// One of the moves an agent can take. The scenario declares which ones exist and
+/// in which order; that order is the action index everywhere (Q tables, JSON, art).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Action {
+    Up,
+    Right,
+    Down,
+    Left,
+    UpRight,
+    DownRight,
+    DownLeft,
+    UpLeft,
+    Stay,
+    /// CS188's exit: the only action on an exit cell, and only there.
+    Exit,
+}
+
+impl Action {
+    pub const ALL: [Action; 10] = [
+        Action::Up,
+        Action::Right,
+        Action::Down,
+        Action::Left,
+        Action::UpRight,
+        Action::DownRight,
+        Action::DownLeft,
+        Action::UpLeft,
+        Action::Stay,
+        Action::Exit,
+    ];
+
+    /// The name used in files, JSON and `export`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Action::Up => "up",
+            Action::Right => "right",
+            Action::Down => "down",
+            Action::Left => "left",
+            Action::UpRight => "up-right",
+            Action::DownRight => "down-right",
+            Action::DownLeft => "down-left",
+            Action::UpLeft => "up-left",
+            Action::Stay => "stay",
+            Action::Exit => "exit",
+        }
+    }
+
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Action> {
+        Action::ALL.into_iter().find(|a| a.name() == name)
+    }
+
+    /// The arrow drawn for this action in policy art.
+    #[must_use]
+    pub fn arrow(self) -> char {
+        match self {
+            Action::Up => '^',
+            Action::Right => '>',
+            Action::Down => 'v',
+            Action::Left => '<',
+            Action::UpRight => '/',
+            Action::DownRight => '\\',
+            Action::DownLeft => '/',
+            Action::UpLeft => '\\',
+            Action::Stay => 'o',
+            Action::Exit => 'x',
+        }
+    }
+
+    /// `(d_row, d_col)` of the move; `(0, 0)` for `stay` and `exit`.
+    #[must_use]
+    pub fn delta(self) -> (i64, i64) {
+        match self {
+            Action::Up => (-1, 0),
+            Action::Right => (0, 1),
+            Action::Down => (1, 0),
+            Action::Left => (0, -1),
+            Action::UpRight => (-1, 1),
+            Action::DownRight => (1, 1),
+            Action::DownLeft => (1, -1),
+            Action::UpLeft => (-1, -1),
+            Action::Stay | Action::Exit => (0, 0),
+        }
+    }
+
+    /// The move turned 90 degrees counter-clockwise (the agent's left).
+    /// `stay` and `exit` turn into themselves.
+    #[must_use]
+    pub fn turn_left(self) -> Action {
+        match self {
+            Action::Up => Action::Left,
+            Action::Left => Action::Down,
+            Action::Down => Action::Right,
+            Action::Right => Action::Up,
+            Action::UpRight => Action::UpLeft,
+            Action::UpLeft => Action::DownLeft,
+            Action::DownLeft => Action::DownRight,
+            Action::DownRight => Action::UpRight,
+            Action::Stay => Action::Stay,
+            Action::Exit => Action::Exit,
+        }
+    }
+
+    #[must_use]
+    pub fn turn_right(self) -> Action {
+        self.turn_left().turn_left().turn_left()
+    }
+
+    #[must_use]
+    pub fn reverse(self) -> Action {
+        self.turn_left().turn_left()
+    }
+}
+
+/// A reward: a constant or a distribution whose mean the planners use.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Reward {
+    Constant(f64),
+    /// Normal with this mean and standard deviation (sd > 0).
+    Normal { mean: f64, sd: f64 },
+    /// A discrete choice of `(value, probability)`; probabilities sum to 1.
+    Choice(Vec<(f64, f64)>),
+}
+
+impl Reward {
+    #[must_use]
+    pub fn mean(&self) -> f64 {
+        match self {
+            Reward::Constant(r) => *r,
+            Reward::Normal { mean, .. } => *mean,
+            Reward::Choice(items) => items.iter().map(|(v, p)| v * p).sum(),
+        }
+    }
+
+    #[must_use]
+    pub fn is_constant(&self) -> bool {
+        matches!(self, Reward::Constant(_))
+    }
+}
+
+/// How the reward of a move onto a tile relates to the step reward.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EntryReward {
+    /// Landing pays the step reward.
+    Step,
+    /// Landing pays this instead of the step reward (Gymnasium's cliff: -100, not -101).
+    Instead(Reward),
+    /// Landing pays this on top of the step reward (AIMA: -0.04 + 1 on the +1 terminal).
+    PlusStep(Reward),
+}
+
+/// What a tile is. Every cell of the grid has exactly one.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TileKind {
+    Floor,
+    /// A floor tile the episode may start on.
+    Start,
+    /// Never entered: a move into it leaves the agent where it was.
+    Wall,
+    /// Terminal, counted as success.
+    Goal,
+    /// Terminal, counted as failure.
+    Hole,
+    /// Pays its entry reward and sends the agent to a start tile; the episode goes on.
+    Cliff,
+    /// Every action taken on this tile pays `reward` (instead of the step reward)
+    /// and moves the agent to `to` (Sutton & Barto's A -> A').
+    Teleport { to: Cell, reward: Reward },
+    /// CS188 exit: the only action here is `exit`, which pays `reward` and ends the episode.
+    /// `success` when the reward is positive (counted as reaching a goal).
+    Exit { reward: Reward, success: bool },
+}
+
+impl TileKind {
+    #[must_use]
+    pub fn is_terminal(&self) -> bool {
+        matches!(self, TileKind::Goal | TileKind::Hole)
+    }
+}
+
+/// One legend entry after checking.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tile {
+    /// The token as written in the grid (`S`, `.`, `-100`).
+    pub symbol: String,
+    pub kind: TileKind,
+    pub entry: EntryReward,
+}
+
+/// The intended move is replaced by one of these, relative to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Slip {
+    Forward,
+    Left,
+    Right,
+    Back,
+    Stay,
+}
+
+/// Wind pushes every move by the wind of the row or column being left.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wind {
+    /// Push per column, in cells, in the `direction` (Sutton & Barto: up per column).
+    pub per_column: Option<(Action, Vec<i64>)>,
+    /// Push per row, in cells.
+    pub per_row: Option<(Action, Vec<i64>)>,
+    /// Exercise 6.10: where the wind is non-zero, it is its value -1, +0 or +1 with 1/3 each.
+    pub stochastic: bool,
+}
+
+/// How the intended move turns into an actual one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dynamics {
+    /// `(slip, probability)` with probabilities summing to 1, in declared order.
+    /// Deterministic is `[(Forward, 1.0)]`; CS188 noise p is forward 1-p, left p/2, right p/2;
+    /// FrozenLake slip with success rate sr is forward sr, left (1-sr)/2, right (1-sr)/2.
+    pub slips: Vec<(Slip, f64)>,
+    /// Probability of staying in place before the slip table applies (0 = never).
+    pub stay_probability: f64,
+    pub wind: Option<Wind>,
+    /// How the dynamics were declared, for `show` (e.g. "noise 0.2").
+    pub description: String,
+}
+
+/// A start distribution over cells, probabilities summing to 1, sorted by state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartDistribution(pub Vec<(Cell, f64)>);
+
+/// A value that can change with the episode number.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Schedule {
+    Constant(f64),
+    /// From `from` to `to` linearly over `episodes` episodes, then `to`.
+    Linear { from: f64, to: f64, episodes: u64 },
+    /// `from * rate^episode`, never below `floor`.
+    Exponential { from: f64, rate: f64, floor: f64 },
+}
+
+impl Schedule {
+    /// The value in episode `episode` (0-based).
+    #[must_use]
+    pub fn at(&self, episode: u64) -> f64 {
+        match *self {
+            Schedule::Constant(v) => v,
+            Schedule::Linear { from, to, episodes } => {
+                if episode >= episodes || episodes == 0 {
+                    to
+                } else {
+                    #[allow(clippy::cast_precision_loss)]
+                    let t = episode as f64 / episodes as f64;
+                    from + (to - from) * t
+                }
+            }
+            Schedule::Exponential { from, rate, floor } => {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap)]
+                let v = from * rate.powi(episode.min(i32::MAX as u64) as i32);
+                v.max(floor)
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Exploration {
+    Greedy,
+    EpsilonGreedy(Schedule),
+    /// Boltzmann with this temperature (> 0).
+    Softmax(Schedule),
+    /// Uniformly random behaviour, whatever the values.
+    Uniform,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepSize {
+    Schedule(Schedule),
+    /// 1 / N(s, a): the sample average.
+    SampleAverage,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Visit {
+    First,
+    Every,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Algorithm {
+    QLearning,
+    Sarsa,
+    ExpectedSarsa,
+    DoubleQ,
+    MonteCarlo { visit: Visit },
+    Reinforce { baseline: bool },
+    ActorCritic,
+}
+
+impl Algorithm {
+    /// The name used in files and JSON.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Algorithm::QLearning => "q-learning",
+            Algorithm::Sarsa => "sarsa",
+            Algorithm::ExpectedSarsa => "expected-sarsa",
+            Algorithm::DoubleQ => "double-q",
+            Algorithm::MonteCarlo { .. } => "monte-carlo",
+            Algorithm::Reinforce { .. } => "reinforce",
+            Algorithm::ActorCritic => "actor-critic",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum InitialValues {
+    Constant(f64),
+    /// Uniform in `[low, high)`, drawn from the run's PRNG.
+    Uniform { low: f64, high: f64 },
+}
+
+/// When a learner stops. Training always stops at `max_episodes` at the latest.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopRule {
+    Episodes,
+    /// A budget of total environment steps (per run).
+    Steps(u64),
+    /// Greedy policy unchanged for `episodes` episodes and max |dQ| over the last episode below `tolerance`.
+    Converged { tolerance: f64, episodes: u64 },
+    /// The exact success probability of the greedy policy reaches `level` (checked every `every` episodes).
+    GoodEnough { level: f64, every: u64 },
+}
+
+/// A checked learner block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Learner {
+    pub name: String,
+    pub name_span: Span,
+    pub algorithm: Algorithm,
+    pub exploration: Exploration,
+    /// The step size of the value table (the critic for actor-critic and REINFORCE's baseline).
+    pub step_size: StepSize,
+    /// The step size of the policy parameters (REINFORCE, actor-critic).
+    pub policy_step_size: Schedule,
+    /// Overrides the scenario's discount when set.
+    pub discount: Option<f64>,
+    pub initial: InitialValues,
+    pub max_episodes: u64,
+    pub stop: StopRule,
+    pub runs: u32,
+    pub seed: u64,
+}
+
+/// The whole checked scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub name: String,
+    pub description: Option<String>,
+    pub rows: usize,
+    pub cols: usize,
+    /// The legend, in declaration order; `cells` index into it.
+    pub tiles: Vec<Tile>,
+    /// Row-major, `rows * cols` entries, each an index into `tiles`.
+    pub cells: Vec<usize>,
+    pub start: StartDistribution,
+    pub actions: Vec<Action>,
+    pub step_reward: Reward,
+    /// Paid for a move that is blocked by a wall or the edge; `None`: as landing on the current tile.
+    pub bump_reward: Option<Reward>,
+    pub dynamics: Dynamics,
+    pub discount: f64,
+    /// Time limit in steps: truncates, never terminates.
+    pub episode_limit: Option<u64>,
+    pub learners: Vec<Learner>,
+    pub expectations: Vec<Expectation>,
+}
+
+impl Scenario {
+    #[must_use]
+    pub fn tile_at(&self, cell: Cell) -> &Tile {
+        &self.tiles[self.cells[cell.row * self.cols + cell.col]]
+    }
+
+    #[must_use]
+    pub fn state_of(&self, cell: Cell) -> usize {
+        cell.row * self.cols + cell.col
+    }
+
+    #[must_use]
+    pub fn cell_of(&self, state: usize) -> Cell {
+        Cell {
+            row: state / self.cols,
+            col: state % self.cols,
+        }
+    }
+}
+
+/// Who an expectation is about: a learner of the file (by index) or the value-iteration optimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Subject {
+    Learner(usize),
+    Optimal,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Comparison {
+    Eq,
+    Ne,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+}
+
+impl Comparison {
+    #[must_use]
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Comparison::Eq => "==",
+            Comparison::Ne => "!=",
+            Comparison::Lt => "<",
+            Comparison::Le => "<=",
+            Comparison::Gt => ">",
+            Comparison::Ge => ">=",
+        }
+    }
+}
+
+/// A window of training episodes (0-based, end exclusive, as checked against the learner).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Window {
+    /// `episodes A..B` as written: 1-based, inclusive.
+    Range { first: u64, last: u64 },
+    Last(u64),
+    First(u64),
+}
+
+/// A number that can be measured on a trained learner (or the optimum).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Quantity {
+    /// Mean over runs and over the window of the online return per episode.
+    MeanReturn(Window),
+    /// Mean episode length over the window.
+    MeanLength(Window),
+    /// Fraction of episodes in the window that reached a goal.
+    SuccessRate(Window),
+    /// Exact probability that the greedy policy reaches a goal from the start distribution.
+    SuccessProbability,
+    /// Exact expected discounted return of the greedy policy from the start distribution.
+    ExpectedReturn,
+    /// Learned V(cell) = max_a Q(cell, a).
+    Value(Cell),
+    /// Episodes until the learner's convergence rule held (its stop episode).
+    EpisodesToConverge,
+    /// V*(start) - V^greedy(start), from the start distribution.
+    GapToOptimum,
+}
+
+/// A predicate over the greedy path from the start (most likely start cell, argmax moves).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PathCheck {
+    ReachesGoal,
+    Length(Comparison, u64),
+    /// Never enters a tile of this symbol.
+    Avoids(String),
+    /// The moves as a string of arrows or action names.
+    Moves(Vec<Action>),
+}
+
+/// Arrow art expected for the greedy policy: one entry per cell, `None` = don't care.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolicyArt {
+    pub cells: Vec<Option<Vec<Action>>>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Claim {
+    /// The greedy policy matches the art. `snapshot`: `--update` may rewrite the body.
+    Policy { art: Option<PolicyArt>, snapshot: bool, body_span: Span },
+    ActionAt { cell: Cell, action: Action },
+    Path(PathCheck),
+    Number { quantity: Quantity, cmp: Comparison, value: f64, tolerance: f64 },
+    /// `quantity` of the subject compared with the same (or another) quantity of another subject.
+    Versus { quantity: Quantity, cmp: Comparison, other: Subject, other_quantity: Quantity },
+    /// The greedy policy equals the value-iteration policy (ties allowed).
+    Optimal,
+}
+
+/// A checked `expect` statement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Expectation {
+    pub span: Span,
+    /// The statement as written, for reports.
+    pub text: String,
+    pub subject: Subject,
+    /// `in at least P% of runs`: evaluated per run, holds when the fraction of runs is at least this.
+    pub in_runs: Option<f64>,
+    pub claim: Claim,
+}
