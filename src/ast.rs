@@ -39,3 +39,269 @@ impl From<Span> for miette::SourceSpan {
         miette::SourceSpan::new(span.start.into(), span.len())
     }
 }
+
+/// A value with the span it was written at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spanned<T> {
+    pub value: T,
+    pub span: Span,
+}
+
+impl<T> Spanned<T> {
+    pub fn new(value: T, span: Span) -> Spanned<T> {
+        Spanned { value, span }
+    }
+}
+
+/// A number as written: `0.5`, `-100`, `1e-6`, or a fraction `1/3`.
+pub type Number = Spanned<f64>;
+
+/// A whole `.rlgrid` file: its statements in order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct File {
+    pub items: Vec<Item>,
+}
+
+/// One top-level statement. `keyword` spans the word(s) that name it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Item {
+    pub keyword: Span,
+    pub span: Span,
+    pub kind: ItemKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ItemKind {
+    Scenario(Spanned<String>),
+    Description(Spanned<String>),
+    Grid(Block),
+    Tiles(Vec<TileEntry>),
+    /// `legend frozen-lake` / `legend cs188`.
+    Legend(Spanned<String>),
+    /// `start { (r, c) p ... }`.
+    Start(Vec<StartEntry>),
+    StepReward(RewardExpr),
+    BumpReward(RewardExpr),
+    /// Action names, or the shorthands `compass` and `king`.
+    Actions(Vec<Spanned<String>>),
+    Dynamics(DynamicsExpr),
+    StayProbability(Number),
+    Wind(WindExpr),
+    Discount(Number),
+    /// `episode limit N steps`.
+    EpisodeLimit(Number),
+    Learner(LearnerBlock),
+    Expect(ExpectStmt),
+}
+
+/// The raw lines of a `grid { ... }` or policy-art block, cut into cells later.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    /// Each non-blank line, trimmed, with its span.
+    pub lines: Vec<Spanned<String>>,
+    /// From the opening `{` to the closing `}`.
+    pub span: Span,
+}
+
+/// `c cliff reward -100 then back to start`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TileEntry {
+    pub span: Span,
+    /// The symbol as written in the grid (quotes removed).
+    pub symbol: Spanned<String>,
+    /// `floor`, `start`, `wall`, `goal`, `hole`, `cliff`, `teleport`, `exit`.
+    pub kind: Spanned<String>,
+    /// `to (r, c)` (teleports).
+    pub to: Option<Spanned<(Number, Number)>>,
+    pub reward: Option<TileReward>,
+    /// `then back to start` was written (cliffs always go back; allowed for reading aloud).
+    pub back_to_start: Option<Span>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct TileReward {
+    pub value: RewardExpr,
+    /// `plus step reward`: paid on top of the step reward instead of replacing it.
+    pub plus_step: Option<Span>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartEntry {
+    pub span: Span,
+    pub cell: Spanned<(Number, Number)>,
+    pub probability: Number,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum RewardExprKind {
+    Constant(f64),
+    Normal { mean: Number, sd: Number },
+    Choice(Vec<(Number, Number)>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RewardExpr {
+    pub span: Span,
+    pub kind: RewardExprKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum DynamicsExpr {
+    Deterministic(Span),
+    /// CS188: `noise 0.2`.
+    Noise(Number),
+    /// Gymnasium FrozenLake: `slippery` or `slippery success rate 0.5`.
+    Slippery {
+        span: Span,
+        success_rate: Option<Number>,
+    },
+    /// `forward 0.8 left 0.1 right 0.1` (also `back`, `stay`).
+    Table(Vec<(Spanned<String>, Number)>),
+}
+
+/// `wind up per column 0 0 0 1 1 1 2 2 1 0 [stochastic]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindExpr {
+    pub direction: Spanned<String>,
+    /// `column` or `row`.
+    pub per: Spanned<String>,
+    pub strengths: Vec<Number>,
+    pub stochastic: Option<Span>,
+}
+
+/// `learner NAME { settings }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LearnerBlock {
+    pub name: Spanned<String>,
+    pub settings: Vec<Setting>,
+}
+
+/// One line of a learner block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setting {
+    /// The setting's name as written, words joined by one space (`step size`).
+    pub key: Spanned<String>,
+    pub span: Span,
+    pub value: SettingValue,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum SettingValue {
+    /// `algorithm monte-carlo first-visit`, `exploration greedy`: words.
+    Words(Vec<Spanned<String>>),
+    /// A name followed by an optional schedule: `epsilon-greedy 0.1`,
+    /// `softmax linear 2 to 0.1 over 300 episodes`.
+    NamedSchedule(Spanned<String>, Option<ScheduleExpr>),
+    Schedule(ScheduleExpr),
+    /// `1/N`: the sample average.
+    SampleAverage(Span),
+    /// `uniform -0.01 0.01`.
+    Uniform(Number, Number),
+    /// `until converged within 1e-6 for 50 episodes`.
+    Converged { tolerance: Number, episodes: Number },
+    /// `until success probability 0.7 [every 10 episodes]`.
+    GoodEnough { level: Number, every: Option<Number> },
+    /// `until 100000 steps`.
+    StepBudget(Number),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ScheduleExpr {
+    Constant(Number),
+    Linear {
+        span: Span,
+        from: Number,
+        to: Number,
+        episodes: Number,
+    },
+    Exponential {
+        span: Span,
+        from: Number,
+        rate: Number,
+        floor: Option<Number>,
+    },
+}
+
+/// `expect SUBJECT CLAIM [in at least P% of runs]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExpectStmt {
+    pub span: Span,
+    pub subject: Spanned<String>,
+    pub claim: ClaimExpr,
+    pub in_runs: Option<Number>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClaimExpr {
+    /// `policy { art }` or `policy snapshot { art }`.
+    Policy {
+        snapshot: bool,
+        art: Block,
+    },
+    /// `policy is optimal`.
+    Optimal(Span),
+    /// `action at (r, c) is up`.
+    ActionAt {
+        cell: Spanned<(Number, Number)>,
+        action: Spanned<String>,
+    },
+    PathReachesGoal(Span),
+    PathLength(Spanned<Cmp>, Number),
+    /// `path avoids cliff`: a tile kind or a symbol.
+    PathAvoids(Spanned<String>),
+    /// `path is "^>>>>>>>>>>>v"`.
+    PathIs(Spanned<String>),
+    Number {
+        quantity: QuantityExpr,
+        cmp: Spanned<Cmp>,
+        rhs: Rhs,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cmp {
+    Eq,
+    Ne,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Rhs {
+    Value {
+        value: Number,
+        tolerance: Option<Number>,
+    },
+    Other {
+        subject: Spanned<String>,
+        quantity: QuantityExpr,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum WindowExpr {
+    Last(Number),
+    First(Number),
+    /// `episodes 401..500`, 1-based inclusive.
+    Range(Number, Number),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum QuantityKind {
+    MeanReturn(Spanned<WindowExpr>),
+    MeanLength(Spanned<WindowExpr>),
+    SuccessRate(Spanned<WindowExpr>),
+    SuccessProbability,
+    ExpectedReturn,
+    Value(Spanned<(Number, Number)>),
+    EpisodesToConverge,
+    GapToOptimum,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuantityExpr {
+    pub span: Span,
+    pub kind: QuantityKind,
+}

@@ -18,3 +18,125 @@ pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod syntax;
+pub mod lint;
+
+use std::path::Path;
+
+pub use check::Limits;
+pub use diagnostic::{Diagnostic, Diagnostics};
+pub use scenario::Scenario;
+
+/// Why a file could not be loaded.
+#[derive(Debug)]
+pub enum LoadError {
+    /// The file could not be read (missing, a directory, no permission).
+    Io { path: String, error: std::io::Error },
+    /// The file was read and has errors; the diagnostics say where.
+    Invalid(Diagnostics),
+}
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoadError::Io { path, error } => write!(f, "cannot read `{path}`: {error}"),
+            LoadError::Invalid(d) => write!(f, "{d}"),
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// A checked scenario, its compiled model, and the warnings found on the way.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    pub scenario: Scenario,
+    pub mdp: model::Mdp,
+    /// Warnings (never errors): rendered with [`Diagnostics::render`] like errors are.
+    pub warnings: Diagnostics,
+}
+
+/// Parse, check and compile a scenario from its text. `file_name` is only used in
+/// diagnostics and as the scenario's name when the file gives none.
+///
+/// # Errors
+/// [`LoadError::Invalid`] with every diagnostic of the file when it has any error.
+pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
+    let (file, syntax_errors) = syntax::parse(source);
+    let mut items: Vec<Diagnostic> = syntax_errors.into_iter().map(Diagnostic::from).collect();
+    let stem = Path::new(file_name)
+        .file_stem()
+        .map_or_else(|| file_name.to_owned(), |s| s.to_string_lossy().into_owned());
+    let (scenario, check_diagnostics) = check::check(&file, source, &stem, limits);
+    items.extend(check_diagnostics);
+    let diagnostics = |items| Diagnostics {
+        file_name: file_name.to_owned(),
+        source: source.to_owned(),
+        items,
+    };
+    match scenario {
+        Some(scenario) if !items.iter().any(Diagnostic::is_error) => {
+            let mdp = model::compile(&scenario);
+            items.extend(lint::lint(&scenario, &mdp));
+            Ok(Loaded {
+                scenario,
+                mdp,
+                warnings: diagnostics(items),
+            })
+        }
+        _ => Err(LoadError::Invalid(diagnostics(items))),
+    }
+}
+
+/// Read, parse, check and compile a scenario file.
+///
+/// # Errors
+/// [`LoadError::Io`] when the file cannot be read, [`LoadError::Invalid`] when it has errors
+/// (including bytes that are not UTF-8).
+pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|error| LoadError::Io {
+        path: name.clone(),
+        error,
+    })?;
+    match String::from_utf8(bytes) {
+        Ok(source) => load_str(&source, &name, limits),
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let source = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            let start = source
+                .char_indices()
+                .map(|(i, _)| i)
+                .take_while(|&i| i <= at)
+                .last()
+                .unwrap_or(0);
+            let end = source[start..].chars().next().map_or(start, |c| start + c.len_utf8());
+            Err(LoadError::Invalid(Diagnostics {
+                file_name: name,
+                source,
+                items: vec![
+                    Diagnostic::error("rlgrid::syntax::not_utf8", "the file is not valid UTF-8", ast::Span::new(start, end))
+                        .with_label(format!("invalid byte at offset {at}"))
+                        .with_help("save the file as UTF-8."),
+                ],
+            }))
+        }
+    }
+}
+
+impl Scenario {
+    /// Parse and check a scenario from text.
+    ///
+    /// # Errors
+    /// The diagnostics of the file when it has any error.
+    pub fn from_str(source: &str, file_name: &str) -> Result<Scenario, LoadError> {
+        load_str(source, file_name, Limits::default()).map(|l| l.scenario)
+    }
+
+    /// Read, parse and check a scenario file.
+    ///
+    /// # Errors
+    /// As [`load_path`].
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Scenario, LoadError> {
+        load_path(path.as_ref(), Limits::default()).map(|l| l.scenario)
+    }
+}

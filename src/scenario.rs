@@ -388,6 +388,17 @@ pub struct Scenario {
     pub episode_limit: Option<u64>,
     pub learners: Vec<Learner>,
     pub expectations: Vec<Expectation>,
+    /// Where things were written, for diagnostics of later phases.
+    pub spans: SourceSpans,
+}
+
+/// Places in the source that later phases report against.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SourceSpans {
+    pub grid: Span,
+    pub discount: Option<Span>,
+    /// `(state, span of its cell)` for every goal and exit cell, in state order.
+    pub goal_cells: Vec<(usize, Span)>,
 }
 
 impl Scenario {
@@ -476,16 +487,26 @@ pub enum Quantity {
 pub enum PathCheck {
     ReachesGoal,
     Length(Comparison, u64),
-    /// Never enters a tile of this symbol.
-    Avoids(String),
+    /// Never enters a tile of these legend entries (indices into `Scenario::tiles`).
+    Avoids { tiles: Vec<usize>, name: String },
     /// The moves as a string of arrows or action names.
     Moves(Vec<Action>),
 }
 
-/// Arrow art expected for the greedy policy: one entry per cell, `None` = don't care.
+/// One cell of expected policy art.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ArtCell {
+    /// `?`: any action.
+    Any,
+    Action(Action),
+    /// A cell without a choice (wall, goal, hole, exit) drawn as its tile.
+    Tile,
+}
+
+/// Arrow art expected for the greedy policy: one entry per cell, row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolicyArt {
-    pub cells: Vec<Option<Vec<Action>>>,
+    pub cells: Vec<ArtCell>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

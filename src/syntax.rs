@@ -1,1 +1,881 @@
-//! syntax: under construction.
+//! Syntax: source text -> [`ast::File`], the only module that touches pest.
+//!
+//! The grammar (`grammar/rlgrid.pest`) ends every line of the file and of every block with
+//! a fallback, so a malformed line becomes a `bad_line` instead of stopping the parse. Each
+//! bad line is explained here: an unknown first word gets "did you mean", a known one is
+//! parsed again with the strict rule to name what was expected, in words. So all syntax
+//! errors of a file are reported in one pass, and the AST holds every statement that parsed.
+//!
+//! Vocabulary: `build_*` turns a pair into an AST node; `explain_*` turns a bad line into
+//! a [`SyntaxError`].
+
+use pest::Parser;
+use pest::iterators::Pair;
+use pest::{error::ErrorVariant, error::InputLocation};
+use pest_derive::Parser;
+
+use crate::ast::{
+    Block, ClaimExpr, Cmp, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
+    QuantityExpr, QuantityKind, Rhs, RewardExpr, RewardExprKind, ScheduleExpr, Setting,
+    SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
+};
+use crate::diagnostic::{Diagnostic, suggest};
+
+#[derive(Parser)]
+#[grammar = "../grammar/rlgrid.pest"]
+struct RlgridParser;
+
+/// A syntax error: a span and what went wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SyntaxError {
+    pub span: Span,
+    pub kind: SyntaxErrorKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum SyntaxErrorKind {
+    /// The parser expected one of these (already in words) and found `found`.
+    Expected { expected: Vec<String>, found: String },
+    /// A line whose first word starts no statement.
+    UnknownStatement {
+        word: String,
+        context: Context,
+        suggestion: Option<&'static str>,
+    },
+    /// The file starts with a UTF-8 byte-order mark.
+    ByteOrderMark,
+    /// The file is empty (or only comments).
+    Empty,
+}
+
+/// Where a line stands: what kind of statement it could have been.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Context {
+    TopLevel,
+    Tiles,
+    Start,
+    Learner,
+}
+
+impl Context {
+    /// The words that start a line here.
+    fn keywords(self) -> &'static [&'static str] {
+        match self {
+            Context::TopLevel => &[
+                "scenario",
+                "description",
+                "grid",
+                "tiles",
+                "legend",
+                "start",
+                "step",
+                "bump",
+                "actions",
+                "dynamics",
+                "stay",
+                "wind",
+                "discount",
+                "episode",
+                "learner",
+                "expect",
+            ],
+            Context::Learner => &[
+                "algorithm",
+                "exploration",
+                "policy",
+                "step",
+                "discount",
+                "initial",
+                "episodes",
+                "runs",
+                "seed",
+                "until",
+            ],
+            Context::Tiles | Context::Start => &[],
+        }
+    }
+
+    fn strict_rule(self) -> Rule {
+        match self {
+            Context::TopLevel => Rule::statement_strict,
+            Context::Tiles => Rule::tile_strict,
+            Context::Start => Rule::start_strict,
+            Context::Learner => Rule::setting_strict,
+        }
+    }
+
+    fn what(self) -> &'static str {
+        match self {
+            Context::TopLevel => "statement",
+            Context::Tiles => "tile",
+            Context::Start => "start entry",
+            Context::Learner => "learner setting",
+        }
+    }
+}
+
+impl From<SyntaxError> for Diagnostic {
+    fn from(error: SyntaxError) -> Diagnostic {
+        let span = error.span;
+        match error.kind {
+            SyntaxErrorKind::Expected { expected, found } => Diagnostic::error(
+                "rlgrid::syntax::expected",
+                format!("expected {}, found {found}", one_of(&expected)),
+                span,
+            )
+            .with_label(format!("expected {}", one_of(&expected))),
+            SyntaxErrorKind::UnknownStatement {
+                word,
+                context,
+                suggestion,
+            } => {
+                let d = Diagnostic::error(
+                    "rlgrid::syntax::unknown_statement",
+                    format!("unknown {} `{word}`", context.what()),
+                    span,
+                )
+                .with_label(format!("not a {}", context.what()));
+                match suggestion {
+                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                    None if context == Context::TopLevel => d.with_help(
+                        "a statement starts with one of `scenario`, `grid`, `tiles`, `legend`, \
+                         `start`, `step reward`, `bump reward`, `actions`, `dynamics`, `stay probability`, \
+                         `wind`, `discount`, `episode limit`, `learner`, `expect`.",
+                    ),
+                    None if context == Context::Learner => d.with_help(
+                        "a learner setting is one of `algorithm`, `exploration`, `step size`, \
+                         `policy step size`, `discount`, `initial values`, `episodes`, `runs`, `seed`, `until`.",
+                    ),
+                    None => d,
+                }
+            }
+            SyntaxErrorKind::ByteOrderMark => Diagnostic::error(
+                "rlgrid::syntax::byte_order_mark",
+                "the file starts with a byte-order mark",
+                span,
+            )
+            .with_label("invisible character U+FEFF")
+            .with_help("save the file as UTF-8 without a byte-order mark."),
+            SyntaxErrorKind::Empty => Diagnostic::error(
+                "rlgrid::syntax::empty",
+                "the file declares nothing",
+                span,
+            )
+            .with_help("a scenario needs at least a `grid { ... }` block and a `tiles { ... }` block or a `legend`."),
+        }
+    }
+}
+
+fn one_of(expected: &[String]) -> String {
+    match expected {
+        [] => String::from("something else"),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// Parse a whole file. Returns the AST of everything that parsed and the errors of the rest.
+#[must_use]
+pub fn parse(source: &str) -> (File, Vec<SyntaxError>) {
+    let mut errors = Vec::new();
+    let mut offset = 0;
+    if source.starts_with('\u{feff}') {
+        errors.push(SyntaxError {
+            span: Span::new(0, 3),
+            kind: SyntaxErrorKind::ByteOrderMark,
+        });
+        offset = 3;
+    }
+    let text = &source[offset..];
+    let mut builder = Builder {
+        source,
+        offset,
+        errors,
+    };
+    let file = match RlgridParser::parse(Rule::file, text) {
+        Ok(mut pairs) => match pairs.next() {
+            Some(file) => builder.build_file(file),
+            None => File::default(),
+        },
+        // The file rule accepts any text (every line has a fallback), so this is only
+        // reached on pest's own limits; report it where pest stopped.
+        Err(e) => {
+            let span = builder.error_span(&e);
+            builder.errors.push(SyntaxError {
+                span,
+                kind: SyntaxErrorKind::Expected {
+                    expected: vec![String::from("a statement")],
+                    found: describe_found(&source[span.start.min(source.len())..]),
+                },
+            });
+            File::default()
+        }
+    };
+    if file.items.is_empty() && builder.errors.is_empty() {
+        builder.errors.push(SyntaxError {
+            span: Span::new(0, source.len().min(1)),
+            kind: SyntaxErrorKind::Empty,
+        });
+    }
+    (file, builder.errors)
+}
+
+struct Builder<'s> {
+    source: &'s str,
+    /// Bytes skipped before the text pest saw (a byte-order mark).
+    offset: usize,
+    errors: Vec<SyntaxError>,
+}
+
+impl Builder<'_> {
+    fn span(&self, pair: &Pair<'_, Rule>) -> Span {
+        let s = pair.as_span();
+        Span::new(s.start() + self.offset, s.end() + self.offset)
+    }
+
+    fn build_file(&mut self, file: Pair<'_, Rule>) -> File {
+        let mut items = Vec::new();
+        for pair in file.into_inner() {
+            match pair.as_rule() {
+                Rule::bad_line => self.explain(&pair, Context::TopLevel),
+                Rule::EOI => {}
+                _ => items.push(self.build_item(pair)),
+            }
+        }
+        File { items }
+    }
+
+    fn build_item(&mut self, pair: Pair<'_, Rule>) -> Item {
+        let span = self.span(&pair);
+        let keyword = self.keyword_span(span);
+        let rule = pair.as_rule();
+        let mut inner = pair.into_inner();
+        let mut next = || inner.next();
+        let kind = match rule {
+            Rule::scenario_stmt => ItemKind::Scenario(self.build_string(need(next()))),
+            Rule::description_stmt => ItemKind::Description(self.build_string(need(next()))),
+            Rule::grid_block => ItemKind::Grid(self.build_raw_block(need(next()))),
+            Rule::tiles_block => ItemKind::Tiles(self.build_tiles(inner)),
+            Rule::legend_stmt => ItemKind::Legend(self.build_word(&need(next()))),
+            Rule::start_block => ItemKind::Start(self.build_starts(inner)),
+            Rule::step_reward_stmt => ItemKind::StepReward(self.build_reward(need(next()))),
+            Rule::bump_reward_stmt => ItemKind::BumpReward(self.build_reward(need(next()))),
+            Rule::actions_stmt => ItemKind::Actions(inner.map(|p| self.build_word(&p)).collect()),
+            Rule::dynamics_stmt => ItemKind::Dynamics(self.build_dynamics(need(next()))),
+            Rule::stay_stmt => ItemKind::StayProbability(self.build_number(&need(next()))),
+            Rule::wind_stmt => ItemKind::Wind(self.build_wind(inner)),
+            Rule::discount_stmt => ItemKind::Discount(self.build_number(&need(next()))),
+            Rule::limit_stmt => ItemKind::EpisodeLimit(self.build_number(&need(next()))),
+            Rule::learner_block => ItemKind::Learner(self.build_learner(inner)),
+            Rule::expect_stmt => ItemKind::Expect(self.build_expect(span, inner)),
+            other => unreachable_rule(other),
+        };
+        Item {
+            keyword,
+            span,
+            kind,
+        }
+    }
+
+    /// The first word of a statement: what its diagnostics point at.
+    fn keyword_span(&self, span: Span) -> Span {
+        let text = &self.source[span.start..span.end];
+        let len = text
+            .find(|c: char| !(c.is_alphanumeric() || c == '-' || c == '_'))
+            .unwrap_or(text.len());
+        Span::new(span.start, span.start + len.max(1).min(text.len()))
+    }
+
+    fn build_string(&self, pair: Pair<'_, Rule>) -> Spanned<String> {
+        let span = self.span(&pair);
+        let inner = pair.into_inner().next().map_or("", |p| p.as_str());
+        let mut value = String::with_capacity(inner.len());
+        let mut chars = inner.chars();
+        while let Some(c) = chars.next() {
+            if c == '\\' {
+                value.extend(chars.next());
+            } else {
+                value.push(c);
+            }
+        }
+        Spanned::new(value, span)
+    }
+
+    fn build_word(&self, pair: &Pair<'_, Rule>) -> Spanned<String> {
+        Spanned::new(pair.as_str().to_owned(), self.span(pair))
+    }
+
+    fn build_number(&self, pair: &Pair<'_, Rule>) -> Number {
+        Spanned::new(parse_number(pair.as_str()), self.span(pair))
+    }
+
+    fn build_cell(&self, pair: Pair<'_, Rule>) -> Spanned<(Number, Number)> {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let row = self.build_number(&need(inner.next()));
+        let col = self.build_number(&need(inner.next()));
+        Spanned::new((row, col), span)
+    }
+
+    fn build_symbol(&self, pair: Pair<'_, Rule>) -> Spanned<String> {
+        let inner = need(pair.into_inner().next());
+        match inner.as_rule() {
+            Rule::string => self.build_string(inner),
+            _ => self.build_word(&inner),
+        }
+    }
+
+    fn build_raw_block(&self, pair: Pair<'_, Rule>) -> Block {
+        let span = self.span(&pair);
+        let mut lines = Vec::new();
+        for line in pair.into_inner() {
+            let raw = line.as_str();
+            let trimmed = raw.trim_matches(|c| c == ' ' || c == '\t' || c == '\r');
+            if trimmed.is_empty() {
+                continue;
+            }
+            let lead = raw.len() - raw.trim_start_matches([' ', '\t']).len();
+            let start = self.span(&line).start + lead;
+            lines.push(Spanned::new(
+                trimmed.to_owned(),
+                Span::new(start, start + trimmed.len()),
+            ));
+        }
+        Block { lines, span }
+    }
+
+    fn build_tiles(&mut self, pairs: pest::iterators::Pairs<'_, Rule>) -> Vec<TileEntry> {
+        let mut tiles = Vec::new();
+        for pair in pairs {
+            if pair.as_rule() == Rule::bad_inner_line {
+                self.explain(&pair, Context::Tiles);
+                continue;
+            }
+            let span = self.span(&pair);
+            let mut inner = pair.into_inner();
+            let symbol = self.build_symbol(need(inner.next()));
+            let kind = self.build_word(&need(inner.next()));
+            let mut entry = TileEntry {
+                span,
+                symbol,
+                kind,
+                to: None,
+                reward: None,
+                back_to_start: None,
+            };
+            for part in inner {
+                match part.as_rule() {
+                    Rule::teleport_target => {
+                        entry.to = Some(self.build_cell(need(part.into_inner().next())));
+                    }
+                    Rule::tile_reward => {
+                        let mut parts = part.into_inner();
+                        let value = self.build_reward(need(parts.next()));
+                        let plus_step = parts.next().map(|p| self.span(&p));
+                        entry.reward = Some(TileReward { value, plus_step });
+                    }
+                    Rule::back_to_start => entry.back_to_start = Some(self.span(&part)),
+                    other => unreachable_rule(other),
+                }
+            }
+            tiles.push(entry);
+        }
+        tiles
+    }
+
+    fn build_starts(&mut self, pairs: pest::iterators::Pairs<'_, Rule>) -> Vec<StartEntry> {
+        let mut starts = Vec::new();
+        for pair in pairs {
+            if pair.as_rule() == Rule::bad_inner_line {
+                self.explain(&pair, Context::Start);
+                continue;
+            }
+            let span = self.span(&pair);
+            let mut inner = pair.into_inner();
+            let cell = self.build_cell(need(inner.next()));
+            let probability = self.build_number(&need(inner.next()));
+            starts.push(StartEntry {
+                span,
+                cell,
+                probability,
+            });
+        }
+        starts
+    }
+
+    fn build_reward(&self, pair: Pair<'_, Rule>) -> RewardExpr {
+        let span = self.span(&pair);
+        let inner = need(pair.into_inner().next());
+        let kind = match inner.as_rule() {
+            Rule::number => RewardExprKind::Constant(parse_number(inner.as_str())),
+            Rule::reward_normal => {
+                let mut parts = inner.into_inner();
+                let mean = self.build_number(&need(parts.next()));
+                let sd = self.build_number(&need(parts.next()));
+                RewardExprKind::Normal { mean, sd }
+            }
+            Rule::reward_choice => RewardExprKind::Choice(
+                inner
+                    .into_inner()
+                    .map(|item| {
+                        let mut parts = item.into_inner();
+                        let value = self.build_number(&need(parts.next()));
+                        let prob = self.build_number(&need(parts.next()));
+                        (value, prob)
+                    })
+                    .collect(),
+            ),
+            other => unreachable_rule(other),
+        };
+        RewardExpr { span, kind }
+    }
+
+    fn build_dynamics(&self, pair: Pair<'_, Rule>) -> DynamicsExpr {
+        let span = self.span(&pair);
+        match pair.as_rule() {
+            Rule::dyn_deterministic => DynamicsExpr::Deterministic(span),
+            Rule::dyn_noise => DynamicsExpr::Noise(self.build_number(&need(pair.into_inner().next()))),
+            Rule::dyn_slippery => DynamicsExpr::Slippery {
+                span,
+                success_rate: pair.into_inner().next().map(|p| self.build_number(&p)),
+            },
+            Rule::dyn_table => DynamicsExpr::Table(
+                pair.into_inner()
+                    .map(|entry| {
+                        let mut parts = entry.into_inner();
+                        let slip = self.build_word(&need(parts.next()));
+                        let prob = self.build_number(&need(parts.next()));
+                        (slip, prob)
+                    })
+                    .collect(),
+            ),
+            other => unreachable_rule(other),
+        }
+    }
+
+    fn build_wind(&self, mut inner: pest::iterators::Pairs<'_, Rule>) -> WindExpr {
+        let direction = self.build_word(&need(inner.next()));
+        let per = self.build_word(&need(inner.next()));
+        let mut strengths = Vec::new();
+        let mut stochastic = None;
+        for part in inner {
+            match part.as_rule() {
+                Rule::number => strengths.push(self.build_number(&part)),
+                _ => stochastic = Some(self.span(&part)),
+            }
+        }
+        WindExpr {
+            direction,
+            per,
+            strengths,
+            stochastic,
+        }
+    }
+
+    fn build_learner(&mut self, mut inner: pest::iterators::Pairs<'_, Rule>) -> LearnerBlock {
+        let name = self.build_word(&need(inner.next()));
+        let mut settings = Vec::new();
+        for pair in inner {
+            if pair.as_rule() == Rule::bad_inner_line {
+                self.explain(&pair, Context::Learner);
+                continue;
+            }
+            settings.push(self.build_setting(pair));
+        }
+        LearnerBlock { name, settings }
+    }
+
+    fn build_setting(&self, pair: Pair<'_, Rule>) -> Setting {
+        let span = self.span(&pair);
+        let rule = pair.as_rule();
+        let key = match rule {
+            Rule::algorithm_set => "algorithm",
+            Rule::exploration_set => "exploration",
+            Rule::policy_step_set => "policy step size",
+            Rule::step_size_set => "step size",
+            Rule::learner_discount_set => "discount",
+            Rule::initial_set => "initial values",
+            Rule::episodes_set => "episodes",
+            Rule::runs_set => "runs",
+            Rule::seed_set => "seed",
+            Rule::until_set => "until",
+            other => unreachable_rule(other),
+        };
+        let key_len = self.source[span.start..span.end]
+            .split_whitespace()
+            .take(key.split(' ').count())
+            .map(str::len)
+            .sum::<usize>()
+            + key.split(' ').count()
+            - 1;
+        let key = Spanned::new(key.to_owned(), Span::new(span.start, span.start + key_len));
+        let mut inner = pair.into_inner();
+        let value = match rule {
+            Rule::algorithm_set => SettingValue::Words(inner.map(|p| self.build_word(&p)).collect()),
+            Rule::exploration_set => {
+                let name = self.build_word(&need(inner.next()));
+                SettingValue::NamedSchedule(name, inner.next().map(|p| self.build_schedule(p)))
+            }
+            Rule::policy_step_set => SettingValue::Schedule(self.build_schedule(need(inner.next()))),
+            Rule::step_size_set => {
+                let value = need(inner.next());
+                if value.as_rule() == Rule::sample_average {
+                    SettingValue::SampleAverage(self.span(&value))
+                } else {
+                    SettingValue::Schedule(self.build_schedule(value))
+                }
+            }
+            Rule::initial_set => {
+                let value = need(inner.next());
+                if value.as_rule() == Rule::uniform_values {
+                    let mut parts = value.into_inner();
+                    let low = self.build_number(&need(parts.next()));
+                    let high = self.build_number(&need(parts.next()));
+                    SettingValue::Uniform(low, high)
+                } else {
+                    SettingValue::Schedule(ScheduleExpr::Constant(self.build_number(&value)))
+                }
+            }
+            Rule::until_set => self.build_until(need(inner.next())),
+            _ => SettingValue::Schedule(ScheduleExpr::Constant(
+                self.build_number(&need(inner.next())),
+            )),
+        };
+        Setting { key, span, value }
+    }
+
+    fn build_until(&self, pair: Pair<'_, Rule>) -> SettingValue {
+        let rule = pair.as_rule();
+        let mut parts = pair.into_inner();
+        let mut number = || parts.next().map(|p| self.build_number(&p));
+        match rule {
+            Rule::until_converged => SettingValue::Converged {
+                tolerance: need(number()),
+                episodes: need(number()),
+            },
+            Rule::until_success => SettingValue::GoodEnough {
+                level: need(number()),
+                every: number(),
+            },
+            Rule::until_steps => SettingValue::StepBudget(need(number())),
+            other => unreachable_rule(other),
+        }
+    }
+
+    fn build_schedule(&self, pair: Pair<'_, Rule>) -> ScheduleExpr {
+        let span = self.span(&pair);
+        let inner = need(pair.into_inner().next());
+        let rule = inner.as_rule();
+        if rule == Rule::number {
+            return ScheduleExpr::Constant(self.build_number(&inner));
+        }
+        let numbers: Vec<Number> = inner.into_inner().map(|p| self.build_number(&p)).collect();
+        let n = |i: usize| numbers.get(i).cloned();
+        match rule {
+            Rule::linear_schedule => ScheduleExpr::Linear {
+                span,
+                from: need(n(0)),
+                to: need(n(1)),
+                episodes: need(n(2)),
+            },
+            Rule::exponential_schedule => ScheduleExpr::Exponential {
+                span,
+                from: need(n(0)),
+                rate: need(n(1)),
+                floor: n(2),
+            },
+            other => unreachable_rule(other),
+        }
+    }
+
+    fn build_expect(&self, span: Span, mut inner: pest::iterators::Pairs<'_, Rule>) -> ExpectStmt {
+        let subject = self.build_word(&need(inner.next()));
+        let claim = self.build_claim(need(inner.next()));
+        let in_runs = inner.next().map(|p| {
+            let percent = need(p.into_inner().next());
+            self.build_number(&need(percent.into_inner().next()))
+        });
+        ExpectStmt {
+            span,
+            subject,
+            claim,
+            in_runs,
+        }
+    }
+
+    fn build_claim(&self, pair: Pair<'_, Rule>) -> ClaimExpr {
+        let span = self.span(&pair);
+        let rule = pair.as_rule();
+        let mut inner = pair.into_inner();
+        match rule {
+            Rule::policy_optimal => ClaimExpr::Optimal(span),
+            Rule::policy_art => {
+                let first = need(inner.next());
+                let snapshot = first.as_rule() == Rule::snapshot;
+                let block = if snapshot { need(inner.next()) } else { first };
+                ClaimExpr::Policy {
+                    snapshot,
+                    art: self.build_raw_block(block),
+                }
+            }
+            Rule::action_at => ClaimExpr::ActionAt {
+                cell: self.build_cell(need(inner.next())),
+                action: self.build_word(&need(inner.next())),
+            },
+            Rule::path_reaches => ClaimExpr::PathReachesGoal(span),
+            Rule::path_length => {
+                let cmp = self.build_cmp(&need(inner.next()));
+                ClaimExpr::PathLength(cmp, self.build_number(&need(inner.next())))
+            }
+            Rule::path_avoids => ClaimExpr::PathAvoids(self.build_symbol(need(inner.next()))),
+            Rule::path_is => ClaimExpr::PathIs(self.build_string(need(inner.next()))),
+            Rule::number_claim => {
+                let quantity = self.build_quantity(need(inner.next()));
+                let cmp = self.build_cmp(&need(inner.next()));
+                let rhs = need(inner.next());
+                let rhs = if rhs.as_rule() == Rule::rhs_value {
+                    let mut parts = rhs.into_inner();
+                    Rhs::Value {
+                        value: self.build_number(&need(parts.next())),
+                        tolerance: parts.next().map(|p| self.build_number(&p)),
+                    }
+                } else {
+                    let mut parts = rhs.into_inner();
+                    Rhs::Other {
+                        subject: self.build_word(&need(parts.next())),
+                        quantity: self.build_quantity(need(parts.next())),
+                    }
+                };
+                ClaimExpr::Number { quantity, cmp, rhs }
+            }
+            other => unreachable_rule(other),
+        }
+    }
+
+    fn build_cmp(&self, pair: &Pair<'_, Rule>) -> Spanned<Cmp> {
+        let cmp = match pair.as_str() {
+            "==" => Cmp::Eq,
+            "!=" => Cmp::Ne,
+            "<" => Cmp::Lt,
+            "<=" => Cmp::Le,
+            ">" => Cmp::Gt,
+            _ => Cmp::Ge,
+        };
+        Spanned::new(cmp, self.span(pair))
+    }
+
+    fn build_quantity(&self, pair: Pair<'_, Rule>) -> QuantityExpr {
+        let span = self.span(&pair);
+        let inner = need(pair.into_inner().next());
+        let rule = inner.as_rule();
+        let mut parts = inner.into_inner();
+        let kind = match rule {
+            Rule::q_mean_return => QuantityKind::MeanReturn(self.build_window(need(parts.next()))),
+            Rule::q_mean_length => QuantityKind::MeanLength(self.build_window(need(parts.next()))),
+            Rule::q_success_rate => QuantityKind::SuccessRate(self.build_window(need(parts.next()))),
+            Rule::q_success_probability => QuantityKind::SuccessProbability,
+            Rule::q_expected_return => QuantityKind::ExpectedReturn,
+            Rule::q_value => QuantityKind::Value(self.build_cell(need(parts.next()))),
+            Rule::q_episodes_to_converge => QuantityKind::EpisodesToConverge,
+            Rule::q_gap => QuantityKind::GapToOptimum,
+            other => unreachable_rule(other),
+        };
+        QuantityExpr { span, kind }
+    }
+
+    fn build_window(&self, pair: Pair<'_, Rule>) -> Spanned<WindowExpr> {
+        let span = self.span(&pair);
+        let inner = need(pair.into_inner().next());
+        let rule = inner.as_rule();
+        let numbers: Vec<Number> = inner.into_inner().map(|p| self.build_number(&p)).collect();
+        let n = |i: usize| need(numbers.get(i).cloned());
+        let window = match rule {
+            Rule::window_last => WindowExpr::Last(n(0)),
+            Rule::window_first => WindowExpr::First(n(0)),
+            _ => WindowExpr::Range(n(0), n(1)),
+        };
+        Spanned::new(window, span)
+    }
+
+    /// Say what is wrong with a line that no statement matched.
+    fn explain(&mut self, pair: &Pair<'_, Rule>, context: Context) {
+        let span = self.span(pair);
+        let text = pair.as_str();
+        let word_len = text
+            .find(|c: char| c.is_whitespace() || c == '#')
+            .unwrap_or(text.len());
+        let word = &text[..word_len];
+        let keywords = context.keywords();
+        let known = keywords.contains(&word) || keywords.is_empty();
+        if !known {
+            let suggestion = suggest(word, keywords.iter().copied()).or_else(|| alias(word, context));
+            self.errors.push(SyntaxError {
+                span: Span::new(span.start, span.start + word_len.max(1)),
+                kind: SyntaxErrorKind::UnknownStatement {
+                    word: word.to_owned(),
+                    context,
+                    suggestion,
+                },
+            });
+            return;
+        }
+        // Parse again from the start of the line with the strict rule, which must fill
+        // the line: pest's furthest failure says what was expected there.
+        let rest = &self.source[span.start..];
+        pest::set_error_detail(true);
+        let result = RlgridParser::parse(context.strict_rule(), rest);
+        pest::set_error_detail(false);
+        let error = match result {
+            Err(e) => {
+                let at = span.start + location(&e).min(rest.len());
+                let expected = expected_words(&e);
+                SyntaxError {
+                    span: Span::new(at, at + found_len(&self.source[at..])),
+                    kind: SyntaxErrorKind::Expected {
+                        expected,
+                        found: describe_found(&self.source[at..]),
+                    },
+                }
+            }
+            // The strict parse succeeded where the lenient one did not: the line is fine
+            // but what follows it is not (e.g. an unclosed block); point at the line.
+            Ok(_) => SyntaxError {
+                span,
+                kind: SyntaxErrorKind::Expected {
+                    expected: vec![String::from("a line end")],
+                    found: describe_found(text),
+                },
+            },
+        };
+        self.errors.push(error);
+    }
+
+    fn error_span(&self, e: &pest::error::Error<Rule>) -> Span {
+        let at = self.offset + location(e);
+        Span::new(at, at + found_len(&self.source[at.min(self.source.len())..]))
+    }
+}
+
+/// Words from other tools that mean one of ours.
+fn alias(word: &str, context: Context) -> Option<&'static str> {
+    match (context, word) {
+        (Context::TopLevel, "gamma") | (Context::Learner, "gamma") => Some("discount"),
+        (Context::TopLevel, "map" | "layout") => Some("grid"),
+        (Context::TopLevel, "legend" | "tile") => Some("tiles"),
+        (Context::TopLevel, "agent" | "algorithm") => Some("learner"),
+        (Context::Learner, "alpha" | "learning") => Some("step"),
+        (Context::Learner, "epsilon" | "temperature") => Some("exploration"),
+        _ => None,
+    }
+}
+
+fn location(e: &pest::error::Error<Rule>) -> usize {
+    if let Some(attempts) = e.parse_attempts() {
+        return attempts.max_position;
+    }
+    match e.location {
+        InputLocation::Pos(p) | InputLocation::Span((p, _)) => p,
+    }
+}
+
+/// What pest expected, in words: literal tokens in backticks, rules by what they are.
+fn expected_words(e: &pest::error::Error<Rule>) -> Vec<String> {
+    let mut words: Vec<String> = Vec::new();
+    if let Some(attempts) = e.parse_attempts() {
+        for token in attempts.expected_tokens() {
+            // pest does not export the token type; its Display is the literal itself,
+            // `BUILTIN_RULE` for built-ins and `a..z` for ranges, which we leave out.
+            let token = token.to_string();
+            let is_range = token.chars().count() == 4 && token.chars().skip(1).take(2).all(|c| c == '.');
+            if token != "BUILTIN_RULE" && !is_range && !token.trim().is_empty() {
+                words.push(format!("`{token}`"));
+            }
+        }
+        for stack in attempts.call_stacks() {
+            if let Some(rule) = stack.deepest.get_rule() {
+                words.extend(rule_in_words(*rule).map(String::from));
+            }
+        }
+    }
+    if let ErrorVariant::ParsingError { positives, .. } = &e.variant {
+        words.extend(positives.iter().filter_map(|r| rule_in_words(*r)).map(String::from));
+    }
+    words.sort();
+    words.dedup();
+    words
+}
+
+/// The name of a token rule in words, for "expected ..."; `None` for structural rules.
+fn rule_in_words(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::number => "a number",
+        Rule::percent => "a percentage like `90%`",
+        Rule::ident => "a name",
+        Rule::string => "a quoted string",
+        Rule::string_inner => "the rest of the string and `\"`",
+        Rule::symbol | Rule::bare_symbol => "a tile symbol",
+        Rule::cell => "a cell `(row, col)`",
+        Rule::cmp => "a comparison (`==`, `!=`, `<`, `<=`, `>`, `>=`)",
+        Rule::reward | Rule::reward_normal | Rule::reward_choice => "a reward",
+        Rule::schedule => "a value or a schedule",
+        Rule::raw_block => "`{` at the end of the line",
+        Rule::raw_line => "a row",
+        Rule::quantity => "a quantity such as `mean return over last 100 episodes`",
+        Rule::window => "`over`",
+        _ => return None,
+    })
+}
+
+fn describe_found(rest: &str) -> String {
+    let len = found_len(rest);
+    if len == 0 {
+        return String::from("the end of the file");
+    }
+    let token = &rest[..len];
+    match token {
+        "\n" | "\r\n" | "\r" => String::from("the end of the line"),
+        _ => format!("`{token}`"),
+    }
+}
+
+/// The length of the token at the start of `rest`: a word, a line end, or one character.
+fn found_len(rest: &str) -> usize {
+    if rest.starts_with("\r\n") {
+        return 2;
+    }
+    let Some(first) = rest.chars().next() else {
+        return 0;
+    };
+    if first.is_alphanumeric() || first == '-' || first == '.' {
+        rest.find(|c: char| !(c.is_alphanumeric() || c == '-' || c == '_' || c == '.'))
+            .unwrap_or(rest.len())
+    } else {
+        first.len_utf8()
+    }
+}
+
+/// Parse a number token: a decimal, or a fraction `a/b`. Overflow gives infinity, which the
+/// checker rejects with a span.
+fn parse_number(text: &str) -> f64 {
+    let text = text.strip_prefix('+').unwrap_or(text);
+    match text.split_once('/') {
+        Some((num, den)) => {
+            let n: f64 = num.parse().unwrap_or(f64::NAN);
+            let d: f64 = den.parse().unwrap_or(f64::NAN);
+            n / d
+        }
+        None => text.parse().unwrap_or(f64::NAN),
+    }
+}
+
+/// The grammar guarantees the child exists; a missing one is a bug in this module.
+fn need<T>(value: Option<T>) -> T {
+    match value {
+        Some(v) => v,
+        None => unreachable!("the grammar guarantees this child"),
+    }
+}
+
+fn unreachable_rule(rule: Rule) -> ! {
+    unreachable!("rule {rule:?} cannot appear here by the grammar")
+}

@@ -1,0 +1,119 @@
+//! Cutting grid rows and policy art into cells.
+//!
+//! A row is read in one of four forms, so layouts can be pasted as they are:
+//! characters (`SFFF`), whitespace-separated tokens (`_ _ _ +1`), a quoted Gymnasium map
+//! row (`"SFFF",`) or a CS188 Python list row (`[' ',' ',' ',+1],`). A block uses tokens
+//! when any of its rows has a space between cells; the other forms are told by their
+//! first character.
+
+use crate::ast::{Span, Spanned};
+use crate::diagnostic::Diagnostic;
+
+/// One cell as written, with its span.
+pub type CellToken = Spanned<String>;
+
+/// Cut every line of a block into cells. Errors (tabs, bad list rows) are pushed to `errors`.
+pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<Diagnostic>) -> Vec<Vec<CellToken>> {
+    let tokens = lines
+        .iter()
+        .any(|line| !is_list_row(&line.value) && !is_quoted_row(&line.value) && line.value.contains(' '));
+    lines
+        .iter()
+        .map(|line| {
+            if let Some(at) = line.value.find('\t') {
+                let start = line.span.start + at;
+                errors.push(
+                    Diagnostic::error("rlgrid::check::tab_in_grid", "tab inside a grid row", Span::new(start, start + 1))
+                        .with_label("a tab")
+                        .with_help("separate cells with spaces: a tab's width differs between editors, so the row would not look like the grid it is."),
+                );
+            }
+            if is_list_row(&line.value) {
+                cut_list_row(line, errors)
+            } else if is_quoted_row(&line.value) {
+                cut_quoted_row(line)
+            } else if tokens {
+                cut_token_row(line)
+            } else {
+                cut_char_row(line)
+            }
+        })
+        .collect()
+}
+
+fn is_list_row(text: &str) -> bool {
+    text.starts_with('[')
+}
+
+fn is_quoted_row(text: &str) -> bool {
+    text.starts_with('"')
+}
+
+fn cut_char_row(line: &Spanned<String>) -> Vec<CellToken> {
+    line.value
+        .char_indices()
+        .filter(|(_, c)| !c.is_whitespace())
+        .map(|(i, c)| {
+            let start = line.span.start + i;
+            Spanned::new(c.to_string(), Span::new(start, start + c.len_utf8()))
+        })
+        .collect()
+}
+
+fn cut_token_row(line: &Spanned<String>) -> Vec<CellToken> {
+    let mut cells = Vec::new();
+    let mut start = None;
+    for (i, c) in line.value.char_indices().chain(std::iter::once((line.value.len(), ' '))) {
+        match (start, c.is_whitespace()) {
+            (None, false) => start = Some(i),
+            (Some(s), true) => {
+                cells.push(Spanned::new(
+                    line.value[s..i].to_owned(),
+                    Span::new(line.span.start + s, line.span.start + i),
+                ));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    cells
+}
+
+/// `"SFFF",`: the characters between the quotes.
+fn cut_quoted_row(line: &Spanned<String>) -> Vec<CellToken> {
+    let body = line.value.trim_end_matches(',').trim_end();
+    let inner = body.strip_prefix('"').unwrap_or(body);
+    let inner = inner.strip_suffix('"').unwrap_or(inner);
+    let shifted = Spanned::new(inner.to_owned(), Span::new(line.span.start + 1, line.span.start + 1 + inner.len()));
+    cut_char_row(&shifted)
+}
+
+/// `[' ',' ',' ',+1],`: quoted characters or numbers between commas.
+fn cut_list_row(line: &Spanned<String>, errors: &mut Vec<Diagnostic>) -> Vec<CellToken> {
+    let text = &line.value;
+    let close = text.rfind(']').unwrap_or(text.len());
+    let mut cells = Vec::new();
+    let mut pos = 1;
+    for item in text[1..close.max(1)].split(',') {
+        let lead = item.len() - item.trim_start().len();
+        let trimmed = item.trim();
+        let start = line.span.start + pos + lead;
+        pos += item.len() + 1;
+        if trimmed.is_empty() {
+            continue;
+        }
+        let value = match trimmed.strip_prefix(['\'', '"']).and_then(|t| t.strip_suffix(['\'', '"'])) {
+            Some(inner) => inner.to_owned(),
+            None => trimmed.to_owned(),
+        };
+        if value.is_empty() {
+            errors.push(
+                Diagnostic::error("rlgrid::check::bad_list_row", "empty cell in a list row", Span::new(start, start + trimmed.len()))
+                    .with_help("a CS188 layout cell is `' '`, `'#'`, `'S'` or a number."),
+            );
+            continue;
+        }
+        cells.push(Spanned::new(value, Span::new(start, start + trimmed.len())));
+    }
+    cells
+}

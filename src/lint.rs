@@ -1,0 +1,81 @@
+//! Lints: warnings about a valid scenario that is probably not what was meant, found on
+//! the compiled model (reachability follows the model's own outcomes, not a second
+//! reading of the dynamics).
+
+use crate::diagnostic::Diagnostic;
+use crate::model::Mdp;
+use crate::scenario::Scenario;
+
+/// Warnings: no terminal reachable from the start, goals that cannot be reached, and
+/// discount 1 without a reachable terminal.
+#[must_use]
+pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
+    let reached = reachable(mdp);
+    let mut warnings = Vec::new();
+    let ends = (0..mdp.n_states).any(|s| {
+        reached[s]
+            && (mdp.terminal[s]
+                || (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.terminated)))
+    });
+    if !ends {
+        warnings.push(
+            Diagnostic::warning(
+                "rlgrid::lint::no_terminal",
+                "no terminal tile can be reached from a start tile",
+                scenario.spans.grid,
+            )
+            .with_label("episodes in this grid never end")
+            .with_help("episodes end only at the `episode limit`; add a reachable goal, hole or exit if they should end."),
+        );
+        if scenario.discount >= 1.0 {
+            if let Some(span) = scenario.spans.discount {
+                warnings.push(
+                    Diagnostic::warning(
+                        "rlgrid::lint::undiscounted_forever",
+                        "discount 1 with no reachable terminal: returns can grow without bound",
+                        span,
+                    )
+                    .with_help("use a discount below 1 for a continuing task."),
+                );
+            }
+        }
+    }
+    for &(state, span) in &scenario.spans.goal_cells {
+        let entered = (0..mdp.n_states).any(|s| {
+            reached[s]
+                && (s == state
+                    || (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.next as usize == state)))
+        });
+        if !entered {
+            warnings.push(
+                Diagnostic::warning(
+                    "rlgrid::lint::unreachable_goal",
+                    "this goal cannot be reached from a start tile",
+                    span,
+                )
+                .with_label("unreachable")
+                .with_help("walls, holes or cliffs cut it off; open a path or remove the goal."),
+            );
+        }
+    }
+    warnings
+}
+
+/// States reachable from the start distribution through outcomes of positive probability.
+fn reachable(mdp: &Mdp) -> Vec<bool> {
+    let mut seen = vec![false; mdp.n_states];
+    let mut stack: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
+    while let Some(s) = stack.pop() {
+        if std::mem::replace(&mut seen[s], true) {
+            continue;
+        }
+        for a in 0..mdp.n_actions {
+            for o in mdp.outcomes(s, a) {
+                if o.prob > 0.0 && !seen[o.next as usize] {
+                    stack.push(o.next as usize);
+                }
+            }
+        }
+    }
+    seen
+}
