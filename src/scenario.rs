@@ -134,7 +134,10 @@ impl Action {
 pub enum Reward {
     Constant(f64),
     /// Normal with this mean and standard deviation (sd > 0).
-    Normal { mean: f64, sd: f64 },
+    Normal {
+        mean: f64,
+        sd: f64,
+    },
     /// A discrete choice of `(value, probability)`; probabilities sum to 1.
     Choice(Vec<(f64, f64)>),
 }
@@ -182,10 +185,16 @@ pub enum TileKind {
     Cliff,
     /// Every action taken on this tile pays `reward` (instead of the step reward)
     /// and moves the agent to `to` (Sutton & Barto's A -> A').
-    Teleport { to: Cell, reward: Reward },
+    Teleport {
+        to: Cell,
+        reward: Reward,
+    },
     /// CS188 exit: the only action here is `exit`, which pays `reward` and ends the episode.
     /// `success` when the reward is positive (counted as reaching a goal).
-    Exit { reward: Reward, success: bool },
+    Exit {
+        reward: Reward,
+        success: bool,
+    },
 }
 
 impl TileKind {
@@ -248,9 +257,17 @@ pub struct StartDistribution(pub Vec<(Cell, f64)>);
 pub enum Schedule {
     Constant(f64),
     /// From `from` to `to` linearly over `episodes` episodes, then `to`.
-    Linear { from: f64, to: f64, episodes: u64 },
+    Linear {
+        from: f64,
+        to: f64,
+        episodes: u64,
+    },
     /// `from * rate^episode`, never below `floor`.
-    Exponential { from: f64, rate: f64, floor: f64 },
+    Exponential {
+        from: f64,
+        rate: f64,
+        floor: f64,
+    },
 }
 
 impl Schedule {
@@ -331,7 +348,10 @@ impl Algorithm {
 pub enum InitialValues {
     Constant(f64),
     /// Uniform in `[low, high)`, drawn from the run's PRNG.
-    Uniform { low: f64, high: f64 },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
 }
 
 /// When a learner stops. Training always stops at `max_episodes` at the latest.
@@ -341,9 +361,15 @@ pub enum StopRule {
     /// A budget of total environment steps (per run).
     Steps(u64),
     /// Greedy policy unchanged for `episodes` episodes and max |dQ| over the last episode below `tolerance`.
-    Converged { tolerance: f64, episodes: u64 },
+    Converged {
+        tolerance: f64,
+        episodes: u64,
+    },
     /// The exact success probability of the greedy policy reaches `level` (checked every `every` episodes).
-    GoodEnough { level: f64, every: u64 },
+    GoodEnough {
+        level: f64,
+        every: u64,
+    },
 }
 
 /// A checked learner block.
@@ -445,7 +471,10 @@ impl Comparison {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Window {
     /// `episodes A..B` as written: 1-based, inclusive.
-    Range { first: u64, last: u64 },
+    Range {
+        first: u64,
+        last: u64,
+    },
     Last(u64),
     First(u64),
 }
@@ -491,12 +520,29 @@ pub struct PolicyArt {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Claim {
     /// The greedy policy matches the art. `snapshot`: `--update` may rewrite the body.
-    Policy { art: Option<PolicyArt>, snapshot: bool, body_span: Span },
-    ActionAt { cell: Cell, action: Action },
+    Policy {
+        art: Option<PolicyArt>,
+        snapshot: bool,
+        body_span: Span,
+    },
+    ActionAt {
+        cell: Cell,
+        action: Action,
+    },
     Path(PathCheck),
-    Number { quantity: Quantity, cmp: Comparison, value: f64, tolerance: f64 },
+    Number {
+        quantity: Quantity,
+        cmp: Comparison,
+        value: f64,
+        tolerance: f64,
+    },
     /// `quantity` of the subject compared with the same (or another) quantity of another subject.
-    Versus { quantity: Quantity, cmp: Comparison, other: Subject, other_quantity: Quantity },
+    Versus {
+        quantity: Quantity,
+        cmp: Comparison,
+        other: Subject,
+        other_quantity: Quantity,
+    },
     /// The greedy policy equals the value-iteration policy (ties allowed).
     Optimal,
 }
