@@ -1,1 +1,113 @@
-//! cli: under construction.
+//! The command line: clap definitions and the subcommands.
+//!
+//! Exit codes: 0 success (all expectations hold), 1 an expectation failed, 2 invalid input
+//! or usage. Diagnostics go to stderr; results to stdout.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::diagnostic::Style;
+use crate::{Limits, LoadError, Loaded};
+
+#[derive(Debug, Parser)]
+#[command(name = "rlscript", version, about = "Reproducible tabular reinforcement learning on declared gridworlds")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+    /// When to use colour: on a terminal (auto), always, or never. `NO_COLOR` is respected.
+    #[arg(long, global = true, value_enum, default_value_t = ColorChoice::Auto)]
+    pub color: ColorChoice,
+    /// The largest grid accepted, in cells.
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_CELLS)]
+    pub max_cells: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorChoice {
+    Auto,
+    Always,
+    Never,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check files: exit 0 when valid, 2 with diagnostics when not.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+}
+
+/// Run the command line; the exit code to return.
+#[must_use]
+pub fn main(cli: &Cli) -> ExitCode {
+    let color = use_color(cli.color);
+    let limits = Limits {
+        max_cells: cli.max_cells,
+    };
+    let ctx = Ctx { color, limits };
+    match &cli.command {
+        Command::Check { files } => check(&ctx, files),
+    }
+}
+
+pub(crate) struct Ctx {
+    pub color: bool,
+    pub limits: Limits,
+}
+
+impl Ctx {
+    pub fn style(&self) -> Style {
+        if self.color { Style::Color } else { Style::Plain }
+    }
+
+    /// Load a file, printing its diagnostics (warnings too) to stderr.
+    pub fn load(&self, path: &Path) -> Option<Loaded> {
+        match crate::load_path(path, self.limits) {
+            Ok(loaded) => {
+                if !loaded.warnings.items.is_empty() {
+                    eprint!("{}", loaded.warnings.render(self.style()));
+                }
+                Some(loaded)
+            }
+            Err(LoadError::Invalid(d)) => {
+                eprint!("{}", d.render(self.style()));
+                None
+            }
+            Err(e @ LoadError::Io { .. }) => {
+                eprintln!("error: {e}");
+                None
+            }
+        }
+    }
+}
+
+fn use_color(choice: ColorChoice) -> bool {
+    match choice {
+        ColorChoice::Always => true,
+        ColorChoice::Never => false,
+        ColorChoice::Auto => std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stderr().is_terminal(),
+    }
+}
+
+pub(crate) const INVALID: u8 = 2;
+
+fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
+    let mut ok = true;
+    for file in files {
+        if ctx.load(file).is_none() {
+            ok = false;
+        }
+    }
+    let _ = std::io::stdout().flush();
+    if ok { ExitCode::SUCCESS } else { ExitCode::from(INVALID) }
+}

@@ -68,6 +68,7 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
         .map_or_else(|| file_name.to_owned(), |s| s.to_string_lossy().into_owned());
     let (scenario, check_diagnostics) = check::check(&file, source, &stem, limits);
     items.extend(check_diagnostics);
+    items.sort_by_key(|d| d.span.start);
     let diagnostics = |items| Diagnostics {
         file_name: file_name.to_owned(),
         source: source.to_owned(),

@@ -802,6 +802,14 @@ fn expected_words(e: &pest::error::Error<Rule>) -> Vec<String> {
     }
     words.sort();
     words.dedup();
+    // `#` would start a comment and `+`/`-` a number: noise next to "a number".
+    words.retain(|w| w != "`#`");
+    if words.iter().any(|w| w == "a number") {
+        words.retain(|w| w != "`+`" && w != "`-`");
+    }
+    if words.iter().any(|w| w == "`normal`") {
+        words.retain(|w| w != "a reward");
+    }
     words
 }
 

@@ -259,10 +259,11 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
         return None;
     }
     let mut cells = Vec::with_capacity(grid.rows * grid.cols);
-    let mut ok = true;
+    let mut bad: Vec<&str> = Vec::new();
     for (s, token) in rows.iter().flatten().enumerate() {
         let tile = &grid.tiles[grid.cells[s]];
-        let no_choice = !is_state(tile) || matches!(tile.kind, TileKind::Exit { .. });
+        // Cliffs send the agent away at once and exits have one action: nothing to choose.
+        let no_choice = !is_state(tile) || matches!(tile.kind, TileKind::Exit { .. } | TileKind::Cliff);
         let cell = if token.value == "?" || token.value == "*" {
             Some(ArtCell::Any)
         } else if no_choice {
@@ -272,8 +273,9 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
         };
         match cell {
             Some(c) => cells.push(c),
+            None if bad.contains(&token.value.as_str()) => {}
             None => {
-                ok = false;
+                bad.push(&token.value);
                 let help = if no_choice {
                     format!("this cell is a `{}` tile, where there is no choice: draw it as `{}` or `?`.", tile.symbol, tile.symbol)
                 } else {
@@ -283,7 +285,7 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
             }
         }
     }
-    ok.then_some(PolicyArt { cells })
+    bad.is_empty().then_some(PolicyArt { cells })
 }
 
 fn window(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, w: &Spanned<WindowExpr>) -> Option<Window> {

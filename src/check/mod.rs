@@ -42,6 +42,7 @@ pub fn check(file: &File, source: &str, default_name: &str, limits: Limits) -> (
         seen: Vec::new(),
     };
     let scenario = cx.check_file(file, source, default_name, limits);
+    cx.errors.sort_by_key(|d| d.span.start);
     let failed = cx.errors.iter().any(Diagnostic::is_error);
     (if failed { None } else { scenario }, cx.errors)
 }
@@ -122,6 +123,7 @@ impl Checker {
             }
         }
         let tiles = self.check_tiles(tile_entries, legend);
+        let learners = learner::check_learners(self, &learners);
         let Some(block) = grid_block else {
             self.error(
                 Diagnostic::error("rlgrid::check::no_grid", "the scenario has no `grid`", Span::new(0, 0))
@@ -136,7 +138,6 @@ impl Checker {
         let dynamics = self.check_dynamics(&top, &grid);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&grid, &step_reward);
-        let learners = learner::check_learners(self, &learners);
         let expectations = expect::check_expectations(self, &expects, &grid, &actions, &learners, source);
         let goal_cells = grid
             .cells
