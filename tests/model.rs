@@ -126,6 +126,7 @@ impl Build {
                 episode_limit: None,
                 learners: Vec::new(),
                 expectations: Vec::new(),
+                spans: rlscript::scenario::SourceSpans::default(),
             },
         }
     }
