@@ -70,6 +70,8 @@ pub struct Item {
     pub kind: ItemKind,
 }
 
+// Built once per statement and never copied in bulk: boxing would only add noise.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum ItemKind {
     Scenario(Spanned<String>),
@@ -198,9 +200,15 @@ pub enum SettingValue {
     /// `uniform -0.01 0.01`.
     Uniform(Number, Number),
     /// `until converged within 1e-6 for 50 episodes`.
-    Converged { tolerance: Number, episodes: Number },
+    Converged {
+        tolerance: Number,
+        episodes: Number,
+    },
     /// `until success probability 0.7 [every 10 episodes]`.
-    GoodEnough { level: Number, every: Option<Number> },
+    GoodEnough {
+        level: Number,
+        every: Option<Number>,
+    },
     /// `until 100000 steps`.
     StepBudget(Number),
 }

@@ -13,7 +13,11 @@ use crate::diagnostic::Style;
 use crate::{Limits, LoadError, Loaded};
 
 #[derive(Debug, Parser)]
-#[command(name = "rlscript", version, about = "Reproducible tabular reinforcement learning on declared gridworlds")]
+#[command(
+    name = "rlscript",
+    version,
+    about = "Reproducible tabular reinforcement learning on declared gridworlds"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -67,7 +71,11 @@ pub(crate) struct Ctx {
 
 impl Ctx {
     pub fn style(&self) -> Style {
-        if self.color { Style::Color } else { Style::Plain }
+        if self.color {
+            Style::Color
+        } else {
+            Style::Plain
+        }
     }
 
     /// Load a file, printing its diagnostics (warnings too) to stderr.
@@ -95,7 +103,10 @@ fn use_color(choice: ColorChoice) -> bool {
     match choice {
         ColorChoice::Always => true,
         ColorChoice::Never => false,
-        ColorChoice::Auto => std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stderr().is_terminal(),
+        ColorChoice::Auto => {
+            std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+                && std::io::stderr().is_terminal()
+        }
     }
 }
 
@@ -109,5 +120,9 @@ fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
         }
     }
     let _ = std::io::stdout().flush();
-    if ok { ExitCode::SUCCESS } else { ExitCode::from(INVALID) }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(INVALID)
+    }
 }
