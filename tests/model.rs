@@ -1214,3 +1214,176 @@ fn large_grid_compiles() {
         mdp.outcomes.len()
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// export and show
+
+use rlscript::render::{export::export_json, show::show};
+
+/// Tiny scenarios, one per kind of dynamics.
+fn tiny() -> Vec<(&'static str, Scenario)> {
+    let deterministic_grid = {
+        let legend = vec![
+            tile("S", TileKind::Start, EntryReward::Step),
+            floor("."),
+            tile("#", TileKind::Wall, EntryReward::Step),
+            tile(
+                "G",
+                TileKind::Goal,
+                EntryReward::PlusStep(Reward::Constant(10.0)),
+            ),
+            tile(
+                "T",
+                TileKind::Teleport {
+                    to: Cell { row: 0, col: 0 },
+                    reward: Reward::Constant(2.0),
+                },
+                EntryReward::Step,
+            ),
+        ];
+        let mut s = Build::new(&["S.G", "T#."], legend)
+            .step(-1.0)
+            .bump(-2.0)
+            .discount(0.9)
+            .done();
+        s.name = "deterministic".to_string();
+        s.episode_limit = Some(20);
+        s
+    };
+    let slippery_lake = {
+        let mut s = frozen_lake(&["SF", "HG"], true);
+        s.name = "slippery".to_string();
+        s.episode_limit = Some(100);
+        s
+    };
+    let noisy_bridge = {
+        let mut s = cs188(&["-1 S _ 10"], 0.2, -0.1);
+        s.name = "cs188 noise".to_string();
+        s
+    };
+    let windy_coin = {
+        let legend = vec![
+            tile("S", TileKind::Start, EntryReward::Step),
+            floor("."),
+            tile("G", TileKind::Goal, EntryReward::Step),
+            tile(
+                "$",
+                TileKind::Floor,
+                EntryReward::Instead(Reward::Choice(vec![(0.0, 0.5), (-4.0, 0.5)])),
+            ),
+        ];
+        let mut dynamics = deterministic();
+        dynamics.wind = Some(Wind {
+            per_column: Some((Action::Up, vec![0, 1, 0])),
+            per_row: None,
+            stochastic: true,
+        });
+        dynamics.description = "windy".to_string();
+        let mut s = Build::new(&["..G", ".$.", "S.."], legend)
+            .step_reward(Reward::Normal {
+                mean: -1.0,
+                sd: 0.5,
+            })
+            .dynamics(dynamics)
+            .done();
+        s.name = "windy".to_string();
+        s.description = Some("Stochastic wind and rewards.".to_string());
+        s
+    };
+    vec![
+        ("deterministic", deterministic_grid),
+        ("slippery", slippery_lake),
+        ("cs188_noise", noisy_bridge),
+        ("windy_stochastic", windy_coin),
+    ]
+}
+
+#[test]
+fn export_snapshots() {
+    for (name, scenario) in tiny() {
+        let mdp = compiled(&scenario);
+        insta::assert_snapshot!(format!("export_{name}"), export_json(&scenario, &mdp));
+    }
+}
+
+#[test]
+fn show_snapshots() {
+    for (name, scenario) in tiny() {
+        insta::assert_snapshot!(format!("show_{name}"), show(&scenario));
+    }
+}
+
+#[test]
+fn export_round_trips_through_json() {
+    let scenarios = [
+        frozen_lake(&FROZEN_8X8, true),
+        cs188(&BRIDGE_GRID, 0.2, 0.0),
+        windy(&KING, true),
+    ];
+    for scenario in scenarios.iter().chain(tiny().iter().map(|(_, s)| s)) {
+        let mdp = compiled(scenario);
+        let text = export_json(scenario, &mdp);
+        let json: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
+        assert_eq!(json["n_states"], mdp.n_states);
+        assert_eq!(json["actions"].as_array().unwrap().len(), mdp.n_actions);
+        let p = json["P"].as_array().unwrap();
+        assert_eq!(p.len(), mdp.n_states);
+        for (s, per_state) in p.iter().enumerate() {
+            let per_state = per_state.as_array().unwrap();
+            assert_eq!(per_state.len(), mdp.n_actions);
+            for (a, list) in per_state.iter().enumerate() {
+                let list = list.as_array().unwrap();
+                let want = mdp.outcomes(s, a);
+                assert_eq!(list.len(), want.len());
+                for (entry, o) in list.iter().zip(want) {
+                    assert_eq!(entry[0].as_f64().unwrap(), o.prob);
+                    assert_eq!(entry[1].as_u64().unwrap(), u64::from(o.next));
+                    assert_eq!(entry[2].as_f64().unwrap(), o.reward);
+                    assert_eq!(entry[3].as_bool().unwrap(), o.terminated);
+                }
+            }
+            let allowed: Vec<usize> = json["allowed"][s]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|a| a.as_u64().unwrap() as usize)
+                .collect();
+            assert_eq!(allowed, mdp.allowed_actions(s).collect::<Vec<_>>());
+        }
+        let stochastic = mdp
+            .outcomes
+            .iter()
+            .filter(|o| o.reward_dist != Outcome::CONSTANT_REWARD)
+            .count();
+        match json.get("stochastic_rewards") {
+            Some(list) => assert_eq!(list.as_array().unwrap().len(), stochastic),
+            None => assert_eq!(stochastic, 0),
+        }
+    }
+}
+
+/// With `RLSCRIPT_DUMP_DIR` set, write the exports of the reference environments there,
+/// for a side-by-side check against the real Gymnasium in Python (`P` of `FrozenLake-v1`,
+/// `FrozenLake8x8-v1` and `CliffWalking-v1`). Does nothing otherwise.
+#[test]
+fn dump_reference_exports() {
+    let Some(dir) = std::env::var_os("RLSCRIPT_DUMP_DIR") else {
+        return;
+    };
+    let dir = std::path::PathBuf::from(dir);
+    let scenarios = [
+        ("frozen_lake_4x4_slippery", frozen_lake(&FROZEN_4X4, true)),
+        ("frozen_lake_4x4", frozen_lake(&FROZEN_4X4, false)),
+        ("frozen_lake_8x8_slippery", frozen_lake(&FROZEN_8X8, true)),
+        ("cliff_walking", cliff_walking(deterministic())),
+        ("cliff_walking_slippery", cliff_walking(slippery_ice())),
+    ];
+    for (name, scenario) in scenarios {
+        let mdp = compiled(&scenario);
+        std::fs::write(
+            dir.join(format!("{name}.json")),
+            export_json(&scenario, &mdp),
+        )
+        .unwrap();
+    }
+}

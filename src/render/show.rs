@@ -1,0 +1,311 @@
+//! `show`: a checked [`Scenario`] as plain text for people.
+//!
+//! Takes a scenario, gives the grid as art, the legend in words (rewards included), the
+//! actions in order, the dynamics in words, discount, step and bump rewards, episode
+//! limit and start distribution. No colours, no widths that depend on the terminal:
+//! the same scenario always gives the same text. Numbers are compact (`0.8`, `-100`,
+//! `1/3`; see [`number`]).
+
+use std::fmt::Write;
+
+use crate::scenario::{
+    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind,
+};
+
+/// The scenario as text (see the module doc).
+#[must_use]
+pub fn show(scenario: &Scenario) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "scenario: {}", scenario.name);
+    if let Some(description) = &scenario.description {
+        for line in description.lines() {
+            let _ = writeln!(out, "  {line}");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\ngrid: {} x {}, cells are (row, col), row 0 at the top",
+        plural(scenario.rows, "row"),
+        plural(scenario.cols, "column")
+    );
+    grid(&mut out, scenario);
+    out.push_str("\nlegend:\n");
+    legend(&mut out, scenario);
+
+    let names: Vec<String> = scenario
+        .actions
+        .iter()
+        .enumerate()
+        .map(|(i, a)| format!("{i} {}", a.name()))
+        .collect();
+    let _ = writeln!(out, "\nactions: {}", names.join(", "));
+    let _ = writeln!(out, "dynamics: {}", dynamics(&scenario.dynamics));
+    if let Some(wind) = &scenario.dynamics.wind {
+        winds(&mut out, wind);
+    }
+    let _ = writeln!(out, "step reward: {}", reward(&scenario.step_reward));
+    let bump = scenario.bump_reward.as_ref().map_or_else(
+        || "as landing on the current cell".to_string(),
+        |r| format!("{} (a move blocked by a wall or the edge)", reward(r)),
+    );
+    let _ = writeln!(out, "bump reward: {bump}");
+    let _ = writeln!(out, "discount: {}", number(scenario.discount));
+    let limit = scenario.episode_limit.map_or_else(
+        || "none".to_string(),
+        |l| format!("{l} steps (truncates, does not terminate)"),
+    );
+    let _ = writeln!(out, "episode limit: {limit}");
+    let _ = writeln!(out, "start: {}", start(scenario));
+    out
+}
+
+/// The grid as written: single-character symbols side by side, longer ones in
+/// right-aligned columns separated by a space.
+fn grid(out: &mut String, scenario: &Scenario) {
+    let symbol = |s: usize| scenario.tiles[scenario.cells[s]].symbol.as_str();
+    let width = (0..scenario.cells.len())
+        .map(|s| symbol(s).chars().count())
+        .max()
+        .unwrap_or(1);
+    for row in 0..scenario.rows {
+        out.push_str("  ");
+        for col in 0..scenario.cols {
+            let s = row * scenario.cols + col;
+            if width == 1 {
+                out.push_str(symbol(s));
+            } else {
+                if col > 0 {
+                    out.push(' ');
+                }
+                let _ = write!(out, "{:>width$}", symbol(s));
+            }
+        }
+        out.push('\n');
+    }
+}
+
+fn legend(out: &mut String, scenario: &Scenario) {
+    let width = scenario
+        .tiles
+        .iter()
+        .map(|t| t.symbol.chars().count())
+        .max()
+        .unwrap_or(1);
+    for tile in &scenario.tiles {
+        let entry = match &tile.entry {
+            EntryReward::Step => "entering pays the step reward".to_string(),
+            EntryReward::Instead(r) => {
+                format!("entering pays {} instead of the step reward", reward(r))
+            }
+            EntryReward::PlusStep(r) => {
+                format!("entering pays the step reward plus {}", reward(r))
+            }
+        };
+        let what = match &tile.kind {
+            TileKind::Floor => format!("floor; {entry}"),
+            TileKind::Start => format!("start (floor an episode may start on); {entry}"),
+            TileKind::Wall => {
+                "wall: never entered, a move into it leaves the agent in place".to_string()
+            }
+            TileKind::Goal => format!("goal: ends the episode, a success; {entry}"),
+            TileKind::Hole => format!("hole: ends the episode, a failure; {entry}"),
+            TileKind::Cliff => {
+                format!("cliff: {entry}, then back to a start cell (the episode goes on)")
+            }
+            TileKind::Teleport { to, reward: r } => format!(
+                "teleport: every action pays {} and moves to {}; {entry}",
+                reward(r),
+                cell(*to)
+            ),
+            TileKind::Exit { reward: r, success } => format!(
+                "exit: only `exit` here, paying {} and ending the episode{}; {entry}",
+                reward(r),
+                if *success { ", a success" } else { "" }
+            ),
+        };
+        let _ = writeln!(out, "  {:<width$}  {what}", tile.symbol);
+    }
+}
+
+/// The slip table (and stay probability) in words.
+fn dynamics(dynamics: &Dynamics) -> String {
+    let slips = &dynamics.slips;
+    let p = |slip: Slip| {
+        slips
+            .iter()
+            .filter(|(s, _)| *s == slip)
+            .map(|(_, p)| p)
+            .sum::<f64>()
+    };
+    let only = |allowed: &[Slip]| slips.iter().all(|(s, _)| allowed.contains(s));
+    let deterministic = only(&[Slip::Forward]);
+    let words = if deterministic {
+        "the intended move, always".to_string()
+    } else if only(&[Slip::Forward, Slip::Left, Slip::Right])
+        && (p(Slip::Left) - p(Slip::Right)).abs() < 1e-12
+    {
+        format!(
+            "intended move with probability {}, each perpendicular move with {}",
+            number(p(Slip::Forward)),
+            number(p(Slip::Left))
+        )
+    } else {
+        let parts: Vec<String> = slips
+            .iter()
+            .map(|(slip, p)| {
+                let name = match slip {
+                    Slip::Forward => "intended move",
+                    Slip::Left => "turned left",
+                    Slip::Right => "turned right",
+                    Slip::Back => "reversed",
+                    Slip::Stay => "stay",
+                };
+                format!("{name} {}", number(*p))
+            })
+            .collect();
+        format!("with probability: {}", parts.join(", "))
+    };
+    let mut text = match dynamics.description.as_str() {
+        "" if deterministic => format!("deterministic: {words}"),
+        "" => words,
+        declared => format!("{declared}: {words}"),
+    };
+    if dynamics.stay_probability > 0.0 {
+        let _ = write!(
+            text,
+            "; before that, stays in place with probability {}",
+            number(dynamics.stay_probability)
+        );
+    }
+    text
+}
+
+fn winds(out: &mut String, wind: &Wind) {
+    let line = |label: &str, (dir, strengths): &(Action, Vec<i64>)| {
+        let list: Vec<String> = strengths.iter().map(i64::to_string).collect();
+        format!(
+            "wind: {} per {label} (of the {label} being left, added to the move): {}\n",
+            dir.name(),
+            list.join(" ")
+        )
+    };
+    if let Some(column) = &wind.per_column {
+        out.push_str(&line("column", column));
+    }
+    if let Some(row) = &wind.per_row {
+        out.push_str(&line("row", row));
+    }
+    if wind.stochastic {
+        out.push_str("wind is stochastic: a non-zero strength w is w - 1, w or w + 1, 1/3 each\n");
+    }
+}
+
+fn start(scenario: &Scenario) -> String {
+    let cells = &scenario.start.0;
+    match cells.as_slice() {
+        [] => "none".to_string(),
+        [(c, _)] => cell(*c),
+        [(_, p0), ..] if cells.iter().all(|(_, p)| (p - p0).abs() < 1e-12) => {
+            let list: Vec<String> = cells.iter().map(|(c, _)| cell(*c)).collect();
+            format!("uniform over {} cells: {}", cells.len(), list.join(" "))
+        }
+        _ => {
+            let list: Vec<String> = cells
+                .iter()
+                .map(|(c, p)| format!("{} {}", cell(*c), number(*p)))
+                .collect();
+            list.join(", ")
+        }
+    }
+}
+
+fn plural(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+fn cell(c: Cell) -> String {
+    format!("({}, {})", c.row, c.col)
+}
+
+/// A reward in words: `-1`, `normal(mean -1, sd 2)`, `one of 0 (1/2), -10 (1/2)`.
+fn reward(r: &Reward) -> String {
+    match r {
+        Reward::Constant(v) => number(*v),
+        Reward::Normal { mean, sd } => {
+            format!("normal(mean {}, sd {})", number(*mean), number(*sd))
+        }
+        Reward::Choice(items) => {
+            let list: Vec<String> = items
+                .iter()
+                .map(|(v, p)| format!("{} ({})", number(*v), number(*p)))
+                .collect();
+            format!("one of {}", list.join(", "))
+        }
+    }
+}
+
+/// A number for people: integers without a point (`-100`), short decimals as such
+/// (`0.8`, `0.05`), simple fractions that have no short decimal as `n/d` (`1/3`), else
+/// the shortest decimal within 1e-12 of it (`0.09999999999999998` is `0.1`).
+#[must_use]
+pub fn number(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let decimal = shortest(x);
+    let fraction_part = decimal.split('.').nth(1).map_or(0, str::len);
+    if fraction_part > 4 {
+        for d in 2..=12u32 {
+            let scaled = x * f64::from(d);
+            let n = scaled.round();
+            if n != 0.0 && (scaled - n).abs() < 1e-9 && n.abs() < 1e6 {
+                return format!("{n}/{d}");
+            }
+        }
+    }
+    decimal
+}
+
+fn shortest(x: f64) -> String {
+    for precision in 0..=15 {
+        let text = format!("{x:.precision$}");
+        if text
+            .parse::<f64>()
+            .is_ok_and(|y| (y - x).abs() <= 1e-12 * x.abs().max(1.0))
+        {
+            let text = if text.contains('.') {
+                text.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                text
+            };
+            return if text == "-0" { "0".to_string() } else { text };
+        }
+    }
+    x.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn numbers_are_compact() {
+        assert_eq!(number(-100.0), "-100");
+        assert_eq!(number(0.8), "0.8");
+        assert_eq!(number(0.09999999999999998), "0.1");
+        assert_eq!(number(1.0 / 3.0), "1/3");
+        assert_eq!(number(2.0 / 3.0), "2/3");
+        assert_eq!(number(-0.04), "-0.04");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(0.05), "0.05");
+        assert_eq!(number(0.123456789), "0.123456789");
+        assert_eq!(number(1.0 / 7.0), "1/7");
+        assert_eq!(number(1e-10), "0.0000000001");
+        assert_eq!(number(2.5e-5), "0.000025");
+    }
+}
