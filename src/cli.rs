@@ -49,6 +49,10 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Print the grid, its legend and the dynamics in words.
+    Show { file: PathBuf },
+    /// Print the compiled model as JSON in Gymnasium's `P` layout.
+    Export { file: PathBuf },
 }
 
 /// Run the command line; the exit code to return.
@@ -61,6 +65,14 @@ pub fn main(cli: &Cli) -> ExitCode {
     let ctx = Ctx { color, limits };
     match &cli.command {
         Command::Check { files } => check(&ctx, files),
+        Command::Show { file } => with_loaded(&ctx, file, |l| {
+            print!("{}", crate::render::show::show(&l.scenario));
+            ExitCode::SUCCESS
+        }),
+        Command::Export { file } => with_loaded(&ctx, file, |l| {
+            println!("{}", crate::render::export::export_json(&l.scenario, &l.mdp));
+            ExitCode::SUCCESS
+        }),
     }
 }
 
@@ -124,5 +136,13 @@ fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(INVALID)
+    }
+}
+
+/// Load a file and run `f` on it; exit 2 when it cannot be loaded.
+fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> ExitCode {
+    match ctx.load(file) {
+        Some(loaded) => f(&loaded),
+        None => ExitCode::from(INVALID),
     }
 }
