@@ -136,6 +136,7 @@ pub fn render(items: &[Diagnostic], file_name: &str, source: &str, style: Style)
         };
         // Writing into a String cannot fail.
         let _ = handler.render_report(&mut out, &shown);
+        out.push('\n');
     }
     out
 }
