@@ -198,9 +198,15 @@ pub enum SettingValue {
     /// `uniform -0.01 0.01`.
     Uniform(Number, Number),
     /// `until converged within 1e-6 for 50 episodes`.
-    Converged { tolerance: Number, episodes: Number },
+    Converged {
+        tolerance: Number,
+        episodes: Number,
+    },
     /// `until success probability 0.7 [every 10 episodes]`.
-    GoodEnough { level: Number, every: Option<Number> },
+    GoodEnough {
+        level: Number,
+        every: Option<Number>,
+    },
     /// `until 100000 steps`.
     StepBudget(Number),
 }

@@ -140,7 +140,6 @@ pub fn render(items: &[Diagnostic], file_name: &str, source: &str, style: Style)
     out
 }
 
-
 /// A diagnostic bound to its source for miette.
 struct Shown<'a> {
     diagnostic: &'a Diagnostic,
@@ -196,10 +195,9 @@ impl miette::Diagnostic for Shown<'_> {
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let d = self.diagnostic;
         let primary = LabeledSpan::new_primary_with_span(Some(d.label.clone()), self.clamp(d.span));
-        let related = d
-            .related
-            .iter()
-            .map(|(span, label)| LabeledSpan::new_with_span(Some(label.clone()), self.clamp(*span)));
+        let related = d.related.iter().map(|(span, label)| {
+            LabeledSpan::new_with_span(Some(label.clone()), self.clamp(*span))
+        });
         Some(Box::new(std::iter::once(primary).chain(related)))
     }
 }

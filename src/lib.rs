@@ -11,6 +11,7 @@ pub mod cli;
 pub mod diagnostic;
 pub mod expect;
 pub mod learn;
+pub mod lint;
 pub mod model;
 pub mod plan;
 pub mod render;
@@ -18,7 +19,6 @@ pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod syntax;
-pub mod lint;
 
 use std::path::Path;
 
@@ -63,9 +63,10 @@ pub struct Loaded {
 pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
     let (file, syntax_errors) = syntax::parse(source);
     let mut items: Vec<Diagnostic> = syntax_errors.into_iter().map(Diagnostic::from).collect();
-    let stem = Path::new(file_name)
-        .file_stem()
-        .map_or_else(|| file_name.to_owned(), |s| s.to_string_lossy().into_owned());
+    let stem = Path::new(file_name).file_stem().map_or_else(
+        || file_name.to_owned(),
+        |s| s.to_string_lossy().into_owned(),
+    );
     let (scenario, check_diagnostics) = check::check(&file, source, &stem, limits);
     items.extend(check_diagnostics);
     let diagnostics = |items| Diagnostics {
@@ -109,14 +110,21 @@ pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
                 .take_while(|&i| i <= at)
                 .last()
                 .unwrap_or(0);
-            let end = source[start..].chars().next().map_or(start, |c| start + c.len_utf8());
+            let end = source[start..]
+                .chars()
+                .next()
+                .map_or(start, |c| start + c.len_utf8());
             Err(LoadError::Invalid(Diagnostics {
                 file_name: name,
                 source,
                 items: vec![
-                    Diagnostic::error("rlgrid::syntax::not_utf8", "the file is not valid UTF-8", ast::Span::new(start, end))
-                        .with_label(format!("invalid byte at offset {at}"))
-                        .with_help("save the file as UTF-8."),
+                    Diagnostic::error(
+                        "rlgrid::syntax::not_utf8",
+                        "the file is not valid UTF-8",
+                        ast::Span::new(start, end),
+                    )
+                    .with_label(format!("invalid byte at offset {at}"))
+                    .with_help("save the file as UTF-8."),
                 ],
             }))
         }

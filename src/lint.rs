@@ -44,7 +44,8 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
         let entered = (0..mdp.n_states).any(|s| {
             reached[s]
                 && (s == state
-                    || (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.next as usize == state)))
+                    || (0..mdp.n_actions)
+                        .any(|a| mdp.outcomes(s, a).iter().any(|o| o.next as usize == state)))
         });
         if !entered {
             warnings.push(

@@ -215,6 +215,19 @@ impl Raw {
 
 /// Sort the raw outcomes canonically, merge identical ones and append them to `out`.
 fn push_merged(scratch: &mut [Raw], out: &mut Vec<Outcome>) {
+    // Most actions of large deterministic grids have one outcome: it is certain.
+    if let [only] = scratch {
+        out.push(Outcome {
+            prob: 1.0,
+            cum: 1.0,
+            reward: only.reward,
+            next: only.next,
+            reward_dist: only.dist,
+            terminated: only.terminated,
+            success: only.success,
+        });
+        return;
+    }
     // The key holds every merged field, so identical outcomes end up adjacent and the
     // order does not depend on the sort's stability.
     scratch.sort_unstable_by(|x, y| {
@@ -569,6 +582,7 @@ impl<'a> Builder<'a> {
     }
 
     /// Land on `target` from `s` with probability `prob`.
+    #[inline]
     fn land(
         &self,
         s: usize,

@@ -517,7 +517,10 @@ pub enum PathCheck {
     ReachesGoal,
     Length(Comparison, u64),
     /// Never enters a tile of these legend entries (indices into `Scenario::tiles`).
-    Avoids { tiles: Vec<usize>, name: String },
+    Avoids {
+        tiles: Vec<usize>,
+        name: String,
+    },
     /// The moves as a string of arrows or action names.
     Moves(Vec<Action>),
 }

@@ -16,7 +16,7 @@ use pest_derive::Parser;
 
 use crate::ast::{
     Block, ClaimExpr, Cmp, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
-    QuantityExpr, QuantityKind, Rhs, RewardExpr, RewardExprKind, ScheduleExpr, Setting,
+    QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr, Setting,
     SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, suggest};
@@ -35,7 +35,10 @@ pub struct SyntaxError {
 #[derive(Debug, Clone, PartialEq)]
 pub enum SyntaxErrorKind {
     /// The parser expected one of these (already in words) and found `found`.
-    Expected { expected: Vec<String>, found: String },
+    Expected {
+        expected: Vec<String>,
+        found: String,
+    },
     /// A line whose first word starts no statement.
     UnknownStatement {
         word: String,
@@ -434,7 +437,9 @@ impl Builder<'_> {
         let span = self.span(&pair);
         match pair.as_rule() {
             Rule::dyn_deterministic => DynamicsExpr::Deterministic(span),
-            Rule::dyn_noise => DynamicsExpr::Noise(self.build_number(&need(pair.into_inner().next()))),
+            Rule::dyn_noise => {
+                DynamicsExpr::Noise(self.build_number(&need(pair.into_inner().next())))
+            }
             Rule::dyn_slippery => DynamicsExpr::Slippery {
                 span,
                 success_rate: pair.into_inner().next().map(|p| self.build_number(&p)),
@@ -511,12 +516,16 @@ impl Builder<'_> {
         let key = Spanned::new(key.to_owned(), Span::new(span.start, span.start + key_len));
         let mut inner = pair.into_inner();
         let value = match rule {
-            Rule::algorithm_set => SettingValue::Words(inner.map(|p| self.build_word(&p)).collect()),
+            Rule::algorithm_set => {
+                SettingValue::Words(inner.map(|p| self.build_word(&p)).collect())
+            }
             Rule::exploration_set => {
                 let name = self.build_word(&need(inner.next()));
                 SettingValue::NamedSchedule(name, inner.next().map(|p| self.build_schedule(p)))
             }
-            Rule::policy_step_set => SettingValue::Schedule(self.build_schedule(need(inner.next()))),
+            Rule::policy_step_set => {
+                SettingValue::Schedule(self.build_schedule(need(inner.next())))
+            }
             Rule::step_size_set => {
                 let value = need(inner.next());
                 if value.as_rule() == Rule::sample_average {
@@ -672,7 +681,9 @@ impl Builder<'_> {
         let kind = match rule {
             Rule::q_mean_return => QuantityKind::MeanReturn(self.build_window(need(parts.next()))),
             Rule::q_mean_length => QuantityKind::MeanLength(self.build_window(need(parts.next()))),
-            Rule::q_success_rate => QuantityKind::SuccessRate(self.build_window(need(parts.next()))),
+            Rule::q_success_rate => {
+                QuantityKind::SuccessRate(self.build_window(need(parts.next())))
+            }
             Rule::q_success_probability => QuantityKind::SuccessProbability,
             Rule::q_expected_return => QuantityKind::ExpectedReturn,
             Rule::q_value => QuantityKind::Value(self.build_cell(need(parts.next()))),
@@ -708,7 +719,8 @@ impl Builder<'_> {
         let keywords = context.keywords();
         let known = keywords.contains(&word) || keywords.is_empty();
         if !known {
-            let suggestion = suggest(word, keywords.iter().copied()).or_else(|| alias(word, context));
+            let suggestion =
+                suggest(word, keywords.iter().copied()).or_else(|| alias(word, context));
             self.errors.push(SyntaxError {
                 span: Span::new(span.start, span.start + word_len.max(1)),
                 kind: SyntaxErrorKind::UnknownStatement {
@@ -752,7 +764,10 @@ impl Builder<'_> {
 
     fn error_span(&self, e: &pest::error::Error<Rule>) -> Span {
         let at = self.offset + location(e);
-        Span::new(at, at + found_len(&self.source[at.min(self.source.len())..]))
+        Span::new(
+            at,
+            at + found_len(&self.source[at.min(self.source.len())..]),
+        )
     }
 }
 
@@ -786,7 +801,8 @@ fn expected_words(e: &pest::error::Error<Rule>) -> Vec<String> {
             // pest does not export the token type; its Display is the literal itself,
             // `BUILTIN_RULE` for built-ins and `a..z` for ranges, which we leave out.
             let token = token.to_string();
-            let is_range = token.chars().count() == 4 && token.chars().skip(1).take(2).all(|c| c == '.');
+            let is_range =
+                token.chars().count() == 4 && token.chars().skip(1).take(2).all(|c| c == '.');
             if token != "BUILTIN_RULE" && !is_range && !token.trim().is_empty() {
                 words.push(format!("`{token}`"));
             }
@@ -798,7 +814,12 @@ fn expected_words(e: &pest::error::Error<Rule>) -> Vec<String> {
         }
     }
     if let ErrorVariant::ParsingError { positives, .. } = &e.variant {
-        words.extend(positives.iter().filter_map(|r| rule_in_words(*r)).map(String::from));
+        words.extend(
+            positives
+                .iter()
+                .filter_map(|r| rule_in_words(*r))
+                .map(String::from),
+        );
     }
     words.sort();
     words.dedup();

@@ -4,8 +4,8 @@
 
 use rlscript::model::{Mdp, Outcome, compile};
 use rlscript::scenario::{
-    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, StartDistribution, Tile, TileKind,
-    Wind,
+    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, SourceSpans, StartDistribution,
+    Tile, TileKind, Wind,
 };
 
 // ---------------------------------------------------------------------------------------
@@ -126,6 +126,7 @@ impl Build {
                 episode_limit: None,
                 learners: Vec::new(),
                 expectations: Vec::new(),
+                spans: SourceSpans::default(),
             },
         }
     }
@@ -1386,4 +1387,112 @@ fn dump_reference_exports() {
         )
         .unwrap();
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// The same models from `.rlgrid` text, through the real parser and checker
+
+fn load(source: &str) -> Mdp {
+    match rlscript::load_str(source, "test.rlgrid", rlscript::Limits::default()) {
+        Ok(loaded) => {
+            check_invariants(&loaded.mdp);
+            loaded.mdp
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// Transitions equal within 1e-12 (the checker may compute a slip probability as
+/// `(1 - 1/3) / 2` where the hand-built scenario says `1/3`).
+fn assert_same_model(got: &Mdp, want: &Mdp) {
+    assert_eq!(
+        (
+            got.rows,
+            got.cols,
+            &got.actions,
+            &got.terminal,
+            &got.wall,
+            &got.allowed
+        ),
+        (
+            want.rows,
+            want.cols,
+            &want.actions,
+            &want.terminal,
+            &want.wall,
+            &want.allowed
+        )
+    );
+    assert_eq!(got.initial, want.initial);
+    assert_eq!(
+        (got.discount, got.episode_limit),
+        (want.discount, want.episode_limit)
+    );
+    for s in 0..want.n_states {
+        for a in 0..want.n_actions {
+            assert_same("rlgrid", s, a, &ours(got, s, a), &ours(want, s, a));
+        }
+    }
+}
+
+#[test]
+fn rlgrid_frozen_lake_is_gymnasiums() {
+    let mdp = load(
+        "scenario \"frozen lake\"\n\
+         grid {\nSFFF\nFHFH\nFFFH\nHFFG\n}\n\
+         legend frozen-lake\n\
+         actions left down right up\n\
+         dynamics slippery\n\
+         discount 1\n",
+    );
+    assert_same_model(&mdp, &compile(&frozen_lake(&FROZEN_4X4, true)));
+}
+
+#[test]
+fn rlgrid_cliff_walking_is_gymnasiums() {
+    let mdp = load(
+        "scenario \"cliff walking\"\n\
+         grid {\n............\n............\n............\nSCCCCCCCCCCG\n}\n\
+         tiles {\n. floor\nS start\nC cliff reward -100 then back to start\nG goal\n}\n\
+         step reward -1\n\
+         actions up right down left\n\
+         discount 1\n",
+    );
+    assert_same_model(&mdp, &compile(&cliff_walking(deterministic())));
+}
+
+#[test]
+fn rlgrid_cs188_book_grid() {
+    let mdp = load(
+        "scenario \"book grid\"\n\
+         grid {\n_ _ _ +1\n_ # _ -1\nS _ _ _\n}\n\
+         tiles {\n_ floor\n\"#\" wall\nS start\n+1 exit reward 1\n-1 exit reward -1\n}\n\
+         actions up down right left exit\n\
+         dynamics noise 0.2\n\
+         discount 0.9\n",
+    );
+    assert_same_model(&mdp, &compile(&cs188(&BOOK_GRID, 0.2, 0.0)));
+}
+
+#[test]
+fn large_rlgrid_loads() {
+    let mut source = String::from("scenario \"big lake\"\ngrid {\n");
+    for row in 0..1000 {
+        let line = match row {
+            0 => format!("S{}\n", "F".repeat(999)),
+            999 => format!("{}G\n", "F".repeat(999)),
+            _ => format!("{}\n", "F".repeat(1000)),
+        };
+        source.push_str(&line);
+    }
+    source.push_str("}\nlegend frozen-lake\nactions left down right up\ndynamics slippery\n");
+    let started = std::time::Instant::now();
+    let loaded = rlscript::load_str(&source, "big.rlgrid", rlscript::Limits::default());
+    let elapsed = started.elapsed();
+    let mdp = loaded.expect("a valid file").mdp;
+    eprintln!(
+        "1000x1000 .rlgrid slippery: parse + check + compile + lint {elapsed:?}, {} outcomes",
+        mdp.outcomes.len()
+    );
+    assert_eq!(mdp.n_states, 1_000_000);
 }

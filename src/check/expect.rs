@@ -4,10 +4,13 @@
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
 use super::{Checker, Grid, action_alias, is_state};
-use crate::ast::{self, ClaimExpr, Cmp, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr};
+use crate::ast::{
+    self, ClaimExpr, Cmp, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
+};
 use crate::diagnostic::{Diagnostic, suggest};
 use crate::scenario::{
-    Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity, Subject, TileKind, Window,
+    Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
+    Subject, TileKind, Window,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -28,14 +31,19 @@ pub(super) fn check_expectations(
     learners: &[Learner],
     source: &str,
 ) -> Vec<Expectation> {
-    let Some(actions) = actions else { return Vec::new() };
+    let Some(actions) = actions else {
+        return Vec::new();
+    };
     let ctx = Context {
         grid,
         actions,
         learners,
         source,
     };
-    stmts.iter().filter_map(|s| check_expect(cx, &ctx, s)).collect()
+    stmts
+        .iter()
+        .filter_map(|s| check_expect(cx, &ctx, s))
+        .collect()
 }
 
 fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Option<Expectation> {
@@ -44,11 +52,25 @@ fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Optio
         Some(p) => {
             let v = finite(cx, p, "a percentage")?;
             if !(0.0..=100.0).contains(&v) {
-                cx.error(Diagnostic::error("rlgrid::check::out_of_range", format!("{v}% is not a share of runs"), p.span).with_help("write a percentage from 0% to 100%."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::out_of_range",
+                        format!("{v}% is not a share of runs"),
+                        p.span,
+                    )
+                    .with_help("write a percentage from 0% to 100%."),
+                );
                 return None;
             }
             if subject == Subject::Optimal {
-                cx.error(Diagnostic::error("rlgrid::check::misplaced", "the optimum has no runs", p.span).with_help("`in at least P% of runs` is for learners."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::misplaced",
+                        "the optimum has no runs",
+                        p.span,
+                    )
+                    .with_help("`in at least P% of runs` is for learners."),
+                );
                 return None;
             }
             Some(v / 100.0)
@@ -58,7 +80,11 @@ fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Optio
     let claim = claim(cx, ctx, subject, &stmt.claim)?;
     Some(Expectation {
         span: stmt.span,
-        text: ctx.source.get(stmt.span.start..stmt.span.end).unwrap_or_default().to_owned(),
+        text: ctx
+            .source
+            .get(stmt.span.start..stmt.span.end)
+            .unwrap_or_default()
+            .to_owned(),
         subject,
         in_runs,
         claim,
@@ -72,11 +98,28 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     if let Some(i) = ctx.learners.iter().position(|l| l.name == name.value) {
         return Some(Subject::Learner(i));
     }
-    let names: Vec<&str> = ctx.learners.iter().map(|l| l.name.as_str()).chain(["optimal"]).collect();
-    let d = Diagnostic::error("rlgrid::check::unknown_learner", format!("no learner is called `{}`", name.value), name.span).with_label("unknown learner");
+    let names: Vec<&str> = ctx
+        .learners
+        .iter()
+        .map(|l| l.name.as_str())
+        .chain(["optimal"])
+        .collect();
+    let d = Diagnostic::error(
+        "rlgrid::check::unknown_learner",
+        format!("no learner is called `{}`", name.value),
+        name.span,
+    )
+    .with_label("unknown learner");
     cx.error(match suggest(&name.value, names.iter().copied()) {
         Some(s) => d.with_help(format!("did you mean `{s}`?")),
-        None => d.with_help(format!("expectations are about {}.", names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "))),
+        None => d.with_help(format!(
+            "expectations are about {}.",
+            names
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
     });
     None
 }
@@ -92,7 +135,12 @@ fn comparison(cmp: Cmp) -> Comparison {
     }
 }
 
-fn claim(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, claim: &ClaimExpr) -> Option<Claim> {
+fn claim(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    subject: Subject,
+    claim: &ClaimExpr,
+) -> Option<Claim> {
     Some(match claim {
         ClaimExpr::Policy { snapshot, art } => {
             let cells = if art.lines.is_empty() {
@@ -104,14 +152,25 @@ fn claim(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, claim: &ClaimExp
             } else {
                 Some(policy_art(cx, ctx, art)?)
             };
-            Claim::Policy { art: cells, snapshot: *snapshot, body_span: art.span }
+            Claim::Policy {
+                art: cells,
+                snapshot: *snapshot,
+                body_span: art.span,
+            }
         }
         ClaimExpr::Optimal(_) => Claim::Optimal,
         ClaimExpr::ActionAt { cell, action } => {
             let c = ctx.grid.cell(cx, cell)?;
             let a = action_name(cx, ctx, action)?;
             if !is_state(ctx.grid.tile(c)) {
-                cx.error(Diagnostic::error("rlgrid::check::not_a_state", format!("no action is taken on a `{}` tile", ctx.grid.tile(c).symbol), cell.span).with_help("pick a cell the agent can act in."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::not_a_state",
+                        format!("no action is taken on a `{}` tile", ctx.grid.tile(c).symbol),
+                        cell.span,
+                    )
+                    .with_help("pick a cell the agent can act in."),
+                );
                 return None;
             }
             Claim::ActionAt { cell: c, action: a }
@@ -119,7 +178,10 @@ fn claim(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, claim: &ClaimExp
         ClaimExpr::PathReachesGoal(_) => Claim::Path(PathCheck::ReachesGoal),
         ClaimExpr::PathLength(cmp, n) => {
             let v = integer(cx, n, "a path length")?;
-            Claim::Path(PathCheck::Length(comparison(cmp.value), u64::try_from(v).ok()?))
+            Claim::Path(PathCheck::Length(
+                comparison(cmp.value),
+                u64::try_from(v).ok()?,
+            ))
         }
         ClaimExpr::PathAvoids(what) => {
             let tiles: Vec<usize> = ctx
@@ -131,10 +193,22 @@ fn claim(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, claim: &ClaimExp
                 .map(|(i, _)| i)
                 .collect();
             if tiles.is_empty() {
-                cx.error(Diagnostic::error("rlgrid::check::unknown_tile", format!("no tile is `{}`", what.value), what.span).with_help("name a tile kind such as `cliff` or `hole`, or a symbol of the legend."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::unknown_tile",
+                        format!("no tile is `{}`", what.value),
+                        what.span,
+                    )
+                    .with_help(
+                        "name a tile kind such as `cliff` or `hole`, or a symbol of the legend.",
+                    ),
+                );
                 return None;
             }
-            Claim::Path(PathCheck::Avoids { tiles, name: what.value.clone() })
+            Claim::Path(PathCheck::Avoids {
+                tiles,
+                name: what.value.clone(),
+            })
         }
         ClaimExpr::PathIs(moves) => Claim::Path(PathCheck::Moves(path_moves(cx, ctx, moves)?)),
         ClaimExpr::Number { quantity, cmp, rhs } => {
@@ -146,19 +220,39 @@ fn claim(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, claim: &ClaimExp
                         Some(t) => {
                             let t = finite(cx, &t.clone(), "a tolerance")?;
                             if t < 0.0 {
-                                cx.error(Diagnostic::error("rlgrid::check::out_of_range", "a tolerance must not be negative", tolerance.as_ref()?.span).with_help("write e.g. `within 0.01`."));
+                                cx.error(
+                                    Diagnostic::error(
+                                        "rlgrid::check::out_of_range",
+                                        "a tolerance must not be negative",
+                                        tolerance.as_ref()?.span,
+                                    )
+                                    .with_help("write e.g. `within 0.01`."),
+                                );
                                 return None;
                             }
                             t
                         }
                         None => DEFAULT_TOLERANCE,
                     };
-                    Claim::Number { quantity: q, cmp: comparison(cmp.value), value: v, tolerance: tol }
+                    Claim::Number {
+                        quantity: q,
+                        cmp: comparison(cmp.value),
+                        value: v,
+                        tolerance: tol,
+                    }
                 }
-                Rhs::Other { subject: other, quantity: other_q } => {
+                Rhs::Other {
+                    subject: other,
+                    quantity: other_q,
+                } => {
                     let other = self::subject(cx, ctx, other)?;
                     let other_q = self::quantity(cx, ctx, other, other_q)?;
-                    Claim::Versus { quantity: q, cmp: comparison(cmp.value), other, other_quantity: other_q }
+                    Claim::Versus {
+                        quantity: q,
+                        cmp: comparison(cmp.value),
+                        other,
+                        other_quantity: other_q,
+                    }
                 }
             }
         }
@@ -184,10 +278,21 @@ fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> O
         Some(a) if ctx.actions.contains(&a) => Some(a),
         _ => {
             let names: Vec<&str> = ctx.actions.iter().map(|a| a.name()).collect();
-            let d = Diagnostic::error("rlgrid::check::unknown_action", format!("`{}` is not an action of this scenario", word.value), word.span);
+            let d = Diagnostic::error(
+                "rlgrid::check::unknown_action",
+                format!("`{}` is not an action of this scenario", word.value),
+                word.span,
+            );
             cx.error(match suggest(&word.value, names.iter().copied()) {
                 Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(format!("the actions are {}.", names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "))),
+                None => d.with_help(format!(
+                    "the actions are {}.",
+                    names
+                        .iter()
+                        .map(|n| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )),
             });
             None
         }
@@ -232,7 +337,9 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
     let words: Vec<&str> = if text.contains(' ') || text.contains(',') {
         text.split([' ', ',']).filter(|w| !w.is_empty()).collect()
     } else {
-        text.char_indices().map(|(i, c)| &text[i..i + c.len_utf8()]).collect()
+        text.char_indices()
+            .map(|(i, c)| &text[i..i + c.len_utf8()])
+            .collect()
     };
     let mut out = Vec::new();
     for w in words {
@@ -253,8 +360,17 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
     if rows.len() != grid.rows || rows.iter().any(|r| r.len() != grid.cols) {
         let shape = rows.iter().map(Vec::len).max().unwrap_or(0);
         cx.error(
-            Diagnostic::error("rlgrid::check::policy_shape", format!("the policy is {} x {shape}, the grid is {} x {}", rows.len(), grid.rows, grid.cols), art.span)
-                .with_help("draw one arrow per cell, in rows and columns like the grid."),
+            Diagnostic::error(
+                "rlgrid::check::policy_shape",
+                format!(
+                    "the policy is {} x {shape}, the grid is {} x {}",
+                    rows.len(),
+                    grid.rows,
+                    grid.cols
+                ),
+                art.span,
+            )
+            .with_help("draw one arrow per cell, in rows and columns like the grid."),
         );
         return None;
     }
@@ -268,27 +384,58 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
         } else if no_choice {
             (token.value == tile.symbol).then_some(ArtCell::Tile)
         } else {
-            from_glyph(&token.value).filter(|a| ctx.actions.contains(a)).map(ArtCell::Action)
+            from_glyph(&token.value)
+                .filter(|a| ctx.actions.contains(a))
+                .map(ArtCell::Action)
         };
         match cell {
             Some(c) => cells.push(c),
             None => {
                 ok = false;
                 let help = if no_choice {
-                    format!("this cell is a `{}` tile, where there is no choice: draw it as `{}` or `?`.", tile.symbol, tile.symbol)
+                    format!(
+                        "this cell is a `{}` tile, where there is no choice: draw it as `{}` or `?`.",
+                        tile.symbol, tile.symbol
+                    )
                 } else {
-                    format!("draw the action as one of {} (or `?` for any).", ctx.actions.iter().map(|a| format!("`{}`", glyph(*a))).collect::<Vec<_>>().join(" "))
+                    format!(
+                        "draw the action as one of {} (or `?` for any).",
+                        ctx.actions
+                            .iter()
+                            .map(|a| format!("`{}`", glyph(*a)))
+                            .collect::<Vec<_>>()
+                            .join(" ")
+                    )
                 };
-                cx.error(Diagnostic::error("rlgrid::check::bad_policy_cell", format!("`{}` is not an action here", token.value), token.span).with_help(help));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::bad_policy_cell",
+                        format!("`{}` is not an action here", token.value),
+                        token.span,
+                    )
+                    .with_help(help),
+                );
             }
         }
     }
     ok.then_some(PolicyArt { cells })
 }
 
-fn window(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, w: &Spanned<WindowExpr>) -> Option<Window> {
+fn window(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    subject: Subject,
+    w: &Spanned<WindowExpr>,
+) -> Option<Window> {
     let Subject::Learner(i) = subject else {
-        cx.error(Diagnostic::error("rlgrid::check::misplaced", "the optimum is not trained, so it has no episodes", w.span).with_help("measure episodes of a learner."));
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::misplaced",
+                "the optimum is not trained, so it has no episodes",
+                w.span,
+            )
+            .with_help("measure episodes of a learner."),
+        );
         return None;
     };
     let episodes = ctx.learners[i].max_episodes;
@@ -304,7 +451,14 @@ fn window(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, w: &Spanned<Win
         WindowExpr::Range(a, b) => {
             let (first, last) = (count(cx, a, "an episode")?, count(cx, b, "an episode")?);
             if first > last {
-                cx.error(Diagnostic::error("rlgrid::check::out_of_range", format!("episodes {first}..{last} is empty"), w.span).with_help("write the first episode first; episodes count from 1."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::out_of_range",
+                        format!("episodes {first}..{last} is empty"),
+                        w.span,
+                    )
+                    .with_help("write the first episode first; episodes count from 1."),
+                );
                 return None;
             }
             (Window::Range { first, last }, last)
@@ -312,15 +466,27 @@ fn window(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, w: &Spanned<Win
     };
     if last > episodes {
         cx.error(
-            Diagnostic::error("rlgrid::check::out_of_range", format!("the window reaches episode {last}, but `{}` trains for {episodes}", ctx.learners[i].name), w.span)
-                .with_help("measure within the learner's episodes, or train it for more."),
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                format!(
+                    "the window reaches episode {last}, but `{}` trains for {episodes}",
+                    ctx.learners[i].name
+                ),
+                w.span,
+            )
+            .with_help("measure within the learner's episodes, or train it for more."),
         );
         return None;
     }
     Some(window)
 }
 
-fn quantity(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, q: &QuantityExpr) -> Option<Quantity> {
+fn quantity(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    subject: Subject,
+    q: &QuantityExpr,
+) -> Option<Quantity> {
     Some(match &q.kind {
         QuantityKind::MeanReturn(w) => Quantity::MeanReturn(window(cx, ctx, subject, w)?),
         QuantityKind::MeanLength(w) => Quantity::MeanLength(window(cx, ctx, subject, w)?),
@@ -333,7 +499,14 @@ fn quantity(cx: &mut Checker, ctx: &Context<'_>, subject: Subject, q: &QuantityE
         }
         QuantityKind::EpisodesToConverge => {
             if subject == Subject::Optimal {
-                cx.error(Diagnostic::error("rlgrid::check::misplaced", "the optimum is not trained", q.span).with_help("`episodes to converge` is about a learner."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::misplaced",
+                        "the optimum is not trained",
+                        q.span,
+                    )
+                    .with_help("`episodes to converge` is about a learner."),
+                );
                 return None;
             }
             Quantity::EpisodesToConverge

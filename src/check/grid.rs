@@ -14,9 +14,9 @@ pub type CellToken = Spanned<String>;
 
 /// Cut every line of a block into cells. Errors (tabs, bad list rows) are pushed to `errors`.
 pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<Diagnostic>) -> Vec<Vec<CellToken>> {
-    let tokens = lines
-        .iter()
-        .any(|line| !is_list_row(&line.value) && !is_quoted_row(&line.value) && line.value.contains(' '));
+    let tokens = lines.iter().any(|line| {
+        !is_list_row(&line.value) && !is_quoted_row(&line.value) && line.value.contains(' ')
+    });
     lines
         .iter()
         .map(|line| {
@@ -63,7 +63,11 @@ fn cut_char_row(line: &Spanned<String>) -> Vec<CellToken> {
 fn cut_token_row(line: &Spanned<String>) -> Vec<CellToken> {
     let mut cells = Vec::new();
     let mut start = None;
-    for (i, c) in line.value.char_indices().chain(std::iter::once((line.value.len(), ' '))) {
+    for (i, c) in line
+        .value
+        .char_indices()
+        .chain(std::iter::once((line.value.len(), ' ')))
+    {
         match (start, c.is_whitespace()) {
             (None, false) => start = Some(i),
             (Some(s), true) => {
@@ -84,7 +88,10 @@ fn cut_quoted_row(line: &Spanned<String>) -> Vec<CellToken> {
     let body = line.value.trim_end_matches(',').trim_end();
     let inner = body.strip_prefix('"').unwrap_or(body);
     let inner = inner.strip_suffix('"').unwrap_or(inner);
-    let shifted = Spanned::new(inner.to_owned(), Span::new(line.span.start + 1, line.span.start + 1 + inner.len()));
+    let shifted = Spanned::new(
+        inner.to_owned(),
+        Span::new(line.span.start + 1, line.span.start + 1 + inner.len()),
+    );
     cut_char_row(&shifted)
 }
 
@@ -102,14 +109,21 @@ fn cut_list_row(line: &Spanned<String>, errors: &mut Vec<Diagnostic>) -> Vec<Cel
         if trimmed.is_empty() {
             continue;
         }
-        let value = match trimmed.strip_prefix(['\'', '"']).and_then(|t| t.strip_suffix(['\'', '"'])) {
+        let value = match trimmed
+            .strip_prefix(['\'', '"'])
+            .and_then(|t| t.strip_suffix(['\'', '"']))
+        {
             Some(inner) => inner.to_owned(),
             None => trimmed.to_owned(),
         };
         if value.is_empty() {
             errors.push(
-                Diagnostic::error("rlgrid::check::bad_list_row", "empty cell in a list row", Span::new(start, start + trimmed.len()))
-                    .with_help("a CS188 layout cell is `' '`, `'#'`, `'S'` or a number."),
+                Diagnostic::error(
+                    "rlgrid::check::bad_list_row",
+                    "empty cell in a list row",
+                    Span::new(start, start + trimmed.len()),
+                )
+                .with_help("a CS188 layout cell is `' '`, `'#'`, `'S'` or a number."),
             );
             continue;
         }

@@ -6,7 +6,9 @@ use super::Checker;
 use super::settings::{count, finite, integer, probability};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
-use crate::scenario::{Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule, Visit};
+use crate::scenario::{
+    Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule, Visit,
+};
 
 pub const DEFAULT_EPSILON: f64 = 0.1;
 pub const DEFAULT_STEP_SIZE: f64 = 0.1;
@@ -16,24 +18,40 @@ pub const DEFAULT_EPISODES: u64 = 500;
 pub const MAX_RUNS: u64 = 100_000;
 pub const DEFAULT_GOOD_ENOUGH_EVERY: u64 = 10;
 
-const ALGORITHMS: [&str; 7] = ["q-learning", "sarsa", "expected-sarsa", "double-q", "monte-carlo", "reinforce", "actor-critic"];
+const ALGORITHMS: [&str; 7] = [
+    "q-learning",
+    "sarsa",
+    "expected-sarsa",
+    "double-q",
+    "monte-carlo",
+    "reinforce",
+    "actor-critic",
+];
 
 pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<Learner> {
     let mut learners: Vec<Learner> = Vec::new();
     for block in blocks {
         if block.name.value == "optimal" {
             cx.error(
-                Diagnostic::error("rlgrid::check::reserved_name", "`optimal` is reserved for the value-iteration optimum", block.name.span)
-                    .with_help("give the learner another name."),
+                Diagnostic::error(
+                    "rlgrid::check::reserved_name",
+                    "`optimal` is reserved for the value-iteration optimum",
+                    block.name.span,
+                )
+                .with_help("give the learner another name."),
             );
             continue;
         }
         if let Some(first) = learners.iter().find(|l| l.name == block.name.value) {
             let first = first.name_span;
             cx.error(
-                Diagnostic::error("rlgrid::check::duplicate", format!("learner `{}` is declared twice", block.name.value), block.name.span)
-                    .with_related(first, "first declared here")
-                    .with_help("give every learner its own name."),
+                Diagnostic::error(
+                    "rlgrid::check::duplicate",
+                    format!("learner `{}` is declared twice", block.name.value),
+                    block.name.span,
+                )
+                .with_related(first, "first declared here")
+                .with_help("give every learner its own name."),
             );
             continue;
         }
@@ -46,14 +64,24 @@ pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<
 
 fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     let errors_before = cx.errors.len();
-    let get = |key: &str| block.settings.iter().filter(|s| s.key.value == key).collect::<Vec<_>>();
+    let get = |key: &str| {
+        block
+            .settings
+            .iter()
+            .filter(|s| s.key.value == key)
+            .collect::<Vec<_>>()
+    };
     let one = |cx: &mut Checker, key: &'static str| -> Option<&Setting> {
         let found = get(key);
         for extra in found.iter().skip(1) {
             cx.error(
-                Diagnostic::error("rlgrid::check::duplicate", format!("`{key}` is given twice"), extra.key.span)
-                    .with_related(found[0].key.span, "first given here")
-                    .with_help(format!("keep one `{key}`.")),
+                Diagnostic::error(
+                    "rlgrid::check::duplicate",
+                    format!("`{key}` is given twice"),
+                    extra.key.span,
+                )
+                .with_related(found[0].key.span, "first given here")
+                .with_help(format!("keep one `{key}`.")),
             );
         }
         found.first().copied()
@@ -64,30 +92,51 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
             Some(a) => a,
             None => {
                 cx.error(
-                    Diagnostic::error("rlgrid::check::missing_algorithm", format!("learner `{}` has no `algorithm`", block.name.value), block.name.span)
-                        .with_help(format!("add a line `algorithm NAME` with one of {}.", ALGORITHMS.map(|a| format!("`{a}`")).join(", "))),
+                    Diagnostic::error(
+                        "rlgrid::check::missing_algorithm",
+                        format!("learner `{}` has no `algorithm`", block.name.value),
+                        block.name.span,
+                    )
+                    .with_help(format!(
+                        "add a line `algorithm NAME` with one of {}.",
+                        ALGORITHMS.map(|a| format!("`{a}`")).join(", ")
+                    )),
                 );
                 return None;
             }
         },
     };
-    let policy_gradient = matches!(algorithm, Algorithm::Reinforce { .. } | Algorithm::ActorCritic);
+    let policy_gradient = matches!(
+        algorithm,
+        Algorithm::Reinforce { .. } | Algorithm::ActorCritic
+    );
     let exploration = match one(cx, "exploration") {
         Some(s) if policy_gradient => {
             cx.error(
-                Diagnostic::error("rlgrid::check::misplaced", format!("`{}` explores through its own softmax policy", algorithm.name()), s.key.span)
-                    .with_help("remove `exploration`; tune `policy step size` instead."),
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    format!(
+                        "`{}` explores through its own softmax policy",
+                        algorithm.name()
+                    ),
+                    s.key.span,
+                )
+                .with_help("remove `exploration`; tune `policy step size` instead."),
             );
             None
         }
         Some(s) => check_exploration(cx, s),
-        None => Some(Exploration::EpsilonGreedy(Schedule::Constant(DEFAULT_EPSILON))),
+        None => Some(Exploration::EpsilonGreedy(Schedule::Constant(
+            DEFAULT_EPSILON,
+        ))),
     };
     let monte_carlo = matches!(algorithm, Algorithm::MonteCarlo { .. });
     let step_size = match one(cx, "step size") {
         Some(s) => match &s.value {
             SettingValue::SampleAverage(_) => Some(StepSize::SampleAverage),
-            SettingValue::Schedule(e) => schedule(cx, e, "a step size", Range::UnitOpenLeft).map(StepSize::Schedule),
+            SettingValue::Schedule(e) => {
+                schedule(cx, e, "a step size", Range::UnitOpenLeft).map(StepSize::Schedule)
+            }
             _ => None,
         },
         None if monte_carlo => Some(StepSize::SampleAverage),
@@ -96,8 +145,12 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     let policy_step_size = match one(cx, "policy step size") {
         Some(s) if !policy_gradient => {
             cx.error(
-                Diagnostic::error("rlgrid::check::misplaced", format!("`{}` has no policy parameters", algorithm.name()), s.key.span)
-                    .with_help("`policy step size` is for `reinforce` and `actor-critic`."),
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    format!("`{}` has no policy parameters", algorithm.name()),
+                    s.key.span,
+                )
+                .with_help("`policy step size` is for `reinforce` and `actor-critic`."),
             );
             None
         }
@@ -126,7 +179,16 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
         Some(s) => constant(s).and_then(|n| {
             let v = count(cx, n, "the number of runs")?;
             if v > MAX_RUNS {
-                cx.error(Diagnostic::error("rlgrid::check::limit", format!("{v} runs is more than the limit of {MAX_RUNS}"), n.span).with_help("use fewer runs; their curves are averaged, so a few hundred are plenty."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::limit",
+                        format!("{v} runs is more than the limit of {MAX_RUNS}"),
+                        n.span,
+                    )
+                    .with_help(
+                        "use fewer runs; their curves are averaged, so a few hundred are plenty.",
+                    ),
+                );
                 return None;
             }
             u32::try_from(v).ok()
@@ -137,7 +199,14 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
         Some(s) => constant(s).and_then(|n| {
             let v = integer(cx, n, "a seed")?;
             if v < 0 {
-                cx.error(Diagnostic::error("rlgrid::check::out_of_range", "a seed must not be negative", n.span).with_help("use a whole number from 0 up."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::out_of_range",
+                        "a seed must not be negative",
+                        n.span,
+                    )
+                    .with_help("use a whole number from 0 up."),
+                );
                 return None;
             }
             u64::try_from(v).ok()
@@ -180,7 +249,9 @@ fn algorithm_by_name(name: &str) -> Option<Algorithm> {
         "sarsa" => Algorithm::Sarsa,
         "expected-sarsa" => Algorithm::ExpectedSarsa,
         "double-q" | "double-q-learning" => Algorithm::DoubleQ,
-        "monte-carlo" => Algorithm::MonteCarlo { visit: Visit::First },
+        "monte-carlo" => Algorithm::MonteCarlo {
+            visit: Visit::First,
+        },
         "reinforce" => Algorithm::Reinforce { baseline: false },
         "actor-critic" => Algorithm::ActorCritic,
         _ => return None,
@@ -188,13 +259,23 @@ fn algorithm_by_name(name: &str) -> Option<Algorithm> {
 }
 
 fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
-    let SettingValue::Words(words) = &s.value else { return None };
+    let SettingValue::Words(words) = &s.value else {
+        return None;
+    };
     let (name, rest) = words.split_first()?;
     let Some(mut algorithm) = algorithm_by_name(&name.value) else {
-        let d = Diagnostic::error("rlgrid::check::unknown_algorithm", format!("unknown algorithm `{}`", name.value), name.span).with_label("not an algorithm");
+        let d = Diagnostic::error(
+            "rlgrid::check::unknown_algorithm",
+            format!("unknown algorithm `{}`", name.value),
+            name.span,
+        )
+        .with_label("not an algorithm");
         cx.error(match suggest(&name.value, ALGORITHMS) {
             Some(s) => d.with_help(format!("did you mean `{s}`?")),
-            None => d.with_help(format!("the algorithms are {}.", ALGORITHMS.map(|a| format!("`{a}`")).join(", "))),
+            None => d.with_help(format!(
+                "the algorithms are {}.",
+                ALGORITHMS.map(|a| format!("`{a}`")).join(", ")
+            )),
         });
         return None;
     };
@@ -218,28 +299,57 @@ fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
     if !ok {
         let span = words[1].span.join(words[words.len() - 1].span);
         let help = match algorithm {
-            Algorithm::MonteCarlo { .. } => "`monte-carlo` takes `first-visit` (the default) or `every-visit`.",
+            Algorithm::MonteCarlo { .. } => {
+                "`monte-carlo` takes `first-visit` (the default) or `every-visit`."
+            }
             Algorithm::Reinforce { .. } => "`reinforce` takes `with baseline`.",
             _ => "this algorithm takes no options.",
         };
-        cx.error(Diagnostic::error("rlgrid::check::unknown_option", format!("`{}` has no option `{}`", name.value, rest.join(" ")), span).with_help(help));
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::unknown_option",
+                format!("`{}` has no option `{}`", name.value, rest.join(" ")),
+                span,
+            )
+            .with_help(help),
+        );
         return None;
     }
     Some(algorithm)
 }
 
 fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
-    let SettingValue::NamedSchedule(name, value) = &s.value else { return None };
+    let SettingValue::NamedSchedule(name, value) = &s.value else {
+        return None;
+    };
     let needs = |cx: &mut Checker, what: &str| {
-        cx.error(Diagnostic::error("rlgrid::check::missing_value", format!("`{}` needs {what}", name.value), name.span).with_help(format!("write e.g. `exploration {} 0.1`.", name.value)));
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::missing_value",
+                format!("`{}` needs {what}", name.value),
+                name.span,
+            )
+            .with_help(format!("write e.g. `exploration {} 0.1`.", name.value)),
+        );
     };
     match name.value.as_str() {
         "greedy" | "uniform" | "random" => {
             if let Some(v) = value {
-                cx.error(Diagnostic::error("rlgrid::check::misplaced", format!("`{}` takes no value", name.value), schedule_span(v)).with_help("remove the value."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::misplaced",
+                        format!("`{}` takes no value", name.value),
+                        schedule_span(v),
+                    )
+                    .with_help("remove the value."),
+                );
                 return None;
             }
-            Some(if name.value == "greedy" { Exploration::Greedy } else { Exploration::Uniform })
+            Some(if name.value == "greedy" {
+                Exploration::Greedy
+            } else {
+                Exploration::Uniform
+            })
         }
         "epsilon-greedy" => match value {
             Some(v) => schedule(cx, v, "epsilon", Range::Unit).map(Exploration::EpsilonGreedy),
@@ -257,10 +367,17 @@ fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
         },
         other => {
             let names = ["greedy", "epsilon-greedy", "softmax", "uniform"];
-            let d = Diagnostic::error("rlgrid::check::unknown_exploration", format!("unknown exploration `{other}`"), name.span).with_label("not an exploration policy");
+            let d = Diagnostic::error(
+                "rlgrid::check::unknown_exploration",
+                format!("unknown exploration `{other}`"),
+                name.span,
+            )
+            .with_label("not an exploration policy");
             cx.error(match suggest(other, names) {
                 Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help("exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`."),
+                None => d.with_help(
+                    "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
+                ),
             });
             None
         }
@@ -272,24 +389,46 @@ fn check_initial(cx: &mut Checker, s: &Setting) -> Option<InitialValues> {
         SettingValue::Uniform(low, high) => {
             let (l, h) = (finite(cx, low, "a bound")?, finite(cx, high, "a bound")?);
             if l >= h {
-                cx.error(Diagnostic::error("rlgrid::check::out_of_range", format!("the range {l} to {h} is empty"), low.span.join(high.span)).with_help("write the lower bound first: `uniform -0.01 0.01`."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::out_of_range",
+                        format!("the range {l} to {h} is empty"),
+                        low.span.join(high.span),
+                    )
+                    .with_help("write the lower bound first: `uniform -0.01 0.01`."),
+                );
                 return None;
             }
             Some(InitialValues::Uniform { low: l, high: h })
         }
-        _ => constant(s).and_then(|n| finite(cx, n, "an initial value")).map(InitialValues::Constant),
+        _ => constant(s)
+            .and_then(|n| finite(cx, n, "an initial value"))
+            .map(InitialValues::Constant),
     }
 }
 
 fn check_until(cx: &mut Checker, s: &Setting) -> Option<StopRule> {
     match &s.value {
-        SettingValue::Converged { tolerance, episodes } => {
+        SettingValue::Converged {
+            tolerance,
+            episodes,
+        } => {
             let tol = finite(cx, tolerance, "a tolerance")?;
             if tol <= 0.0 {
-                cx.error(Diagnostic::error("rlgrid::check::out_of_range", "a tolerance must be positive", tolerance.span).with_help("write e.g. `1e-6`."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::out_of_range",
+                        "a tolerance must be positive",
+                        tolerance.span,
+                    )
+                    .with_help("write e.g. `1e-6`."),
+                );
                 return None;
             }
-            Some(StopRule::Converged { tolerance: tol, episodes: count(cx, episodes, "the number of episodes")? })
+            Some(StopRule::Converged {
+                tolerance: tol,
+                episodes: count(cx, episodes, "the number of episodes")?,
+            })
         }
         SettingValue::GoodEnough { level, every } => Some(StopRule::GoodEnough {
             level: probability(cx, level)?,
@@ -322,9 +461,13 @@ fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &str, range: Range) -> Opt
     };
     if !ok {
         cx.error(
-            Diagnostic::error("rlgrid::check::out_of_range", format!("{what} must be {words}, not {v}"), n.span)
-                .with_label("out of range")
-                .with_help(format!("{what} is a number {words}.")),
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                format!("{what} must be {words}, not {v}"),
+                n.span,
+            )
+            .with_label("out of range")
+            .with_help(format!("{what} is a number {words}.")),
         );
         return None;
     }
@@ -334,13 +477,21 @@ fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &str, range: Range) -> Opt
 fn schedule(cx: &mut Checker, e: &ScheduleExpr, what: &str, range: Range) -> Option<Schedule> {
     match e {
         ScheduleExpr::Constant(n) => in_range(cx, n, what, range).map(Schedule::Constant),
-        ScheduleExpr::Linear { from, to, episodes, .. } => {
+        ScheduleExpr::Linear {
+            from, to, episodes, ..
+        } => {
             let from = in_range(cx, from, what, range);
             let to = in_range(cx, to, what, range);
             let episodes = count(cx, episodes, "the number of episodes");
-            Some(Schedule::Linear { from: from?, to: to?, episodes: episodes? })
+            Some(Schedule::Linear {
+                from: from?,
+                to: to?,
+                episodes: episodes?,
+            })
         }
-        ScheduleExpr::Exponential { from, rate, floor, .. } => {
+        ScheduleExpr::Exponential {
+            from, rate, floor, ..
+        } => {
             let from_v = in_range(cx, from, what, range);
             let rate_v = in_range(cx, rate, "a decay rate", Range::UnitOpenLeft);
             let floor_v = match floor {
@@ -350,7 +501,11 @@ fn schedule(cx: &mut Checker, e: &ScheduleExpr, what: &str, range: Range) -> Opt
                 // the documented floor when none is written.
                 None => Some(f64::MIN_POSITIVE),
             };
-            Some(Schedule::Exponential { from: from_v?, rate: rate_v?, floor: floor_v? })
+            Some(Schedule::Exponential {
+                from: from_v?,
+                rate: rate_v?,
+                floor: floor_v?,
+            })
         }
     }
 }

@@ -36,7 +36,12 @@ impl Default for Limits {
 ///
 /// Returns the scenario (when there are no errors) and every diagnostic, warnings included.
 #[must_use]
-pub fn check(file: &File, source: &str, default_name: &str, limits: Limits) -> (Option<Scenario>, Vec<Diagnostic>) {
+pub fn check(
+    file: &File,
+    source: &str,
+    default_name: &str,
+    limits: Limits,
+) -> (Option<Scenario>, Vec<Diagnostic>) {
     let mut cx = Checker {
         errors: Vec::new(),
         seen: Vec::new(),
@@ -62,10 +67,14 @@ impl Checker {
         if let Some((_, first)) = self.seen.iter().find(|(n, _)| *n == name) {
             let first = *first;
             self.error(
-                Diagnostic::error("rlgrid::check::duplicate", format!("`{name}` is given twice"), span)
-                    .with_label("given again here")
-                    .with_related(first, "first given here")
-                    .with_help(format!("keep one `{name}`.")),
+                Diagnostic::error(
+                    "rlgrid::check::duplicate",
+                    format!("`{name}` is given twice"),
+                    span,
+                )
+                .with_label("given again here")
+                .with_related(first, "first given here")
+                .with_help(format!("keep one `{name}`.")),
             );
             return false;
         }
@@ -73,7 +82,13 @@ impl Checker {
         true
     }
 
-    fn check_file(&mut self, file: &File, source: &str, default_name: &str, limits: Limits) -> Option<Scenario> {
+    fn check_file(
+        &mut self,
+        file: &File,
+        source: &str,
+        default_name: &str,
+        limits: Limits,
+    ) -> Option<Scenario> {
         let mut name = None;
         let mut description = None;
         let mut grid_block = None;
@@ -84,7 +99,11 @@ impl Checker {
         let mut expects = Vec::new();
         let mut top = settings::TopSettings::default();
         for item in &file.items {
-            let Item { keyword, span, kind } = item;
+            let Item {
+                keyword,
+                span,
+                kind,
+            } = item;
             match kind {
                 ItemKind::Scenario(s) => {
                     if self.first("scenario", *keyword) {
@@ -124,9 +143,13 @@ impl Checker {
         let tiles = self.check_tiles(tile_entries, legend);
         let Some(block) = grid_block else {
             self.error(
-                Diagnostic::error("rlgrid::check::no_grid", "the scenario has no `grid`", Span::new(0, 0))
-                    .with_label("expected a grid in this file")
-                    .with_help("declare the map as `grid {`, one row of cells per line, then `}`."),
+                Diagnostic::error(
+                    "rlgrid::check::no_grid",
+                    "the scenario has no `grid`",
+                    Span::new(0, 0),
+                )
+                .with_label("expected a grid in this file")
+                .with_help("declare the map as `grid {`, one row of cells per line, then `}`."),
             );
             return None;
         };
@@ -137,7 +160,8 @@ impl Checker {
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&grid, &step_reward);
         let learners = learner::check_learners(self, &learners);
-        let expectations = expect::check_expectations(self, &expects, &grid, &actions, &learners, source);
+        let expectations =
+            expect::check_expectations(self, &expects, &grid, &actions, &learners, source);
         let goal_cells = grid
             .cells
             .iter()
@@ -187,16 +211,26 @@ impl Checker {
     }
 
     /// The user's legend entries, then the built-in legend's, each symbol once.
-    fn check_tiles(&mut self, entries: &[ast::TileEntry], legend: Option<Legend>) -> Vec<(Tile, Option<Span>)> {
+    fn check_tiles(
+        &mut self,
+        entries: &[ast::TileEntry],
+        legend: Option<Legend>,
+    ) -> Vec<(Tile, Option<Span>)> {
         let mut tiles: Vec<(Tile, Option<Span>)> = Vec::new();
         for entry in entries {
-            if let Some((_, Some(first))) = tiles.iter().find(|(t, _)| t.symbol == entry.symbol.value) {
+            if let Some((_, Some(first))) =
+                tiles.iter().find(|(t, _)| t.symbol == entry.symbol.value)
+            {
                 let first = *first;
                 self.error(
-                    Diagnostic::error("rlgrid::check::duplicate_tile", format!("tile `{}` is declared twice", entry.symbol.value), entry.symbol.span)
-                        .with_label("declared again here")
-                        .with_related(first, "first declared here")
-                        .with_help("give each symbol one meaning."),
+                    Diagnostic::error(
+                        "rlgrid::check::duplicate_tile",
+                        format!("tile `{}` is declared twice", entry.symbol.value),
+                        entry.symbol.span,
+                    )
+                    .with_label("declared again here")
+                    .with_related(first, "first declared here")
+                    .with_help("give each symbol one meaning."),
                 );
                 continue;
             }
@@ -236,7 +270,11 @@ impl Legend {
                 tile("S", TileKind::Start, EntryReward::Step),
                 tile("F", TileKind::Floor, EntryReward::Step),
                 tile("H", TileKind::Hole, EntryReward::Step),
-                tile("G", TileKind::Goal, EntryReward::Instead(Reward::Constant(1.0))),
+                tile(
+                    "G",
+                    TileKind::Goal,
+                    EntryReward::Instead(Reward::Constant(1.0)),
+                ),
             ],
             Legend::Cs188 => vec![
                 tile(" ", TileKind::Floor, EntryReward::Step),
@@ -274,7 +312,11 @@ impl Grid {
     }
 
     /// Report a cell outside the grid; the cell when it is inside.
-    pub fn cell(&self, cx: &mut Checker, cell: &Spanned<(ast::Number, ast::Number)>) -> Option<Cell> {
+    pub fn cell(
+        &self,
+        cx: &mut Checker,
+        cell: &Spanned<(ast::Number, ast::Number)>,
+    ) -> Option<Cell> {
         let (row, col) = &cell.value;
         let found = self.contains(row.value, col.value);
         if found.is_none() {
@@ -307,9 +349,13 @@ impl Checker {
         let rows = grid::cut_rows(&block.lines, &mut self.errors);
         if rows.is_empty() || rows.iter().all(Vec::is_empty) {
             self.error(
-                Diagnostic::error("rlgrid::check::empty_grid", "the grid has no cells", block.span)
-                    .with_label("empty grid")
-                    .with_help("write one row of cells per line between `{` and `}`."),
+                Diagnostic::error(
+                    "rlgrid::check::empty_grid",
+                    "the grid has no cells",
+                    block.span,
+                )
+                .with_label("empty grid")
+                .with_help("write one row of cells per line between `{` and `}`."),
             );
             return None;
         }
@@ -318,7 +364,9 @@ impl Checker {
         for (i, row) in rows.iter().enumerate().skip(1) {
             if row.len() != cols {
                 ragged = true;
-                let span = row.first().map_or(block.lines[i].span, |f| f.span.join(row[row.len() - 1].span));
+                let span = row.first().map_or(block.lines[i].span, |f| {
+                    f.span.join(row[row.len() - 1].span)
+                });
                 self.error(
                     Diagnostic::error(
                         "rlgrid::check::ragged_grid",
@@ -336,7 +384,10 @@ impl Checker {
             self.error(
                 Diagnostic::error(
                     "rlgrid::check::grid_too_large",
-                    format!("the grid has {n} cells, more than the limit of {}", limits.max_cells),
+                    format!(
+                        "the grid has {n} cells, more than the limit of {}",
+                        limits.max_cells
+                    ),
                     block.span,
                 )
                 .with_help("raise the limit with `--max-cells` if you mean it."),
@@ -393,14 +444,20 @@ impl Checker {
         .with_label("unknown tile");
         let symbols: Vec<&str> = tiles.iter().map(|t| t.symbol.as_str()).collect();
         d = match suggest(&token.value, symbols.iter().copied()) {
-            Some(s) if token.value.chars().count() > 1 => d.with_help(format!("did you mean `{s}`?")),
+            Some(s) if token.value.chars().count() > 1 => {
+                d.with_help(format!("did you mean `{s}`?"))
+            }
             _ if symbols.is_empty() => d.with_help(format!(
                 "declare it in `tiles {{ ... }}`, e.g. `{} floor`, or use a built-in `legend`.",
                 token.value
             )),
             _ => d.with_help(format!(
                 "declare it in `tiles {{ ... }}`; the legend has {}.",
-                symbols.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+                symbols
+                    .iter()
+                    .map(|s| format!("`{s}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )),
         };
         self.error(d);
@@ -410,11 +467,20 @@ impl Checker {
         for (tile, span) in tiles {
             if let TileKind::Teleport { to, .. } = &tile.kind {
                 let target = grid.tile(*to);
-                if matches!(target.kind, TileKind::Wall | TileKind::Cliff | TileKind::Teleport { .. } | TileKind::Exit { .. }) {
+                if matches!(
+                    target.kind,
+                    TileKind::Wall
+                        | TileKind::Cliff
+                        | TileKind::Teleport { .. }
+                        | TileKind::Exit { .. }
+                ) {
                     self.error(
                         Diagnostic::error(
                             "rlgrid::check::bad_teleport",
-                            format!("teleport `{}` leads to a `{}` tile", tile.symbol, target.symbol),
+                            format!(
+                                "teleport `{}` leads to a `{}` tile",
+                                tile.symbol, target.symbol
+                            ),
                             span.unwrap_or_default(),
                         )
                         .with_help("a teleport must lead to a floor, start, goal or hole tile."),
@@ -431,12 +497,17 @@ impl Checker {
         for tile in &grid.tiles {
             if let EntryReward::PlusStep(r) = &tile.entry {
                 if !r.is_constant() {
-                    self.error(Diagnostic::error(
-                        "rlgrid::check::two_random_rewards",
-                        format!("tile `{}` adds a random reward to a random step reward", tile.symbol),
-                        Span::new(0, 0),
-                    )
-                    .with_help("make the step reward or the tile's reward a constant."));
+                    self.error(
+                        Diagnostic::error(
+                            "rlgrid::check::two_random_rewards",
+                            format!(
+                                "tile `{}` adds a random reward to a random step reward",
+                                tile.symbol
+                            ),
+                            Span::new(0, 0),
+                        )
+                        .with_help("make the step reward or the tile's reward a constant."),
+                    );
                 }
             }
         }
@@ -478,7 +549,12 @@ pub(crate) fn is_state(tile: &Tile) -> bool {
 
 /// A start distribution: the block's entries, or uniform over start tiles.
 impl Checker {
-    fn check_start(&mut self, starts: Option<(&[ast::StartEntry], Span)>, grid: &Grid, grid_span: Span) -> Option<StartDistribution> {
+    fn check_start(
+        &mut self,
+        starts: Option<(&[ast::StartEntry], Span)>,
+        grid: &Grid,
+        grid_span: Span,
+    ) -> Option<StartDistribution> {
         if let Some((entries, span)) = starts {
             let mut dist: Vec<(Cell, f64)> = Vec::new();
             let mut ok = true;
@@ -492,13 +568,24 @@ impl Checker {
                 if !is_state(tile) || matches!(tile.kind, TileKind::Cliff) {
                     ok = false;
                     self.error(
-                        Diagnostic::error("rlgrid::check::bad_start", format!("cannot start on a `{}` tile", tile.symbol), entry.cell.span)
-                            .with_help("start cells must be floor or start tiles."),
+                        Diagnostic::error(
+                            "rlgrid::check::bad_start",
+                            format!("cannot start on a `{}` tile", tile.symbol),
+                            entry.cell.span,
+                        )
+                        .with_help("start cells must be floor or start tiles."),
                     );
                 }
                 if dist.iter().any(|(c, _)| *c == cell) {
                     ok = false;
-                    self.error(Diagnostic::error("rlgrid::check::duplicate", "this start cell is listed twice", entry.cell.span).with_help("list each start cell once."));
+                    self.error(
+                        Diagnostic::error(
+                            "rlgrid::check::duplicate",
+                            "this start cell is listed twice",
+                            entry.cell.span,
+                        )
+                        .with_help("list each start cell once."),
+                    );
                 }
                 match p {
                     Some(p) => dist.push((cell, p)),
@@ -508,8 +595,12 @@ impl Checker {
             let total: f64 = dist.iter().map(|(_, p)| p).sum();
             if ok && (total - 1.0).abs() > 1e-9 {
                 self.error(
-                    Diagnostic::error("rlgrid::check::probabilities_sum", format!("start probabilities sum to {total}, not 1"), span)
-                        .with_help("make the probabilities of the start cells add up to 1."),
+                    Diagnostic::error(
+                        "rlgrid::check::probabilities_sum",
+                        format!("start probabilities sum to {total}, not 1"),
+                        span,
+                    )
+                    .with_help("make the probabilities of the start cells add up to 1."),
                 );
                 ok = false;
             }
@@ -519,7 +610,10 @@ impl Checker {
         }
         let cells: Vec<Cell> = (0..grid.rows * grid.cols)
             .filter(|&s| grid.tiles[grid.cells[s]].kind == TileKind::Start)
-            .map(|s| Cell { row: s / grid.cols, col: s % grid.cols })
+            .map(|s| Cell {
+                row: s / grid.cols,
+                col: s % grid.cols,
+            })
             .collect();
         if cells.is_empty() {
             self.error(
@@ -531,6 +625,8 @@ impl Checker {
         }
         #[allow(clippy::cast_precision_loss)]
         let p = 1.0 / cells.len() as f64;
-        Some(StartDistribution(cells.into_iter().map(|c| (c, p)).collect()))
+        Some(StartDistribution(
+            cells.into_iter().map(|c| (c, p)).collect(),
+        ))
     }
 }

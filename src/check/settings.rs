@@ -20,10 +20,18 @@ pub(crate) struct TopSettings {
     pub episode_limit: Option<u64>,
 }
 
-const TILE_KINDS: [&str; 8] = ["floor", "start", "wall", "goal", "hole", "cliff", "teleport", "exit"];
+const TILE_KINDS: [&str; 8] = [
+    "floor", "start", "wall", "goal", "hole", "cliff", "teleport", "exit",
+];
 
 impl Checker {
-    pub(super) fn check_setting(&mut self, top: &mut TopSettings, kind: &ItemKind, keyword: Span, span: Span) {
+    pub(super) fn check_setting(
+        &mut self,
+        top: &mut TopSettings,
+        kind: &ItemKind,
+        keyword: Span,
+        span: Span,
+    ) {
         match kind {
             ItemKind::StepReward(r) => {
                 if self.first("step reward", keyword) {
@@ -53,7 +61,8 @@ impl Checker {
             ItemKind::Wind(w) => self.check_wind(top, w, keyword, span),
             ItemKind::Discount(d) => {
                 if self.first("discount", keyword) {
-                    top.discount = probability_named(self, d, "the discount").map(|v| Spanned::new(v, d.span));
+                    top.discount =
+                        probability_named(self, d, "the discount").map(|v| Spanned::new(v, d.span));
                 }
             }
             ItemKind::EpisodeLimit(n) => {
@@ -81,10 +90,21 @@ impl Checker {
                             Some(a) => format!("`{name}` is called `{}` here.", a.name()),
                             None => match suggest(name, names) {
                                 Some(s) => format!("did you mean `{s}`?"),
-                                None => format!("actions are {}, or `compass` and `king` for the four and eight moves.", names.map(|n| format!("`{n}`")).join(", ")),
+                                None => format!(
+                                    "actions are {}, or `compass` and `king` for the four and eight moves.",
+                                    names.map(|n| format!("`{n}`")).join(", ")
+                                ),
                             },
                         };
-                        self.error(Diagnostic::error("rlgrid::check::unknown_action", format!("unknown action `{name}`"), word.span).with_label("not an action").with_help(help));
+                        self.error(
+                            Diagnostic::error(
+                                "rlgrid::check::unknown_action",
+                                format!("unknown action `{name}`"),
+                                word.span,
+                            )
+                            .with_label("not an action")
+                            .with_help(help),
+                        );
                         continue;
                     }
                 },
@@ -92,7 +112,14 @@ impl Checker {
             for a in named {
                 if actions.contains(&a) {
                     ok = false;
-                    self.error(Diagnostic::error("rlgrid::check::duplicate", format!("action `{}` is listed twice", a.name()), word.span).with_help("list each action once."));
+                    self.error(
+                        Diagnostic::error(
+                            "rlgrid::check::duplicate",
+                            format!("action `{}` is listed twice", a.name()),
+                            word.span,
+                        )
+                        .with_help("list each action once."),
+                    );
                 } else {
                     actions.push(a);
                 }
@@ -103,7 +130,10 @@ impl Checker {
 
     /// The declared actions, or the compass moves (and `exit` when there are exits).
     pub(super) fn check_actions(&mut self, top: &TopSettings, grid: &Grid) -> Option<Vec<Action>> {
-        let has_exit = grid.tiles.iter().any(|t| matches!(t.kind, TileKind::Exit { .. }));
+        let has_exit = grid
+            .tiles
+            .iter()
+            .any(|t| matches!(t.kind, TileKind::Exit { .. }));
         let Some((actions, span)) = &top.actions else {
             let mut actions = vec![Action::Up, Action::Right, Action::Down, Action::Left];
             if has_exit {
@@ -113,13 +143,24 @@ impl Checker {
         };
         if has_exit && !actions.contains(&Action::Exit) {
             self.error(
-                Diagnostic::error("rlgrid::check::missing_exit", "the grid has exit tiles but `exit` is not an action", *span)
-                    .with_help("add `exit` to the actions: on an exit tile it is the only action."),
+                Diagnostic::error(
+                    "rlgrid::check::missing_exit",
+                    "the grid has exit tiles but `exit` is not an action",
+                    *span,
+                )
+                .with_help("add `exit` to the actions: on an exit tile it is the only action."),
             );
             return None;
         }
         if actions.iter().all(|a| *a == Action::Exit) {
-            self.error(Diagnostic::error("rlgrid::check::no_moves", "no move action is declared", *span).with_help("declare moves such as `actions up right down left`."));
+            self.error(
+                Diagnostic::error(
+                    "rlgrid::check::no_moves",
+                    "no move action is declared",
+                    *span,
+                )
+                .with_help("declare moves such as `actions up right down left`."),
+            );
             return None;
         }
         Some(actions.clone())
@@ -133,8 +174,12 @@ impl Checker {
             "right" => Some(Action::Right),
             other => {
                 self.error(
-                    Diagnostic::error("rlgrid::check::bad_wind", format!("wind cannot blow `{other}`"), w.direction.span)
-                        .with_help("the wind blows `up`, `down`, `left` or `right`."),
+                    Diagnostic::error(
+                        "rlgrid::check::bad_wind",
+                        format!("wind cannot blow `{other}`"),
+                        w.direction.span,
+                    )
+                    .with_help("the wind blows `up`, `down`, `left` or `right`."),
                 );
                 None
             }
@@ -168,10 +213,19 @@ impl Checker {
 
     pub(super) fn check_dynamics(&mut self, top: &TopSettings, grid: &Grid) -> Option<Dynamics> {
         let (slips, description) = match &top.dynamics {
-            None | Some(DynamicsExpr::Deterministic(_)) => (vec![(Slip::Forward, 1.0)], String::from("deterministic")),
+            None | Some(DynamicsExpr::Deterministic(_)) => {
+                (vec![(Slip::Forward, 1.0)], String::from("deterministic"))
+            }
             Some(DynamicsExpr::Noise(p)) => {
                 let p = probability(self, p)?;
-                (vec![(Slip::Forward, 1.0 - p), (Slip::Left, p / 2.0), (Slip::Right, p / 2.0)], format!("noise {p}"))
+                (
+                    vec![
+                        (Slip::Forward, 1.0 - p),
+                        (Slip::Left, p / 2.0),
+                        (Slip::Right, p / 2.0),
+                    ],
+                    format!("noise {p}"),
+                )
             }
             Some(DynamicsExpr::Slippery { success_rate, .. }) => {
                 let sr = match success_rate {
@@ -179,7 +233,10 @@ impl Checker {
                     None => 1.0 / 3.0,
                 };
                 let side = (1.0 - sr) / 2.0;
-                (vec![(Slip::Left, side), (Slip::Forward, sr), (Slip::Right, side)], format!("slippery, success rate {sr}"))
+                (
+                    vec![(Slip::Left, side), (Slip::Forward, sr), (Slip::Right, side)],
+                    format!("slippery, success rate {sr}"),
+                )
             }
             Some(DynamicsExpr::Table(entries)) => self.check_slip_table(entries)?,
         };
@@ -193,7 +250,10 @@ impl Checker {
         })
     }
 
-    fn check_slip_table(&mut self, entries: &[(Spanned<String>, Number)]) -> Option<(Vec<(Slip, f64)>, String)> {
+    fn check_slip_table(
+        &mut self,
+        entries: &[(Spanned<String>, Number)],
+    ) -> Option<(Vec<(Slip, f64)>, String)> {
         let mut slips: Vec<(Slip, f64)> = Vec::new();
         let mut ok = true;
         for (name, p) in entries {
@@ -216,7 +276,14 @@ impl Checker {
             };
             if slips.iter().any(|(s, _)| *s == slip) {
                 ok = false;
-                self.error(Diagnostic::error("rlgrid::check::duplicate", format!("`{}` is given twice in the dynamics table", name.value), name.span).with_help("give each direction once."));
+                self.error(
+                    Diagnostic::error(
+                        "rlgrid::check::duplicate",
+                        format!("`{}` is given twice in the dynamics table", name.value),
+                        name.span,
+                    )
+                    .with_help("give each direction once."),
+                );
             }
             match probability(self, p) {
                 Some(p) => slips.push((slip, p)),
@@ -227,24 +294,39 @@ impl Checker {
         if ok && (total - 1.0).abs() > 1e-9 {
             let span = entries[0].0.span.join(entries[entries.len() - 1].1.span);
             self.error(
-                Diagnostic::error("rlgrid::check::probabilities_sum", format!("the dynamics probabilities sum to {total}, not 1"), span)
-                    .with_help("make `forward`, `left`, `right`, `back` and `stay` add up to 1."),
+                Diagnostic::error(
+                    "rlgrid::check::probabilities_sum",
+                    format!("the dynamics probabilities sum to {total}, not 1"),
+                    span,
+                )
+                .with_help("make `forward`, `left`, `right`, `back` and `stay` add up to 1."),
             );
             return None;
         }
-        let description = slips.iter().map(|(s, p)| format!("{} {p}", slip_name(*s))).collect::<Vec<_>>().join(", ");
+        let description = slips
+            .iter()
+            .map(|(s, p)| format!("{} {p}", slip_name(*s)))
+            .collect::<Vec<_>>()
+            .join(", ");
         ok.then_some((slips, description))
     }
 
     fn check_wind_sizes(&mut self, top: &TopSettings, grid: &Grid) -> Option<Option<Wind>> {
         let mut ok = true;
-        for (entry, n, what) in [(&top.wind_column, grid.cols, "column"), (&top.wind_row, grid.rows, "row")] {
+        for (entry, n, what) in [
+            (&top.wind_column, grid.cols, "column"),
+            (&top.wind_row, grid.rows, "row"),
+        ] {
             if let Some((_, strengths, _, span)) = entry {
                 if strengths.len() != n {
                     ok = false;
                     self.error(
-                        Diagnostic::error("rlgrid::check::wind_size", format!("{} wind strengths for {n} {what}s", strengths.len()), *span)
-                            .with_help(format!("give one strength per {what}, {n} in all.")),
+                        Diagnostic::error(
+                            "rlgrid::check::wind_size",
+                            format!("{} wind strengths for {n} {what}s", strengths.len()),
+                            *span,
+                        )
+                        .with_help(format!("give one strength per {what}, {n} in all.")),
                     );
                 }
             }
@@ -255,7 +337,9 @@ impl Checker {
         if top.wind_column.is_none() && top.wind_row.is_none() {
             return Some(None);
         }
-        let stochastic = [&top.wind_column, &top.wind_row].iter().any(|w| w.as_ref().is_some_and(|w| w.2));
+        let stochastic = [&top.wind_column, &top.wind_row]
+            .iter()
+            .any(|w| w.as_ref().is_some_and(|w| w.2));
         Some(Some(Wind {
             per_column: top.wind_column.as_ref().map(|(d, s, _, _)| (*d, s.clone())),
             per_row: top.wind_row.as_ref().map(|(d, s, _, _)| (*d, s.clone())),
@@ -283,17 +367,40 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
     };
     let needs_reward = |cx: &mut Checker, what: &str| {
         cx.error(
-            Diagnostic::error("rlgrid::check::missing_reward", format!("a `{kind_name}` tile needs a reward"), entry.kind.span)
-                .with_help(format!("write e.g. `{} {kind_name} {what}reward 10`.", entry.symbol.value)),
+            Diagnostic::error(
+                "rlgrid::check::missing_reward",
+                format!("a `{kind_name}` tile needs a reward"),
+                entry.kind.span,
+            )
+            .with_help(format!(
+                "write e.g. `{} {kind_name} {what}reward 10`.",
+                entry.symbol.value
+            )),
         );
     };
     if entry.to.is_some() && kind_name != "teleport" {
-        cx.error(Diagnostic::error("rlgrid::check::misplaced", "only a `teleport` tile leads `to` a cell", entry.to.as_ref().map_or(entry.span, |t| t.span)).with_help("remove `to (row, col)`, or make the tile a `teleport`."));
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::misplaced",
+                "only a `teleport` tile leads `to` a cell",
+                entry.to.as_ref().map_or(entry.span, |t| t.span),
+            )
+            .with_help("remove `to (row, col)`, or make the tile a `teleport`."),
+        );
         return None;
     }
     if let Some(span) = entry.back_to_start {
         if kind_name != "cliff" {
-            cx.error(Diagnostic::error("rlgrid::check::misplaced", "only a `cliff` tile sends the agent back to start", span).with_help("use kind `cliff` for a tile that sends the agent back to a start tile."));
+            cx.error(
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    "only a `cliff` tile sends the agent back to start",
+                    span,
+                )
+                .with_help(
+                    "use kind `cliff` for a tile that sends the agent back to a start tile.",
+                ),
+            );
             return None;
         }
     }
@@ -317,11 +424,25 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
         }
         "teleport" | "exit" => {
             let Some((r, plus)) = reward else {
-                needs_reward(cx, if kind_name == "teleport" { "to (0, 0) " } else { "" });
+                needs_reward(
+                    cx,
+                    if kind_name == "teleport" {
+                        "to (0, 0) "
+                    } else {
+                        ""
+                    },
+                );
                 return None;
             };
             if let Some(span) = plus {
-                cx.error(Diagnostic::error("rlgrid::check::misplaced", format!("a `{kind_name}` pays its reward instead of the step reward"), span).with_help("remove `plus step reward`."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::misplaced",
+                        format!("a `{kind_name}` pays its reward instead of the step reward"),
+                        span,
+                    )
+                    .with_help("remove `plus step reward`."),
+                );
                 return None;
             }
             if kind_name == "exit" {
@@ -329,26 +450,54 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
                 TileKind::Exit { reward: r, success }
             } else {
                 let Some(to) = &entry.to else {
-                    cx.error(Diagnostic::error("rlgrid::check::missing_target", "a `teleport` needs a target", entry.kind.span).with_help(format!("write e.g. `{} teleport to (4, 1) reward 10`.", entry.symbol.value)));
+                    cx.error(
+                        Diagnostic::error(
+                            "rlgrid::check::missing_target",
+                            "a `teleport` needs a target",
+                            entry.kind.span,
+                        )
+                        .with_help(format!(
+                            "write e.g. `{} teleport to (4, 1) reward 10`.",
+                            entry.symbol.value
+                        )),
+                    );
                     return None;
                 };
                 let (row, col) = (&to.value.0, &to.value.1);
                 let cell = match (integer(cx, row, "a row"), integer(cx, col, "a column")) {
                     #[allow(clippy::cast_sign_loss, clippy::cast_possible_truncation)]
-                    (Some(r), Some(c)) if r >= 0 && c >= 0 => Cell { row: r as usize, col: c as usize },
+                    (Some(r), Some(c)) if r >= 0 && c >= 0 => Cell {
+                        row: r as usize,
+                        col: c as usize,
+                    },
                     _ => {
-                        cx.error(Diagnostic::error("rlgrid::check::cell_outside", "a teleport target must be a cell (row, col) of the grid", to.span));
+                        cx.error(Diagnostic::error(
+                            "rlgrid::check::cell_outside",
+                            "a teleport target must be a cell (row, col) of the grid",
+                            to.span,
+                        ));
                         return None;
                     }
                 };
-                TileKind::Teleport { to: cell, reward: r }
+                TileKind::Teleport {
+                    to: cell,
+                    reward: r,
+                }
             }
         }
         other => {
-            let mut d = Diagnostic::error("rlgrid::check::unknown_tile_kind", format!("unknown tile kind `{other}`"), entry.kind.span).with_label("not a tile kind");
+            let mut d = Diagnostic::error(
+                "rlgrid::check::unknown_tile_kind",
+                format!("unknown tile kind `{other}`"),
+                entry.kind.span,
+            )
+            .with_label("not a tile kind");
             d = match suggest(other, TILE_KINDS) {
                 Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(format!("tile kinds are {}.", TILE_KINDS.map(|k| format!("`{k}`")).join(", "))),
+                None => d.with_help(format!(
+                    "tile kinds are {}.",
+                    TILE_KINDS.map(|k| format!("`{k}`")).join(", ")
+                )),
             };
             cx.error(d);
             return None;
@@ -370,12 +519,21 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
 /// A reward expression: finite numbers, a positive standard deviation, probabilities that sum to 1.
 pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Reward> {
     match &r.kind {
-        RewardExprKind::Constant(v) => finite(cx, &Spanned::new(*v, r.span), "a reward").map(Reward::Constant),
+        RewardExprKind::Constant(v) => {
+            finite(cx, &Spanned::new(*v, r.span), "a reward").map(Reward::Constant)
+        }
         RewardExprKind::Normal { mean, sd } => {
             let mean = finite(cx, mean, "a mean")?;
             let s = finite(cx, sd, "a standard deviation")?;
             if s <= 0.0 {
-                cx.error(Diagnostic::error("rlgrid::check::out_of_range", "a standard deviation must be positive", sd.span).with_help("use a number above 0, or a constant reward."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::out_of_range",
+                        "a standard deviation must be positive",
+                        sd.span,
+                    )
+                    .with_help("use a number above 0, or a constant reward."),
+                );
                 return None;
             }
             Some(Reward::Normal { mean, sd: s })
@@ -387,7 +545,14 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
             }
             let total: f64 = out.iter().map(|(_, p)| p).sum();
             if (total - 1.0).abs() > 1e-9 {
-                cx.error(Diagnostic::error("rlgrid::check::probabilities_sum", format!("the choice's probabilities sum to {total}, not 1"), r.span).with_help("make the probabilities after `with` add up to 1."));
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::probabilities_sum",
+                        format!("the choice's probabilities sum to {total}, not 1"),
+                        r.span,
+                    )
+                    .with_help("make the probabilities after `with` add up to 1."),
+                );
                 return None;
             }
             Some(Reward::Choice(out))
@@ -418,9 +583,13 @@ fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
         Some(v)
     } else {
         cx.error(
-            Diagnostic::error("rlgrid::check::out_of_range", format!("{what} must be between 0 and 1, not {v}"), n.span)
-                .with_label("outside [0, 1]")
-                .with_help(format!("{what} is a number from 0 to 1.")),
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                format!("{what} must be between 0 and 1, not {v}"),
+                n.span,
+            )
+            .with_label("outside [0, 1]")
+            .with_help(format!("{what} is a number from 0 to 1.")),
         );
         None
     }
@@ -432,7 +601,14 @@ pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &str) -> Option<i64> {
     #[allow(clippy::cast_precision_loss)]
     let in_range = v.abs() <= (1u64 << 53) as f64;
     if v.fract() != 0.0 || !in_range {
-        cx.error(Diagnostic::error("rlgrid::check::not_integer", format!("{what} must be a whole number, not {v}"), n.span).with_help("write a whole number such as `3`."));
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::not_integer",
+                format!("{what} must be a whole number, not {v}"),
+                n.span,
+            )
+            .with_help("write a whole number such as `3`."),
+        );
         return None;
     }
     #[allow(clippy::cast_possible_truncation)]
@@ -444,9 +620,13 @@ pub(crate) fn count(cx: &mut Checker, n: &Number, what: &str) -> Option<u64> {
     let v = integer(cx, n, what)?;
     if v < 1 {
         cx.error(
-            Diagnostic::error("rlgrid::check::out_of_range", format!("{what} must be at least 1, not {v}"), n.span)
-                .with_label("zero or negative")
-                .with_help(format!("{what} is a whole number of at least 1.")),
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                format!("{what} must be at least 1, not {v}"),
+                n.span,
+            )
+            .with_label("zero or negative")
+            .with_help(format!("{what} is a whole number of at least 1.")),
         );
         return None;
     }
