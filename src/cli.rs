@@ -70,7 +70,10 @@ pub fn main(cli: &Cli) -> ExitCode {
             ExitCode::SUCCESS
         }),
         Command::Export { file } => with_loaded(&ctx, file, |l| {
-            println!("{}", crate::render::export::export_json(&l.scenario, &l.mdp));
+            println!(
+                "{}",
+                crate::render::export::export_json(&l.scenario, &l.mdp)
+            );
             ExitCode::SUCCESS
         }),
     }

@@ -62,6 +62,23 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
     warnings
 }
 
+/// States entered by some outcome from a reached state (or started in): one pass, so
+/// the lint costs the same however many goals there are.
+fn entered(mdp: &Mdp, reached: &[bool]) -> Vec<bool> {
+    let mut entered = vec![false; mdp.n_states];
+    for &(s, _) in &mdp.initial {
+        entered[s] = true;
+    }
+    for s in (0..mdp.n_states).filter(|&s| reached[s]) {
+        for a in 0..mdp.n_actions {
+            for o in mdp.outcomes(s, a) {
+                entered[o.next as usize] = true;
+            }
+        }
+    }
+    entered
+}
+
 /// States reachable from the start distribution through outcomes of positive probability.
 fn reachable(mdp: &Mdp) -> Vec<bool> {
     let mut seen = vec![false; mdp.n_states];

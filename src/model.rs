@@ -97,11 +97,18 @@ pub struct Mdp {
     pub outcomes: Vec<Outcome>,
     /// Distributions of stochastic rewards, sampled by learners.
     pub reward_dists: Vec<Reward>,
+    /// Per `s * n_actions + a`: the cell the intended move enters (no slip, the wind at its
+    /// nominal strength), before a cliff sends the agent back; a teleport's target; `s`
+    /// itself for `exit`. [`Mdp::NO_CELL`] where the action is not allowed. This is what
+    /// the greedy path of an expectation walks along.
+    pub intended: Vec<u32>,
     pub discount: f64,
     pub episode_limit: Option<u64>,
 }
 
 impl Mdp {
+    pub const NO_CELL: u32 = u32::MAX;
+
     /// The outcomes of action `a` in state `s` (empty when `a` is not allowed there).
     #[inline]
     #[must_use]
@@ -150,6 +157,7 @@ pub fn compile(scenario: &Scenario) -> Mdp {
                 .saturating_mul(raw_per_action),
         ),
         reward_dists: Vec::new(),
+        intended: Vec::with_capacity(n_states * n_actions),
         discount: scenario.discount,
         episode_limit: scenario.episode_limit,
     };
@@ -165,6 +173,11 @@ pub fn compile(scenario: &Scenario) -> Mdp {
         for (a, &action) in scenario.actions.iter().enumerate() {
             scratch.clear();
             let takes = builder.outcomes(s, action, &mut rewards, &mut scratch);
+            mdp.intended.push(if takes {
+                state_u32(builder.intended(s, action))
+            } else {
+                Mdp::NO_CELL
+            });
             if takes {
                 // At most ten distinct actions exist, so the shift never overflows.
                 allowed |= 1u16
@@ -404,12 +417,15 @@ fn shift(reward: &Reward, c: f64) -> Reward {
 struct Gusts {
     items: [(i64, f64); 3],
     len: usize,
+    /// The declared strength, before any gust.
+    nominal: i64,
 }
 
 impl Gusts {
     const CALM: Gusts = Gusts {
         items: [(0, 1.0); 3],
         len: 1,
+        nominal: 0,
     };
 
     fn new(strength: i64, stochastic: bool) -> Gusts {
@@ -422,11 +438,13 @@ impl Gusts {
                     (strength + 1, third),
                 ],
                 len: 3,
+                nominal: strength,
             }
         } else {
             Gusts {
                 items: [(strength, 1.0); 3],
                 len: 1,
+                nominal: strength,
             }
         }
     }
@@ -492,6 +510,27 @@ impl<'a> Builder<'a> {
             column_dir,
             row_wind,
             row_dir,
+        }
+    }
+
+    /// The cell that `action` in `s` enters as intended (see [`Mdp::intended`]).
+    fn intended(&self, s: usize, action: Action) -> usize {
+        match self.kinds[s] {
+            TileKind::Teleport { to, .. } => return self.scenario.state_of(*to),
+            TileKind::Exit { .. } => return s,
+            _ => {}
+        }
+        let (rows, cols) = (self.scenario.rows, self.scenario.cols);
+        let (row, col) = (s / cols, s % cols);
+        let (dr, dc) = action.delta();
+        let (wc, wr) = (self.column_wind[col].nominal, self.row_wind[row].nominal);
+        let move_r = dr + self.column_dir.0 * wc + self.row_dir.0 * wr;
+        let move_c = dc + self.column_dir.1 * wc + self.row_dir.1 * wr;
+        let target = clip(row, move_r, rows) * cols + clip(col, move_c, cols);
+        if matches!(self.kinds[target], TileKind::Wall) {
+            s
+        } else {
+            target
         }
     }
 

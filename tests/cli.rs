@@ -6,7 +6,8 @@ use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
 
 fn rlscript() -> Command {
     let mut cmd = Command::new(get_cargo_bin("rlscript"));
-    cmd.current_dir(env!("CARGO_MANIFEST_DIR")).env_remove("NO_COLOR");
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("NO_COLOR");
     cmd
 }
 
@@ -17,10 +18,16 @@ fn check_reports_every_mistake_and_exits_2() {
 
 #[test]
 fn check_a_missing_file_exits_2() {
-    let out = rlscript().args(["check", "tests/cli/no_such_file.rlgrid"]).output().unwrap();
+    let out = rlscript()
+        .args(["check", "tests/cli/no_such_file.rlgrid"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("cannot read `tests/cli/no_such_file.rlgrid`"), "{stderr}");
+    assert!(
+        stderr.contains("cannot read `tests/cli/no_such_file.rlgrid`"),
+        "{stderr}"
+    );
 }
 
 #[test]
