@@ -40,14 +40,9 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
             }
         }
     }
+    let entered = entered(mdp, &reached);
     for &(state, span) in &scenario.spans.goal_cells {
-        let entered = (0..mdp.n_states).any(|s| {
-            reached[s]
-                && (s == state
-                    || (0..mdp.n_actions)
-                        .any(|a| mdp.outcomes(s, a).iter().any(|o| o.next as usize == state)))
-        });
-        if !entered {
+        if !entered[state] {
             warnings.push(
                 Diagnostic::warning(
                     "rlgrid::lint::unreachable_goal",
