@@ -1,1 +1,288 @@
-//! plan: under construction.
+//! Planning on a compiled [`Mdp`]: value iteration, policy iteration, greedy
+//! extraction and exact policy evaluation. Takes an `&Mdp` and a discount, gives
+//! plain tables (flat `Vec<f64>`, no per-state allocation, so a 1000 x 1000 grid fits).
+//!
+//! Conventions shared with [`crate::learn`]:
+//! - `Q` is flat, indexed `s * n_actions + a`. An action that is not allowed in a
+//!   state (and every action of a terminal or wall state) has `Q = -inf`: never NaN.
+//!   Renderers print it as "no action" (JSON `null`).
+//! - `V(s) = max` over the allowed actions of `Q(s, a)`, and 0 on terminal and wall
+//!   states and on any state without an allowed action.
+//! - A transition flagged `terminated` does not bootstrap: its value is its reward.
+//! - Greedy extraction: over allowed actions only; values within [`TIE_TOLERANCE`]
+//!   (absolute) of the maximum are ties, and the first of them in declared action
+//!   order wins. Terminal and wall states get `None`.
+//!
+//! Value iteration makes synchronous sweeps from `V_0 = 0`,
+//! `V_{k+1}(s) = max_a sum_o p_o (r_o + gamma V_k(s'_o))` (no bootstrap when `o`
+//! terminates), so [`Sweeps::exactly`]`(k)` gives CS188's `V_k`. It stops when the
+//! largest change of a sweep is below the tolerance, or after `max_sweeps`
+//! ([`DEFAULT_MAX_SWEEPS`]); running out is reported in [`Solution::converged`],
+//! never a panic or a hang (discount 1 with diverging values just runs out).
+
+mod chain;
+mod evaluate;
+mod proper;
+
+pub use evaluate::{Evaluation, Horizon, Policy, evaluate, success_in_episode};
+
+use crate::model::Mdp;
+
+/// Two values closer than this (absolute) are a tie for greedy extraction.
+pub const TIE_TOLERANCE: f64 = 1e-9;
+/// Default stopping tolerance of value iteration on the largest change of a sweep.
+pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+/// Default cap on value-iteration sweeps.
+pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
+/// Default cap on policy-iteration improvement steps.
+pub const DEFAULT_MAX_IMPROVEMENTS: u64 = 100_000;
+
+/// When value iteration stops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sweeps {
+    /// Stop once the largest change of a sweep is strictly below this.
+    pub tolerance: f64,
+    /// Stop after this many sweeps in any case.
+    pub max_sweeps: u64,
+}
+
+impl Default for Sweeps {
+    fn default() -> Sweeps {
+        Sweeps {
+            tolerance: DEFAULT_TOLERANCE,
+            max_sweeps: DEFAULT_MAX_SWEEPS,
+        }
+    }
+}
+
+impl Sweeps {
+    /// Exactly `k` sweeps, whatever the changes: CS188's `V_k`.
+    #[must_use]
+    pub fn exactly(k: u64) -> Sweeps {
+        Sweeps {
+            tolerance: 0.0,
+            max_sweeps: k,
+        }
+    }
+}
+
+/// The result of value or policy iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// `V(s)`; 0 on terminal and wall states. For policy iteration with discount 1,
+    /// a state from which every policy it tried loops forever has `-inf`.
+    pub v: Vec<f64>,
+    /// `Q(s, a) = sum_o p_o (r_o + gamma V(s'_o))` from the returned `V`; `-inf` where
+    /// `a` is not allowed.
+    pub q: Vec<f64>,
+    /// The greedy policy of `q` (tie rule in the module docs).
+    pub policy: Vec<Option<usize>>,
+    /// Sweeps (value iteration) or evaluate-and-improve steps (policy iteration).
+    pub iterations: u64,
+    /// The Bellman residual of the returned `V`: `max_s |max_a Q(s, a) - V(s)|`.
+    pub residual: f64,
+    pub converged: bool,
+}
+
+/// The allowed actions in bit mask `mask`, in declared order.
+#[inline]
+pub(crate) fn mask_actions(mut mask: u16) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        if mask == 0 {
+            None
+        } else {
+            let a = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            Some(a)
+        }
+    })
+}
+
+/// `sum_o p_o (r_o + gamma V(s'_o))` for action `a` in `s`.
+#[inline]
+fn action_value(mdp: &Mdp, discount: f64, v: &[f64], s: usize, a: usize) -> f64 {
+    let mut total = 0.0;
+    for o in mdp.outcomes(s, a) {
+        if o.prob == 0.0 {
+            continue;
+        }
+        // discount 0 must not multiply a -inf value into NaN.
+        let future = if o.terminated || discount == 0.0 {
+            0.0
+        } else {
+            discount * v[o.next as usize]
+        };
+        total += o.prob * (o.reward + future);
+    }
+    total
+}
+
+/// One synchronous sweep `new = T(old)`; returns the largest change.
+fn sweep(mdp: &Mdp, discount: f64, old: &[f64], new: &mut [f64]) -> f64 {
+    let mut delta: f64 = 0.0;
+    for (s, slot) in new.iter_mut().enumerate() {
+        let mask = mdp.allowed[s];
+        let value = if mask == 0 {
+            0.0
+        } else {
+            mask_actions(mask)
+                .map(|a| action_value(mdp, discount, old, s, a))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        delta = delta.max((value - old[s]).abs());
+        *slot = value;
+    }
+    delta
+}
+
+/// Value iteration from `V_0 = 0` with synchronous sweeps.
+#[must_use]
+pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
+    let mut v = vec![0.0; mdp.n_states];
+    let mut next = vec![0.0; mdp.n_states];
+    let mut iterations = 0;
+    let mut settled = false;
+    while iterations < sweeps.max_sweeps {
+        let delta = sweep(mdp, discount, &v, &mut next);
+        std::mem::swap(&mut v, &mut next);
+        iterations += 1;
+        if delta < sweeps.tolerance {
+            settled = true;
+            break;
+        }
+        if !delta.is_finite() {
+            break;
+        }
+    }
+    finish(mdp, discount, v, iterations, settled)
+}
+
+/// The Q table of `v` (one step of lookahead), `-inf` where not allowed.
+#[must_use]
+pub fn q_from_v(mdp: &Mdp, discount: f64, v: &[f64]) -> Vec<f64> {
+    let n_actions = mdp.n_actions;
+    let mut q = vec![f64::NEG_INFINITY; mdp.n_states * n_actions];
+    for s in 0..mdp.n_states {
+        for a in mask_actions(mdp.allowed[s]) {
+            q[s * n_actions + a] = action_value(mdp, discount, v, s, a);
+        }
+    }
+    q
+}
+
+/// The greedy action of one Q row over the actions in `mask` (tie rule in the
+/// module docs); `None` when `mask` is empty. NaN entries are never chosen.
+#[inline]
+#[must_use]
+pub fn greedy_action(q_row: &[f64], mask: u16) -> Option<usize> {
+    let best = mask_actions(mask)
+        .map(|a| q_row[a])
+        .filter(|x| !x.is_nan())
+        .fold(f64::NEG_INFINITY, f64::max);
+    mask_actions(mask)
+        .find(|&a| q_row[a] >= best - TIE_TOLERANCE)
+        .or_else(|| mask_actions(mask).next())
+}
+
+/// The greedy policy of a Q table: `None` on terminal and wall states.
+#[must_use]
+pub fn greedy_policy(mdp: &Mdp, q: &[f64]) -> Vec<Option<usize>> {
+    let n_actions = mdp.n_actions;
+    (0..mdp.n_states)
+        .map(|s| {
+            if mdp.terminal[s] || mdp.wall[s] {
+                None
+            } else {
+                greedy_action(&q[s * n_actions..(s + 1) * n_actions], mdp.allowed[s])
+            }
+        })
+        .collect()
+}
+
+/// `V(s) = max_a Q(s, a)`, 0 where no action is allowed.
+#[must_use]
+pub fn v_from_q(mdp: &Mdp, q: &[f64]) -> Vec<f64> {
+    let n_actions = mdp.n_actions;
+    (0..mdp.n_states)
+        .map(|s| {
+            let mask = mdp.allowed[s];
+            if mask == 0 || mdp.terminal[s] || mdp.wall[s] {
+                0.0
+            } else {
+                mask_actions(mask)
+                    .map(|a| q[s * n_actions + a])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            }
+        })
+        .collect()
+}
+
+fn finish(mdp: &Mdp, discount: f64, v: Vec<f64>, iterations: u64, settled: bool) -> Solution {
+    let q = q_from_v(mdp, discount, &v);
+    let backed_up = v_from_q(mdp, &q);
+    let residual = v
+        .iter()
+        .zip(&backed_up)
+        .map(|(a, b)| if a == b { 0.0 } else { (a - b).abs() })
+        .fold(0.0, f64::max);
+    let policy = greedy_policy(mdp, &q);
+    Solution {
+        v,
+        q,
+        policy,
+        iterations,
+        converged: settled || residual == 0.0,
+        residual,
+    }
+}
+
+/// Policy iteration: exact evaluation ([`evaluate`]'s solver) and greedy
+/// improvement, starting from the greedy policy of `V = 0` or, with discount 1, from
+/// a policy that ends episodes with probability 1 wherever that is possible (an
+/// improper start can leave every action looking equally infinite).
+///
+/// An action is replaced only by one strictly better by more than
+/// [`TIE_TOLERANCE`], so ties cannot make it cycle. With discount 1, a state whose
+/// policy may loop forever is valued `-inf` while improving (assuming, as in
+/// stochastic shortest-path problems, that looping forever is worst); the result is
+/// `converged` only when the policy is stable and every such value is finite.
+/// The returned policy is re-extracted from the final `Q` with the usual tie rule.
+#[must_use]
+pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solution {
+    let n_actions = mdp.n_actions;
+    let mut policy = if discount >= 1.0 {
+        proper::proper_policy(mdp)
+    } else {
+        greedy_policy(mdp, &q_from_v(mdp, discount, &vec![0.0; mdp.n_states]))
+    };
+    let mut iterations = 0;
+    loop {
+        let (values, _) = evaluate::state_values(mdp, discount, Policy::Deterministic(&policy));
+        let all_finite = values.iter().all(Option::is_some);
+        let v: Vec<f64> = values
+            .into_iter()
+            .map(|x| x.unwrap_or(f64::NEG_INFINITY))
+            .collect();
+        let q = q_from_v(mdp, discount, &v);
+        iterations += 1;
+        let mut changed = false;
+        for (s, slot) in policy.iter_mut().enumerate() {
+            let Some(current) = *slot else { continue };
+            let row = &q[s * n_actions..(s + 1) * n_actions];
+            if let Some(best) = greedy_action(row, mdp.allowed[s]) {
+                if row[best] > row[current] + TIE_TOLERANCE {
+                    *slot = Some(best);
+                    changed = true;
+                }
+            }
+        }
+        if !changed || iterations >= max_improvements {
+            let mut solution = finish(mdp, discount, v, iterations, false);
+            solution.converged = !changed && all_finite;
+            return solution;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

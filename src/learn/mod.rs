@@ -1,1 +1,327 @@
-//! learn: under construction.
+//! Tabular learning: a checked [`Learner`] trained on a compiled [`Mdp`] gives a
+//! [`TrainResult`], plain data (training formats and prints nothing).
+//!
+//! One file per family: [`td`] (Q-learning, SARSA, Expected SARSA, Double Q),
+//! [`monte_carlo`], [`policy_gradient`] (REINFORCE, actor-critic). They share one
+//! episode loop and the stop rules ([`run`]), one exploration type ([`explore`]) and
+//! their tables' step sizes and initial values ([`table`]).
+//!
+//! Replicates: run `i` (0-based) draws from [`Rng::replicate`]`(seed, i)` and nothing
+//! else, so runs are independent; they execute in parallel on rayon and are
+//! collected in replicate order, so a result is bit-identical whatever the number of
+//! threads ([`Parallelism`]).
+//!
+//! Reported numbers:
+//! - an episode's return is the undiscounted sum of its rewards, as in Sutton &
+//!   Barto's Figure 6.4, whatever the discount the learner uses;
+//! - curves average over the runs that have that episode: a run that stopped
+//!   earlier (a stop rule) does not contribute to later episodes;
+//! - `q` is the mean over runs of each run's table, `v` its maximum over allowed
+//!   actions, `policy` its greedy policy ([`plan::greedy_policy`]'s tie rule). For
+//!   policy-gradient learners the tables are the softmax preferences and `v` the
+//!   mean of the runs' state-value tables (critic or baseline).
+//!
+//! The discount is `learner.discount`, or the MDP's when that is `None`.
+
+mod explore;
+mod monte_carlo;
+mod policy_gradient;
+mod run;
+mod table;
+mod td;
+
+#[cfg(test)]
+pub(crate) mod testkit;
+#[cfg(test)]
+mod tests;
+
+pub use run::SAFETY_CAP;
+
+use crate::model::Mdp;
+use crate::plan;
+use crate::rng::Rng;
+use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
+use rayon::prelude::*;
+use run::{Env, drive};
+
+/// One training episode as it happened (behaviour policy, online).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Episode {
+    /// The undiscounted sum of the episode's rewards.
+    pub ret: f64,
+    /// Steps taken.
+    pub length: u64,
+    /// The episode ended by reaching a goal.
+    pub success: bool,
+    /// The episode was cut at the episode limit (or [`SAFETY_CAP`]), not terminated.
+    pub truncated: bool,
+}
+
+/// Why a run stopped. Episodes are counted from 1: `Converged { episode: 40 }` means
+/// the rule held after the 40th episode, which was the last one run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// `max_episodes` episodes were run.
+    Episodes,
+    /// The step budget ran out. An episode cut short by it is not recorded (its
+    /// steps count in `steps`; Monte Carlo and REINFORCE do not learn from it).
+    StepBudget,
+    Converged {
+        episode: u64,
+    },
+    GoodEnough {
+        episode: u64,
+    },
+}
+
+/// What the reported tables hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableKind {
+    /// Action values Q(s, a).
+    ActionValues,
+    /// Softmax preferences θ(s, a) of a policy-gradient learner.
+    Preferences,
+}
+
+/// One replicate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// Flat `s * n_actions + a`; `-inf` where the action is not allowed. Double Q
+    /// reports `(Q1 + Q2) / 2`.
+    pub q: Vec<f64>,
+    /// Per state; 0 on terminal and wall states.
+    pub v: Vec<f64>,
+    /// The greedy policy of `q`; `None` on terminal and wall states.
+    pub policy: Vec<Option<usize>>,
+    pub episodes: Vec<Episode>,
+    /// Environment steps, including those of an episode cut by the step budget.
+    pub steps: u64,
+    pub stop: StopReason,
+}
+
+/// Per-episode statistics over runs; index `e` is episode `e + 1`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Curves {
+    /// How many runs have this episode.
+    pub runs: Vec<u32>,
+    pub return_mean: Vec<f64>,
+    /// Sample standard deviation (divisor `n - 1`); 0 when one run has the episode.
+    pub return_sd: Vec<f64>,
+    pub length_mean: Vec<f64>,
+    pub length_sd: Vec<f64>,
+    /// Fraction of those runs whose episode reached a goal.
+    pub success_rate: Vec<f64>,
+}
+
+/// The result of training one learner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainResult {
+    pub table: TableKind,
+    /// The discount the learner used.
+    pub discount: f64,
+    /// The mean over runs of the runs' tables (see [`RunResult::q`]).
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub policy: Vec<Option<usize>>,
+    /// In replicate order.
+    pub runs: Vec<RunResult>,
+    pub curves: Curves,
+    /// Environment steps over all runs.
+    pub total_steps: u64,
+    /// Wall-clock seconds of training; varies from run to run, never snapshot it.
+    pub wall_time: f64,
+}
+
+/// How replicates are spread over threads. The result is the same for all.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Parallelism {
+    /// Rayon's global pool.
+    #[default]
+    Auto,
+    /// One after the other on the calling thread.
+    Serial,
+    /// A dedicated pool of this many threads.
+    Threads(usize),
+}
+
+/// Trains `learner` on `mdp` with [`Parallelism::Auto`].
+#[must_use]
+pub fn train(mdp: &Mdp, learner: &Learner) -> TrainResult {
+    train_with(mdp, learner, Parallelism::Auto)
+}
+
+/// Trains `learner` on `mdp`, spreading the runs as `parallelism` says.
+#[must_use]
+pub fn train_with(mdp: &Mdp, learner: &Learner, parallelism: Parallelism) -> TrainResult {
+    let started = std::time::Instant::now();
+    let n = learner.runs.max(1);
+    let one = |i: u32| run_replicate(mdp, learner, i);
+    let runs: Vec<RunResult> = match parallelism {
+        Parallelism::Serial => (0..n).map(one).collect(),
+        Parallelism::Auto => (0..n).into_par_iter().map(one).collect(),
+        Parallelism::Threads(k) => match rayon::ThreadPoolBuilder::new().num_threads(k).build() {
+            Ok(pool) => pool.install(|| (0..n).into_par_iter().map(one).collect()),
+            Err(_) => (0..n).map(one).collect(),
+        },
+    };
+    let table = match learner.algorithm {
+        Algorithm::Reinforce { .. } | Algorithm::ActorCritic => TableKind::Preferences,
+        _ => TableKind::ActionValues,
+    };
+    let q = mean_of(runs.iter().map(|r| r.q.as_slice()));
+    let v = match table {
+        TableKind::ActionValues => plan::v_from_q(mdp, &q),
+        TableKind::Preferences => mean_of(runs.iter().map(|r| r.v.as_slice())),
+    };
+    TrainResult {
+        table,
+        discount: learner.discount.unwrap_or(mdp.discount),
+        policy: plan::greedy_policy(mdp, &q),
+        q,
+        v,
+        curves: curves(&runs),
+        total_steps: runs.iter().map(|r| r.steps).sum(),
+        runs,
+        wall_time: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// What every learner is built from.
+pub(crate) struct Setup<'a> {
+    pub mdp: &'a Mdp,
+    pub learner: &'a Learner,
+    pub discount: f64,
+    /// The stop rule reads the change watch.
+    pub watch: bool,
+}
+
+/// Expands `$body` once per exploration type, with `$e` bound to the explorer.
+macro_rules! with_explorer {
+    ($exploration:expr, $e:ident => $body:expr) => {
+        match $exploration {
+            Exploration::Greedy => {
+                let $e = explore::Greedy;
+                $body
+            }
+            Exploration::EpsilonGreedy(s) => {
+                let $e = explore::EpsilonGreedy::new(s);
+                $body
+            }
+            Exploration::Softmax(s) => {
+                let $e = explore::Softmax::new(s);
+                $body
+            }
+            Exploration::Uniform => {
+                let $e = explore::Uniform;
+                $body
+            }
+        }
+    };
+}
+
+/// One replicate: the algorithm and exploration are chosen here, once, so each
+/// combination gets its own monomorphised episode loop.
+fn run_replicate(mdp: &Mdp, learner: &Learner, replicate: u32) -> RunResult {
+    let mut rng = Rng::replicate(learner.seed, replicate);
+    let env = Env::new(mdp);
+    let setup = Setup {
+        mdp,
+        learner,
+        discount: learner.discount.unwrap_or(mdp.discount),
+        watch: matches!(learner.stop, StopRule::Converged { .. }),
+    };
+    let rng = &mut rng;
+    let exploration = &learner.exploration;
+    match &learner.algorithm {
+        Algorithm::QLearning => with_explorer!(exploration, e => {
+            let agent = td::QLearning::new(&setup, e, rng);
+            drive(&env, learner, agent, rng)
+        }),
+        Algorithm::Sarsa => with_explorer!(exploration, e => {
+            let agent = td::Sarsa::new(&setup, e, rng);
+            drive(&env, learner, agent, rng)
+        }),
+        Algorithm::ExpectedSarsa => with_explorer!(exploration, e => {
+            let agent = td::ExpectedSarsa::new(&setup, e, rng);
+            drive(&env, learner, agent, rng)
+        }),
+        Algorithm::DoubleQ => with_explorer!(exploration, e => {
+            let agent = td::DoubleQ::new(&setup, e, rng);
+            drive(&env, learner, agent, rng)
+        }),
+        Algorithm::MonteCarlo { visit } => with_explorer!(exploration, e => {
+            let agent = monte_carlo::MonteCarlo::new(&setup, e, *visit, rng);
+            drive(&env, learner, agent, rng)
+        }),
+        Algorithm::Reinforce { baseline } => {
+            let agent = policy_gradient::Reinforce::new(&setup, *baseline, rng);
+            drive(&env, learner, agent, rng)
+        }
+        Algorithm::ActorCritic => {
+            let agent = policy_gradient::ActorCritic::new(&setup, rng);
+            drive(&env, learner, agent, rng)
+        }
+    }
+}
+
+/// The entrywise mean of equally long tables, summed in run order.
+fn mean_of<'a>(tables: impl Iterator<Item = &'a [f64]>) -> Vec<f64> {
+    let mut sum: Vec<f64> = Vec::new();
+    let mut n = 0u32;
+    for t in tables {
+        if sum.is_empty() {
+            sum = t.to_vec();
+        } else {
+            for (s, x) in sum.iter_mut().zip(t) {
+                *s += x;
+            }
+        }
+        n += 1;
+    }
+    let n = f64::from(n.max(1));
+    for s in &mut sum {
+        *s /= n;
+    }
+    sum
+}
+
+/// Mean and sample standard deviation of `xs` (two passes, in order).
+fn mean_sd(xs: &[f64]) -> (f64, f64) {
+    #[allow(clippy::cast_precision_loss)]
+    let n = xs.len() as f64;
+    let mean = xs.iter().sum::<f64>() / n;
+    if xs.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0);
+    (mean, var.sqrt())
+}
+
+fn curves(runs: &[RunResult]) -> Curves {
+    let longest = runs.iter().map(|r| r.episodes.len()).max().unwrap_or(0);
+    let mut c = Curves::default();
+    let mut returns = Vec::with_capacity(runs.len());
+    let mut lengths = Vec::with_capacity(runs.len());
+    for e in 0..longest {
+        returns.clear();
+        lengths.clear();
+        let mut successes = 0u32;
+        for ep in runs.iter().filter_map(|r| r.episodes.get(e)) {
+            returns.push(ep.ret);
+            #[allow(clippy::cast_precision_loss)]
+            lengths.push(ep.length as f64);
+            successes += u32::from(ep.success);
+        }
+        #[allow(clippy::cast_possible_truncation)] // at most `runs` (a u32)
+        let count = returns.len() as u32;
+        let (rm, rsd) = mean_sd(&returns);
+        let (lm, lsd) = mean_sd(&lengths);
+        c.runs.push(count);
+        c.return_mean.push(rm);
+        c.return_sd.push(rsd);
+        c.length_mean.push(lm);
+        c.length_sd.push(lsd);
+        c.success_rate.push(f64::from(successes) / f64::from(count));
+    }
+    c
+}

@@ -1,0 +1,257 @@
+//! Behaviour policies of the value-based learners: how an action is chosen from a
+//! row of action values, and the expectation of a row under that choice (Expected
+//! SARSA's target).
+//!
+//! All choose among the state's allowed actions only (`mdp.allowed`; a CS188 exit
+//! cell allows only `exit`). Rows hold `-inf` for actions that are not allowed, so
+//! a maximum may scan the whole row. Parameters come from their [`Schedule`] at the
+//! episode number (0-based) and stay fixed during the episode.
+//!
+//! - greedy: an action of maximal value; exactly equal values are ties, broken
+//!   uniformly at random with one draw of [`Rng::below`] (no draw without a tie);
+//! - ε-greedy: one uniform draw `u`; if `u < ε` a uniformly random allowed action
+//!   (which may be the greedy one), else greedy as above. ε is clamped to [0, 1];
+//! - softmax: `pi(a) ∝ exp((Q(a) - max Q) / T)`, sampled with one uniform draw; a
+//!   temperature that is not positive acts greedily;
+//! - uniform: a uniformly random allowed action, whatever the values.
+
+use crate::rng::Rng;
+use crate::scenario::Schedule;
+
+/// The `allowed` masks are `u16`, so no state has more actions than this.
+pub(crate) const MAX_ACTIONS: usize = 16;
+
+#[inline]
+#[allow(clippy::cast_possible_truncation)] // n <= 16
+pub(crate) fn full_mask(n: usize) -> u16 {
+    ((1u32 << n) - 1) as u16
+}
+
+/// The index of the `k`-th set bit of `mask` (0-based).
+#[inline]
+fn nth_bit(mut mask: u16, k: usize) -> usize {
+    for _ in 0..k {
+        mask &= mask - 1;
+    }
+    mask.trailing_zeros() as usize
+}
+
+/// The largest entry of a row (disallowed entries are `-inf`).
+#[inline]
+pub(crate) fn row_max(row: &[f64]) -> f64 {
+    row.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The mean over the allowed actions of a row.
+#[inline]
+fn row_mean(row: &[f64], mask: u16) -> f64 {
+    if mask == full_mask(row.len()) {
+        #[allow(clippy::cast_precision_loss)]
+        let n = row.len() as f64;
+        row.iter().sum::<f64>() / n
+    } else {
+        let sum: f64 = crate::plan::mask_actions(mask).map(|a| row[a]).sum();
+        f64::from(mask.count_ones()).recip() * sum
+    }
+}
+
+/// A uniformly random allowed action: one draw of `below(number allowed)`.
+#[inline]
+pub(crate) fn random_allowed(n_actions: usize, mask: u16, rng: &mut Rng) -> usize {
+    if mask == full_mask(n_actions) {
+        rng.below(n_actions)
+    } else {
+        nth_bit(mask, rng.below(mask.count_ones() as usize))
+    }
+}
+
+/// A greedy action, exactly equal maxima broken uniformly at random.
+#[inline]
+pub(crate) fn greedy(row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+    let full = mask == full_mask(row.len());
+    let allowed = |a: usize| full || mask & (1 << a) != 0;
+    let mut best = f64::NEG_INFINITY;
+    let mut first = usize::MAX;
+    let mut ties = 0usize;
+    for (a, &x) in row.iter().enumerate() {
+        if !allowed(a) {
+            continue;
+        }
+        if x > best || first == usize::MAX {
+            best = x;
+            first = a;
+            ties = 1;
+        } else if x == best {
+            ties += 1;
+        }
+    }
+    if ties <= 1 {
+        return first;
+    }
+    let mut k = rng.below(ties);
+    for (a, &x) in row.iter().enumerate().skip(first) {
+        if allowed(a) && x == best {
+            if k == 0 {
+                return a;
+            }
+            k -= 1;
+        }
+    }
+    first
+}
+
+/// `exp((row - max) / temperature)` over the allowed actions into `weights`
+/// (0 elsewhere); returns their sum.
+#[inline]
+pub(crate) fn softmax_weights(
+    row: &[f64],
+    mask: u16,
+    temperature: f64,
+    weights: &mut [f64; MAX_ACTIONS],
+) -> f64 {
+    let top = crate::plan::mask_actions(mask)
+        .map(|a| row[a])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut sum = 0.0;
+    for (a, w) in weights.iter_mut().enumerate().take(row.len()) {
+        *w = if mask & (1 << a) != 0 {
+            ((row[a] - top) / temperature).exp()
+        } else {
+            0.0
+        };
+        sum += *w;
+    }
+    sum
+}
+
+/// Samples an action from unnormalised `weights` with one uniform draw.
+#[inline]
+pub(crate) fn sample_weights(weights: &[f64], sum: f64, mask: u16, rng: &mut Rng) -> usize {
+    let mut u = rng.uniform() * sum;
+    let mut last = 0;
+    for a in crate::plan::mask_actions(mask) {
+        last = a;
+        u -= weights[a];
+        if u < 0.0 {
+            return a;
+        }
+    }
+    last
+}
+
+/// A behaviour policy over rows of action values.
+pub(crate) trait Explore {
+    fn begin_episode(&mut self, episode: u64);
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize;
+    /// `sum_a pi(a) row[a]` under this policy (ties share the greedy probability).
+    fn expected(&self, row: &[f64], mask: u16) -> f64;
+}
+
+pub(crate) struct Greedy;
+
+impl Explore for Greedy {
+    fn begin_episode(&mut self, _: u64) {}
+
+    #[inline]
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        greedy(row, mask, rng)
+    }
+
+    #[inline]
+    fn expected(&self, row: &[f64], _: u16) -> f64 {
+        row_max(row)
+    }
+}
+
+pub(crate) struct EpsilonGreedy {
+    schedule: Schedule,
+    epsilon: f64,
+}
+
+impl EpsilonGreedy {
+    pub fn new(schedule: &Schedule) -> EpsilonGreedy {
+        EpsilonGreedy {
+            schedule: schedule.clone(),
+            epsilon: schedule.at(0).clamp(0.0, 1.0),
+        }
+    }
+}
+
+impl Explore for EpsilonGreedy {
+    fn begin_episode(&mut self, episode: u64) {
+        self.epsilon = self.schedule.at(episode).clamp(0.0, 1.0);
+    }
+
+    #[inline]
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        if rng.uniform() < self.epsilon {
+            random_allowed(row.len(), mask, rng)
+        } else {
+            greedy(row, mask, rng)
+        }
+    }
+
+    #[inline]
+    fn expected(&self, row: &[f64], mask: u16) -> f64 {
+        (1.0 - self.epsilon) * row_max(row) + self.epsilon * row_mean(row, mask)
+    }
+}
+
+pub(crate) struct Softmax {
+    schedule: Schedule,
+    temperature: f64,
+}
+
+impl Softmax {
+    pub fn new(schedule: &Schedule) -> Softmax {
+        Softmax {
+            schedule: schedule.clone(),
+            temperature: schedule.at(0),
+        }
+    }
+}
+
+impl Explore for Softmax {
+    fn begin_episode(&mut self, episode: u64) {
+        self.temperature = self.schedule.at(episode);
+    }
+
+    #[inline]
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        if self.temperature.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return greedy(row, mask, rng);
+        }
+        let mut weights = [0.0; MAX_ACTIONS];
+        let sum = softmax_weights(row, mask, self.temperature, &mut weights);
+        sample_weights(&weights, sum, mask, rng)
+    }
+
+    #[inline]
+    fn expected(&self, row: &[f64], mask: u16) -> f64 {
+        if self.temperature.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return row_max(row);
+        }
+        let mut weights = [0.0; MAX_ACTIONS];
+        let sum = softmax_weights(row, mask, self.temperature, &mut weights);
+        crate::plan::mask_actions(mask)
+            .map(|a| weights[a] * row[a])
+            .sum::<f64>()
+            / sum
+    }
+}
+
+pub(crate) struct Uniform;
+
+impl Explore for Uniform {
+    fn begin_episode(&mut self, _: u64) {}
+
+    #[inline]
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        random_allowed(row.len(), mask, rng)
+    }
+
+    #[inline]
+    fn expected(&self, row: &[f64], mask: u16) -> f64 {
+        row_mean(row, mask)
+    }
+}

@@ -1,0 +1,327 @@
+//! One replicate of a learner: the environment it steps, the one episode loop every
+//! algorithm shares, and the stop rules.
+//!
+//! An episode starts in a state drawn from `mdp.initial` (one uniform draw, none
+//! when there is a single start state). A step takes the outcome of `(s, a)` found
+//! by one uniform draw against `Outcome::cum` (no draw when there is one outcome),
+//! then samples a stochastic reward from `mdp.reward_dists` (normal: two draws,
+//! choice: one). The episode ends when the outcome terminates or lands where no
+//! action is allowed; it is truncated (not terminated: TD learners bootstrap) at
+//! `mdp.episode_limit` steps, or at [`SAFETY_CAP`] steps when there is no limit.
+
+use super::table::Watch;
+use super::{Episode, RunResult, StopReason};
+use crate::model::{Mdp, Outcome};
+use crate::plan;
+use crate::rng::Rng;
+use crate::scenario::{Learner, Reward, StopRule};
+
+/// Steps after which an episode of an MDP without an episode limit is truncated.
+pub const SAFETY_CAP: u64 = 1_000_000;
+
+pub(crate) struct Env<'a> {
+    pub mdp: &'a Mdp,
+    /// Cumulative start probabilities, parallel to `mdp.initial`.
+    start_cum: Vec<f64>,
+    pub limit: u64,
+}
+
+/// What one step did.
+pub(crate) struct Step {
+    pub next: usize,
+    pub reward: f64,
+    /// The episode is over: the outcome terminated or `next` allows no action.
+    pub ends: bool,
+    pub success: bool,
+}
+
+/// How a learner should treat a step's next state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Next {
+    /// The episode goes on from it: choose the next action.
+    Continue,
+    /// The episode was cut short there (time limit or step budget): bootstrap from
+    /// it, but no next action is taken.
+    Truncated,
+    /// The episode is over: no bootstrap.
+    Ended,
+}
+
+impl<'a> Env<'a> {
+    pub fn new(mdp: &'a Mdp) -> Env<'a> {
+        let mut total = 0.0;
+        let mut start_cum: Vec<f64> = mdp
+            .initial
+            .iter()
+            .map(|&(_, p)| {
+                total += p;
+                total
+            })
+            .collect();
+        if let Some(last) = start_cum.last_mut() {
+            *last = f64::INFINITY;
+        }
+        Env {
+            mdp,
+            start_cum,
+            limit: mdp.episode_limit.unwrap_or(SAFETY_CAP),
+        }
+    }
+
+    pub fn start(&self, rng: &mut Rng) -> usize {
+        match self.mdp.initial.as_slice() {
+            [] => 0,
+            [(s, _)] => *s,
+            starts => {
+                let u = rng.uniform();
+                let i = self.start_cum.partition_point(|&c| c <= u);
+                starts[i.min(starts.len() - 1)].0
+            }
+        }
+    }
+
+    #[inline]
+    pub fn step(&self, s: usize, a: usize, rng: &mut Rng) -> Step {
+        let outcomes = self.mdp.outcomes(s, a);
+        let o = match outcomes {
+            [] => {
+                return Step {
+                    next: s,
+                    reward: 0.0,
+                    ends: true,
+                    success: false,
+                };
+            }
+            [o] => o,
+            [.., last] => {
+                let u = rng.uniform();
+                outcomes.iter().find(|o| u < o.cum).unwrap_or(last)
+            }
+        };
+        let reward = if o.reward_dist == Outcome::CONSTANT_REWARD {
+            o.reward
+        } else {
+            self.sample_reward(o, rng)
+        };
+        let next = o.next as usize;
+        Step {
+            next,
+            reward,
+            ends: o.terminated || self.mdp.allowed[next] == 0,
+            success: o.success,
+        }
+    }
+
+    #[cold]
+    fn sample_reward(&self, o: &Outcome, rng: &mut Rng) -> f64 {
+        match self.mdp.reward_dists.get(o.reward_dist as usize) {
+            Some(Reward::Constant(r)) => *r,
+            Some(Reward::Normal { mean, sd }) => rng.normal(*mean, *sd),
+            Some(Reward::Choice(items)) => {
+                let mut u = rng.uniform();
+                for &(value, p) in items {
+                    u -= p;
+                    if u < 0.0 {
+                        return value;
+                    }
+                }
+                items.last().map_or(o.reward, |&(value, _)| value)
+            }
+            None => o.reward,
+        }
+    }
+}
+
+/// A learning algorithm as the episode loop drives it.
+pub(crate) trait Agent {
+    fn begin_episode(&mut self, episode: u64);
+    fn first_action(&mut self, s: usize, rng: &mut Rng) -> usize;
+    /// Learns from `(s, a, step)`; returns the action to take in `step.next` (only
+    /// read when `next` is [`Next::Continue`]).
+    fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize;
+    /// `complete` is false when the step budget cut the episode short.
+    fn end_episode(&mut self, complete: bool);
+    fn watch(&mut self) -> &mut Watch;
+    /// The reported row of state `s` (what the greedy policy is read from).
+    fn row(&self, s: usize, out: &mut [f64]);
+    /// The reported table and, for learners with a state-value table, that table.
+    fn finish(self) -> (Vec<f64>, Option<Vec<f64>>);
+}
+
+/// Runs one episode of at most `budget` steps; the bool is true when the budget
+/// (not the episode) ended it.
+fn episode<A: Agent>(env: &Env<'_>, agent: &mut A, rng: &mut Rng, budget: u64) -> (Episode, bool) {
+    let allowed = &env.mdp.allowed;
+    let mut s = env.start(rng);
+    let mut ep = Episode {
+        ret: 0.0,
+        length: 0,
+        success: false,
+        truncated: false,
+    };
+    if allowed.get(s).is_none_or(|&m| m == 0) || env.limit == 0 {
+        ep.truncated = env.limit == 0;
+        agent.end_episode(true);
+        return (ep, false);
+    }
+    let mut a = agent.first_action(s, rng);
+    let mut cut = false;
+    loop {
+        let step = env.step(s, a, rng);
+        ep.length += 1;
+        ep.ret += step.reward;
+        let next = if step.ends {
+            Next::Ended
+        } else if ep.length >= env.limit || ep.length >= budget {
+            Next::Truncated
+        } else {
+            Next::Continue
+        };
+        let chosen = agent.step(s, a, &step, next, rng);
+        match next {
+            Next::Continue => {
+                s = step.next;
+                a = chosen;
+            }
+            Next::Ended => {
+                ep.success = step.success;
+                break;
+            }
+            Next::Truncated => {
+                cut = ep.length < env.limit;
+                ep.truncated = !cut;
+                break;
+            }
+        }
+    }
+    agent.end_episode(!cut);
+    (ep, cut)
+}
+
+/// The greedy policy of the agent's reported rows.
+fn greedy_now<A: Agent>(mdp: &Mdp, agent: &A) -> Vec<Option<usize>> {
+    let mut row = [0.0; super::explore::MAX_ACTIONS];
+    let n = mdp.n_actions;
+    (0..mdp.n_states)
+        .map(|s| greedy_of(mdp, agent, s, &mut row[..n]))
+        .collect()
+}
+
+fn greedy_of<A: Agent>(mdp: &Mdp, agent: &A, s: usize, row: &mut [f64]) -> Option<usize> {
+    if mdp.terminal[s] || mdp.wall[s] {
+        return None;
+    }
+    agent.row(s, row);
+    plan::greedy_action(row, mdp.allowed[s])
+}
+
+/// `converged`: the greedy policy unchanged for `episodes` episodes in a row and the
+/// largest change of the last episode below `tolerance`.
+struct Convergence {
+    greedy: Vec<Option<usize>>,
+    stable: u64,
+}
+
+impl Convergence {
+    /// Updates the greedy actions of the states changed this episode; true when the
+    /// rule holds.
+    fn check<A: Agent>(&mut self, mdp: &Mdp, agent: &mut A, tolerance: f64, episodes: u64) -> bool {
+        let dirty = std::mem::take(&mut agent.watch().dirty);
+        let max_delta = agent.watch().max_delta;
+        let mut row = [0.0; super::explore::MAX_ACTIONS];
+        let mut changed = false;
+        for &s in &dirty {
+            let s = s as usize;
+            let g = greedy_of(mdp, agent, s, &mut row[..mdp.n_actions]);
+            if g != self.greedy[s] {
+                self.greedy[s] = g;
+                changed = true;
+            }
+        }
+        let watch = agent.watch();
+        watch.dirty = dirty;
+        watch.reset();
+        self.stable = if changed { 0 } else { self.stable + 1 };
+        self.stable >= episodes && max_delta < tolerance
+    }
+}
+
+/// Whether the run's stop rule holds after `done` episodes.
+fn rule_holds<A: Agent>(
+    mdp: &Mdp,
+    learner: &Learner,
+    agent: &mut A,
+    convergence: Option<&mut Convergence>,
+    done: u64,
+) -> Option<StopReason> {
+    match (&learner.stop, convergence) {
+        (
+            StopRule::Converged {
+                tolerance,
+                episodes,
+            },
+            Some(c),
+        ) => c
+            .check(mdp, agent, *tolerance, *episodes)
+            .then_some(StopReason::Converged { episode: done }),
+        (StopRule::GoodEnough { level, every }, _) => (done % (*every).max(1) == 0
+            && plan::success_in_episode(mdp, &greedy_now(mdp, agent)) >= *level)
+            .then_some(StopReason::GoodEnough { episode: done }),
+        _ => None,
+    }
+}
+
+/// Runs one replicate to its stop rule.
+pub(crate) fn drive<A: Agent>(
+    env: &Env<'_>,
+    learner: &Learner,
+    mut agent: A,
+    rng: &mut Rng,
+) -> RunResult {
+    let mdp = env.mdp;
+    let budget = match learner.stop {
+        StopRule::Steps(n) => n,
+        _ => u64::MAX,
+    };
+    let mut convergence = match learner.stop {
+        StopRule::Converged { .. } => Some(Convergence {
+            greedy: greedy_now(mdp, &agent),
+            stable: 0,
+        }),
+        _ => None,
+    };
+    let capacity = usize::try_from(learner.max_episodes.min(1 << 16)).unwrap_or(1 << 16);
+    let mut episodes = Vec::with_capacity(capacity);
+    let mut steps = 0u64;
+    let mut stop = StopReason::Episodes;
+    for index in 0..learner.max_episodes {
+        if steps >= budget {
+            stop = StopReason::StepBudget;
+            break;
+        }
+        agent.begin_episode(index);
+        let (ep, cut) = episode(env, &mut agent, rng, budget - steps);
+        steps += ep.length;
+        if cut {
+            stop = StopReason::StepBudget;
+            break;
+        }
+        episodes.push(ep);
+        if let Some(reason) = rule_holds(mdp, learner, &mut agent, convergence.as_mut(), index + 1)
+        {
+            stop = reason;
+            break;
+        }
+    }
+    let (q, v) = agent.finish();
+    let v = v.unwrap_or_else(|| plan::v_from_q(mdp, &q));
+    let policy = plan::greedy_policy(mdp, &q);
+    RunResult {
+        q,
+        v,
+        policy,
+        episodes,
+        steps,
+        stop,
+    }
+}

@@ -1,0 +1,165 @@
+//! The pieces every learner's tables share: step sizes, initial values, and the
+//! change watch that `converged` stop rules read.
+//!
+//! - Step size α: the learner's [`Schedule`] at the episode number, or with
+//!   [`StepSize::SampleAverage`] `1 / N` where `N` counts the updates of that entry
+//!   including the current one (so the first update copies the target).
+//! - Initial values: a constant, or `low + (high - low) u` with one uniform draw per
+//!   entry from the run's PRNG, drawn in state order and, within a state, in
+//!   declared action order, allowed entries only. Entries of actions that are not
+//!   allowed hold `-inf`; terminal and wall states hold no value (V = 0, never
+//!   bootstrapped).
+
+use crate::model::Mdp;
+use crate::rng::Rng;
+use crate::scenario::{InitialValues, Schedule, StepSize};
+
+pub(crate) struct StepSizes {
+    schedule: Option<Schedule>,
+    alpha: f64,
+    counts: Vec<u64>,
+}
+
+impl StepSizes {
+    /// Step sizes for a table of `len` entries.
+    pub fn new(step: &StepSize, len: usize) -> StepSizes {
+        match step {
+            StepSize::Schedule(s) => StepSizes {
+                schedule: Some(s.clone()),
+                alpha: s.at(0),
+                counts: Vec::new(),
+            },
+            StepSize::SampleAverage => StepSizes {
+                schedule: None,
+                alpha: 0.0,
+                counts: vec![0; len],
+            },
+        }
+    }
+
+    pub fn begin_episode(&mut self, episode: u64) {
+        if let Some(s) = &self.schedule {
+            self.alpha = s.at(episode);
+        }
+    }
+
+    /// The step size of this update of entry `i`.
+    #[inline]
+    pub fn next(&mut self, i: usize) -> f64 {
+        if self.schedule.is_some() {
+            self.alpha
+        } else {
+            self.counts[i] += 1;
+            #[allow(clippy::cast_precision_loss)] // exact below 2^53 updates
+            let n = self.counts[i] as f64;
+            n.recip()
+        }
+    }
+}
+
+/// The policy step size of the policy-gradient learners, by episode.
+pub(crate) struct Scheduled {
+    schedule: Schedule,
+    pub value: f64,
+}
+
+impl Scheduled {
+    pub fn new(schedule: &Schedule) -> Scheduled {
+        Scheduled {
+            schedule: schedule.clone(),
+            value: schedule.at(0),
+        }
+    }
+
+    pub fn begin_episode(&mut self, episode: u64) {
+        self.value = self.schedule.at(episode);
+    }
+}
+
+fn draw(init: &InitialValues, rng: &mut Rng) -> f64 {
+    match *init {
+        InitialValues::Constant(c) => c,
+        InitialValues::Uniform { low, high } => low + (high - low) * rng.uniform(),
+    }
+}
+
+/// A fresh action-value table: `-inf` where not allowed, `init` elsewhere.
+pub(crate) fn initial_q(mdp: &Mdp, init: &InitialValues, rng: &mut Rng) -> Vec<f64> {
+    let mut q = vec![f64::NEG_INFINITY; mdp.n_states * mdp.n_actions];
+    for s in 0..mdp.n_states {
+        for a in crate::plan::mask_actions(mdp.allowed[s]) {
+            q[s * mdp.n_actions + a] = draw(init, rng);
+        }
+    }
+    q
+}
+
+/// A fresh preference table: `-inf` where not allowed, 0 elsewhere (the uniform policy).
+pub(crate) fn initial_preferences(mdp: &Mdp) -> Vec<f64> {
+    let mut q = vec![f64::NEG_INFINITY; mdp.n_states * mdp.n_actions];
+    for s in 0..mdp.n_states {
+        for a in crate::plan::mask_actions(mdp.allowed[s]) {
+            q[s * mdp.n_actions + a] = 0.0;
+        }
+    }
+    q
+}
+
+/// A fresh state-value table: 0 where no action is allowed, `init` elsewhere.
+pub(crate) fn initial_v(mdp: &Mdp, init: &InitialValues, rng: &mut Rng) -> Vec<f64> {
+    (0..mdp.n_states)
+        .map(|s| {
+            if mdp.allowed[s] == 0 {
+                0.0
+            } else {
+                draw(init, rng)
+            }
+        })
+        .collect()
+}
+
+/// Which states' reported rows changed during an episode, and by how much at most.
+/// Off (a single predictable branch per update) unless the stop rule needs it.
+pub(crate) struct Watch {
+    on: bool,
+    marked: Vec<bool>,
+    pub dirty: Vec<u32>,
+    pub max_delta: f64,
+}
+
+impl Watch {
+    pub fn new(on: bool, n_states: usize) -> Watch {
+        Watch {
+            on,
+            marked: if on {
+                vec![false; n_states]
+            } else {
+                Vec::new()
+            },
+            dirty: Vec::new(),
+            max_delta: 0.0,
+        }
+    }
+
+    /// Entry of state `s` changed by `delta`.
+    #[inline]
+    pub fn touch(&mut self, s: usize, delta: f64) {
+        if self.on {
+            if !self.marked[s] {
+                self.marked[s] = true;
+                #[allow(clippy::cast_possible_truncation)] // state numbers fit u32
+                self.dirty.push(s as u32);
+            }
+            self.max_delta = self.max_delta.max(delta.abs());
+        }
+    }
+
+    /// Forget the episode's changes (keeps the list's capacity).
+    pub fn reset(&mut self) {
+        for &s in &self.dirty {
+            self.marked[s as usize] = false;
+        }
+        self.dirty.clear();
+        self.max_delta = 0.0;
+    }
+}

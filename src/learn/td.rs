@@ -1,0 +1,292 @@
+//! One-step temporal-difference control: Q-learning, SARSA, Expected SARSA and
+//! Double Q-learning, all acting with a behaviour policy ([`Explore`]) on their
+//! action values.
+//!
+//! Each updates after every step `(S, A, R, S')` with step size α (see `table`):
+//! `Q(S, A) <- Q(S, A) + α [target - Q(S, A)]`, where `target = R` when the
+//! episode ended at `S'` (never bootstrapped), and otherwise (including when it was
+//! truncated at `S'`)
+//! - Q-learning: `R + γ max_a Q(S', a)`;
+//! - SARSA: `R + γ Q(S', A')`, with `A'` chosen by the behaviour policy before the
+//!   update and then taken (when the episode goes on);
+//! - Expected SARSA: `R + γ sum_a π(a | S') Q(S', a)` under the behaviour policy of
+//!   the current episode;
+//! - Double Q: one uniform draw `u`; if `u < 1/2`,
+//!   `Q1(S, A) += α [R + γ Q2(S', argmax_a Q1(S', a)) - Q1(S, A)]`, else the same
+//!   with Q1 and Q2 swapped (argmax ties broken uniformly at random). It acts on
+//!   `Q1 + Q2` and reports `(Q1 + Q2) / 2`; both tables start from the initial
+//!   values (drawn independently, Q1 first).
+//!
+//! Q-learning, Expected SARSA and Double Q choose the next action after the update.
+
+use super::Setup;
+use super::explore::{Explore, MAX_ACTIONS, greedy, row_max};
+use super::run::{Agent, Next, Step};
+use super::table::{StepSizes, Watch, initial_q};
+use crate::model::Mdp;
+use crate::rng::Rng;
+
+/// The part all four share: one table, its step sizes and the behaviour policy.
+struct Core<'a, E> {
+    mdp: &'a Mdp,
+    q: Vec<f64>,
+    n_actions: usize,
+    alpha: StepSizes,
+    gamma: f64,
+    watch: Watch,
+    explore: E,
+}
+
+impl<'a, E: Explore> Core<'a, E> {
+    fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Core<'a, E> {
+        let mdp = setup.mdp;
+        let len = mdp.n_states * mdp.n_actions;
+        Core {
+            mdp,
+            q: initial_q(mdp, &setup.learner.initial, rng),
+            n_actions: mdp.n_actions,
+            alpha: StepSizes::new(&setup.learner.step_size, len),
+            gamma: setup.discount,
+            watch: Watch::new(setup.watch, mdp.n_states),
+            explore,
+        }
+    }
+
+    #[inline]
+    fn row(&self, s: usize) -> &[f64] {
+        &self.q[s * self.n_actions..(s + 1) * self.n_actions]
+    }
+
+    #[inline]
+    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+        self.explore.act(self.row(s), self.mdp.allowed[s], rng)
+    }
+
+    #[inline]
+    fn update(&mut self, s: usize, a: usize, target: f64) {
+        let i = s * self.n_actions + a;
+        let delta = self.alpha.next(i) * (target - self.q[i]);
+        self.q[i] += delta;
+        self.watch.touch(s, delta);
+    }
+
+    fn begin_episode(&mut self, episode: u64) {
+        self.alpha.begin_episode(episode);
+        self.explore.begin_episode(episode);
+    }
+}
+
+/// Implements the `Agent` methods that only forward to `Core`.
+macro_rules! core_agent {
+    () => {
+        fn begin_episode(&mut self, episode: u64) {
+            self.0.begin_episode(episode);
+        }
+
+        fn first_action(&mut self, s: usize, rng: &mut Rng) -> usize {
+            self.0.act(s, rng)
+        }
+
+        fn end_episode(&mut self, _complete: bool) {}
+
+        fn watch(&mut self) -> &mut Watch {
+            &mut self.0.watch
+        }
+
+        fn row(&self, s: usize, out: &mut [f64]) {
+            out.copy_from_slice(self.0.row(s));
+        }
+
+        fn finish(self) -> (Vec<f64>, Option<Vec<f64>>) {
+            (self.0.q, None)
+        }
+    };
+}
+
+pub(crate) struct QLearning<'a, E>(Core<'a, E>);
+
+impl<'a, E: Explore> QLearning<'a, E> {
+    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
+        QLearning(Core::new(setup, explore, rng))
+    }
+}
+
+impl<E: Explore> Agent for QLearning<'_, E> {
+    core_agent!();
+
+    #[inline]
+    fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
+        let c = &mut self.0;
+        let target = if next == Next::Ended {
+            step.reward
+        } else {
+            step.reward + c.gamma * row_max(c.row(step.next))
+        };
+        c.update(s, a, target);
+        if next == Next::Continue {
+            c.act(step.next, rng)
+        } else {
+            0
+        }
+    }
+}
+
+pub(crate) struct Sarsa<'a, E>(Core<'a, E>);
+
+impl<'a, E: Explore> Sarsa<'a, E> {
+    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
+        Sarsa(Core::new(setup, explore, rng))
+    }
+}
+
+impl<E: Explore> Agent for Sarsa<'_, E> {
+    core_agent!();
+
+    #[inline]
+    fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
+        let c = &mut self.0;
+        if next == Next::Ended {
+            c.update(s, a, step.reward);
+            return 0;
+        }
+        let chosen = c.act(step.next, rng);
+        let target = step.reward + c.gamma * c.q[step.next * c.n_actions + chosen];
+        c.update(s, a, target);
+        chosen
+    }
+}
+
+pub(crate) struct ExpectedSarsa<'a, E>(Core<'a, E>);
+
+impl<'a, E: Explore> ExpectedSarsa<'a, E> {
+    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
+        ExpectedSarsa(Core::new(setup, explore, rng))
+    }
+}
+
+impl<E: Explore> Agent for ExpectedSarsa<'_, E> {
+    core_agent!();
+
+    #[inline]
+    fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
+        let c = &mut self.0;
+        let target = if next == Next::Ended {
+            step.reward
+        } else {
+            let mask = c.mdp.allowed[step.next];
+            step.reward + c.gamma * c.explore.expected(c.row(step.next), mask)
+        };
+        c.update(s, a, target);
+        if next == Next::Continue {
+            c.act(step.next, rng)
+        } else {
+            0
+        }
+    }
+}
+
+/// Double Q: `Core::q` is Q1; `q2` the second table with its own step-size counts.
+pub(crate) struct DoubleQ<'a, E> {
+    core: Core<'a, E>,
+    q2: Vec<f64>,
+    alpha2: StepSizes,
+}
+
+impl<'a, E: Explore> DoubleQ<'a, E> {
+    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
+        let core = Core::new(setup, explore, rng);
+        let q2 = initial_q(setup.mdp, &setup.learner.initial, rng);
+        let alpha2 = StepSizes::new(&setup.learner.step_size, q2.len());
+        DoubleQ { core, q2, alpha2 }
+    }
+
+    /// `Q1 + Q2` of state `s`.
+    #[inline]
+    fn sum_row(&self, s: usize, out: &mut [f64; MAX_ACTIONS]) -> usize {
+        let n = self.core.n_actions;
+        let (q1, q2) = (
+            &self.core.q[s * n..(s + 1) * n],
+            &self.q2[s * n..(s + 1) * n],
+        );
+        for ((o, x), y) in out.iter_mut().zip(q1).zip(q2) {
+            *o = x + y;
+        }
+        n
+    }
+
+    #[inline]
+    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+        let mut row = [0.0; MAX_ACTIONS];
+        let n = self.sum_row(s, &mut row);
+        self.core
+            .explore
+            .act(&row[..n], self.core.mdp.allowed[s], rng)
+    }
+}
+
+impl<E: Explore> Agent for DoubleQ<'_, E> {
+    fn begin_episode(&mut self, episode: u64) {
+        self.core.begin_episode(episode);
+        self.alpha2.begin_episode(episode);
+    }
+
+    fn first_action(&mut self, s: usize, rng: &mut Rng) -> usize {
+        self.act(s, rng)
+    }
+
+    #[inline]
+    fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
+        let n = self.core.n_actions;
+        let first = rng.uniform() < 0.5;
+        let (learn, judge, alpha) = if first {
+            (&mut self.core.q, &self.q2, &mut self.core.alpha)
+        } else {
+            (&mut self.q2, &self.core.q, &mut self.alpha2)
+        };
+        let target = if next == Next::Ended {
+            step.reward
+        } else {
+            let from = step.next * n;
+            let best = greedy(
+                &learn[from..from + n],
+                self.core.mdp.allowed[step.next],
+                rng,
+            );
+            step.reward + self.core.gamma * judge[from + best]
+        };
+        let i = s * n + a;
+        let delta = alpha.next(i) * (target - learn[i]);
+        learn[i] += delta;
+        self.core.watch.touch(s, delta / 2.0);
+        if next == Next::Continue {
+            self.act(step.next, rng)
+        } else {
+            0
+        }
+    }
+
+    fn end_episode(&mut self, _complete: bool) {}
+
+    fn watch(&mut self) -> &mut Watch {
+        &mut self.core.watch
+    }
+
+    fn row(&self, s: usize, out: &mut [f64]) {
+        let mut row = [0.0; MAX_ACTIONS];
+        let n = self.sum_row(s, &mut row);
+        for (o, x) in out.iter_mut().zip(&row[..n]) {
+            *o = x / 2.0;
+        }
+    }
+
+    fn finish(self) -> (Vec<f64>, Option<Vec<f64>>) {
+        let q = self
+            .core
+            .q
+            .iter()
+            .zip(&self.q2)
+            .map(|(x, y)| (x + y) / 2.0)
+            .collect();
+        (q, None)
+    }
+}

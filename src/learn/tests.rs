@@ -1,0 +1,1 @@
+//! Tests of the learners on hand-built reference MDPs.

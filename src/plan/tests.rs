@@ -1,0 +1,234 @@
+use super::*;
+use crate::learn::testkit::{self, Grid, greedy_path};
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+#[test]
+fn value_iteration_on_small_grid() {
+    let mdp = testkit::small();
+    let sol = value_iteration(&mdp, 0.9, Sweeps::default());
+    assert!(sol.converged);
+    assert!(close(sol.v[0], 0.9f64.powi(5), 1e-9), "{}", sol.v[0]);
+    // The goal and walls are worth 0 and have no action.
+    assert_eq!(sol.v[7], 0.0);
+    assert_eq!(sol.policy[7], None);
+    assert_eq!(sol.policy[3], None);
+    assert!(sol.q.iter().all(|q| !q.is_nan()));
+    assert!(sol.q[7 * 4..8 * 4].iter().all(|&q| q == f64::NEG_INFINITY));
+}
+
+#[test]
+fn exactly_k_sweeps_gives_v_k() {
+    let mdp = testkit::small();
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(1));
+    assert_eq!(sol.iterations, 1);
+    // After one sweep only the cell below the goal knows about it.
+    assert_eq!(sol.v[11], 1.0);
+    assert_eq!(sol.v[0], 0.0);
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(3));
+    assert_eq!(sol.iterations, 3);
+    assert!(close(sol.v[9], 0.81, 1e-12));
+    assert_eq!(sol.v[0], 0.0);
+    assert!(!sol.converged);
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(0));
+    assert_eq!(sol.iterations, 0);
+    assert!(sol.v.iter().all(|&v| v == 0.0));
+}
+
+#[test]
+fn cliff_optimum_is_the_13_step_edge_path() {
+    let mdp = testkit::cliff();
+    let sol = value_iteration(&mdp, 1.0, Sweeps::default());
+    assert!(sol.converged);
+    assert_eq!(sol.v[36], -13.0);
+    let path = greedy_path(&mdp, &sol.policy, 100);
+    assert_eq!(path.len(), 14, "{path:?}");
+    assert_eq!(path[1], 24);
+    assert!(path[1..13].iter().all(|&s| s / 12 == 2));
+}
+
+#[test]
+fn windy_optimum_is_15_steps() {
+    let mdp = testkit::windy();
+    let sol = value_iteration(&mdp, 1.0, Sweeps::default());
+    assert!(sol.converged);
+    assert_eq!(sol.v[30], -15.0);
+    let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&sol.policy));
+    assert_eq!(ev.expected_length, Some(15.0));
+    assert_eq!(ev.success, 1.0);
+}
+
+fn slippery() -> crate::model::Mdp {
+    let mut g = Grid::new(&["S...", ".#.H", "...G"]);
+    g.slip = 0.2;
+    g.step = -0.04;
+    g.goal = 1.0;
+    g.discount = 0.9;
+    g.build()
+}
+
+#[test]
+fn policy_iteration_agrees_with_value_iteration() {
+    for (mdp, discount) in [
+        (testkit::small(), 0.9),
+        (testkit::cliff(), 1.0),
+        (testkit::windy(), 1.0),
+        (slippery(), 0.9),
+        (slippery(), 1.0),
+    ] {
+        let vi = value_iteration(&mdp, discount, Sweeps::default());
+        let pi = policy_iteration(&mdp, discount, DEFAULT_MAX_IMPROVEMENTS);
+        assert!(
+            vi.converged && pi.converged,
+            "{discount} {} {} {} {}",
+            vi.converged,
+            pi.converged,
+            pi.iterations,
+            pi.residual
+        );
+        for s in 0..mdp.n_states {
+            assert!(
+                close(vi.v[s], pi.v[s], 1e-7),
+                "{s}: {} {}",
+                vi.v[s],
+                pi.v[s]
+            );
+        }
+        assert_eq!(vi.policy, pi.policy);
+        assert!(pi.residual < 1e-9, "{}", pi.residual);
+    }
+}
+
+#[test]
+fn exact_evaluation_of_the_optimum_is_v_star() {
+    for (mdp, discount) in [
+        (testkit::cliff(), 1.0),
+        (slippery(), 0.9),
+        (slippery(), 1.0),
+    ] {
+        let vi = value_iteration(&mdp, discount, Sweeps::default());
+        let ev = evaluate(&mdp, discount, Policy::Deterministic(&vi.policy));
+        assert!(ev.converged);
+        for s in 0..mdp.n_states {
+            let v = ev.values[s].expect("optimal policy is proper");
+            assert!(close(v, vi.v[s], 1e-8), "{s}: {v} {}", vi.v[s]);
+        }
+        let start = ev.expected_return.expect("proper");
+        assert!(close(start, vi.v[mdp.initial[0].0], 1e-8));
+    }
+}
+
+#[test]
+fn improper_policy_is_none_not_a_hang() {
+    let mdp = testkit::cliff();
+    // Always up: bumps the top edge forever at -1 a step.
+    let up: Vec<Option<usize>> = (0..mdp.n_states)
+        .map(|s| (!mdp.terminal[s]).then_some(0))
+        .collect();
+    let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&up));
+    assert_eq!(ev.expected_return, None);
+    assert_eq!(ev.expected_length, None);
+    assert_eq!(ev.success, 0.0);
+    assert!(ev.values[36].is_none());
+    // Discounted, the same policy has a finite value: -1 / (1 - 0.9).
+    let ev = evaluate(&mdp, 0.9, Policy::Deterministic(&up));
+    assert!(close(ev.expected_return.expect("discounted"), -10.0, 1e-9));
+}
+
+#[test]
+fn zero_reward_loop_has_value_zero_but_no_length() {
+    let mut g = Grid::new(&["S.G"]);
+    g.step = 0.0;
+    g.goal = 1.0;
+    let mdp = g.build();
+    let left: Vec<Option<usize>> = (0..3).map(|s| (s != 2).then_some(3)).collect();
+    let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&left));
+    assert_eq!(ev.expected_return, Some(0.0));
+    assert_eq!(ev.expected_length, None);
+    assert_eq!(ev.success, 0.0);
+}
+
+#[test]
+fn stochastic_policy_and_horizon() {
+    let mut g = Grid::new(&["SG"]);
+    g.episode_limit = Some(2);
+    let mdp = g.build();
+    let uniform = vec![0.25; mdp.n_states * mdp.n_actions];
+    let ev = evaluate(&mdp, 1.0, Policy::Stochastic(&uniform));
+    // Right reaches the goal with 1/4 per step: geometric, mean 4 steps.
+    assert!(close(ev.expected_length.expect("proper"), 4.0, 1e-12));
+    assert!(close(ev.expected_return.expect("proper"), -4.0, 1e-12));
+    assert_eq!(ev.success, 1.0);
+    let h = ev.within_limit.clone().expect("limit");
+    assert!(close(h.success, 1.0 - 0.75 * 0.75, 1e-15));
+    assert!(close(h.expected_length, 1.0 + 0.75, 1e-15));
+    assert!(close(ev.success_in_episode(), h.success, 0.0));
+}
+
+#[test]
+fn horizon_cuts_the_cliff_path() {
+    let mut g = Grid::new(&testkit::CLIFF);
+    g.episode_limit = Some(10);
+    let mdp = g.build();
+    let vi = value_iteration(&mdp, 1.0, Sweeps::default());
+    let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&vi.policy));
+    assert_eq!(ev.success, 1.0);
+    let h = ev.within_limit.expect("limit");
+    assert_eq!(h.success, 0.0);
+    assert_eq!(h.expected_length, 10.0);
+    assert_eq!(success_in_episode(&mdp, &vi.policy), 0.0);
+}
+
+#[test]
+fn greedy_ties_take_the_first_declared_action() {
+    assert_eq!(
+        greedy_action(&[1.0, 2.0, 2.0 - 1e-10, 0.0], 0b1111),
+        Some(1)
+    );
+    assert_eq!(
+        greedy_action(&[1.0, 2.0 - 1e-10, 2.0, 0.0], 0b1111),
+        Some(1)
+    );
+    assert_eq!(greedy_action(&[5.0, 2.0, 2.0, 3.0], 0b1110), Some(3));
+    assert_eq!(greedy_action(&[5.0, 2.0], 0), None);
+    assert_eq!(greedy_action(&[f64::NAN, 2.0], 0b11), Some(1));
+}
+
+#[test]
+fn diverging_values_stop_at_the_cap() {
+    // Discount 1 and a region with no way out: V falls by 1 a sweep, forever.
+    let mdp = Grid::new(&["S#G"]).build();
+    let sol = value_iteration(
+        &mdp,
+        1.0,
+        Sweeps {
+            tolerance: 1e-10,
+            max_sweeps: 500,
+        },
+    );
+    assert!(!sol.converged);
+    assert_eq!(sol.iterations, 500);
+    assert_eq!(sol.v[0], -500.0);
+    let pi = policy_iteration(&mdp, 1.0, 100);
+    assert!(!pi.converged);
+    assert!(pi.v.iter().all(|v| !v.is_nan()));
+}
+
+#[test]
+fn million_states_evaluate_without_recursion() {
+    let row = ".".repeat(1000);
+    let mut map: Vec<String> = vec![row.clone(); 1000];
+    map[0].replace_range(0..1, "S");
+    map[999].replace_range(999..1000, "G");
+    let refs: Vec<&str> = map.iter().map(String::as_str).collect();
+    let mdp = Grid::new(&refs).build();
+    // Right along each row to the last column, then down: a 1998-step path.
+    let policy: Vec<Option<usize>> = (0..mdp.n_states)
+        .map(|s| (!mdp.terminal[s]).then_some(if s % 1000 == 999 { 2 } else { 1 }))
+        .collect();
+    let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&policy));
+    assert_eq!(ev.expected_length, Some(1998.0));
+    assert_eq!(ev.expected_return, Some(-1998.0));
+}
