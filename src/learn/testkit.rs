@@ -156,6 +156,8 @@ impl Grid<'_> {
             offsets,
             outcomes,
             reward_dists: Vec::new(),
+            // Hand-built models have no geometry for greedy paths.
+            intended: vec![Mdp::NO_CELL; n * n_actions],
             discount: self.discount,
             episode_limit: self.episode_limit,
         }
