@@ -10,6 +10,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::diagnostic::Style;
+use crate::learn::Parallelism;
+use crate::plan::{self, Policy, Sweeps};
+use crate::render::text;
 use crate::{Limits, LoadError, Loaded};
 
 #[derive(Debug, Parser)]
@@ -53,6 +56,25 @@ pub enum Command {
     Show { file: PathBuf },
     /// Print the compiled model as JSON in Gymnasium's `P` layout.
     Export { file: PathBuf },
+    /// Solve the model exactly with value iteration.
+    Solve {
+        file: PathBuf,
+        /// Use this discount instead of the scenario's.
+        #[arg(long)]
+        discount: Option<f64>,
+        /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance.
+        #[arg(long)]
+        iterations: Option<u64>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Train every learner, report, and check the expectations (exit 1 if one fails).
+    Run {
+        file: PathBuf,
+        /// Run replicates one after the other on one thread (the result is the same).
+        #[arg(long)]
+        serial: bool,
+    },
 }
 
 /// Run the command line; the exit code to return.
@@ -75,6 +97,32 @@ pub fn main(cli: &Cli) -> ExitCode {
                 crate::render::export::export_json(&l.scenario, &l.mdp)
             );
             ExitCode::SUCCESS
+        }),
+        Command::Solve {
+            file,
+            discount,
+            iterations,
+            format,
+        } => with_loaded(&ctx, file, |l| {
+            solve(l, file, *discount, *iterations, *format)
+        }),
+        Command::Run { file, serial } => with_loaded(&ctx, file, |l| {
+            let parallelism = if *serial {
+                Parallelism::Serial
+            } else {
+                Parallelism::Auto
+            };
+            let name = file.display().to_string();
+            let report = crate::report::run(l, &name, parallelism);
+            print!(
+                "{}",
+                text::run_report(&l.scenario, &l.mdp, &l.warnings.source, &report)
+            );
+            if report.passed() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
         }),
     }
 }
@@ -148,4 +196,35 @@ fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> E
         Some(loaded) => f(&loaded),
         None => ExitCode::from(INVALID),
     }
+}
+
+fn solve(
+    l: &Loaded,
+    file: &Path,
+    discount: Option<f64>,
+    iterations: Option<u64>,
+    format: Format,
+) -> ExitCode {
+    let discount = discount.unwrap_or(l.mdp.discount);
+    if !(0.0..=1.0).contains(&discount) {
+        eprintln!("error: `--discount` must be between 0 and 1, not {discount}");
+        return ExitCode::from(INVALID);
+    }
+    let sweeps = iterations.map_or_else(Sweeps::default, Sweeps::exactly);
+    let solution = plan::value_iteration(&l.mdp, discount, sweeps);
+    let evaluation = plan::evaluate(&l.mdp, discount, Policy::Deterministic(&solution.policy));
+    match format {
+        Format::Text => print!(
+            "{}",
+            text::solve_report(
+                &l.scenario,
+                &l.mdp,
+                &file.display().to_string(),
+                &solution,
+                &evaluation
+            )
+        ),
+        Format::Json => println!("{}", crate::render::json::solve_json(&l.mdp, &solution)),
+    }
+    ExitCode::SUCCESS
 }

@@ -9,6 +9,8 @@ mod grid;
 mod learner;
 mod settings;
 
+pub use expect::glyph;
+
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
 use crate::scenario::{

@@ -4,4 +4,6 @@
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 
 pub mod export;
+pub mod json;
 pub mod show;
+pub mod text;
