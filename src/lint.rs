@@ -17,7 +17,10 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
             && (mdp.terminal[s]
                 || (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.terminated)))
     });
-    if !ends {
+    // A continuing task (discount below 1, episodes cut by a limit, as Sutton & Barto's
+    // A/B grid) never ends by design; without a limit, or undiscounted, it is a mistake.
+    let continuing = scenario.discount < 1.0 && scenario.episode_limit.is_some();
+    if !ends && !continuing {
         warnings.push(
             Diagnostic::warning(
                 "rlgrid::lint::no_terminal",
