@@ -29,15 +29,14 @@ fn load(path: &Path) -> (String, Result<Loaded, LoadError>) {
     let relative = path.strip_prefix(root).unwrap_or(path).to_path_buf();
     let name = relative.display().to_string().replace('\\', "/");
     // `load_path` and not `load_str`: one file of the corpus is not valid UTF-8.
-    let result = rlscript::load_path(&root.join(&relative), Limits::default()).map_err(|e| {
-        match e {
+    let result =
+        rlscript::load_path(&root.join(&relative), Limits::default()).map_err(|e| match e {
             LoadError::Invalid(mut d) => {
                 d.file_name.clone_from(&name);
                 LoadError::Invalid(d)
             }
             io @ LoadError::Io { .. } => io,
-        }
-    });
+        });
     (name, result)
 }
 
@@ -82,18 +81,31 @@ fn corpus() {
 /// Every outcome list is a distribution (sums to 1 within 1e-12, cumulative ends at 1)
 /// over cells inside the grid that are not walls; walls and terminals have none.
 fn check_outcomes(name: &str, mdp: &Mdp) {
-    assert_eq!(mdp.n_states, mdp.rows * mdp.cols, "{name}: one state per cell");
+    assert_eq!(
+        mdp.n_states,
+        mdp.rows * mdp.cols,
+        "{name}: one state per cell"
+    );
     for s in 0..mdp.n_states {
         for a in 0..mdp.n_actions {
             let outcomes = mdp.outcomes(s, a);
             if !mdp.is_allowed(s, a) {
-                assert!(outcomes.is_empty(), "{name}: {s}/{a} not allowed but has outcomes");
+                assert!(
+                    outcomes.is_empty(),
+                    "{name}: {s}/{a} not allowed but has outcomes"
+                );
                 continue;
             }
             assert!(!mdp.wall[s] && !mdp.terminal[s], "{name}: acting in {s}");
             let total: f64 = outcomes.iter().map(|o| o.prob).sum();
-            assert!((total - 1.0).abs() <= 1e-12, "{name}: {s}/{a} sums to {total}");
-            assert!(outcomes.last().is_some_and(|o| o.cum == 1.0), "{name}: {s}/{a} cum");
+            assert!(
+                (total - 1.0).abs() <= 1e-12,
+                "{name}: {s}/{a} sums to {total}"
+            );
+            assert!(
+                outcomes.last().is_some_and(|o| o.cum == 1.0),
+                "{name}: {s}/{a} cum"
+            );
             for o in outcomes {
                 let next = o.next as usize;
                 assert!(next < mdp.n_states, "{name}: {s}/{a} leaves the grid");
@@ -103,7 +115,10 @@ fn check_outcomes(name: &str, mdp: &Mdp) {
         }
     }
     let start: f64 = mdp.initial.iter().map(|&(_, p)| p).sum();
-    assert!((start - 1.0).abs() <= 1e-12, "{name}: start sums to {start}");
+    assert!(
+        (start - 1.0).abs() <= 1e-12,
+        "{name}: start sums to {start}"
+    );
 }
 
 #[test]
@@ -157,7 +172,11 @@ fn a_million_cells_load() {
 fn num(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".to_owned() } else { s.to_owned() }
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
 }
 
 fn reward(r: &Reward) -> String {
@@ -187,7 +206,11 @@ fn kind(k: &TileKind) -> String {
             format!("teleport to ({}, {}) paying {}", to.row, to.col, reward(r))
         }
         TileKind::Exit { reward: r, success } => {
-            format!("exit paying {}{}", reward(r), if *success { " (success)" } else { "" })
+            format!(
+                "exit paying {}{}",
+                reward(r),
+                if *success { " (success)" } else { "" }
+            )
         }
     }
 }
@@ -196,21 +219,33 @@ fn schedule(s: &Schedule) -> String {
     match s {
         Schedule::Constant(v) => num(*v),
         Schedule::Linear { from, to, episodes } => {
-            format!("linear {} to {} over {episodes} episodes", num(*from), num(*to))
+            format!(
+                "linear {} to {} over {episodes} episodes",
+                num(*from),
+                num(*to)
+            )
         }
         Schedule::Exponential { from, rate, floor } => format!(
             "exponential {} decay {} floor {}",
             num(*from),
             num(*rate),
-            if *floor > 0.0 && *floor < 1e-300 { "min-positive".to_owned() } else { num(*floor) }
+            if *floor > 0.0 && *floor < 1e-300 {
+                "min-positive".to_owned()
+            } else {
+                num(*floor)
+            }
         ),
     }
 }
 
 fn algorithm(a: &Algorithm) -> String {
     match a {
-        Algorithm::MonteCarlo { visit: Visit::First } => "monte-carlo first-visit".into(),
-        Algorithm::MonteCarlo { visit: Visit::Every } => "monte-carlo every-visit".into(),
+        Algorithm::MonteCarlo {
+            visit: Visit::First,
+        } => "monte-carlo first-visit".into(),
+        Algorithm::MonteCarlo {
+            visit: Visit::Every,
+        } => "monte-carlo every-visit".into(),
         Algorithm::Reinforce { baseline: true } => "reinforce with baseline".into(),
         other => other.name().into(),
     }
@@ -293,7 +328,10 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
             StepSize::Schedule(s) => schedule(s),
         };
         let _ = writeln!(w, "  step size: {step}");
-        if matches!(l.algorithm, Algorithm::Reinforce { .. } | Algorithm::ActorCritic) {
+        if matches!(
+            l.algorithm,
+            Algorithm::Reinforce { .. } | Algorithm::ActorCritic
+        ) {
             let _ = writeln!(w, "  policy step size: {}", schedule(&l.policy_step_size));
         }
         if let Some(g) = l.discount {
@@ -307,11 +345,20 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         let stop = match &l.stop {
             StopRule::Episodes => "after the episodes".to_owned(),
             StopRule::Steps(n) => format!("after {n} steps"),
-            StopRule::Converged { tolerance, episodes } => {
-                format!("converged within {} for {episodes} episodes", num(*tolerance))
+            StopRule::Converged {
+                tolerance,
+                episodes,
+            } => {
+                format!(
+                    "converged within {} for {episodes} episodes",
+                    num(*tolerance)
+                )
             }
             StopRule::GoodEnough { level, every } => {
-                format!("success probability {} (checked every {every} episodes)", num(*level))
+                format!(
+                    "success probability {} (checked every {every} episodes)",
+                    num(*level)
+                )
             }
         };
         let _ = writeln!(
@@ -322,7 +369,11 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
     }
     let _ = writeln!(w, "expectations: {}", sc.expectations.len());
     for e in &sc.expectations {
-        let _ = writeln!(w, "  {}", e.text.lines().next().unwrap_or_default().trim_end());
+        let _ = writeln!(
+            w,
+            "  {}",
+            e.text.lines().next().unwrap_or_default().trim_end()
+        );
     }
     let _ = writeln!(
         w,

@@ -89,7 +89,10 @@ fn assert_initial(what: &str, mdp: &Mdp, want: &[(usize, f64)]) {
 fn assert_no_actions(what: &str, mdp: &Mdp, s: usize) {
     assert_eq!(mdp.allowed[s], 0, "{what}: state {s} allows actions");
     for a in 0..mdp.n_actions {
-        assert!(mdp.outcomes(s, a).is_empty(), "{what}: state {s} has outcomes");
+        assert!(
+            mdp.outcomes(s, a).is_empty(),
+            "{what}: state {s} has outcomes"
+        );
     }
 }
 
@@ -120,7 +123,11 @@ fn gymnasium_frozen_lake(desc: &[&str], row: usize, col: usize, a: usize) -> Mer
         let (nr, nc) = inc(row, col, b);
         let new_letter = letter(nr, nc);
         let reward = if new_letter == b'G' { 1.0 } else { 0.0 };
-        (nr * ncol + nc, reward, new_letter == b'G' || new_letter == b'H')
+        (
+            nr * ncol + nc,
+            reward,
+            new_letter == b'G' || new_letter == b'H',
+        )
     };
     let success_rate = 1.0 / 3.0;
     merge([(a + 3) % 4, a, (a + 1) % 4].into_iter().map(|b| {
@@ -138,14 +145,22 @@ fn check_frozen_lake(file: &str, desc: &[&str], limit: u64) {
     let Loaded { mdp, .. } = load(file);
     let (nrow, ncol) = (desc.len(), desc[0].len());
     assert_eq!((mdp.rows, mdp.cols), (nrow, ncol), "{file}: shape");
-    assert_eq!(action_names(&mdp), ["left", "down", "right", "up"], "{file}");
+    assert_eq!(
+        action_names(&mdp),
+        ["left", "down", "right", "up"],
+        "{file}"
+    );
     assert_eq!(mdp.episode_limit, Some(limit), "{file}: time limit");
     let starts: Vec<usize> = (0..nrow * ncol)
         .filter(|&s| desc[s / ncol].as_bytes()[s % ncol] == b'S')
         .collect();
     #[allow(clippy::cast_precision_loss)]
     let p = 1.0 / starts.len() as f64;
-    assert_initial(file, &mdp, &starts.iter().map(|&s| (s, p)).collect::<Vec<_>>());
+    assert_initial(
+        file,
+        &mdp,
+        &starts.iter().map(|&s| (s, p)).collect::<Vec<_>>(),
+    );
     for s in 0..nrow * ncol {
         let (row, col) = (s / ncol, s % ncol);
         assert!(!mdp.wall[s], "{file}: FrozenLake has no walls");
@@ -247,7 +262,13 @@ fn check_windy(file: &str, moves: &[(&str, (i64, i64))], stochastic: bool) {
             continue;
         }
         for (a, (_, delta)) in moves.iter().enumerate() {
-            assert_same(file, &mdp, s, a, &windy_reference(s / 10, s % 10, *delta, stochastic));
+            assert_same(
+                file,
+                &mdp,
+                s,
+                a,
+                &windy_reference(s / 10, s % 10, *delta, stochastic),
+            );
         }
     }
 }
@@ -297,11 +318,7 @@ enum Cs {
 
 const BOOK: [[Cs; 4]; 3] = {
     use Cs::{Empty as E, Exit as X, Start as S, Wall as W};
-    [
-        [E, E, E, X(1.0)],
-        [E, W, E, X(-1.0)],
-        [S, E, E, E],
-    ]
+    [[E, E, E, X(1.0)], [E, W, E, X(-1.0)], [S, E, E, E]]
 };
 
 const BRIDGE: [[Cs; 7]; 3] = {
@@ -313,6 +330,9 @@ const BRIDGE: [[Cs; 7]; 3] = {
     ]
 };
 
+/// `(next, prob, reward)`; `None` as next is CS188's TERMINAL_STATE.
+type Cs188Successor = (Option<(usize, usize)>, f64, f64);
+
 /// CS188 in its own coordinates: `grid[x][y]`, x from the left, y from the bottom.
 /// `None` as next state is CS188's TERMINAL_STATE (rlscript: stay, terminated).
 fn cs188_successors(
@@ -322,7 +342,7 @@ fn cs188_successors(
     x: usize,
     y: usize,
     action: &str,
-) -> Vec<(Option<(usize, usize)>, f64, f64)> {
+) -> Vec<Cs188Successor> {
     let (height, width) = (layout.len(), layout[0].len());
     let cell = |x: usize, y: usize| layout[height - 1 - y][x];
     if let Cs::Exit(reward) = cell(x, y) {
@@ -392,7 +412,11 @@ fn check_cs188(file: &str, layout: &[&[Cs]]) {
                 assert_no_actions(file, &mdp, s);
             }
             Cs::Exit(_) => {
-                assert_eq!(mdp.allowed[s], 1 << 4, "{file}: only `exit` on an exit cell");
+                assert_eq!(
+                    mdp.allowed[s],
+                    1 << 4,
+                    "{file}: only `exit` on an exit cell"
+                );
                 let want = merge(
                     cs188_successors(layout, 0.2, 0.0, x, y, "exit")
                         .into_iter()
@@ -444,7 +468,10 @@ fn aima_4x3_is_the_books_world() {
     let names: Vec<&str> = mdp.actions.iter().map(|a| a.name()).collect();
     assert_eq!(names, ["up", "right", "down", "left"]);
     let go = |s: usize, (dr, dc): (i64, i64)| {
-        let (r, c) = (i64::try_from(s / 4).unwrap() + dr, i64::try_from(s % 4).unwrap() + dc);
+        let (r, c) = (
+            i64::try_from(s / 4).unwrap() + dr,
+            i64::try_from(s % 4).unwrap() + dc,
+        );
         if !(0..3).contains(&r) || !(0..4).contains(&c) {
             return s;
         }
@@ -468,7 +495,12 @@ fn aima_4x3_is_the_books_world() {
                 |(d, p)| {
                     let t = go(s, d);
                     let terminal = terminals.iter().find(|x| x.0 == t);
-                    (p, t, -0.04 + terminal.map_or(0.0, |x| x.1), terminal.is_some())
+                    (
+                        p,
+                        t,
+                        -0.04 + terminal.map_or(0.0, |x| x.1),
+                        terminal.is_some(),
+                    )
                 },
             ));
             assert_same("aima", &mdp, s, a, &want);
@@ -487,11 +519,7 @@ fn ab_grid_is_example_3_5() {
     // A continuing task: the only warning is that episodes never end.
     let codes: Vec<&str> = warnings.items.iter().map(|d| d.code).collect();
     assert_eq!(codes, ["rlgrid::lint::no_terminal"]);
-    assert_initial(
-        "ab",
-        &mdp,
-        &(0..25).map(|s| (s, 0.04)).collect::<Vec<_>>(),
-    );
+    assert_initial("ab", &mdp, &(0..25).map(|s| (s, 0.04)).collect::<Vec<_>>());
     assert_eq!(
         mdp.actions,
         [Action::Up, Action::Right, Action::Down, Action::Left]
@@ -500,7 +528,10 @@ fn ab_grid_is_example_3_5() {
     for s in 0..25 {
         assert!(!mdp.terminal[s] && !mdp.wall[s]);
         for (a, &(dr, dc)) in deltas.iter().enumerate() {
-            let (r, c) = (i64::try_from(s / 5).unwrap() + dr, i64::try_from(s % 5).unwrap() + dc);
+            let (r, c) = (
+                i64::try_from(s / 5).unwrap() + dr,
+                i64::try_from(s % 5).unwrap() + dc,
+            );
             let want = match s {
                 1 => (1.0, 21, 10.0, false),
                 3 => (1.0, 13, 5.0, false),
