@@ -542,3 +542,104 @@ fn ab_grid_is_example_3_5() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// The books' published values, by value iteration on the loaded model.
+
+/// `sweeps` synchronous Bellman optimality sweeps from V = 0 (CS188's V_k), or until the
+/// change is below 1e-12.
+fn values(mdp: &Mdp, sweeps: usize) -> Vec<f64> {
+    let mut v = vec![0.0; mdp.n_states];
+    for _ in 0..sweeps {
+        let next: Vec<f64> = (0..mdp.n_states)
+            .map(|s| {
+                mdp.allowed_actions(s)
+                    .map(|a| {
+                        mdp.outcomes(s, a)
+                            .iter()
+                            .map(|o| {
+                                let future = if o.terminated {
+                                    0.0
+                                } else {
+                                    v[o.next as usize]
+                                };
+                                o.prob * (o.reward + mdp.discount * future)
+                            })
+                            .sum::<f64>()
+                    })
+                    .fold(None, |m: Option<f64>, q| Some(m.map_or(q, |m| m.max(q))))
+                    .unwrap_or(0.0)
+            })
+            .collect();
+        let delta = next
+            .iter()
+            .zip(&v)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        v = next;
+        if delta < 1e-12 {
+            break;
+        }
+    }
+    v
+}
+
+fn assert_values(file: &str, sweeps: usize, want: &[((usize, usize), f64, f64)]) {
+    let Loaded { mdp, .. } = load(file);
+    let v = values(&mdp, sweeps);
+    for &((row, col), value, tol) in want {
+        let got = v[row * mdp.cols + col];
+        assert!(
+            (got - value).abs() <= tol,
+            "{file}: V({row}, {col}) = {got}, the reference says {value}"
+        );
+    }
+}
+
+#[test]
+fn the_books_values() {
+    // AIMA 3rd ed. Figure 17.3.
+    let aima = [
+        ((0, 0), 0.812),
+        ((0, 1), 0.868),
+        ((0, 2), 0.918),
+        ((1, 0), 0.762),
+        ((1, 2), 0.660),
+        ((2, 0), 0.705),
+        ((2, 1), 0.655),
+        ((2, 2), 0.611),
+        ((2, 3), 0.388),
+    ];
+    let aima: Vec<_> = aima.iter().map(|&(c, v)| (c, v, 0.0005)).collect();
+    assert_values("aima_4x3.rlgrid", 100_000, &aima);
+    // Sutton & Barto Figure 3.5 (one decimal).
+    let ab = [
+        ((0, 1), 24.4),
+        ((0, 3), 19.4),
+        ((0, 0), 22.0),
+        ((4, 4), 11.7),
+    ];
+    let ab: Vec<_> = ab.iter().map(|&(c, v)| (c, v, 0.05)).collect();
+    assert_values("sutton_barto_ab_grid.rlgrid", 100_000, &ab);
+    // CS188 `gridworld.py -a value -i 100` on BookGrid (two decimals).
+    let book = [
+        ((0, 0), 0.64),
+        ((0, 2), 0.85),
+        ((2, 0), 0.49),
+        ((2, 3), 0.28),
+    ];
+    let book: Vec<_> = book.iter().map(|&(c, v)| (c, v, 0.005)).collect();
+    assert_values("book_grid.rlgrid", 100, &book);
+    // Shortest episodes: cliff 13 steps, windy 15, king's moves 7.
+    assert_values("cliff_walking.rlgrid", 1000, &[((3, 0), -13.0, 1e-9)]);
+    assert_values("windy_gridworld.rlgrid", 1000, &[((3, 0), -15.0, 1e-9)]);
+    assert_values("windy_kings_moves.rlgrid", 1000, &[((3, 0), -7.0, 1e-9)]);
+    // Exercise 6.10 by an independent value iteration (Python, from the rules above).
+    assert_values(
+        "windy_stochastic.rlgrid",
+        100_000,
+        &[((3, 0), -10.964_609, 1e-5)],
+    );
+    // BridgeGrid with noise: west pays 0.8 * 0.9 * 1 + 0.2 * 0.9 * -100.
+    assert_values("bridge_grid.rlgrid", 100, &[((1, 1), -17.28, 1e-9)]);
+}
