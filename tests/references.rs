@@ -516,9 +516,9 @@ fn ab_grid_is_example_3_5() {
     let Loaded { mdp, warnings, .. } = load("sutton_barto_ab_grid.rlgrid");
     assert_eq!((mdp.rows, mdp.cols), (5, 5));
     assert!((mdp.discount - 0.9).abs() <= TOL);
-    // A continuing task: the only warning is that episodes never end.
+    // A continuing task (discount below 1, an episode limit): no warning that episodes never end.
     let codes: Vec<&str> = warnings.items.iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["rlgrid::lint::no_terminal"]);
+    assert!(codes.is_empty(), "{codes:?}");
     assert_initial("ab", &mdp, &(0..25).map(|s| (s, 0.04)).collect::<Vec<_>>());
     assert_eq!(
         mdp.actions,

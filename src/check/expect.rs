@@ -80,11 +80,11 @@ fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Optio
     let claim = claim(cx, ctx, subject, &stmt.claim)?;
     Some(Expectation {
         span: stmt.span,
-        text: ctx
-            .source
-            .get(stmt.span.start..stmt.span.end)
-            .unwrap_or_default()
-            .to_owned(),
+        text: statement_text(
+            ctx.source
+                .get(stmt.span.start..stmt.span.end)
+                .unwrap_or_default(),
+        ),
         subject,
         in_runs,
         claim,
@@ -516,4 +516,21 @@ fn quantity(
         }
         QuantityKind::GapToOptimum => Quantity::GapToOptimum,
     })
+}
+
+/// The statement as written, without a trailing comment (pest's span can take one in).
+/// Multi-line statements (policy art, where `#` is a wall) are kept as they are.
+fn statement_text(text: &str) -> String {
+    if text.contains('{') {
+        return text.to_owned();
+    }
+    let mut quoted = false;
+    for (i, c) in text.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '#' if !quoted => return text[..i].trim_end().to_owned(),
+            _ => {}
+        }
+    }
+    text.trim_end().to_owned()
 }

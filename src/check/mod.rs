@@ -331,7 +331,7 @@ impl Grid {
                 )
                 .with_label("outside the grid")
                 .with_help(format!(
-                    "cells are (row, col) counted from 0 at the top left; this grid has rows 0..{} and columns 0..{}.",
+                    "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
                     self.rows.saturating_sub(1),
                     self.cols.saturating_sub(1)
                 )),
@@ -469,6 +469,21 @@ impl Checker {
     fn check_teleports(&mut self, grid: &Grid, tiles: &[(Tile, Option<Span>)]) {
         for (tile, span) in tiles {
             if let TileKind::Teleport { to, .. } = &tile.kind {
+                if to.row >= grid.rows || to.col >= grid.cols {
+                    self.error(
+                        Diagnostic::error(
+                            "rlgrid::check::cell_outside",
+                            format!("teleport `{}` leads to ({}, {}), outside the grid", tile.symbol, to.row, to.col),
+                            span.unwrap_or_default(),
+                        )
+                        .with_help(format!(
+                            "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
+                            grid.rows - 1,
+                            grid.cols - 1
+                        )),
+                    );
+                    continue;
+                }
                 let target = grid.tile(*to);
                 if matches!(
                     target.kind,
