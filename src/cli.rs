@@ -53,6 +53,15 @@ pub enum Command {
     Show { file: PathBuf },
     /// Print the compiled model as JSON in Gymnasium's `P` layout.
     Export { file: PathBuf },
+    /// Run scenario files (directories are searched for `*.rlgrid`) and check their
+    /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
+    Test {
+        /// Files or directories; the current directory when none is given.
+        paths: Vec<PathBuf>,
+        /// Rewrite failing `policy snapshot { }` bodies with the learned policy (refused when `CI` is set).
+        #[arg(long)]
+        update: bool,
+    },
 }
 
 /// Run the command line; the exit code to return.
@@ -76,6 +85,7 @@ pub fn main(cli: &Cli) -> ExitCode {
             );
             ExitCode::SUCCESS
         }),
+        Command::Test { paths, update } => crate::testing::run(&ctx, paths, *update),
     }
 }
 

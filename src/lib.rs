@@ -19,6 +19,8 @@ pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod syntax;
+pub mod testing;
+pub mod update;
 
 use std::path::Path;
 

@@ -1,0 +1,554 @@
+//! `rlscript test`: run scenario files and report their `expect` statements.
+//!
+//! Takes paths (files, or directories searched recursively for `*.rlgrid`), gives one
+//! `PASS`/`FAIL file:line: statement` line per expectation on stdout, a diagnostic for each
+//! failure on stderr, a closing `N passed, N failed` line, and an exit code: 2 when any file
+//! could not be loaded, else 1 when any expectation failed, else 0. With `--update`, failing
+//! `policy snapshot` bodies are rewritten first ([`crate::update`]), unless `CI` is set.
+//!
+//! This module renders for the command, so it formats numbers (4 decimals).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use crate::Loaded;
+use crate::ast::Span;
+use crate::cli::Ctx;
+use crate::diagnostic::{self, Diagnostic};
+use crate::expect::{ExpectationResult, GreedyPath, Observed};
+use crate::learn::Parallelism;
+use crate::report::{self, RunReport};
+use crate::scenario::{ArtCell, Claim, Expectation, PathCheck, Quantity, Window};
+use crate::update::{self, art_rows, cell_token, glyph};
+
+/// Counts over every file.
+#[derive(Debug, Default)]
+struct Tally {
+    passed: usize,
+    failed: usize,
+    invalid: usize,
+}
+
+/// Whether `CI` is set to something: `--update` is refused then.
+fn in_ci() -> bool {
+    std::env::var_os("CI").is_some_and(|v| !v.is_empty())
+}
+
+/// Run the `test` subcommand.
+pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool) -> ExitCode {
+    let update = if update && in_ci() {
+        eprintln!(
+            "warning: `--update` is ignored because `CI` is set: snapshots are never blessed in CI; \
+             run `rlscript test --update` locally and commit the result."
+        );
+        false
+    } else {
+        update
+    };
+    let default = [PathBuf::from(".")];
+    let paths = if paths.is_empty() {
+        &default[..]
+    } else {
+        paths
+    };
+    let mut tally = Tally::default();
+    let mut files = Vec::new();
+    for path in paths {
+        match collect(path) {
+            Ok(found) if found.is_empty() => {
+                eprintln!("error: no `.rlgrid` file under `{}`", path.display());
+                tally.invalid += 1;
+            }
+            Ok(found) => files.extend(found),
+            Err(e) => {
+                eprintln!("error: cannot read `{}`: {e}", path.display());
+                tally.invalid += 1;
+            }
+        }
+    }
+    for file in &files {
+        test_file(ctx, file, update, &mut tally);
+    }
+    println!(
+        "{} passed, {} failed",
+        tally.passed,
+        tally.failed + tally.invalid
+    );
+    let _ = std::io::stdout().flush();
+    if tally.invalid > 0 {
+        ExitCode::from(crate::cli::INVALID)
+    } else if tally.failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// The scenario files named by `path`: itself, or every `*.rlgrid` below it, sorted.
+fn collect(path: &Path) -> std::io::Result<Vec<PathBuf>> {
+    if !std::fs::metadata(path)?.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let mut out = Vec::new();
+    let mut stack = vec![path.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir)? {
+            let entry = entry?;
+            let p = entry.path();
+            if entry.file_type()?.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|e| e == "rlgrid") {
+                // `./a.rlgrid` reads better as `a.rlgrid`; the path stays relative.
+                out.push(p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p));
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+fn test_file(ctx: &Ctx, path: &Path, update: bool, tally: &mut Tally) {
+    let file = path.display().to_string();
+    let Some(loaded) = ctx.load(path) else {
+        println!("FAIL {file}: the file cannot be loaded");
+        tally.invalid += 1;
+        return;
+    };
+    let source = loaded.warnings.source.clone();
+    let report = report::run(&loaded, &file, Parallelism::Auto);
+    let mut results = report.expectations.clone();
+    if update {
+        bless(path, &file, &source, &loaded, &report, &mut results);
+    }
+    let mut stderr = String::new();
+    for r in &results {
+        let Some(e) = loaded.scenario.expectations.get(r.index) else {
+            continue;
+        };
+        let line = line_of(&source, e.span.start);
+        let verdict = if r.passed { "PASS" } else { "FAIL" };
+        println!("{verdict} {file}:{line}: {}", statement(&source, e));
+        if r.passed {
+            tally.passed += 1;
+        } else {
+            tally.failed += 1;
+            let (d, extra) = failure(&loaded, &report, e, r);
+            stderr.push_str(&diagnostic::render(&[d], &file, &source, ctx.style()));
+            stderr.push_str(&extra);
+        }
+    }
+    let _ = std::io::stdout().flush();
+    eprint!("{stderr}");
+}
+
+/// Rewrite failing snapshots in the file; those written count as passed.
+fn bless(
+    path: &Path,
+    file: &str,
+    source: &str,
+    loaded: &Loaded,
+    report: &RunReport,
+    results: &mut [ExpectationResult],
+) {
+    let rewrites = update::plan(source, loaded, report, results);
+    if rewrites.is_empty() {
+        return;
+    }
+    let new = update::apply(source, &rewrites);
+    // Never write a file that would not load: the art must read back as it was meant.
+    if let Err(e) = crate::load_str(&new, file, crate::Limits::default()) {
+        eprintln!(
+            "error: not updating `{file}`: the rewritten file would not load:\n{e}\nthis is a bug in `rlscript test --update`."
+        );
+        return;
+    }
+    if let Err(e) = update::write_atomically(path, new.as_bytes()) {
+        eprintln!("error: cannot update `{file}`: {e}");
+        return;
+    }
+    for rw in &rewrites {
+        if let Some(e) = loaded.scenario.expectations.get(rw.index) {
+            println!(
+                "updated {file}:{}: {}",
+                line_of(source, e.span.start),
+                header(source, e)
+            );
+        }
+        if let Some(r) = results.iter_mut().find(|r| r.index == rw.index) {
+            r.passed = true;
+        }
+    }
+}
+
+/// The 1-based line of byte `at`.
+fn line_of(source: &str, at: usize) -> usize {
+    source[..at.min(source.len())].matches('\n').count() + 1
+}
+
+/// The statement on one line: a policy body is shown as `{ … }`.
+fn statement(source: &str, e: &Expectation) -> String {
+    let text = source.get(e.span.start..e.span.end).unwrap_or(&e.text);
+    let one_line = match &e.claim {
+        Claim::Policy { body_span, .. }
+            if body_span.start >= e.span.start && body_span.end <= e.span.end =>
+        {
+            let before = &source[e.span.start..body_span.start];
+            let after = &source[body_span.end..e.span.end];
+            format!("{}{{ … }}{}", before, after)
+        }
+        _ => text.to_owned(),
+    };
+    one_line.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The statement up to its policy body: `expect q policy snapshot`.
+fn header(source: &str, e: &Expectation) -> String {
+    match &e.claim {
+        Claim::Policy { body_span, .. } if body_span.start >= e.span.start => source
+            .get(e.span.start..body_span.start)
+            .unwrap_or_default()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" "),
+        _ => statement(source, e),
+    }
+}
+
+fn num(x: f64) -> String {
+    format!("{x:.4}")
+}
+
+/// The diagnostic of a failed expectation and text to print after it (policy grids).
+fn failure(
+    loaded: &Loaded,
+    report: &RunReport,
+    e: &Expectation,
+    r: &ExpectationResult,
+) -> (Diagnostic, String) {
+    let base = Diagnostic::error(
+        "rlgrid::expect::failed",
+        "this expectation does not hold",
+        Span::new(e.span.start, e.span.end),
+    );
+    let (label, help, extra) = match (&r.observed, &e.claim) {
+        (
+            Observed::Runs {
+                holding,
+                runs,
+                required,
+            },
+            _,
+        ) => (
+            format!("held in {holding} of {runs} runs"),
+            format!(
+                "expected it to hold in at least {}% of runs, it held in {}%.",
+                num(required * 100.0),
+                num(share(*holding, *runs) * 100.0)
+            ),
+            String::new(),
+        ),
+        (Observed::Policy { actions, differing }, claim) => {
+            policy_failure(loaded, report, claim, actions, differing)
+        }
+        (Observed::Path(path), Claim::Path(check)) => path_failure(loaded, path, check),
+        (Observed::Action(got), Claim::ActionAt { cell, action }) => {
+            let got = got.map_or_else(|| String::from("no action"), |a| format!("`{}`", a.name()));
+            (
+                format!("the greedy action is {got}"),
+                format!(
+                    "expected `{}` at ({}, {}), the greedy action there is {got}.",
+                    action.name(),
+                    cell.row,
+                    cell.col
+                ),
+                String::new(),
+            )
+        }
+        (
+            observed,
+            Claim::Number {
+                quantity,
+                cmp,
+                value,
+                tolerance,
+            },
+        ) => {
+            let within = if *tolerance > crate::expect::TIE_TOLERANCE {
+                format!(" within {}", num(*tolerance))
+            } else {
+                String::new()
+            };
+            let expected = format!(
+                "{} {} {}{within}",
+                quantity_name(quantity),
+                cmp.symbol(),
+                num(*value)
+            );
+            match observed {
+                Observed::Number(x) => (
+                    format!("actual {}", num(*x)),
+                    format!(
+                        "expected {expected}, actual {} (difference {}).",
+                        num(*x),
+                        num(x - value)
+                    ),
+                    String::new(),
+                ),
+                other => undefined(&expected, other),
+            }
+        }
+        (
+            observed,
+            Claim::Versus {
+                quantity,
+                cmp,
+                other,
+                other_quantity,
+            },
+        ) => {
+            let other_name = match other {
+                crate::scenario::Subject::Optimal => "optimal",
+                crate::scenario::Subject::Learner(i) => loaded.scenario.learners[*i].name.as_str(),
+            };
+            let expected = format!(
+                "{} {} {other_name} {}",
+                quantity_name(quantity),
+                cmp.symbol(),
+                quantity_name(other_quantity)
+            );
+            match (observed, &r.other) {
+                (Observed::Number(x), Some(Observed::Number(y))) => (
+                    format!("actual {} vs {}", num(*x), num(*y)),
+                    format!(
+                        "expected {expected}: this side is {}, `{other_name}` is {}.",
+                        num(*x),
+                        num(*y)
+                    ),
+                    String::new(),
+                ),
+                (Observed::Number(_), Some(o)) => undefined(&expected, o),
+                (o, _) => undefined(&expected, o),
+            }
+        }
+        (other, _) => (
+            String::from("does not hold"),
+            format!("observed {}.", describe(other)),
+            String::new(),
+        ),
+    };
+    (base.with_label(label).with_help(help), extra)
+}
+
+#[allow(clippy::cast_precision_loss)]
+fn share(part: usize, whole: usize) -> f64 {
+    if whole == 0 {
+        0.0
+    } else {
+        part as f64 / whole as f64
+    }
+}
+
+fn undefined(expected: &str, observed: &Observed) -> (String, String, String) {
+    (
+        String::from("undefined"),
+        format!("expected {expected}, but {}.", describe(observed)),
+        String::new(),
+    )
+}
+
+fn describe(observed: &Observed) -> String {
+    match observed {
+        Observed::Number(x) => num(*x),
+        Observed::Undefined(why) => (*why).to_owned(),
+        Observed::Path(p) => format!("the path `{}`", moves(p)),
+        Observed::Action(a) => {
+            a.map_or_else(|| String::from("no action"), |a| format!("`{}`", a.name()))
+        }
+        Observed::Policy { differing, .. } => format!("{} differing cells", differing.len()),
+        Observed::Runs { holding, runs, .. } => format!("{holding} of {runs} runs"),
+    }
+}
+
+fn window_name(w: Window) -> String {
+    match w {
+        Window::Last(n) => format!("last {n} episodes"),
+        Window::First(n) => format!("first {n} episodes"),
+        Window::Range { first, last } => format!("episodes {first}..{last}"),
+    }
+}
+
+fn quantity_name(q: &Quantity) -> String {
+    match q {
+        Quantity::MeanReturn(w) => format!("mean return over {}", window_name(*w)),
+        Quantity::MeanLength(w) => format!("mean length over {}", window_name(*w)),
+        Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
+        Quantity::SuccessProbability => String::from("success probability"),
+        Quantity::ExpectedReturn => String::from("expected return"),
+        Quantity::Value(c) => format!("value at ({}, {})", c.row, c.col),
+        Quantity::EpisodesToConverge => String::from("episodes to converge"),
+        Quantity::GapToOptimum => String::from("gap to optimum"),
+    }
+}
+
+fn moves(path: &GreedyPath) -> String {
+    path.moves.iter().map(|a| glyph(*a)).collect()
+}
+
+fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (String, String, String) {
+    let n = path.moves.len();
+    let ending = if path.looped {
+        String::from("it loops and never ends")
+    } else if path.reached_goal {
+        String::from("it reaches a goal")
+    } else {
+        let end = path.cells.last().copied().unwrap_or(0);
+        let c = loaded.scenario.cell_of(end);
+        format!("it ends at ({}, {}) without reaching a goal", c.row, c.col)
+    };
+    let label = format!("the greedy path is `{}` ({n} moves)", moves(path));
+    let help = match check {
+        PathCheck::ReachesGoal => format!("expected the greedy path to reach a goal; {ending}."),
+        PathCheck::Length(cmp, k) => {
+            format!(
+                "expected a path length {} {k}, the path has {n} moves; {ending}.",
+                cmp.symbol()
+            )
+        }
+        PathCheck::Avoids { tiles, name } => {
+            let at = path
+                .cells
+                .iter()
+                .find(|&&s| tiles.contains(&loaded.scenario.cells[s]))
+                .map(|&s| loaded.scenario.cell_of(s));
+            match at {
+                Some(c) => format!(
+                    "expected the path to avoid `{name}`, it enters ({}, {}).",
+                    c.row, c.col
+                ),
+                None => format!("expected the path to avoid `{name}`; {ending}."),
+            }
+        }
+        PathCheck::Moves(expected) => format!(
+            "expected the path `{}` ({} moves), the greedy path is `{}` ({n} moves); {ending}.",
+            expected.iter().map(|a| glyph(*a)).collect::<String>(),
+            expected.len(),
+            moves(path)
+        ),
+    };
+    (label, help, String::new())
+}
+
+fn policy_failure(
+    loaded: &Loaded,
+    report: &RunReport,
+    claim: &Claim,
+    actions: &[Option<crate::scenario::Action>],
+    differing: &[usize],
+) -> (String, String, String) {
+    let scenario = &loaded.scenario;
+    let learned = art_rows(scenario, actions);
+    let (expected, what): (Option<Vec<Vec<String>>>, &str) = match claim {
+        Claim::Policy { art: Some(art), .. } => (
+            Some(
+                (0..scenario.rows)
+                    .map(|r| {
+                        (0..scenario.cols)
+                            .map(|c| {
+                                let s = r * scenario.cols + c;
+                                match art.cells[s] {
+                                    ArtCell::Any => String::from("?"),
+                                    ArtCell::Action(a) => glyph(a).to_string(),
+                                    ArtCell::Tile => cell_token(scenario, s, None),
+                                }
+                            })
+                            .collect()
+                    })
+                    .collect(),
+            ),
+            "expected",
+        ),
+        Claim::Optimal => (
+            Some(art_rows(
+                scenario,
+                &update::greedy_actions(loaded, report, crate::scenario::Subject::Optimal),
+            )),
+            "optimal",
+        ),
+        _ => (None, ""),
+    };
+    let Some(expected) = expected else {
+        return (
+            String::from("the snapshot is empty"),
+            String::from(
+                "run `rlscript test --update` to fill the snapshot in with the learned policy, then review and commit it.",
+            ),
+            format!("  learned policy:\n{}\n", side_by_side(None, &learned, &[])),
+        );
+    };
+    let n = differing.len();
+    let cells = if n == 1 {
+        "cell differs"
+    } else {
+        "cells differ"
+    };
+    let help = match claim {
+        Claim::Policy { snapshot: true, .. } => format!(
+            "{what} | learned: cells marked `*` differ. If the new policy is right, run `rlscript test --update`."
+        ),
+        _ => format!("{what} | learned: cells marked `*` differ."),
+    };
+    (
+        format!("{n} {cells} from the {what} policy"),
+        help,
+        format!(
+            "  {what} | learned\n{}\n",
+            side_by_side(Some(&expected), &learned, differing)
+        ),
+    )
+}
+
+/// Two grids side by side, `expected | learned`, differing cells marked `*` on both sides.
+fn side_by_side(
+    expected: Option<&[Vec<String>]>,
+    learned: &[Vec<String>],
+    differing: &[usize],
+) -> String {
+    let width = learned
+        .iter()
+        .chain(expected.into_iter().flatten())
+        .flatten()
+        .map(|t| t.chars().count())
+        .max()
+        .unwrap_or(1);
+    let cols = learned.first().map_or(0, Vec::len);
+    let draw = |row: usize, cells: &[String]| -> String {
+        cells
+            .iter()
+            .enumerate()
+            .map(|(c, t)| {
+                let mark = if differing.contains(&(row * cols + c)) {
+                    '*'
+                } else {
+                    ' '
+                };
+                format!("{t:<width$}{mark}")
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    learned
+        .iter()
+        .enumerate()
+        .map(|(r, row)| {
+            let right = draw(r, row);
+            match expected.and_then(|e| e.get(r)) {
+                Some(left) => format!("  {} | {}", draw(r, left), right)
+                    .trim_end()
+                    .to_owned(),
+                None => format!("  {right}").trim_end().to_owned(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}

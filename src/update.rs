@@ -1,0 +1,269 @@
+//! `rlscript test --update`: rewriting `policy snapshot { ... }` bodies in place.
+//!
+//! Takes the source of a scenario file, its [`Loaded`] form and the [`RunReport`] of a run;
+//! gives a list of [`Rewrite`]s (byte ranges and their new text) and the new source with them
+//! applied. Every byte outside a rewritten body is kept as it was: comments, blank lines,
+//! the text on the opening `{` line, non-ASCII text and the line ending (the body is written
+//! with the line ending of its own opening line, so a CRLF file stays CRLF).
+//!
+//! The body is the learned greedy policy drawn as policy art in token mode (cells separated
+//! by single spaces), which `check::expect::policy_art` reads back: arrows for actions and
+//! the tile's own symbol where there is no choice (walls, goals, holes, exits, cliffs).
+
+use std::io::Write;
+use std::ops::Range;
+use std::path::Path;
+
+use crate::Loaded;
+use crate::expect::ExpectationResult;
+use crate::report::RunReport;
+use crate::scenario::{Action, Claim, Expectation, Scenario, Subject, TileKind};
+
+/// The new text of one snapshot body.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rewrite {
+    /// Index into `Scenario::expectations`.
+    pub index: usize,
+    /// The bytes replaced: from the end of the opening `{` line to the closing `}`.
+    pub range: Range<usize>,
+    pub text: String,
+}
+
+/// The glyph of an action in policy art, as the checker reads it back.
+///
+/// The same table as `check::expect::glyph`, which is private to the checker.
+#[must_use]
+pub fn glyph(action: Action) -> char {
+    match action {
+        Action::Up => '^',
+        Action::Right => '>',
+        Action::Down => 'v',
+        Action::Left => '<',
+        Action::UpRight => '↗',
+        Action::DownRight => '↘',
+        Action::DownLeft => '↙',
+        Action::UpLeft => '↖',
+        Action::Stay => 'o',
+        Action::Exit => 'x',
+    }
+}
+
+/// Cells where the agent has nothing to choose: drawn as their tile in policy art.
+#[must_use]
+pub fn no_choice(kind: &TileKind) -> bool {
+    matches!(
+        kind,
+        TileKind::Wall | TileKind::Goal | TileKind::Hole | TileKind::Exit { .. } | TileKind::Cliff
+    )
+}
+
+/// The greedy policy of a subject, as actions per state (`None` where there is no choice).
+#[must_use]
+pub fn greedy_actions(
+    loaded: &Loaded,
+    report: &RunReport,
+    subject: Subject,
+) -> Vec<Option<Action>> {
+    let policy = match subject {
+        Subject::Optimal => &report.optimal.policy,
+        Subject::Learner(i) => &report.learners[i].result.policy,
+    };
+    policy
+        .iter()
+        .map(|a| a.map(|a| loaded.mdp.actions[a]))
+        .collect()
+}
+
+/// The token drawn for state `s` in policy art.
+#[must_use]
+pub fn cell_token(scenario: &Scenario, s: usize, action: Option<Action>) -> String {
+    let tile = &scenario.tiles[scenario.cells[s]];
+    if no_choice(&tile.kind) {
+        if symbol_reads_back(&tile.symbol, scenario.cols) {
+            tile.symbol.clone()
+        } else {
+            String::from("?")
+        }
+    } else {
+        action.map_or_else(|| String::from("?"), |a| glyph(a).to_string())
+    }
+}
+
+/// Whether a tile symbol, written as a cell of token-mode art, is read back as that cell:
+/// it must be one token and must not look like a quoted or list row or a closing `}`.
+/// A one-column grid is read in character mode, where a cell is one character.
+fn symbol_reads_back(symbol: &str, cols: usize) -> bool {
+    !symbol.is_empty()
+        && !symbol.chars().any(char::is_whitespace)
+        && !symbol.starts_with(['"', '[', '}', '?', '*'])
+        && (cols > 1 || symbol.chars().count() == 1)
+}
+
+/// The rows of the greedy policy as policy-art tokens.
+#[must_use]
+pub fn art_rows(scenario: &Scenario, actions: &[Option<Action>]) -> Vec<Vec<String>> {
+    (0..scenario.rows)
+        .map(|r| {
+            (0..scenario.cols)
+                .map(|c| {
+                    let s = r * scenario.cols + c;
+                    cell_token(scenario, s, actions.get(s).copied().flatten())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The rewrites of every snapshot whose expectation does not hold (an empty body never holds).
+/// A body that still holds is kept as written, so `?` cells and tied actions survive.
+#[must_use]
+pub fn plan(
+    source: &str,
+    loaded: &Loaded,
+    report: &RunReport,
+    results: &[ExpectationResult],
+) -> Vec<Rewrite> {
+    results
+        .iter()
+        .filter(|r| !r.passed)
+        .filter_map(|r| {
+            let e = loaded.scenario.expectations.get(r.index)?;
+            let rewrite = rewrite_for(source, loaded, report, e)?;
+            let current = source.get(rewrite.range.clone())?;
+            (current != rewrite.text).then_some(Rewrite {
+                index: r.index,
+                ..rewrite
+            })
+        })
+        .collect()
+}
+
+fn rewrite_for(
+    source: &str,
+    loaded: &Loaded,
+    report: &RunReport,
+    e: &Expectation,
+) -> Option<Rewrite> {
+    let Claim::Policy {
+        snapshot: true,
+        body_span,
+        ..
+    } = &e.claim
+    else {
+        return None;
+    };
+    let body = source.get(body_span.start..body_span.end)?;
+    if !body.starts_with('{') || !body.ends_with('}') {
+        return None;
+    }
+    // The grammar puts a line end after `{` (and an optional comment), which is kept.
+    let newline = body_span.start + body.find('\n')?;
+    let (head_end, line_end) = if source[..newline].ends_with('\r') {
+        (newline - 1, "\r\n")
+    } else {
+        (newline, "\n")
+    };
+    let indent = indentation(source, e.span.start);
+    let actions = greedy_actions(loaded, report, e.subject);
+    let mut text = String::new();
+    for row in art_rows(&loaded.scenario, &actions) {
+        text.push_str(line_end);
+        text.push_str(indent);
+        text.push_str("  ");
+        text.push_str(&row.join(" "));
+    }
+    text.push_str(line_end);
+    text.push_str(indent);
+    text.push('}');
+    Some(Rewrite {
+        index: 0,
+        range: head_end..body_span.end,
+        text,
+    })
+}
+
+/// The blanks at the start of the line that holds byte `at`.
+fn indentation(source: &str, at: usize) -> &str {
+    let line_start = source[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line = &source[line_start..];
+    let blanks = line.len() - line.trim_start_matches([' ', '\t']).len();
+    &line[..blanks]
+}
+
+/// `source` with the rewrites applied (ranges must not overlap).
+#[must_use]
+pub fn apply(source: &str, rewrites: &[Rewrite]) -> String {
+    let mut sorted: Vec<&Rewrite> = rewrites.iter().collect();
+    sorted.sort_by_key(|r| r.range.start);
+    let mut out = String::with_capacity(source.len());
+    let mut at = 0;
+    for r in sorted {
+        out.push_str(&source[at..r.range.start]);
+        out.push_str(&r.text);
+        at = r.range.end;
+    }
+    out.push_str(&source[at..]);
+    out
+}
+
+/// Replace the file at `path` with `contents` atomically: a temporary file in the same
+/// directory, flushed to disk, then renamed over it. On error the file is untouched and the
+/// temporary file removed.
+///
+/// # Errors
+/// Any I/O error on the way.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().map_or_else(
+        || String::from("scenario"),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let tmp = dir.join(format!(".{name}.{}.rlscript-update", std::process::id()));
+    let result = (|| {
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(contents)?;
+        file.sync_all()?;
+        if let Ok(meta) = std::fs::metadata(path) {
+            std::fs::set_permissions(&tmp, meta.permissions())?;
+        }
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indentation_is_the_blanks_of_the_statement_line() {
+        let src = "a\n    expect x\n";
+        assert_eq!(indentation(src, 6), "    ");
+        assert_eq!(indentation("expect", 0), "");
+    }
+
+    #[test]
+    fn apply_keeps_bytes_outside_the_ranges() {
+        let src = "héllo {\r\n}\r\nrest";
+        let r = Rewrite {
+            index: 0,
+            range: 8..11,
+            text: String::from("\r\n  >\r\n}"),
+        };
+        assert_eq!(apply(src, &[r]), "héllo {\r\n  >\r\n}\r\nrest");
+    }
+
+    #[test]
+    fn symbols_that_would_not_read_back_are_wildcards() {
+        assert!(symbol_reads_back("-100", 3));
+        assert!(!symbol_reads_back("-100", 1));
+        assert!(!symbol_reads_back(" ", 3));
+        assert!(!symbol_reads_back("[", 3));
+    }
+}
