@@ -115,26 +115,29 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, tally: &mut Tally) {
         tally.invalid += 1;
         return;
     };
-    let source = loaded.warnings.source.clone();
     let report = report::run(&loaded, &file, Parallelism::Auto);
     let mut results = report.expectations.clone();
-    if update {
-        bless(path, &file, &source, &loaded, &report, &mut results);
-    }
+    // After an update, lines and statements are those of the file as it now is.
+    let loaded = if update {
+        bless(ctx, path, &file, loaded, &report, &mut results)
+    } else {
+        loaded
+    };
+    let source = loaded.warnings.source.as_str();
     let mut stderr = String::new();
     for r in &results {
         let Some(e) = loaded.scenario.expectations.get(r.index) else {
             continue;
         };
-        let line = line_of(&source, e.span.start);
+        let line = line_of(source, e.span.start);
         let verdict = if r.passed { "PASS" } else { "FAIL" };
-        println!("{verdict} {file}:{line}: {}", statement(&source, e));
+        println!("{verdict} {file}:{line}: {}", statement(source, e));
         if r.passed {
             tally.passed += 1;
         } else {
             tally.failed += 1;
             let (d, extra) = failure(&loaded, &report, e, r);
-            stderr.push_str(&diagnostic::render(&[d], &file, &source, ctx.style()));
+            stderr.push_str(&diagnostic::render(&[d], &file, source, ctx.style()));
             stderr.push_str(&extra);
         }
     }
@@ -142,43 +145,55 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, tally: &mut Tally) {
     eprint!("{stderr}");
 }
 
-/// Rewrite failing snapshots in the file; those written count as passed.
+/// Rewrite failing snapshots in the file; those written count as passed. Gives the file as
+/// it is afterwards (the same when nothing was written).
 fn bless(
+    ctx: &Ctx,
     path: &Path,
     file: &str,
-    source: &str,
-    loaded: &Loaded,
+    loaded: Loaded,
     report: &RunReport,
     results: &mut [ExpectationResult],
-) {
-    let rewrites = update::plan(source, loaded, report, results);
+) -> Loaded {
+    let source = loaded.warnings.source.as_str();
+    let rewrites = update::plan(source, &loaded, report, results);
     if rewrites.is_empty() {
-        return;
+        return loaded;
     }
     let new = update::apply(source, &rewrites);
-    // Never write a file that would not load: the art must read back as it was meant.
-    if let Err(e) = crate::load_str(&new, file, crate::Limits::default()) {
-        eprintln!(
-            "error: not updating `{file}`: the rewritten file would not load:\n{e}\nthis is a bug in `rlscript test --update`."
-        );
-        return;
-    }
+    // Never write a file that would not load, or whose expectations would change.
+    let reloaded = match crate::load_str(&new, file, ctx.limits) {
+        Ok(l) if l.scenario.expectations.len() == loaded.scenario.expectations.len() => l,
+        Ok(_) => {
+            eprintln!(
+                "error: not updating `{file}`: the rewritten file has other expectations; this is a bug in `rlscript test --update`."
+            );
+            return loaded;
+        }
+        Err(e) => {
+            eprintln!(
+                "error: not updating `{file}`: the rewritten file would not load; this is a bug in `rlscript test --update`:\n{e}"
+            );
+            return loaded;
+        }
+    };
     if let Err(e) = update::write_atomically(path, new.as_bytes()) {
         eprintln!("error: cannot update `{file}`: {e}");
-        return;
+        return loaded;
     }
     for rw in &rewrites {
-        if let Some(e) = loaded.scenario.expectations.get(rw.index) {
+        if let Some(e) = reloaded.scenario.expectations.get(rw.index) {
             println!(
                 "updated {file}:{}: {}",
-                line_of(source, e.span.start),
-                header(source, e)
+                line_of(&new, e.span.start),
+                header(&new, e)
             );
         }
         if let Some(r) = results.iter_mut().find(|r| r.index == rw.index) {
             r.passed = true;
         }
     }
+    reloaded
 }
 
 /// The 1-based line of byte `at`.
@@ -242,9 +257,9 @@ fn failure(
         ) => (
             format!("held in {holding} of {runs} runs"),
             format!(
-                "expected it to hold in at least {}% of runs, it held in {}%.",
-                num(required * 100.0),
-                num(share(*holding, *runs) * 100.0)
+                "expected it to hold in at least {:.1}% of runs, it held in {:.1}%.",
+                required * 100.0,
+                share(*holding, *runs) * 100.0
             ),
             String::new(),
         ),
@@ -289,7 +304,7 @@ fn failure(
                 Observed::Number(x) => (
                     format!("actual {}", num(*x)),
                     format!(
-                        "expected {expected}, actual {} (difference {}).",
+                        "expected `{expected}`, actual {} (difference {}).",
                         num(*x),
                         num(x - value)
                     ),
@@ -321,7 +336,7 @@ fn failure(
                 (Observed::Number(x), Some(Observed::Number(y))) => (
                     format!("actual {} vs {}", num(*x), num(*y)),
                     format!(
-                        "expected {expected}: this side is {}, `{other_name}` is {}.",
+                        "expected `{expected}`: this side is {}, `{other_name}` is {}.",
                         num(*x),
                         num(*y)
                     ),
@@ -352,7 +367,7 @@ fn share(part: usize, whole: usize) -> f64 {
 fn undefined(expected: &str, observed: &Observed) -> (String, String, String) {
     (
         String::from("undefined"),
-        format!("expected {expected}, but {}.", describe(observed)),
+        format!("expected `{expected}`, but {}.", describe(observed)),
         String::new(),
     )
 }
@@ -483,7 +498,10 @@ fn policy_failure(
             String::from(
                 "run `rlscript test --update` to fill the snapshot in with the learned policy, then review and commit it.",
             ),
-            format!("  learned policy:\n{}\n", side_by_side(None, &learned, &[])),
+            format!(
+                "  learned policy:\n{}\n\n",
+                side_by_side(None, &learned, &[])
+            ),
         );
     };
     let n = differing.len();
@@ -502,7 +520,7 @@ fn policy_failure(
         format!("{n} {cells} from the {what} policy"),
         help,
         format!(
-            "  {what} | learned\n{}\n",
+            "  {what} | learned\n{}\n\n",
             side_by_side(Some(&expected), &learned, differing)
         ),
     )
