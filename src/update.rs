@@ -30,23 +30,7 @@ pub struct Rewrite {
 }
 
 /// The glyph of an action in policy art, as the checker reads it back.
-///
-/// The same table as `check::expect::glyph`, which is private to the checker.
-#[must_use]
-pub fn glyph(action: Action) -> char {
-    match action {
-        Action::Up => '^',
-        Action::Right => '>',
-        Action::Down => 'v',
-        Action::Left => '<',
-        Action::UpRight => '↗',
-        Action::DownRight => '↘',
-        Action::DownLeft => '↙',
-        Action::UpLeft => '↖',
-        Action::Stay => 'o',
-        Action::Exit => 'x',
-    }
-}
+pub use crate::check::glyph;
 
 /// Cells where the agent has nothing to choose: drawn as their tile in policy art.
 #[must_use]
