@@ -225,3 +225,53 @@ pub(crate) fn greedy_path(mdp: &Mdp, policy: &[Option<usize>], cap: usize) -> Ve
     }
     path
 }
+
+/// One state with one action (`stay`): with probability `p` it stays (reward 1),
+/// otherwise it ends in the terminal state 1 (reward 1). Every return is the
+/// episode's length.
+pub(crate) fn self_loop(p: f64) -> Mdp {
+    let out = |prob: f64, cum: f64, next: u32, terminated: bool| Outcome {
+        prob,
+        cum,
+        reward: 1.0,
+        next,
+        reward_dist: Outcome::CONSTANT_REWARD,
+        terminated,
+        success: terminated,
+    };
+    Mdp {
+        rows: 1,
+        cols: 2,
+        n_states: 2,
+        n_actions: 1,
+        actions: vec![Action::Stay],
+        initial: vec![(0, 1.0)],
+        terminal: vec![false, true],
+        wall: vec![false, false],
+        allowed: vec![1, 0],
+        offsets: vec![0, 2, 2],
+        outcomes: vec![out(p, p, 0, false), out(1.0 - p, 1.0, 1, true)],
+        reward_dists: Vec::new(),
+        discount: 1.0,
+        episode_limit: None,
+    }
+}
+
+/// A learner with the defaults `docs/learners.md` lists.
+pub(crate) fn learner(algorithm: crate::scenario::Algorithm) -> crate::scenario::Learner {
+    use crate::scenario::{Exploration, InitialValues, Learner, Schedule, StepSize, StopRule};
+    Learner {
+        name: "test".into(),
+        name_span: crate::ast::Span { start: 0, end: 0 },
+        algorithm,
+        exploration: Exploration::EpsilonGreedy(Schedule::Constant(0.1)),
+        step_size: StepSize::Schedule(Schedule::Constant(0.1)),
+        policy_step_size: Schedule::Constant(0.1),
+        discount: None,
+        initial: InitialValues::Constant(0.0),
+        max_episodes: 500,
+        stop: StopRule::Episodes,
+        runs: 1,
+        seed: 0,
+    }
+}
