@@ -1,1 +1,240 @@
-//! cli: under construction.
+//! The command line: clap definitions and the subcommands.
+//!
+//! Exit codes: 0 success (all expectations hold), 1 an expectation failed, 2 invalid input
+//! or usage. Diagnostics go to stderr; results to stdout.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::diagnostic::Style;
+use crate::learn::Parallelism;
+use crate::plan::{self, Policy, Sweeps};
+use crate::render::text;
+use crate::{Limits, LoadError, Loaded};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "rlscript",
+    version,
+    about = "Reproducible tabular reinforcement learning on declared gridworlds"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+    /// When to use colour: on a terminal (auto), always, or never. `NO_COLOR` is respected.
+    #[arg(long, global = true, value_enum, default_value_t = ColorChoice::Auto)]
+    pub color: ColorChoice,
+    /// The largest grid accepted, in cells.
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_CELLS)]
+    pub max_cells: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorChoice {
+    Auto,
+    Always,
+    Never,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check files: exit 0 when valid, 2 with diagnostics when not.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Print the grid, its legend and the dynamics in words.
+    Show { file: PathBuf },
+    /// Print the compiled model as JSON in Gymnasium's `P` layout.
+    Export { file: PathBuf },
+    /// Solve the model exactly with value iteration.
+    Solve {
+        file: PathBuf,
+        /// Use this discount instead of the scenario's.
+        #[arg(long)]
+        discount: Option<f64>,
+        /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance.
+        #[arg(long)]
+        iterations: Option<u64>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Train every learner, report, and check the expectations (exit 1 if one fails).
+    Run {
+        file: PathBuf,
+        /// Run replicates one after the other on one thread (the result is the same).
+        #[arg(long)]
+        serial: bool,
+    },
+    /// Run scenario files (directories are searched for `*.rlgrid`) and check their
+    /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
+    Test {
+        /// Files or directories; the current directory when none is given.
+        paths: Vec<PathBuf>,
+        /// Rewrite failing `policy snapshot { }` bodies with the learned policy (refused when `CI` is set).
+        #[arg(long)]
+        update: bool,
+    },
+}
+
+/// Run the command line; the exit code to return.
+#[must_use]
+pub fn main(cli: &Cli) -> ExitCode {
+    let color = use_color(cli.color);
+    let limits = Limits {
+        max_cells: cli.max_cells,
+    };
+    let ctx = Ctx { color, limits };
+    match &cli.command {
+        Command::Check { files } => check(&ctx, files),
+        Command::Show { file } => with_loaded(&ctx, file, |l| {
+            print!("{}", crate::render::show::show(&l.scenario));
+            ExitCode::SUCCESS
+        }),
+        Command::Export { file } => with_loaded(&ctx, file, |l| {
+            println!(
+                "{}",
+                crate::render::export::export_json(&l.scenario, &l.mdp)
+            );
+            ExitCode::SUCCESS
+        }),
+        Command::Solve {
+            file,
+            discount,
+            iterations,
+            format,
+        } => with_loaded(&ctx, file, |l| {
+            solve(l, file, *discount, *iterations, *format)
+        }),
+        Command::Run { file, serial } => with_loaded(&ctx, file, |l| {
+            let parallelism = if *serial {
+                Parallelism::Serial
+            } else {
+                Parallelism::Auto
+            };
+            let name = file.display().to_string();
+            let report = crate::report::run(l, &name, parallelism);
+            print!(
+                "{}",
+                text::run_report(&l.scenario, &l.mdp, &l.warnings.source, &report)
+            );
+            if report.passed() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }),
+        Command::Test { paths, update } => crate::testing::run(&ctx, paths, *update),
+    }
+}
+
+pub(crate) struct Ctx {
+    pub color: bool,
+    pub limits: Limits,
+}
+
+impl Ctx {
+    pub fn style(&self) -> Style {
+        if self.color {
+            Style::Color
+        } else {
+            Style::Plain
+        }
+    }
+
+    /// Load a file, printing its diagnostics (warnings too) to stderr.
+    pub fn load(&self, path: &Path) -> Option<Loaded> {
+        match crate::load_path(path, self.limits) {
+            Ok(loaded) => {
+                if !loaded.warnings.items.is_empty() {
+                    eprint!("{}", loaded.warnings.render(self.style()));
+                }
+                Some(loaded)
+            }
+            Err(LoadError::Invalid(d)) => {
+                eprint!("{}", d.render(self.style()));
+                None
+            }
+            Err(e @ LoadError::Io { .. }) => {
+                eprintln!("error: {e}");
+                None
+            }
+        }
+    }
+}
+
+fn use_color(choice: ColorChoice) -> bool {
+    match choice {
+        ColorChoice::Always => true,
+        ColorChoice::Never => false,
+        ColorChoice::Auto => {
+            std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+                && std::io::stderr().is_terminal()
+        }
+    }
+}
+
+pub(crate) const INVALID: u8 = 2;
+
+fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
+    let mut ok = true;
+    for file in files {
+        if ctx.load(file).is_none() {
+            ok = false;
+        }
+    }
+    let _ = std::io::stdout().flush();
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(INVALID)
+    }
+}
+
+/// Load a file and run `f` on it; exit 2 when it cannot be loaded.
+fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> ExitCode {
+    match ctx.load(file) {
+        Some(loaded) => f(&loaded),
+        None => ExitCode::from(INVALID),
+    }
+}
+
+fn solve(
+    l: &Loaded,
+    file: &Path,
+    discount: Option<f64>,
+    iterations: Option<u64>,
+    format: Format,
+) -> ExitCode {
+    let discount = discount.unwrap_or(l.mdp.discount);
+    if !(0.0..=1.0).contains(&discount) {
+        eprintln!("error: `--discount` must be between 0 and 1, not {discount}");
+        return ExitCode::from(INVALID);
+    }
+    let sweeps = iterations.map_or_else(Sweeps::default, Sweeps::exactly);
+    let solution = plan::value_iteration(&l.mdp, discount, sweeps);
+    let evaluation = plan::evaluate(&l.mdp, discount, Policy::Deterministic(&solution.policy));
+    match format {
+        Format::Text => print!(
+            "{}",
+            text::solve_report(
+                &l.scenario,
+                &l.mdp,
+                &file.display().to_string(),
+                &solution,
+                &evaluation
+            )
+        ),
+        Format::Json => println!("{}", crate::render::json::solve_json(&l.mdp, &solution)),
+    }
+    ExitCode::SUCCESS
+}

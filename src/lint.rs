@@ -1,0 +1,97 @@
+//! Lints: warnings about a valid scenario that is probably not what was meant, found on
+//! the compiled model (reachability follows the model's own outcomes, not a second
+//! reading of the dynamics).
+
+use crate::diagnostic::Diagnostic;
+use crate::model::Mdp;
+use crate::scenario::Scenario;
+
+/// Warnings: no terminal reachable from the start, goals that cannot be reached, and
+/// discount 1 without a reachable terminal.
+#[must_use]
+pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
+    let reached = reachable(mdp);
+    let mut warnings = Vec::new();
+    let ends = (0..mdp.n_states).any(|s| {
+        reached[s]
+            && (mdp.terminal[s]
+                || (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.terminated)))
+    });
+    // A continuing task (discount below 1, episodes cut by a limit, as Sutton & Barto's
+    // A/B grid) never ends by design; without a limit, or undiscounted, it is a mistake.
+    let continuing = scenario.discount < 1.0 && scenario.episode_limit.is_some();
+    if !ends && !continuing {
+        warnings.push(
+            Diagnostic::warning(
+                "rlgrid::lint::no_terminal",
+                "no terminal tile can be reached from a start tile",
+                scenario.spans.grid,
+            )
+            .with_label("episodes in this grid never end")
+            .with_help("episodes end only at the `episode limit`; add a reachable goal, hole or exit if they should end."),
+        );
+        if scenario.discount >= 1.0 {
+            if let Some(span) = scenario.spans.discount {
+                warnings.push(
+                    Diagnostic::warning(
+                        "rlgrid::lint::undiscounted_forever",
+                        "discount 1 with no reachable terminal: returns can grow without bound",
+                        span,
+                    )
+                    .with_help("use a discount below 1 for a continuing task."),
+                );
+            }
+        }
+    }
+    let entered = entered(mdp, &reached);
+    for &(state, span) in &scenario.spans.goal_cells {
+        if !entered[state] {
+            warnings.push(
+                Diagnostic::warning(
+                    "rlgrid::lint::unreachable_goal",
+                    "this goal cannot be reached from a start tile",
+                    span,
+                )
+                .with_label("unreachable")
+                .with_help("walls, holes or cliffs cut it off; open a path or remove the goal."),
+            );
+        }
+    }
+    warnings
+}
+
+/// States entered by some outcome from a reached state (or started in): one pass, so
+/// the lint costs the same however many goals there are.
+fn entered(mdp: &Mdp, reached: &[bool]) -> Vec<bool> {
+    let mut entered = vec![false; mdp.n_states];
+    for &(s, _) in &mdp.initial {
+        entered[s] = true;
+    }
+    for s in (0..mdp.n_states).filter(|&s| reached[s]) {
+        for a in 0..mdp.n_actions {
+            for o in mdp.outcomes(s, a) {
+                entered[o.next as usize] = true;
+            }
+        }
+    }
+    entered
+}
+
+/// States reachable from the start distribution through outcomes of positive probability.
+fn reachable(mdp: &Mdp) -> Vec<bool> {
+    let mut seen = vec![false; mdp.n_states];
+    let mut stack: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
+    while let Some(s) = stack.pop() {
+        if std::mem::replace(&mut seen[s], true) {
+            continue;
+        }
+        for a in 0..mdp.n_actions {
+            for o in mdp.outcomes(s, a) {
+                if o.prob > 0.0 && !seen[o.next as usize] {
+                    stack.push(o.next as usize);
+                }
+            }
+        }
+    }
+    seen
+}
