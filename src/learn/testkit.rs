@@ -254,6 +254,7 @@ pub(crate) fn self_loop(p: f64) -> Mdp {
         offsets: vec![0, 2, 2],
         outcomes: vec![out(p, p, 0, false), out(1.0 - p, 1.0, 1, true)],
         reward_dists: Vec::new(),
+        intended: vec![Mdp::NO_CELL; 2],
         discount: 1.0,
         episode_limit: None,
     }
