@@ -74,6 +74,9 @@ pub enum Command {
         /// Run replicates one after the other on one thread (the result is the same).
         #[arg(long)]
         serial: bool,
+        /// `text` (the report) or `json` (every table and curve; `docs/json.md`).
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
     },
     /// Run scenario files (directories are searched for `*.rlgrid`) and check their
     /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
@@ -83,6 +86,9 @@ pub enum Command {
         /// Rewrite failing `policy snapshot { }` bodies with the learned policy (refused when `CI` is set).
         #[arg(long)]
         update: bool,
+        /// `text` (a line per expectation) or `json` (per file, per expectation; `docs/json.md`).
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
     },
 }
 
@@ -115,7 +121,11 @@ pub fn main(cli: &Cli) -> ExitCode {
         } => with_loaded(&ctx, file, |l| {
             solve(l, file, *discount, *iterations, *format)
         }),
-        Command::Run { file, serial } => with_loaded(&ctx, file, |l| {
+        Command::Run {
+            file,
+            serial,
+            format,
+        } => with_loaded(&ctx, file, |l| {
             let parallelism = if *serial {
                 Parallelism::Serial
             } else {
@@ -123,17 +133,27 @@ pub fn main(cli: &Cli) -> ExitCode {
             };
             let name = file.display().to_string();
             let report = crate::report::run(l, &name, parallelism);
-            print!(
-                "{}",
-                text::run_report(&l.scenario, &l.mdp, &l.warnings.source, &report)
-            );
+            let source = &l.warnings.source;
+            match format {
+                Format::Text => {
+                    print!("{}", text::run_report(&l.scenario, &l.mdp, source, &report))
+                }
+                Format::Json => println!(
+                    "{}",
+                    crate::render::json::run_json(&l.scenario, &l.mdp, source, &report)
+                ),
+            }
             if report.passed() {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)
             }
         }),
-        Command::Test { paths, update } => crate::testing::run(&ctx, paths, *update),
+        Command::Test {
+            paths,
+            update,
+            format,
+        } => crate::testing::run(&ctx, paths, *update, *format == Format::Json),
     }
 }
 

@@ -18,8 +18,10 @@ use crate::cli::Ctx;
 use crate::diagnostic::{self, Diagnostic};
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::learn::Parallelism;
+use crate::render::describe::{line_of, quantity_name, statement};
+use crate::render::json::{TestFile, TestReport};
 use crate::report::{self, RunReport};
-use crate::scenario::{ArtCell, Claim, Expectation, PathCheck, Quantity, Window};
+use crate::scenario::{ArtCell, Claim, Expectation, PathCheck};
 use crate::update::{self, art_rows, cell_token, glyph};
 
 /// Counts over every file.
@@ -36,7 +38,7 @@ fn in_ci() -> bool {
 }
 
 /// Run the `test` subcommand.
-pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool) -> ExitCode {
+pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> ExitCode {
     let update = if update && in_ci() {
         eprintln!(
             "warning: `--update` is ignored because `CI` is set: snapshots are never blessed in CI; \
@@ -54,27 +56,34 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool) -> ExitCode {
     };
     let mut tally = Tally::default();
     let mut files = Vec::new();
+    let mut outcomes = Vec::new();
     for path in paths {
         match collect(path) {
             Ok(found) if found.is_empty() => {
                 eprintln!("error: no `.rlgrid` file under `{}`", path.display());
                 tally.invalid += 1;
+                outcomes.push(TestFile::invalid(&path.display().to_string()));
             }
             Ok(found) => files.extend(found),
             Err(e) => {
                 eprintln!("error: cannot read `{}`: {e}", path.display());
                 tally.invalid += 1;
+                outcomes.push(TestFile::invalid(&path.display().to_string()));
             }
         }
     }
     for file in &files {
-        test_file(ctx, file, update, &mut tally);
+        outcomes.push(test_file(ctx, file, update, json, &mut tally));
     }
-    println!(
-        "{} passed, {} failed",
-        tally.passed,
-        tally.failed + tally.invalid
-    );
+    if json {
+        println!("{}", TestReport::new(outcomes).to_json());
+    } else {
+        println!(
+            "{} passed, {} failed",
+            tally.passed,
+            tally.failed + tally.invalid
+        );
+    }
     let _ = std::io::stdout().flush();
     if tally.invalid > 0 {
         ExitCode::from(crate::cli::INVALID)
@@ -108,18 +117,21 @@ fn collect(path: &Path) -> std::io::Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-fn test_file(ctx: &Ctx, path: &Path, update: bool, tally: &mut Tally) {
+/// Run one file: its lines on stdout (none with `json`), failure diagnostics on stderr.
+fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally) -> TestFile {
     let file = path.display().to_string();
     let Some(loaded) = ctx.load(path) else {
-        println!("FAIL {file}: the file cannot be loaded");
+        if !json {
+            println!("FAIL {file}: the file cannot be loaded");
+        }
         tally.invalid += 1;
-        return;
+        return TestFile::invalid(&file);
     };
     let report = report::run(&loaded, &file, Parallelism::Auto);
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {
-        bless(ctx, path, &file, loaded, &report, &mut results)
+        bless(ctx, path, &file, loaded, &report, &mut results, json)
     } else {
         loaded
     };
@@ -131,7 +143,9 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, tally: &mut Tally) {
         };
         let line = line_of(source, e.span.start);
         let verdict = if r.passed { "PASS" } else { "FAIL" };
-        println!("{verdict} {file}:{line}: {}", statement(source, e));
+        if !json {
+            println!("{verdict} {file}:{line}: {}", statement(source, e));
+        }
         if r.passed {
             tally.passed += 1;
         } else {
@@ -143,6 +157,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, tally: &mut Tally) {
     }
     let _ = std::io::stdout().flush();
     eprint!("{stderr}");
+    TestFile::ran(&file, &loaded.scenario, source, &results)
 }
 
 /// Rewrite failing snapshots in the file; those written count as passed. Gives the file as
@@ -154,6 +169,7 @@ fn bless(
     loaded: Loaded,
     report: &RunReport,
     results: &mut [ExpectationResult],
+    json: bool,
 ) -> Loaded {
     let source = loaded.warnings.source.as_str();
     let rewrites = update::plan(source, &loaded, report, results);
@@ -183,38 +199,23 @@ fn bless(
     }
     for rw in &rewrites {
         if let Some(e) = reloaded.scenario.expectations.get(rw.index) {
-            println!(
+            // With `--format json`, stdout holds the JSON alone.
+            let line = format!(
                 "updated {file}:{}: {}",
                 line_of(&new, e.span.start),
                 header(&new, e)
             );
+            if json {
+                eprintln!("{line}");
+            } else {
+                println!("{line}");
+            }
         }
         if let Some(r) = results.iter_mut().find(|r| r.index == rw.index) {
             r.passed = true;
         }
     }
     reloaded
-}
-
-/// The 1-based line of byte `at`.
-fn line_of(source: &str, at: usize) -> usize {
-    source[..at.min(source.len())].matches('\n').count() + 1
-}
-
-/// The statement on one line: a policy body is shown as `{ … }`.
-fn statement(source: &str, e: &Expectation) -> String {
-    let text = source.get(e.span.start..e.span.end).unwrap_or(&e.text);
-    let one_line = match &e.claim {
-        Claim::Policy { body_span, .. }
-            if body_span.start >= e.span.start && body_span.end <= e.span.end =>
-        {
-            let before = &source[e.span.start..body_span.start];
-            let after = &source[body_span.end..e.span.end];
-            format!("{}{{ … }}{}", before, after)
-        }
-        _ => text.to_owned(),
-    };
-    one_line.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// The statement up to its policy body: `expect q policy snapshot`.
@@ -382,27 +383,6 @@ fn describe(observed: &Observed) -> String {
         }
         Observed::Policy { differing, .. } => format!("{} differing cells", differing.len()),
         Observed::Runs { holding, runs, .. } => format!("{holding} of {runs} runs"),
-    }
-}
-
-fn window_name(w: Window) -> String {
-    match w {
-        Window::Last(n) => format!("last {n} episodes"),
-        Window::First(n) => format!("first {n} episodes"),
-        Window::Range { first, last } => format!("episodes {first}..{last}"),
-    }
-}
-
-fn quantity_name(q: &Quantity) -> String {
-    match q {
-        Quantity::MeanReturn(w) => format!("mean return over {}", window_name(*w)),
-        Quantity::MeanLength(w) => format!("mean length over {}", window_name(*w)),
-        Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
-        Quantity::SuccessProbability => String::from("success probability"),
-        Quantity::ExpectedReturn => String::from("expected return"),
-        Quantity::Value(c) => format!("value at ({}, {})", c.row, c.col),
-        Quantity::EpisodesToConverge => String::from("episodes to converge"),
-        Quantity::GapToOptimum => String::from("gap to optimum"),
     }
 }
 

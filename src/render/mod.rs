@@ -1,8 +1,12 @@
 //! Rendering: the only place that formats numbers for people or other programs.
 //!
+//! - [`text`]: the terminal reports of `run` and `solve`.
+//! - [`json`]: the JSON of `run`, `solve` and `test` (`docs/json.md`).
+//! - [`describe`]: expectations and learner settings in words, shared by all of them.
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 
+pub mod describe;
 pub mod export;
 pub mod json;
 pub mod show;

@@ -7,10 +7,11 @@
 use std::fmt::Write;
 
 use crate::check::glyph;
-use crate::expect::{ExpectationResult, Observed, episode_return};
+use crate::expect::{ExpectationResult, episode_return};
 use crate::learn::StopReason;
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
+use crate::render::describe::{line_of, observed};
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize, TileKind};
 
@@ -286,46 +287,6 @@ fn expectations(
     }
     let passed = results.iter().filter(|r| r.passed).count();
     let _ = writeln!(out, "{passed} passed, {} failed", results.len() - passed);
-}
-
-/// The 1-based line of a byte offset.
-#[must_use]
-pub fn line_of(source: &str, offset: usize) -> usize {
-    source.as_bytes()[..offset.min(source.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
-}
-
-/// A short description of an observed value.
-#[must_use]
-pub fn observed(o: &Observed) -> String {
-    match o {
-        Observed::Number(x) => fixed(*x, 4),
-        Observed::Undefined(why) => format!("no value: {why}"),
-        Observed::Path(p) => {
-            let moves: String = p.moves.iter().map(|&a| glyph(a)).collect();
-            let end = if p.reached_goal {
-                "reaches a goal"
-            } else if p.looped {
-                "loops"
-            } else {
-                "does not reach a goal"
-            };
-            format!("path \"{moves}\" of {} moves, {end}", p.moves.len())
-        }
-        Observed::Action(a) => a.map_or(String::from("no action"), |a| format!("`{}`", a.name())),
-        Observed::Policy { differing, .. } => format!("{} cells differ", differing.len()),
-        Observed::Runs {
-            holding,
-            runs,
-            required,
-        } => format!(
-            "{holding} of {runs} runs, needed {}%",
-            fixed(required * 100.0, 0)
-        ),
-    }
 }
 
 fn exploration(e: &Exploration) -> String {

@@ -1,0 +1,293 @@
+//! Expectations and learner settings in words: what an `expect` statement asks for, what
+//! was observed, and a learner's settings as the file would write them. Shared by the text
+//! report, `rlscript test` and the JSON, so they all say the same thing.
+
+use crate::check::glyph;
+use crate::expect::{ExpectationResult, Observed};
+use crate::scenario::{
+    Claim, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity, Scenario,
+    Schedule, StepSize, StopRule, Subject, Window,
+};
+
+/// Numbers in expectation descriptions have this many decimals.
+pub const DECIMALS: usize = 4;
+
+fn num(x: f64) -> String {
+    format!("{x:.DECIMALS$}")
+}
+
+/// The 1-based line of byte `at`.
+#[must_use]
+pub fn line_of(source: &str, at: usize) -> usize {
+    source.as_bytes()[..at.min(source.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// The statement on one line, whitespace collapsed; a policy body is shown as `{ … }`.
+#[must_use]
+pub fn statement(source: &str, e: &Expectation) -> String {
+    let text = source.get(e.span.start..e.span.end).unwrap_or(&e.text);
+    let one_line = match &e.claim {
+        Claim::Policy { body_span, .. }
+            if body_span.start >= e.span.start && body_span.end <= e.span.end =>
+        {
+            let before = source.get(e.span.start..body_span.start).unwrap_or("");
+            let after = source.get(body_span.end..e.span.end).unwrap_or("");
+            format!("{before}{{ … }}{after}")
+        }
+        _ => text.to_owned(),
+    };
+    one_line.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The name of a subject: a learner's name or `optimal`.
+#[must_use]
+pub fn subject_name(scenario: &Scenario, subject: Subject) -> &str {
+    match subject {
+        Subject::Optimal => "optimal",
+        Subject::Learner(i) => scenario.learners.get(i).map_or("?", |l| l.name.as_str()),
+    }
+}
+
+#[must_use]
+pub fn window_name(w: Window) -> String {
+    match w {
+        Window::Last(n) => format!("last {n} episodes"),
+        Window::First(n) => format!("first {n} episodes"),
+        Window::Range { first, last } => format!("episodes {first}..{last}"),
+    }
+}
+
+#[must_use]
+pub fn quantity_name(q: &Quantity) -> String {
+    match q {
+        Quantity::MeanReturn(w) => format!("mean return over {}", window_name(*w)),
+        Quantity::MeanLength(w) => format!("mean length over {}", window_name(*w)),
+        Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
+        Quantity::SuccessProbability => String::from("success probability"),
+        Quantity::ExpectedReturn => String::from("expected return"),
+        Quantity::Value(c) => format!("value at ({}, {})", c.row, c.col),
+        Quantity::EpisodesToConverge => String::from("episodes to converge"),
+        Quantity::GapToOptimum => String::from("gap to optimum"),
+    }
+}
+
+/// What the claim of an expectation asks for, in words (without its subject).
+#[must_use]
+pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
+    let claim = match &e.claim {
+        Claim::Number {
+            quantity,
+            cmp,
+            value,
+            tolerance,
+        } => {
+            let within = if *tolerance > crate::expect::TIE_TOLERANCE {
+                format!(" within {}", num(*tolerance))
+            } else {
+                String::new()
+            };
+            format!(
+                "{} {} {}{within}",
+                quantity_name(quantity),
+                cmp.symbol(),
+                num(*value)
+            )
+        }
+        Claim::Versus {
+            quantity,
+            cmp,
+            other,
+            other_quantity,
+        } => format!(
+            "{} {} {} {}",
+            quantity_name(quantity),
+            cmp.symbol(),
+            subject_name(scenario, *other),
+            quantity_name(other_quantity)
+        ),
+        Claim::Policy { art: None, .. } => String::from("a policy snapshot (empty)"),
+        Claim::Policy { .. } => String::from("the greedy policy drawn in the file"),
+        Claim::ActionAt { cell, action } => {
+            format!("`{}` at ({}, {})", action.name(), cell.row, cell.col)
+        }
+        Claim::Path(check) => match check {
+            PathCheck::ReachesGoal => String::from("path reaches a goal"),
+            PathCheck::Length(cmp, n) => format!("path length {} {n}", cmp.symbol()),
+            PathCheck::Avoids { name, .. } => format!("path avoids `{name}`"),
+            PathCheck::Moves(moves) => {
+                format!(
+                    "path `{}`",
+                    moves.iter().map(|&a| glyph(a)).collect::<String>()
+                )
+            }
+        },
+        Claim::Optimal => String::from("the optimal policy"),
+    };
+    match e.in_runs {
+        Some(p) => format!("{claim} in at least {}% of runs", fixed_percent(p)),
+        None => claim,
+    }
+}
+
+fn fixed_percent(p: f64) -> String {
+    crate::render::show::number(p * 100.0)
+}
+
+/// What was observed, in words; for a comparison with another subject, both sides.
+#[must_use]
+pub fn actual(result: &ExpectationResult) -> String {
+    match (&result.observed, &result.other) {
+        (o, Some(other)) => format!("{} vs {}", observed(o), observed(other)),
+        (o, None) => observed(o),
+    }
+}
+
+/// A short description of an observed value.
+#[must_use]
+pub fn observed(o: &Observed) -> String {
+    match o {
+        Observed::Number(x) => num(*x),
+        Observed::Undefined(why) => format!("no value: {why}"),
+        Observed::Path(p) => {
+            let moves: String = p.moves.iter().map(|&a| glyph(a)).collect();
+            let end = if p.reached_goal {
+                "reaches a goal"
+            } else if p.looped {
+                "loops"
+            } else {
+                "does not reach a goal"
+            };
+            format!("path \"{moves}\" of {} moves, {end}", p.moves.len())
+        }
+        Observed::Action(a) => a.map_or(String::from("no action"), |a| format!("`{}`", a.name())),
+        Observed::Policy { differing, .. } => match differing.len() {
+            1 => String::from("1 cell differs"),
+            n => format!("{n} cells differ"),
+        },
+        Observed::Runs {
+            holding,
+            runs,
+            required,
+        } => format!(
+            "{holding} of {runs} runs, needed {}%",
+            fixed_percent(*required)
+        ),
+    }
+}
+
+/// A number as a file may write it: the shortest text that reads back as the same `f64`,
+/// with an exponent when it is very small or very large.
+#[must_use]
+pub fn literal(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-6 || x.abs() >= 1e15) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
+}
+
+/// A schedule as the file writes it.
+#[must_use]
+pub fn schedule(s: &Schedule) -> String {
+    match *s {
+        Schedule::Constant(v) => literal(v),
+        Schedule::Linear { from, to, episodes } => format!(
+            "linear {} to {} over {episodes} episodes",
+            literal(from),
+            literal(to)
+        ),
+        // The checker's floor when none is written; leaving it out reads back the same.
+        Schedule::Exponential { from, rate, floor } if floor == f64::MIN_POSITIVE => {
+            format!("exponential {} decay {}", literal(from), literal(rate))
+        }
+        Schedule::Exponential { from, rate, floor } => format!(
+            "exponential {} decay {} floor {}",
+            literal(from),
+            literal(rate),
+            literal(floor)
+        ),
+    }
+}
+
+/// Every setting of a learner, defaults filled in, as `(key, value)` the way a learner block
+/// (or `--set learner.key=value`) writes them; shortest round-trip numbers.
+#[must_use]
+pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
+    let mut out = vec![("algorithm", algorithm(learner))];
+    if !matches!(
+        learner.algorithm,
+        crate::scenario::Algorithm::Reinforce { .. } | crate::scenario::Algorithm::ActorCritic
+    ) {
+        out.push(("exploration", exploration(&learner.exploration)));
+    } else {
+        out.push(("policy step size", schedule(&learner.policy_step_size)));
+    }
+    out.push((
+        "step size",
+        match &learner.step_size {
+            StepSize::SampleAverage => String::from("1/N"),
+            StepSize::Schedule(s) => schedule(s),
+        },
+    ));
+    if let Some(d) = learner.discount {
+        out.push(("discount", literal(d)));
+    }
+    out.push((
+        "initial values",
+        match learner.initial {
+            InitialValues::Constant(v) => literal(v),
+            InitialValues::Uniform { low, high } => {
+                format!("uniform {} {}", literal(low), literal(high))
+            }
+        },
+    ));
+    out.push(("episodes", learner.max_episodes.to_string()));
+    match &learner.stop {
+        StopRule::Episodes => {}
+        StopRule::Steps(n) => out.push(("until", format!("{n} steps"))),
+        StopRule::Converged {
+            tolerance,
+            episodes,
+        } => out.push((
+            "until",
+            format!(
+                "converged within {} for {episodes} episodes",
+                literal(*tolerance)
+            ),
+        )),
+        StopRule::GoodEnough { level, every } => out.push((
+            "until",
+            format!(
+                "success probability {} every {every} episodes",
+                literal(*level)
+            ),
+        )),
+    }
+    out.push(("runs", learner.runs.to_string()));
+    out.push(("seed", learner.seed.to_string()));
+    out
+}
+
+fn algorithm(learner: &Learner) -> String {
+    use crate::scenario::{Algorithm, Visit};
+    match learner.algorithm {
+        Algorithm::MonteCarlo {
+            visit: Visit::Every,
+        } => String::from("monte-carlo every-visit"),
+        Algorithm::Reinforce { baseline: true } => String::from("reinforce with baseline"),
+        ref a => a.name().to_owned(),
+    }
+}
+
+fn exploration(e: &Exploration) -> String {
+    match e {
+        Exploration::Greedy => String::from("greedy"),
+        Exploration::Uniform => String::from("uniform"),
+        Exploration::EpsilonGreedy(s) => format!("epsilon-greedy {}", schedule(s)),
+        Exploration::Softmax(s) => format!("softmax {}", schedule(s)),
+    }
+}

@@ -1,0 +1,278 @@
+//! The JSON of `rlscript run --format json`: the scenario, the optimum, and per learner its
+//! settings, tables, learning curve, exact evaluation and expectations.
+
+use serde::Serialize;
+
+use super::{Num, SCHEMA, Solved, nums, policy_names, q_rows};
+use crate::expect::{ExpectationResult, Observed, episode_return};
+use crate::learn::StopReason;
+use crate::model::Mdp;
+use crate::plan::Evaluation;
+use crate::render::describe;
+use crate::report::{LearnerReport, RunReport};
+use crate::scenario::{Learner, Scenario, Subject};
+
+#[derive(Debug, Serialize)]
+struct RunJson<'a> {
+    schema: u32,
+    scenario: ScenarioJson<'a>,
+    optimal: OptimalJson,
+    learners: Vec<LearnerJson<'a>>,
+    passed: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct ScenarioJson<'a> {
+    name: &'a str,
+    file: &'a str,
+    rows: usize,
+    cols: usize,
+    actions: Vec<&'static str>,
+    discount: Num,
+    episode_limit: Option<u64>,
+}
+
+#[derive(Debug, Serialize)]
+struct OptimalJson {
+    #[serde(flatten)]
+    solved: Solved,
+    evaluation: EvaluationJson,
+    expectations: Vec<ExpectationJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct LearnerJson<'a> {
+    name: &'a str,
+    algorithm: &'static str,
+    settings: Settings,
+    episodes: usize,
+    total_steps: u64,
+    train_seconds: Num,
+    stop_reason: &'static str,
+    runs: Vec<RunJson1>,
+    q: Vec<Vec<Num>>,
+    values: Vec<Num>,
+    policy: Vec<Option<&'static str>>,
+    curve: CurveJson,
+    evaluation: EvaluationJson,
+    expectations: Vec<ExpectationJson>,
+}
+
+/// `key -> value` as the learner block writes them, in a fixed order.
+#[derive(Debug)]
+struct Settings(Vec<(&'static str, String)>);
+
+impl Serialize for Settings {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+/// One replicate's episodes, steps and why it stopped.
+#[derive(Debug, Serialize)]
+struct RunJson1 {
+    episodes: usize,
+    steps: u64,
+    stop_reason: &'static str,
+}
+
+#[derive(Debug, Serialize)]
+struct CurveJson {
+    runs: Vec<u32>,
+    return_mean: Vec<Num>,
+    return_sd: Vec<Num>,
+    length_mean: Vec<Num>,
+    length_sd: Vec<Num>,
+    success_rate: Vec<Num>,
+}
+
+#[derive(Debug, Serialize)]
+struct EvaluationJson {
+    success_probability: Num,
+    expected_return: Option<Num>,
+    expected_length: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap_to_optimum: Option<Option<Num>>,
+}
+
+/// One expectation's result (shared with the JSON of `rlscript test`).
+#[derive(Debug, Serialize)]
+pub(super) struct ExpectationJson {
+    line: usize,
+    text: String,
+    pub(super) passed: bool,
+    expected: String,
+    actual: String,
+    /// The observed number when there is one.
+    value: Option<Num>,
+}
+
+/// The run as a JSON value, keys sorted (tests redact `train_seconds` in it).
+#[must_use]
+pub fn run_value(
+    scenario: &Scenario,
+    mdp: &Mdp,
+    source: &str,
+    report: &RunReport,
+) -> serde_json::Value {
+    serde_json::to_value(build(scenario, mdp, source, report)).unwrap_or_default()
+}
+
+/// `rlscript run --format json`, on one line, keys in the documented order.
+#[must_use]
+pub fn run_json(scenario: &Scenario, mdp: &Mdp, source: &str, report: &RunReport) -> String {
+    super::to_string(&build(scenario, mdp, source, report))
+}
+
+fn build<'a>(
+    scenario: &'a Scenario,
+    mdp: &Mdp,
+    source: &str,
+    report: &'a RunReport,
+) -> RunJson<'a> {
+    let about = |subject: Subject| -> Vec<ExpectationJson> {
+        report
+            .expectations
+            .iter()
+            .filter(|r| {
+                scenario
+                    .expectations
+                    .get(r.index)
+                    .is_some_and(|e| e.subject == subject)
+            })
+            .filter_map(|r| expectation(scenario, source, r))
+            .collect()
+    };
+    RunJson {
+        schema: SCHEMA,
+        scenario: ScenarioJson {
+            name: &scenario.name,
+            file: &report.file,
+            rows: scenario.rows,
+            cols: scenario.cols,
+            actions: scenario.actions.iter().map(|a| a.name()).collect(),
+            discount: Num(scenario.discount),
+            episode_limit: scenario.episode_limit,
+        },
+        optimal: OptimalJson {
+            solved: Solved::new(mdp, &report.optimal),
+            evaluation: evaluation(&report.optimal_evaluation, None),
+            expectations: about(Subject::Optimal),
+        },
+        learners: scenario
+            .learners
+            .iter()
+            .zip(&report.learners)
+            .enumerate()
+            .map(|(i, (learner, lr))| learner_json(mdp, learner, lr, about(Subject::Learner(i))))
+            .collect(),
+        passed: report.passed(),
+    }
+}
+
+fn learner_json<'a>(
+    mdp: &Mdp,
+    learner: &Learner,
+    lr: &'a LearnerReport,
+    expectations: Vec<ExpectationJson>,
+) -> LearnerJson<'a> {
+    let r = &lr.result;
+    let c = &r.curves;
+    LearnerJson {
+        name: &lr.name,
+        algorithm: lr.algorithm,
+        settings: Settings(describe::settings(learner)),
+        episodes: r
+            .runs
+            .iter()
+            .map(|run| run.episodes.len())
+            .max()
+            .unwrap_or(0),
+        total_steps: r.total_steps,
+        train_seconds: Num(r.wall_time),
+        stop_reason: common_stop(r.runs.iter().map(|run| run.stop)),
+        runs: r
+            .runs
+            .iter()
+            .map(|run| RunJson1 {
+                episodes: run.episodes.len(),
+                steps: run.steps,
+                stop_reason: stop_name(run.stop),
+            })
+            .collect(),
+        q: q_rows(mdp, &r.q),
+        values: nums(&r.v),
+        policy: policy_names(mdp, &r.policy),
+        curve: CurveJson {
+            runs: c.runs.clone(),
+            return_mean: nums(&c.return_mean),
+            return_sd: nums(&c.return_sd),
+            length_mean: nums(&c.length_mean),
+            length_sd: nums(&c.length_sd),
+            success_rate: nums(&c.success_rate),
+        },
+        evaluation: evaluation(&lr.evaluation, Some(lr.gap)),
+        expectations,
+    }
+}
+
+/// The stop reason's name in the JSON.
+#[must_use]
+pub fn stop_name(stop: StopReason) -> &'static str {
+    match stop {
+        StopReason::Episodes => "episodes",
+        StopReason::StepBudget => "step budget",
+        StopReason::Converged { .. } => "converged",
+        StopReason::GoodEnough { .. } => "good enough",
+    }
+}
+
+/// The reason every run stopped for, or `mixed`.
+fn common_stop(mut stops: impl Iterator<Item = StopReason>) -> &'static str {
+    let Some(first) = stops.next().map(stop_name) else {
+        return "episodes";
+    };
+    if stops.all(|s| stop_name(s) == first) {
+        first
+    } else {
+        "mixed"
+    }
+}
+
+fn evaluation(e: &Evaluation, gap: Option<Option<f64>>) -> EvaluationJson {
+    let length = match &e.within_limit {
+        Some(h) => Some(h.expected_length),
+        None => e.expected_length,
+    };
+    EvaluationJson {
+        success_probability: Num(e.success_in_episode()),
+        expected_return: episode_return(e).map(Num),
+        expected_length: length.map(Num),
+        gap_to_optimum: gap.map(|g| g.map(Num)),
+    }
+}
+
+/// `None` when `r` is not about one of the scenario's expectations.
+pub(super) fn expectation(
+    scenario: &Scenario,
+    source: &str,
+    r: &ExpectationResult,
+) -> Option<ExpectationJson> {
+    let e = scenario.expectations.get(r.index)?;
+    Some(ExpectationJson {
+        line: describe::line_of(source, e.span.start),
+        text: describe::statement(source, e),
+        passed: r.passed,
+        expected: describe::expected(scenario, e),
+        actual: describe::actual(r),
+        value: match r.observed {
+            Observed::Number(x) => Some(Num(x)),
+            _ => None,
+        },
+    })
+}
