@@ -9,8 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod run;
+
 use crate::diagnostic::Style;
-use crate::learn::Parallelism;
 use crate::plan::{self, Policy, Sweeps};
 use crate::render::text;
 use crate::{Limits, LoadError, Loaded};
@@ -69,15 +70,7 @@ pub enum Command {
         format: Format,
     },
     /// Train every learner, report, and check the expectations (exit 1 if one fails).
-    Run {
-        file: PathBuf,
-        /// Run replicates one after the other on one thread (the result is the same).
-        #[arg(long)]
-        serial: bool,
-        /// `text` (the report) or `json` (every table and curve; `docs/json.md`).
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
-    },
+    Run(RunArgs),
     /// Run scenario files (directories are searched for `*.rlgrid`) and check their
     /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
     Test {
@@ -90,6 +83,43 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+}
+
+/// The arguments of `rlscript run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    pub file: PathBuf,
+    /// Run replicates one after the other on one thread (the result is the same).
+    #[arg(long)]
+    pub serial: bool,
+    /// `text` (the report) or `json` (every table and curve; `docs/json.md`).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Also write the averaged learning curves to FILE as CSV (`docs/json.md`).
+    #[arg(long, value_name = "FILE")]
+    pub curve_csv: Option<PathBuf>,
+    /// Use this seed for every learner (or the `--learner` ones).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Train every learner (or the `--learner` ones) for this many episodes.
+    #[arg(long)]
+    pub episodes: Option<u64>,
+    /// Use this many runs (replicates) for every learner (or the `--learner` ones).
+    #[arg(long)]
+    pub runs: Option<u64>,
+    /// Override a setting, checked like the file: `--set "sarsa.step size=0.3"`. Repeatable.
+    #[arg(long = "set", value_name = "LEARNER.SETTING=VALUE")]
+    pub set: Vec<String>,
+    /// Run only this learner, and the expectations about it or `optimal`. Repeatable.
+    #[arg(long = "learner", value_name = "NAME")]
+    pub learners: Vec<String>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Width of the text report in columns: learners are drawn side by side when they fit.
+    /// Default: the terminal's width (`COLUMNS`), or one after another when stdout is not a terminal.
+    #[arg(long)]
+    pub width: Option<usize>,
 }
 
 /// Run the command line; the exit code to return.
@@ -121,34 +151,7 @@ pub fn main(cli: &Cli) -> ExitCode {
         } => with_loaded(&ctx, file, |l| {
             solve(l, file, *discount, *iterations, *format)
         }),
-        Command::Run {
-            file,
-            serial,
-            format,
-        } => with_loaded(&ctx, file, |l| {
-            let parallelism = if *serial {
-                Parallelism::Serial
-            } else {
-                Parallelism::Auto
-            };
-            let name = file.display().to_string();
-            let report = crate::report::run(l, &name, parallelism);
-            let source = &l.warnings.source;
-            match format {
-                Format::Text => {
-                    print!("{}", text::run_report(&l.scenario, &l.mdp, source, &report))
-                }
-                Format::Json => println!(
-                    "{}",
-                    crate::render::json::run_json(&l.scenario, &l.mdp, source, &report)
-                ),
-            }
-            if report.passed() {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(1)
-            }
-        }),
+        Command::Run(args) => run::run(&ctx, cli.color, args),
         Command::Test {
             paths,
             update,
@@ -193,13 +196,15 @@ impl Ctx {
 }
 
 fn use_color(choice: ColorChoice) -> bool {
+    color_on(choice, std::io::stderr().is_terminal())
+}
+
+/// Colour for a stream: `always`, `never`, or (auto) on a terminal unless `NO_COLOR` is set.
+pub(crate) fn color_on(choice: ColorChoice, terminal: bool) -> bool {
     match choice {
         ColorChoice::Always => true,
         ColorChoice::Never => false,
-        ColorChoice::Auto => {
-            std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
-                && std::io::stderr().is_terminal()
-        }
+        ColorChoice::Auto => std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && terminal,
     }
 }
 

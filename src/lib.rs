@@ -13,6 +13,7 @@ pub mod expect;
 pub mod learn;
 pub mod lint;
 pub mod model;
+pub mod overrides;
 pub mod plan;
 pub mod render;
 pub mod report;

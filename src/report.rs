@@ -2,6 +2,8 @@
 //! of its greedy policy, and the expectations' results. No formatting happens here;
 //! [`crate::render`] turns a [`RunReport`] into text or JSON.
 
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
 use crate::Loaded;
 use crate::expect::{self, ExpectationResult};
 use crate::learn::{self, Parallelism, TrainResult};
@@ -50,9 +52,43 @@ pub fn solve(loaded: &Loaded) -> (Solution, Evaluation) {
     (optimal, evaluation)
 }
 
-/// Train every learner (or those named in `only`), evaluate them and the expectations.
+/// What a caller can watch from another thread while [`run_observed`] trains.
+#[derive(Debug, Default)]
+pub struct Progress {
+    /// Learners whose training is over.
+    pub learners_done: AtomicUsize,
+    /// Episodes finished, over every run of every learner so far.
+    pub episodes_done: AtomicU64,
+}
+
+impl Progress {
+    /// The most episodes a run of `loaded` can train: what `episodes_done` counts up to
+    /// when no stop rule ends a run early.
+    #[must_use]
+    pub fn total_episodes(loaded: &Loaded) -> u64 {
+        loaded
+            .scenario
+            .learners
+            .iter()
+            .map(|l| l.max_episodes.saturating_mul(u64::from(l.runs.max(1))))
+            .fold(0, u64::saturating_add)
+    }
+}
+
+/// Train every learner, evaluate them and the expectations.
 #[must_use]
 pub fn run(loaded: &Loaded, file: &str, parallelism: Parallelism) -> RunReport {
+    run_observed(loaded, file, parallelism, &Progress::default())
+}
+
+/// As [`run`], counting finished episodes and learners in `progress`.
+#[must_use]
+pub fn run_observed(
+    loaded: &Loaded,
+    file: &str,
+    parallelism: Parallelism,
+    progress: &Progress,
+) -> RunReport {
     let mdp = &loaded.mdp;
     let (optimal, optimal_evaluation) = solve(loaded);
     let learners = loaded
@@ -60,7 +96,8 @@ pub fn run(loaded: &Loaded, file: &str, parallelism: Parallelism) -> RunReport {
         .learners
         .iter()
         .map(|learner| {
-            let result = learn::train_with(mdp, learner, parallelism);
+            let result = learn::train_observed(mdp, learner, parallelism, &progress.episodes_done);
+            progress.learners_done.fetch_add(1, Ordering::Relaxed);
             let evaluation =
                 plan::evaluate(mdp, mdp.discount, Policy::Deterministic(&result.policy));
             let gap = match (

@@ -101,3 +101,150 @@ fn disallowed_actions_are_null_in_json() {
     );
     assert!(json["learners"][0]["policy"][2].is_null());
 }
+
+/// stdout and stderr of a run that must exit with `code`.
+fn outcome(args: &[&str], code: i32) -> (String, String) {
+    let out = rlscript().args(args).output().unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    );
+    assert_eq!(out.status.code(), Some(code), "{stdout}{stderr}");
+    (stdout, stderr)
+}
+
+const TINY: &str = "tests/cli/tiny.rlgrid";
+
+#[test]
+fn set_out_of_range_gives_the_checkers_own_diagnostic() {
+    let (_, stderr) = outcome(&["run", TINY, "--set", "sarsa.step size=2"], 2);
+    insta::assert_snapshot!(stderr);
+}
+
+#[test]
+fn set_unknown_learner_suggests_a_name() {
+    let (_, stderr) = outcome(&["run", TINY, "--set", "sarsaa.step size=0.2"], 2);
+    insta::assert_snapshot!(stderr);
+}
+
+#[test]
+fn learner_unknown_suggests_a_name() {
+    let (_, stderr) = outcome(&["run", TINY, "--learner", "qq"], 2);
+    assert!(stderr.contains("no learner is called `qq`"), "{stderr}");
+    assert!(stderr.contains("did you mean `q`?"), "{stderr}");
+}
+
+#[test]
+fn set_without_equals_is_a_usage_error() {
+    let (_, stderr) = outcome(&["run", TINY, "--set", "sarsa.seed"], 2);
+    assert!(stderr.contains("rlgrid::cli::bad_override"), "{stderr}");
+}
+
+#[test]
+fn set_unknown_setting_gets_the_parsers_diagnostic() {
+    let (_, stderr) = outcome(&["run", TINY, "--set", "q.speed=3"], 2);
+    assert!(
+        stderr.contains("unknown learner setting `speed`"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn overrides_change_the_learners_and_keep_the_files_lines() {
+    let json = json_of(
+        &[
+            "run",
+            TINY,
+            "--format",
+            "json",
+            "--learner",
+            "q",
+            "--seed",
+            "7",
+            "--episodes",
+            "3",
+            "--runs",
+            "1",
+            "--set",
+            "q.exploration=epsilon-greedy 0.2",
+            "--set",
+            "q.until=100 steps",
+        ],
+        // Three episodes are too few to find the goal: the expectation fails.
+        1,
+    );
+    let learners = json["learners"].as_array().unwrap();
+    assert_eq!(learners.len(), 1);
+    let settings = &learners[0]["settings"];
+    assert_eq!(settings["seed"], "7");
+    assert_eq!(settings["episodes"], "3");
+    assert_eq!(settings["runs"], "1");
+    assert_eq!(settings["exploration"], "epsilon-greedy 0.2");
+    assert_eq!(settings["until"], "100 steps");
+    // `until` was added as a line, yet the expectation keeps its line in the file.
+    assert_eq!(learners[0]["expectations"][0]["line"], 34);
+    assert_eq!(json["optimal"]["expectations"][0]["line"], 33);
+}
+
+#[test]
+fn the_same_seed_from_the_file_or_the_command_line_gives_the_same_report() {
+    let json = |extra: &[&str]| {
+        let mut args = vec!["run", TINY, "--format", "json"];
+        args.extend_from_slice(extra);
+        let mut v = json_of(&args, 0);
+        for l in v["learners"].as_array_mut().unwrap() {
+            l["train_seconds"] = serde_json::Value::Null;
+        }
+        v
+    };
+    assert_eq!(
+        json(&[]),
+        json(&[
+            "--seed",
+            "1",
+            "--learner",
+            "q",
+            "--learner",
+            "sarsa",
+            "--set",
+            "sarsa.seed=2"
+        ])
+    );
+}
+
+#[test]
+fn curve_csv_has_a_header_and_a_row_per_episode() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("curves.csv");
+    outcome(&["run", TINY, "--curve-csv", path.to_str().unwrap()], 0);
+    let csv = std::fs::read_to_string(&path).unwrap();
+    insta::assert_snapshot!(csv);
+}
+
+#[test]
+fn curve_csv_into_a_missing_directory_exits_2_before_training() {
+    let (stdout, stderr) = outcome(
+        &["run", TINY, "--curve-csv", "tests/no/such/dir/curves.csv"],
+        2,
+    );
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        stderr.contains("cannot write `tests/no/such/dir/curves.csv`"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn run_without_a_terminal_shows_no_progress_and_no_colour() {
+    let (stdout, stderr) = outcome(&["run", TINY], 0);
+    assert!(stderr.is_empty(), "{stderr}");
+    assert!(!stdout.contains('\u{1b}'), "{stdout}");
+}
+
+#[test]
+fn color_always_shades_the_values() {
+    let (stdout, _) = outcome(&["--color", "always", "run", TINY], 0);
+    assert!(stdout.contains("\u{1b}["), "{stdout}");
+}

@@ -43,6 +43,7 @@ use crate::rng::Rng;
 use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
 use rayon::prelude::*;
 use run::{Env, drive};
+use std::sync::atomic::AtomicU64;
 
 /// One training episode as it happened (behaviour policy, online).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,9 +154,22 @@ pub fn train(mdp: &Mdp, learner: &Learner) -> TrainResult {
 /// Trains `learner` on `mdp`, spreading the runs as `parallelism` says.
 #[must_use]
 pub fn train_with(mdp: &Mdp, learner: &Learner, parallelism: Parallelism) -> TrainResult {
+    train_observed(mdp, learner, parallelism, &AtomicU64::new(0))
+}
+
+/// As [`train_with`], adding 1 to `episodes_done` after every episode of every run (a
+/// relaxed atomic add, so a caller can draw progress from another thread). The count is
+/// only observed: the result is bit-identical to [`train_with`]'s.
+#[must_use]
+pub fn train_observed(
+    mdp: &Mdp,
+    learner: &Learner,
+    parallelism: Parallelism,
+    episodes_done: &AtomicU64,
+) -> TrainResult {
     let started = std::time::Instant::now();
     let n = learner.runs.max(1);
-    let one = |i: u32| run_replicate(mdp, learner, i);
+    let one = |i: u32| run_replicate(mdp, learner, i, episodes_done);
     let runs: Vec<RunResult> = match parallelism {
         Parallelism::Serial => (0..n).map(one).collect(),
         Parallelism::Auto => (0..n).into_par_iter().map(one).collect(),
@@ -221,9 +235,14 @@ macro_rules! with_explorer {
 
 /// One replicate: the algorithm and exploration are chosen here, once, so each
 /// combination gets its own monomorphised episode loop.
-fn run_replicate(mdp: &Mdp, learner: &Learner, replicate: u32) -> RunResult {
+fn run_replicate(
+    mdp: &Mdp,
+    learner: &Learner,
+    replicate: u32,
+    episodes_done: &AtomicU64,
+) -> RunResult {
     let mut rng = Rng::replicate(learner.seed, replicate);
-    let env = Env::new(mdp);
+    let env = Env::new(mdp, episodes_done);
     let setup = Setup {
         mdp,
         learner,

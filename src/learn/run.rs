@@ -9,6 +9,8 @@
 //! action is allowed; it is truncated (not terminated: TD learners bootstrap) at
 //! `mdp.episode_limit` steps, or at [`SAFETY_CAP`] steps when there is no limit.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use super::table::Watch;
 use super::{Episode, RunResult, StopReason};
 use crate::model::{Mdp, Outcome};
@@ -21,6 +23,8 @@ pub const SAFETY_CAP: u64 = 1_000_000;
 
 pub(crate) struct Env<'a> {
     pub mdp: &'a Mdp,
+    /// Incremented after each recorded episode, for progress display only.
+    episodes_done: &'a AtomicU64,
     /// Cumulative start probabilities, parallel to `mdp.initial`.
     start_cum: Vec<f64>,
     pub limit: u64,
@@ -48,7 +52,7 @@ pub(crate) enum Next {
 }
 
 impl<'a> Env<'a> {
-    pub fn new(mdp: &'a Mdp) -> Env<'a> {
+    pub fn new(mdp: &'a Mdp, episodes_done: &'a AtomicU64) -> Env<'a> {
         let mut total = 0.0;
         let mut start_cum: Vec<f64> = mdp
             .initial
@@ -63,6 +67,7 @@ impl<'a> Env<'a> {
         }
         Env {
             mdp,
+            episodes_done,
             start_cum,
             limit: mdp.episode_limit.unwrap_or(SAFETY_CAP),
         }
@@ -307,6 +312,7 @@ pub(crate) fn drive<A: Agent>(
             break;
         }
         episodes.push(ep);
+        env.episodes_done.fetch_add(1, Ordering::Relaxed);
         if let Some(reason) = rule_holds(mdp, learner, &mut agent, convergence.as_mut(), index + 1)
         {
             stop = reason;

@@ -2,12 +2,16 @@
 //!
 //! - [`text`]: the terminal reports of `run` and `solve`.
 //! - [`json`]: the JSON of `run`, `solve` and `test` (`docs/json.md`).
+//! - [`csv`]: the averaged learning curves as CSV.
+//! - [`progress`]: the progress bar on stderr while training.
 //! - [`describe`]: expectations and learner settings in words, shared by all of them.
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 
+pub mod csv;
 pub mod describe;
 pub mod export;
 pub mod json;
+pub mod progress;
 pub mod show;
 pub mod text;

@@ -19,9 +19,32 @@ use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize, TileKi
 const MAX_DRAWN_COLS: usize = 40;
 const MAX_DRAWN_ROWS: usize = 40;
 
-/// The whole report of a run.
+/// How the report is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Options {
+    /// Columns available: learners are drawn side by side when they fit. `None`: one after
+    /// another, whatever their width (the stable default for files and snapshots).
+    pub width: Option<usize>,
+    /// ANSI colour: the values as a heat map of shaded cells.
+    pub color: bool,
+}
+
+/// The whole report of a run, without colour, learners one after another.
 #[must_use]
 pub fn run_report(scenario: &Scenario, mdp: &Mdp, source: &str, report: &RunReport) -> String {
+    run_report_with(scenario, mdp, source, report, &Options::default())
+}
+
+/// The whole report of a run, drawn as `options` say.
+#[must_use]
+pub fn run_report_with(
+    scenario: &Scenario,
+    mdp: &Mdp,
+    source: &str,
+    report: &RunReport,
+    options: &Options,
+) -> String {
+    let _ = options;
     let mut out = String::new();
     header(&mut out, scenario, &report.file);
     optimum(

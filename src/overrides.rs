@@ -1,0 +1,314 @@
+//! Command-line overrides of learner settings (`--seed`, `--episodes`, `--runs`,
+//! `--set LEARNER.SETTING=VALUE`) and the choice of learners (`--learner NAME`): a loaded
+//! scenario in, the scenario to run out.
+//!
+//! An override is checked exactly like the file: it is written as a setting line into the
+//! learner's block of an in-memory copy of the source (replacing the line with the same
+//! key, or added before the block's `}`), and the copy goes through the normal load. A bad
+//! value therefore gets the checker's own diagnostic, shown against the edited copy (named
+//! `FILE (with overrides)`) at the line the override wrote; that includes what a setting
+//! does to the rest of the file, such as an expectation's window that no longer fits in
+//! `--episodes`. Only the copy's learners are kept: the scenario, the model and the
+//! expectations (with their spans and lines) stay those of the file as it is on disk, so
+//! the report's line numbers are the file's even when an override added a line.
+//!
+//! A learner name that does not exist, or a `--set` that is not `LEARNER.SETTING=VALUE`, is
+//! reported against the argument itself, shown as a one-line source named after the flag.
+
+use crate::ast::{ItemKind, Span};
+use crate::diagnostic::{Diagnostic, Diagnostics, suggest};
+use crate::scenario::{Claim, Expectation, Subject};
+use crate::{Limits, LoadError, Loaded};
+
+/// What the command line asks to change.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Overrides {
+    pub seed: Option<u64>,
+    pub episodes: Option<u64>,
+    pub runs: Option<u64>,
+    /// `LEARNER.SETTING=VALUE`, in the order given; a later one for the same setting wins.
+    pub set: Vec<String>,
+    /// Run only these learners (all when empty).
+    pub learners: Vec<String>,
+}
+
+impl Overrides {
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        *self == Overrides::default()
+    }
+}
+
+/// The scenario to run and how many expectations were left out because they are about a
+/// learner that `--learner` did not select.
+#[derive(Debug)]
+pub struct Applied {
+    pub loaded: Loaded,
+    pub skipped: usize,
+}
+
+/// One setting line to write: `(learner index, key, value)`.
+type Edit = (usize, String, String);
+
+/// Apply `overrides` to a loaded file.
+///
+/// # Errors
+/// The diagnostics of a bad argument, or those of the edited copy of the file.
+pub fn apply(
+    loaded: Loaded,
+    overrides: &Overrides,
+    limits: Limits,
+) -> Result<Applied, Vec<Diagnostics>> {
+    let names: Vec<&str> = loaded
+        .scenario
+        .learners
+        .iter()
+        .map(|l| l.name.as_str())
+        .collect();
+    let mut errors = Vec::new();
+    let mut selected: Vec<usize> = Vec::new();
+    for name in &overrides.learners {
+        match names.iter().position(|n| n == name) {
+            Some(i) if !selected.contains(&i) => selected.push(i),
+            Some(_) => {}
+            None => errors.push(unknown_learner(
+                "--learner",
+                name,
+                Span::new(0, name.len()),
+                &names,
+            )),
+        }
+    }
+    selected.sort_unstable();
+    if overrides.learners.is_empty() {
+        selected = (0..names.len()).collect();
+    }
+    let mut edits: Vec<Edit> = Vec::new();
+    for &i in &selected {
+        for (key, value) in [
+            ("seed", overrides.seed),
+            ("episodes", overrides.episodes),
+            ("runs", overrides.runs),
+        ] {
+            if let Some(v) = value {
+                edits.push((i, key.to_owned(), v.to_string()));
+            }
+        }
+    }
+    for arg in &overrides.set {
+        match parse_set(arg, &names) {
+            Ok(edit) => edits.push(edit),
+            Err(d) => errors.push(d),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let mut loaded = if edits.is_empty() {
+        loaded
+    } else {
+        with_edits(loaded, &edits, limits)?
+    };
+    let skipped = select(&mut loaded, &selected);
+    Ok(Applied { loaded, skipped })
+}
+
+/// Parse `LEARNER.SETTING=VALUE`; the setting's words may be joined by `_` or `-`.
+fn parse_set(arg: &str, names: &[&str]) -> Result<Edit, Diagnostics> {
+    let whole = Span::new(0, arg.len());
+    let bad = |message: &str| {
+        one(
+            "--set",
+            arg,
+            Diagnostic::error("rlgrid::cli::bad_override", message.to_owned(), whole)
+                .with_label("not `LEARNER.SETTING=VALUE`")
+                .with_help("write e.g. `--set \"sarsa.step size=0.3\"` or `--set q-learning.exploration=epsilon-greedy 0.2`."),
+        )
+    };
+    let (target, value) = arg
+        .split_once('=')
+        .ok_or_else(|| bad("`--set` needs `=` between the setting and its value"))?;
+    let (name, key) = target
+        .split_once('.')
+        .ok_or_else(|| bad("`--set` needs the learner's name, a `.`, then the setting"))?;
+    if value.contains(['\n', '\r']) {
+        return Err(bad("the value of `--set` must be on one line"));
+    }
+    let key = key
+        .split(|c: char| c.is_whitespace() || c == '_' || c == '-')
+        .filter(|w| !w.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
+    if key.is_empty() || value.trim().is_empty() {
+        return Err(bad("`--set` needs a setting and a value"));
+    }
+    let Some(i) = names.iter().position(|n| *n == name) else {
+        return Err(unknown_learner(
+            "--set",
+            arg,
+            Span::new(0, name.len()),
+            names,
+        ));
+    };
+    Ok((i, key, value.trim().to_owned()))
+}
+
+fn one(flag: &str, arg: &str, d: Diagnostic) -> Diagnostics {
+    Diagnostics {
+        file_name: flag.to_owned(),
+        source: arg.to_owned(),
+        items: vec![d],
+    }
+}
+
+fn unknown_learner(flag: &str, arg: &str, span: Span, names: &[&str]) -> Diagnostics {
+    let name = &arg[span.start..span.end];
+    let d = Diagnostic::error(
+        "rlgrid::check::unknown_learner",
+        format!("no learner is called `{name}`"),
+        span,
+    )
+    .with_label("unknown learner");
+    let d = match suggest(name, names.iter().copied()) {
+        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+        None if names.is_empty() => d.with_help("the file declares no learner."),
+        None => d.with_help(format!(
+            "the learners are {}.",
+            names
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    };
+    one(flag, arg, d)
+}
+
+/// Write the edits into a copy of the source, load it, and take its learners.
+fn with_edits(
+    mut loaded: Loaded,
+    edits: &[Edit],
+    limits: Limits,
+) -> Result<Loaded, Vec<Diagnostics>> {
+    let source = &loaded.warnings.source;
+    let edited = edit_source(source, edits, &loaded);
+    let name = format!("{} (with overrides)", loaded.warnings.file_name);
+    match crate::load_str(&edited, &name, limits) {
+        Ok(copy) => {
+            for (learner, new) in loaded
+                .scenario
+                .learners
+                .iter_mut()
+                .zip(copy.scenario.learners)
+            {
+                // Spans stay those of the file on disk.
+                let name_span = learner.name_span;
+                *learner = new;
+                learner.name_span = name_span;
+            }
+            Ok(loaded)
+        }
+        Err(LoadError::Invalid(mut d)) => {
+            // A learner the override made invalid is left out of the copy, so every
+            // expectation about it would also say it does not exist: not news.
+            let known = |d: &Diagnostic| {
+                d.code == "rlgrid::check::unknown_learner"
+                    && edited
+                        .get(d.span.start..d.span.end)
+                        .is_some_and(|name| loaded.scenario.learners.iter().any(|l| l.name == name))
+            };
+            d.items.retain(|d| d.is_error() && !known(d));
+            Err(vec![d])
+        }
+        // load_str reads nothing.
+        Err(e @ LoadError::Io { .. }) => Err(vec![Diagnostics {
+            file_name: name,
+            source: String::new(),
+            items: vec![Diagnostic::error(
+                "rlgrid::cli::bad_override",
+                e.to_string(),
+                Span::new(0, 0),
+            )],
+        }]),
+    }
+}
+
+/// The source with every edit written into its learner's block; the last edit of a
+/// `(learner, key)` wins.
+fn edit_source(source: &str, edits: &[Edit], loaded: &Loaded) -> String {
+    let (file, _) = crate::syntax::parse(source);
+    let blocks: Vec<_> = file
+        .items
+        .iter()
+        .filter_map(|item| match &item.kind {
+            ItemKind::Learner(block) => Some((item.span, block)),
+            _ => None,
+        })
+        .collect();
+    // (offset, bytes replaced, text), applied from the end so offsets stay valid.
+    let mut patches: Vec<(usize, usize, String)> = Vec::new();
+    for (n, (i, key, value)) in edits.iter().enumerate() {
+        if edits[n + 1..].iter().any(|(j, k, _)| j == i && k == key) {
+            continue;
+        }
+        let name = &loaded.scenario.learners[*i].name;
+        let Some((span, block)) = blocks.iter().find(|(_, b)| &b.name.value == name) else {
+            continue;
+        };
+        let line = format!("{key} {value}");
+        // `stepsize` and `step size` are the same setting to the parser.
+        let squash = |k: &str| k.replace(' ', "");
+        match block
+            .settings
+            .iter()
+            .find(|s| squash(&s.key.value) == squash(key))
+        {
+            Some(s) => patches.push((s.span.start, s.span.end - s.span.start, line)),
+            None => {
+                // The block ends with `}` on its own line: add the setting just above it.
+                let close = span.end.saturating_sub(1);
+                let at = source[..close].rfind('\n').map_or(close, |i| i + 1);
+                patches.push((at, 0, format!("  {line}\n")));
+            }
+        }
+    }
+    patches.sort_by_key(|p| std::cmp::Reverse(p.0));
+    let mut out = source.to_owned();
+    for (at, len, text) in patches {
+        out.replace_range(at..at + len, &text);
+    }
+    out
+}
+
+/// Keep the `selected` learners (indices in file order) and the expectations about them
+/// or the optimum; how many expectations were dropped.
+fn select(loaded: &mut Loaded, selected: &[usize]) -> usize {
+    let scenario = &mut loaded.scenario;
+    if selected.len() == scenario.learners.len() {
+        return 0;
+    }
+    let remap = |s: Subject| match s {
+        Subject::Optimal => Some(Subject::Optimal),
+        Subject::Learner(i) => selected.iter().position(|&k| k == i).map(Subject::Learner),
+    };
+    let before = scenario.expectations.len();
+    let kept: Vec<Expectation> = std::mem::take(&mut scenario.expectations)
+        .into_iter()
+        .filter_map(|mut e| {
+            e.subject = remap(e.subject)?;
+            if let Claim::Versus { other, .. } = &mut e.claim {
+                *other = remap(*other)?;
+            }
+            Some(e)
+        })
+        .collect();
+    scenario.expectations = kept;
+    let learners = std::mem::take(&mut scenario.learners);
+    scenario.learners = learners
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| selected.contains(i))
+        .map(|(_, l)| l)
+        .collect();
+    before - scenario.expectations.len()
+}

@@ -1,0 +1,64 @@
+//! The progress bar of `rlscript run` on stderr: one bar over every run of every learner,
+//! drawn by a watcher thread from [`Progress`]'s counters (training itself prints nothing).
+//! It appears only once training has lasted [`DELAY`], so quick runs stay silent.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::report::Progress;
+
+/// Training shorter than this shows no bar.
+pub const DELAY: Duration = Duration::from_secs(1);
+const POLL: Duration = Duration::from_millis(50);
+
+/// Run `work` (which updates `progress`); while it runs, draw a bar on stderr when `show`.
+/// `total` is the most episodes `work` can count; `names` the learners in training order.
+pub fn with_bar<T: Send>(
+    show: bool,
+    total: u64,
+    names: &[String],
+    progress: &Progress,
+    work: impl FnOnce() -> T + Send,
+) -> T {
+    if !show {
+        return work();
+    }
+    let finished = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| watch(total, names, progress, &finished));
+        let out = work();
+        finished.store(true, Ordering::Release);
+        out
+    })
+}
+
+fn watch(total: u64, names: &[String], progress: &Progress, finished: &AtomicBool) {
+    let started = Instant::now();
+    let mut bar: Option<ProgressBar> = None;
+    while !finished.load(Ordering::Acquire) {
+        std::thread::sleep(POLL);
+        if started.elapsed() < DELAY {
+            continue;
+        }
+        let bar = bar.get_or_insert_with(|| {
+            let style = ProgressStyle::with_template(
+                "{msg:>16} [{bar:32}] {pos}/{len} episodes, {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
+            ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
+                .with_style(style)
+                .with_elapsed(started.elapsed())
+        });
+        let learner = progress.learners_done.load(Ordering::Relaxed);
+        if let Some(name) = names.get(learner) {
+            bar.set_message(name.clone());
+        }
+        bar.set_position(progress.episodes_done.load(Ordering::Relaxed).min(total));
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+}
