@@ -248,3 +248,13 @@ fn color_always_shades_the_values() {
     let (stdout, _) = outcome(&["--color", "always", "run", TINY], 0);
     assert!(stdout.contains("\u{1b}["), "{stdout}");
 }
+
+#[test]
+fn run_draws_learners_side_by_side_when_wide_enough() {
+    let (wide, _) = outcome(&["run", TINY, "--width", "160"], 0);
+    insta::assert_snapshot!(wide);
+    let (narrow, _) = outcome(&["run", TINY, "--width", "60"], 0);
+    let (default, _) = outcome(&["run", TINY], 0);
+    assert_eq!(narrow, default, "too narrow: one after another");
+    assert_ne!(wide, default);
+}

@@ -3,21 +3,23 @@
 //!
 //! Stable by construction: fixed decimals, the declared action order, no timings and no
 //! paths other than the one given on the command line, so the output can be snapshotted.
+//! Colour and the width available for drawing learners side by side are [`Options`]; the
+//! defaults (no colour, one learner after another) are what files and snapshots get.
+
+mod grid;
 
 use std::fmt::Write;
 
-use crate::check::glyph;
 use crate::expect::{ExpectationResult, episode_return};
 use crate::learn::StopReason;
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
 use crate::render::describe::{line_of, observed};
 use crate::report::{LearnerReport, RunReport};
-use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize, TileKind};
+use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
 
-/// Grids wider than this are summarised instead of drawn.
-const MAX_DRAWN_COLS: usize = 40;
-const MAX_DRAWN_ROWS: usize = 40;
+/// Columns between learners drawn side by side.
+const GAP: usize = 4;
 
 /// How the report is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -44,7 +46,6 @@ pub fn run_report_with(
     report: &RunReport,
     options: &Options,
 ) -> String {
-    let _ = options;
     let mut out = String::new();
     header(&mut out, scenario, &report.file);
     optimum(
@@ -53,9 +54,19 @@ pub fn run_report_with(
         mdp,
         &report.optimal,
         &report.optimal_evaluation,
+        options.color,
     );
-    for (learner, lr) in scenario.learners.iter().zip(&report.learners) {
-        learner_section(&mut out, scenario, mdp, learner, lr);
+    let sections: Vec<Vec<String>> = scenario
+        .learners
+        .iter()
+        .zip(&report.learners)
+        .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options.color))
+        .collect();
+    for group in side_by_side(&sections, options.width) {
+        for line in group {
+            let _ = writeln!(out, "{line}");
+        }
+        out.push('\n');
     }
     if !report.expectations.is_empty() {
         expectations(
@@ -69,6 +80,50 @@ pub fn run_report_with(
     out
 }
 
+/// Blocks of lines laid out in rows of as many blocks as fit in `width` (one per row when
+/// `None`), each block padded to its widest line.
+fn side_by_side(blocks: &[Vec<String>], width: Option<usize>) -> Vec<Vec<String>> {
+    let widths: Vec<usize> = blocks
+        .iter()
+        .map(|b| b.iter().map(|l| grid::visible_width(l)).max().unwrap_or(0))
+        .collect();
+    let mut rows: Vec<Vec<usize>> = Vec::new();
+    let mut used = 0;
+    for (i, &w) in widths.iter().enumerate() {
+        match (rows.last_mut(), width) {
+            (Some(row), Some(limit)) if used + GAP + w <= limit => {
+                row.push(i);
+                used += GAP + w;
+            }
+            _ => {
+                rows.push(vec![i]);
+                used = w;
+            }
+        }
+    }
+    rows.iter()
+        .map(|row| {
+            let height = row.iter().map(|&i| blocks[i].len()).max().unwrap_or(0);
+            (0..height)
+                .map(|k| {
+                    let mut line = String::new();
+                    for (n, &i) in row.iter().enumerate() {
+                        let cell = blocks[i].get(k).map_or("", String::as_str);
+                        if n + 1 < row.len() {
+                            let fill = widths[i] - grid::visible_width(cell) + GAP;
+                            line.push_str(cell);
+                            line.push_str(&" ".repeat(fill));
+                        } else {
+                            line.push_str(cell);
+                        }
+                    }
+                    line.trim_end().to_owned()
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The report of `rlscript solve`.
 #[must_use]
 pub fn solve_report(
@@ -80,7 +135,7 @@ pub fn solve_report(
 ) -> String {
     let mut out = String::new();
     header(&mut out, scenario, file);
-    optimum(&mut out, scenario, mdp, optimal, evaluation);
+    optimum(&mut out, scenario, mdp, optimal, evaluation, false);
     out
 }
 
@@ -108,6 +163,7 @@ fn optimum(
     mdp: &Mdp,
     optimal: &Solution,
     evaluation: &Evaluation,
+    color: bool,
 ) {
     let _ = writeln!(
         out,
@@ -120,21 +176,23 @@ fn optimum(
             ", not converged"
         }
     );
-    grids(out, scenario, mdp, &optimal.policy, &optimal.v);
+    for line in grid::lines(scenario, mdp, &optimal.policy, &optimal.v, color) {
+        let _ = writeln!(out, "{line}");
+    }
     let _ = writeln!(out, "  {}", evaluation_line(evaluation));
     out.push('\n');
 }
 
+/// A learner's lines: its header, grids, learning curve and figures.
 fn learner_section(
-    out: &mut String,
     scenario: &Scenario,
     mdp: &Mdp,
     learner: &Learner,
     lr: &LearnerReport,
-) {
+    color: bool,
+) -> Vec<String> {
     let r = &lr.result;
-    let _ = writeln!(
-        out,
+    let mut lines = vec![format!(
         "{} ({}, {}, {}, {} run{})",
         lr.name,
         lr.algorithm,
@@ -142,19 +200,26 @@ fn learner_section(
         step_size(&learner.step_size),
         r.runs.len(),
         if r.runs.len() == 1 { "" } else { "s" }
-    );
-    grids(out, scenario, mdp, &r.policy, &r.v);
+    )];
+    lines.extend(grid::lines(scenario, mdp, &r.policy, &r.v, color));
     let curve = &r.curves.return_mean;
     if !curve.is_empty() {
         let (lo, hi) = min_max(curve);
-        let _ = writeln!(
-            out,
+        lines.push(format!(
             "  return per episode  {}  ({} to {})",
             sparkline(curve, 48),
             fixed(lo, 1),
             fixed(hi, 1)
-        );
+        ));
     }
+    lines.extend(figures(lr));
+    lines
+}
+
+/// The figures of a learner as a two-column table: training on the left, the exact
+/// evaluation of its greedy policy on the right.
+fn figures(lr: &LearnerReport) -> Vec<String> {
+    let r = &lr.result;
     let episodes: usize = r
         .runs
         .iter()
@@ -173,116 +238,61 @@ fn learner_section(
     } else {
         last.iter().sum::<f64>() / last.len() as f64
     };
-    let _ = writeln!(
-        out,
-        "  episodes {episodes}, steps {}, stopped: {}",
-        r.total_steps,
-        stop_reasons(r.runs.iter().map(|run| run.stop))
-    );
-    let _ = writeln!(
-        out,
-        "  mean return over the last {tail} episodes: {}",
-        fixed(last_mean, 2)
-    );
-    let gap = lr.gap.map_or(String::from("undefined"), |g| fixed(g, 4));
-    let _ = writeln!(
-        out,
-        "  greedy policy: {}, gap to optimum {gap}",
-        evaluation_line(&lr.evaluation)
-    );
-    out.push('\n');
+    let e = &lr.evaluation;
+    let left = [
+        (String::from("episodes"), episodes.to_string()),
+        (String::from("steps"), r.total_steps.to_string()),
+        (
+            String::from("stopped"),
+            stop_reasons(r.runs.iter().map(|run| run.stop)),
+        ),
+        (format!("mean return, last {tail}"), fixed(last_mean, 2)),
+    ];
+    let right = [
+        ("success probability", fixed(e.success_in_episode(), 4)),
+        (
+            "expected return",
+            episode_return(e).map_or(String::from("undefined"), |r| fixed(r, 4)),
+        ),
+        ("expected length", expected_length(e)),
+        (
+            "gap to optimum",
+            lr.gap.map_or(String::from("undefined"), |g| fixed(g, 4)),
+        ),
+    ];
+    let lw = left
+        .iter()
+        .map(|(l, _)| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let vw = left
+        .iter()
+        .map(|(_, v)| v.chars().count())
+        .max()
+        .unwrap_or(0);
+    let rw = right.iter().map(|(l, _)| l.len()).max().unwrap_or(0);
+    left.iter()
+        .zip(&right)
+        .map(|((ll, lv), (rl, rv))| format!("  {ll:<lw$}  {lv:<vw$}    {rl:<rw$}  {rv}"))
+        .collect()
 }
 
-fn evaluation_line(e: &Evaluation) -> String {
-    let ret = episode_return(e).map_or(String::from("undefined"), |r| fixed(r, 4));
-    let length = match &e.within_limit {
+fn expected_length(e: &Evaluation) -> String {
+    match &e.within_limit {
         Some(h) => fixed(h.expected_length, 2),
         None => e
             .expected_length
             .map_or(String::from("infinite"), |l| fixed(l, 2)),
-    };
+    }
+}
+
+fn evaluation_line(e: &Evaluation) -> String {
+    let ret = episode_return(e).map_or(String::from("undefined"), |r| fixed(r, 4));
+    let length = expected_length(e);
     format!(
         "success probability {}, expected return {ret}, expected length {length}",
         fixed(e.success_in_episode(), 4)
     )
-}
-
-/// The policy as arrows and the values as numbers, side by side.
-fn grids(out: &mut String, scenario: &Scenario, mdp: &Mdp, policy: &[Option<usize>], v: &[f64]) {
-    if scenario.rows > MAX_DRAWN_ROWS || scenario.cols > MAX_DRAWN_COLS {
-        let _ = writeln!(
-            out,
-            "  ({} x {} grid: too large to draw; use --format json)",
-            scenario.rows, scenario.cols
-        );
-        return;
-    }
-    let arrows = policy_rows(scenario, mdp, policy);
-    let values: Vec<Vec<String>> = (0..scenario.rows)
-        .map(|r| {
-            (0..scenario.cols)
-                .map(|c| value_cell(scenario, v, r * scenario.cols + c))
-                .collect()
-        })
-        .collect();
-    let width = values
-        .iter()
-        .flatten()
-        .map(|s| s.chars().count())
-        .max()
-        .unwrap_or(1);
-    let arrow_width = arrows
-        .iter()
-        .flatten()
-        .map(|s| s.chars().count())
-        .max()
-        .unwrap_or(1);
-    for (arrow_row, value_row) in arrows.iter().zip(&values) {
-        let left: Vec<String> = arrow_row.iter().map(|a| pad(a, arrow_width)).collect();
-        let right: Vec<String> = value_row.iter().map(|v| pad(v, width)).collect();
-        let _ = writeln!(out, "  {}    {}", left.join(" "), right.join(" "));
-    }
-}
-
-/// Arrow art of a policy: what `expect ... policy { }` reads back.
-#[must_use]
-pub fn policy_rows(scenario: &Scenario, mdp: &Mdp, policy: &[Option<usize>]) -> Vec<Vec<String>> {
-    (0..scenario.rows)
-        .map(|r| {
-            (0..scenario.cols)
-                .map(|c| {
-                    let s = r * scenario.cols + c;
-                    let tile = scenario.tile_at(scenario.cell_of(s));
-                    let no_choice = matches!(
-                        tile.kind,
-                        TileKind::Wall
-                            | TileKind::Goal
-                            | TileKind::Hole
-                            | TileKind::Cliff
-                            | TileKind::Exit { .. }
-                    );
-                    match policy[s] {
-                        Some(a) if !no_choice => glyph(mdp.actions[a]).to_string(),
-                        _ => tile.symbol.clone(),
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
-
-fn value_cell(scenario: &Scenario, v: &[f64], s: usize) -> String {
-    let tile = scenario.tile_at(scenario.cell_of(s));
-    match tile.kind {
-        TileKind::Wall => String::from("#"),
-        TileKind::Goal | TileKind::Hole | TileKind::Cliff => String::from("."),
-        _ => fixed(v[s], 2),
-    }
-}
-
-fn pad(s: &str, width: usize) -> String {
-    let n = s.chars().count();
-    format!("{}{s}", " ".repeat(width.saturating_sub(n)))
 }
 
 fn expectations(
@@ -408,5 +418,27 @@ pub fn fixed(x: f64, decimals: usize) -> String {
         s[1..].to_owned()
     } else {
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::side_by_side;
+
+    fn block(lines: &[&str]) -> Vec<String> {
+        lines.iter().map(|l| (*l).to_owned()).collect()
+    }
+
+    #[test]
+    fn blocks_go_side_by_side_only_when_they_fit() {
+        let blocks = [block(&["ab", "abcd"]), block(&["xyz"]), block(&["123456"])];
+        // 4 + GAP + 3 = 11 fits in 12; adding 4 + 6 more does not.
+        assert_eq!(
+            side_by_side(&blocks, Some(12)),
+            vec![block(&["ab      xyz", "abcd"]), block(&["123456"])]
+        );
+        assert_eq!(side_by_side(&blocks, None).len(), 3);
+        // A block wider than the width still gets a row of its own.
+        assert_eq!(side_by_side(&blocks, Some(2)).len(), 3);
     }
 }

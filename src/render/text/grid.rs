@@ -1,0 +1,200 @@
+//! The grid drawings of the text report: the greedy policy as arrows (walls, goals, holes,
+//! cliffs and exits drawn as their tiles) next to the state values. With colour, the values
+//! are a heat map (ANSI 256-colour background shades from the lowest to the highest value
+//! of the grid) and the tiles are tinted; without, the same text with no escape codes.
+
+use super::fixed;
+use crate::check::glyph;
+use crate::model::Mdp;
+use crate::scenario::{Scenario, TileKind};
+
+/// Grids wider than this are summarised instead of drawn.
+const MAX_DRAWN_COLS: usize = 40;
+const MAX_DRAWN_ROWS: usize = 40;
+
+/// Background shades from low to high (a dark-purple to yellow ramp of the 256-colour
+/// palette); the first half takes white text, the rest black.
+const SHADES: [u8; 12] = [53, 54, 55, 61, 25, 31, 37, 36, 72, 107, 149, 185];
+const RESET: &str = "\x1b[0m";
+
+/// The policy as arrows and the values, side by side: one line per grid row.
+#[must_use]
+pub fn lines(
+    scenario: &Scenario,
+    mdp: &Mdp,
+    policy: &[Option<usize>],
+    v: &[f64],
+    color: bool,
+) -> Vec<String> {
+    if scenario.rows > MAX_DRAWN_ROWS || scenario.cols > MAX_DRAWN_COLS {
+        return vec![format!(
+            "  ({} x {} grid: too large to draw; use --format json)",
+            scenario.rows, scenario.cols
+        )];
+    }
+    let arrows = policy_rows(scenario, mdp, policy);
+    let n = scenario.rows * scenario.cols;
+    let has_value = |s: usize| !no_value(&scenario.tile_at(scenario.cell_of(s)).kind);
+    let values: Vec<String> = (0..n)
+        .map(|s| match scenario.tile_at(scenario.cell_of(s)).kind {
+            TileKind::Wall => String::from("#"),
+            _ if !has_value(s) => String::from("."),
+            _ => fixed(v[s], 2),
+        })
+        .collect();
+    let (lo, hi) = (0..n)
+        .filter(|&s| has_value(s) && v[s].is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(v[s]), hi.max(v[s]))
+        });
+    let width = values.iter().map(|s| s.chars().count()).max().unwrap_or(1);
+    let arrow_width = arrows
+        .iter()
+        .flatten()
+        .map(|(s, _)| s.chars().count())
+        .max()
+        .unwrap_or(1);
+    (0..scenario.rows)
+        .map(|r| {
+            let left: Vec<String> = arrows[r]
+                .iter()
+                .map(|(a, kind)| tint(&pad(a, arrow_width), *kind, color))
+                .collect();
+            let cells = (0..scenario.cols).map(|c| {
+                let s = r * scenario.cols + c;
+                let text = pad(&values[s], width);
+                if !color {
+                    text
+                } else if has_value(s) && v[s].is_finite() {
+                    // Shaded cells touch, so the map reads as one surface.
+                    shade(&format!(" {text} "), v[s], lo, hi)
+                } else {
+                    format!(" {text} ")
+                }
+            });
+            let right = if color {
+                cells.collect::<String>()
+            } else {
+                cells.collect::<Vec<_>>().join(" ")
+            };
+            format!("  {}    {right}", left.join(" "))
+        })
+        .collect()
+}
+
+/// Tiles without a value of their own (terminal or no choice).
+fn no_value(kind: &TileKind) -> bool {
+    matches!(kind, TileKind::Goal | TileKind::Hole | TileKind::Cliff)
+}
+
+/// The colour group of a cell in the policy drawing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Arrow,
+    Good,
+    Bad,
+    Wall,
+}
+
+/// Arrow art of a policy, each cell with its colour group.
+fn policy_rows(
+    scenario: &Scenario,
+    mdp: &Mdp,
+    policy: &[Option<usize>],
+) -> Vec<Vec<(String, Kind)>> {
+    (0..scenario.rows)
+        .map(|r| {
+            (0..scenario.cols)
+                .map(|c| {
+                    let s = r * scenario.cols + c;
+                    let tile = scenario.tile_at(scenario.cell_of(s));
+                    let kind = match &tile.kind {
+                        TileKind::Wall => Kind::Wall,
+                        TileKind::Goal => Kind::Good,
+                        TileKind::Exit { success, .. } => {
+                            if *success {
+                                Kind::Good
+                            } else {
+                                Kind::Bad
+                            }
+                        }
+                        TileKind::Hole | TileKind::Cliff => Kind::Bad,
+                        _ => Kind::Arrow,
+                    };
+                    match policy[s] {
+                        Some(a) if kind == Kind::Arrow => (glyph(mdp.actions[a]).to_string(), kind),
+                        _ => (tile.symbol.clone(), kind),
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn tint(text: &str, kind: Kind, color: bool) -> String {
+    let code = match kind {
+        _ if !color => return text.to_owned(),
+        Kind::Arrow => return text.to_owned(),
+        Kind::Good => "1;32",
+        Kind::Bad => "1;31",
+        Kind::Wall => "2",
+    };
+    format!("\x1b[{code}m{text}{RESET}")
+}
+
+/// `text` on the shade of `x` between `lo` and `hi`.
+fn shade(text: &str, x: f64, lo: f64, hi: f64) -> String {
+    let t = if hi > lo { (x - lo) / (hi - lo) } else { 1.0 };
+    let last = SHADES.len() - 1;
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_precision_loss
+    )]
+    let i = ((t * last as f64).round() as usize).min(last);
+    let fg = if i < SHADES.len() / 2 { 255 } else { 16 };
+    format!("\x1b[48;5;{};38;5;{fg}m{text}{RESET}", SHADES[i])
+}
+
+fn pad(s: &str, width: usize) -> String {
+    let n = s.chars().count();
+    format!("{}{s}", " ".repeat(width.saturating_sub(n)))
+}
+
+/// How many columns `s` takes on a terminal: its characters, not counting ANSI escapes.
+#[must_use]
+pub fn visible_width(s: &str) -> usize {
+    let mut n = 0;
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        if c == '\x1b' {
+            // CSI: ESC [ parameters final-byte (a letter).
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            n += 1;
+        }
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_take_no_columns() {
+        assert_eq!(visible_width("\x1b[48;5;53;38;5;255m 0.90\x1b[0m"), 5);
+        assert_eq!(visible_width("ε-greedy ▁█"), 11);
+    }
+
+    #[test]
+    fn shades_run_from_the_first_to_the_last() {
+        assert!(shade("x", 0.0, 0.0, 1.0).contains("48;5;53;"));
+        assert!(shade("x", 1.0, 0.0, 1.0).contains("48;5;185;"));
+        assert!(shade("x", 5.0, 5.0, 5.0).contains("48;5;185;"));
+    }
+}
