@@ -59,13 +59,13 @@ impl Rng {
     }
 
     /// The next raw 64-bit output.
-    #[inline]
+    #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
         self.inner.next_u64()
     }
 
     /// A uniform `f64` in [0, 1): the top 53 bits of one output, times 2^-53.
-    #[inline]
+    #[inline(always)]
     pub fn uniform(&mut self) -> f64 {
         #[allow(clippy::cast_precision_loss)] // 53 bits fit an f64 mantissa exactly
         let top = (self.next_u64() >> 11) as f64;

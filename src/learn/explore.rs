@@ -37,7 +37,7 @@ fn nth_bit(mut mask: u16, k: usize) -> usize {
 }
 
 /// The largest entry of a row (disallowed entries are `-inf`).
-#[inline]
+#[inline(always)]
 pub(crate) fn row_max(row: &[f64]) -> f64 {
     row.iter().copied().fold(f64::NEG_INFINITY, f64::max)
 }
@@ -56,7 +56,7 @@ fn row_mean(row: &[f64], mask: u16) -> f64 {
 }
 
 /// A uniformly random allowed action: one draw of `below(number allowed)`.
-#[inline]
+#[inline(always)]
 pub(crate) fn random_allowed(n_actions: usize, mask: u16, rng: &mut Rng) -> usize {
     if mask == full_mask(n_actions) {
         rng.below(n_actions)
@@ -66,10 +66,19 @@ pub(crate) fn random_allowed(n_actions: usize, mask: u16, rng: &mut Rng) -> usiz
 }
 
 /// A greedy action, exactly equal maxima broken uniformly at random.
-#[inline]
+#[inline(always)]
 pub(crate) fn greedy(row: &[f64], mask: u16, rng: &mut Rng) -> usize {
-    let full = mask == full_mask(row.len());
-    let allowed = |a: usize| full || mask & (1 << a) != 0;
+    if mask == full_mask(row.len()) {
+        greedy_in(row, |_| true, rng)
+    } else {
+        greedy_in(row, |a| mask & (1 << a) != 0, rng)
+    }
+}
+
+/// `greedy` over the actions `allowed` accepts; generic so the all-allowed case
+/// compiles to a plain scan.
+#[inline(always)]
+fn greedy_in(row: &[f64], allowed: impl Fn(usize) -> bool, rng: &mut Rng) -> usize {
     let mut best = f64::NEG_INFINITY;
     let mut first = usize::MAX;
     let mut ties = 0usize;
@@ -152,7 +161,7 @@ pub(crate) struct Greedy;
 impl Explore for Greedy {
     fn begin_episode(&mut self, _: u64) {}
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
         greedy(row, mask, rng)
     }
@@ -182,7 +191,7 @@ impl Explore for EpsilonGreedy {
         self.epsilon = self.schedule.at(episode).clamp(0.0, 1.0);
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
         if rng.uniform() < self.epsilon {
             random_allowed(row.len(), mask, rng)
@@ -216,7 +225,7 @@ impl Explore for Softmax {
         self.temperature = self.schedule.at(episode);
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
         if self.temperature.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return greedy(row, mask, rng);
@@ -245,7 +254,7 @@ pub(crate) struct Uniform;
 impl Explore for Uniform {
     fn begin_episode(&mut self, _: u64) {}
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
         random_allowed(row.len(), mask, rng)
     }

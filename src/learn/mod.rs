@@ -285,43 +285,45 @@ fn mean_of<'a>(tables: impl Iterator<Item = &'a [f64]>) -> Vec<f64> {
     sum
 }
 
-/// Mean and sample standard deviation of `xs` (two passes, in order).
-fn mean_sd(xs: &[f64]) -> (f64, f64) {
-    #[allow(clippy::cast_precision_loss)]
-    let n = xs.len() as f64;
-    let mean = xs.iter().sum::<f64>() / n;
-    if xs.len() < 2 {
+/// Mean and sample standard deviation (two passes, in run order) of `f` over the
+/// runs' episode `e`, for the `n` runs that have it.
+fn mean_sd(runs: &[RunResult], e: usize, n: u32, f: impl Fn(&Episode) -> f64) -> (f64, f64) {
+    let values = || runs.iter().filter_map(|r| r.episodes.get(e)).map(&f);
+    let count = f64::from(n);
+    let mean = values().sum::<f64>() / count;
+    if n < 2 {
         return (mean, 0.0);
     }
-    let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0);
+    let var = values().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (count - 1.0);
     (mean, var.sqrt())
 }
 
 fn curves(runs: &[RunResult]) -> Curves {
     let longest = runs.iter().map(|r| r.episodes.len()).max().unwrap_or(0);
-    let mut c = Curves::default();
-    let mut returns = Vec::with_capacity(runs.len());
-    let mut lengths = Vec::with_capacity(runs.len());
+    let mut c = Curves {
+        runs: Vec::with_capacity(longest),
+        return_mean: Vec::with_capacity(longest),
+        return_sd: Vec::with_capacity(longest),
+        length_mean: Vec::with_capacity(longest),
+        length_sd: Vec::with_capacity(longest),
+        success_rate: Vec::with_capacity(longest),
+    };
     for e in 0..longest {
-        returns.clear();
-        lengths.clear();
+        let mut n = 0u32;
         let mut successes = 0u32;
         for ep in runs.iter().filter_map(|r| r.episodes.get(e)) {
-            returns.push(ep.ret);
-            #[allow(clippy::cast_precision_loss)]
-            lengths.push(ep.length as f64);
+            n += 1;
             successes += u32::from(ep.success);
         }
-        #[allow(clippy::cast_possible_truncation)] // at most `runs` (a u32)
-        let count = returns.len() as u32;
-        let (rm, rsd) = mean_sd(&returns);
-        let (lm, lsd) = mean_sd(&lengths);
-        c.runs.push(count);
+        let (rm, rsd) = mean_sd(runs, e, n, |ep| ep.ret);
+        #[allow(clippy::cast_precision_loss)]
+        let (lm, lsd) = mean_sd(runs, e, n, |ep| ep.length as f64);
+        c.runs.push(n);
         c.return_mean.push(rm);
         c.return_sd.push(rsd);
         c.length_mean.push(lm);
         c.length_sd.push(lsd);
-        c.success_rate.push(f64::from(successes) / f64::from(count));
+        c.success_rate.push(f64::from(successes) / f64::from(n));
     }
     c
 }

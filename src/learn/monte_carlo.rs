@@ -60,7 +60,7 @@ impl<'a, E: Explore> MonteCarlo<'a, E> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         let n = self.n_actions;
         self.explore

@@ -58,7 +58,7 @@ impl<'a> Actor<'a> {
         self.beta.begin_episode(episode);
     }
 
-    #[inline]
+    #[inline(always)]
     fn row(&self, s: usize) -> &[f64] {
         &self.theta[s * self.n_actions..(s + 1) * self.n_actions]
     }
@@ -72,7 +72,7 @@ impl<'a> Actor<'a> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         let mut w = [0.0; MAX_ACTIONS];
         let sum = softmax_weights(self.row(s), self.mdp.allowed[s], 1.0, &mut w);
@@ -208,7 +208,7 @@ impl Agent for ActorCritic<'_> {
         self.actor.act(s, rng)
     }
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let gamma = self.actor.gamma;
         let future = if next == Next::Ended {

@@ -24,6 +24,9 @@ pub(crate) struct Env<'a> {
     /// Cumulative start probabilities, parallel to `mdp.initial`.
     start_cum: Vec<f64>,
     pub limit: u64,
+    /// Some state that is neither terminal nor a wall allows no action (so a step
+    /// must check where it lands).
+    dead_ends: bool,
 }
 
 /// What one step did.
@@ -65,6 +68,8 @@ impl<'a> Env<'a> {
             mdp,
             start_cum,
             limit: mdp.episode_limit.unwrap_or(SAFETY_CAP),
+            dead_ends: (0..mdp.n_states)
+                .any(|s| mdp.allowed[s] == 0 && !mdp.terminal[s] && !mdp.wall[s]),
         }
     }
 
@@ -80,7 +85,7 @@ impl<'a> Env<'a> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn step(&self, s: usize, a: usize, rng: &mut Rng) -> Step {
         let outcomes = self.mdp.outcomes(s, a);
         let o = match outcomes {
@@ -107,7 +112,7 @@ impl<'a> Env<'a> {
         Step {
             next,
             reward,
-            ends: o.terminated || self.mdp.allowed[next] == 0,
+            ends: o.terminated || (self.dead_ends && self.mdp.allowed[next] == 0),
             success: o.success,
         }
     }
@@ -166,13 +171,14 @@ fn episode<A: Agent>(env: &Env<'_>, agent: &mut A, rng: &mut Rng, budget: u64) -
     }
     let mut a = agent.first_action(s, rng);
     let mut cut = false;
+    let stop_at = env.limit.min(budget);
     loop {
         let step = env.step(s, a, rng);
         ep.length += 1;
         ep.ret += step.reward;
         let next = if step.ends {
             Next::Ended
-        } else if ep.length >= env.limit || ep.length >= budget {
+        } else if ep.length >= stop_at {
             Next::Truncated
         } else {
             Next::Continue

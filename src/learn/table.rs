@@ -17,6 +17,7 @@ use crate::scenario::{InitialValues, Schedule, StepSize};
 pub(crate) struct StepSizes {
     schedule: Option<Schedule>,
     alpha: f64,
+    sample_average: bool,
     counts: Vec<u64>,
 }
 
@@ -27,11 +28,13 @@ impl StepSizes {
             StepSize::Schedule(s) => StepSizes {
                 schedule: Some(s.clone()),
                 alpha: s.at(0),
+                sample_average: false,
                 counts: Vec::new(),
             },
             StepSize::SampleAverage => StepSizes {
                 schedule: None,
                 alpha: 0.0,
+                sample_average: true,
                 counts: vec![0; len],
             },
         }
@@ -44,9 +47,9 @@ impl StepSizes {
     }
 
     /// The step size of this update of entry `i`.
-    #[inline]
+    #[inline(always)]
     pub fn next(&mut self, i: usize) -> f64 {
-        if self.schedule.is_some() {
+        if !self.sample_average {
             self.alpha
         } else {
             self.counts[i] += 1;
@@ -142,7 +145,7 @@ impl Watch {
     }
 
     /// Entry of state `s` changed by `delta`.
-    #[inline]
+    #[inline(always)]
     pub fn touch(&mut self, s: usize, delta: f64) {
         if self.on {
             if !self.marked[s] {

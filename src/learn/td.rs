@@ -52,17 +52,17 @@ impl<'a, E: Explore> Core<'a, E> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn row(&self, s: usize) -> &[f64] {
         &self.q[s * self.n_actions..(s + 1) * self.n_actions]
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         self.explore.act(self.row(s), self.mdp.allowed[s], rng)
     }
 
-    #[inline]
+    #[inline(always)]
     fn update(&mut self, s: usize, a: usize, target: f64) {
         let i = s * self.n_actions + a;
         let delta = self.alpha.next(i) * (target - self.q[i]);
@@ -114,7 +114,7 @@ impl<'a, E: Explore> QLearning<'a, E> {
 impl<E: Explore> Agent for QLearning<'_, E> {
     core_agent!();
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         let target = if next == Next::Ended {
@@ -142,7 +142,7 @@ impl<'a, E: Explore> Sarsa<'a, E> {
 impl<E: Explore> Agent for Sarsa<'_, E> {
     core_agent!();
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         if next == Next::Ended {
@@ -167,7 +167,7 @@ impl<'a, E: Explore> ExpectedSarsa<'a, E> {
 impl<E: Explore> Agent for ExpectedSarsa<'_, E> {
     core_agent!();
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         let target = if next == Next::Ended {
@@ -214,7 +214,7 @@ impl<'a, E: Explore> DoubleQ<'a, E> {
         n
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         let mut row = [0.0; MAX_ACTIONS];
         let n = self.sum_row(s, &mut row);
@@ -234,7 +234,7 @@ impl<E: Explore> Agent for DoubleQ<'_, E> {
         self.act(s, rng)
     }
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let n = self.core.n_actions;
         let first = rng.uniform() < 0.5;
