@@ -117,22 +117,46 @@ fn action_value(mdp: &Mdp, discount: f64, v: &[f64], s: usize, a: usize) -> f64 
     total
 }
 
-/// One synchronous sweep `new = T(old)`; returns the largest change.
-fn sweep(mdp: &Mdp, discount: f64, old: &[f64], new: &mut [f64]) -> f64 {
+/// Models with at least this many states sweep in parallel (rayon). Each state's new
+/// value depends only on the old table and the largest change is a maximum, so the
+/// result is bit-identical to a serial sweep.
+const PARALLEL_STATES: usize = 1 << 15;
+
+/// The backup of one state: `max_a Q(s, a)` from `old`, 0 without an allowed action.
+#[inline]
+fn backup(mdp: &Mdp, discount: f64, old: &[f64], s: usize) -> f64 {
+    let mask = mdp.allowed[s];
+    if mask == 0 {
+        return 0.0;
+    }
+    mask_actions(mask)
+        .map(|a| action_value(mdp, discount, old, s, a))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Sweeps states `first..first + new.len()` into `new`; returns the largest change.
+fn sweep_range(mdp: &Mdp, discount: f64, old: &[f64], first: usize, new: &mut [f64]) -> f64 {
     let mut delta: f64 = 0.0;
-    for (s, slot) in new.iter_mut().enumerate() {
-        let mask = mdp.allowed[s];
-        let value = if mask == 0 {
-            0.0
-        } else {
-            mask_actions(mask)
-                .map(|a| action_value(mdp, discount, old, s, a))
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
+    for (i, slot) in new.iter_mut().enumerate() {
+        let s = first + i;
+        let value = backup(mdp, discount, old, s);
         delta = delta.max((value - old[s]).abs());
         *slot = value;
     }
     delta
+}
+
+/// One synchronous sweep `new = T(old)`; returns the largest change.
+fn sweep(mdp: &Mdp, discount: f64, old: &[f64], new: &mut [f64]) -> f64 {
+    use rayon::prelude::*;
+    const CHUNK: usize = 1 << 12;
+    if new.len() < PARALLEL_STATES {
+        return sweep_range(mdp, discount, old, 0, new);
+    }
+    new.par_chunks_mut(CHUNK)
+        .enumerate()
+        .map(|(c, chunk)| sweep_range(mdp, discount, old, c * CHUNK, chunk))
+        .reduce(|| 0.0, f64::max)
 }
 
 /// Value iteration from `V_0 = 0` with synchronous sweeps.

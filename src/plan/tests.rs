@@ -232,3 +232,31 @@ fn million_states_evaluate_without_recursion() {
     assert_eq!(ev.expected_length, Some(1998.0));
     assert_eq!(ev.expected_return, Some(-1998.0));
 }
+
+/// `cargo test --release -- --ignored --nocapture million`: value iteration and exact
+/// evaluation on a 1000 x 1000 grid.
+#[test]
+#[ignore = "timing; run in release by hand"]
+fn million_state_value_iteration_timing() {
+    let row = ".".repeat(1000);
+    let mut map: Vec<String> = vec![row; 1000];
+    map[0].replace_range(0..1, "S");
+    map[999].replace_range(999..1000, "G");
+    let refs: Vec<&str> = map.iter().map(String::as_str).collect();
+    let mut g = Grid::new(&refs);
+    g.discount = 0.99;
+    let mdp = g.build();
+    let t = std::time::Instant::now();
+    let sol = value_iteration(&mdp, 0.99, Sweeps::default());
+    let vi = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let ev = evaluate(&mdp, 0.99, Policy::Deterministic(&sol.policy));
+    let eval = t.elapsed().as_secs_f64();
+    eprintln!(
+        "1000x1000, discount 0.99: {} sweeps in {vi:.2} s ({:.1} ms a sweep); evaluation {eval:.2} s",
+        sol.iterations,
+        vi * 1000.0 / sol.iterations as f64
+    );
+    assert!(sol.converged);
+    assert_eq!(ev.expected_length, Some(1998.0));
+}
