@@ -20,6 +20,7 @@
 //! ([`DEFAULT_MAX_SWEEPS`]); running out is reported in [`Solution::converged`],
 //! never a panic or a hang (discount 1 with diverging values just runs out).
 
+mod backups;
 mod chain;
 mod evaluate;
 mod proper;
@@ -27,6 +28,7 @@ mod proper;
 pub use evaluate::{Evaluation, Horizon, Policy, evaluate, success_in_episode};
 
 use crate::model::Mdp;
+use backups::Backups;
 
 /// Two values closer than this (absolute) are a tie for greedy extraction.
 pub const TIE_TOLERANCE: f64 = 1e-9;
@@ -98,48 +100,17 @@ pub(crate) fn mask_actions(mut mask: u16) -> impl Iterator<Item = usize> {
     })
 }
 
-/// `sum_o p_o (r_o + gamma V(s'_o))` for action `a` in `s`.
-#[inline]
-fn action_value(mdp: &Mdp, discount: f64, v: &[f64], s: usize, a: usize) -> f64 {
-    let mut total = 0.0;
-    for o in mdp.outcomes(s, a) {
-        if o.prob == 0.0 {
-            continue;
-        }
-        // discount 0 must not multiply a -inf value into NaN.
-        let future = if o.terminated || discount == 0.0 {
-            0.0
-        } else {
-            discount * v[o.next as usize]
-        };
-        total += o.prob * (o.reward + future);
-    }
-    total
-}
-
 /// Models with at least this many states sweep in parallel (rayon). Each state's new
 /// value depends only on the old table and the largest change is a maximum, so the
 /// result is bit-identical to a serial sweep.
 const PARALLEL_STATES: usize = 1 << 15;
 
-/// The backup of one state: `max_a Q(s, a)` from `old`, 0 without an allowed action.
-#[inline]
-fn backup(mdp: &Mdp, discount: f64, old: &[f64], s: usize) -> f64 {
-    let mask = mdp.allowed[s];
-    if mask == 0 {
-        return 0.0;
-    }
-    mask_actions(mask)
-        .map(|a| action_value(mdp, discount, old, s, a))
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
 /// Sweeps states `first..first + new.len()` into `new`; returns the largest change.
-fn sweep_range(mdp: &Mdp, discount: f64, old: &[f64], first: usize, new: &mut [f64]) -> f64 {
+fn sweep_range(backups: &Backups, old: &[f64], first: usize, new: &mut [f64]) -> f64 {
     let mut delta: f64 = 0.0;
     for (i, slot) in new.iter_mut().enumerate() {
         let s = first + i;
-        let value = backup(mdp, discount, old, s);
+        let value = backups.backup(s, old);
         delta = delta.max((value - old[s]).abs());
         *slot = value;
     }
@@ -147,27 +118,28 @@ fn sweep_range(mdp: &Mdp, discount: f64, old: &[f64], first: usize, new: &mut [f
 }
 
 /// One synchronous sweep `new = T(old)`; returns the largest change.
-fn sweep(mdp: &Mdp, discount: f64, old: &[f64], new: &mut [f64]) -> f64 {
+fn sweep(backups: &Backups, old: &[f64], new: &mut [f64]) -> f64 {
     use rayon::prelude::*;
     const CHUNK: usize = 1 << 12;
     if new.len() < PARALLEL_STATES {
-        return sweep_range(mdp, discount, old, 0, new);
+        return sweep_range(backups, old, 0, new);
     }
     new.par_chunks_mut(CHUNK)
         .enumerate()
-        .map(|(c, chunk)| sweep_range(mdp, discount, old, c * CHUNK, chunk))
+        .map(|(c, chunk)| sweep_range(backups, old, c * CHUNK, chunk))
         .reduce(|| 0.0, f64::max)
 }
 
 /// Value iteration from `V_0 = 0` with synchronous sweeps.
 #[must_use]
 pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
+    let backups = Backups::new(mdp, discount);
     let mut v = vec![0.0; mdp.n_states];
     let mut next = vec![0.0; mdp.n_states];
     let mut iterations = 0;
     let mut settled = false;
     while iterations < sweeps.max_sweeps {
-        let delta = sweep(mdp, discount, &v, &mut next);
+        let delta = sweep(&backups, &v, &mut next);
         std::mem::swap(&mut v, &mut next);
         iterations += 1;
         if delta < sweeps.tolerance {
@@ -178,17 +150,23 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
             break;
         }
     }
-    finish(mdp, discount, v, iterations, settled)
+    finish(mdp, &backups, v, iterations, settled)
 }
 
-/// The Q table of `v` (one step of lookahead), `-inf` where not allowed.
+/// The Q table of `v` (one step of lookahead,
+/// `Q(s, a) = sum_o p_o r_o + sum_o gamma p_o V(s'_o)` over continuing outcomes),
+/// `-inf` where not allowed.
 #[must_use]
 pub fn q_from_v(mdp: &Mdp, discount: f64, v: &[f64]) -> Vec<f64> {
+    q_of(mdp, &Backups::new(mdp, discount), v)
+}
+
+fn q_of(mdp: &Mdp, backups: &Backups, v: &[f64]) -> Vec<f64> {
     let n_actions = mdp.n_actions;
     let mut q = vec![f64::NEG_INFINITY; mdp.n_states * n_actions];
     for s in 0..mdp.n_states {
-        for a in mask_actions(mdp.allowed[s]) {
-            q[s * n_actions + a] = action_value(mdp, discount, v, s, a);
+        for (p, a) in backups.pairs(s) {
+            q[s * n_actions + a] = backups.q(p, v);
         }
     }
     q
@@ -241,8 +219,8 @@ pub fn v_from_q(mdp: &Mdp, q: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-fn finish(mdp: &Mdp, discount: f64, v: Vec<f64>, iterations: u64, settled: bool) -> Solution {
-    let q = q_from_v(mdp, discount, &v);
+fn finish(mdp: &Mdp, backups: &Backups, v: Vec<f64>, iterations: u64, settled: bool) -> Solution {
+    let q = q_of(mdp, backups, &v);
     let backed_up = v_from_q(mdp, &q);
     let residual = v
         .iter()
@@ -274,10 +252,11 @@ fn finish(mdp: &Mdp, discount: f64, v: Vec<f64>, iterations: u64, settled: bool)
 #[must_use]
 pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solution {
     let n_actions = mdp.n_actions;
+    let backups = Backups::new(mdp, discount);
     let mut policy = if discount >= 1.0 {
         proper::proper_policy(mdp)
     } else {
-        greedy_policy(mdp, &q_from_v(mdp, discount, &vec![0.0; mdp.n_states]))
+        greedy_policy(mdp, &q_of(mdp, &backups, &vec![0.0; mdp.n_states]))
     };
     let mut iterations = 0;
     loop {
@@ -287,7 +266,7 @@ pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solu
             .into_iter()
             .map(|x| x.unwrap_or(f64::NEG_INFINITY))
             .collect();
-        let q = q_from_v(mdp, discount, &v);
+        let q = q_of(mdp, &backups, &v);
         iterations += 1;
         let mut changed = false;
         for (s, slot) in policy.iter_mut().enumerate() {
@@ -301,7 +280,7 @@ pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solu
             }
         }
         if !changed || iterations >= max_improvements {
-            let mut solution = finish(mdp, discount, v, iterations, false);
+            let mut solution = finish(mdp, &backups, v, iterations, false);
             solution.converged = !changed && all_finite;
             return solution;
         }

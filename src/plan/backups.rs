@@ -1,0 +1,89 @@
+//! The Bellman backups of an [`Mdp`] for one discount, laid out for fast sweeps.
+//!
+//! For each allowed pair `(s, a)`, in state order and declared action order, the
+//! expected reward `R(s, a) = sum_o p_o r_o` and the continuing outcomes as
+//! `(gamma p_o, s'_o)`, so that `Q(s, a) = R(s, a) + sum_o (gamma p_o) V(s'_o)`.
+//! Terminating outcomes, zero probabilities and a zero discount leave no continuing
+//! entry, so a `-inf` value is never multiplied by 0. This is about half the memory
+//! traffic of reading `Outcome`s, which bounds a sweep of a large model.
+
+use super::mask_actions;
+use crate::model::Mdp;
+
+pub(crate) struct Backups {
+    /// Pairs of state `s`: `state_start[s]..state_start[s + 1]`.
+    state_start: Vec<u32>,
+    /// The action of each pair.
+    action: Vec<u8>,
+    reward: Vec<f64>,
+    /// Continuing outcomes of pair `p`: `pair_start[p]..pair_start[p + 1]`.
+    pair_start: Vec<u32>,
+    weight: Vec<f64>,
+    next: Vec<u32>,
+}
+
+#[allow(clippy::cast_possible_truncation)] // counts fit u32, as `Mdp::offsets` do; actions < 16
+impl Backups {
+    pub fn new(mdp: &Mdp, discount: f64) -> Backups {
+        let mut b = Backups {
+            state_start: Vec::with_capacity(mdp.n_states + 1),
+            action: Vec::new(),
+            reward: Vec::new(),
+            pair_start: vec![0],
+            weight: Vec::new(),
+            next: Vec::new(),
+        };
+        b.state_start.push(0);
+        for s in 0..mdp.n_states {
+            for a in mask_actions(mdp.allowed[s]) {
+                let mut reward = 0.0;
+                for o in mdp.outcomes(s, a) {
+                    if o.prob == 0.0 {
+                        continue;
+                    }
+                    reward += o.prob * o.reward;
+                    let weight = discount * o.prob;
+                    if !o.terminated && weight != 0.0 {
+                        b.weight.push(weight);
+                        b.next.push(o.next);
+                    }
+                }
+                b.action.push(a as u8);
+                b.reward.push(reward);
+                b.pair_start.push(b.weight.len() as u32);
+            }
+            b.state_start.push(b.reward.len() as u32);
+        }
+        b
+    }
+
+    /// The pairs of state `s` as `(pair index, action)`.
+    #[inline]
+    pub fn pairs(&self, s: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let range = self.state_start[s] as usize..self.state_start[s + 1] as usize;
+        range.map(|p| (p, usize::from(self.action[p])))
+    }
+
+    /// `Q` of pair `p` from `v`.
+    #[inline]
+    pub fn q(&self, p: usize, v: &[f64]) -> f64 {
+        let range = self.pair_start[p] as usize..self.pair_start[p + 1] as usize;
+        let mut total = self.reward[p];
+        for (w, &next) in self.weight[range.clone()].iter().zip(&self.next[range]) {
+            total += w * v[next as usize];
+        }
+        total
+    }
+
+    /// `max_a Q(s, a)` from `v`; 0 when `s` has no allowed action.
+    #[inline]
+    pub fn backup(&self, s: usize, v: &[f64]) -> f64 {
+        let range = self.state_start[s] as usize..self.state_start[s + 1] as usize;
+        if range.is_empty() {
+            return 0.0;
+        }
+        range
+            .map(|p| self.q(p, v))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
