@@ -36,10 +36,17 @@ fn nth_bit(mut mask: u16, k: usize) -> usize {
     mask.trailing_zeros() as usize
 }
 
-/// The largest entry of a row (disallowed entries are `-inf`).
+/// The largest entry of a row (disallowed entries are `-inf`). Learned values are
+/// never NaN, so a plain comparison (cheaper than `f64::max`) is enough.
 #[inline(always)]
 pub(crate) fn row_max(row: &[f64]) -> f64 {
-    row.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    let mut best = f64::NEG_INFINITY;
+    for &x in row {
+        if x > best {
+            best = x;
+        }
+    }
+    best
 }
 
 /// The mean over the allowed actions of a row.

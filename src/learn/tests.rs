@@ -508,3 +508,33 @@ fn speed_against_the_hand_written_loop() {
         hand / trained
     );
 }
+
+/// For `perf stat -e cycles:u`: the hand loop alone (see the speed test).
+#[test]
+#[ignore = "profiling aid"]
+fn profile_hand_loop() {
+    let steps = hand_q_learning(&testkit::cliff(), 2_000_000, 0).1;
+    eprintln!("{steps} steps");
+}
+
+/// For `perf stat -e cycles:u`: `train` alone on the same task.
+#[test]
+#[ignore = "profiling aid"]
+fn profile_train() {
+    let mut l = learner(Algorithm::QLearning);
+    l.step_size = alpha(0.5);
+    l.max_episodes = 2_000_000;
+    let steps = train_with(&testkit::cliff(), &l, Parallelism::Serial).total_steps;
+    eprintln!("{steps} steps");
+}
+
+/// For profiling: one replicate's episode loop, without aggregation.
+#[test]
+#[ignore = "profiling aid"]
+fn profile_replicate() {
+    let mut l = learner(Algorithm::QLearning);
+    l.step_size = alpha(0.5);
+    l.max_episodes = 2_000_000;
+    let steps = run_replicate(&testkit::cliff(), &l, 0).steps;
+    eprintln!("{steps} steps");
+}

@@ -82,8 +82,14 @@ impl Backups {
         if range.is_empty() {
             return 0.0;
         }
-        range
-            .map(|p| self.q(p, v))
-            .fold(f64::NEG_INFINITY, f64::max)
+        // Never NaN (see the module docs), so a comparison is as good as `f64::max`.
+        let mut best = f64::NEG_INFINITY;
+        for p in range {
+            let q = self.q(p, v);
+            if q > best {
+                best = q;
+            }
+        }
+        best
     }
 }
