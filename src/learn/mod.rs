@@ -1,10 +1,11 @@
 //! Tabular learning: a checked [`Learner`] trained on a compiled [`Mdp`] gives a
 //! [`TrainResult`], plain data (training formats and prints nothing).
 //!
-//! One file per family: [`td`] (Q-learning, SARSA, Expected SARSA, Double Q),
-//! [`monte_carlo`], [`policy_gradient`] (REINFORCE, actor-critic). They share one
-//! episode loop and the stop rules ([`run`]), one exploration type ([`explore`]) and
-//! their tables' step sizes and initial values ([`table`]).
+//! One file per family: `td` (Q-learning, SARSA, Expected SARSA, Double Q),
+//! `monte_carlo`, `policy_gradient` (REINFORCE, actor-critic). They share one
+//! episode loop and the stop rules (`run`), one exploration type (`explore`) and
+//! their tables' step sizes and initial values (`table`). `docs/learners.md` writes
+//! every rule out.
 //!
 //! Replicates: run `i` (0-based) draws from [`Rng::replicate`]`(seed, i)` and nothing
 //! else, so runs are independent; they execute in parallel on rayon and are

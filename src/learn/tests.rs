@@ -538,3 +538,77 @@ fn profile_replicate() {
     let steps = run_replicate(&testkit::cliff(), &l, 0).steps;
     eprintln!("{steps} steps");
 }
+
+#[test]
+fn every_exploration_learns_the_tiny_grid() {
+    let mdp = tiny();
+    let explorations = [
+        Exploration::Greedy,
+        Exploration::Softmax(Schedule::Constant(0.05)),
+        Exploration::Softmax(Schedule::Exponential {
+            from: 1.0,
+            rate: 0.99,
+            floor: 0.01,
+        }),
+        Exploration::EpsilonGreedy(Schedule::Linear {
+            from: 1.0,
+            to: 0.0,
+            episodes: 200,
+        }),
+    ];
+    for exploration in explorations {
+        for algorithm in [Algorithm::QLearning, Algorithm::ExpectedSarsa] {
+            let mut l = learner(algorithm.clone());
+            l.exploration = exploration.clone();
+            l.runs = 10;
+            let result = train(&mdp, &l);
+            let optimal = result
+                .runs
+                .iter()
+                .filter(|r| greedy_path(&mdp, &r.policy, 20).len() == 4)
+                .count();
+            assert!(optimal >= 9, "{algorithm:?} {exploration:?}: {optimal}");
+        }
+    }
+}
+
+#[test]
+fn the_learners_discount_overrides_the_models() {
+    let mdp = testkit::small();
+    let mut l = learner(Algorithm::QLearning);
+    l.exploration = Exploration::Uniform;
+    l.step_size = alpha(0.5);
+    l.max_episodes = 3000;
+    l.discount = Some(0.5);
+    let result = train(&mdp, &l);
+    assert_eq!(result.discount, 0.5);
+    let star = value_iteration(&mdp, 0.5, Sweeps::default());
+    assert!(
+        (result.v[0] - star.v[0]).abs() < 1e-6,
+        "{} {}",
+        result.v[0],
+        star.v[0]
+    );
+    assert!((result.v[0] - 0.5f64.powi(5)).abs() < 1e-6);
+}
+
+#[test]
+fn actions_that_are_not_allowed_are_never_taken() {
+    // Only `right` is allowed on the first cell: every episode's first move is right.
+    let mut mdp = Grid::new(&["S..G"]).build();
+    mdp.allowed[0] = 0b0010;
+    for algorithm in [Algorithm::Sarsa, Algorithm::DoubleQ, Algorithm::ActorCritic] {
+        let mut l = learner(algorithm);
+        l.exploration = Exploration::Uniform;
+        if matches!(l.algorithm, Algorithm::ActorCritic) {
+            l.exploration = Exploration::Greedy;
+        }
+        l.max_episodes = 200;
+        let result = train(&mdp, &l);
+        for a in [0, 2, 3] {
+            assert_eq!(result.q[a], f64::NEG_INFINITY);
+        }
+        assert!(result.q[1].is_finite());
+        assert_eq!(result.policy[0], Some(1));
+    }
+}
