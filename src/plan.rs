@@ -12,6 +12,10 @@
 //! - Greedy extraction: over allowed actions only; values within [`TIE_TOLERANCE`]
 //!   (absolute) of the maximum are ties, and the first of them in declared action
 //!   order wins. Terminal and wall states get `None`.
+//! - The planners' policy with discount 1 refines that rule: where the first tied
+//!   action would let the policy loop forever (a zero-reward loop is worth as much as
+//!   reaching the goal when nothing is discounted), a tied action that ends episodes
+//!   surely is taken instead (see `proper`); elsewhere the first tied action stays.
 //!
 //! Value iteration makes synchronous sweeps from `V_0 = 0`,
 //! `V_{k+1}(s) = max_a sum_o p_o (r_o + gamma V_k(s'_o))` (no bootstrap when `o`
@@ -77,7 +81,8 @@ pub struct Solution {
     /// `Q(s, a) = sum_o p_o (r_o + gamma V(s'_o))` from the returned `V`; `-inf` where
     /// `a` is not allowed.
     pub q: Vec<f64>,
-    /// The greedy policy of `q` (tie rule in the module docs).
+    /// The greedy policy of `q` (tie rule in the module docs; with discount 1, tied
+    /// actions that loop forever give way to tied actions that end episodes).
     pub policy: Vec<Option<usize>>,
     /// Sweeps (value iteration) or evaluate-and-improve steps (policy iteration).
     pub iterations: u64,
@@ -150,7 +155,7 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
             break;
         }
     }
-    finish(mdp, &backups, v, iterations, settled)
+    finish(mdp, &backups, discount, v, iterations, settled)
 }
 
 /// The Q table of `v` (one step of lookahead,
@@ -219,7 +224,14 @@ pub fn v_from_q(mdp: &Mdp, q: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-fn finish(mdp: &Mdp, backups: &Backups, v: Vec<f64>, iterations: u64, settled: bool) -> Solution {
+fn finish(
+    mdp: &Mdp,
+    backups: &Backups,
+    discount: f64,
+    v: Vec<f64>,
+    iterations: u64,
+    settled: bool,
+) -> Solution {
     let q = q_of(mdp, backups, &v);
     let backed_up = v_from_q(mdp, &q);
     let residual = v
@@ -227,7 +239,12 @@ fn finish(mdp: &Mdp, backups: &Backups, v: Vec<f64>, iterations: u64, settled: b
         .zip(&backed_up)
         .map(|(a, b)| if a == b { 0.0 } else { (a - b).abs() })
         .fold(0.0, f64::max);
-    let policy = greedy_policy(mdp, &q);
+    let mut policy = greedy_policy(mdp, &q);
+    if discount >= 1.0 {
+        let n_actions = mdp.n_actions;
+        let tied = |s: usize, a: usize| q[s * n_actions + a] >= backed_up[s] - TIE_TOLERANCE;
+        policy = proper::proper_policy(mdp, &tied, Some(&policy));
+    }
     Solution {
         v,
         q,
@@ -254,7 +271,7 @@ pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solu
     let n_actions = mdp.n_actions;
     let backups = Backups::new(mdp, discount);
     let mut policy = if discount >= 1.0 {
-        proper::proper_policy(mdp)
+        proper::proper_policy(mdp, &|_, _| true, None)
     } else {
         greedy_policy(mdp, &q_of(mdp, &backups, &vec![0.0; mdp.n_states]))
     };
@@ -280,7 +297,7 @@ pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solu
             }
         }
         if !changed || iterations >= max_improvements {
-            let mut solution = finish(mdp, &backups, v, iterations, false);
+            let mut solution = finish(mdp, &backups, discount, v, iterations, false);
             solution.converged = !changed && all_finite;
             return solution;
         }

@@ -154,3 +154,53 @@ fn good_enough_stops_on_the_exact_success_probability() {
         assert!(plan::success_in_episode(&l.mdp, &run.policy) >= 0.6);
     }
 }
+
+/// The probability of reaching a goal within `h` steps by backward finite-horizon DP:
+/// `P_h(s) = sum_o p_o (1 if o succeeds, 0 if it ends otherwise, else P_{h-1}(s'))`.
+fn success_by_backward_dp(mdp: &rlscript::model::Mdp, policy: &[Option<usize>], h: u64) -> f64 {
+    let mut p = vec![0.0; mdp.n_states];
+    for _ in 0..h {
+        let next: Vec<f64> = (0..mdp.n_states)
+            .map(|s| match policy[s] {
+                None => 0.0,
+                Some(a) => mdp
+                    .outcomes(s, a)
+                    .iter()
+                    .map(|o| {
+                        let later = if o.success {
+                            1.0
+                        } else if o.terminated {
+                            0.0
+                        } else {
+                            p[o.next as usize]
+                        };
+                        o.prob * later
+                    })
+                    .sum(),
+            })
+            .collect();
+        p = next;
+    }
+    mdp.initial.iter().map(|&(s, w)| w * p[s]).sum()
+}
+
+#[test]
+fn frozen_lake_8x8_evaluation_agrees_with_value_iteration_and_backward_dp() {
+    let l = load("frozen_lake_8x8.rlgrid");
+    let solved = plan::value_iteration(&l.mdp, 1.0, Sweeps::default());
+    assert!(solved.converged);
+    let ev = plan::evaluate(&l.mdp, 1.0, Policy::Deterministic(&solved.policy));
+    assert!(ev.converged);
+    for s in 0..l.mdp.n_states {
+        let v = ev.values[s].expect("finite: rewards only on reaching the goal");
+        assert!((v - solved.v[s]).abs() < 1e-7, "{s}: {v} {}", solved.v[s]);
+    }
+    assert!((ev.success - solved.v[0]).abs() < 1e-7);
+    let within = ev.within_limit.as_ref().expect("200 steps");
+    let backward = success_by_backward_dp(&l.mdp, &solved.policy, within.limit);
+    eprintln!(
+        "frozen lake 8x8 optimum: success {:.6}, within {} steps {:.6}",
+        ev.success, within.limit, within.success
+    );
+    assert!((within.success - backward).abs() < 1e-12, "{} {backward}", within.success);
+}

@@ -99,6 +99,25 @@ impl Components {
         self.bounds.windows(2).map(|w| &self.states[w[0]..w[1]])
     }
 
+    /// Per state: the chain may run forever from it (it can reach a closed component).
+    pub fn may_run_forever(&self, chain: &Chain) -> Vec<bool> {
+        let mut forever = vec![false; chain.n_states()];
+        for comp in self.iter() {
+            let leaks = comp.iter().any(|&s| {
+                chain
+                    .edges(s as usize)
+                    .iter()
+                    .any(|e| !e.ends && forever[e.next as usize])
+            });
+            if leaks || self.is_closed(chain, comp) {
+                for &s in comp {
+                    forever[s as usize] = true;
+                }
+            }
+        }
+        forever
+    }
+
     /// No edge of the component ends the episode or leaves it, and it has an edge:
     /// once entered, it is never left.
     pub fn is_closed(&self, chain: &Chain, comp: &[u32]) -> bool {

@@ -260,3 +260,37 @@ fn million_state_value_iteration_timing() {
     assert!(sol.converged);
     assert_eq!(ev.expected_length, Some(1998.0));
 }
+
+#[test]
+fn undiscounted_ties_never_loop_when_a_tied_action_ends() {
+    // Discount 1 and no step cost: bumping the edge is worth as much as walking to the
+    // goal, and `up` comes first. The planners' policy must still reach the goal.
+    let mut g = Grid::new(&["S.G", "..."]);
+    g.step = 0.0;
+    g.goal = 1.0;
+    let mdp = g.build();
+    let vi = value_iteration(&mdp, 1.0, Sweeps::default());
+    assert!(vi.v.iter().zip(&mdp.terminal).all(|(&v, &t)| t || v == 1.0));
+    assert_eq!(
+        greedy_policy(&mdp, &vi.q)[0],
+        Some(0),
+        "plain rule: up first"
+    );
+    for sol in [vi, policy_iteration(&mdp, 1.0, DEFAULT_MAX_IMPROVEMENTS)] {
+        let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&sol.policy));
+        assert_eq!(ev.success, 1.0);
+        assert!(ev.values.iter().all(|v| *v == Some(1.0) || *v == Some(0.0)));
+        assert_eq!(
+            sol.policy[0],
+            Some(1),
+            "the first tied action that progresses"
+        );
+        // (1, 1) joins in the round after the goal's neighbours, by `right` (its `up`
+        // leads to a cell joining in the same round); then (1, 0) by `right`.
+        assert_eq!(sol.policy[4], Some(1));
+        assert_eq!(sol.policy[3], Some(1));
+    }
+    // With a discount the plain rule is kept (a loop is then strictly worse).
+    let sol = value_iteration(&mdp, 0.9, Sweeps::default());
+    assert_eq!(sol.policy, greedy_policy(&mdp, &sol.q));
+}
