@@ -202,5 +202,9 @@ fn frozen_lake_8x8_evaluation_agrees_with_value_iteration_and_backward_dp() {
         "frozen lake 8x8 optimum: success {:.6}, within {} steps {:.6}",
         ev.success, within.limit, within.success
     );
-    assert!((within.success - backward).abs() < 1e-12, "{} {backward}", within.success);
+    assert!(
+        (within.success - backward).abs() < 1e-12,
+        "{} {backward}",
+        within.success
+    );
 }

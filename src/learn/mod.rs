@@ -32,6 +32,8 @@ mod table;
 mod td;
 
 #[cfg(test)]
+mod speed;
+#[cfg(test)]
 pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
