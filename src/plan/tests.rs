@@ -232,3 +232,65 @@ fn million_states_evaluate_without_recursion() {
     assert_eq!(ev.expected_length, Some(1998.0));
     assert_eq!(ev.expected_return, Some(-1998.0));
 }
+
+/// `cargo test --release -- --ignored --nocapture million`: value iteration and exact
+/// evaluation on a 1000 x 1000 grid.
+#[test]
+#[ignore = "timing; run in release by hand"]
+fn million_state_value_iteration_timing() {
+    let row = ".".repeat(1000);
+    let mut map: Vec<String> = vec![row; 1000];
+    map[0].replace_range(0..1, "S");
+    map[999].replace_range(999..1000, "G");
+    let refs: Vec<&str> = map.iter().map(String::as_str).collect();
+    let mut g = Grid::new(&refs);
+    g.discount = 0.99;
+    let mdp = g.build();
+    let t = std::time::Instant::now();
+    let sol = value_iteration(&mdp, 0.99, Sweeps::default());
+    let vi = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let ev = evaluate(&mdp, 0.99, Policy::Deterministic(&sol.policy));
+    let eval = t.elapsed().as_secs_f64();
+    eprintln!(
+        "1000x1000, discount 0.99: {} sweeps in {vi:.2} s ({:.1} ms a sweep); evaluation {eval:.2} s",
+        sol.iterations,
+        vi * 1000.0 / sol.iterations as f64
+    );
+    assert!(sol.converged);
+    assert_eq!(ev.expected_length, Some(1998.0));
+}
+
+#[test]
+fn undiscounted_ties_never_loop_when_a_tied_action_ends() {
+    // Discount 1 and no step cost: bumping the edge is worth as much as walking to the
+    // goal, and `up` comes first. The planners' policy must still reach the goal.
+    let mut g = Grid::new(&["S.G", "..."]);
+    g.step = 0.0;
+    g.goal = 1.0;
+    let mdp = g.build();
+    let vi = value_iteration(&mdp, 1.0, Sweeps::default());
+    assert!(vi.v.iter().zip(&mdp.terminal).all(|(&v, &t)| t || v == 1.0));
+    assert_eq!(
+        greedy_policy(&mdp, &vi.q)[0],
+        Some(0),
+        "plain rule: up first"
+    );
+    for sol in [vi, policy_iteration(&mdp, 1.0, DEFAULT_MAX_IMPROVEMENTS)] {
+        let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&sol.policy));
+        assert_eq!(ev.success, 1.0);
+        assert!(ev.values.iter().all(|v| *v == Some(1.0) || *v == Some(0.0)));
+        assert_eq!(
+            sol.policy[0],
+            Some(1),
+            "the first tied action that progresses"
+        );
+        // (1, 1) joins in the round after the goal's neighbours, by `right` (its `up`
+        // leads to a cell joining in the same round); then (1, 0) by `right`.
+        assert_eq!(sol.policy[4], Some(1));
+        assert_eq!(sol.policy[3], Some(1));
+    }
+    // With a discount the plain rule is kept (a loop is then strictly worse).
+    let sol = value_iteration(&mdp, 0.9, Sweeps::default());
+    assert_eq!(sol.policy, greedy_policy(&mdp, &sol.q));
+}
