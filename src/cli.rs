@@ -74,6 +74,16 @@ pub enum Command {
         /// Run replicates one after the other on one thread (the result is the same).
         #[arg(long)]
         serial: bool,
+        /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.
+        #[arg(long, value_name = "DIR")]
+        plot: Option<PathBuf>,
+    },
+    /// Train every learner and write SVG pictures of the run, without the text report.
+    Plot {
+        file: PathBuf,
+        /// The directory to write into (created when missing).
+        #[arg(long, value_name = "DIR", default_value = "plots")]
+        out: PathBuf,
     },
     /// Run scenario files (directories are searched for `*.rlgrid`) and check their
     /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
@@ -115,22 +125,41 @@ pub fn main(cli: &Cli) -> ExitCode {
         } => with_loaded(&ctx, file, |l| {
             solve(l, file, *discount, *iterations, *format)
         }),
-        Command::Run { file, serial } => with_loaded(&ctx, file, |l| {
+        Command::Run { file, serial, plot } => with_loaded(&ctx, file, |l| {
             let parallelism = if *serial {
                 Parallelism::Serial
             } else {
                 Parallelism::Auto
             };
+            if let Err(code) = plot.as_deref().map_or(Ok(()), plot_prepare) {
+                return code;
+            }
             let name = file.display().to_string();
             let report = crate::report::run(l, &name, parallelism);
             print!(
                 "{}",
                 text::run_report(&l.scenario, &l.mdp, &l.warnings.source, &report)
             );
+            if let Err(code) = plot
+                .as_deref()
+                .map_or(Ok(()), |d| plot_write(d, l, &report))
+            {
+                return code;
+            }
             if report.passed() {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)
+            }
+        }),
+        Command::Plot { file, out } => with_loaded(&ctx, file, |l| {
+            if let Err(code) = plot_prepare(out) {
+                return code;
+            }
+            let report = crate::report::run(l, &file.display().to_string(), Parallelism::Auto);
+            match plot_write(out, l, &report) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(code) => code,
             }
         }),
         Command::Test { paths, update } => crate::testing::run(&ctx, paths, *update),
@@ -205,6 +234,30 @@ fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> E
     match ctx.load(file) {
         Some(loaded) => f(&loaded),
         None => ExitCode::from(INVALID),
+    }
+}
+
+/// `--plot DIR` before training: exit 2 when DIR cannot be a directory.
+fn plot_prepare(dir: &Path) -> Result<(), ExitCode> {
+    crate::plot::prepare(dir).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(INVALID)
+    })
+}
+
+/// Write the pictures and name them on stderr; exit 2 when they cannot be written.
+fn plot_write(dir: &Path, l: &Loaded, report: &crate::report::RunReport) -> Result<(), ExitCode> {
+    match crate::plot::write(dir, l, report) {
+        Ok(paths) => {
+            for p in paths {
+                eprintln!("wrote {}", p.display());
+            }
+            Ok(())
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(INVALID))
+        }
     }
 }
 

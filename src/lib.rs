@@ -14,6 +14,7 @@ pub mod learn;
 pub mod lint;
 pub mod model;
 pub mod plan;
+pub mod plot;
 pub mod render;
 pub mod report;
 pub mod rng;
