@@ -50,6 +50,9 @@ const PALETTE: [RGBColor; 8] = [
 /// far below it (see [`y_range`]).
 const LOW_QUANTILE: f64 = 0.05;
 
+/// Curves longer than this are drawn through every k-th episode.
+const MAX_POINTS: usize = 1000;
+
 /// The learning curves of every learner on one chart, as in Sutton & Barto's Figure
 /// 6.4: the mean over runs of the sum of rewards of each episode, with a translucent
 /// band of one standard deviation over runs either side.
@@ -80,6 +83,9 @@ pub fn curves_svg(report: &RunReport, scenario: &Scenario) -> Result<String, Svg
         .flatten()
         .filter(|r| r.is_finite());
     let half = smoothing_half_width(episodes);
+    // At most about 1000 points per curve: the smoothing window is wider than the stride,
+    // so nothing visible is lost and the file stays small.
+    let stride = episodes.div_ceil(MAX_POINTS).max(1);
     let curves: Vec<(Vec<f64>, Vec<f64>)> =
         learners.iter().map(|l| smoothed_curve(l, half)).collect();
     let means: Vec<f64> = curves
@@ -131,7 +137,7 @@ pub fn curves_svg(report: &RunReport, scenario: &Scenario) -> Result<String, Svg
         for (i, (mean, sd)) in curves.iter().enumerate() {
             let colour = PALETTE[i % PALETTE.len()];
             chart.draw_series(std::iter::once(Polygon::new(
-                band(mean, sd, &range),
+                band(mean, sd, stride, &range),
                 colour.mix(0.15).filled(),
             )))?;
         }
@@ -141,6 +147,7 @@ pub fn curves_svg(report: &RunReport, scenario: &Scenario) -> Result<String, Svg
             let points: Vec<(f64, f64)> = mean
                 .iter()
                 .enumerate()
+                .step_by(stride)
                 .map(|(e, &m)| (episode_x(e), m))
                 .collect();
             chart
@@ -338,7 +345,7 @@ fn smooth(xs: &[f64], half: usize) -> Vec<f64> {
 }
 
 /// The mean ± sd band as one polygon, its edges held inside the visible range.
-fn band(mean: &[f64], sd: &[f64], range: &YRange) -> Vec<(f64, f64)> {
+fn band(mean: &[f64], sd: &[f64], stride: usize, range: &YRange) -> Vec<(f64, f64)> {
     let clamp = |y: f64| {
         if y.is_finite() {
             y.clamp(range.lo, range.hi)
@@ -350,11 +357,13 @@ fn band(mean: &[f64], sd: &[f64], range: &YRange) -> Vec<(f64, f64)> {
         .iter()
         .zip(sd)
         .enumerate()
+        .step_by(stride)
         .map(|(e, (m, sd))| (episode_x(e), clamp(m + sd)));
     let lower: Vec<(f64, f64)> = mean
         .iter()
         .zip(sd)
         .enumerate()
+        .step_by(stride)
         .map(|(e, (m, sd))| (episode_x(e), clamp(m - sd)))
         .collect();
     upper.chain(lower.into_iter().rev()).collect()
@@ -653,10 +662,12 @@ fn draw_cell(
             root.draw(&PathElement::new(vec![(a, d), (b, c)], style))?;
         }
         TileKind::Exit { success, .. } => {
+            // The frame runs along the cell's edge so the value printed inside stays clear.
             let frame = if *success { GOAL } else { HOLE };
+            let edge = (size / 24).max(2);
             root.draw(&Rectangle::new(
-                [(x0 + inset, y0 + inset), (x1 - inset, y1 - inset)],
-                frame.stroke_width(2),
+                [(x0 + edge, y0 + edge), (x1 - edge, y1 - edge)],
+                frame.stroke_width(u32::try_from(edge).unwrap_or(2)),
             ))?;
             if size >= 12 {
                 root.draw(&Text::new(
@@ -673,7 +684,7 @@ fn draw_cell(
         }
     }
     let small = f64::from(size) * 0.22;
-    if size >= 24 && scenario.start.0.iter().any(|&(c, _)| c == cell) {
+    if size >= 24 && marks_starts(scenario) && scenario.start.0.iter().any(|&(c, _)| c == cell) {
         root.draw(&Text::new(
             "S",
             (x0 + size / 14 + 2, y0 + size / 7 + 1),
@@ -699,6 +710,13 @@ fn draw_cell(
         }
     }
     Ok(())
+}
+
+/// Start cells get an `S` unless there are so many (a start anywhere) that the marks
+/// would only clutter the picture; the key says so then.
+fn marks_starts(scenario: &Scenario) -> bool {
+    let starts = scenario.start.0.len();
+    starts <= 4 || starts * 4 <= scenario.rows * scenario.cols
 }
 
 /// A value in at most about six characters: fewer decimals for larger numbers.
@@ -826,10 +844,15 @@ fn draw_colour_bar(
 /// The line under the grid explaining the marks that occur in it.
 fn key(scenario: &Scenario) -> String {
     let has = |f: fn(&TileKind) -> bool| scenario.tiles.iter().any(|t| f(&t.kind));
-    let mut parts = vec![
-        String::from("arrows: greedy action"),
-        String::from("S: start"),
-    ];
+    let start = if marks_starts(scenario) {
+        String::from("S: start")
+    } else {
+        format!(
+            "start: any of {} cells (not marked)",
+            scenario.start.0.len()
+        )
+    };
+    let mut parts = vec![String::from("arrows: greedy action"), start];
     if has(|k| matches!(k, TileKind::Goal)) {
         parts.push(String::from("G: goal"));
     }
