@@ -4,6 +4,7 @@
 //! source -> [`syntax`] (the only module that touches pest) -> [`ast`] (byte-offset spans)
 //! -> [`check`] -> [`scenario::Scenario`] (cannot be invalid) -> [`model::Mdp`] (flat arrays)
 //! -> [`learn`] / [`plan`] -> [`report`] -> [`render`] (the only place that formats numbers).
+//! [`plot`] writes the SVG pictures of [`render::svg`] into a directory.
 
 pub mod ast;
 pub mod check;

@@ -10,6 +10,8 @@
 //! Deterministic by construction: no timings, no ids, numbers through [`fixed`], and
 //! learners in declaration order, so the same report always gives the same bytes.
 
+use std::fmt::Write;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -58,130 +60,166 @@ const MAX_POINTS: usize = 1000;
 /// band of one standard deviation over runs either side.
 ///
 /// The early episodes of a task like the cliff cost ten or a hundred times what a
-/// learned policy does and would flatten every later difference, so the y axis starts
-/// at the 5% quantile of the plotted means when the lowest mean lies far below it; the
-/// chart then says so in a note under the title. With an undiscounted task the
-/// optimum's expected return is drawn as a dashed line for reference.
+/// learned policy does and would flatten every later difference, so when the lowest
+/// mean lies far below the rest the y axis is cut (see [`y_range`]); the note under the
+/// title says where. Curves of 100 episodes or more are moving averages (the note gives
+/// the window). With an undiscounted task the optimum's expected return is drawn as a
+/// dashed line for reference.
 ///
 /// # Errors
 /// When plotters fails to draw (it draws into memory, so this is not expected).
 pub fn curves_svg(report: &RunReport, scenario: &Scenario) -> Result<String, SvgError> {
     const W: u32 = 900;
     const H: u32 = 560;
-    let learners: Vec<&LearnerReport> = report
-        .learners
-        .iter()
-        .filter(|l| !l.result.curves.return_mean.is_empty())
-        .collect();
-    let episodes = learners
-        .iter()
-        .map(|l| l.result.curves.return_mean.len())
-        .max()
-        .unwrap_or(0);
-    let optimum = (scenario.discount >= 1.0)
-        .then(|| episode_return(&report.optimal_evaluation))
-        .flatten()
-        .filter(|r| r.is_finite());
-    let half = smoothing_half_width(episodes);
-    // At most about 1000 points per curve: the smoothing window is wider than the stride,
-    // so nothing visible is lost and the file stays small.
-    let stride = episodes.div_ceil(MAX_POINTS).max(1);
-    let curves: Vec<(Vec<f64>, Vec<f64>)> =
-        learners.iter().map(|l| smoothed_curve(l, half)).collect();
-    let means: Vec<f64> = curves
-        .iter()
-        .flat_map(|(m, _)| m.iter().copied())
-        .filter(|m| m.is_finite())
-        .collect();
-    let range = y_range(&means, optimum);
-
+    let data = CurveData::new(report, scenario);
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, (W, H)).into_drawing_area();
         root.fill(&WHITE)?;
         let (head, body) = root.split_vertically(64);
+        let centre = i32::try_from(W / 2).unwrap_or(0);
         head.draw(&Text::new(
             format!("{} — learning curves", scenario.name),
-            (i32::try_from(W / 2).unwrap_or(0), 20),
-            text_style(20.0, &BLACK, HPos::Center),
+            (centre, 20),
+            text_style(20.0, BLACK, HPos::Center),
         ))?;
         head.draw(&Text::new(
-            curves_note(&learners, half, &range),
-            (i32::try_from(W / 2).unwrap_or(0), 46),
-            text_style(13.0, &RGBColor(80, 80, 80), HPos::Center),
+            curves_note(&data),
+            (centre, 46),
+            text_style(13.0, RGBColor(80, 80, 80), HPos::Center),
         ))?;
-        #[allow(clippy::cast_precision_loss)]
-        let x_max = (episodes.max(2)) as f64;
-        let mut chart = ChartBuilder::on(&body)
-            .margin_left(16)
-            .margin_right(28)
-            .margin_bottom(12)
-            .x_label_area_size(48)
-            .y_label_area_size(76)
-            .build_cartesian_2d(1.0..x_max, range.lo..range.hi)?;
-        let y_decimals = decimals_for(range.hi - range.lo);
-        let y_fmt = |y: &f64| fixed(*y, y_decimals);
-        let x_fmt = |x: &f64| fixed(*x, 0);
-        chart
-            .configure_mesh()
-            .x_desc("Episodes")
-            .y_desc("Sum of rewards during episode")
-            .axis_desc_style((FONT, 17))
-            .label_style((FONT, 14))
-            .x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .max_light_lines(0)
-            .bold_line_style(RGBColor(215, 215, 215))
-            .draw()?;
-
-        for (i, (mean, sd)) in curves.iter().enumerate() {
-            let colour = PALETTE[i % PALETTE.len()];
-            chart.draw_series(std::iter::once(Polygon::new(
-                band(mean, sd, stride, &range),
-                colour.mix(0.15).filled(),
-            )))?;
-        }
-        for (i, (l, (mean, _))) in learners.iter().zip(&curves).enumerate() {
-            let colour = PALETTE[i % PALETTE.len()];
-            let style = colour.stroke_width(2);
-            let points: Vec<(f64, f64)> = mean
-                .iter()
-                .enumerate()
-                .step_by(stride)
-                .map(|(e, &m)| (episode_x(e), m))
-                .collect();
-            chart
-                .draw_series(
-                    clip_polyline(&points, range.lo, range.hi)
-                        .into_iter()
-                        .map(move |segment| PathElement::new(segment, style)),
-                )?
-                .label(legend_label(l))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
-        }
-        if let Some(best) = optimum.filter(|b| (range.lo..=range.hi).contains(b)) {
-            let grey = RGBColor(90, 90, 90);
-            chart
-                .draw_series(
-                    dashes(1.0, x_max, best, x_max / 80.0)
-                        .map(move |segment| PathElement::new(segment, grey.stroke_width(1))),
-                )?
-                .label(format!("optimal policy ({})", fixed(best, 2)))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 10, y)], grey.stroke_width(1))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .margin(12)
-            .label_font((FONT, 15))
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()?;
+        draw_curves(&body, &data)?;
         root.present()?;
     }
     Ok(buf)
+}
+
+/// What the curves chart draws, computed before drawing.
+struct CurveData<'a> {
+    /// The learners with at least one episode, in declaration order.
+    learners: Vec<&'a LearnerReport>,
+    /// Per learner: the (smoothed) mean and standard deviation per episode.
+    curves: Vec<(Vec<f64>, Vec<f64>)>,
+    episodes: usize,
+    /// Half the moving-average window; 0 for none.
+    half: usize,
+    /// Every `stride`-th episode is drawn.
+    stride: usize,
+    /// The optimum's expected return on an undiscounted task.
+    optimum: Option<f64>,
+    range: YRange,
+}
+
+impl<'a> CurveData<'a> {
+    fn new(report: &'a RunReport, scenario: &Scenario) -> Self {
+        let learners: Vec<&LearnerReport> = report
+            .learners
+            .iter()
+            .filter(|l| !l.result.curves.return_mean.is_empty())
+            .collect();
+        let episodes = learners
+            .iter()
+            .map(|l| l.result.curves.return_mean.len())
+            .max()
+            .unwrap_or(0);
+        let optimum = (scenario.discount >= 1.0)
+            .then(|| episode_return(&report.optimal_evaluation))
+            .flatten()
+            .filter(|r| r.is_finite());
+        let half = smoothing_half_width(episodes);
+        let curves: Vec<(Vec<f64>, Vec<f64>)> =
+            learners.iter().map(|l| smoothed_curve(l, half)).collect();
+        let means: Vec<f64> = curves
+            .iter()
+            .flat_map(|(m, _)| m.iter().copied())
+            .filter(|m| m.is_finite())
+            .collect();
+        CurveData {
+            learners,
+            curves,
+            episodes,
+            half,
+            // At most about MAX_POINTS points per curve: the smoothing window is wider
+            // than the stride, so nothing visible is lost and the file stays small.
+            stride: episodes.div_ceil(MAX_POINTS).max(1),
+            optimum,
+            range: y_range(&means, optimum),
+        }
+    }
+}
+
+/// The axes, the bands, the lines, the optimum and the legend.
+fn draw_curves(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    data: &CurveData<'_>,
+) -> Result<(), SvgError> {
+    let range = data.range;
+    #[allow(clippy::cast_precision_loss)]
+    let x_max = data.episodes.max(2) as f64;
+    let mut chart = ChartBuilder::on(area)
+        .margin_left(16)
+        .margin_right(28)
+        .margin_bottom(12)
+        .x_label_area_size(48)
+        .y_label_area_size(76)
+        .build_cartesian_2d(1.0..x_max, range.lo..range.hi)?;
+    let y_decimals = decimals_for(range.hi - range.lo);
+    let y_fmt = |y: &f64| fixed(*y, y_decimals);
+    let x_fmt = |x: &f64| fixed(*x, 0);
+    chart
+        .configure_mesh()
+        .x_desc("Episodes")
+        .y_desc("Sum of rewards during episode")
+        .axis_desc_style((FONT, 17))
+        .label_style((FONT, 14))
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .max_light_lines(0)
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()?;
+    // Every band first, so no band hides another learner's line.
+    for (i, (mean, sd)) in data.curves.iter().enumerate() {
+        chart.draw_series(std::iter::once(Polygon::new(
+            band(mean, sd, data.stride, &range),
+            PALETTE[i % PALETTE.len()].mix(0.15).filled(),
+        )))?;
+    }
+    for (i, (l, (mean, _))) in data.learners.iter().zip(&data.curves).enumerate() {
+        let style = PALETTE[i % PALETTE.len()].stroke_width(2);
+        let points: Vec<(f64, f64)> = mean
+            .iter()
+            .enumerate()
+            .step_by(data.stride)
+            .map(|(e, &m)| (episode_x(e), m))
+            .collect();
+        chart
+            .draw_series(
+                clip_polyline(&points, range.lo, range.hi)
+                    .into_iter()
+                    .map(move |segment| PathElement::new(segment, style)),
+            )?
+            .label(legend_label(l))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+    }
+    if let Some(best) = data.optimum.filter(|b| (range.lo..=range.hi).contains(b)) {
+        let style = RGBColor(90, 90, 90).stroke_width(1);
+        chart
+            .draw_series(
+                dashes(1.0, x_max, best, x_max / 80.0)
+                    .map(move |segment| PathElement::new(segment, style)),
+            )?
+            .label(format!("optimal policy ({})", fixed(best, 2)))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 10, y)], style));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .margin(12)
+        .label_font((FONT, 15))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()?;
+    Ok(())
 }
 
 /// The x coordinate of 0-based episode `e` (episodes are numbered from 1).
@@ -236,8 +274,8 @@ fn y_range(means: &[f64], optimum: Option<f64>) -> YRange {
 }
 
 /// The line under the title: what is drawn and, when the axis is cut, where.
-fn curves_note(learners: &[&LearnerReport], half: usize, range: &YRange) -> String {
-    let runs: Vec<usize> = learners.iter().map(|l| l.result.runs.len()).collect();
+fn curves_note(data: &CurveData<'_>) -> String {
+    let runs: Vec<usize> = data.learners.iter().map(|l| l.result.runs.len()).collect();
     let over = match runs.as_slice() {
         [first, rest @ ..] if rest.iter().all(|r| r == first) => {
             format!("{first} run{}", if *first == 1 { "" } else { "s" })
@@ -245,14 +283,16 @@ fn curves_note(learners: &[&LearnerReport], half: usize, range: &YRange) -> Stri
         _ => String::from("runs"),
     };
     let mut note = format!("mean over {over}, band ±1 sd over runs");
-    if half > 0 {
-        note.push_str(&format!(", moving average over {} episodes", 2 * half + 1));
+    if data.half > 0 {
+        let _ = write!(note, ", moving average over {} episodes", 2 * data.half + 1);
     }
+    let range = &data.range;
     if range.clipped {
-        note.push_str(&format!(
+        let _ = write!(
+            note,
             "; the y axis is cut at {}: the first episodes lie below it",
             fixed(range.lo, decimals_for(range.hi - range.lo))
-        ));
+        );
     }
     note
 }
@@ -427,7 +467,7 @@ fn dashes(from: f64, to: f64, y: f64, dash: f64) -> impl Iterator<Item = Vec<(f6
         .map(move |x| vec![(x, y), ((x + dash).min(to), y)])
 }
 
-fn text_style(size: f64, colour: &RGBColor, h: HPos) -> TextStyle<'static> {
+fn text_style(size: f64, colour: RGBColor, h: HPos) -> TextStyle<'static> {
     TextStyle {
         font: (FONT, size).into_font(),
         color: colour.to_backend_color(),
@@ -539,7 +579,7 @@ pub fn grid_svg(
         root.draw(&Text::new(
             title,
             (i32::try_from(layout.width / 2).unwrap_or(0), 26),
-            text_style(18.0, &BLACK, HPos::Center),
+            text_style(18.0, BLACK, HPos::Center),
         ))?;
         for s in 0..scenario.rows * scenario.cols {
             draw_cell(&root, &layout, scenario, mdp, s, policy, v, (lo, hi))?;
@@ -549,7 +589,7 @@ pub fn grid_svg(
         root.draw(&Text::new(
             key(scenario),
             (layout.left, key_y),
-            text_style(12.0, &RGBColor(80, 80, 80), HPos::Left),
+            text_style(12.0, RGBColor(80, 80, 80), HPos::Left),
         ))?;
         root.present()?;
     }
@@ -647,11 +687,7 @@ fn draw_cell(
                 GOAL.stroke_width(u32::try_from(size / 16).unwrap_or(1).max(2)),
             ))?;
             if size >= 12 {
-                root.draw(&Text::new(
-                    "G",
-                    centre,
-                    text_style(big, &GOAL, HPos::Center),
-                ))?;
+                root.draw(&Text::new("G", centre, text_style(big, GOAL, HPos::Center)))?;
             }
         }
         TileKind::Hole | TileKind::Cliff => {
@@ -673,7 +709,7 @@ fn draw_cell(
                 root.draw(&Text::new(
                     tile.symbol.clone(),
                     (centre.0, centre.1 - size / 10),
-                    text_style(f64::from(size) * 0.3, &ink, HPos::Center),
+                    text_style(f64::from(size) * 0.3, ink, HPos::Center),
                 ))?;
             }
         }
@@ -688,7 +724,7 @@ fn draw_cell(
         root.draw(&Text::new(
             "S",
             (x0 + size / 14 + 2, y0 + size / 7 + 1),
-            text_style(small.max(10.0), &ink, HPos::Left),
+            text_style(small.max(10.0), ink, HPos::Left),
         ))?;
     }
     if let TileKind::Teleport { .. } = tile.kind {
@@ -696,7 +732,7 @@ fn draw_cell(
             root.draw(&Text::new(
                 tile.symbol.clone(),
                 (x1 - size / 14 - 2, y0 + size / 7 + 1),
-                text_style(small.max(10.0), &ink, HPos::Right),
+                text_style(small.max(10.0), ink, HPos::Right),
             ))?;
         }
     }
@@ -705,7 +741,7 @@ fn draw_cell(
             root.draw(&Text::new(
                 short_number(x),
                 (centre.0, y1 - size / 7),
-                text_style(small.min(13.0), &ink, HPos::Center),
+                text_style(small.min(13.0), ink, HPos::Center),
             ))?;
         }
     }
@@ -828,15 +864,14 @@ fn draw_colour_bar(
         [(x0, y0), (x1, y0 + height)],
         RGBColor(120, 120, 120).stroke_width(1),
     ))?;
-    let decimals = if hi - lo >= 20.0 { 1 } else { 2 };
     let label =
-        |text: String, y: i32| Text::new(text, (x1 + 6, y), text_style(13.0, &BLACK, HPos::Left));
-    root.draw(&label(fixed(hi, decimals), y0 + 6))?;
-    root.draw(&label(fixed(lo, decimals), y0 + height - 6))?;
+        |text: String, y: i32| Text::new(text, (x1 + 6, y), text_style(13.0, BLACK, HPos::Left));
+    root.draw(&label(short_number(hi), y0 + 6))?;
+    root.draw(&label(short_number(lo), y0 + height - 6))?;
     root.draw(&Text::new(
         "V(s)",
         (x0 + 9, y0 - 12),
-        text_style(13.0, &BLACK, HPos::Center),
+        text_style(13.0, BLACK, HPos::Center),
     ))?;
     Ok(())
 }
