@@ -1,0 +1,47 @@
+//! Pictures of a run as SVG, drawn with plotters' SVG backend: the learning curves of
+//! every learner on one chart ([`curves_svg`]) and, per learner and for the optimum, the
+//! grid as a heat map of the state values with the greedy policy's arrows ([`grid_svg`]).
+//!
+//! Plotters is built without its font features: an SVG `<text>` element names a font
+//! family and the viewer draws it, so nothing here reads a font file or needs a system
+//! library. Text widths are only estimated (plotters' naive layout), which is why the
+//! layout leaves generous room around labels.
+//!
+//! Deterministic by construction: no timings, no ids, numbers through [`fixed`](crate::render::text::fixed), and
+//! learners in declaration order, so the same report always gives the same bytes.
+//!
+//! - `curves.rs`: [`curves_svg`], the chart of the learning curves;
+//! - `grid.rs`: [`grid_svg`] and its two uses, [`learner_svg`] and [`optimal_svg`].
+
+mod curves;
+mod grid;
+#[cfg(test)]
+mod tests;
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+pub use curves::curves_svg;
+pub use grid::{grid_svg, learner_svg, optimal_svg};
+
+/// A picture could not be drawn (plotters reported an error while drawing into memory).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("cannot draw the picture: {0}")]
+pub struct SvgError(String);
+
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for SvgError {
+    fn from(e: DrawingAreaErrorKind<E>) -> Self {
+        SvgError(e.to_string())
+    }
+}
+
+const FONT: &str = "sans-serif";
+
+/// Text of `size` (plotters' units) in `colour`, centred vertically on its anchor.
+fn text_style(size: f64, colour: RGBColor, h: HPos) -> TextStyle<'static> {
+    TextStyle {
+        font: (FONT, size).into_font(),
+        color: colour.to_backend_color(),
+        pos: Pos::new(h, VPos::Center),
+    }
+}
