@@ -43,16 +43,24 @@ pub fn prepare(dir: &Path) -> Result<(), PlotError> {
 }
 
 /// The pictures of a run as `(file name, SVG text)`, in the order they are written:
-/// the curves, the learners in declaration order, the optimum.
+/// the curves (only when a learner ran an episode), the learners in declaration order,
+/// the optimum.
 ///
 /// # Errors
 /// When a picture cannot be drawn.
 pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, String)>, SvgError> {
     let (scenario, mdp) = (&loaded.scenario, &loaded.mdp);
-    let mut out = vec![(
-        String::from("curves.svg"),
-        svg::curves_svg(report, scenario)?,
-    )];
+    let mut out = Vec::new();
+    if report
+        .learners
+        .iter()
+        .any(|l| !l.result.curves.return_mean.is_empty())
+    {
+        out.push((
+            String::from("curves.svg"),
+            svg::curves_svg(report, scenario)?,
+        ));
+    }
     for lr in &report.learners {
         out.push((file_name(&lr.name), svg::learner_svg(scenario, mdp, lr)?));
     }

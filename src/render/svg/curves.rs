@@ -145,12 +145,15 @@ fn draw_curves(
     let y_decimals = decimals_for(range.hi - range.lo);
     let y_fmt = |y: &f64| fixed(*y, y_decimals);
     let x_fmt = |x: &f64| fixed(*x, 0);
+    // No more ticks than episodes, so whole-number labels never repeat.
+    let x_ticks = data.episodes.clamp(2, 10);
     chart
         .configure_mesh()
         .x_desc("Episodes")
         .y_desc("Sum of rewards during episode")
         .axis_desc_style((FONT, 17))
         .label_style((FONT, 14))
+        .x_labels(x_ticks)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .max_light_lines(0)

@@ -212,7 +212,10 @@ fn draw_cell(
     };
     let ink = ink_on(fill);
     root.draw(&Rectangle::new([(x0, y0), (x1, y1)], fill.filled()))?;
-    root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.stroke_width(1)))?;
+    // Below 16 pixels the white grid lines would outweigh the colours.
+    if size >= 16 {
+        root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.stroke_width(1)))?;
+    }
     let inset = (size / 8).max(1);
     let big = f64::from(size) * 0.42;
     match &tile.kind {
@@ -313,7 +316,7 @@ fn draw_action(
     ink: RGBColor,
 ) -> Result<(), SvgError> {
     let size = f64::from(layout.cell);
-    if size < 14.0 {
+    if size < 10.0 {
         return Ok(());
     }
     // With a value printed under it the arrow sits a little higher.
@@ -337,14 +340,20 @@ fn draw_action(
     let norm = dx.hypot(dy);
     let (ux, uy) = (dx / norm, dy / norm);
     let (px, py) = (-uy, ux);
-    let half = size * 0.26;
-    let head = size * 0.17;
-    let width = size * 0.11;
+    // Small cells get a relatively longer arrow with a thin shaft and a head that stays
+    // visible (at least 4 pixels long).
+    let half = size * if size < 24.0 { 0.36 } else { 0.26 };
+    let head = (size * 0.17).max(4.0);
+    let width = (size * 0.11).max(3.0);
     let tail = (cx - ux * half, cy - uy * half);
     let tip = (cx + ux * half, cy + uy * half);
     let base = (tip.0 - ux * head, tip.1 - uy * head);
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let shaft = (size * 0.05).round().max(2.0) as u32;
+    let shaft = if size < 24.0 {
+        1
+    } else {
+        (size * 0.05).round().max(2.0) as u32
+    };
     root.draw(&PathElement::new(
         vec![pixel(tail), pixel(base)],
         ink.stroke_width(shaft),
