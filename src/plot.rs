@@ -5,10 +5,10 @@
 //! learner and `optimal.svg` (the value-iteration optimum). Learner names are letters,
 //! digits, `-` and `_`, so they are safe file names; `optimal` is reserved by the
 //! checker, and a learner named `curves` is written to `learner-curves.svg` so it
-//! cannot overwrite the chart. Each file is written to a temporary name in the same
-//! directory and renamed into place, so a reader never sees half a picture.
+//! cannot overwrite the chart. Each file is written with [`crate::update::write_atomically`]
+//! (a temporary name in the same directory, then a rename), so a reader never sees half a
+//! picture.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::Loaded;
@@ -91,25 +91,11 @@ pub fn write(dir: &Path, loaded: &Loaded, report: &RunReport) -> Result<Vec<Path
     let mut written = Vec::new();
     for (name, text) in pictures(loaded, report)? {
         let path = dir.join(&name);
-        write_atomically(dir, &name, &path, text.as_bytes())?;
+        crate::update::write_atomically(&path, text.as_bytes()).map_err(|error| PlotError::Io {
+            path: path.display().to_string(),
+            error,
+        })?;
         written.push(path);
     }
     Ok(written)
-}
-
-/// Write to `.<name>.<pid>.tmp` next to the target, then rename over it.
-fn write_atomically(dir: &Path, name: &str, path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let io = |p: &Path| {
-        let p = p.display().to_string();
-        move |error| PlotError::Io { path: p, error }
-    };
-    let result = std::fs::File::create(&temp)
-        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
-        .map_err(io(path))
-        .and_then(|()| std::fs::rename(&temp, path).map_err(io(path)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
 }
