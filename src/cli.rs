@@ -71,6 +71,13 @@ pub enum Command {
     },
     /// Train every learner, report, and check the expectations (exit 1 if one fails).
     Run(RunArgs),
+    /// Train every learner and write SVG pictures of the run, without the text report.
+    Plot {
+        file: PathBuf,
+        /// The directory to write into (created when missing).
+        #[arg(long, value_name = "DIR", default_value = "plots")]
+        out: PathBuf,
+    },
     /// Run scenario files (directories are searched for `*.rlgrid`) and check their
     /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
     Test {
@@ -95,6 +102,9 @@ pub struct RunArgs {
     /// `text` (the report) or `json` (every table and curve; `docs/json.md`).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
     /// Also write the averaged learning curves to FILE as CSV (`docs/json.md`).
     #[arg(long, value_name = "FILE")]
     pub curve_csv: Option<PathBuf>,
@@ -157,6 +167,20 @@ pub fn main(cli: &Cli) -> ExitCode {
             update,
             format,
         } => crate::testing::run(&ctx, paths, *update, *format == Format::Json),
+        Command::Plot { file, out } => with_loaded(&ctx, file, |l| {
+            if let Err(code) = plot_prepare(out) {
+                return code;
+            }
+            let report = crate::report::run(
+                l,
+                &file.display().to_string(),
+                crate::learn::Parallelism::Auto,
+            );
+            match plot_write(out, l, &report) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(code) => code,
+            }
+        }),
     }
 }
 
@@ -230,6 +254,34 @@ fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> E
     match ctx.load(file) {
         Some(loaded) => f(&loaded),
         None => ExitCode::from(INVALID),
+    }
+}
+
+/// `--plot DIR` before training: exit 2 when DIR cannot be a directory.
+pub(crate) fn plot_prepare(dir: &Path) -> Result<(), ExitCode> {
+    crate::plot::prepare(dir).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(INVALID)
+    })
+}
+
+/// Write the pictures and name them on stderr; exit 2 when they cannot be written.
+pub(crate) fn plot_write(
+    dir: &Path,
+    l: &Loaded,
+    report: &crate::report::RunReport,
+) -> Result<(), ExitCode> {
+    match crate::plot::write(dir, l, report) {
+        Ok(paths) => {
+            for p in paths {
+                eprintln!("wrote {}", p.display());
+            }
+            Ok(())
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(INVALID))
+        }
     }
 }
 

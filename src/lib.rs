@@ -4,6 +4,7 @@
 //! source -> [`syntax`] (the only module that touches pest) -> [`ast`] (byte-offset spans)
 //! -> [`check`] -> [`scenario::Scenario`] (cannot be invalid) -> [`model::Mdp`] (flat arrays)
 //! -> [`learn`] / [`plan`] -> [`report`] -> [`render`] (the only place that formats numbers).
+//! [`plot`] writes the SVG pictures of [`render::svg`] into a directory.
 
 pub mod ast;
 pub mod check;
@@ -15,6 +16,7 @@ pub mod lint;
 pub mod model;
 pub mod overrides;
 pub mod plan;
+pub mod plot;
 pub mod render;
 pub mod report;
 pub mod rng;

@@ -47,6 +47,9 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
             return ExitCode::from(INVALID);
         }
     }
+    if let Err(code) = args.plot.as_deref().map_or(Ok(()), super::plot_prepare) {
+        return code;
+    }
     let parallelism = if args.serial {
         Parallelism::Serial
     } else {
@@ -87,6 +90,13 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(INVALID);
         }
+    }
+    if let Err(code) = args
+        .plot
+        .as_deref()
+        .map_or(Ok(()), |dir| super::plot_write(dir, l, &report))
+    {
+        return code;
     }
     if report.passed() {
         ExitCode::SUCCESS

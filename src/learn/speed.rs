@@ -1,6 +1,5 @@
 //! `train` against a Q-learning loop written out by hand with the same draws: the
-//! results must be bit-identical, and (ignored tests, run by hand in release) the
-//! speed ratio is measured: `cargo test --release --lib -- --ignored --nocapture speed`.
+//! results must be bit-identical. (Speed is measured by `cargo bench`, never by tests.)
 
 use super::testkit::{self, learner};
 use super::*;
@@ -64,69 +63,4 @@ fn train_matches_the_hand_written_loop() {
     assert_eq!(result.total_steps, steps);
     let bits = |t: &[f64]| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&result.q), bits(&q));
-}
-
-/// `cargo test --release -- --ignored --nocapture speed`: train against the hand loop
-/// (best of 5 each, as the machine is shared).
-#[test]
-#[ignore = "timing; run in release by hand"]
-fn speed_against_the_hand_written_loop() {
-    let mdp = testkit::cliff();
-    let mut l = learner(Algorithm::QLearning);
-    l.step_size = alpha(0.5);
-    l.max_episodes = 500_000;
-    let best = |f: &mut dyn FnMut() -> u64| {
-        let mut fastest = f64::INFINITY;
-        let mut steps = 0;
-        for _ in 0..5 {
-            let t = std::time::Instant::now();
-            steps = f();
-            fastest = fastest.min(t.elapsed().as_secs_f64());
-        }
-        (fastest, steps)
-    };
-    let (hand, steps) = best(&mut || hand_q_learning(&mdp, l.max_episodes, 0).1);
-    let (looped, s1) = best(&mut || run_replicate(&mdp, &l, 0).steps);
-    let (trained, s2) = best(&mut || train_with(&mdp, &l, Parallelism::Serial).total_steps);
-    assert_eq!((s1, s2), (steps, steps));
-    #[allow(clippy::cast_precision_loss)]
-    let rate = |secs: f64| steps as f64 / secs / 1e6;
-    eprintln!(
-        "hand {:.1} M steps/s; episode loop {:.1} (ratio {:.2}); train {:.1} (ratio {:.2})",
-        rate(hand),
-        rate(looped),
-        hand / looped,
-        rate(trained),
-        hand / trained
-    );
-}
-
-/// For `perf stat -e cycles:u`: the hand loop alone (see the speed test).
-#[test]
-#[ignore = "profiling aid"]
-fn profile_hand_loop() {
-    let steps = hand_q_learning(&testkit::cliff(), 2_000_000, 0).1;
-    eprintln!("{steps} steps");
-}
-
-/// For `perf stat -e cycles:u`: `train` alone on the same task.
-#[test]
-#[ignore = "profiling aid"]
-fn profile_train() {
-    let mut l = learner(Algorithm::QLearning);
-    l.step_size = alpha(0.5);
-    l.max_episodes = 2_000_000;
-    let steps = train_with(&testkit::cliff(), &l, Parallelism::Serial).total_steps;
-    eprintln!("{steps} steps");
-}
-
-/// For profiling: one replicate's episode loop, without aggregation.
-#[test]
-#[ignore = "profiling aid"]
-fn profile_replicate() {
-    let mut l = learner(Algorithm::QLearning);
-    l.step_size = alpha(0.5);
-    l.max_episodes = 2_000_000;
-    let steps = run_replicate(&testkit::cliff(), &l, 0).steps;
-    eprintln!("{steps} steps");
 }

@@ -7,6 +7,7 @@
 //! - [`describe`]: expectations and learner settings in words, shared by all of them.
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
+//! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows.
 
 pub mod csv;
 pub mod describe;
@@ -14,4 +15,5 @@ pub mod export;
 pub mod json;
 pub mod progress;
 pub mod show;
+pub mod svg;
 pub mod text;
