@@ -204,12 +204,13 @@ fn learner_section(
     lines.extend(grid::lines(scenario, mdp, &r.policy, &r.v, color));
     let curve = &r.curves.return_mean;
     if !curve.is_empty() {
-        let (lo, hi) = min_max(curve);
+        let spark = sparkline(curve, 48);
         lines.push(format!(
-            "  return per episode  {}  ({} to {})",
-            sparkline(curve, 48),
-            fixed(lo, 1),
-            fixed(hi, 1)
+            "  return per episode  {}  ({}-episode means: first {}, last {})",
+            spark.bars,
+            spark.bucket,
+            fixed(spark.first, 1),
+            fixed(spark.last, 1)
         ));
     }
     lines.extend(figures(lr));
@@ -379,35 +380,51 @@ fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     parts.join(", ")
 }
 
-fn sparkline(values: &[f64], width: usize) -> String {
+/// A learning curve in one line of bars.
+struct Sparkline {
+    bars: String,
+    /// Episodes per bar.
+    bucket: usize,
+    first: f64,
+    last: f64,
+}
+
+/// One bar per bucket of episodes, scaled between the lowest tenth of the bucket means and
+/// the highest: the first episodes of a cliff (-1000 and worse) would otherwise flatten the
+/// rest of the curve into full bars.
+fn sparkline(values: &[f64], width: usize) -> Sparkline {
     const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
-    let buckets = width.min(values.len()).max(1);
-    let means: Vec<f64> = (0..buckets)
-        .map(|b| {
-            let from = b * values.len() / buckets;
-            let to = ((b + 1) * values.len() / buckets).max(from + 1);
+    let bucket = values.len().div_ceil(width.max(1)).max(1);
+    let means: Vec<f64> = values
+        .chunks(bucket)
+        .map(|c| {
             #[allow(clippy::cast_precision_loss)]
-            let n = (to - from) as f64;
-            values[from..to].iter().sum::<f64>() / n
+            let n = c.len() as f64;
+            c.iter().sum::<f64>() / n
         })
         .collect();
-    let (lo, hi) = min_max(&means);
-    means
+    let mut sorted = means.clone();
+    sorted.sort_by(f64::total_cmp);
+    let lo = sorted[sorted.len() / 10];
+    let hi = sorted[sorted.len() - 1];
+    let bars = means
         .iter()
         .map(|&m| {
-            let t = if hi > lo { (m - lo) / (hi - lo) } else { 0.5 };
+            let t = if hi > lo {
+                ((m - lo) / (hi - lo)).clamp(0.0, 1.0)
+            } else {
+                0.5
+            };
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             BARS[((t * 7.0).round() as usize).min(7)]
         })
-        .collect()
-}
-
-fn min_max(values: &[f64]) -> (f64, f64) {
-    values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        })
+        .collect();
+    Sparkline {
+        bars,
+        bucket,
+        first: means[0],
+        last: means[means.len() - 1],
+    }
 }
 
 /// A number with fixed decimals; `-0.00` is shown as `0.00`.
