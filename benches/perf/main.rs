@@ -441,12 +441,30 @@ fn peak_mib() -> String {
 }
 
 fn child(what: &str) {
-    let text = big_grid(GRID);
+    let size = std::env::var("RLSCRIPT_BENCH_GRID")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(GRID);
+    let text = big_grid(size);
     let start = Instant::now();
     let loaded = load(&text);
     let compile = start.elapsed().as_secs_f64();
     let mdp = &loaded.mdp;
     if what == "compile" {
+        let start = Instant::now();
+        let (file, _) = rlscript::syntax::parse(&text);
+        let parse = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        let (scenario, _) = rlscript::check::check(&file, &text, "large", Limits::default());
+        let check = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        let again = rlscript::model::compile(&scenario.expect("the large grid checks"));
+        let model = start.elapsed().as_secs_f64();
+        drop((file, again));
+        println!(
+            "  parse {parse:.2} s, check {check:.2} s, compile the model {model:.2} s, lint and the rest {:.2} s",
+            compile - parse - check - model
+        );
         let pairs = mdp.n_states * mdp.n_actions;
         let outcome = std::mem::size_of::<rlscript::model::Outcome>();
         let bytes = mdp.outcomes.len() * outcome

@@ -36,10 +36,13 @@ fn nth_bit(mut mask: u16, k: usize) -> usize {
     mask.trailing_zeros() as usize
 }
 
-/// The largest entry of a row (disallowed entries are `-inf`).
+/// The largest entry of a row (disallowed entries are `-inf`). A NaN entry is skipped,
+/// as `f64::max` skips it, but with one comparison per entry instead of its NaN fix-up.
 #[inline]
 pub(crate) fn row_max(row: &[f64]) -> f64 {
-    row.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    row.iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, |m, x| if x > m { x } else { m })
 }
 
 /// The mean over the allowed actions of a row.
@@ -56,7 +59,7 @@ fn row_mean(row: &[f64], mask: u16) -> f64 {
 }
 
 /// A uniformly random allowed action: one draw of `below(number allowed)`.
-#[inline]
+#[inline(always)]
 pub(crate) fn random_allowed(n_actions: usize, mask: u16, rng: &mut Rng) -> usize {
     if mask == full_mask(n_actions) {
         rng.below(n_actions)
@@ -66,10 +69,53 @@ pub(crate) fn random_allowed(n_actions: usize, mask: u16, rng: &mut Rng) -> usiz
 }
 
 /// A greedy action, exactly equal maxima broken uniformly at random.
-#[inline]
+///
+/// Called on every step, so the common case (every action allowed) has its own loop
+/// without the mask test; both find the same action with the same draws.
+#[inline(always)]
 pub(crate) fn greedy(row: &[f64], mask: u16, rng: &mut Rng) -> usize {
-    let full = mask == full_mask(row.len());
-    let allowed = |a: usize| full || mask & (1 << a) != 0;
+    if mask == full_mask(row.len()) {
+        greedy_full(row, rng)
+    } else {
+        greedy_masked(row, mask, rng)
+    }
+}
+
+#[inline(always)]
+fn greedy_full(row: &[f64], rng: &mut Rng) -> usize {
+    let Some((&head, rest)) = row.split_first() else {
+        return usize::MAX;
+    };
+    let (mut best, mut first, mut ties) = (head, 0, 1);
+    for (a, &x) in rest.iter().enumerate() {
+        if x > best {
+            (best, first, ties) = (x, a + 1, 1);
+        } else if x == best {
+            ties += 1;
+        }
+    }
+    if ties == 1 {
+        return first;
+    }
+    pick_tie(row, best, first, ties, rng)
+}
+
+/// The `k`-th (one draw of `below(ties)`) entry equal to `best`, from `first` on.
+fn pick_tie(row: &[f64], best: f64, first: usize, ties: usize, rng: &mut Rng) -> usize {
+    let mut k = rng.below(ties);
+    for (a, &x) in row.iter().enumerate().skip(first) {
+        if x == best {
+            if k == 0 {
+                return a;
+            }
+            k -= 1;
+        }
+    }
+    first
+}
+
+fn greedy_masked(row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+    let allowed = |a: usize| mask & (1 << a) != 0;
     let mut best = f64::NEG_INFINITY;
     let mut first = usize::MAX;
     let mut ties = 0usize;
@@ -182,7 +228,7 @@ impl Explore for EpsilonGreedy {
         self.epsilon = self.schedule.at(episode).clamp(0.0, 1.0);
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
         if rng.uniform() < self.epsilon {
             random_allowed(row.len(), mask, rng)

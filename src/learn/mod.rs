@@ -219,6 +219,19 @@ macro_rules! with_explorer {
     };
 }
 
+/// Expands `$body` for four actions and for any other number ([`td::Width`]).
+macro_rules! with_width {
+    ($mdp:expr, $w:ident => $body:expr) => {
+        if $mdp.n_actions == 4 {
+            let $w = td::Four;
+            $body
+        } else {
+            let $w = td::AnyWidth($mdp.n_actions);
+            $body
+        }
+    };
+}
+
 /// One replicate: the algorithm and exploration are chosen here, once, so each
 /// combination gets its own monomorphised episode loop.
 fn run_replicate(mdp: &Mdp, learner: &Learner, replicate: u32) -> RunResult {
@@ -233,22 +246,22 @@ fn run_replicate(mdp: &Mdp, learner: &Learner, replicate: u32) -> RunResult {
     let rng = &mut rng;
     let exploration = &learner.exploration;
     match &learner.algorithm {
-        Algorithm::QLearning => with_explorer!(exploration, e => {
-            let agent = td::QLearning::new(&setup, e, rng);
+        Algorithm::QLearning => with_explorer!(exploration, e => with_width!(mdp, w => {
+            let agent = td::QLearning::new(&setup, e, w, rng);
             drive(&env, learner, agent, rng)
-        }),
-        Algorithm::Sarsa => with_explorer!(exploration, e => {
-            let agent = td::Sarsa::new(&setup, e, rng);
+        })),
+        Algorithm::Sarsa => with_explorer!(exploration, e => with_width!(mdp, w => {
+            let agent = td::Sarsa::new(&setup, e, w, rng);
             drive(&env, learner, agent, rng)
-        }),
-        Algorithm::ExpectedSarsa => with_explorer!(exploration, e => {
-            let agent = td::ExpectedSarsa::new(&setup, e, rng);
+        })),
+        Algorithm::ExpectedSarsa => with_explorer!(exploration, e => with_width!(mdp, w => {
+            let agent = td::ExpectedSarsa::new(&setup, e, w, rng);
             drive(&env, learner, agent, rng)
-        }),
-        Algorithm::DoubleQ => with_explorer!(exploration, e => {
-            let agent = td::DoubleQ::new(&setup, e, rng);
+        })),
+        Algorithm::DoubleQ => with_explorer!(exploration, e => with_width!(mdp, w => {
+            let agent = td::DoubleQ::new(&setup, e, w, rng);
             drive(&env, learner, agent, rng)
-        }),
+        })),
         Algorithm::MonteCarlo { visit } => with_explorer!(exploration, e => {
             let agent = monte_carlo::MonteCarlo::new(&setup, e, *visit, rng);
             drive(&env, learner, agent, rng)

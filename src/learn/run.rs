@@ -80,7 +80,7 @@ impl<'a> Env<'a> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn step(&self, s: usize, a: usize, rng: &mut Rng) -> Step {
         let outcomes = self.mdp.outcomes(s, a);
         let o = match outcomes {

@@ -26,25 +26,53 @@ use super::table::{StepSizes, Watch, initial_q};
 use crate::model::Mdp;
 use crate::rng::Rng;
 
+/// The number of actions, a row of the table: fixed at compile time for the common
+/// four ([`Four`]), so the per-step scans of a row are unrolled and need no bounds
+/// checks; any other number is [`AnyWidth`]. Both compute the same thing.
+pub(crate) trait Width: Copy {
+    fn get(self) -> usize;
+}
+
+#[derive(Clone, Copy)]
+pub(crate) struct Four;
+
+impl Width for Four {
+    #[inline(always)]
+    fn get(self) -> usize {
+        4
+    }
+}
+
+#[derive(Clone, Copy)]
+pub(crate) struct AnyWidth(pub usize);
+
+impl Width for AnyWidth {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
 /// The part all four share: one table, its step sizes and the behaviour policy.
-struct Core<'a, E> {
+struct Core<'a, E, W> {
     mdp: &'a Mdp,
     q: Vec<f64>,
-    n_actions: usize,
+    width: W,
     alpha: StepSizes,
     gamma: f64,
     watch: Watch,
     explore: E,
 }
 
-impl<'a, E: Explore> Core<'a, E> {
-    fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Core<'a, E> {
+impl<'a, E: Explore, W: Width> Core<'a, E, W> {
+    fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Core<'a, E, W> {
         let mdp = setup.mdp;
+        debug_assert_eq!(width.get(), mdp.n_actions);
         let len = mdp.n_states * mdp.n_actions;
         Core {
             mdp,
             q: initial_q(mdp, &setup.learner.initial, rng),
-            n_actions: mdp.n_actions,
+            width,
             alpha: StepSizes::new(&setup.learner.step_size, len),
             gamma: setup.discount,
             watch: Watch::new(setup.watch, mdp.n_states),
@@ -52,19 +80,20 @@ impl<'a, E: Explore> Core<'a, E> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn row(&self, s: usize) -> &[f64] {
-        &self.q[s * self.n_actions..(s + 1) * self.n_actions]
+        let n = self.width.get();
+        &self.q[s * n..][..n]
     }
 
-    #[inline]
+    #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         self.explore.act(self.row(s), self.mdp.allowed[s], rng)
     }
 
-    #[inline]
+    #[inline(always)]
     fn update(&mut self, s: usize, a: usize, target: f64) {
-        let i = s * self.n_actions + a;
+        let i = s * self.width.get() + a;
         let delta = self.alpha.next(i) * (target - self.q[i]);
         self.q[i] += delta;
         self.watch.touch(s, delta);
@@ -103,18 +132,18 @@ macro_rules! core_agent {
     };
 }
 
-pub(crate) struct QLearning<'a, E>(Core<'a, E>);
+pub(crate) struct QLearning<'a, E, W>(Core<'a, E, W>);
 
-impl<'a, E: Explore> QLearning<'a, E> {
-    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
-        QLearning(Core::new(setup, explore, rng))
+impl<'a, E: Explore, W: Width> QLearning<'a, E, W> {
+    pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
+        QLearning(Core::new(setup, explore, width, rng))
     }
 }
 
-impl<E: Explore> Agent for QLearning<'_, E> {
+impl<E: Explore, W: Width> Agent for QLearning<'_, E, W> {
     core_agent!();
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         let target = if next == Next::Ended {
@@ -131,18 +160,18 @@ impl<E: Explore> Agent for QLearning<'_, E> {
     }
 }
 
-pub(crate) struct Sarsa<'a, E>(Core<'a, E>);
+pub(crate) struct Sarsa<'a, E, W>(Core<'a, E, W>);
 
-impl<'a, E: Explore> Sarsa<'a, E> {
-    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
-        Sarsa(Core::new(setup, explore, rng))
+impl<'a, E: Explore, W: Width> Sarsa<'a, E, W> {
+    pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
+        Sarsa(Core::new(setup, explore, width, rng))
     }
 }
 
-impl<E: Explore> Agent for Sarsa<'_, E> {
+impl<E: Explore, W: Width> Agent for Sarsa<'_, E, W> {
     core_agent!();
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         if next == Next::Ended {
@@ -150,24 +179,24 @@ impl<E: Explore> Agent for Sarsa<'_, E> {
             return 0;
         }
         let chosen = c.act(step.next, rng);
-        let target = step.reward + c.gamma * c.q[step.next * c.n_actions + chosen];
+        let target = step.reward + c.gamma * c.q[step.next * c.width.get() + chosen];
         c.update(s, a, target);
         chosen
     }
 }
 
-pub(crate) struct ExpectedSarsa<'a, E>(Core<'a, E>);
+pub(crate) struct ExpectedSarsa<'a, E, W>(Core<'a, E, W>);
 
-impl<'a, E: Explore> ExpectedSarsa<'a, E> {
-    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
-        ExpectedSarsa(Core::new(setup, explore, rng))
+impl<'a, E: Explore, W: Width> ExpectedSarsa<'a, E, W> {
+    pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
+        ExpectedSarsa(Core::new(setup, explore, width, rng))
     }
 }
 
-impl<E: Explore> Agent for ExpectedSarsa<'_, E> {
+impl<E: Explore, W: Width> Agent for ExpectedSarsa<'_, E, W> {
     core_agent!();
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         let target = if next == Next::Ended {
@@ -186,15 +215,15 @@ impl<E: Explore> Agent for ExpectedSarsa<'_, E> {
 }
 
 /// Double Q: `Core::q` is Q1; `q2` the second table with its own step-size counts.
-pub(crate) struct DoubleQ<'a, E> {
-    core: Core<'a, E>,
+pub(crate) struct DoubleQ<'a, E, W> {
+    core: Core<'a, E, W>,
     q2: Vec<f64>,
     alpha2: StepSizes,
 }
 
-impl<'a, E: Explore> DoubleQ<'a, E> {
-    pub fn new(setup: &Setup<'a>, explore: E, rng: &mut Rng) -> Self {
-        let core = Core::new(setup, explore, rng);
+impl<'a, E: Explore, W: Width> DoubleQ<'a, E, W> {
+    pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
+        let core = Core::new(setup, explore, width, rng);
         let q2 = initial_q(setup.mdp, &setup.learner.initial, rng);
         let alpha2 = StepSizes::new(&setup.learner.step_size, q2.len());
         DoubleQ { core, q2, alpha2 }
@@ -203,7 +232,7 @@ impl<'a, E: Explore> DoubleQ<'a, E> {
     /// `Q1 + Q2` of state `s`.
     #[inline]
     fn sum_row(&self, s: usize, out: &mut [f64; MAX_ACTIONS]) -> usize {
-        let n = self.core.n_actions;
+        let n = self.core.width.get();
         let (q1, q2) = (
             &self.core.q[s * n..(s + 1) * n],
             &self.q2[s * n..(s + 1) * n],
@@ -224,7 +253,7 @@ impl<'a, E: Explore> DoubleQ<'a, E> {
     }
 }
 
-impl<E: Explore> Agent for DoubleQ<'_, E> {
+impl<E: Explore, W: Width> Agent for DoubleQ<'_, E, W> {
     fn begin_episode(&mut self, episode: u64) {
         self.core.begin_episode(episode);
         self.alpha2.begin_episode(episode);
@@ -234,9 +263,9 @@ impl<E: Explore> Agent for DoubleQ<'_, E> {
         self.act(s, rng)
     }
 
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
-        let n = self.core.n_actions;
+        let n = self.core.width.get();
         let first = rng.uniform() < 0.5;
         let (learn, judge, alpha) = if first {
             (&mut self.core.q, &self.q2, &mut self.core.alpha)
