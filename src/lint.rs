@@ -12,11 +12,13 @@ use crate::scenario::Scenario;
 pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
     let reached = reachable(mdp);
     let mut warnings = Vec::new();
-    let ends = (0..mdp.n_states).any(|s| {
-        reached[s]
-            && (mdp.terminal[s]
-                || (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.terminated)))
-    });
+    // Reached terminal states first: on a large grid that spares a pass over every
+    // outcome (a goal is reachable in almost every scenario).
+    let ends = (0..mdp.n_states).any(|s| reached[s] && mdp.terminal[s])
+        || (0..mdp.n_states).any(|s| {
+            reached[s]
+                && (0..mdp.n_actions).any(|a| mdp.outcomes(s, a).iter().any(|o| o.terminated))
+        });
     // A continuing task (discount below 1, episodes cut by a limit, as Sutton & Barto's
     // A/B grid) never ends by design; without a limit, or undiscounted, it is a mistake.
     let continuing = scenario.discount < 1.0 && scenario.episode_limit.is_some();
@@ -43,8 +45,15 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
             }
         }
     }
-    let entered = entered(mdp, &reached);
-    for &(state, span) in &scenario.spans.goal_cells {
+    // A reached state is entered, so the pass over the outcomes is needed only when a
+    // goal was not reached.
+    let goals = &scenario.spans.goal_cells;
+    let entered = if goals.iter().all(|&(s, _)| reached[s]) {
+        reached
+    } else {
+        entered(mdp, &reached)
+    };
+    for &(state, span) in goals {
         if !entered[state] {
             warnings.push(
                 Diagnostic::warning(

@@ -117,22 +117,42 @@ fn action_value(mdp: &Mdp, discount: f64, v: &[f64], s: usize, a: usize) -> f64 
     total
 }
 
-/// One synchronous sweep `new = T(old)`; returns the largest change.
-fn sweep(mdp: &Mdp, discount: f64, old: &[f64], new: &mut [f64]) -> f64 {
-    let mut delta: f64 = 0.0;
-    for (s, slot) in new.iter_mut().enumerate() {
-        let mask = mdp.allowed[s];
-        let value = if mask == 0 {
-            0.0
-        } else {
-            mask_actions(mask)
-                .map(|a| action_value(mdp, discount, old, s, a))
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
-        delta = delta.max((value - old[s]).abs());
-        *slot = value;
+/// States below which a sweep runs on the calling thread (spreading it would cost more
+/// than it saves).
+const PARALLEL_SWEEP_STATES: usize = 1 << 15;
+
+/// The backed-up value of state `s`.
+#[inline]
+fn backup(mdp: &Mdp, discount: f64, old: &[f64], s: usize) -> f64 {
+    let mask = mdp.allowed[s];
+    if mask == 0 {
+        0.0
+    } else {
+        mask_actions(mask)
+            .map(|a| action_value(mdp, discount, old, s, a))
+            .fold(f64::NEG_INFINITY, f64::max)
     }
-    delta
+}
+
+/// One synchronous sweep `new = T(old)`; returns the largest change. Every state reads
+/// only `old`, and the largest change does not depend on the order it is taken in, so
+/// large models are swept on rayon with the same result bit for bit.
+fn sweep(mdp: &Mdp, discount: f64, old: &[f64], new: &mut [f64]) -> f64 {
+    let change = |(s, slot): (usize, &mut f64)| {
+        let value = backup(mdp, discount, old, s);
+        *slot = value;
+        (value - old[s]).abs()
+    };
+    if new.len() < PARALLEL_SWEEP_STATES {
+        new.iter_mut().enumerate().map(change).fold(0.0, f64::max)
+    } else {
+        use rayon::prelude::*;
+        new.par_iter_mut()
+            .enumerate()
+            .with_min_len(4096)
+            .map(change)
+            .reduce(|| 0.0, f64::max)
+    }
 }
 
 /// Value iteration from `V_0 = 0` with synchronous sweeps.

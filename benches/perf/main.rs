@@ -413,7 +413,7 @@ const GRID: usize = 1000;
 /// Benchmarks 4 and 5, each in a child process so its peak memory is its own.
 fn large_grid() {
     println!("4-5. a {GRID} x {GRID} grid, noise 0.2 (each in its own process):");
-    for what in ["compile", "solve"] {
+    for what in ["phases", "compile", "solve"] {
         let exe = std::env::current_exe().expect("the benchmark's own path");
         match Command::new(exe).args(["--child", what]).output() {
             Ok(out) if out.status.success() => print!("{}", String::from_utf8_lossy(&out.stdout)),
@@ -446,11 +446,7 @@ fn child(what: &str) {
         .and_then(|n| n.parse().ok())
         .unwrap_or(GRID);
     let text = big_grid(size);
-    let start = Instant::now();
-    let loaded = load(&text);
-    let compile = start.elapsed().as_secs_f64();
-    let mdp = &loaded.mdp;
-    if what == "compile" {
+    if what == "phases" {
         let start = Instant::now();
         let (file, _) = rlscript::syntax::parse(&text);
         let parse = start.elapsed().as_secs_f64();
@@ -458,13 +454,22 @@ fn child(what: &str) {
         let (scenario, _) = rlscript::check::check(&file, &text, "large", Limits::default());
         let check = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let again = rlscript::model::compile(&scenario.expect("the large grid checks"));
+        let again = rlscript::model::compile(scenario.as_ref().expect("the large grid checks"));
         let model = start.elapsed().as_secs_f64();
-        drop((file, again));
+        let start = Instant::now();
+        let warnings = rlscript::lint::lint(scenario.as_ref().expect("checked"), &again);
+        let lint = start.elapsed().as_secs_f64();
+        drop((file, again, warnings));
         println!(
-            "  parse {parse:.2} s, check {check:.2} s, compile the model {model:.2} s, lint and the rest {:.2} s",
-            compile - parse - check - model
+            "  phases: parse {parse:.2} s, check {check:.2} s, compile the model {model:.2} s, lint {lint:.2} s"
         );
+        return;
+    }
+    let start = Instant::now();
+    let loaded = load(&text);
+    let compile = start.elapsed().as_secs_f64();
+    let mdp = &loaded.mdp;
+    if what == "compile" {
         let pairs = mdp.n_states * mdp.n_actions;
         let outcome = std::mem::size_of::<rlscript::model::Outcome>();
         let bytes = mdp.outcomes.len() * outcome
