@@ -30,6 +30,15 @@ pub struct Cli {
     /// The largest grid accepted, in cells.
     #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_CELLS)]
     pub max_cells: usize,
+    /// The most environment steps one learner may ask for: runs x episodes x steps per episode.
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
+    /// The most episodes one learner may record: runs x episodes.
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_EPISODES)]
+    pub max_episodes: u64,
+    /// The most value-iteration sweeps of a solve (also caps `solve --iterations`).
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_SWEEPS)]
+    pub max_sweeps: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -92,6 +101,9 @@ pub fn main(cli: &Cli) -> ExitCode {
     let color = use_color(cli.color);
     let limits = Limits {
         max_cells: cli.max_cells,
+        max_steps: cli.max_steps,
+        max_episodes: cli.max_episodes,
+        max_sweeps: cli.max_sweeps,
     };
     let ctx = Ctx { color, limits };
     match &cli.command {
@@ -220,7 +232,20 @@ fn solve(
         eprintln!("error: `--discount` must be between 0 and 1, not {discount}");
         return ExitCode::from(INVALID);
     }
-    let sweeps = iterations.map_or_else(Sweeps::default, Sweeps::exactly);
+    if let Some(k) = iterations.filter(|&k| k > l.limits.max_sweeps) {
+        eprintln!(
+            "error: `--iterations {k}` is more than the limit of {} sweeps; raise it with `--max-sweeps`",
+            l.limits.max_sweeps
+        );
+        return ExitCode::from(INVALID);
+    }
+    let sweeps = iterations.map_or_else(
+        || Sweeps {
+            max_sweeps: l.limits.max_sweeps,
+            ..Sweeps::default()
+        },
+        Sweeps::exactly,
+    );
     let solution = plan::value_iteration(&l.mdp, discount, sweeps);
     let evaluation = plan::evaluate(&l.mdp, discount, Policy::Deterministic(&solution.policy));
     match format {

@@ -55,6 +55,8 @@ pub struct Loaded {
     pub mdp: model::Mdp,
     /// Warnings (never errors): rendered with [`Diagnostics::render`] like errors are.
     pub warnings: Diagnostics,
+    /// The limits it was loaded under; solving and training keep to them too.
+    pub limits: Limits,
 }
 
 /// Parse, check and compile a scenario from its text. `file_name` is only used in
@@ -85,6 +87,7 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
                 scenario,
                 mdp,
                 warnings: diagnostics(items),
+                limits,
             })
         }
         _ => Err(LoadError::Invalid(diagnostics(items))),
@@ -94,31 +97,47 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
 /// Read, parse, check and compile a scenario file.
 ///
 /// # Errors
-/// [`LoadError::Io`] when the file cannot be read, [`LoadError::Invalid`] when it has errors
-/// (including bytes that are not UTF-8).
+/// [`LoadError::Io`] when the file cannot be read (missing, a directory),
+/// [`LoadError::Invalid`] when it has errors (including bytes that are not UTF-8).
 pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|error| LoadError::Io {
+    let io = |error| LoadError::Io {
         path: name.clone(),
         error,
-    })?;
-    match String::from_utf8(bytes) {
-        Ok(source) => load_str(&source, &name, limits),
+    };
+    // Reading a directory fails differently per platform (or, on some, reads nothing):
+    // say what it is before trying.
+    if path.is_dir() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "it is a directory, not a scenario file",
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    load_bytes(&bytes, &name, limits)
+}
+
+/// Parse, check and compile a scenario from raw bytes, which need not be UTF-8 (the
+/// first invalid byte is reported as `rlgrid::syntax::not_utf8`).
+///
+/// # Errors
+/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8.
+pub fn load_bytes(bytes: &[u8], file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
+    match std::str::from_utf8(bytes) {
+        Ok(source) => load_str(source, file_name, limits),
         Err(e) => {
-            let at = e.utf8_error().valid_up_to();
-            let source = String::from_utf8_lossy(e.as_bytes()).into_owned();
-            let start = source
-                .char_indices()
-                .map(|(i, _)| i)
-                .take_while(|&i| i <= at)
-                .last()
-                .unwrap_or(0);
+            let at = e.valid_up_to();
+            // The text up to the bad byte as it is, so the span lands on the right line;
+            // the rest lossily, for the snippet.
+            let mut source = String::from_utf8_lossy(&bytes[..at]).into_owned();
+            let start = source.len();
+            source.push_str(&String::from_utf8_lossy(&bytes[at..]));
             let end = source[start..]
                 .chars()
                 .next()
                 .map_or(start, |c| start + c.len_utf8());
             Err(LoadError::Invalid(Diagnostics {
-                file_name: name,
+                file_name: file_name.to_owned(),
                 source,
                 items: vec![
                     Diagnostic::error(

@@ -45,7 +45,11 @@ impl RunReport {
 #[must_use]
 pub fn solve(loaded: &Loaded) -> (Solution, Evaluation) {
     let mdp = &loaded.mdp;
-    let optimal = plan::value_iteration(mdp, mdp.discount, Sweeps::default());
+    let sweeps = Sweeps {
+        max_sweeps: loaded.limits.max_sweeps,
+        ..Sweeps::default()
+    };
+    let optimal = plan::value_iteration(mdp, mdp.discount, sweeps);
     let evaluation = plan::evaluate(mdp, mdp.discount, Policy::Deterministic(&optimal.policy));
     (optimal, evaluation)
 }

@@ -19,17 +19,38 @@ use crate::scenario::{
 
 /// The largest grid accepted unless the caller raises it (see `docs/language.md`).
 pub const DEFAULT_MAX_CELLS: usize = 4_000_000;
+/// The most environment steps one learner may ask for, over all its runs.
+pub const DEFAULT_MAX_STEPS: u64 = 100_000_000_000;
+/// The most episodes one learner may record, over all its runs (each is kept in memory).
+pub const DEFAULT_MAX_EPISODES: u64 = 20_000_000;
+/// The most value-iteration sweeps a solve may make.
+pub const DEFAULT_MAX_SWEEPS: u64 = crate::plan::DEFAULT_MAX_SWEEPS;
 
 /// Limits on what a file may ask for, so that bad input cannot exhaust memory or time.
+/// Each is documented in `docs/language.md` ("Limits") and has a command-line flag.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
+    /// Cells of the grid (`--max-cells`).
     pub max_cells: usize,
+    /// `runs x episodes x steps per episode` of one learner (`--max-steps`), where the
+    /// steps per episode are the `episode limit`, or the safety cap of
+    /// [`crate::learn::SAFETY_CAP`] steps when there is none, and at most an
+    /// `until N steps` budget.
+    pub max_steps: u64,
+    /// `runs x episodes` of one learner (`--max-episodes`).
+    pub max_episodes: u64,
+    /// Value-iteration sweeps (`--max-sweeps`); a solve that needs more is reported as
+    /// not converged.
+    pub max_sweeps: u64,
 }
 
 impl Default for Limits {
     fn default() -> Self {
         Limits {
             max_cells: DEFAULT_MAX_CELLS,
+            max_steps: DEFAULT_MAX_STEPS,
+            max_episodes: DEFAULT_MAX_EPISODES,
+            max_sweeps: DEFAULT_MAX_SWEEPS,
         }
     }
 }
@@ -145,6 +166,7 @@ impl Checker {
         }
         let tiles = self.check_tiles(tile_entries, legend);
         let learners = learner::check_learners(self, &learners);
+        learner::check_work(self, &learners, top.episode_limit, limits);
         let Some(block) = grid_block else {
             self.error(
                 Diagnostic::error(
