@@ -40,7 +40,14 @@ pub enum LoadError {
 impl std::fmt::Display for LoadError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            LoadError::Io { path, error } => write!(f, "cannot read `{path}`: {error}"),
+            LoadError::Io { path, error } => match error.kind() {
+                // The OS's own words carry an error number and vary by platform.
+                std::io::ErrorKind::NotFound => write!(f, "cannot read `{path}`: no such file"),
+                std::io::ErrorKind::PermissionDenied => {
+                    write!(f, "cannot read `{path}`: permission denied")
+                }
+                _ => write!(f, "cannot read `{path}`: {error}"),
+            },
             LoadError::Invalid(d) => write!(f, "{d}"),
         }
     }
@@ -66,13 +73,26 @@ pub struct Loaded {
 /// [`LoadError::Invalid`] with every diagnostic of the file when it has any error.
 pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
     let (file, syntax_errors) = syntax::parse(source);
+    let unparsed = unparsed_statements(source, &syntax_errors);
     let mut items: Vec<Diagnostic> = syntax_errors.into_iter().map(Diagnostic::from).collect();
     let stem = Path::new(file_name).file_stem().map_or_else(
         || file_name.to_owned(),
         |s| s.to_string_lossy().into_owned(),
     );
-    let (scenario, check_diagnostics) = check::check(&file, source, &stem, limits);
-    items.extend(check_diagnostics);
+    // A file in which no statement parsed has its syntax errors (or `syntax::empty`);
+    // the checker would only add that there is no grid.
+    let (scenario, check_diagnostics) = if file.items.is_empty() {
+        (None, Vec::new())
+    } else {
+        check::check(&file, source, &stem, limits)
+    };
+    // A statement that did not parse is missing from the AST: what the checker says
+    // about its absence (no grid, symbols not in the legend, ...) would only repeat that.
+    items.extend(
+        check_diagnostics
+            .into_iter()
+            .filter(|d| !follows_from(d.code, &unparsed)),
+    );
     items.sort_by_key(|d| d.span.start);
     let diagnostics = |items| Diagnostics {
         file_name: file_name.to_owned(),
@@ -91,6 +111,31 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
             })
         }
         _ => Err(LoadError::Invalid(diagnostics(items))),
+    }
+}
+
+/// The first words of the lines with a syntax error (a warning is not one).
+fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> Vec<&'s str> {
+    errors
+        .iter()
+        .filter(|e| !matches!(e.kind, syntax::SyntaxErrorKind::MixedLineEndings { .. }))
+        .filter_map(|e| {
+            let at = e.span.start.min(source.len());
+            let line_start = source[..at].rfind('\n').map_or(0, |i| i + 1);
+            source[line_start..].split_whitespace().next()
+        })
+        .collect()
+}
+
+/// Whether a check diagnostic only says that one of these statements is missing.
+fn follows_from(code: &str, unparsed: &[&str]) -> bool {
+    let any = |words: &[&str]| unparsed.iter().any(|w| words.contains(w));
+    match code {
+        "rlgrid::check::no_grid" => any(&["grid"]),
+        "rlgrid::check::unknown_tile" => any(&["tiles", "legend"]),
+        "rlgrid::check::no_start" => any(&["start", "tiles", "legend"]),
+        "rlgrid::check::unknown_learner" => any(&["learner"]),
+        _ => false,
     }
 }
 

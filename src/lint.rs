@@ -4,7 +4,7 @@
 
 use crate::diagnostic::Diagnostic;
 use crate::model::Mdp;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, TileKind};
 
 /// Warnings: no terminal reachable from the start, goals that cannot be reached, and
 /// discount 1 without a reachable terminal.
@@ -46,14 +46,20 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
     let entered = entered(mdp, &reached);
     for &(state, span) in &scenario.spans.goal_cells {
         if !entered[state] {
+            let what = match scenario.tiles[scenario.cells[state]].kind {
+                TileKind::Exit { .. } => "exit",
+                _ => "goal",
+            };
             warnings.push(
                 Diagnostic::warning(
                     "rlgrid::lint::unreachable_goal",
-                    "this goal cannot be reached from a start tile",
+                    format!("this {what} cannot be reached from a start tile"),
                     span,
                 )
                 .with_label("unreachable")
-                .with_help("walls, holes or cliffs cut it off; open a path or remove the goal."),
+                .with_help(format!(
+                    "walls, holes or cliffs cut it off; open a path or remove the {what}."
+                )),
             );
         }
     }

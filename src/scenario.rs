@@ -423,7 +423,8 @@ pub struct Scenario {
 pub struct SourceSpans {
     pub grid: Span,
     pub discount: Option<Span>,
-    /// `(state, span of its cell)` for every goal and exit cell, in state order.
+    /// `(state, span of its cell)` for every goal and success exit (one paying more than
+    /// 0), in state order: the cells a lint warns about when they cannot be reached.
     pub goal_cells: Vec<(usize, Span)>,
 }
 

@@ -49,6 +49,18 @@ pub enum SyntaxErrorKind {
     ByteOrderMark,
     /// The file is empty (or only comments).
     Empty,
+    /// A block keyword whose `{` is on the next line.
+    BraceOnNextLine { keyword: String },
+    /// A block opened at this line runs to the end of the file.
+    UnclosedBlock { keyword: String },
+    /// A string whose closing quote is missing on its line.
+    UnterminatedString,
+    /// A line ends differently from the first line (a warning: both parse).
+    MixedLineEndings {
+        first: &'static str,
+        this: &'static str,
+        first_line: Span,
+    },
 }
 
 /// Where a line stands: what kind of statement it could have been.
@@ -165,13 +177,43 @@ impl From<SyntaxError> for Diagnostic {
                 span,
             )
             .with_help("a scenario needs at least a `grid { ... }` block and a `tiles { ... }` block or a `legend`."),
+            SyntaxErrorKind::BraceOnNextLine { keyword } => Diagnostic::error(
+                "rlgrid::syntax::brace_on_next_line",
+                format!("`{{` must end the `{keyword}` line"),
+                span,
+            )
+            .with_label("`{` expected here")
+            .with_help(format!("write `{keyword} {{` on one line; a block's lines follow it, and `}}` closes it on a line of its own.")),
+            SyntaxErrorKind::UnclosedBlock { keyword } => Diagnostic::error(
+                "rlgrid::syntax::unclosed_block",
+                format!("the `{keyword}` block is never closed"),
+                span,
+            )
+            .with_label("this block is never closed")
+            .with_help("close the block with `}` on a line of its own."),
+            SyntaxErrorKind::UnterminatedString => Diagnostic::error(
+                "rlgrid::syntax::unterminated_string",
+                "this string is never closed",
+                span,
+            )
+            .with_label("no closing `\"` on this line")
+            .with_help("end the string with `\"` on the same line; write `\\\"` for a quote inside it."),
+            SyntaxErrorKind::MixedLineEndings { first, this, first_line } => Diagnostic::warning(
+                "rlgrid::syntax::mixed_line_endings",
+                format!("this line ends with {this}, but the first line ends with {first}"),
+                span,
+            )
+            .with_label(format!("{this} here"))
+            .with_related(first_line, format!("{first} here"))
+            .with_help("both are read the same; save the file with one kind of line ending so that editors and `rlscript test --update` keep it as it is."),
         }
     }
 }
 
 fn one_of(expected: &[String]) -> String {
     match expected {
-        [] => String::from("something else"),
+        // Every statement rule ends with the line end, which pest names as a built-in.
+        [] => String::from("the end of the line"),
         [one] => one.clone(),
         [init @ .., last] => format!("{} or {last}", init.join(", ")),
     }
@@ -194,6 +236,7 @@ pub fn parse(source: &str) -> (File, Vec<SyntaxError>) {
         source,
         offset,
         errors,
+        skip: Skip::Nothing,
     };
     let file = match RlgridParser::parse(Rule::file, text) {
         Ok(mut pairs) => match pairs.next() {
@@ -220,6 +263,7 @@ pub fn parse(source: &str) -> (File, Vec<SyntaxError>) {
             kind: SyntaxErrorKind::Empty,
         });
     }
+    builder.errors.extend(mixed_line_endings(source));
     (file, builder.errors)
 }
 
@@ -228,6 +272,18 @@ struct Builder<'s> {
     /// Bytes skipped before the text pest saw (a byte-order mark).
     offset: usize,
     errors: Vec<SyntaxError>,
+    /// Top-level bad lines that belong to a block already reported.
+    skip: Skip,
+}
+
+/// Lines not to explain again after a block error.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Skip {
+    Nothing,
+    /// A block whose `{` was on its own line: up to its `}`.
+    ToClosingBrace,
+    /// An unclosed block: the rest of the file.
+    ToEnd,
 }
 
 impl Builder<'_> {
@@ -240,7 +296,15 @@ impl Builder<'_> {
         let mut items = Vec::new();
         for pair in file.into_inner() {
             match pair.as_rule() {
-                Rule::bad_line => self.explain(&pair, Context::TopLevel),
+                Rule::bad_line => match self.skip {
+                    Skip::Nothing => self.explain(&pair, Context::TopLevel),
+                    Skip::ToClosingBrace => {
+                        if pair.as_str().trim() == "}" {
+                            self.skip = Skip::Nothing;
+                        }
+                    }
+                    Skip::ToEnd => {}
+                },
                 Rule::EOI => {}
                 _ => items.push(self.build_item(pair)),
             }
@@ -257,7 +321,12 @@ impl Builder<'_> {
         let kind = match rule {
             Rule::scenario_stmt => ItemKind::Scenario(self.build_string(need(next()))),
             Rule::description_stmt => ItemKind::Description(self.build_string(need(next()))),
-            Rule::grid_block => ItemKind::Grid(self.build_raw_block(need(next()))),
+            Rule::grid_block => {
+                // Diagnostics about the whole grid point from `grid` on.
+                let mut block = self.build_raw_block(need(next()));
+                block.span = span;
+                ItemKind::Grid(block)
+            }
             Rule::tiles_block => ItemKind::Tiles(self.build_tiles(inner)),
             Rule::legend_stmt => ItemKind::Legend(self.build_word(&need(next()))),
             Rule::start_block => ItemKind::Start(self.build_starts(inner)),
@@ -740,7 +809,18 @@ impl Builder<'_> {
         let error = match result {
             Err(e) => {
                 let at = span.start + location(&e).min(rest.len());
-                let expected = expected_words(&e);
+                let mut expected = expected_words(&e);
+                if let Some(error) = self.explain_block(span, text, at, &expected, context) {
+                    self.errors.push(error);
+                    return;
+                }
+                // Right after a number, its continuations (`.5`, `e-3`, `/2`) are noise.
+                if self.source[..at].ends_with(|c: char| c.is_ascii_digit()) {
+                    let continuation = ["`.`", "`/`", "`E`", "`e`", "`+`", "`-`", "a number"];
+                    if expected.iter().any(|w| !continuation.contains(&w.as_str())) {
+                        expected.retain(|w| !continuation.contains(&w.as_str()));
+                    }
+                }
                 SyntaxError {
                     span: Span::new(at, at + found_len(&self.source[at..])),
                     kind: SyntaxErrorKind::Expected {
@@ -762,6 +842,64 @@ impl Builder<'_> {
         self.errors.push(error);
     }
 
+    /// The errors of a line that are about its block or string, not a token: `{` on the
+    /// next line, a block never closed, a string never closed.
+    fn explain_block(
+        &mut self,
+        line: Span,
+        text: &str,
+        at: usize,
+        expected: &[String],
+        context: Context,
+    ) -> Option<SyntaxError> {
+        let keyword = text
+            .split_whitespace()
+            .next()
+            .unwrap_or_default()
+            .to_owned();
+        let rest = &self.source[at..];
+        let at_line_end = rest.is_empty() || rest.starts_with(['\n', '\r']);
+        if at_line_end
+            && expected
+                .iter()
+                .any(|w| w.starts_with("the rest of the string"))
+        {
+            let open = self.source[line.start..at]
+                .rfind('"')
+                .map_or(at, |i| line.start + i);
+            return Some(SyntaxError {
+                span: Span::new(open, at),
+                kind: SyntaxErrorKind::UnterminatedString,
+            });
+        }
+        let brace = expected
+            .iter()
+            .any(|w| w == "`{`" || w.starts_with("`{` at"));
+        let next_line = rest.trim_start_matches(['\r', '\n', ' ', '\t']);
+        if context == Context::TopLevel && at_line_end && brace && next_line.starts_with('{') {
+            self.skip = Skip::ToClosingBrace;
+            return Some(SyntaxError {
+                span: Span::new(at, at + found_len(rest)),
+                kind: SyntaxErrorKind::BraceOnNextLine { keyword },
+            });
+        }
+        let opens = text
+            .split('#')
+            .next()
+            .is_some_and(|t| t.trim_end().ends_with('{'));
+        if at >= self.source.len() && opens {
+            if context == Context::TopLevel {
+                self.skip = Skip::ToEnd;
+            }
+            let end = text.trim_end().len();
+            return Some(SyntaxError {
+                span: Span::new(line.start, line.start + end),
+                kind: SyntaxErrorKind::UnclosedBlock { keyword },
+            });
+        }
+        None
+    }
+
     fn error_span(&self, e: &pest::error::Error<Rule>) -> Span {
         let at = self.offset + location(e);
         Span::new(
@@ -769,6 +907,41 @@ impl Builder<'_> {
             at + found_len(&self.source[at.min(self.source.len())..]),
         )
     }
+}
+
+/// The first line whose ending differs from the first line's, as a warning.
+fn mixed_line_endings(source: &str) -> Option<SyntaxError> {
+    let bytes = source.as_bytes();
+    let mut first: Option<(&'static str, Span)> = None;
+    let mut i = 0;
+    while i < bytes.len() {
+        let (kind, len) = match bytes[i] {
+            b'\r' if bytes.get(i + 1) == Some(&b'\n') => ("CRLF (`\\r\\n`)", 2),
+            b'\r' => ("a lone CR (`\\r`)", 1),
+            b'\n' => ("LF (`\\n`)", 1),
+            _ => {
+                i += 1;
+                continue;
+            }
+        };
+        let span = Span::new(i, i + len);
+        match first {
+            None => first = Some((kind, span)),
+            Some((first_kind, first_line)) if first_kind != kind => {
+                return Some(SyntaxError {
+                    span,
+                    kind: SyntaxErrorKind::MixedLineEndings {
+                        first: first_kind,
+                        this: kind,
+                        first_line,
+                    },
+                });
+            }
+            Some(_) => {}
+        }
+        i += len;
+    }
+    None
 }
 
 /// Words from other tools that mean one of ours.
@@ -828,6 +1001,18 @@ fn expected_words(e: &pest::error::Error<Rule>) -> Vec<String> {
     if words.iter().any(|w| w == "a number") {
         words.retain(|w| w != "`+`" && w != "`-`");
     }
+    if words.iter().any(|w| w.starts_with("a comparison")) {
+        words.retain(|w| !["`==`", "`!=`", "`<`", "`<=`", "`>`", "`>=`"].contains(&w.as_str()));
+    }
+    if words.iter().any(|w| w.starts_with("`{` at")) {
+        words.retain(|w| w != "`{`");
+    }
+    if words
+        .iter()
+        .any(|w| w.starts_with("the rest of the string"))
+    {
+        words.retain(|w| w != "`\"`" && w != "a quoted string");
+    }
     if words.iter().any(|w| w == "`normal`") {
         words.retain(|w| w != "a reward");
     }
@@ -863,6 +1048,10 @@ fn describe_found(rest: &str) -> String {
     let token = &rest[..len];
     match token {
         "\n" | "\r\n" | "\r" => String::from("the end of the line"),
+        // A long word is cut: the snippet shows it whole.
+        _ if token.chars().count() > 24 => {
+            format!("`{}…`", token.chars().take(20).collect::<String>())
+        }
         _ => format!("`{token}`"),
     }
 }

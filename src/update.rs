@@ -140,12 +140,30 @@ fn rewrite_for(
     if !body.starts_with('{') || !body.ends_with('}') {
         return None;
     }
-    // The grammar puts a line end after `{` (and an optional comment), which is kept.
-    let newline = body_span.start + body.find('\n')?;
-    let (head_end, line_end) = if source[..newline].ends_with('\r') {
-        (newline - 1, "\r\n")
-    } else {
-        (newline, "\n")
+    // The grammar puts a line end after `{` (and an optional comment), which is kept;
+    // an empty `{ }` on one line is rewritten from just after its `{`, with the line
+    // ending that follows the statement.
+    let (head_end, line_end) = match body.find('\n') {
+        Some(i) => {
+            let newline = body_span.start + i;
+            if source[..newline].ends_with('\r') {
+                (newline - 1, "\r\n")
+            } else {
+                (newline, "\n")
+            }
+        }
+        None => {
+            let after = &source[body_span.end..];
+            let line_end = if after
+                .trim_start_matches(|c| c != '\n' && c != '\r')
+                .starts_with("\r\n")
+            {
+                "\r\n"
+            } else {
+                "\n"
+            };
+            (body_span.start + 1, line_end)
+        }
     };
     let indent = indentation(source, e.span.start);
     let actions = greedy_actions(loaded, report, e.subject);

@@ -18,22 +18,48 @@ fn check_reports_every_mistake_and_exits_2() {
 
 #[test]
 fn check_a_missing_file_exits_2() {
-    let out = rlscript()
-        .args(["check", "tests/cli/no_such_file.rlgrid"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        stderr.contains("cannot read `tests/cli/no_such_file.rlgrid`"),
-        "{stderr}"
-    );
+    assert_cmd_snapshot!(rlscript().args(["check", "tests/cli/no_such_file.rlgrid"]));
 }
 
 #[test]
 fn check_a_directory_exits_2() {
-    let out = rlscript().args(["check", "tests/cli"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    assert_cmd_snapshot!(rlscript().args(["check", "tests/cli"]));
+}
+
+#[test]
+fn limits_are_overridable() {
+    // 1000 runs x 10 episodes x 100 steps: within the default limits, not within these.
+    assert_cmd_snapshot!(rlscript().args([
+        "check",
+        "--max-cells",
+        "2",
+        "--max-episodes",
+        "5000",
+        "tests/cli/limits.rlgrid"
+    ]));
+    assert_cmd_snapshot!(rlscript().args([
+        "check",
+        "--max-steps",
+        "100000",
+        "tests/cli/limits.rlgrid"
+    ]));
+    let ok = rlscript()
+        .args(["check", "tests/cli/limits.rlgrid"])
+        .output()
+        .unwrap();
+    assert_eq!(ok.status.code(), Some(0), "{ok:?}");
+}
+
+#[test]
+fn solve_iterations_past_the_sweep_limit_exit_2() {
+    assert_cmd_snapshot!(rlscript().args([
+        "solve",
+        "--max-sweeps",
+        "10",
+        "--iterations",
+        "11",
+        "tests/cli/limits.rlgrid"
+    ]));
 }
 
 #[test]

@@ -17,7 +17,8 @@ use crate::scenario::{
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
 struct Context<'a> {
-    grid: &'a Grid,
+    /// `None` when the grid has errors: what needs it is not checked.
+    grid: Option<&'a Grid>,
     actions: &'a [Action],
     learners: &'a [Learner],
     source: &'a str,
@@ -26,7 +27,7 @@ struct Context<'a> {
 pub(super) fn check_expectations(
     cx: &mut Checker,
     stmts: &[&ExpectStmt],
-    grid: &Grid,
+    grid: Option<&Grid>,
     actions: &Option<Vec<Action>>,
     learners: &[Learner],
     source: &str,
@@ -160,13 +161,15 @@ fn claim(
         }
         ClaimExpr::Optimal(_) => Claim::Optimal,
         ClaimExpr::ActionAt { cell, action } => {
-            let c = ctx.grid.cell(cx, cell)?;
-            let a = action_name(cx, ctx, action)?;
-            if !is_state(ctx.grid.tile(c)) {
+            let a = action_name(cx, ctx, action);
+            let grid = ctx.grid?;
+            let c = grid.cell(cx, cell)?;
+            let a = a?;
+            if !is_state(grid.tile(c)) {
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::not_a_state",
-                        format!("no action is taken on a `{}` tile", ctx.grid.tile(c).symbol),
+                        format!("no action is taken on a `{}` tile", grid.tile(c).symbol),
                         cell.span,
                     )
                     .with_help("pick a cell the agent can act in."),
@@ -185,7 +188,7 @@ fn claim(
         }
         ClaimExpr::PathAvoids(what) => {
             let tiles: Vec<usize> = ctx
-                .grid
+                .grid?
                 .tiles
                 .iter()
                 .enumerate()
@@ -356,7 +359,7 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
 
 fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<PolicyArt> {
     let rows = cut_rows(&art.lines, &mut cx.errors);
-    let grid = ctx.grid;
+    let grid = ctx.grid?;
     if rows.len() != grid.rows || rows.iter().any(|r| r.len() != grid.cols) {
         let shape = rows.iter().map(Vec::len).max().unwrap_or(0);
         cx.error(
@@ -497,7 +500,7 @@ fn quantity(
         QuantityKind::SuccessProbability => Quantity::SuccessProbability,
         QuantityKind::ExpectedReturn => Quantity::ExpectedReturn,
         QuantityKind::Value(cell) => {
-            let c = ctx.grid.cell(cx, cell)?;
+            let c = ctx.grid?.cell(cx, cell)?;
             Quantity::Value(c)
         }
         QuantityKind::EpisodesToConverge => {

@@ -3,7 +3,7 @@
 //! The defaults are documented in `docs/learners.md`; change both together.
 
 use super::Checker;
-use super::settings::{count, finite, integer, probability};
+use super::settings::{count, finite, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
 use crate::scenario::{
@@ -162,7 +162,7 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     };
     let discount = match one(cx, "discount") {
         Some(s) => constant(s).and_then(|n| {
-            let v = probability(cx, n)?;
+            let v = probability_named(cx, n, "the learner's discount")?;
             Some(Some(v))
         }),
         None => Some(None),

@@ -164,10 +164,12 @@ impl Checker {
                 other => self.check_setting(&mut top, other, *keyword, *span),
             }
         }
-        let tiles = self.check_tiles(tile_entries, legend);
+        let (tiles, failed) = self.check_tiles(tile_entries, legend);
         let learners = learner::check_learners(self, &learners);
         learner::check_work(self, &learners, top.episode_limit, limits);
-        let Some(block) = grid_block else {
+        let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
+        self.check_plus_step(&tiles, &step_reward);
+        if grid_block.is_none() {
             self.error(
                 Diagnostic::error(
                     "rlgrid::check::no_grid",
@@ -177,21 +179,43 @@ impl Checker {
                 .with_label("expected a grid in this file")
                 .with_help("declare the map as `grid {`, one row of cells per line, then `}`."),
             );
-            return None;
+        }
+        // Without a valid grid, everything that does not need it is still checked, so a
+        // bad grid does not hide the file's other mistakes.
+        let grid = grid_block.and_then(|block| {
+            self.check_grid(block, tiles, &failed, legend == Some(Legend::Cs188), limits)
+        });
+        let actions = match &grid {
+            Some(grid) => self.check_actions(&top, grid),
+            None => Some(
+                top.actions
+                    .as_ref()
+                    .map_or_else(|| Action::ALL.to_vec(), |(actions, _)| actions.clone()),
+            ),
         };
-        let grid = self.check_grid(block, tiles, legend == Some(Legend::Cs188), limits)?;
-        let actions = self.check_actions(&top, &grid);
-        let start = self.check_start(starts, &grid, block.span);
-        let dynamics = self.check_dynamics(&top, &grid);
-        let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
-        self.check_plus_step(&grid, &step_reward);
+        let dynamics = self.check_dynamics(&top, grid.as_ref());
+        let start = match (&grid, grid_block) {
+            (Some(grid), Some(block)) => self.check_start(starts, grid, block.span, source),
+            _ => {
+                for entry in starts.map_or(&[][..], |(entries, _)| entries) {
+                    settings::probability(self, &entry.probability);
+                }
+                None
+            }
+        };
         let expectations =
-            expect::check_expectations(self, &expects, &grid, &actions, &learners, source);
+            expect::check_expectations(self, &expects, grid.as_ref(), &actions, &learners, source);
+        let (grid, block) = (grid?, grid_block?);
         let goal_cells = grid
             .cells
             .iter()
             .enumerate()
-            .filter(|&(_, &t)| matches!(grid.tiles[t].kind, TileKind::Goal | TileKind::Exit { .. }))
+            .filter(|&(_, &t)| {
+                matches!(
+                    grid.tiles[t].kind,
+                    TileKind::Goal | TileKind::Exit { success: true, .. }
+                )
+            })
             .map(|(s, _)| (s, grid.spans[s]))
             .collect();
         Some(Scenario {
@@ -240,8 +264,9 @@ impl Checker {
         &mut self,
         entries: &[ast::TileEntry],
         legend: Option<Legend>,
-    ) -> Vec<(Tile, Option<Span>)> {
+    ) -> (Vec<(Tile, Option<Span>)>, Vec<String>) {
         let mut tiles: Vec<(Tile, Option<Span>)> = Vec::new();
+        let mut failed = Vec::new();
         for entry in entries {
             if let Some((_, Some(first))) =
                 tiles.iter().find(|(t, _)| t.symbol == entry.symbol.value)
@@ -259,8 +284,10 @@ impl Checker {
                 );
                 continue;
             }
-            if let Some(tile) = settings::check_tile(self, entry) {
-                tiles.push((tile, Some(entry.symbol.span)));
+            match settings::check_tile(self, entry) {
+                Some(tile) => tiles.push((tile, Some(entry.symbol.span))),
+                // Remembered so that its cells are not also "not in the legend".
+                None => failed.push(entry.symbol.value.clone()),
             }
         }
         if let Some(legend) = legend {
@@ -270,7 +297,7 @@ impl Checker {
                 }
             }
         }
-        tiles
+        (tiles, failed)
     }
 }
 
@@ -368,6 +395,7 @@ impl Checker {
         &mut self,
         block: &ast::Block,
         tiles: Vec<(Tile, Option<Span>)>,
+        failed: &[String],
         numbered_exits: bool,
         limits: Limits,
     ) -> Option<Grid> {
@@ -440,7 +468,9 @@ impl Checker {
                 cells.push(0);
                 if !unknown.contains(&token.value) {
                     unknown.push(token.value.clone());
-                    self.unknown_tile(token, &tile_list);
+                    if !failed.contains(&token.value) {
+                        self.unknown_tile(token, &tile_list);
+                    }
                 }
             }
         }
@@ -530,11 +560,11 @@ impl Checker {
         }
     }
 
-    fn check_plus_step(&mut self, grid: &Grid, step: &Reward) {
+    fn check_plus_step(&mut self, tiles: &[(Tile, Option<Span>)], step: &Reward) {
         if step.is_constant() {
             return;
         }
-        for tile in &grid.tiles {
+        for (tile, span) in tiles {
             if let EntryReward::PlusStep(r) = &tile.entry {
                 if !r.is_constant() {
                     self.error(
@@ -544,8 +574,9 @@ impl Checker {
                                 "tile `{}` adds a random reward to a random step reward",
                                 tile.symbol
                             ),
-                            Span::new(0, 0),
+                            span.unwrap_or_default(),
                         )
+                        .with_label("a random reward plus the step reward")
                         .with_help("make the step reward or the tile's reward a constant."),
                     );
                 }
@@ -594,6 +625,7 @@ impl Checker {
         starts: Option<(&[ast::StartEntry], Span)>,
         grid: &Grid,
         grid_span: Span,
+        source: &str,
     ) -> Option<StartDistribution> {
         if let Some((entries, span)) = starts {
             let mut dist: Vec<(Cell, f64)> = Vec::new();
@@ -613,7 +645,11 @@ impl Checker {
                             format!("cannot start on a `{}` tile", tile.symbol),
                             entry.cell.span,
                         )
-                        .with_help("start cells must be floor or start tiles."),
+                        .with_label({
+                            let kind = expect::kind_name(&tile.kind);
+                            format!("{} {kind} tile", settings::article(kind))
+                        })
+                        .with_help("start cells must be tiles the agent acts on: not a wall, cliff, goal, hole or exit."),
                     );
                 }
                 if dist.iter().any(|(c, _)| *c == cell) {
@@ -631,6 +667,26 @@ impl Checker {
                     Some(p) => dist.push((cell, p)),
                     None => ok = false,
                 }
+            }
+            if entries.is_empty() {
+                // A block whose lines did not parse has its syntax errors already.
+                // Only `start {`, `}`, blanks and comments: nothing was written.
+                let text = source.get(span.start..span.end).unwrap_or_default();
+                let written = text.lines().skip(1).any(|line| {
+                    let line = line.split('#').next().unwrap_or_default().trim();
+                    !line.is_empty() && line != "}"
+                });
+                if !written {
+                    self.error(
+                        Diagnostic::error(
+                            "rlgrid::check::empty_start",
+                            "the `start` block lists no cells",
+                            span,
+                        )
+                        .with_help("list start cells as `(row, col) probability`, one per line, or remove the block to start uniformly on the start tiles."),
+                    );
+                }
+                return None;
             }
             let total: f64 = dist.iter().map(|(_, p)| p).sum();
             if ok && (total - 1.0).abs() > 1e-9 {

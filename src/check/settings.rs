@@ -214,7 +214,12 @@ impl Checker {
         }
     }
 
-    pub(super) fn check_dynamics(&mut self, top: &TopSettings, grid: &Grid) -> Option<Dynamics> {
+    /// The dynamics; the wind's sizes are checked only when there is a grid to match.
+    pub(super) fn check_dynamics(
+        &mut self,
+        top: &TopSettings,
+        grid: Option<&Grid>,
+    ) -> Option<Dynamics> {
         let (slips, description) = match &top.dynamics {
             None | Some(DynamicsExpr::Deterministic(_)) => {
                 (vec![(Slip::Forward, 1.0)], String::from("deterministic"))
@@ -244,7 +249,7 @@ impl Checker {
             Some(DynamicsExpr::Table(entries)) => self.check_slip_table(entries)?,
         };
         let slips = slips.into_iter().filter(|(_, p)| *p > 0.0).collect();
-        let wind = self.check_wind_sizes(top, grid);
+        let wind = self.check_wind_sizes(top, grid?);
         Some(Dynamics {
             slips,
             stay_probability: top.stay.unwrap_or(0.0),
@@ -351,6 +356,15 @@ impl Checker {
     }
 }
 
+/// "a" or "an" before a word, by its first letter (enough for our own names).
+pub(crate) fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
 fn slip_name(slip: Slip) -> &'static str {
     match slip {
         Slip::Forward => "forward",
@@ -372,7 +386,7 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::missing_reward",
-                format!("a `{kind_name}` tile needs a reward"),
+                format!("{} `{kind_name}` tile needs a reward", article(kind_name)),
                 entry.kind.span,
             )
             .with_help(format!(
@@ -441,7 +455,10 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::misplaced",
-                        format!("a `{kind_name}` pays its reward instead of the step reward"),
+                        format!(
+                            "{} `{kind_name}` pays its reward instead of the step reward",
+                            article(kind_name)
+                        ),
                         span,
                     )
                     .with_help("remove `plus step reward`."),
@@ -580,7 +597,7 @@ pub(crate) fn probability(cx: &mut Checker, n: &Number) -> Option<f64> {
     probability_named(cx, n, "a probability")
 }
 
-fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
+pub(crate) fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
     let v = finite(cx, n, what)?;
     if (0.0..=1.0).contains(&v) {
         Some(v)
@@ -603,7 +620,21 @@ pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &str) -> Option<i64> {
     let v = finite(cx, n, what)?;
     #[allow(clippy::cast_precision_loss)]
     let in_range = v.abs() <= (1u64 << 53) as f64;
-    if v.fract() != 0.0 || !in_range {
+    if !in_range {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                format!("{what} is too large"),
+                n.span,
+            )
+            .with_label("more than 2^53")
+            .with_help(
+                "whole numbers go up to 9007199254740992 (2^53), beyond which they are not exact.",
+            ),
+        );
+        return None;
+    }
+    if v.fract() != 0.0 {
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::not_integer",
