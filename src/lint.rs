@@ -43,6 +43,23 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
             }
         }
     }
+    if scenario.discount >= 1.0 {
+        if let Some(s) = crate::plan::endless_reward(mdp) {
+            warnings.push(
+                Diagnostic::warning(
+                    "rlgrid::lint::unbounded_return",
+                    format!(
+                        "discount 1 and a loop that pays forever from ({}, {}): returns grow without bound",
+                        s / scenario.cols,
+                        s % scenario.cols
+                    ),
+                    scenario.spans.discount.unwrap_or(scenario.spans.grid),
+                )
+                .with_label("undiscounted")
+                .with_help("value iteration reports such a model as diverging; use a discount below 1, or make the loop cost something."),
+            );
+        }
+    }
     let entered = entered(mdp, &reached);
     for &(state, span) in &scenario.spans.goal_cells {
         if !entered[state] {

@@ -18,13 +18,18 @@
 //! terminates), so [`Sweeps::exactly`]`(k)` gives CS188's `V_k`. It stops when the
 //! largest change of a sweep is below the tolerance, or after `max_sweeps`
 //! ([`DEFAULT_MAX_SWEEPS`]); running out is reported in [`Solution::converged`],
-//! never a panic or a hang (discount 1 with diverging values just runs out).
+//! never a panic or a hang. With discount 1, values that grow without bound are found
+//! before sweeping when some policy can loop forever on paying transitions
+//! ([`endless_reward`]), and while sweeping when a value passes [`DIVERGENCE_BOUND`];
+//! either way the solution is [`Solution::diverged`] and not converged.
 
 mod chain;
 mod evaluate;
 mod proper;
+mod unbounded;
 
 pub use evaluate::{Evaluation, Horizon, Policy, evaluate, success_in_episode};
+pub use unbounded::endless_reward;
 
 use crate::model::Mdp;
 
@@ -34,6 +39,9 @@ pub const TIE_TOLERANCE: f64 = 1e-9;
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 /// Default cap on value-iteration sweeps.
 pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
+/// With discount 1, a value past this magnitude means the values diverge: returns that
+/// large are beyond any gridworld's rewards, and past 2^53 `f64` cannot count them.
+pub const DIVERGENCE_BOUND: f64 = 1e15;
 /// Default cap on policy-iteration improvement steps.
 pub const DEFAULT_MAX_IMPROVEMENTS: u64 = 100_000;
 
@@ -82,6 +90,9 @@ pub struct Solution {
     /// The Bellman residual of the returned `V`: `max_s |max_a Q(s, a) - V(s)|`.
     pub residual: f64,
     pub converged: bool,
+    /// Discount 1 and values that grow without bound: `v` is where sweeping stopped,
+    /// meaningless as a value, and `converged` is false.
+    pub diverged: bool,
 }
 
 /// The allowed actions in bit mask `mask`, in declared order.
@@ -142,7 +153,10 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
     let mut next = vec![0.0; mdp.n_states];
     let mut iterations = 0;
     let mut settled = false;
-    while iterations < sweeps.max_sweeps {
+    // Not with `Sweeps::exactly`: CS188's `V_k` is asked for even where values diverge.
+    let guard = discount >= 1.0 && sweeps.tolerance > 0.0;
+    let mut diverged = guard && endless_reward(mdp).is_some();
+    while iterations < sweeps.max_sweeps && !diverged {
         let delta = sweep(mdp, discount, &v, &mut next);
         std::mem::swap(&mut v, &mut next);
         iterations += 1;
@@ -153,8 +167,16 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
         if !delta.is_finite() {
             break;
         }
+        if guard && v.iter().any(|x| x.abs() > DIVERGENCE_BOUND) {
+            diverged = true;
+        }
     }
-    finish(mdp, discount, v, iterations, settled)
+    let mut solution = finish(mdp, discount, v, iterations, settled);
+    if diverged {
+        solution.diverged = true;
+        solution.converged = false;
+    }
+    solution
 }
 
 /// The Q table of `v` (one step of lookahead), `-inf` where not allowed.
@@ -233,6 +255,7 @@ fn finish(mdp: &Mdp, discount: f64, v: Vec<f64>, iterations: u64, settled: bool)
         iterations,
         converged: settled || residual == 0.0,
         residual,
+        diverged: false,
     }
 }
 

@@ -385,3 +385,28 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
     );
     out
 }
+
+#[test]
+fn an_undiscounted_loop_that_pays_is_reported_not_swept_forever() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/warn_unbounded_return.rlgrid");
+    let (_, result) = load(&path);
+    let loaded = result.unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        loaded
+            .warnings
+            .items
+            .iter()
+            .any(|d| d.code == "rlgrid::lint::unbounded_return")
+    );
+    let (solution, _) = rlscript::report::solve(&loaded);
+    assert!(solution.diverged && !solution.converged);
+    assert_eq!(solution.iterations, 0, "found before sweeping");
+    // A loop that pays only on average is caught by the magnitude guard instead.
+    let source =
+        "grid {\n  SA\n}\ntiles {\n  S start\n  A floor reward 3\n}\nstep reward -1\ndiscount 1\n";
+    let loaded = rlscript::load_str(source, "average.rlgrid", Limits::default()).unwrap();
+    let (solution, _) = rlscript::report::solve(&loaded);
+    assert!(solution.diverged && !solution.converged);
+    assert!(solution.v.iter().all(|v| v.is_finite()));
+}

@@ -24,6 +24,7 @@ pub fn solve_json(mdp: &Mdp, solution: &Solution) -> String {
         "iterations": solution.iterations,
         "residual": number(solution.residual),
         "converged": solution.converged,
+        "diverged": solution.diverged,
     });
     value.to_string()
 }

@@ -90,7 +90,9 @@ fn optimum(
         "optimal (value iteration: {} sweeps, residual {:.1e}{})",
         optimal.iterations,
         optimal.residual,
-        if optimal.converged {
+        if optimal.diverged {
+            ", diverges: discount 1 and a loop that pays forever"
+        } else if optimal.converged {
             ""
         } else {
             ", not converged"
