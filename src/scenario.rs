@@ -244,8 +244,22 @@ pub struct Dynamics {
     /// Probability of staying in place before the slip table applies (0 = never).
     pub stay_probability: f64,
     pub wind: Option<Wind>,
-    /// How the dynamics were declared, for `show` (e.g. "noise 0.2").
-    pub description: String,
+    /// How the dynamics were declared, with the values as written: renderers say it in
+    /// words (`render::show::declared`), the model reads only the fields above.
+    pub declared: Declared,
+}
+
+/// The form of a `dynamics` statement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Declared {
+    /// `dynamics deterministic`, or no `dynamics` statement.
+    Deterministic,
+    /// `dynamics noise P` (CS188).
+    Noise(f64),
+    /// `dynamics slippery [success rate P]` (Gymnasium FrozenLake; 1/3 when not given).
+    Slippery { success_rate: f64 },
+    /// `dynamics forward P left P ...`: the slip table is the declaration.
+    Table,
 }
 
 /// A start distribution over cells, probabilities summing to 1, sorted by state.

@@ -294,7 +294,12 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         .iter()
         .map(|(s, p)| format!("{} {}", format!("{s:?}").to_lowercase(), num(*p)))
         .collect();
-    let _ = writeln!(w, "dynamics: {} [{}]", d.description, slips.join(", "));
+    let _ = writeln!(
+        w,
+        "dynamics: {} [{}]",
+        rlscript::render::show::declared(d),
+        slips.join(", ")
+    );
     if d.stay_probability > 0.0 {
         let _ = writeln!(w, "stay probability: {}", num(d.stay_probability));
     }

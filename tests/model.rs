@@ -4,8 +4,8 @@
 
 use rlscript::model::{Mdp, Outcome, compile};
 use rlscript::scenario::{
-    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, SourceSpans, StartDistribution,
-    Tile, TileKind, Wind,
+    Action, Cell, Declared, Dynamics, EntryReward, Reward, Scenario, Slip, SourceSpans,
+    StartDistribution, Tile, TileKind, Wind,
 };
 
 // ---------------------------------------------------------------------------------------
@@ -41,15 +41,15 @@ fn exit(symbol: &str, reward: f64) -> Tile {
 }
 
 fn deterministic() -> Dynamics {
-    slips(&[(Slip::Forward, 1.0)], "deterministic")
+    slips(&[(Slip::Forward, 1.0)], Declared::Deterministic)
 }
 
-fn slips(table: &[(Slip, f64)], description: &str) -> Dynamics {
+fn slips(table: &[(Slip, f64)], declared: Declared) -> Dynamics {
     Dynamics {
         slips: table.to_vec(),
         stay_probability: 0.0,
         wind: None,
-        description: description.to_string(),
+        declared,
     }
 }
 
@@ -62,7 +62,7 @@ fn noisy(noise: f64) -> Dynamics {
             (Slip::Left, side),
             (Slip::Right, side),
         ],
-        &format!("noise {noise}"),
+        Declared::Noise(noise),
     )
 }
 
@@ -75,7 +75,9 @@ fn slippery_ice() -> Dynamics {
             (Slip::Left, third),
             (Slip::Right, third),
         ],
-        "slippery",
+        Declared::Slippery {
+            success_rate: third,
+        },
     )
 }
 
@@ -977,7 +979,7 @@ fn general_slip_table() {
     ];
     let mut actions = UDRL.to_vec();
     actions.push(Action::Stay);
-    let mdp = compiled(&open_3x3(slips(&table, "custom"), &actions));
+    let mdp = compiled(&open_3x3(slips(&table, Declared::Table), &actions));
     // Centre, up: up 0.6, left 0.1, right 0.1, down 0.1, stay 0.1 (a stay, not a bump).
     assert_eq!(
         from(&mdp, 1, 1, 0),
@@ -1279,7 +1281,6 @@ fn tiny() -> Vec<(&'static str, Scenario)> {
             per_row: None,
             stochastic: true,
         });
-        dynamics.description = "windy".to_string();
         let mut s = Build::new(&["..G", ".$.", "S.."], legend)
             .step_reward(Reward::Normal {
                 mean: -1.0,

@@ -4,7 +4,9 @@
 use super::{Checker, Grid, action_alias};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
-use crate::scenario::{Action, Cell, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind};
+use crate::scenario::{
+    Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
+};
 
 /// The top-level settings as they were given (each at most once).
 #[derive(Default)]
@@ -220,9 +222,9 @@ impl Checker {
         top: &TopSettings,
         grid: Option<&Grid>,
     ) -> Option<Dynamics> {
-        let (slips, description) = match &top.dynamics {
+        let (slips, declared) = match &top.dynamics {
             None | Some(DynamicsExpr::Deterministic(_)) => {
-                (vec![(Slip::Forward, 1.0)], String::from("deterministic"))
+                (vec![(Slip::Forward, 1.0)], Declared::Deterministic)
             }
             Some(DynamicsExpr::Noise(p)) => {
                 let p = probability(self, p)?;
@@ -232,7 +234,7 @@ impl Checker {
                         (Slip::Left, p / 2.0),
                         (Slip::Right, p / 2.0),
                     ],
-                    format!("noise {p}"),
+                    Declared::Noise(p),
                 )
             }
             Some(DynamicsExpr::Slippery { success_rate, .. }) => {
@@ -243,10 +245,12 @@ impl Checker {
                 let side = (1.0 - sr) / 2.0;
                 (
                     vec![(Slip::Left, side), (Slip::Forward, sr), (Slip::Right, side)],
-                    format!("slippery, success rate {sr}"),
+                    Declared::Slippery { success_rate: sr },
                 )
             }
-            Some(DynamicsExpr::Table(entries)) => self.check_slip_table(entries)?,
+            Some(DynamicsExpr::Table(entries)) => {
+                (self.check_slip_table(entries)?, Declared::Table)
+            }
         };
         let slips = slips.into_iter().filter(|(_, p)| *p > 0.0).collect();
         let wind = self.check_wind_sizes(top, grid?);
@@ -254,14 +258,14 @@ impl Checker {
             slips,
             stay_probability: top.stay.unwrap_or(0.0),
             wind: wind?,
-            description,
+            declared,
         })
     }
 
     fn check_slip_table(
         &mut self,
         entries: &[(Spanned<String>, Number)],
-    ) -> Option<(Vec<(Slip, f64)>, String)> {
+    ) -> Option<Vec<(Slip, f64)>> {
         let mut slips: Vec<(Slip, f64)> = Vec::new();
         let mut ok = true;
         for (name, p) in entries {
@@ -311,12 +315,7 @@ impl Checker {
             );
             return None;
         }
-        let description = slips
-            .iter()
-            .map(|(s, p)| format!("{} {p}", slip_name(*s)))
-            .collect::<Vec<_>>()
-            .join(", ");
-        ok.then_some((slips, description))
+        ok.then_some(slips)
     }
 
     fn check_wind_sizes(&mut self, top: &TopSettings, grid: &Grid) -> Option<Option<Wind>> {
@@ -362,16 +361,6 @@ pub(crate) fn article(word: &str) -> &'static str {
         "an"
     } else {
         "a"
-    }
-}
-
-fn slip_name(slip: Slip) -> &'static str {
-    match slip {
-        Slip::Forward => "forward",
-        Slip::Left => "left",
-        Slip::Right => "right",
-        Slip::Back => "back",
-        Slip::Stay => "stay",
     }
 }
 

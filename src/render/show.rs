@@ -165,11 +165,7 @@ fn dynamics(dynamics: &Dynamics) -> String {
             .collect();
         format!("with probability: {}", parts.join(", "))
     };
-    let mut text = match dynamics.description.as_str() {
-        "" if deterministic => format!("deterministic: {words}"),
-        "" => words,
-        declared => format!("{declared}: {words}"),
-    };
+    let mut text = format!("{}: {words}", declared(dynamics));
     if dynamics.stay_probability > 0.0 {
         let _ = write!(
             text,
@@ -245,6 +241,35 @@ fn reward(r: &Reward) -> String {
                 .collect();
             format!("one of {}", list.join(", "))
         }
+    }
+}
+
+/// How the dynamics were declared, as in the file: `deterministic`, `noise 0.2`,
+/// `slippery, success rate 1/3`, or a slip table `forward 0.8, left 0.1, right 0.1`.
+#[must_use]
+pub fn declared(dynamics: &crate::scenario::Dynamics) -> String {
+    use crate::scenario::Declared;
+    match dynamics.declared {
+        Declared::Deterministic => String::from("deterministic"),
+        Declared::Noise(p) => format!("noise {}", number(p)),
+        Declared::Slippery { success_rate } => {
+            format!("slippery, success rate {}", number(success_rate))
+        }
+        Declared::Table => dynamics
+            .slips
+            .iter()
+            .map(|(slip, p)| {
+                let name = match slip {
+                    Slip::Forward => "forward",
+                    Slip::Left => "left",
+                    Slip::Right => "right",
+                    Slip::Back => "back",
+                    Slip::Stay => "stay",
+                };
+                format!("{name} {}", number(*p))
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
     }
 }
 

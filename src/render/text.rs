@@ -69,7 +69,7 @@ fn header(out: &mut String, scenario: &Scenario, file: &str) {
         scenario.rows,
         scenario.cols,
         actions.join(" "),
-        scenario.dynamics.description,
+        super::show::declared(&scenario.dynamics),
         fixed(scenario.discount, 2),
         scenario
             .episode_limit
