@@ -43,7 +43,14 @@ pub enum LoadError {
 impl std::fmt::Display for LoadError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            LoadError::Io { path, error } => write!(f, "cannot read `{path}`: {error}"),
+            LoadError::Io { path, error } => match error.kind() {
+                // The OS's own words carry an error number and vary by platform.
+                std::io::ErrorKind::NotFound => write!(f, "cannot read `{path}`: no such file"),
+                std::io::ErrorKind::PermissionDenied => {
+                    write!(f, "cannot read `{path}`: permission denied")
+                }
+                _ => write!(f, "cannot read `{path}`: {error}"),
+            },
             LoadError::Invalid(d) => write!(f, "{d}"),
         }
     }
@@ -58,6 +65,8 @@ pub struct Loaded {
     pub mdp: model::Mdp,
     /// Warnings (never errors): rendered with [`Diagnostics::render`] like errors are.
     pub warnings: Diagnostics,
+    /// The limits it was loaded under; solving and training keep to them too.
+    pub limits: Limits,
 }
 
 /// Parse, check and compile a scenario from its text. `file_name` is only used in
@@ -67,13 +76,26 @@ pub struct Loaded {
 /// [`LoadError::Invalid`] with every diagnostic of the file when it has any error.
 pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
     let (file, syntax_errors) = syntax::parse(source);
+    let unparsed = unparsed_statements(source, &syntax_errors);
     let mut items: Vec<Diagnostic> = syntax_errors.into_iter().map(Diagnostic::from).collect();
     let stem = Path::new(file_name).file_stem().map_or_else(
         || file_name.to_owned(),
         |s| s.to_string_lossy().into_owned(),
     );
-    let (scenario, check_diagnostics) = check::check(&file, source, &stem, limits);
-    items.extend(check_diagnostics);
+    // A file in which no statement parsed has its syntax errors (or `syntax::empty`);
+    // the checker would only add that there is no grid.
+    let (scenario, check_diagnostics) = if file.items.is_empty() {
+        (None, Vec::new())
+    } else {
+        check::check(&file, source, &stem, limits)
+    };
+    // A statement that did not parse is missing from the AST: what the checker says
+    // about its absence (no grid, symbols not in the legend, ...) would only repeat that.
+    items.extend(
+        check_diagnostics
+            .into_iter()
+            .filter(|d| !follows_from(d.code, &unparsed)),
+    );
     items.sort_by_key(|d| d.span.start);
     let diagnostics = |items| Diagnostics {
         file_name: file_name.to_owned(),
@@ -88,40 +110,82 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
                 scenario,
                 mdp,
                 warnings: diagnostics(items),
+                limits,
             })
         }
         _ => Err(LoadError::Invalid(diagnostics(items))),
     }
 }
 
+/// The first words of the lines with a syntax error (a warning is not one).
+fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> Vec<&'s str> {
+    errors
+        .iter()
+        .filter(|e| !matches!(e.kind, syntax::SyntaxErrorKind::MixedLineEndings { .. }))
+        .filter_map(|e| {
+            let at = e.span.start.min(source.len());
+            let line_start = source[..at].rfind('\n').map_or(0, |i| i + 1);
+            source[line_start..].split_whitespace().next()
+        })
+        .collect()
+}
+
+/// Whether a check diagnostic only says that one of these statements is missing.
+fn follows_from(code: &str, unparsed: &[&str]) -> bool {
+    let any = |words: &[&str]| unparsed.iter().any(|w| words.contains(w));
+    match code {
+        "rlgrid::check::no_grid" => any(&["grid"]),
+        "rlgrid::check::unknown_tile" => any(&["tiles", "legend"]),
+        "rlgrid::check::no_start" => any(&["start", "tiles", "legend"]),
+        "rlgrid::check::unknown_learner" => any(&["learner"]),
+        _ => false,
+    }
+}
+
 /// Read, parse, check and compile a scenario file.
 ///
 /// # Errors
-/// [`LoadError::Io`] when the file cannot be read, [`LoadError::Invalid`] when it has errors
-/// (including bytes that are not UTF-8).
+/// [`LoadError::Io`] when the file cannot be read (missing, a directory),
+/// [`LoadError::Invalid`] when it has errors (including bytes that are not UTF-8).
 pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|error| LoadError::Io {
+    let io = |error| LoadError::Io {
         path: name.clone(),
         error,
-    })?;
-    match String::from_utf8(bytes) {
-        Ok(source) => load_str(&source, &name, limits),
+    };
+    // Reading a directory fails differently per platform (or, on some, reads nothing):
+    // say what it is before trying.
+    if path.is_dir() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "it is a directory, not a scenario file",
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    load_bytes(&bytes, &name, limits)
+}
+
+/// Parse, check and compile a scenario from raw bytes, which need not be UTF-8 (the
+/// first invalid byte is reported as `rlgrid::syntax::not_utf8`).
+///
+/// # Errors
+/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8.
+pub fn load_bytes(bytes: &[u8], file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
+    match std::str::from_utf8(bytes) {
+        Ok(source) => load_str(source, file_name, limits),
         Err(e) => {
-            let at = e.utf8_error().valid_up_to();
-            let source = String::from_utf8_lossy(e.as_bytes()).into_owned();
-            let start = source
-                .char_indices()
-                .map(|(i, _)| i)
-                .take_while(|&i| i <= at)
-                .last()
-                .unwrap_or(0);
+            let at = e.valid_up_to();
+            // The text up to the bad byte as it is, so the span lands on the right line;
+            // the rest lossily, for the snippet.
+            let mut source = String::from_utf8_lossy(&bytes[..at]).into_owned();
+            let start = source.len();
+            source.push_str(&String::from_utf8_lossy(&bytes[at..]));
             let end = source[start..]
                 .chars()
                 .next()
                 .map_or(start, |c| start + c.len_utf8());
             Err(LoadError::Invalid(Diagnostics {
-                file_name: name,
+                file_name: file_name.to_owned(),
                 source,
                 items: vec![
                     Diagnostic::error(

@@ -4,7 +4,7 @@
 
 use crate::diagnostic::Diagnostic;
 use crate::model::Mdp;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, TileKind};
 
 /// Warnings: no terminal reachable from the start, goals that cannot be reached, and
 /// discount 1 without a reachable terminal.
@@ -45,6 +45,23 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
             }
         }
     }
+    if scenario.discount >= 1.0 {
+        if let Some(s) = crate::plan::endless_reward(mdp) {
+            warnings.push(
+                Diagnostic::warning(
+                    "rlgrid::lint::unbounded_return",
+                    format!(
+                        "discount 1 and a loop that pays forever from ({}, {}): returns grow without bound",
+                        s / scenario.cols,
+                        s % scenario.cols
+                    ),
+                    scenario.spans.discount.unwrap_or(scenario.spans.grid),
+                )
+                .with_label("undiscounted")
+                .with_help("value iteration reports such a model as diverging; use a discount below 1, or make the loop cost something."),
+            );
+        }
+    }
     // A reached state is entered, so the pass over the outcomes is needed only when a
     // goal was not reached.
     let goals = &scenario.spans.goal_cells;
@@ -55,14 +72,20 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
     };
     for &(state, span) in goals {
         if !entered[state] {
+            let what = match scenario.tiles[scenario.cells[state]].kind {
+                TileKind::Exit { .. } => "exit",
+                _ => "goal",
+            };
             warnings.push(
                 Diagnostic::warning(
                     "rlgrid::lint::unreachable_goal",
-                    "this goal cannot be reached from a start tile",
+                    format!("this {what} cannot be reached from a start tile"),
                     span,
                 )
                 .with_label("unreachable")
-                .with_help("walls, holes or cliffs cut it off; open a path or remove the goal."),
+                .with_help(format!(
+                    "walls, holes or cliffs cut it off; open a path or remove the {what}."
+                )),
             );
         }
     }

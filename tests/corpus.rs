@@ -294,7 +294,12 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         .iter()
         .map(|(s, p)| format!("{} {}", format!("{s:?}").to_lowercase(), num(*p)))
         .collect();
-    let _ = writeln!(w, "dynamics: {} [{}]", d.description, slips.join(", "));
+    let _ = writeln!(
+        w,
+        "dynamics: {} [{}]",
+        rlscript::render::show::declared(d),
+        slips.join(", ")
+    );
     if d.stay_probability > 0.0 {
         let _ = writeln!(w, "stay probability: {}", num(d.stay_probability));
     }
@@ -384,4 +389,29 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         mdp.reward_dists.len()
     );
     out
+}
+
+#[test]
+fn an_undiscounted_loop_that_pays_is_reported_not_swept_forever() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/warn_unbounded_return.rlgrid");
+    let (_, result) = load(&path);
+    let loaded = result.unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        loaded
+            .warnings
+            .items
+            .iter()
+            .any(|d| d.code == "rlgrid::lint::unbounded_return")
+    );
+    let (solution, _) = rlscript::report::solve(&loaded);
+    assert!(solution.diverged && !solution.converged);
+    assert_eq!(solution.iterations, 0, "found before sweeping");
+    // A loop that pays only on average is caught by the magnitude guard instead.
+    let source =
+        "grid {\n  SA\n}\ntiles {\n  S start\n  A floor reward 3\n}\nstep reward -1\ndiscount 1\n";
+    let loaded = rlscript::load_str(source, "average.rlgrid", Limits::default()).unwrap();
+    let (solution, _) = rlscript::report::solve(&loaded);
+    assert!(solution.diverged && !solution.converged);
+    assert!(solution.v.iter().all(|v| v.is_finite()));
 }

@@ -4,7 +4,9 @@
 use super::{Checker, Grid, action_alias};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
-use crate::scenario::{Action, Cell, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind};
+use crate::scenario::{
+    Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
+};
 
 /// The top-level settings as they were given (each at most once).
 #[derive(Default)]
@@ -214,10 +216,15 @@ impl Checker {
         }
     }
 
-    pub(super) fn check_dynamics(&mut self, top: &TopSettings, grid: &Grid) -> Option<Dynamics> {
-        let (slips, description) = match &top.dynamics {
+    /// The dynamics; the wind's sizes are checked only when there is a grid to match.
+    pub(super) fn check_dynamics(
+        &mut self,
+        top: &TopSettings,
+        grid: Option<&Grid>,
+    ) -> Option<Dynamics> {
+        let (slips, declared) = match &top.dynamics {
             None | Some(DynamicsExpr::Deterministic(_)) => {
-                (vec![(Slip::Forward, 1.0)], String::from("deterministic"))
+                (vec![(Slip::Forward, 1.0)], Declared::Deterministic)
             }
             Some(DynamicsExpr::Noise(p)) => {
                 let p = probability(self, p)?;
@@ -227,7 +234,7 @@ impl Checker {
                         (Slip::Left, p / 2.0),
                         (Slip::Right, p / 2.0),
                     ],
-                    format!("noise {p}"),
+                    Declared::Noise(p),
                 )
             }
             Some(DynamicsExpr::Slippery { success_rate, .. }) => {
@@ -238,25 +245,27 @@ impl Checker {
                 let side = (1.0 - sr) / 2.0;
                 (
                     vec![(Slip::Left, side), (Slip::Forward, sr), (Slip::Right, side)],
-                    format!("slippery, success rate {sr}"),
+                    Declared::Slippery { success_rate: sr },
                 )
             }
-            Some(DynamicsExpr::Table(entries)) => self.check_slip_table(entries)?,
+            Some(DynamicsExpr::Table(entries)) => {
+                (self.check_slip_table(entries)?, Declared::Table)
+            }
         };
         let slips = slips.into_iter().filter(|(_, p)| *p > 0.0).collect();
-        let wind = self.check_wind_sizes(top, grid);
+        let wind = self.check_wind_sizes(top, grid?);
         Some(Dynamics {
             slips,
             stay_probability: top.stay.unwrap_or(0.0),
             wind: wind?,
-            description,
+            declared,
         })
     }
 
     fn check_slip_table(
         &mut self,
         entries: &[(Spanned<String>, Number)],
-    ) -> Option<(Vec<(Slip, f64)>, String)> {
+    ) -> Option<Vec<(Slip, f64)>> {
         let mut slips: Vec<(Slip, f64)> = Vec::new();
         let mut ok = true;
         for (name, p) in entries {
@@ -306,12 +315,7 @@ impl Checker {
             );
             return None;
         }
-        let description = slips
-            .iter()
-            .map(|(s, p)| format!("{} {p}", slip_name(*s)))
-            .collect::<Vec<_>>()
-            .join(", ");
-        ok.then_some((slips, description))
+        ok.then_some(slips)
     }
 
     fn check_wind_sizes(&mut self, top: &TopSettings, grid: &Grid) -> Option<Option<Wind>> {
@@ -351,13 +355,12 @@ impl Checker {
     }
 }
 
-fn slip_name(slip: Slip) -> &'static str {
-    match slip {
-        Slip::Forward => "forward",
-        Slip::Left => "left",
-        Slip::Right => "right",
-        Slip::Back => "back",
-        Slip::Stay => "stay",
+/// "a" or "an" before a word, by its first letter (enough for our own names).
+pub(crate) fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
     }
 }
 
@@ -372,7 +375,7 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::missing_reward",
-                format!("a `{kind_name}` tile needs a reward"),
+                format!("{} `{kind_name}` tile needs a reward", article(kind_name)),
                 entry.kind.span,
             )
             .with_help(format!(
@@ -441,7 +444,10 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::misplaced",
-                        format!("a `{kind_name}` pays its reward instead of the step reward"),
+                        format!(
+                            "{} `{kind_name}` pays its reward instead of the step reward",
+                            article(kind_name)
+                        ),
                         span,
                     )
                     .with_help("remove `plus step reward`."),
@@ -580,7 +586,7 @@ pub(crate) fn probability(cx: &mut Checker, n: &Number) -> Option<f64> {
     probability_named(cx, n, "a probability")
 }
 
-fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
+pub(crate) fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
     let v = finite(cx, n, what)?;
     if (0.0..=1.0).contains(&v) {
         Some(v)
@@ -603,7 +609,21 @@ pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &str) -> Option<i64> {
     let v = finite(cx, n, what)?;
     #[allow(clippy::cast_precision_loss)]
     let in_range = v.abs() <= (1u64 << 53) as f64;
-    if v.fract() != 0.0 || !in_range {
+    if !in_range {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                format!("{what} is too large"),
+                n.span,
+            )
+            .with_label("more than 2^53")
+            .with_help(
+                "whole numbers go up to 9007199254740992 (2^53), beyond which they are not exact.",
+            ),
+        );
+        return None;
+    }
+    if v.fract() != 0.0 {
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::not_integer",

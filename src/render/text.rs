@@ -148,7 +148,7 @@ fn header(out: &mut String, scenario: &Scenario, file: &str) {
         scenario.rows,
         scenario.cols,
         actions.join(" "),
-        scenario.dynamics.description,
+        super::show::declared(&scenario.dynamics),
         fixed(scenario.discount, 2),
         scenario
             .episode_limit
@@ -170,7 +170,9 @@ fn optimum(
         "optimal (value iteration: {} sweeps, residual {:.1e}{})",
         optimal.iterations,
         optimal.residual,
-        if optimal.converged {
+        if optimal.diverged {
+            ", diverges: discount 1 and a loop that pays forever"
+        } else if optimal.converged {
             ""
         } else {
             ", not converged"

@@ -60,6 +60,8 @@ struct Solved {
     iterations: u64,
     residual: Num,
     converged: bool,
+    /// Discount 1 and values that grow without bound (see `plan::value_iteration`).
+    diverged: bool,
 }
 
 impl Solved {
@@ -71,6 +73,7 @@ impl Solved {
             iterations: solution.iterations,
             residual: Num(solution.residual),
             converged: solution.converged,
+            diverged: solution.diverged,
         }
     }
 }
@@ -83,7 +86,8 @@ struct SolveJson {
 }
 
 /// `rlscript solve --format json`: `{"schema": 1, "values": [...], "q": [[...]...],
-/// "policy": [...], "iterations": k, "residual": r, "converged": b}`.
+/// "policy": [...], "iterations": k, "residual": r, "converged": b,
+/// "diverged": b}`.
 #[must_use]
 pub fn solve_json(mdp: &Mdp, solution: &Solution) -> String {
     to_string(&SolveJson {
