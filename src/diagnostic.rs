@@ -213,3 +213,23 @@ pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, c)| c)
 }
+
+/// Names in backticks, separated by commas: `` `a`, `b`, `c` ``.
+#[must_use]
+pub fn backticked<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+    names
+        .into_iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The help for an unknown name: "did you mean `x`?" when a candidate is close, otherwise
+/// `"{listed} `a`, `b`."` (e.g. `listed` = "the algorithms are").
+#[must_use]
+pub fn did_you_mean_or_list(word: &str, candidates: &[&str], listed: &str) -> String {
+    match suggest(word, candidates.iter().copied()) {
+        Some(s) => format!("did you mean `{s}`?"),
+        None => format!("{listed} {}.", backticked(candidates.iter().copied())),
+    }
+}

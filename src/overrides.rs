@@ -16,7 +16,7 @@
 //! reported against the argument itself, shown as a one-line source named after the flag.
 
 use crate::ast::{ItemKind, Span};
-use crate::diagnostic::{Diagnostic, Diagnostics, suggest};
+use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean_or_list};
 use crate::scenario::{Claim, Expectation, Subject};
 use crate::{Limits, LoadError, Loaded};
 
@@ -169,17 +169,10 @@ fn unknown_learner(flag: &str, arg: &str, span: Span, names: &[&str]) -> Diagnos
         span,
     )
     .with_label("unknown learner");
-    let d = match suggest(name, names.iter().copied()) {
-        Some(s) => d.with_help(format!("did you mean `{s}`?")),
-        None if names.is_empty() => d.with_help("the file declares no learner."),
-        None => d.with_help(format!(
-            "the learners are {}.",
-            names
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
+    let d = if names.is_empty() {
+        d.with_help("the file declares no learner.")
+    } else {
+        d.with_help(did_you_mean_or_list(name, names, "the learners are"))
     };
     one(flag, arg, d)
 }

@@ -7,7 +7,7 @@ use super::{Checker, Grid, action_alias, is_state};
 use crate::ast::{
     self, ClaimExpr, Cmp, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
 };
-use crate::diagnostic::{Diagnostic, suggest};
+use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
     Subject, TileKind, Window,
@@ -111,17 +111,11 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
         name.span,
     )
     .with_label("unknown learner");
-    cx.error(match suggest(&name.value, names.iter().copied()) {
-        Some(s) => d.with_help(format!("did you mean `{s}`?")),
-        None => d.with_help(format!(
-            "expectations are about {}.",
-            names
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
-    });
+    cx.error(d.with_help(did_you_mean_or_list(
+        &name.value,
+        &names,
+        "expectations are about",
+    )));
     None
 }
 
@@ -286,17 +280,7 @@ fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> O
                 format!("`{}` is not an action of this scenario", word.value),
                 word.span,
             );
-            cx.error(match suggest(&word.value, names.iter().copied()) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(format!(
-                    "the actions are {}.",
-                    names
-                        .iter()
-                        .map(|n| format!("`{n}`"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )),
-            });
+            cx.error(d.with_help(did_you_mean_or_list(&word.value, &names, "the actions are")));
             None
         }
     }

@@ -5,7 +5,7 @@
 use super::Checker;
 use super::settings::{count, finite, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
-use crate::diagnostic::{Diagnostic, suggest};
+use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
 use crate::scenario::{
     Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule, Visit,
 };
@@ -315,13 +315,11 @@ fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
             name.span,
         )
         .with_label("not an algorithm");
-        cx.error(match suggest(&name.value, ALGORITHMS) {
-            Some(s) => d.with_help(format!("did you mean `{s}`?")),
-            None => d.with_help(format!(
-                "the algorithms are {}.",
-                ALGORITHMS.map(|a| format!("`{a}`")).join(", ")
-            )),
-        });
+        cx.error(d.with_help(did_you_mean_or_list(
+            &name.value,
+            &ALGORITHMS,
+            "the algorithms are",
+        )));
         return None;
     };
     let rest: Vec<&str> = rest.iter().map(|w| w.value.as_str()).collect();

@@ -3,7 +3,7 @@
 
 use super::{Checker, Grid, action_alias};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
-use crate::diagnostic::{Diagnostic, suggest};
+use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
 use crate::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
 };
@@ -501,13 +501,7 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
                 entry.kind.span,
             )
             .with_label("not a tile kind");
-            d = match suggest(other, TILE_KINDS) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(format!(
-                    "tile kinds are {}.",
-                    TILE_KINDS.map(|k| format!("`{k}`")).join(", ")
-                )),
-            };
+            d = d.with_help(did_you_mean_or_list(other, &TILE_KINDS, "tile kinds are"));
             cx.error(d);
             return None;
         }
