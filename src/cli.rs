@@ -117,6 +117,9 @@ pub struct RunArgs {
     /// Also write the averaged learning curves to FILE as CSV (`docs/json.md`).
     #[arg(long, value_name = "FILE")]
     pub curve_csv: Option<PathBuf>,
+    /// With `--curve-csv`: also write each run's return per episode, a column per run.
+    #[arg(long, requires = "curve_csv")]
+    pub per_run: bool,
     /// Use this seed for every learner (or the `--learner` ones).
     #[arg(long)]
     pub seed: Option<u64>,

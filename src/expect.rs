@@ -2,8 +2,14 @@
 //! scenario and the [`RunReport`] in, one [`ExpectationResult`] per statement out.
 //!
 //! What is measured (documented in `docs/expectations.md`):
-//! - A learner is seen through its reported tables (the mean over runs); with
-//!   `in at least P% of runs` each run is seen through its own tables and episodes.
+//! - A learner is seen run by run: each run through its own greedy policy, best actions,
+//!   state values, episodes and exact evaluation. With `in at least P% of runs` the
+//!   claim is judged in each run. Without it, a metric claim is about the mean over runs
+//!   of the per-run figure (kept within the runs' minimum and maximum, so a bound that
+//!   holds in every run holds for the mean), and a policy, path or action claim must
+//!   hold in every run ([`Observed::EveryRun`] says in how many it held). So a claim that
+//!   holds in 100% of runs holds unquantified, except `!=` on a metric (runs at 1 and 3
+//!   have mean 2).
 //! - The greedy path starts at the most likely start cell (the first of equals), takes
 //!   the greedy action and enters the cell the intended move enters (no slip, nominal
 //!   wind); a cliff sends it back to the start, a terminal or an exit ends it, a state
@@ -13,10 +19,10 @@
 //!   allow the tolerance as slack in the claim's favour.
 
 use crate::Loaded;
-use crate::learn::{Episode, StopReason};
+use crate::learn::{Episode, StopReason, best_actions};
 use crate::model::Mdp;
-use crate::plan::{self, Evaluation, Policy};
-use crate::report::RunReport;
+use crate::plan::Evaluation;
+use crate::report::{RunReport, Spread};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, PathCheck, Quantity, Scenario, Subject,
     TileKind, Window,
@@ -56,6 +62,14 @@ pub enum Observed {
         runs: usize,
         required: f64,
     },
+    /// A policy, path or action claim without `in at least P% of runs` on a learner of
+    /// several runs: how many runs held, and what the first run that did not observed
+    /// (its 0-based number).
+    EveryRun {
+        holding: usize,
+        runs: usize,
+        failure: Option<(usize, Box<Observed>)>,
+    },
 }
 
 /// The result of one expectation.
@@ -69,29 +83,43 @@ pub struct ExpectationResult {
     pub other: Option<Observed>,
 }
 
-/// One way of looking at a subject: its tables, its episodes, and (lazily) its evaluation.
+/// One policy as the claims see it: the optimum, or one run of a learner.
 struct View<'a> {
-    q: &'a [f64],
+    /// Per state, the mask of actions that count as greedy.
+    best: &'a [u16],
     v: &'a [f64],
     policy: &'a [Option<usize>],
-    episodes: Vec<&'a [Episode]>,
-    stops: Vec<StopReason>,
-    evaluation: Option<&'a Evaluation>,
+    episodes: &'a [Episode],
+    /// `None` for the optimum, which is not trained.
+    stop: Option<StopReason>,
+    evaluation: &'a Evaluation,
+    gap: Option<f64>,
 }
 
 struct Ctx<'a> {
     scenario: &'a Scenario,
     mdp: &'a Mdp,
     report: &'a RunReport,
+    /// The optimum's best actions per state.
+    optimal_best: Vec<u16>,
+    optimal_gap: Option<f64>,
 }
 
 /// Evaluate every expectation of the scenario.
 #[must_use]
 pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResult> {
+    let mdp = &loaded.mdp;
+    let n = mdp.n_actions;
+    let optimal_best = (0..mdp.n_states)
+        .map(|s| best_actions(&report.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]))
+        .collect();
+    let optimal_return = episode_return(&report.optimal_evaluation);
     let ctx = Ctx {
         scenario: &loaded.scenario,
-        mdp: &loaded.mdp,
+        mdp,
         report,
+        optimal_best,
+        optimal_gap: optimal_return.map(|_| 0.0),
     };
     loaded
         .scenario
@@ -104,78 +132,140 @@ pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResul
 
 impl<'a> Ctx<'a> {
     fn evaluate(&self, index: usize, e: &Expectation) -> ExpectationResult {
-        match (e.in_runs, e.subject) {
-            (Some(required), Subject::Learner(i)) => {
-                let runs = &self.report.learners[i].result.runs;
-                let holding = (0..runs.len())
-                    .filter(|&r| self.claim(&self.run_view(i, r), &e.claim).0)
-                    .count();
+        let (passed, observed, other) = match (e.in_runs, e.subject) {
+            (Some(required), Subject::Learner(_)) => {
+                let views = self.views(e.subject);
+                let holding = views.iter().filter(|v| self.claim(v, &e.claim).0).count();
                 #[allow(clippy::cast_precision_loss)]
                 let passed =
-                    !runs.is_empty() && holding as f64 >= required * runs.len() as f64 - 1e-12;
-                ExpectationResult {
-                    index,
-                    passed,
-                    observed: Observed::Runs {
-                        holding,
-                        runs: runs.len(),
-                        required,
-                    },
-                    other: None,
-                }
+                    !views.is_empty() && holding as f64 >= required * views.len() as f64 - 1e-12;
+                let observed = Observed::Runs {
+                    holding,
+                    runs: views.len(),
+                    required,
+                };
+                (passed, observed, None)
             }
+            _ => self.unquantified(e.subject, &e.claim),
+        };
+        ExpectationResult {
+            index,
+            passed,
+            observed,
+            other,
+        }
+    }
+
+    /// A claim without `in at least P% of runs`: see the module docs.
+    fn unquantified(&self, subject: Subject, claim: &Claim) -> (bool, Observed, Option<Observed>) {
+        let views = self.views(subject);
+        if let [view] = views.as_slice() {
+            return self.claim(view, claim);
+        }
+        match claim {
+            Claim::Number {
+                quantity,
+                cmp,
+                value,
+                tolerance,
+            } => {
+                let got = self.mean_quantity(&views, quantity);
+                let passed =
+                    matches!(got, Observed::Number(x) if compare(x, *cmp, *value, *tolerance));
+                (passed, got, None)
+            }
+            Claim::Versus {
+                quantity,
+                cmp,
+                other,
+                other_quantity,
+            } => self.versus(
+                self.mean_quantity(&views, quantity),
+                *cmp,
+                *other,
+                other_quantity,
+            ),
             _ => {
-                let view = self.view(e.subject);
-                let (passed, observed, other) = self.claim(&view, &e.claim);
-                ExpectationResult {
-                    index,
-                    passed,
-                    observed,
-                    other,
+                let mut holding = 0;
+                let mut failure = None;
+                for (run, view) in views.iter().enumerate() {
+                    let (held, observed, _) = self.claim(view, claim);
+                    if held {
+                        holding += 1;
+                    } else if failure.is_none() {
+                        failure = Some((run, Box::new(observed)));
+                    }
                 }
+                let observed = Observed::EveryRun {
+                    holding,
+                    runs: views.len(),
+                    failure,
+                };
+                (holding == views.len(), observed, None)
             }
         }
     }
 
-    fn view(&self, subject: Subject) -> View<'a> {
+    /// The optimum, or each run of a learner in run order.
+    fn views(&self, subject: Subject) -> Vec<View<'_>> {
         match subject {
-            Subject::Optimal => View {
-                q: &self.report.optimal.q,
+            Subject::Optimal => vec![View {
+                best: &self.optimal_best,
                 v: &self.report.optimal.v,
                 policy: &self.report.optimal.policy,
-                episodes: Vec::new(),
-                stops: Vec::new(),
-                evaluation: Some(&self.report.optimal_evaluation),
-            },
+                episodes: &[],
+                stop: None,
+                evaluation: &self.report.optimal_evaluation,
+                gap: self.optimal_gap,
+            }],
             Subject::Learner(i) => {
                 let l = &self.report.learners[i];
-                View {
-                    q: &l.result.q,
-                    v: &l.result.v,
-                    policy: &l.result.policy,
-                    episodes: l
-                        .result
-                        .runs
-                        .iter()
-                        .map(|r| r.episodes.as_slice())
-                        .collect(),
-                    stops: l.result.runs.iter().map(|r| r.stop).collect(),
-                    evaluation: Some(&l.evaluation),
-                }
+                l.result
+                    .runs
+                    .iter()
+                    .zip(&l.runs)
+                    .map(|(r, e)| View {
+                        best: &r.best,
+                        v: &r.v,
+                        policy: &r.policy,
+                        episodes: &r.episodes,
+                        stop: Some(r.stop),
+                        evaluation: &e.evaluation,
+                        gap: e.gap,
+                    })
+                    .collect()
             }
         }
     }
 
-    fn run_view(&self, learner: usize, run: usize) -> View<'a> {
-        let r = &self.report.learners[learner].result.runs[run];
-        View {
-            q: &r.q,
-            v: &r.v,
-            policy: &r.policy,
-            episodes: vec![r.episodes.as_slice()],
-            stops: vec![r.stop],
-            evaluation: None,
+    /// The mean over `views` of a quantity; undefined when it is undefined in one.
+    fn mean_quantity(&self, views: &[View<'_>], q: &Quantity) -> Observed {
+        let mut values = Vec::with_capacity(views.len());
+        for view in views {
+            match self.quantity(view, q) {
+                Observed::Number(x) => values.push(Some(x)),
+                undefined => return undefined,
+            }
         }
+        match Spread::of(values) {
+            Some(s) => Observed::Number(s.mean),
+            None => Observed::Undefined("nothing was trained"),
+        }
+    }
+
+    fn versus(
+        &self,
+        got: Observed,
+        cmp: Comparison,
+        other: Subject,
+        other_quantity: &Quantity,
+    ) -> (bool, Observed, Option<Observed>) {
+        let theirs = self.mean_quantity(&self.views(other), other_quantity);
+        let passed = match (&got, &theirs) {
+            (Observed::Number(x), Observed::Number(y)) => compare(*x, cmp, *y, 0.0),
+            _ => false,
+        };
+        (passed, got, Some(theirs))
     }
 
     fn claim(&self, view: &View<'_>, claim: &Claim) -> (bool, Observed, Option<Observed>) {
@@ -234,22 +324,14 @@ impl<'a> Ctx<'a> {
                 cmp,
                 other,
                 other_quantity,
-            } => {
-                let got = self.quantity(view, quantity);
-                let theirs = self.quantity(&self.view(*other), other_quantity);
-                let passed = match (&got, &theirs) {
-                    (Observed::Number(x), Observed::Number(y)) => compare(*x, *cmp, *y, 0.0),
-                    _ => false,
-                };
-                (passed, got, Some(theirs))
-            }
+            } => self.versus(self.quantity(view, quantity), *cmp, *other, other_quantity),
             Claim::Optimal => {
                 let actions = self.actions(view);
-                let optimal = self.view(Subject::Optimal);
+                let optimal = &self.views(Subject::Optimal)[0];
                 let differing: Vec<usize> = reachable(self.mdp, view.policy)
                     .into_iter()
                     .filter(|&s| match view.policy[s] {
-                        Some(a) => !self.is_greedy(&optimal, s, self.mdp.actions[a]),
+                        Some(a) => !self.is_greedy(optimal, s, self.mdp.actions[a]),
                         None => false,
                     })
                     .collect();
@@ -274,17 +356,7 @@ impl<'a> Ctx<'a> {
         let Some(a) = self.mdp.actions.iter().position(|&x| x == action) else {
             return false;
         };
-        if !self.mdp.is_allowed(s, a) {
-            return false;
-        }
-        let n = self.mdp.n_actions;
-        let row = &view.q[s * n..(s + 1) * n];
-        let best = self
-            .mdp
-            .allowed_actions(s)
-            .map(|b| row[b])
-            .fold(f64::NEG_INFINITY, f64::max);
-        row[a] >= best - TIE_TOLERANCE
+        self.mdp.is_allowed(s, a) && view.best[s] & (1 << a) != 0
     }
 
     fn greedy_path(&self, policy: &[Option<usize>]) -> GreedyPath {
@@ -340,45 +412,21 @@ impl<'a> Ctx<'a> {
             Quantity::MeanReturn(w) => window_mean(view, *w, |e| e.ret),
             Quantity::MeanLength(w) => window_mean(view, *w, |e| e.length as f64),
             Quantity::SuccessRate(w) => window_mean(view, *w, |e| f64::from(u8::from(e.success))),
-            Quantity::SuccessProbability => {
-                Observed::Number(self.evaluation(view).success_in_episode())
-            }
-            Quantity::ExpectedReturn => match episode_return(&self.evaluation(view)) {
+            Quantity::SuccessProbability => Observed::Number(view.evaluation.success_in_episode()),
+            Quantity::ExpectedReturn => match episode_return(view.evaluation) {
                 Some(r) => Observed::Number(r),
                 None => Observed::Undefined("the greedy policy may never end an episode"),
             },
             Quantity::Value(cell) => Observed::Number(view.v[self.scenario.state_of(*cell)]),
-            Quantity::EpisodesToConverge => {
-                let mut total = 0.0;
-                for stop in &view.stops {
-                    match stop {
-                        StopReason::Converged { episode } => total += *episode as f64,
-                        _ => return Observed::Undefined("a run did not meet its convergence rule"),
-                    }
-                }
-                if view.stops.is_empty() {
-                    return Observed::Undefined("nothing was trained");
-                }
-                Observed::Number(total / view.stops.len() as f64)
-            }
-            Quantity::GapToOptimum => {
-                let best = episode_return(&self.report.optimal_evaluation);
-                match (best, episode_return(&self.evaluation(view))) {
-                    (Some(b), Some(g)) => Observed::Number(b - g),
-                    _ => Observed::Undefined("a policy may never end an episode"),
-                }
-            }
-        }
-    }
-
-    fn evaluation(&self, view: &View<'_>) -> Evaluation {
-        match view.evaluation {
-            Some(e) => e.clone(),
-            None => plan::evaluate(
-                self.mdp,
-                self.mdp.discount,
-                Policy::Deterministic(view.policy),
-            ),
+            Quantity::EpisodesToConverge => match view.stop {
+                Some(StopReason::Converged { episode }) => Observed::Number(episode as f64),
+                Some(_) => Observed::Undefined("a run did not meet its convergence rule"),
+                None => Observed::Undefined("nothing was trained"),
+            },
+            Quantity::GapToOptimum => match view.gap {
+                Some(g) => Observed::Number(g),
+                None => Observed::Undefined("a policy may never end an episode"),
+            },
         }
     }
 }
@@ -425,22 +473,21 @@ fn reachable(mdp: &Mdp, policy: &[Option<usize>]) -> Vec<usize> {
     out
 }
 
-/// The mean over every run's episodes in the window.
+/// The mean over the run's episodes in the window.
 fn window_mean(view: &View<'_>, w: Window, f: impl Fn(&Episode) -> f64) -> Observed {
     let mut total = 0.0;
     let mut n = 0usize;
-    for episodes in &view.episodes {
-        let len = episodes.len() as u64;
-        let (from, to) = match w {
-            Window::Last(k) => (len.saturating_sub(k), len),
-            Window::First(k) => (0, k.min(len)),
-            Window::Range { first, last } => ((first - 1).min(len), last.min(len)),
-        };
-        #[allow(clippy::cast_possible_truncation)]
-        for e in &episodes[from as usize..to as usize] {
-            total += f(e);
-            n += 1;
-        }
+    let episodes = view.episodes;
+    let len = episodes.len() as u64;
+    let (from, to) = match w {
+        Window::Last(k) => (len.saturating_sub(k), len),
+        Window::First(k) => (0, k.min(len)),
+        Window::Range { first, last } => ((first - 1).min(len), last.min(len)),
+    };
+    #[allow(clippy::cast_possible_truncation)]
+    for e in &episodes[from as usize..to as usize] {
+        total += f(e);
+        n += 1;
     }
     if n == 0 {
         return Observed::Undefined("no episode falls in the window");

@@ -1,13 +1,23 @@
 //! The data a run produces: the optimum, every trained learner with the exact evaluation
-//! of its greedy policy, and the expectations' results. No formatting happens here;
-//! [`crate::render`] turns a [`RunReport`] into text or JSON.
+//! of each run's greedy policy and the spread of those figures over runs, and the
+//! expectations' results. No formatting happens here; [`crate::render`] turns a
+//! [`RunReport`] into text or JSON.
+//!
+//! A learner's figures are those of its runs' own greedy policies, never of a policy
+//! read from a table averaged over runs (which no run may follow).
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
+use rayon::prelude::*;
+
 use crate::Loaded;
-use crate::expect::{self, ExpectationResult};
+use crate::expect::{self, ExpectationResult, episode_return};
 use crate::learn::{self, Parallelism, TrainResult};
 use crate::plan::{self, Evaluation, Policy, Solution, Sweeps};
+
+mod spread;
+
+pub use spread::{Figures, Spread, episode_length};
 
 /// One learner after training.
 #[derive(Debug, Clone)]
@@ -15,10 +25,20 @@ pub struct LearnerReport {
     pub name: String,
     pub algorithm: &'static str,
     pub result: TrainResult,
-    /// The exact evaluation of the greedy policy on the model, with the scenario's discount.
+    /// Per run, in run order: the exact evaluation of its greedy policy.
+    pub runs: Vec<RunEvaluation>,
+    /// The runs' figures: mean, spread and extremes.
+    pub figures: Figures,
+}
+
+/// The exact evaluation of one run's greedy policy on the model, with the scenario's
+/// discount.
+#[derive(Debug, Clone)]
+pub struct RunEvaluation {
+    /// Its figures from the start distribution; `values` (per state) is not kept.
     pub evaluation: Evaluation,
-    /// The optimum's expected return minus the greedy policy's, from the start
-    /// distribution; `None` when either is undefined.
+    /// The optimum's expected return minus the policy's (both as the model runs an
+    /// episode, [`episode_return`]); `None` when either is undefined.
     pub gap: Option<f64>,
 }
 
@@ -102,21 +122,13 @@ pub fn run_observed(
         .map(|learner| {
             let result = learn::train_observed(mdp, learner, parallelism, &progress.episodes_done);
             progress.learners_done.fetch_add(1, Ordering::Relaxed);
-            let evaluation =
-                plan::evaluate(mdp, mdp.discount, Policy::Deterministic(&result.policy));
-            let gap = match (
-                optimal_evaluation.expected_return,
-                evaluation.expected_return,
-            ) {
-                (Some(best), Some(got)) => Some(best - got),
-                _ => None,
-            };
+            let runs = evaluate_runs(loaded, &result, &optimal_evaluation, parallelism);
             LearnerReport {
                 name: learner.name.clone(),
                 algorithm: learner.algorithm.name(),
+                figures: Figures::of(&runs),
                 result,
-                evaluation,
-                gap,
+                runs,
             }
         })
         .collect();
@@ -130,4 +142,45 @@ pub fn run_observed(
     };
     report.expectations = expect::evaluate_all(loaded, &report);
     report
+}
+
+/// The evaluation of every run's greedy policy: each distinct policy is evaluated once.
+fn evaluate_runs(
+    loaded: &Loaded,
+    result: &TrainResult,
+    optimal: &Evaluation,
+    parallelism: Parallelism,
+) -> Vec<RunEvaluation> {
+    let mdp = &loaded.mdp;
+    let class = &result.majority.class;
+    // The first run of each policy class, in class order.
+    let mut leaders = Vec::new();
+    for (run, &c) in class.iter().enumerate() {
+        if c as usize == leaders.len() {
+            leaders.push(run);
+        }
+    }
+    let one = |&run: &usize| {
+        let policy = &result.runs[run].policy;
+        let evaluation = plan::evaluate(mdp, mdp.discount, Policy::Deterministic(policy));
+        let gap = match (episode_return(optimal), episode_return(&evaluation)) {
+            (Some(best), Some(got)) => Some(best - got),
+            _ => None,
+        };
+        RunEvaluation {
+            evaluation: Evaluation {
+                values: Vec::new(),
+                ..evaluation
+            },
+            gap,
+        }
+    };
+    let evaluated: Vec<RunEvaluation> = match parallelism {
+        Parallelism::Serial => leaders.iter().map(one).collect(),
+        _ => leaders.par_iter().map(one).collect(),
+    };
+    class
+        .iter()
+        .map(|&c| evaluated[c as usize].clone())
+        .collect()
 }

@@ -247,7 +247,18 @@ fn failure(
         "this expectation does not hold",
         Span::new(e.span.start, e.span.end),
     );
-    let (label, help, extra) = match (&r.observed, &e.claim) {
+    let (label, help, extra) = failure_parts(loaded, report, e, r);
+    (base.with_label(label).with_help(help), extra)
+}
+
+/// The label, help and text after the diagnostic of a failed expectation.
+fn failure_parts(
+    loaded: &Loaded,
+    report: &RunReport,
+    e: &Expectation,
+    r: &ExpectationResult,
+) -> (String, String, String) {
+    match (&r.observed, &e.claim) {
         (
             Observed::Runs {
                 holding,
@@ -264,6 +275,28 @@ fn failure(
             ),
             String::new(),
         ),
+        (
+            Observed::EveryRun {
+                holding,
+                runs,
+                failure: Some((run, observed)),
+            },
+            _,
+        ) => {
+            let one = ExpectationResult {
+                observed: (**observed).clone(),
+                ..r.clone()
+            };
+            let (label, help, extra) = failure_parts(loaded, report, e, &one);
+            (
+                format!("held in {holding} of {runs} runs; run {}: {label}", run + 1),
+                format!(
+                    "without `in at least P% of runs` it must hold in every run. In run {}: {help}",
+                    run + 1
+                ),
+                extra,
+            )
+        }
         (Observed::Policy { actions, differing }, claim) => {
             policy_failure(loaded, report, claim, actions, differing)
         }
@@ -352,8 +385,7 @@ fn failure(
             format!("observed {}.", describe(other)),
             String::new(),
         ),
-    };
-    (base.with_label(label).with_help(help), extra)
+    }
 }
 
 #[allow(clippy::cast_precision_loss)]
@@ -382,7 +414,9 @@ fn describe(observed: &Observed) -> String {
             a.map_or_else(|| String::from("no action"), |a| format!("`{}`", a.name()))
         }
         Observed::Policy { differing, .. } => format!("{} differing cells", differing.len()),
-        Observed::Runs { holding, runs, .. } => format!("{holding} of {runs} runs"),
+        Observed::Runs { holding, runs, .. } | Observed::EveryRun { holding, runs, .. } => {
+            format!("{holding} of {runs} runs")
+        }
     }
 }
 

@@ -9,6 +9,9 @@
 //! The body is the learned greedy policy drawn as policy art in token mode (cells separated
 //! by single spaces), which `check::expect::policy_art` reads back: arrows for actions and
 //! the tile's own symbol where there is no choice (walls, goals, holes, exits, cliffs).
+//! For a learner of several runs it is their majority policy, with `?` (any action) where
+//! fewer than all runs take the majority action, so those cells never fail the snapshot;
+//! the opening line then gets the comment [`DISAGREE_NOTE`] unless it has one.
 
 use std::io::Write;
 use std::ops::Range;
@@ -41,21 +44,27 @@ pub fn no_choice(kind: &TileKind) -> bool {
     )
 }
 
-/// The greedy policy of a subject, as actions per state (`None` where there is no choice).
+/// The comment that says what `?` means in a snapshot of several runs.
+pub const DISAGREE_NOTE: &str = "# ?: the runs' greedy actions disagree here; any action passes";
+
+/// The greedy policy of a subject, as actions per state: `None` where there is no
+/// choice or, for a learner of several runs, where they do not all take the majority's.
 #[must_use]
 pub fn greedy_actions(
     loaded: &Loaded,
     report: &RunReport,
     subject: Subject,
 ) -> Vec<Option<Action>> {
-    let policy = match subject {
-        Subject::Optimal => &report.optimal.policy,
-        Subject::Learner(i) => &report.learners[i].result.policy,
-    };
-    policy
-        .iter()
-        .map(|a| a.map(|a| loaded.mdp.actions[a]))
-        .collect()
+    let action = |a: Option<usize>| a.map(|a| loaded.mdp.actions[a]);
+    match subject {
+        Subject::Optimal => report.optimal.policy.iter().map(|&a| action(a)).collect(),
+        Subject::Learner(i) => {
+            let m = &report.learners[i].result.majority;
+            (0..m.policy.len())
+                .map(|s| action(m.policy[s].filter(|_| m.unanimous(s))))
+                .collect()
+        }
+    }
 }
 
 /// The token drawn for state `s` in policy art.
@@ -168,6 +177,11 @@ fn rewrite_for(
     let indent = indentation(source, e.span.start);
     let actions = greedy_actions(loaded, report, e.subject);
     let mut text = String::new();
+    let opening_line = &source[body_span.start..head_end];
+    if disagree(loaded, report, e.subject) && !opening_line.contains('#') {
+        text.push_str("  ");
+        text.push_str(DISAGREE_NOTE);
+    }
     for row in art_rows(&loaded.scenario, &actions) {
         text.push_str(line_end);
         text.push_str(indent);
@@ -182,6 +196,18 @@ fn rewrite_for(
         range: head_end..body_span.end,
         text,
     })
+}
+
+/// Whether the subject is a learner whose runs take different actions in a cell that
+/// policy art draws as an action.
+fn disagree(loaded: &Loaded, report: &RunReport, subject: Subject) -> bool {
+    let Subject::Learner(i) = subject else {
+        return false;
+    };
+    let m = &report.learners[i].result.majority;
+    let scenario = &loaded.scenario;
+    (0..m.policy.len())
+        .any(|s| !m.unanimous(s) && !no_choice(&scenario.tiles[scenario.cells[s]].kind))
 }
 
 /// The blanks at the start of the line that holds byte `at`.

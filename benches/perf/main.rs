@@ -236,8 +236,9 @@ fn steps_per_second(options: &Options) {
         let loaded = w.loaded(EPISODES, 1);
         let ours = w.rlscript(&loaded);
         let hand = w.hand(EPISODES);
-        let same = ours.runs[0]
-            .q
+        // One run: the mean table is that run's table.
+        let same = ours
+            .mean_q
             .iter()
             .zip(&hand.q)
             .all(|(x, y)| x.to_bits() == y.to_bits())
@@ -359,7 +360,7 @@ fn cliff_runs(options: &Options) {
     let same = serial
         .iter()
         .zip(&parallel)
-        .all(|(a, b)| a.runs == b.runs && a.q == b.q && a.curves == b.curves);
+        .all(|(a, b)| a.runs == b.runs && a.mean_q == b.mean_q && a.curves == b.curves);
     assert!(same, "parallel training differs from serial training");
     let steps: u64 = serial.iter().map(|r| r.total_steps).sum();
     let time = |p: Parallelism| {

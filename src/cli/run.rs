@@ -85,7 +85,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         ),
     }
     if let Some(path) = &args.curve_csv {
-        let csv = render::csv::curves_csv(&report);
+        let csv = render::csv::curves_csv_with(&report, args.per_run);
         if let Err(e) = crate::update::write_atomically(path, csv.as_bytes()) {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(INVALID);

@@ -17,10 +17,14 @@
 //!   Barto's Figure 6.4, whatever the discount the learner uses;
 //! - curves average over the runs that have that episode: a run that stopped
 //!   earlier (a stop rule) does not contribute to later episodes;
-//! - `q` is the mean over runs of each run's table, `v` its maximum over allowed
-//!   actions, `policy` its greedy policy ([`plan::greedy_policy`]'s tie rule). For
-//!   policy-gradient learners the tables are the softmax preferences and `v` the
-//!   mean of the runs' state-value tables (critic or baseline).
+//! - each run keeps its own greedy policy ([`crate::plan::greedy_policy`]'s tie rule), its
+//!   best actions and its state values `v` (the table's maximum over allowed actions,
+//!   or for policy-gradient learners the run's critic or baseline), not its table
+//!   (`runs`);
+//! - over runs: the [`Majority`] of the greedy policies, the mean of the runs' `v`
+//!   (`mean_v`), and the entrywise mean of the runs' tables (`mean_q`), a statistic
+//!   only: no policy is read from it. For policy-gradient learners the tables are the
+//!   softmax preferences.
 //!
 //! The discount is `learner.discount`, or the MDP's when that is `None`.
 
@@ -28,6 +32,7 @@ mod explore;
 mod monte_carlo;
 mod policy_gradient;
 mod run;
+mod runs;
 mod table;
 mod td;
 
@@ -39,9 +44,10 @@ pub(crate) mod testkit;
 mod tests;
 
 pub use run::SAFETY_CAP;
+pub use runs::Majority;
+pub(crate) use runs::best_actions;
 
 use crate::model::Mdp;
-use crate::plan;
 use crate::rng::Rng;
 use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
 use rayon::prelude::*;
@@ -87,16 +93,17 @@ pub enum TableKind {
     Preferences,
 }
 
-/// One replicate.
+/// One replicate, as it is kept after training (its table is folded into
+/// [`TrainResult::mean_q`] and dropped).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
-    /// Flat `s * n_actions + a`; `-inf` where the action is not allowed. Double Q
-    /// reports `(Q1 + Q2) / 2`.
-    pub q: Vec<f64>,
     /// Per state; 0 on terminal and wall states.
     pub v: Vec<f64>,
-    /// The greedy policy of `q`; `None` on terminal and wall states.
+    /// The greedy policy of the run's final table; `None` on terminal and wall states.
     pub policy: Vec<Option<usize>>,
+    /// Per state, a mask of the allowed actions whose value is within
+    /// [`crate::plan::TIE_TOLERANCE`] of the best (bit `a` for action `a`).
+    pub best: Vec<u16>,
     pub episodes: Vec<Episode>,
     /// Environment steps, including those of an episode cut by the step budget.
     pub steps: u64,
@@ -123,10 +130,14 @@ pub struct TrainResult {
     pub table: TableKind,
     /// The discount the learner used.
     pub discount: f64,
-    /// The mean over runs of the runs' tables (see [`RunResult::q`]).
-    pub q: Vec<f64>,
-    pub v: Vec<f64>,
-    pub policy: Vec<Option<usize>>,
+    /// A statistic: the entrywise mean over runs of the runs' final tables (flat
+    /// `s * n_actions + a`, `-inf` where the action is not allowed; Double Q's table is
+    /// `(Q1 + Q2) / 2`). With one run, that run's table. No policy is read from it.
+    pub mean_q: Vec<f64>,
+    /// The mean over runs of the runs' state values ([`RunResult::v`]).
+    pub mean_v: Vec<f64>,
+    /// The runs' greedy policies summed up per state.
+    pub majority: Majority,
     /// In replicate order.
     pub runs: Vec<RunResult>,
     pub curves: Curves,
@@ -173,29 +184,41 @@ pub fn train_observed(
     let started = std::time::Instant::now();
     let n = learner.runs.max(1);
     let one = |i: u32| run_replicate(mdp, learner, i, episodes_done);
-    let runs: Vec<RunResult> = match parallelism {
-        Parallelism::Serial => (0..n).map(one).collect(),
-        Parallelism::Auto => (0..n).into_par_iter().map(one).collect(),
-        Parallelism::Threads(k) => match rayon::ThreadPoolBuilder::new().num_threads(k).build() {
-            Ok(pool) => pool.install(|| (0..n).into_par_iter().map(one).collect()),
-            Err(_) => (0..n).map(one).collect(),
-        },
+    let pool = match parallelism {
+        Parallelism::Threads(k) => rayon::ThreadPoolBuilder::new().num_threads(k).build().ok(),
+        _ => None,
     };
+    let chunk = |from: u32, to: u32| -> Vec<(RunResult, Vec<f64>)> {
+        match (parallelism, &pool) {
+            (Parallelism::Serial, _) | (Parallelism::Threads(_), None) => {
+                (from..to).map(one).collect()
+            }
+            (_, Some(pool)) => pool.install(|| (from..to).into_par_iter().map(one).collect()),
+            (Parallelism::Auto, None) => (from..to).into_par_iter().map(one).collect(),
+        }
+    };
+    let mut runs: Vec<RunResult> = Vec::with_capacity(n as usize);
+    let mut q_sum: Vec<f64> = Vec::new();
+    for from in (0..n).step_by(runs::CHUNK as usize) {
+        for (run, q) in chunk(from, n.min(from.saturating_add(runs::CHUNK))) {
+            add_into(&mut q_sum, &q);
+            runs.push(run);
+        }
+    }
     let table = match learner.algorithm {
         Algorithm::Reinforce { .. } | Algorithm::ActorCritic => TableKind::Preferences,
         _ => TableKind::ActionValues,
     };
-    let q = mean_of(runs.iter().map(|r| r.q.as_slice()));
-    let v = match table {
-        TableKind::ActionValues => plan::v_from_q(mdp, &q),
-        TableKind::Preferences => mean_of(runs.iter().map(|r| r.v.as_slice())),
-    };
+    let mut mean_v = Vec::new();
+    for r in &runs {
+        add_into(&mut mean_v, &r.v);
+    }
     TrainResult {
         table,
         discount: learner.discount.unwrap_or(mdp.discount),
-        policy: plan::greedy_policy(mdp, &q),
-        q,
-        v,
+        mean_q: divided(q_sum, runs.len()),
+        mean_v: divided(mean_v, runs.len()),
+        majority: Majority::of(&runs),
         curves: curves(&runs),
         total_steps: runs.iter().map(|r| r.steps).sum(),
         runs,
@@ -256,7 +279,7 @@ fn run_replicate(
     learner: &Learner,
     replicate: u32,
     episodes_done: &AtomicU64,
-) -> RunResult {
+) -> (RunResult, Vec<f64>) {
     let mut rng = Rng::replicate(learner.seed, replicate);
     let env = Env::new(mdp, episodes_done);
     let setup = Setup {
@@ -299,21 +322,22 @@ fn run_replicate(
     }
 }
 
-/// The entrywise mean of equally long tables, summed in run order.
-fn mean_of<'a>(tables: impl Iterator<Item = &'a [f64]>) -> Vec<f64> {
-    let mut sum: Vec<f64> = Vec::new();
-    let mut n = 0u32;
-    for t in tables {
-        if sum.is_empty() {
-            sum = t.to_vec();
-        } else {
-            for (s, x) in sum.iter_mut().zip(t) {
-                *s += x;
-            }
+/// Adds `table` entrywise into `sum` (a copy of it when `sum` is empty). Called in run
+/// order, so the mean's bits do not depend on the threads.
+fn add_into(sum: &mut Vec<f64>, table: &[f64]) {
+    if sum.is_empty() {
+        sum.extend_from_slice(table);
+    } else {
+        for (s, x) in sum.iter_mut().zip(table) {
+            *s += x;
         }
-        n += 1;
     }
-    let n = f64::from(n.max(1));
+}
+
+/// `sum / n` entrywise: the mean of `n` tables summed by [`add_into`].
+fn divided(mut sum: Vec<f64>, n: usize) -> Vec<f64> {
+    #[allow(clippy::cast_precision_loss)] // runs are counted in u32
+    let n = n.max(1) as f64;
     for s in &mut sum {
         *s /= n;
     }

@@ -282,13 +282,13 @@ fn rule_holds<A: Agent>(
     }
 }
 
-/// Runs one replicate to its stop rule.
+/// Runs one replicate to its stop rule; gives the run and its final table.
 pub(crate) fn drive<A: Agent>(
     env: &Env<'_>,
     learner: &Learner,
     mut agent: A,
     rng: &mut Rng,
-) -> RunResult {
+) -> (RunResult, Vec<f64>) {
     let mdp = env.mdp;
     let budget = match learner.stop {
         StopRule::Steps(n) => n,
@@ -326,14 +326,6 @@ pub(crate) fn drive<A: Agent>(
         }
     }
     let (q, v) = agent.finish();
-    let v = v.unwrap_or_else(|| plan::v_from_q(mdp, &q));
-    let policy = plan::greedy_policy(mdp, &q);
-    RunResult {
-        q,
-        v,
-        policy,
-        episodes,
-        steps,
-        stop,
-    }
+    let run = RunResult::from_table(mdp, &q, v, episodes, steps, stop);
+    (run, q)
 }

@@ -62,5 +62,5 @@ fn train_matches_the_hand_written_loop() {
     let result = train(&mdp, &l);
     assert_eq!(result.total_steps, steps);
     let bits = |t: &[f64]| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(&result.q), bits(&q));
+    assert_eq!(bits(&result.mean_q), bits(&q));
 }

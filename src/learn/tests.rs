@@ -53,14 +53,14 @@ fn q_learning_converges_to_q_star() {
     let result = train(&mdp, &l);
     let star = value_iteration(&mdp, 0.9, Sweeps::default());
     let worst = result
-        .q
+        .mean_q
         .iter()
         .zip(&star.q)
         .filter(|(_, b)| b.is_finite())
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     assert!(worst < 1e-6, "max |Q - Q*| = {worst}");
-    assert_eq!(result.policy, star.policy);
+    assert_eq!(result.runs[0].policy, star.policy);
 }
 
 #[test]
@@ -75,10 +75,10 @@ fn cliff_sarsa_earns_more_q_learning_walks_the_edge() {
     let (rs, rq) = (mean_return(&sarsa, 400, 500), mean_return(&q, 400, 500));
     eprintln!("cliff, last 100 episodes: sarsa {rs:.2}, q-learning {rq:.2}");
     assert!(rs > rq + 10.0, "sarsa {rs} q-learning {rq}");
-    let qpath = greedy_path(&mdp, &q.policy, 100);
+    let qpath = greedy_path(&mdp, &q.majority.policy, 100);
     assert_eq!(qpath.len(), 14, "{qpath:?}");
     assert!(qpath[1..13].iter().all(|&s| s / 12 == 2), "{qpath:?}");
-    let spath = greedy_path(&mdp, &sarsa.policy, 100);
+    let spath = greedy_path(&mdp, &sarsa.majority.policy, 100);
     eprintln!("sarsa path {spath:?}");
     assert_eq!(spath.last(), Some(&47));
     assert!(spath.len() > 14, "{spath:?}");
@@ -107,7 +107,7 @@ fn uniform_behaviour_q_learning_optimal_sarsa_not() {
     l.exploration = Exploration::Uniform;
     l.max_episodes = 2000;
     let gap = |result: &TrainResult| {
-        let ev = evaluate(&mdp, 0.9, Policy::Deterministic(&result.policy));
+        let ev = evaluate(&mdp, 0.9, Policy::Deterministic(&result.runs[0].policy));
         star.v[6] - ev.expected_return.expect("discounted")
     };
     let q = train(&mdp, &l);
@@ -131,7 +131,7 @@ fn windy_sarsa_gets_faster() {
     assert!(early > 100.0 && late < 25.0, "{early} {late}");
     let star = value_iteration(&mdp, 1.0, Sweeps::default());
     assert_eq!(star.v[30], -15.0);
-    let path = greedy_path(&mdp, &result.policy, 100);
+    let path = greedy_path(&mdp, &result.majority.policy, 100);
     assert!(path.len() <= 18, "{path:?}");
 }
 
@@ -158,7 +158,7 @@ fn results_are_identical_across_runs_and_threads() {
         let b = train_with(&mdp, &l, Parallelism::Threads(3));
         let c = train(&mdp, &l);
         for other in [&b, &c] {
-            let bits = |r: &TrainResult| r.q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let bits = |r: &TrainResult| r.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&a), bits(other));
             let curve = |r: &TrainResult| {
                 r.curves
@@ -221,7 +221,10 @@ fn every_algorithm_learns_the_tiny_grid() {
         eprintln!("{algorithm:?}: {reaching}/20 runs optimal, late mean length {late:.2}");
         assert!(reaching >= 18, "{algorithm:?}: {reaching}");
         assert!(late < 5.0, "{algorithm:?}: {late}");
-        assert!(result.q.iter().all(|q| !q.is_nan()) && result.v.iter().all(|v| v.is_finite()));
+        assert!(
+            result.mean_q.iter().all(|q| !q.is_nan())
+                && result.mean_v.iter().all(|v| v.is_finite())
+        );
     }
 }
 
@@ -245,9 +248,10 @@ fn first_and_every_visit_differ_as_they_should() {
                 Visit::Every => f64::midpoint(length, 1.0),
             };
             assert!(
-                (run.q[0] - expected).abs() < 1e-12,
+                // One state with one action: its V is its Q.
+                (run.v[0] - expected).abs() < 1e-12,
                 "{visit:?} {} {length}",
-                run.q[0]
+                run.v[0]
             );
             longer += usize::from(length > 1.0);
         }
@@ -258,7 +262,7 @@ fn first_and_every_visit_differ_as_they_should() {
         let mut l = learner(Algorithm::MonteCarlo { visit });
         l.step_size = StepSize::SampleAverage;
         l.max_episodes = 20_000;
-        let q = train(&mdp, &l).q[0];
+        let q = train(&mdp, &l).mean_q[0];
         assert!((q - 1.0 / 0.3).abs() < 0.1, "{visit:?} {q}");
     }
 }
@@ -357,7 +361,7 @@ fn converged_and_good_enough_stop_early() {
     };
     assert_eq!(result.runs[0].episodes.len() as u64, episode);
     assert!(episode < 200, "{episode}");
-    let path = greedy_path(&mdp, &result.policy, 20);
+    let path = greedy_path(&mdp, &result.runs[0].policy, 20);
     assert_eq!(path.len(), 7, "{path:?}");
 
     let mdp = testkit::small();
@@ -415,7 +419,7 @@ fn stochastic_rewards_are_sampled() {
     let result = train(&mdp, &l);
     let returns: Vec<f64> = result.runs[0].episodes.iter().map(|e| e.ret).collect();
     assert!(returns.windows(2).any(|w| w[0] != w[1]));
-    assert!((result.q[0] - 2.0).abs() < 0.1, "{}", result.q[0]);
+    assert!((result.mean_q[0] - 2.0).abs() < 0.1, "{}", result.mean_q[0]);
 }
 
 #[test]
@@ -463,12 +467,12 @@ fn the_learners_discount_overrides_the_models() {
     assert_eq!(result.discount, 0.5);
     let star = value_iteration(&mdp, 0.5, Sweeps::default());
     assert!(
-        (result.v[0] - star.v[0]).abs() < 1e-6,
+        (result.mean_v[0] - star.v[0]).abs() < 1e-6,
         "{} {}",
-        result.v[0],
+        result.mean_v[0],
         star.v[0]
     );
-    assert!((result.v[0] - 0.5f64.powi(5)).abs() < 1e-6);
+    assert!((result.mean_v[0] - 0.5f64.powi(5)).abs() < 1e-6);
 }
 
 #[test]
@@ -485,9 +489,9 @@ fn actions_that_are_not_allowed_are_never_taken() {
         l.max_episodes = 200;
         let result = train(&mdp, &l);
         for a in [0, 2, 3] {
-            assert_eq!(result.q[a], f64::NEG_INFINITY);
+            assert_eq!(result.mean_q[a], f64::NEG_INFINITY);
         }
-        assert!(result.q[1].is_finite());
-        assert_eq!(result.policy[0], Some(1));
+        assert!(result.mean_q[1].is_finite());
+        assert_eq!(result.runs[0].policy[0], Some(1));
     }
 }

@@ -1,7 +1,8 @@
 //! The averaged learning curves as CSV (`rlscript run --curve-csv FILE`, documented in
 //! `docs/json.md`): `episode,<learner>_return_mean,<learner>_return_sd,...`, one row per
 //! training episode, numbers in full precision, an empty cell where a learner has no such
-//! episode or the value is not finite.
+//! episode or the value is not finite. With `--per-run` each learner's columns are
+//! followed by one per run, `<learner>_run<k>_return` (`k` from 1): that run's return.
 
 use std::fmt::Write;
 
@@ -11,9 +12,20 @@ use crate::report::RunReport;
 /// The CSV text, header included.
 #[must_use]
 pub fn curves_csv(report: &RunReport) -> String {
+    curves_csv_with(report, false)
+}
+
+/// The CSV text, with each run's return per episode when `per_run`.
+#[must_use]
+pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
     let mut out = String::from("episode");
     for l in &report.learners {
         let _ = write!(out, ",{0}_return_mean,{0}_return_sd", l.name);
+        if per_run {
+            for k in 1..=l.result.runs.len() {
+                let _ = write!(out, ",{}_run{k}_return", l.name);
+            }
+        }
     }
     out.push('\n');
     let rows = report
@@ -37,6 +49,13 @@ pub fn curves_csv(report: &RunReport) -> String {
                 cell(&c.return_mean, e),
                 cell(&c.return_sd, e)
             );
+            if per_run {
+                for run in &l.result.runs {
+                    let ret = run.episodes.get(e).map(|ep| ep.ret);
+                    let text = ret.filter(|x| x.is_finite()).map_or(String::new(), literal);
+                    let _ = write!(out, ",{text}");
+                }
+            }
         }
         out.push('\n');
     }

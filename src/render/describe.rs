@@ -176,6 +176,18 @@ pub fn observed(o: &Observed) -> String {
             "{holding} of {runs} runs, needed {}%",
             fixed_percent(*required)
         ),
+        Observed::EveryRun {
+            holding,
+            runs,
+            failure,
+        } => match failure {
+            None => format!("held in all {runs} runs"),
+            Some((run, o)) => format!(
+                "held in {holding} of {runs} runs, needed all; run {}: {}",
+                run + 1,
+                observed(o)
+            ),
+        },
     }
 }
 

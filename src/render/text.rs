@@ -1,5 +1,8 @@
 //! The terminal report of `rlscript run` and `rlscript solve`: policies as arrows over the
 //! grid, values, a one-line learning curve, a table of figures, and the expectations.
+//! A learner of several runs is drawn as its runs' majority policy (`?` where they
+//! disagree) over the mean of their V, and its figures are the mean, spread and
+//! extremes of each run's greedy policy's.
 //!
 //! Stable by construction: fixed decimals, the declared action order, no timings and no
 //! paths other than the one given on the command line, so the output can be snapshotted.
@@ -11,11 +14,11 @@ mod grid;
 use std::fmt::Write;
 
 use crate::expect::{ExpectationResult, episode_return};
-use crate::learn::StopReason;
+use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
 use crate::render::describe::{line_of, observed};
-use crate::report::{LearnerReport, RunReport};
+use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
 
 /// Columns between learners drawn side by side.
@@ -203,7 +206,17 @@ fn learner_section(
         r.runs.len(),
         if r.runs.len() == 1 { "" } else { "s" }
     )];
-    lines.extend(grid::lines(scenario, mdp, &r.policy, &r.v, color));
+    let m = &r.majority;
+    if m.runs > 1 {
+        let marked: Vec<bool> = (0..m.policy.len()).map(|s| !m.unanimous(s)).collect();
+        // (`marked_lines` draws tiles without a choice as themselves, marked or not.)
+        lines.extend(grid::marked_lines(
+            scenario, mdp, &m.policy, &marked, &r.mean_v, color,
+        ));
+        lines.extend(agreement(scenario, mdp, m));
+    } else {
+        lines.extend(grid::lines(scenario, mdp, &m.policy, &r.mean_v, color));
+    }
     let curve = &r.curves.return_mean;
     if !curve.is_empty() {
         let spark = sparkline(curve, 48);
@@ -219,8 +232,71 @@ fn learner_section(
     lines
 }
 
-/// The figures of a learner as a two-column table: training on the left, the exact
-/// evaluation of its greedy policy on the right.
+/// Cells listed by name under the grid of a learner of several runs, at most.
+const LISTED_CELLS: usize = 3;
+/// The widest the line that lists them may get.
+const LISTED_WIDTH: usize = 78;
+
+/// What the grid of a learner of several runs shows, the number of distinct greedy
+/// policies and the cells where the fewest runs agree.
+fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
+    let mut lines = vec![format!(
+        "  arrows: majority action of {} runs, ? where they disagree; values: mean V",
+        m.runs
+    )];
+    let distinct = m.distinct();
+    let drawn = |s: usize| !crate::update::no_choice(&scenario.tile_at(scenario.cell_of(s)).kind);
+    let mut split: Vec<usize> = (0..m.policy.len())
+        .filter(|&s| !m.unanimous(s) && drawn(s))
+        .collect();
+    if split.is_empty() {
+        lines.push(format!(
+            "  {distinct} distinct greedy polic{}: every run takes the same action everywhere",
+            if distinct == 1 { "y" } else { "ies" }
+        ));
+        return lines;
+    }
+    split.sort_by_key(|&s| (m.agreeing[s], s));
+    let mut listed = String::from("   ");
+    let mut count = 0;
+    for &s in split.iter().take(LISTED_CELLS) {
+        let Some(a) = m.policy[s] else { continue };
+        let cell = scenario.cell_of(s);
+        let item = format!(
+            " ({}, {}) {} {} of {}",
+            cell.row,
+            cell.col,
+            crate::check::glyph(mdp.actions[a]),
+            m.agreeing[s],
+            m.runs
+        );
+        if count > 0 && listed.chars().count() + item.len() + 1 > LISTED_WIDTH {
+            break;
+        }
+        if count > 0 {
+            listed.push(',');
+        }
+        listed.push_str(&item);
+        count += 1;
+    }
+    lines.push(format!(
+        "  {distinct} distinct greedy policies, disagreeing at {} cell{}{}",
+        split.len(),
+        if split.len() == 1 { "" } else { "s" },
+        if split.len() > count {
+            "; the fewest agree at"
+        } else {
+            ":"
+        }
+    ));
+    lines.push(listed);
+    lines
+}
+
+/// The figures of a learner: with one run a two-column table, training on the left and
+/// the exact evaluation of its greedy policy on the right; with several, the training
+/// figures, then the mean, spread and extremes of the figures of each run's greedy
+/// policy.
 fn figures(lr: &LearnerReport) -> Vec<String> {
     let r = &lr.result;
     let episodes: usize = r
@@ -241,7 +317,6 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
     } else {
         last.iter().sum::<f64>() / last.len() as f64
     };
-    let e = &lr.evaluation;
     let left = [
         (String::from("episodes"), episodes.to_string()),
         (String::from("steps"), r.total_steps.to_string()),
@@ -251,6 +326,15 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
         ),
         (format!("mean return, last {tail}"), fixed(last_mean, 2)),
     ];
+    let (lw, vw) = widths(&left);
+    let [run] = lr.runs.as_slice() else {
+        return left
+            .iter()
+            .map(|(l, v)| format!("  {l:<lw$}  {v}"))
+            .chain(spread_table(lr))
+            .collect();
+    };
+    let e = &run.evaluation;
     let right = [
         ("success probability", fixed(e.success_in_episode(), 4)),
         (
@@ -260,19 +344,9 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
         ("expected length", expected_length(e)),
         (
             "gap to optimum",
-            lr.gap.map_or(String::from("undefined"), |g| fixed(g, 4)),
+            run.gap.map_or(String::from("undefined"), |g| fixed(g, 4)),
         ),
     ];
-    let lw = left
-        .iter()
-        .map(|(l, _)| l.chars().count())
-        .max()
-        .unwrap_or(0);
-    let vw = left
-        .iter()
-        .map(|(_, v)| v.chars().count())
-        .max()
-        .unwrap_or(0);
     let rw = right.iter().map(|(l, _)| l.len()).max().unwrap_or(0);
     left.iter()
         .zip(&right)
@@ -280,13 +354,62 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
         .collect()
 }
 
+/// The widths of the labels and of the values of a table.
+fn widths(rows: &[(String, String)]) -> (usize, usize) {
+    let lw = rows
+        .iter()
+        .map(|(l, _)| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let vw = rows
+        .iter()
+        .map(|(_, v)| v.chars().count())
+        .max()
+        .unwrap_or(0);
+    (lw, vw)
+}
+
+/// The figures of the runs' greedy policies: mean, standard deviation, minimum and
+/// maximum; `undefined` (`infinite` for the length) when a run's is.
+fn spread_table(lr: &LearnerReport) -> Vec<String> {
+    let f = &lr.figures;
+    let undefined = |what: fn(&RunEvaluation) -> bool, word: &str| {
+        let n = lr.runs.iter().filter(|r| what(r)).count();
+        format!("{word} in {n} of {} runs", lr.runs.len())
+    };
+    let row =
+        |label: &str, s: Option<Spread>, decimals: usize, missing: &dyn Fn() -> String| match s {
+            Some(s) => format!(
+                "  {label:<24}{:>10}{:>10}{:>10}{:>10}",
+                fixed(s.mean, decimals),
+                fixed(s.sd, decimals),
+                fixed(s.min, decimals),
+                fixed(s.max, decimals)
+            ),
+            None => format!("  {label:<24}{}", missing()),
+        };
+    vec![
+        format!(
+            "  {:<24}{:>10}{:>10}{:>10}{:>10}",
+            "each run's greedy policy", "mean", "sd", "min", "max"
+        ),
+        row("success probability", f.success, 4, &|| {
+            String::from("none")
+        }),
+        row("expected return", f.expected_return, 4, &|| {
+            undefined(|r| episode_return(&r.evaluation).is_none(), "undefined")
+        }),
+        row("expected length", f.expected_length, 2, &|| {
+            undefined(|r| episode_length(&r.evaluation).is_none(), "infinite")
+        }),
+        row("gap to optimum", f.gap, 4, &|| {
+            undefined(|r| r.gap.is_none(), "undefined")
+        }),
+    ]
+}
+
 fn expected_length(e: &Evaluation) -> String {
-    match &e.within_limit {
-        Some(h) => fixed(h.expected_length, 2),
-        None => e
-            .expected_length
-            .map_or(String::from("infinite"), |l| fixed(l, 2)),
-    }
+    episode_length(e).map_or(String::from("infinite"), |l| fixed(l, 2))
 }
 
 fn evaluation_line(e: &Evaluation) -> String {

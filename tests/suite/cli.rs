@@ -85,7 +85,7 @@ fn json_of(args: &[&str], code: i32) -> serde_json::Value {
 #[test]
 fn run_json_of_a_tiny_scenario() {
     let json = json_of(&["run", "tests/cli/tiny.rlgrid", "--format", "json"], 0);
-    assert_eq!(json["schema"], 1);
+    assert_eq!(json["schema"], 2);
     // Wall time differs from run to run: check its type, then redact it.
     for learner in json["learners"].as_array().unwrap() {
         assert!(learner["train_seconds"].as_f64().unwrap() >= 0.0);
@@ -125,7 +125,9 @@ fn disallowed_actions_are_null_in_json() {
             .iter()
             .all(serde_json::Value::is_null)
     );
-    assert!(json["learners"][0]["policy"][2].is_null());
+    assert!(json["learners"][0]["majority_policy"][2].is_null());
+    assert!(json["learners"][0]["runs"][0]["policy"][2].is_null());
+    assert!(json["learners"][0]["majority_policy"][0].is_string());
 }
 
 /// stdout and stderr of a run that must exit with `code`.

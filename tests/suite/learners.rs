@@ -98,7 +98,8 @@ fn learners_on_a_stochastic_model_are_reproducible() {
         }
         let one = learn::train_with(&l.mdp, &learner, Parallelism::Serial);
         let many = learn::train_with(&l.mdp, &learner, Parallelism::Threads(4));
-        let bits = |r: &learn::TrainResult| r.q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let bits =
+            |r: &learn::TrainResult| r.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&one), bits(&many));
         assert_eq!(one.runs, many.runs);
         assert_eq!(one.curves, many.curves);
@@ -107,7 +108,7 @@ fn learners_on_a_stochastic_model_are_reproducible() {
                 .iter()
                 .all(|r| r.episodes.iter().all(|e| e.length <= 100))
         );
-        assert!(one.v.iter().all(|v| v.is_finite()));
+        assert!(one.mean_v.iter().all(|v| v.is_finite()));
     }
 }
 

@@ -5,6 +5,7 @@
 //! - `docs`: every ```rlgrid block in `docs/` loads (or fails, for `rlgrid,err`).
 //! - `model`, `references`: compiled models against the reference environments.
 //! - `learners`, `properties`: learning and planning claims, and property tests.
+//! - `many_runs`: learners of several runs reported and judged by their runs' own policies.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
 
@@ -12,6 +13,7 @@ mod cli;
 mod corpus;
 mod docs;
 mod learners;
+mod many_runs;
 mod model;
 mod properties;
 mod references;

@@ -6,6 +6,9 @@
 //!   tolerance; exact policy evaluation agrees with the mean return of sampled episodes
 //!   within a confidence bound.
 //! - Training: the same seed gives the same result on 1 and on 3 threads.
+//! - Expectations on learners of several runs: a claim that holds `in at least 100% of
+//!   runs` holds without the suffix too (metric claims at the runs' own extremes, where
+//!   rounding of the mean would show; policy, path and action claims).
 //! - `--update`: on files with comments, odd blanks and CRLF line ends, only the snapshot
 //!   bodies change, the result loads and holds, and a failed write leaves the file as it
 //!   was.
@@ -232,10 +235,129 @@ proptest! {
         let learner = &loaded.scenario.learners[0];
         let serial = rlscript::learn::train_with(&loaded.mdp, learner, Parallelism::Serial);
         let threads = rlscript::learn::train_with(&loaded.mdp, learner, Parallelism::Threads(3));
-        prop_assert_eq!(serial.q.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.q.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
-        prop_assert_eq!(&serial.policy, &threads.policy);
+        prop_assert_eq!(serial.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        prop_assert_eq!(&serial.majority, &threads.majority);
+        prop_assert_eq!(&serial.runs, &threads.runs);
+        prop_assert_eq!(serial.mean_v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_v.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
         prop_assert_eq!(&serial.curves, &threads.curves);
         prop_assert_eq!(serial.total_steps, threads.total_steps);
+    }
+}
+
+/// Metric claims on learner `l` at the extremes of its runs' figures (`>= min`, `<= max`,
+/// `== x` when every run has `x`), and policy, path and action claims.
+fn claims_about_runs(loaded: &Loaded, report: &rlscript::report::RunReport) -> Vec<String> {
+    let lr = &report.learners[0];
+    let start = loaded.scenario.start.0[0].0;
+    let s = loaded.scenario.state_of(start);
+    let window = |run: &rlscript::learn::RunResult, f: fn(&rlscript::learn::Episode) -> f64| {
+        let last = &run.episodes[run.episodes.len().saturating_sub(5)..];
+        #[allow(clippy::cast_precision_loss)]
+        let n = last.len() as f64;
+        Some(last.iter().map(f).sum::<f64>() / n)
+    };
+    let figures: Vec<(String, Vec<Option<f64>>)> = vec![
+        (
+            String::from("success probability"),
+            lr.runs
+                .iter()
+                .map(|r| Some(r.evaluation.success_in_episode()))
+                .collect(),
+        ),
+        (
+            String::from("expected return"),
+            lr.runs
+                .iter()
+                .map(|r| rlscript::expect::episode_return(&r.evaluation))
+                .collect(),
+        ),
+        (
+            String::from("gap to optimum"),
+            lr.runs.iter().map(|r| r.gap).collect(),
+        ),
+        (
+            format!("value at ({}, {})", start.row, start.col),
+            lr.result.runs.iter().map(|r| Some(r.v[s])).collect(),
+        ),
+        (
+            String::from("mean return over last 5 episodes"),
+            lr.result
+                .runs
+                .iter()
+                .map(|r| window(r, |e| e.ret))
+                .collect(),
+        ),
+        #[allow(clippy::cast_precision_loss)]
+        (
+            String::from("mean length over last 5 episodes"),
+            lr.result
+                .runs
+                .iter()
+                .map(|r| window(r, |e| e.length as f64))
+                .collect(),
+        ),
+    ];
+    let mut claims = Vec::new();
+    for (quantity, values) in figures {
+        let Some(values) = values.into_iter().collect::<Option<Vec<f64>>>() else {
+            continue;
+        };
+        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        claims.push(format!("{quantity} >= {min}"));
+        claims.push(format!("{quantity} <= {max}"));
+        claims.push(format!("{quantity} > {}", min - 1.0));
+        if min == max {
+            claims.push(format!("{quantity} == {min}"));
+        }
+    }
+    claims.extend(
+        [
+            "path reaches goal",
+            "path length <= 6",
+            "path avoids hole",
+            "policy is optimal",
+            "success probability >= optimal success probability",
+        ]
+        .map(String::from),
+    );
+    claims.push(format!("action at ({}, {}) is up", start.row, start.col));
+    claims
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_claim_true_in_every_run_is_true_unquantified(
+        source in scenario_text("0.9"),
+        seed in 0u64..1000,
+        algorithm in 0usize..4,
+        runs in 2u32..5,
+    ) {
+        let algorithm = ["q-learning", "sarsa", "expected-sarsa", "monte-carlo"][algorithm];
+        let source = format!(
+            "{source}episode limit 30 steps\nlearner l {{\n  algorithm {algorithm}\n  exploration epsilon-greedy 0.2\n  episodes 40\n  runs {runs}\n  seed {seed}\n}}\n"
+        );
+        let first = load(&source);
+        let report = rlscript::report::run(&first, "random.rlgrid", Parallelism::Auto);
+        let claims = claims_about_runs(&first, &report);
+        let mut with = source.clone();
+        for claim in &claims {
+            let _ = writeln!(with, "expect l {claim} in at least 100% of runs\nexpect l {claim}");
+        }
+        let loaded = load(&with);
+        let results = rlscript::report::run(&loaded, "random.rlgrid", Parallelism::Auto).expectations;
+        prop_assert_eq!(results.len(), 2 * claims.len());
+        let mut held = 0;
+        for (claim, pair) in claims.iter().zip(results.chunks(2)) {
+            if pair[0].passed {
+                held += 1;
+                prop_assert!(pair[1].passed, "`{}` holds in every run, not unquantified: {:?}", claim, pair[1].observed);
+            }
+        }
+        // The `>= min` and `<= max` claims hold in every run by construction.
+        prop_assert!(held >= 4, "only {} claims held in every run", held);
     }
 }
 

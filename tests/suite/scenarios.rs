@@ -43,7 +43,7 @@ fn one_thread_and_all_threads_give_the_same_report() {
     assert_eq!(text(&serial), text(&parallel));
     for (a, b) in serial.learners.iter().zip(&parallel.learners) {
         let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&a.result.q), bits(&b.result.q), "{}", a.name);
+        assert_eq!(bits(&a.result.mean_q), bits(&b.result.mean_q), "{}", a.name);
         assert_eq!(a.result.curves, b.result.curves, "{}", a.name);
     }
 }

@@ -18,7 +18,7 @@ use crate::model::Mdp;
 use crate::plan::Solution;
 
 /// The version of the JSON layout; bumped when a field changes meaning or disappears.
-pub const SCHEMA: u32 = 1;
+pub const SCHEMA: u32 = 2;
 
 /// An `f64` written as a JSON number, or `null` when it is not finite.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,15 +1,17 @@
 //! The JSON of `rlscript run --format json`: the scenario, the optimum, and per learner its
-//! settings, tables, learning curve, exact evaluation and expectations.
+//! settings, its runs (each with its greedy policy and exact evaluation), the statistics
+//! over runs (mean tables, majority policy and agreement, the spread of the figures),
+//! learning curve and expectations.
 
 use serde::Serialize;
 
 use super::{Num, SCHEMA, Solved, nums, policy_names, q_rows};
 use crate::expect::{ExpectationResult, Observed, episode_return};
-use crate::learn::StopReason;
+use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::Evaluation;
 use crate::render::describe;
-use crate::report::{LearnerReport, RunReport};
+use crate::report::{LearnerReport, RunReport, Spread, episode_length};
 use crate::scenario::{Learner, Scenario, Subject};
 
 #[derive(Debug, Serialize)]
@@ -50,11 +52,13 @@ struct LearnerJson<'a> {
     train_seconds: Num,
     stop_reason: &'static str,
     runs: Vec<RunJson1>,
-    q: Vec<Vec<Num>>,
-    values: Vec<Num>,
-    policy: Vec<Option<&'static str>>,
+    mean_q: Vec<Vec<Num>>,
+    mean_values: Vec<Num>,
+    majority_policy: Vec<Option<&'static str>>,
+    agreement: Vec<Option<Num>>,
+    distinct_policies: usize,
     curve: CurveJson,
-    evaluation: EvaluationJson,
+    evaluation: FiguresJson,
     expectations: Vec<ExpectationJson>,
 }
 
@@ -73,12 +77,43 @@ impl Serialize for Settings {
     }
 }
 
-/// One replicate's episodes, steps and why it stopped.
+/// One replicate's episodes, steps, why it stopped, and its greedy policy and its
+/// exact evaluation.
 #[derive(Debug, Serialize)]
 struct RunJson1 {
     episodes: usize,
     steps: u64,
     stop_reason: &'static str,
+    policy: Vec<Option<&'static str>>,
+    evaluation: EvaluationJson,
+}
+
+/// A learner's figures over its runs; `null` where undefined in some run.
+#[derive(Debug, Serialize)]
+struct FiguresJson {
+    success_probability: Option<SpreadJson>,
+    expected_return: Option<SpreadJson>,
+    expected_length: Option<SpreadJson>,
+    gap_to_optimum: Option<SpreadJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct SpreadJson {
+    mean: Num,
+    sd: Num,
+    min: Num,
+    max: Num,
+}
+
+impl SpreadJson {
+    fn of(s: Option<Spread>) -> Option<SpreadJson> {
+        s.map(|s| SpreadJson {
+            mean: Num(s.mean),
+            sd: Num(s.sd),
+            min: Num(s.min),
+            max: Num(s.max),
+        })
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -199,15 +234,20 @@ fn learner_json<'a>(
         runs: r
             .runs
             .iter()
-            .map(|run| RunJson1 {
+            .zip(&lr.runs)
+            .map(|(run, e)| RunJson1 {
                 episodes: run.episodes.len(),
                 steps: run.steps,
                 stop_reason: stop_name(run.stop),
+                policy: policy_names(mdp, &run.policy),
+                evaluation: evaluation(&e.evaluation, Some(e.gap)),
             })
             .collect(),
-        q: q_rows(mdp, &r.q),
-        values: nums(&r.v),
-        policy: policy_names(mdp, &r.policy),
+        mean_q: q_rows(mdp, &r.mean_q),
+        mean_values: nums(&r.mean_v),
+        majority_policy: policy_names(mdp, &r.majority.policy),
+        agreement: agreement(&r.majority),
+        distinct_policies: r.majority.distinct(),
         curve: CurveJson {
             runs: c.runs.clone(),
             return_mean: nums(&c.return_mean),
@@ -216,9 +256,24 @@ fn learner_json<'a>(
             length_sd: nums(&c.length_sd),
             success_rate: nums(&c.success_rate),
         },
-        evaluation: evaluation(&lr.evaluation, Some(lr.gap)),
+        evaluation: FiguresJson {
+            success_probability: SpreadJson::of(lr.figures.success),
+            expected_return: SpreadJson::of(lr.figures.expected_return),
+            expected_length: SpreadJson::of(lr.figures.expected_length),
+            gap_to_optimum: SpreadJson::of(lr.figures.gap),
+        },
         expectations,
     }
+}
+
+/// Per state, the share of runs whose greedy action is the majority's; `null` where
+/// there is no choice.
+fn agreement(m: &Majority) -> Vec<Option<Num>> {
+    m.policy
+        .iter()
+        .zip(&m.agreeing)
+        .map(|(a, &n)| a.map(|_| Num(f64::from(n) / f64::from(m.runs.max(1)))))
+        .collect()
 }
 
 /// The stop reason's name in the JSON.
@@ -245,14 +300,10 @@ fn common_stop(mut stops: impl Iterator<Item = StopReason>) -> &'static str {
 }
 
 fn evaluation(e: &Evaluation, gap: Option<Option<f64>>) -> EvaluationJson {
-    let length = match &e.within_limit {
-        Some(h) => Some(h.expected_length),
-        None => e.expected_length,
-    };
     EvaluationJson {
         success_probability: Num(e.success_in_episode()),
         expected_return: episode_return(e).map(Num),
-        expected_length: length.map(Num),
+        expected_length: episode_length(e).map(Num),
         gap_to_optimum: gap.map(|g| g.map(Num)),
     }
 }

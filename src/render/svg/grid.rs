@@ -1,11 +1,14 @@
 //! The value map of one policy: the grid as a heat map of V with the greedy action's
-//! arrow in every cell that has a choice, the tiles marked, and a colour bar.
+//! arrow in every cell that has a choice, the tiles marked, and a colour bar. A learner
+//! of several runs is drawn as its majority policy over the mean of the runs' V: where
+//! runs disagree the arrow is faint and the cell prints the share of runs that agree.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
 use super::{SvgError, text_style};
+use crate::learn::Majority;
 use crate::model::Mdp;
 use crate::render::text::fixed;
 use crate::report::{LearnerReport, RunReport};
@@ -16,7 +19,16 @@ use crate::scenario::{Action, Scenario, TileKind};
 /// # Errors
 /// As [`grid_svg`].
 pub fn learner_svg(scenario: &Scenario, mdp: &Mdp, lr: &LearnerReport) -> Result<String, SvgError> {
-    grid_svg(scenario, mdp, &lr.name, &lr.result.policy, &lr.result.v)
+    let r = &lr.result;
+    let majority = (r.majority.runs > 1).then_some(&r.majority);
+    grid_svg(
+        scenario,
+        mdp,
+        &lr.name,
+        &r.majority.policy,
+        &r.mean_v,
+        majority,
+    )
 }
 
 /// The picture of the value-iteration optimum: see [`grid_svg`].
@@ -30,6 +42,7 @@ pub fn optimal_svg(scenario: &Scenario, mdp: &Mdp, report: &RunReport) -> Result
         "optimal (value iteration)",
         &report.optimal.policy,
         &report.optimal.v,
+        None,
     )
 }
 
@@ -92,6 +105,11 @@ const NO_VALUE: RGBColor = RGBColor(190, 190, 190);
 /// `<scenario> — <subject>: greedy policy and state values`. Cells of 48 pixels or more
 /// also print their value.
 ///
+/// With `majority` (a learner of several runs; `policy` is then its majority policy and
+/// `v` the mean of the runs' V), the title says so, and in a cell where fewer than all
+/// runs take the majority action the arrow is faint and, in cells of 24 pixels or
+/// more, the share of runs that take it is printed in the corner.
+///
 /// # Errors
 /// When plotters fails to draw (it draws into memory, so this is not expected).
 pub fn grid_svg(
@@ -100,11 +118,18 @@ pub fn grid_svg(
     subject: &str,
     policy: &[Option<usize>],
     v: &[f64],
+    majority: Option<&Majority>,
 ) -> Result<String, SvgError> {
-    let title = format!(
-        "{} — {subject}: greedy policy and state values",
-        scenario.name
-    );
+    let title = match majority {
+        Some(m) => format!(
+            "{} — {subject}: majority greedy action of {} runs and mean state values",
+            scenario.name, m.runs
+        ),
+        None => format!(
+            "{} — {subject}: greedy policy and state values",
+            scenario.name
+        ),
+    };
     let layout = GridLayout::new(scenario, &title);
     let (lo, hi) = value_range(scenario, v);
     let mut buf = String::new();
@@ -118,12 +143,17 @@ pub fn grid_svg(
             text_style(18.0, BLACK, HPos::Center),
         ))?;
         for s in 0..scenario.rows * scenario.cols {
-            draw_cell(&root, &layout, scenario, mdp, s, policy, v, (lo, hi))?;
+            let kind = &scenario.tile_at(scenario.cell_of(s)).kind;
+            let share = majority
+                .filter(|m| !m.unanimous(s) && !crate::update::no_choice(kind))
+                .map(|m| f64::from(m.agreeing[s]) / f64::from(m.runs));
+            let drawn = Drawn { policy, v, share };
+            draw_cell(&root, &layout, scenario, mdp, s, &drawn, (lo, hi))?;
         }
         draw_colour_bar(&root, &layout, scenario, lo, hi)?;
         let key_y = i32::try_from(layout.height).unwrap_or(0) - GridLayout::BOTTOM / 2;
         root.draw(&Text::new(
-            key(scenario),
+            key(scenario, majority.is_some()),
             (layout.left, key_y),
             text_style(12.0, RGBColor(80, 80, 80), HPos::Left),
         ))?;
@@ -187,17 +217,24 @@ fn ink_on(background: RGBColor) -> RGBColor {
     if luminance > 120.0 { BLACK } else { WHITE }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What a cell shows: the policy, the values, and the share of runs that agree with
+/// the cell's arrow when fewer than all do.
+struct Drawn<'a> {
+    policy: &'a [Option<usize>],
+    v: &'a [f64],
+    share: Option<f64>,
+}
+
 fn draw_cell(
     root: &DrawingArea<SVGBackend<'_>, Shift>,
     layout: &GridLayout,
     scenario: &Scenario,
     mdp: &Mdp,
     s: usize,
-    policy: &[Option<usize>],
-    v: &[f64],
+    drawn: &Drawn<'_>,
     (lo, hi): (f64, f64),
 ) -> Result<(), SvgError> {
+    let (policy, v) = (drawn.policy, drawn.v);
     let cell = scenario.cell_of(s);
     let tile = scenario.tile_at(cell);
     let size = layout.cell;
@@ -254,6 +291,11 @@ fn draw_cell(
         }
         _ => {
             if let Some(a) = policy.get(s).copied().flatten() {
+                // A faint arrow: the runs disagree here.
+                let ink = match drawn.share {
+                    Some(_) => ink.mix(0.35),
+                    None => ink.mix(1.0),
+                };
                 draw_action(root, layout, centre, mdp.actions[a], ink)?;
             }
         }
@@ -274,6 +316,13 @@ fn draw_cell(
                 text_style(small.max(10.0), ink, HPos::Right),
             ))?;
         }
+    }
+    if let (Some(share), true) = (drawn.share, size >= 24) {
+        root.draw(&Text::new(
+            format!("{}%", fixed(share * 100.0, 0)),
+            (x1 - size / 14 - 2, y0 + size / 7 + 1),
+            text_style(small.max(10.0), ink, HPos::Right),
+        ))?;
     }
     if size >= 48 && has_value(&tile.kind) {
         if let Some(x) = value {
@@ -313,7 +362,7 @@ fn draw_action(
     layout: &GridLayout,
     centre: (i32, i32),
     action: Action,
-    ink: RGBColor,
+    ink: RGBAColor,
 ) -> Result<(), SvgError> {
     let size = f64::from(layout.cell);
     if size < 10.0 {
@@ -422,7 +471,7 @@ fn draw_colour_bar(
 }
 
 /// The line under the grid explaining the marks that occur in it.
-fn key(scenario: &Scenario) -> String {
+fn key(scenario: &Scenario, majority: bool) -> String {
     let has = |f: fn(&TileKind) -> bool| scenario.tiles.iter().any(|t| f(&t.kind));
     let start = if marks_starts(scenario) {
         String::from("S: start")
@@ -432,7 +481,12 @@ fn key(scenario: &Scenario) -> String {
             scenario.start.0.len()
         )
     };
-    let mut parts = vec![String::from("arrows: greedy action"), start];
+    let arrows = if majority {
+        "arrows: the runs' majority action (faint, with the share taking it, where they disagree)"
+    } else {
+        "arrows: greedy action"
+    };
+    let mut parts = vec![String::from(arrows), start];
     if has(|k| matches!(k, TileKind::Goal)) {
         parts.push(String::from("G: goal"));
     }

@@ -26,13 +26,27 @@ pub fn lines(
     v: &[f64],
     color: bool,
 ) -> Vec<String> {
+    marked_lines(scenario, mdp, policy, &[], v, color)
+}
+
+/// As [`lines`], with `?` instead of the arrow in the states `marked` (for a learner of
+/// several runs: the states where they disagree).
+#[must_use]
+pub fn marked_lines(
+    scenario: &Scenario,
+    mdp: &Mdp,
+    policy: &[Option<usize>],
+    marked: &[bool],
+    v: &[f64],
+    color: bool,
+) -> Vec<String> {
     if scenario.rows > MAX_DRAWN_ROWS || scenario.cols > MAX_DRAWN_COLS {
         return vec![format!(
             "  ({} x {} grid: too large to draw; use --format json)",
             scenario.rows, scenario.cols
         )];
     }
-    let arrows = policy_rows(scenario, mdp, policy);
+    let arrows = policy_rows(scenario, mdp, policy, marked);
     let n = scenario.rows * scenario.cols;
     let has_value = |s: usize| !no_value(&scenario.tile_at(scenario.cell_of(s)).kind);
     let values: Vec<String> = (0..n)
@@ -101,6 +115,7 @@ fn policy_rows(
     scenario: &Scenario,
     mdp: &Mdp,
     policy: &[Option<usize>],
+    marked: &[bool],
 ) -> Vec<Vec<(String, Kind)>> {
     (0..scenario.rows)
         .map(|r| {
@@ -122,6 +137,9 @@ fn policy_rows(
                         _ => Kind::Arrow,
                     };
                     match policy[s] {
+                        Some(_) if kind == Kind::Arrow && marked.get(s) == Some(&true) => {
+                            (String::from("?"), kind)
+                        }
                         Some(a) if kind == Kind::Arrow => (glyph(mdp.actions[a]).to_string(), kind),
                         _ => (tile.symbol.clone(), kind),
                     }

@@ -1,0 +1,140 @@
+//! What a learner keeps of its runs: each run's final table is read into the run's
+//! greedy policy, its best actions and its state values, then dropped; only its
+//! entrywise mean over runs survives, as a named statistic ([`super::TrainResult::mean_q`]).
+//! Over the runs' greedy policies, the [`Majority`] policy per state and how many runs
+//! agree with it.
+//!
+//! Memory: a run keeps one `Option<usize>` (16 bytes), one `u16` and one `f64` per state,
+//! plus its episodes; the full tables of at most [`CHUNK`] runs exist at once.
+
+use super::{Episode, RunResult, StopReason};
+use crate::model::Mdp;
+use crate::plan;
+
+/// Runs trained together before their tables are folded into the mean; any size gives
+/// the same bits, since the fold always goes in run order.
+pub(super) const CHUNK: u32 = 32;
+
+impl RunResult {
+    /// The run as it is kept, read from its final table `q` (flat `s * n_actions + a`)
+    /// and, for learners that have one, its own state-value table `v`.
+    pub(crate) fn from_table(
+        mdp: &Mdp,
+        q: &[f64],
+        v: Option<Vec<f64>>,
+        episodes: Vec<Episode>,
+        steps: u64,
+        stop: StopReason,
+    ) -> RunResult {
+        let n = mdp.n_actions;
+        RunResult {
+            v: v.unwrap_or_else(|| plan::v_from_q(mdp, q)),
+            policy: plan::greedy_policy(mdp, q),
+            best: (0..mdp.n_states)
+                .map(|s| best_actions(&q[s * n..(s + 1) * n], mdp.allowed[s]))
+                .collect(),
+            episodes,
+            steps,
+            stop,
+        }
+    }
+}
+
+/// The actions of `mask` whose value is within [`plan::TIE_TOLERANCE`] of the best, as
+/// a mask (the actions an expectation accepts as greedy).
+#[must_use]
+pub(crate) fn best_actions(q_row: &[f64], mask: u16) -> u16 {
+    let best = plan::mask_actions(mask)
+        .map(|a| q_row[a])
+        .filter(|x| !x.is_nan())
+        .fold(f64::NEG_INFINITY, f64::max);
+    plan::mask_actions(mask)
+        .filter(|&a| q_row[a] >= best - plan::TIE_TOLERANCE)
+        .fold(0, |m, a| m | (1 << a))
+}
+
+/// The runs' greedy policies summed up per state.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Majority {
+    /// Per state, the action most runs' greedy policies take (the first in declared
+    /// order among equally common ones); `None` where no run has a choice.
+    pub policy: Vec<Option<usize>>,
+    /// Per state, how many runs take that action.
+    pub agreeing: Vec<u32>,
+    /// How many runs there are.
+    pub runs: u32,
+    /// Per run, which of the distinct greedy policies it follows, numbered from 0 in
+    /// order of first appearance: runs with equal numbers have equal policies.
+    pub class: Vec<u32>,
+}
+
+impl Majority {
+    /// The majority of `runs`' greedy policies.
+    #[must_use]
+    pub fn of(runs: &[RunResult]) -> Majority {
+        let n_states = runs.first().map_or(0, |r| r.policy.len());
+        let mut policy = Vec::with_capacity(n_states);
+        let mut agreeing = Vec::with_capacity(n_states);
+        for s in 0..n_states {
+            let mut counts = [0u32; 16];
+            for a in runs.iter().filter_map(|r| r.policy[s]) {
+                counts[a.min(15)] += 1;
+            }
+            // `max_by_key` keeps the last of equals; reversing keeps the first.
+            let (a, &n) = counts
+                .iter()
+                .enumerate()
+                .rev()
+                .max_by_key(|&(_, n)| *n)
+                .unwrap_or((0, &0));
+            policy.push((n > 0).then_some(a));
+            agreeing.push(n);
+        }
+        #[allow(clippy::cast_possible_truncation)] // runs are counted in u32
+        Majority {
+            policy,
+            agreeing,
+            runs: runs.len() as u32,
+            class: classes(runs),
+        }
+    }
+
+    /// How many distinct greedy policies the runs follow.
+    #[must_use]
+    pub fn distinct(&self) -> usize {
+        self.class.iter().max().map_or(0, |&c| c as usize + 1)
+    }
+
+    /// Whether every run takes the majority action in `s` (true where there is no choice).
+    #[must_use]
+    pub fn unanimous(&self, s: usize) -> bool {
+        self.policy[s].is_none() || self.agreeing[s] == self.runs
+    }
+}
+
+/// Each run's policy class, numbered in order of first appearance.
+fn classes(runs: &[RunResult]) -> Vec<u32> {
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    order.sort_by(|&a, &b| runs[a].policy.cmp(&runs[b].policy).then(a.cmp(&b)));
+    // The first run of each group of equal policies names the group.
+    let mut leader = vec![0usize; runs.len()];
+    for (i, &r) in order.iter().enumerate() {
+        leader[r] = if i > 0 && runs[order[i - 1]].policy == runs[r].policy {
+            leader[order[i - 1]]
+        } else {
+            r
+        };
+    }
+    let mut number = vec![u32::MAX; runs.len()];
+    let mut next = 0;
+    leader
+        .iter()
+        .map(|&l| {
+            if number[l] == u32::MAX {
+                number[l] = next;
+                next += 1;
+            }
+            number[l]
+        })
+        .collect()
+}
