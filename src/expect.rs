@@ -28,8 +28,9 @@ use crate::scenario::{
     TileKind, Window,
 };
 
-/// Values within this of the best action's value are ties.
-pub const TIE_TOLERANCE: f64 = 1e-9;
+/// Values within this of the best action's value are ties (the runs' best-action masks
+/// are read with it).
+pub const TIE_TOLERANCE: f64 = crate::plan::TIE_TOLERANCE;
 
 /// The greedy path from the start.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -138,3 +138,44 @@ fn classes(runs: &[RunResult]) -> Vec<u32> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(policy: &[Option<usize>]) -> RunResult {
+        RunResult {
+            v: vec![0.0; policy.len()],
+            policy: policy.to_vec(),
+            best: vec![0; policy.len()],
+            episodes: Vec::new(),
+            steps: 0,
+            stop: StopReason::Episodes,
+        }
+    }
+
+    #[test]
+    fn the_majority_counts_each_state_and_numbers_the_policies() {
+        let runs = [
+            run(&[Some(1), Some(0), None]),
+            run(&[Some(2), Some(0), None]),
+            run(&[Some(1), Some(0), None]),
+            run(&[Some(2), Some(3), None]),
+        ];
+        let m = Majority::of(&runs);
+        // State 0: two runs each for actions 1 and 2; the first in order wins.
+        assert_eq!(m.policy, vec![Some(1), Some(0), None]);
+        assert_eq!(m.agreeing, vec![2, 3, 0]);
+        assert_eq!(m.class, vec![0, 1, 0, 2]);
+        assert_eq!(m.distinct(), 3);
+        assert!(!m.unanimous(0) && !m.unanimous(1) && m.unanimous(2));
+    }
+
+    #[test]
+    fn best_actions_are_those_within_the_tie_tolerance() {
+        let row = [1.0, 1.0 - 1e-12, 0.5, f64::NAN];
+        assert_eq!(best_actions(&row, 0b1111), 0b0011);
+        assert_eq!(best_actions(&row, 0b0110), 0b0010);
+        assert_eq!(best_actions(&row, 0), 0);
+    }
+}
