@@ -250,7 +250,7 @@ impl<'a> Ctx<'a> {
         }
         match Spread::of(values) {
             Some(s) => Observed::Number(s.mean),
-            None => Observed::Undefined("nothing was trained"),
+            None => Observed::Undefined("the runs' figures have no mean"),
         }
     }
 

@@ -19,21 +19,28 @@ pub struct Spread {
 
 impl Spread {
     /// The spread of `values`, summed in order; `None` when a value is missing (the
-    /// figure is undefined in that run) or there is none.
+    /// figure is undefined in that run), when there is none, or when the values have no
+    /// mean (NaN, or both infinities). Never NaN: an infinite value among finite ones
+    /// gives an infinite standard deviation.
     #[must_use]
     pub fn of(values: impl IntoIterator<Item = Option<f64>>) -> Option<Spread> {
         let values: Option<Vec<f64>> = values.into_iter().collect();
         let values = values.filter(|v| !v.is_empty())?;
         #[allow(clippy::cast_precision_loss)] // runs are counted in u32
         let n = values.len() as f64;
+        let sum: f64 = values.iter().sum();
+        if sum.is_nan() {
+            return None;
+        }
         let min = values.iter().copied().fold(f64::INFINITY, f64::min);
         let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let mean = (values.iter().sum::<f64>() / n).max(min).min(max);
-        let sd = if values.len() < 2 {
+        let mean = (sum / n).max(min).min(max);
+        let sd = if min == max {
             0.0
         } else {
             let squares: f64 = values.iter().map(|x| (x - mean) * (x - mean)).sum();
-            (squares / (n - 1.0)).sqrt()
+            let sd = (squares / (n - 1.0)).sqrt();
+            if sd.is_nan() { f64::INFINITY } else { sd }
         };
         Some(Spread { mean, sd, min, max })
     }
@@ -89,6 +96,17 @@ mod tests {
         let s = Spread::of([Some(1.0), Some(3.0)]).expect("two values");
         assert_eq!((s.mean, s.min, s.max), (2.0, 1.0, 3.0));
         assert!((s.sd - 2f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn infinities_give_no_nan() {
+        let inf = f64::INFINITY;
+        let s = Spread::of([Some(inf), Some(inf)]).expect("defined");
+        assert_eq!((s.mean, s.sd), (inf, 0.0));
+        let s = Spread::of([Some(1.0), Some(inf)]).expect("defined");
+        assert_eq!((s.mean, s.sd, s.min, s.max), (inf, inf, 1.0, inf));
+        assert_eq!(Spread::of([Some(-inf), Some(inf)]), None);
+        assert_eq!(Spread::of([Some(f64::NAN)]), None);
     }
 
     #[test]
