@@ -197,6 +197,8 @@ pub fn train_observed(
             (Parallelism::Auto, None) => (from..to).into_par_iter().map(one).collect(),
         }
     };
+    // The full tables of at most one chunk of runs exist at once; they are summed in run
+    // order, so the mean's bits do not depend on the threads.
     let mut runs: Vec<RunResult> = Vec::with_capacity(n as usize);
     let mut q_sum: Vec<f64> = Vec::new();
     for from in (0..n).step_by(runs::CHUNK as usize) {
