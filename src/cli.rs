@@ -180,7 +180,7 @@ pub fn main(cli: &Cli) -> ExitCode {
             format,
         } => crate::testing::run(&ctx, paths, *update, *format == Format::Json),
         Command::Plot { file, out } => with_loaded(&ctx, file, |l| {
-            if let Err(code) = plot_prepare(out) {
+            if let Err(code) = plot_prepare(&ctx, out, l, file, None) {
                 return code;
             }
             let report = crate::report::run(
@@ -188,7 +188,7 @@ pub fn main(cli: &Cli) -> ExitCode {
                 &file.display().to_string(),
                 crate::learn::Parallelism::Auto,
             );
-            match plot_write(out, l, &report) {
+            match plot_write(&ctx, out, l, &report) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(code) => code,
             }
@@ -269,16 +269,30 @@ fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> E
     }
 }
 
-/// `--plot DIR` before training: exit 2 when DIR cannot be a directory.
-pub(crate) fn plot_prepare(dir: &Path) -> Result<(), ExitCode> {
-    crate::plot::prepare(dir).map_err(|e| {
-        eprintln!("error: {e}");
-        ExitCode::from(INVALID)
-    })
+/// `--plot DIR` before training: exit 2 when DIR cannot be a directory, a picture could not
+/// be written there, or the curves CSV would be one of the pictures.
+pub(crate) fn plot_prepare(
+    ctx: &Ctx,
+    dir: &Path,
+    l: &Loaded,
+    scenario: &Path,
+    csv: Option<&Path>,
+) -> Result<(), ExitCode> {
+    crate::plot::prepare(dir, l, scenario)
+        .and_then(|()| {
+            csv.map_or(Ok(()), |csv| {
+                crate::plot::refuse_overlap(dir, l, csv, "the curves CSV")
+            })
+        })
+        .map_err(|e| {
+            eprint!("{}", e.render(ctx.style()));
+            ExitCode::from(INVALID)
+        })
 }
 
 /// Write the pictures and name them on stderr; exit 2 when they cannot be written.
 pub(crate) fn plot_write(
+    ctx: &Ctx,
     dir: &Path,
     l: &Loaded,
     report: &crate::report::RunReport,
@@ -291,7 +305,7 @@ pub(crate) fn plot_write(
             Ok(())
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            eprint!("{}", e.render(ctx.style()));
             Err(ExitCode::from(INVALID))
         }
     }

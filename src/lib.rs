@@ -4,13 +4,15 @@
 //! source -> [`syntax`] (the only module that touches pest) -> [`ast`] (byte-offset spans)
 //! -> [`check`] -> [`scenario::Scenario`] (cannot be invalid) -> [`model::Mdp`] (flat arrays)
 //! -> [`learn`] / [`plan`] -> [`report`] -> [`render`] (the only place that formats numbers).
-//! [`plot`] writes the SVG pictures of [`render::svg`] into a directory.
+//! [`plot`] writes the SVG pictures of [`render::svg`] into a directory; [`files`] reads
+//! scenario files and is the one writer of users' files.
 
 pub mod ast;
 pub mod check;
 pub mod cli;
 pub mod diagnostic;
 pub mod expect;
+pub mod files;
 pub mod learn;
 pub mod lint;
 pub mod model;
@@ -145,7 +147,7 @@ fn follows_from(code: &str, unparsed: &[&str]) -> bool {
 /// Read, parse, check and compile a scenario file.
 ///
 /// # Errors
-/// [`LoadError::Io`] when the file cannot be read (missing, a directory),
+/// [`LoadError::Io`] when the file cannot be read (missing, not a regular file),
 /// [`LoadError::Invalid`] when it has errors (including bytes that are not UTF-8).
 pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
@@ -153,15 +155,9 @@ pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
         path: name.clone(),
         error,
     };
-    // Reading a directory fails differently per platform (or, on some, reads nothing):
-    // say what it is before trying.
-    if path.is_dir() {
-        return Err(io(std::io::Error::new(
-            std::io::ErrorKind::IsADirectory,
-            "it is a directory, not a scenario file",
-        )));
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
+    // A directory, FIFO or device is refused before it is opened: reading one fails
+    // differently per platform, blocks, or never ends.
+    let bytes = files::read_regular(path).map_err(io)?;
     load_bytes(&bytes, &name, limits)
 }
 

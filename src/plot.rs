@@ -4,14 +4,17 @@
 //! The files are `curves.svg` (every learner's learning curve), `<learner>.svg` per
 //! learner and `optimal.svg` (the value-iteration optimum). Learner names are letters,
 //! digits, `-` and `_`, so they are safe file names; `optimal` is reserved by the
-//! checker, and a learner named `curves` is written to `learner-curves.svg` so it
-//! cannot overwrite the chart. Each file is written with [`crate::update::write_atomically`]
-//! (a temporary name in the same directory, then a rename), so a reader never sees half a
-//! picture.
+//! checker, and a learner named `curves` (in any case) is written to `learner-curves.svg`
+//! so it cannot overwrite the chart. Two pictures whose names differ only in case would be
+//! one file on a case-insensitive file system: [`prepare`] refuses them before training,
+//! with every other reason a picture could not be written. Each file is written with
+//! [`crate::files::write_atomically`], so a reader never sees half a picture.
 
 use std::path::{Path, PathBuf};
 
 use crate::Loaded;
+use crate::diagnostic::Style;
+use crate::files::{self, FileError};
 use crate::render::svg::{self, SvgError};
 use crate::report::RunReport;
 
@@ -23,16 +26,73 @@ pub enum PlotError {
     #[error("cannot write `{path}`: {error}")]
     Io { path: String, error: std::io::Error },
     #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
     Draw(#[from] SvgError),
 }
 
-/// Make sure `dir` is a directory, creating it (and its parents) when it is missing.
+impl PlotError {
+    /// As the command line prints it.
+    #[must_use]
+    pub fn render(&self, style: Style) -> String {
+        match self {
+            PlotError::File(e) => e.render(style),
+            other => format!("error: {other}\n"),
+        }
+    }
+}
+
+/// Make sure `dir` is a directory, creating it (and its parents) when it is missing, and
+/// that every picture can be written there without overwriting another or `scenario`.
 /// Called before training so a bad directory is reported before the work is done.
 ///
 /// # Errors
 /// [`PlotError::NotADirectory`] when `dir` is a file; [`PlotError::Io`] when it cannot be
-/// created.
-pub fn prepare(dir: &Path) -> Result<(), PlotError> {
+/// created; [`PlotError::File`] when two pictures would share a file, or one cannot be
+/// written.
+pub fn prepare(dir: &Path, loaded: &Loaded, scenario: &Path) -> Result<(), PlotError> {
+    make_dir(dir)?;
+    let names = file_names(loaded);
+    for (i, (file, owner)) in names.iter().enumerate() {
+        if let Some((_, first)) = names[..i]
+            .iter()
+            .find(|(earlier, _)| earlier.eq_ignore_ascii_case(file))
+        {
+            return Err(PlotError::File(FileError::Collision {
+                first: first.clone(),
+                second: owner.clone(),
+                file: file.clone(),
+            }));
+        }
+        files::prepare(&dir.join(file), Some(scenario))?;
+    }
+    Ok(())
+}
+
+/// Refuse another output of the run (`what` it is, at `path`) that is one of the pictures.
+///
+/// # Errors
+/// [`PlotError::File`] with the collision.
+pub fn refuse_overlap(
+    dir: &Path,
+    loaded: &Loaded,
+    path: &Path,
+    what: &str,
+) -> Result<(), PlotError> {
+    match file_names(loaded)
+        .into_iter()
+        .find(|(file, _)| files::same_place(&dir.join(file), path))
+    {
+        Some((file, owner)) => Err(PlotError::File(FileError::Collision {
+            first: what.to_owned(),
+            second: owner,
+            file: dir.join(file).display().to_string(),
+        })),
+        None => Ok(()),
+    }
+}
+
+fn make_dir(dir: &Path) -> Result<(), PlotError> {
     if dir.exists() && !dir.is_dir() {
         return Err(PlotError::NotADirectory(dir.display().to_string()));
     }
@@ -40,6 +100,25 @@ pub fn prepare(dir: &Path) -> Result<(), PlotError> {
         path: dir.display().to_string(),
         error,
     })
+}
+
+/// Every file a run may write, with what it draws in words: the chart, the learners, the
+/// optimum.
+fn file_names(loaded: &Loaded) -> Vec<(String, String)> {
+    let chart = (
+        String::from("curves.svg"),
+        String::from("the learning curves"),
+    );
+    let learners = loaded
+        .scenario
+        .learners
+        .iter()
+        .map(|l| (file_name(&l.name), format!("learner `{}`", l.name)));
+    let optimum = (String::from("optimal.svg"), String::from("the optimum"));
+    std::iter::once(chart)
+        .chain(learners)
+        .chain(std::iter::once(optimum))
+        .collect()
 }
 
 /// The pictures of a run as `(file name, SVG text)`, in the order they are written:
@@ -74,27 +153,25 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
 /// The file of a learner's picture.
 #[must_use]
 pub fn file_name(learner: &str) -> String {
-    if learner == "curves" {
+    if learner.eq_ignore_ascii_case("curves") {
         format!("learner-{learner}.svg")
     } else {
         format!("{learner}.svg")
     }
 }
 
-/// Draw every picture of the run and write it into `dir` (created when missing); the
-/// paths written, in order.
+/// Draw every picture of the run and write it into `dir` (created when missing; call
+/// [`prepare`] before training for its checks); the paths written, in order.
 ///
 /// # Errors
-/// As [`prepare`], and [`PlotError::Io`] when a file cannot be written.
+/// [`PlotError::Io`] when `dir` cannot be made, [`PlotError::File`] when a file cannot be
+/// written.
 pub fn write(dir: &Path, loaded: &Loaded, report: &RunReport) -> Result<Vec<PathBuf>, PlotError> {
-    prepare(dir)?;
+    make_dir(dir)?;
     let mut written = Vec::new();
     for (name, text) in pictures(loaded, report)? {
         let path = dir.join(&name);
-        crate::update::write_atomically(&path, text.as_bytes()).map_err(|error| PlotError::Io {
-            path: path.display().to_string(),
-            error,
-        })?;
+        files::write_atomically(&path, text.as_bytes(), None)?;
         written.push(path);
     }
     Ok(written)

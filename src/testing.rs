@@ -17,6 +17,7 @@ use crate::ast::Span;
 use crate::cli::Ctx;
 use crate::diagnostic::{self, Diagnostic};
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
+use crate::files::{self, Stamp, Unchanged};
 use crate::learn::Parallelism;
 use crate::render::describe::{line_of, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
@@ -58,19 +59,26 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
     let mut files = Vec::new();
     let mut outcomes = Vec::new();
     for path in paths {
-        match collect(path) {
-            Ok(found) if found.is_empty() => {
-                eprintln!("error: no `.rlgrid` file under `{}`", path.display());
-                tally.invalid += 1;
-                outcomes.push(TestFile::invalid(&path.display().to_string()));
-            }
-            Ok(found) => files.extend(found),
-            Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", path.display());
-                tally.invalid += 1;
-                outcomes.push(TestFile::invalid(&path.display().to_string()));
-            }
+        let (found, unreadable) = collect(path);
+        let none = found.is_empty() && unreadable.is_empty();
+        for (entry, error) in unreadable {
+            let path = entry.display().to_string();
+            eprintln!(
+                "error: {}",
+                crate::LoadError::Io {
+                    path: path.clone(),
+                    error
+                }
+            );
+            tally.invalid += 1;
+            outcomes.push(TestFile::invalid(&path));
         }
+        if none {
+            eprintln!("error: no `.rlgrid` file under `{}`", path.display());
+            tally.invalid += 1;
+            outcomes.push(TestFile::invalid(&path.display().to_string()));
+        }
+        files.extend(found);
     }
     for file in &files {
         outcomes.push(test_file(ctx, file, update, json, &mut tally));
@@ -94,32 +102,58 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
     }
 }
 
-/// The scenario files named by `path`: itself, or every `*.rlgrid` below it, sorted.
-fn collect(path: &Path) -> std::io::Result<Vec<PathBuf>> {
-    if !std::fs::metadata(path)?.is_dir() {
-        return Ok(vec![path.to_path_buf()]);
-    }
+/// The scenario files named by `path`: itself, or every `*.rlgrid` below it, sorted; and
+/// the entries that could not be read (a directory that cannot be listed is reported and
+/// the walk goes on with the rest). Links to directories are not followed, so a walk ends.
+fn collect(path: &Path) -> (Vec<PathBuf>, Vec<(PathBuf, std::io::Error)>) {
     let mut out = Vec::new();
+    let mut unreadable = Vec::new();
+    match std::fs::metadata(path) {
+        Ok(meta) if meta.is_dir() => {}
+        Ok(_) => return (vec![path.to_path_buf()], unreadable),
+        Err(e) => return (out, vec![(path.to_path_buf(), e)]),
+    }
     let mut stack = vec![path.to_path_buf()];
     while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir)? {
-            let entry = entry?;
+        let entries = match std::fs::read_dir(&dir) {
+            Ok(entries) => entries,
+            Err(e) => {
+                unreadable.push((relative(dir), e));
+                continue;
+            }
+        };
+        for entry in entries {
+            let entry = match entry {
+                Ok(entry) => entry,
+                Err(e) => {
+                    unreadable.push((relative(dir.clone()), e));
+                    continue;
+                }
+            };
             let p = entry.path();
-            if entry.file_type()?.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|e| e == "rlgrid") {
-                // `./a.rlgrid` reads better as `a.rlgrid`; the path stays relative.
-                out.push(p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p));
+            match entry.file_type() {
+                Ok(t) if t.is_dir() => stack.push(p),
+                Ok(_) if p.extension().is_some_and(|e| e == "rlgrid") => out.push(relative(p)),
+                Ok(_) => {}
+                Err(e) => unreadable.push((relative(p), e)),
             }
         }
     }
     out.sort();
-    Ok(out)
+    unreadable.sort_by(|a, b| a.0.cmp(&b.0));
+    (out, unreadable)
+}
+
+/// `./a.rlgrid` reads better as `a.rlgrid`; the path stays relative.
+fn relative(p: PathBuf) -> PathBuf {
+    p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p)
 }
 
 /// Run one file: its lines on stdout (none with `json`), failure diagnostics on stderr.
 fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally) -> TestFile {
     let file = path.display().to_string();
+    // Taken before the file is read: `--update` writes only while the file is as read.
+    let stamp = update.then(|| Stamp::of(path).ok()).flatten();
     let Some(loaded) = ctx.load(path) else {
         if !json {
             println!("FAIL {file}: the file cannot be loaded");
@@ -131,7 +165,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {
-        bless(ctx, path, &file, loaded, &report, &mut results, json)
+        bless(ctx, path, stamp, loaded, &report, &mut results, json)
     } else {
         loaded
     };
@@ -165,12 +199,13 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
 fn bless(
     ctx: &Ctx,
     path: &Path,
-    file: &str,
+    stamp: Option<Stamp>,
     loaded: Loaded,
     report: &RunReport,
     results: &mut [ExpectationResult],
     json: bool,
 ) -> Loaded {
+    let file = &path.display().to_string();
     let source = loaded.warnings.source.as_str();
     let rewrites = update::plan(source, &loaded, report, results);
     if rewrites.is_empty() {
@@ -193,8 +228,12 @@ fn bless(
             return loaded;
         }
     };
-    if let Err(e) = update::write_atomically(path, new.as_bytes()) {
-        eprintln!("error: cannot update `{file}`: {e}");
+    let unchanged = Unchanged {
+        stamp,
+        content: source.as_bytes(),
+    };
+    if let Err(e) = files::write_atomically(path, new.as_bytes(), Some(unchanged)) {
+        eprint!("{}", e.render(ctx.style()));
         return loaded;
     }
     for rw in &rewrites {

@@ -9,10 +9,10 @@
 //! The body is the learned greedy policy drawn as policy art in token mode (cells separated
 //! by single spaces), which `check::expect::policy_art` reads back: arrows for actions and
 //! the tile's own symbol where there is no choice (walls, goals, holes, exits, cliffs).
+//! The file is written by [`crate::files::write_atomically`], only while it still holds what
+//! was read.
 
-use std::io::Write;
 use std::ops::Range;
-use std::path::Path;
 
 use crate::Loaded;
 use crate::expect::ExpectationResult;
@@ -206,37 +206,6 @@ pub fn apply(source: &str, rewrites: &[Rewrite]) -> String {
     }
     out.push_str(&source[at..]);
     out
-}
-
-/// Replace the file at `path` with `contents` atomically: a temporary file in the same
-/// directory, flushed to disk, then renamed over it. On error the file is untouched and the
-/// temporary file removed.
-///
-/// # Errors
-/// Any I/O error on the way.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let name = path.file_name().map_or_else(
-        || String::from("scenario"),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let tmp = dir.join(format!(".{name}.{}.rlscript-update", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(contents)?;
-        file.sync_all()?;
-        if let Ok(meta) = std::fs::metadata(path) {
-            std::fs::set_permissions(&tmp, meta.permissions())?;
-        }
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
 
 #[cfg(test)]

@@ -3,10 +3,10 @@
 //! every expectation holds, 1 when one fails, 2 on invalid input.
 
 use std::io::IsTerminal;
-use std::path::Path;
 use std::process::ExitCode;
 
 use super::{ColorChoice, Ctx, Format, INVALID, RunArgs, color_on};
+use crate::files;
 use crate::learn::Parallelism;
 use crate::overrides::{self, Overrides};
 use crate::render::{self, text};
@@ -40,15 +40,18 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         );
     }
     let l = &applied.loaded;
-    // Fail before training rather than after it when the CSV cannot be written there.
+    // Fail before training rather than after it when an output cannot be written (the
+    // pictures' directory first: it is created, and the CSV may go into it).
+    if let Err(code) = args.plot.as_deref().map_or(Ok(()), |dir| {
+        super::plot_prepare(ctx, dir, l, &args.file, args.curve_csv.as_deref())
+    }) {
+        return code;
+    }
     if let Some(path) = &args.curve_csv {
-        if let Err(why) = writable(path) {
-            eprintln!("error: cannot write `{}`: {why}", path.display());
+        if let Err(e) = files::prepare(path, Some(&args.file)) {
+            eprint!("{}", e.render(ctx.style()));
             return ExitCode::from(INVALID);
         }
-    }
-    if let Err(code) = args.plot.as_deref().map_or(Ok(()), super::plot_prepare) {
-        return code;
     }
     let parallelism = if args.serial {
         Parallelism::Serial
@@ -86,15 +89,15 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
     }
     if let Some(path) = &args.curve_csv {
         let csv = render::csv::curves_csv(&report);
-        if let Err(e) = crate::update::write_atomically(path, csv.as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
+        if let Err(e) = files::write_atomically(path, csv.as_bytes(), None) {
+            eprint!("{}", e.render(ctx.style()));
             return ExitCode::from(INVALID);
         }
     }
     if let Err(code) = args
         .plot
         .as_deref()
-        .map_or(Ok(()), |dir| super::plot_write(dir, l, &report))
+        .map_or(Ok(()), |dir| super::plot_write(ctx, dir, l, &report))
     {
         return code;
     }
@@ -103,21 +106,6 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
     } else {
         ExitCode::from(1)
     }
-}
-
-/// Why a file cannot be created at `path`, if it clearly cannot.
-fn writable(path: &Path) -> Result<(), String> {
-    if path.is_dir() {
-        return Err(String::from("it is a directory"));
-    }
-    let parent = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !parent.is_dir() {
-        return Err(format!("no directory `{}`", parent.display()));
-    }
-    Ok(())
 }
 
 /// `COLUMNS` when set, else the terminal's width, else 80.

@@ -7,10 +7,12 @@
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
+//! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 
 mod cli;
 mod corpus;
 mod docs;
+mod files;
 mod learners;
 mod model;
 mod properties;

@@ -351,28 +351,3 @@ proptest! {
         prop_assert!(rlscript::update::plan(&new, &again, &report, &report.expectations).is_empty());
     }
 }
-
-#[test]
-fn a_failed_update_leaves_the_file_as_it_was() {
-    let dir = std::env::temp_dir().join(format!("rlscript-properties-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("scenario.rlgrid");
-    let original = b"grid {\r\n  S.G\r\n}\r\n";
-    std::fs::write(&path, original).unwrap();
-    // The temporary file's name is taken by a directory: creating it fails.
-    let tmp = dir.join(format!(
-        ".scenario.rlgrid.{}.rlscript-update",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&tmp).unwrap();
-    let result = rlscript::update::write_atomically(&path, b"something else");
-    assert!(result.is_err());
-    assert_eq!(std::fs::read(&path).unwrap(), original);
-    std::fs::remove_dir(&tmp).unwrap();
-    // A write that succeeds replaces the whole file and leaves no temporary file behind.
-    rlscript::update::write_atomically(&path, b"new").unwrap();
-    assert_eq!(std::fs::read(&path).unwrap(), b"new");
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
-    assert_eq!(left.len(), 1);
-    std::fs::remove_dir_all(&dir).unwrap();
-}
