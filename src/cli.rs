@@ -114,7 +114,7 @@ pub struct RunArgs {
     /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// Also write the averaged learning curves to FILE as CSV (`docs/json.md`).
+    /// Also write the averaged learning curves to FILE as CSV, `-` for stdout (`docs/json.md`).
     #[arg(long, value_name = "FILE")]
     pub curve_csv: Option<PathBuf>,
     /// Use this seed for every learner (or the `--learner` ones).
