@@ -370,9 +370,11 @@ pub fn write_atomically(
     match target {
         Target::Stdout => put(&mut io::stdout().lock()),
         Target::Stderr => put(&mut io::stderr().lock()),
-        Target::Device(p) => std::fs::OpenOptions::new()
-            .write(true)
-            .open(p)
+        // The device may be where stdout goes (`/dev/stdout` on a pipe): what was printed
+        // comes first.
+        Target::Device(p) => io::stdout()
+            .flush()
+            .and_then(|()| std::fs::OpenOptions::new().write(true).open(p))
             .and_then(|mut f| put(&mut f)),
         Target::Replace { file, meta } => {
             return replace(path, &file, Some(&meta), contents, unchanged);
@@ -392,9 +394,12 @@ fn replace(
 ) -> Result<(), FileError> {
     let io = |e| FileError::io(shown, e);
     let dir = parent(file);
-    let name = file
+    // The name is shortened so that the temporary name (`.NAME.XXXXXX.rlscript-tmp`) stays
+    // within the 255 bytes a file name may have.
+    let name: String = file
         .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        .map(|n| n.to_string_lossy().chars().take(64).collect())
+        .unwrap_or_default();
     let prefix = format!(".{name}.");
     let mut builder = tempfile::Builder::new();
     builder.prefix(&prefix).suffix(".rlscript-tmp");

@@ -213,6 +213,21 @@ fn a_link_planted_at_the_old_predictable_temporary_name_is_not_followed() {
 }
 
 #[test]
+fn update_of_a_file_with_a_long_name_uses_a_temporary_name_that_fits() {
+    let tmp = scratch();
+    let dir = tmp.path();
+    let name = format!("{}.rlgrid", "x".repeat(240));
+    fs::write(dir.join(&name), EMPTY_SNAPSHOT).unwrap();
+    let out = run_in(dir, &["test", "--update", &name]);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    assert!(
+        fs::read_to_string(dir.join(&name))
+            .unwrap()
+            .ends_with(FILLED)
+    );
+}
+
+#[test]
 fn update_refuses_a_hard_linked_file_and_keeps_both_names() {
     let tmp = scratch();
     let dir = tmp.path();
@@ -475,6 +490,23 @@ fn curve_csv_on_stdout_follows_the_report() {
             out.stdout
         );
     }
+    // On a pipe, `/dev/stdout` is a FIFO: opened and written after what was printed.
+    let piped = rlscript(tmp.path())
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--curve-csv",
+            "/dev/stdout",
+        ])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(piped.stdout).unwrap();
+    assert_eq!(piped.status.code(), Some(0));
+    assert!(stdout.starts_with("tiny ("), "{stdout}");
+    assert!(
+        stdout.ends_with("6,1,0,0.5,0.7071067811865476\n"),
+        "{stdout}"
+    );
 }
 
 #[test]
