@@ -59,16 +59,13 @@ pub enum FileError {
     )]
     Scenario { path: String },
     #[error("{first} and {second} would both be written to `{file}`")]
-    #[diagnostic(
-        code(rlgrid::file::name_collision),
-        help(
-            "rename the learner, or write the CSV elsewhere: file names that differ only in case are one file on some systems."
-        )
-    )]
+    #[diagnostic(code(rlgrid::file::name_collision))]
     Collision {
         first: String,
         second: String,
         file: String,
+        #[help]
+        help: String,
     },
     #[error("cannot write `{path}`: {why}")]
     #[diagnostic(code(rlgrid::file::not_writable))]
@@ -107,6 +104,22 @@ impl FileError {
         FileError::Io {
             path: path.display().to_string(),
             error,
+        }
+    }
+
+    /// Two outputs named `a` and `b`, which are one file (at least where case is ignored).
+    #[must_use]
+    pub fn collision(first: String, second: String, a: &str, b: &str, fix: &str) -> FileError {
+        let help = if a == b {
+            format!("{fix}.")
+        } else {
+            format!("`{a}` and `{b}` are one file where case is ignored (macOS, Windows); {fix}.")
+        };
+        FileError::Collision {
+            first,
+            second,
+            file: b.to_owned(),
+            help,
         }
     }
 
@@ -317,7 +330,6 @@ pub fn same_place(a: &Path, b: &Path) -> bool {
 /// # Errors
 /// The [`FileError`] that writing would meet, as far as can be known without writing.
 pub fn prepare(path: &Path, scenario: Option<&Path>) -> Result<(), FileError> {
-    let target = target(path)?;
     if let Some(scenario) = scenario {
         if identity(path).is_some_and(|id| identity(scenario) == Some(id)) {
             return Err(FileError::Scenario {
@@ -325,6 +337,7 @@ pub fn prepare(path: &Path, scenario: Option<&Path>) -> Result<(), FileError> {
             });
         }
     }
+    let target = target(path)?;
     let dir = match &target {
         Target::Replace { file, .. } => parent(file),
         Target::Create(file) => parent(file),

@@ -54,15 +54,17 @@ pub fn prepare(dir: &Path, loaded: &Loaded, scenario: &Path) -> Result<(), PlotE
     make_dir(dir)?;
     let names = file_names(loaded);
     for (i, (file, owner)) in names.iter().enumerate() {
-        if let Some((_, first)) = names[..i]
+        if let Some((earlier, first)) = names[..i]
             .iter()
             .find(|(earlier, _)| earlier.eq_ignore_ascii_case(file))
         {
-            return Err(PlotError::File(FileError::Collision {
-                first: first.clone(),
-                second: owner.clone(),
-                file: file.clone(),
-            }));
+            return Err(PlotError::File(FileError::collision(
+                first.clone(),
+                owner.clone(),
+                earlier,
+                file,
+                "rename one of the learners",
+            )));
         }
         files::prepare(&dir.join(file), Some(scenario))?;
     }
@@ -83,11 +85,13 @@ pub fn refuse_overlap(
         .into_iter()
         .find(|(file, _)| files::same_place(&dir.join(file), path))
     {
-        Some((file, owner)) => Err(PlotError::File(FileError::Collision {
-            first: what.to_owned(),
-            second: owner,
-            file: dir.join(file).display().to_string(),
-        })),
+        Some((file, owner)) => Err(PlotError::File(FileError::collision(
+            what.to_owned(),
+            owner,
+            &path.display().to_string(),
+            &dir.join(file).display().to_string(),
+            "write it elsewhere, or under another name",
+        ))),
         None => Ok(()),
     }
 }

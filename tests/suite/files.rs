@@ -529,6 +529,15 @@ fn curve_csv_refuses_the_scenario_before_training() {
             out.stderr
         );
     }
+    // A read-only scenario is still named as the scenario, the reason that matters.
+    fs::set_permissions(dir.join("tiny.rlgrid"), fs::Permissions::from_mode(0o444)).unwrap();
+    let out = run_in(dir, &["run", "tiny.rlgrid", "--curve-csv", "tiny.rlgrid"]);
+    assert!(
+        out.stderr
+            .contains("`tiny.rlgrid` is the scenario being run"),
+        "{}",
+        out.stderr
+    );
     assert_eq!(
         fs::read(dir.join("tiny.rlgrid")).unwrap(),
         fs::read(tiny()).unwrap()
@@ -627,6 +636,25 @@ fn plot_refuses_learners_whose_pictures_would_share_a_file() {
         out.stderr
     );
     assert!(names(&dir.join("plots")).is_empty(), "nothing was written");
+    // Names that differ only in case are one file on macOS and Windows.
+    let source = fs::read_to_string(tiny())
+        .unwrap()
+        .replace("learner q {", "learner Q {")
+        .replace("expect q path", "expect Q path")
+        .replace("learner sarsa {", "learner q {")
+        .replace("expect sarsa", "expect q");
+    fs::write(dir.join("s.rlgrid"), source).unwrap();
+    let out = run_in(dir, &["plot", "s.rlgrid", "--out", "plots"]);
+    assert_eq!(out.code, Some(2), "{}", out.stderr);
+    assert!(
+        out.stderr
+            .contains("learner `Q` and learner `q` would both be written to `q.svg`")
+            && out
+                .stderr
+                .contains("`Q.svg` and `q.svg` are one file where case is ignored"),
+        "{}",
+        out.stderr
+    );
 }
 
 #[test]
