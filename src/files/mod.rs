@@ -19,128 +19,21 @@
 //!
 //! [`prepare`] makes the same refusals before any work is done, and also refuses the scenario
 //! being run and a directory it cannot create files in.
+//!
+//! - `error.rs`: [`FileError`], the diagnostics (`rlgrid::file::*`);
+//! - `platform.rs`: file types, link counts, identity, owners: Unix, and a portable fallback.
 
 use std::fs::{File, Metadata};
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
-use miette::{GraphicalReportHandler, GraphicalTheme};
+mod error;
+mod platform;
 
-use crate::diagnostic::Style;
-
-/// Why a file was not written.
-#[derive(Debug, thiserror::Error, miette::Diagnostic)]
-pub enum FileError {
-    #[error("`{path}` changed while rlscript was running, so it was not updated")]
-    #[diagnostic(
-        code(rlgrid::file::changed),
-        help("its new content is kept as it is; run the command again to update it.")
-    )]
-    Changed { path: String },
-    #[error("`{path}` is read-only")]
-    #[diagnostic(
-        code(rlgrid::file::read_only),
-        help("it has no write permission; make it writable (`chmod u+w`) to have it rewritten.")
-    )]
-    ReadOnly { path: String },
-    #[error("`{path}` has {links} hard links")]
-    #[diagnostic(
-        code(rlgrid::file::hard_link),
-        help(
-            "replacing it would leave its other names with the old content; write to a copy, or remove the other links."
-        )
-    )]
-    HardLinks { path: String, links: u64 },
-    #[error("`{path}` is the scenario being run")]
-    #[diagnostic(
-        code(rlgrid::file::scenario),
-        help("choose another file name: writing there would overwrite the scenario.")
-    )]
-    Scenario { path: String },
-    #[error("{first} and {second} would both be written to `{file}`")]
-    #[diagnostic(code(rlgrid::file::name_collision))]
-    Collision {
-        first: String,
-        second: String,
-        file: String,
-        #[help]
-        help: String,
-    },
-    #[error("cannot write `{path}`: {why}")]
-    #[diagnostic(code(rlgrid::file::not_writable))]
-    NotWritable {
-        path: String,
-        why: String,
-        #[help]
-        help: String,
-    },
-    #[error("cannot write `{path}`: {}", reason(.error))]
-    #[diagnostic(
-        code(rlgrid::file::write_failed),
-        help("a file replaced through a temporary file is left as it was.")
-    )]
-    Io { path: String, error: io::Error },
-}
-
-impl FileError {
-    /// Rendered like the other diagnostics (it has no place in a source file to point at).
-    #[must_use]
-    pub fn render(&self, style: Style) -> String {
-        let theme = match style {
-            Style::Plain => GraphicalTheme::unicode_nocolor(),
-            Style::Color => GraphicalTheme::unicode(),
-        };
-        let mut out = String::new();
-        // Writing into a String cannot fail.
-        let _ = GraphicalReportHandler::new_themed(theme)
-            .with_width(100)
-            .with_links(false)
-            .render_report(&mut out, self);
-        out
-    }
-
-    fn io(path: &Path, error: io::Error) -> FileError {
-        FileError::Io {
-            path: path.display().to_string(),
-            error,
-        }
-    }
-
-    /// Two outputs named `a` and `b`, which are one file (at least where case is ignored).
-    #[must_use]
-    pub fn collision(first: String, second: String, a: &str, b: &str, fix: &str) -> FileError {
-        let help = if a == b {
-            format!("{fix}.")
-        } else {
-            format!("`{a}` and `{b}` are one file where case is ignored (macOS, Windows); {fix}.")
-        };
-        FileError::Collision {
-            first,
-            second,
-            file: b.to_owned(),
-            help,
-        }
-    }
-
-    fn not_writable(path: &Path, why: impl Into<String>, help: &str) -> FileError {
-        FileError::NotWritable {
-            path: path.display().to_string(),
-            why: why.into(),
-            help: help.to_owned(),
-        }
-    }
-}
-
-/// The OS's words for an error, without the error number that varies by platform.
-fn reason(error: &io::Error) -> String {
-    let text = error.to_string();
-    let text = text.split(" (os error").next().unwrap_or_default();
-    let mut chars = text.chars();
-    chars.next().map_or_else(String::new, |c| {
-        c.to_lowercase().chain(chars).collect::<String>()
-    })
-}
+pub use error::FileError;
+use error::reason;
+use platform::{Stdio, hard_links, identity, is_device_or_fifo, keep_owner, stdio_of, sync_dir};
 
 /// A file's length and modification time, taken before it is read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -469,112 +362,4 @@ fn still(file: &Path, unchanged: Unchanged) -> io::Result<bool> {
     let mut now = Vec::new();
     File::open(file)?.take(len + 1).read_to_end(&mut now)?;
     Ok(now == unchanged.content)
-}
-
-enum Stdio {
-    Out,
-    Err,
-}
-
-#[cfg(unix)]
-mod platform {
-    use std::fs::{File, Metadata};
-    use std::os::fd::AsFd;
-    use std::os::unix::fs::{FileTypeExt, MetadataExt};
-    use std::path::Path;
-
-    use super::Stdio;
-
-    pub(super) fn is_device_or_fifo(meta: &Metadata) -> bool {
-        let t = meta.file_type();
-        t.is_char_device() || t.is_fifo()
-    }
-
-    pub(super) fn hard_links(meta: &Metadata) -> u64 {
-        meta.nlink()
-    }
-
-    pub(super) type Id = (u64, u64);
-
-    pub(super) fn identity(path: &Path) -> Option<Id> {
-        std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
-    }
-
-    /// Whether a regular file is where stdout or stderr already writes (`/dev/stdout` of a
-    /// redirected run): writing there keeps the stream instead of renaming over its file.
-    pub(super) fn stdio_of(meta: &Metadata) -> Option<Stdio> {
-        let same = |fd: std::io::Result<std::os::fd::OwnedFd>| {
-            fd.and_then(|fd| File::from(fd).metadata())
-                .is_ok_and(|s| s.dev() == meta.dev() && s.ino() == meta.ino())
-        };
-        if same(std::io::stdout().as_fd().try_clone_to_owned()) {
-            Some(Stdio::Out)
-        } else if same(std::io::stderr().as_fd().try_clone_to_owned()) {
-            Some(Stdio::Err)
-        } else {
-            None
-        }
-    }
-
-    /// Keep the file's owner and group where the process may (root may; a user may keep
-    /// a group they are in); otherwise the new file is the updater's, as with an editor.
-    pub(super) fn keep_owner(file: &File, meta: &Metadata) {
-        let Ok(now) = file.metadata() else { return };
-        if (now.uid(), now.gid()) != (meta.uid(), meta.gid())
-            && std::os::unix::fs::fchown(file, Some(meta.uid()), Some(meta.gid())).is_err()
-        {
-            let _ = std::os::unix::fs::fchown(file, None, Some(meta.gid()));
-        }
-    }
-
-    /// Make the rename durable; a directory that cannot be synced is no reason to fail.
-    pub(super) fn sync_dir(dir: &Path) {
-        if let Ok(d) = File::open(dir) {
-            let _ = d.sync_all();
-        }
-    }
-}
-
-#[cfg(not(unix))]
-mod platform {
-    use std::fs::{File, Metadata};
-    use std::path::{Path, PathBuf};
-
-    use super::Stdio;
-
-    pub(super) fn is_device_or_fifo(_: &Metadata) -> bool {
-        false
-    }
-
-    pub(super) fn hard_links(_: &Metadata) -> u64 {
-        1
-    }
-
-    pub(super) type Id = PathBuf;
-
-    pub(super) fn identity(path: &Path) -> Option<Id> {
-        std::fs::canonicalize(path).ok()
-    }
-
-    pub(super) fn stdio_of(_: &Metadata) -> Option<Stdio> {
-        None
-    }
-
-    pub(super) fn keep_owner(_: &File, _: &Metadata) {}
-
-    pub(super) fn sync_dir(_: &Path) {}
-}
-
-use platform::{hard_links, identity, is_device_or_fifo, keep_owner, stdio_of, sync_dir};
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[cfg(unix)]
-    #[test]
-    fn reasons_are_lower_case_without_the_error_number() {
-        let e = io::Error::from_raw_os_error(2);
-        assert_eq!(reason(&e), "no such file or directory");
-    }
 }
