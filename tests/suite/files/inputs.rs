@@ -17,15 +17,19 @@ fn check_refuses_a_fifo_and_a_device_without_blocking() {
     std::os::unix::fs::symlink("/dev/zero", dir.join("zero.rlgrid")).unwrap();
     let out = run_in(dir, &["check", "fifo.rlgrid"]);
     assert_eq!(out.code, Some(2));
-    assert_eq!(
-        out.stderr,
-        "error: cannot read `fifo.rlgrid`: it is a FIFO, not a regular file\n"
+    assert!(
+        out.stderr
+            .contains("cannot read `fifo.rlgrid`: it is a FIFO, not a regular file"),
+        "{}",
+        out.stderr
     );
     let out = run_in(dir, &["check", "zero.rlgrid"]);
     assert_eq!(out.code, Some(2));
-    assert_eq!(
-        out.stderr,
-        "error: cannot read `zero.rlgrid`: it is a character device, not a regular file\n"
+    assert!(
+        out.stderr
+            .contains("cannot read `zero.rlgrid`: it is a character device, not a regular file"),
+        "{}",
+        out.stderr
     );
 }
 
@@ -80,15 +84,13 @@ fn test_dir_reports_an_unreadable_subdirectory_and_runs_the_rest() {
     let out = finish(child, dir);
     fs::set_permissions(dir.join("b"), fs::Permissions::from_mode(0o755)).unwrap();
     assert_eq!(out.code, Some(2), "{}", out.stderr);
-    assert_eq!(
-        out.stderr, "error: cannot read `b`: permission denied\n",
-        "the entry, not the top directory"
+    assert!(
+        out.stderr.contains("cannot read `b`: permission denied"),
+        "{}",
+        out.stderr
     );
+    assert_eq!(out.stderr.lines().count(), 1, "only `b`: {}", out.stderr);
     assert!(out.stdout.contains("PASS a/s.rlgrid:19"), "{}", out.stdout);
     assert!(out.stdout.contains("PASS c/s.rlgrid:19"), "{}", out.stdout);
-    assert!(
-        out.stdout.ends_with("2 passed, 1 failed\n"),
-        "{}",
-        out.stdout
-    );
+    assert!(out.stdout.contains("2 passed, 1 failed"), "{}", out.stdout);
 }

@@ -59,13 +59,34 @@ fn plot_through_a_link_to_dev_full_fails_and_keeps_the_link() {
     );
 }
 
+/// The report of `tiny` and its curves CSV, written to a regular file: what the other
+/// targets must receive.
+fn report_and_csv(dir: &Path) -> (String, String) {
+    let scenario = tiny();
+    let out = run_in(
+        dir,
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--curve-csv",
+            "plain.csv",
+        ],
+    );
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let csv = fs::read_to_string(dir.join("plain.csv")).unwrap();
+    fs::remove_file(dir.join("plain.csv")).unwrap();
+    assert!(csv.starts_with("episode,"), "{csv}");
+    (out.stdout, csv)
+}
+
 #[test]
 fn curve_csv_into_a_fifo_is_written_by_opening_it() {
     let tmp = scratch();
     let dir = tmp.path();
+    let (_, expected) = report_and_csv(dir);
     let fifo = dir.join("curves.csv");
     mkfifo(&fifo);
-    let reader = Command::new("cat")
+    let mut reader = Command::new("cat")
         .arg(&fifo)
         .stdout(Stdio::piped())
         .spawn()
@@ -80,23 +101,15 @@ fn curve_csv_into_a_fifo_is_written_by_opening_it() {
             "curves.csv",
         ],
     );
-    // `cat` ends once the binary closes the FIFO; if it never opened it, unblock `cat`.
+    // `cat` ends once the binary closes the FIFO; one that was never opened is given up on.
     let deadline = Instant::now() + Duration::from_secs(10);
-    let mut reader = reader;
     while reader.try_wait().unwrap().is_none() && Instant::now() < deadline {
         std::thread::sleep(Duration::from_millis(10));
     }
-    if reader.try_wait().unwrap().is_none() {
-        let _ = fs::OpenOptions::new().write(true).open(&fifo);
-    }
+    let _ = reader.kill();
     let read = reader.wait_with_output().unwrap();
     assert_eq!(out.code, Some(0), "{}", out.stderr);
-    let csv = String::from_utf8(read.stdout).unwrap();
-    assert!(
-        csv.starts_with("episode,q_return_mean,q_return_sd,sarsa_return_mean,sarsa_return_sd\n"),
-        "{csv}"
-    );
-    assert_eq!(csv.lines().count(), 7, "a header and six episodes: {csv}");
+    assert_eq!(String::from_utf8(read.stdout).unwrap(), expected);
     use std::os::unix::fs::FileTypeExt;
     assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
 }
@@ -104,21 +117,17 @@ fn curve_csv_into_a_fifo_is_written_by_opening_it() {
 #[test]
 fn curve_csv_on_stdout_follows_the_report() {
     let tmp = scratch();
+    let (report, csv) = report_and_csv(tmp.path());
     let scenario = tiny();
+    // stdout is a regular file here: `/dev/stdout` names it, and it is written, not renamed
+    // over, so the report before the CSV is kept.
     for target in ["-", "/dev/stdout"] {
         let out = run_in(
             tmp.path(),
             &["run", scenario.to_str().unwrap(), "--curve-csv", target],
         );
         assert_eq!(out.code, Some(0), "{}", out.stderr);
-        // stdout is a regular file here: `/dev/stdout` names it, and it is written, not
-        // renamed over, so the report before the CSV is kept.
-        assert!(out.stdout.starts_with("tiny ("), "{}", out.stdout);
-        assert!(
-            out.stdout.ends_with("6,1,0,0.5,0.7071067811865476\n"),
-            "{}",
-            out.stdout
-        );
+        assert_eq!(out.stdout, format!("{report}{csv}"), "to {target}");
     }
     // On a pipe, `/dev/stdout` is a FIFO: opened and written after what was printed.
     let piped = rlscript(tmp.path())
@@ -130,12 +139,10 @@ fn curve_csv_on_stdout_follows_the_report() {
         ])
         .output()
         .unwrap();
-    let stdout = String::from_utf8(piped.stdout).unwrap();
     assert_eq!(piped.status.code(), Some(0));
-    assert!(stdout.starts_with("tiny ("), "{stdout}");
-    assert!(
-        stdout.ends_with("6,1,0,0.5,0.7071067811865476\n"),
-        "{stdout}"
+    assert_eq!(
+        String::from_utf8(piped.stdout).unwrap(),
+        format!("{report}{csv}")
     );
 }
 
