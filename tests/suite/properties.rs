@@ -7,8 +7,7 @@
 //!   within a confidence bound.
 //! - Training: the same seed gives the same result on 1 and on 3 threads.
 //! - `--update`: on files with comments, odd blanks and CRLF line ends, only the snapshot
-//!   bodies change, the result loads and holds, and a failed write leaves the file as it
-//!   was.
+//!   bodies change, and the result loads and holds (how the file is written: `files`).
 //!
 //! Case counts are set so that the file runs in seconds in a debug build (CI runs it
 //! with the other tests); failures are not persisted, proptest prints the minimal case.
