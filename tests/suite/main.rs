@@ -8,10 +8,12 @@
 //! - `many_runs`: learners of several runs reported and judged by their runs' own policies.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
+//! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 
 mod cli;
 mod corpus;
 mod docs;
+mod files;
 mod learners;
 mod many_runs;
 mod model;

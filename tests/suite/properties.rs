@@ -10,8 +10,7 @@
 //!   runs` holds without the suffix too (metric claims at the runs' own extremes, where
 //!   rounding of the mean would show; policy, path and action claims).
 //! - `--update`: on files with comments, odd blanks and CRLF line ends, only the snapshot
-//!   bodies change, the result loads and holds, and a failed write leaves the file as it
-//!   was.
+//!   bodies change, and the result loads and holds (how the file is written: `files`).
 //!
 //! Case counts are set so that the file runs in seconds in a debug build (CI runs it
 //! with the other tests); failures are not persisted, proptest prints the minimal case.
@@ -472,29 +471,4 @@ proptest! {
         prop_assert!(report.passed());
         prop_assert!(rlscript::update::plan(&new, &again, &report, &report.expectations).is_empty());
     }
-}
-
-#[test]
-fn a_failed_update_leaves_the_file_as_it_was() {
-    let dir = std::env::temp_dir().join(format!("rlscript-properties-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("scenario.rlgrid");
-    let original = b"grid {\r\n  S.G\r\n}\r\n";
-    std::fs::write(&path, original).unwrap();
-    // The temporary file's name is taken by a directory: creating it fails.
-    let tmp = dir.join(format!(
-        ".scenario.rlgrid.{}.rlscript-update",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&tmp).unwrap();
-    let result = rlscript::update::write_atomically(&path, b"something else");
-    assert!(result.is_err());
-    assert_eq!(std::fs::read(&path).unwrap(), original);
-    std::fs::remove_dir(&tmp).unwrap();
-    // A write that succeeds replaces the whole file and leaves no temporary file behind.
-    rlscript::update::write_atomically(&path, b"new").unwrap();
-    assert_eq!(std::fs::read(&path).unwrap(), b"new");
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
-    assert_eq!(left.len(), 1);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
