@@ -4,13 +4,17 @@
 //! [`Diagnostic`] here, which carries byte-offset spans only. Lines and columns are computed
 //! when [`render`] hands the diagnostics to miette, for the CLI and the snapshot tests alike.
 
+use std::collections::HashMap;
 use std::fmt;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, SourceCode};
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, SourceCode};
 
 use crate::ast::Span;
+use crate::render::terminal::{shorten, visible};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+mod excerpt;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
     Warning,
     Error,
@@ -117,43 +121,153 @@ pub enum Style {
     Color,
 }
 
+/// At most this many diagnostics of a file are drawn; the rest are counted in one line.
+pub const MAX_SHOWN: usize = 50;
+/// A message, label or help is cut to this many characters.
+pub const MAX_TEXT_CHARS: usize = 300;
+/// At most this many secondary labels are drawn under one diagnostic.
+const MAX_RELATED: usize = 8;
+/// Lines named in the note under a diagnostic reported once for several places.
+const NAMED_LINES: usize = 5;
+
 /// Render diagnostics with miette, each with the file name and its labelled span.
+///
+/// Bounded whatever the file: a diagnostic that repeats (same code, message, label and
+/// help) is drawn once with a count of the other places, at most [`MAX_SHOWN`] are drawn,
+/// each shows only an [`excerpt::Excerpt`] of the source, and every text in it has its
+/// control characters escaped.
 #[must_use]
 pub fn render(items: &[Diagnostic], file_name: &str, source: &str, style: Style) -> String {
-    let theme = match style {
-        Style::Plain => GraphicalTheme::unicode_nocolor(),
-        Style::Color => GraphicalTheme::unicode(),
-    };
-    let handler = GraphicalReportHandler::new_themed(theme)
-        .with_width(100)
-        .with_links(false);
+    let renderer = Renderer::new(file_name, source, style);
+    let groups = group_repeats(items);
     let mut out = String::new();
-    for item in items {
-        let shown = Shown {
-            diagnostic: item,
-            source: NamedSource::new(file_name, source.to_owned()),
-            source_len: source.len(),
-        };
-        // Writing into a String cannot fail.
-        let _ = handler.render_report(&mut out, &shown);
-        out.push('\n');
+    for group in groups.iter().take(MAX_SHOWN) {
+        let item = &items[group[0]];
+        out.push_str(&renderer.one(item));
+        if group.len() > 1 {
+            // In place of the blank line that ends the diagnostic.
+            out.pop();
+            out.push_str(&repeats_note(&renderer.lines, items, group));
+            out.push('\n');
+        }
     }
+    let hidden: usize = groups.iter().skip(MAX_SHOWN).map(Vec::len).sum();
+    out.push_str(&not_shown(hidden, file_name));
     out
 }
 
-/// A diagnostic bound to its source for miette.
-struct Shown<'a> {
-    diagnostic: &'a Diagnostic,
-    source: NamedSource<String>,
-    source_len: usize,
+/// `and 950 more diagnostics in `FILE`, not shown` and a line end; nothing for none.
+#[must_use]
+pub fn not_shown(hidden: usize, file_name: &str) -> String {
+    if hidden == 0 {
+        return String::new();
+    }
+    format!(
+        "and {hidden} more diagnostic{} in `{}`, not shown\n",
+        if hidden == 1 { "" } else { "s" },
+        visible(file_name)
+    )
 }
 
-impl Shown<'_> {
-    fn clamp(&self, span: Span) -> miette::SourceSpan {
-        let start = span.start.min(self.source_len);
-        let end = span.end.clamp(start, self.source_len);
-        Span::new(start, end).into()
+/// Draws diagnostics of one file one at a time (for callers that interleave them with
+/// other text, such as `rlscript test`); the file's lines are found once.
+pub struct Renderer<'s> {
+    file_name: &'s str,
+    lines: excerpt::Lines<'s>,
+    handler: GraphicalReportHandler,
+}
+
+impl<'s> Renderer<'s> {
+    #[must_use]
+    pub fn new(file_name: &'s str, source: &'s str, style: Style) -> Renderer<'s> {
+        let theme = match style {
+            Style::Plain => GraphicalTheme::unicode_nocolor(),
+            Style::Color => GraphicalTheme::unicode(),
+        };
+        let handler = GraphicalReportHandler::new_themed(theme)
+            .with_width(100)
+            .with_links(false);
+        Renderer {
+            file_name,
+            lines: excerpt::Lines::new(source),
+            handler,
+        }
     }
+
+    /// One diagnostic, then a blank line.
+    #[must_use]
+    pub fn one(&self, item: &Diagnostic) -> String {
+        let spans: Vec<Span> = std::iter::once(item.span)
+            .chain(item.related.iter().take(MAX_RELATED).map(|(s, _)| *s))
+            .collect();
+        let (excerpt, spans) = excerpt::Excerpt::new(&self.lines, self.file_name, &spans);
+        let shown = Shown {
+            diagnostic: item,
+            excerpt,
+            spans,
+        };
+        let mut out = String::new();
+        // Writing into a String cannot fail.
+        let _ = self.handler.render_report(&mut out, &shown);
+        out.push('\n');
+        out
+    }
+}
+
+/// The indices of `items`, the repeats of one diagnostic together, in order of first place.
+fn group_repeats(items: &[Diagnostic]) -> Vec<Vec<usize>> {
+    type Key<'a> = (Severity, &'a str, &'a str, &'a str, Option<&'a str>);
+    let mut first: HashMap<Key<'_>, usize> = HashMap::new();
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, d) in items.iter().enumerate() {
+        let key = (
+            d.severity,
+            d.code,
+            &*d.message,
+            &*d.label,
+            d.help.as_deref(),
+        );
+        // The map only finds a group; the output follows `groups`, in the items' order.
+        let at = *first.entry(key).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[at].push(i);
+    }
+    groups
+}
+
+/// `  = and 3 more like this one, on lines 4, 9, 12`.
+fn repeats_note(lines: &excerpt::Lines<'_>, items: &[Diagnostic], group: &[usize]) -> String {
+    let mut numbers: Vec<usize> = group[1..]
+        .iter()
+        .map(|&i| lines.line_number(items[i].span.start))
+        .collect();
+    numbers.dedup();
+    let named: Vec<String> = numbers
+        .iter()
+        .take(NAMED_LINES)
+        .map(ToString::to_string)
+        .collect();
+    let more = if numbers.len() > NAMED_LINES {
+        ", …"
+    } else {
+        ""
+    };
+    let places = group.len() - 1;
+    format!(
+        "  = and {places} more like this one, on line{} {}{more}\n",
+        if numbers.len() == 1 { "" } else { "s" },
+        named.join(", ")
+    )
+}
+
+/// A diagnostic bound to its excerpt of the source for miette.
+struct Shown<'a> {
+    diagnostic: &'a Diagnostic,
+    excerpt: excerpt::Excerpt,
+    /// The primary span, then the related ones, in the excerpt.
+    spans: Vec<miette::SourceSpan>,
 }
 
 impl fmt::Debug for Shown<'_> {
@@ -164,8 +278,13 @@ impl fmt::Debug for Shown<'_> {
 
 impl fmt::Display for Shown<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diagnostic.message)
+        f.write_str(&shown_text(&self.diagnostic.message))
     }
+}
+
+/// A message, label or help as drawn: control characters escaped, length capped.
+fn shown_text(text: &str) -> String {
+    shorten(&visible(text), MAX_TEXT_CHARS).into_owned()
 }
 
 impl std::error::Error for Shown<'_> {}
@@ -186,20 +305,28 @@ impl miette::Diagnostic for Shown<'_> {
         self.diagnostic
             .help
             .as_ref()
-            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+            .map(|h| Box::new(shown_text(h)) as Box<dyn fmt::Display>)
     }
 
     fn source_code(&self) -> Option<&dyn SourceCode> {
-        Some(&self.source)
+        Some(&self.excerpt)
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let d = self.diagnostic;
-        let primary = LabeledSpan::new_primary_with_span(Some(d.label.clone()), self.clamp(d.span));
-        let related = d.related.iter().map(|(span, label)| {
-            LabeledSpan::new_with_span(Some(label.clone()), self.clamp(*span))
-        });
-        Some(Box::new(std::iter::once(primary).chain(related)))
+        let labels = std::iter::once(&d.label)
+            .chain(d.related.iter().map(|(_, label)| label))
+            .zip(&self.spans)
+            .enumerate()
+            .map(|(i, (label, span))| {
+                let text = Some(shown_text(label));
+                if i == 0 {
+                    LabeledSpan::new_primary_with_span(text, *span)
+                } else {
+                    LabeledSpan::new_with_span(text, *span)
+                }
+            });
+        Some(Box::new(labels))
     }
 }
 

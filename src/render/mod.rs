@@ -8,6 +8,7 @@
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 //! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows.
+//! - [`terminal`]: control characters escaped and columns padded for every text output.
 
 pub mod csv;
 pub mod describe;
@@ -16,4 +17,5 @@ pub mod json;
 pub mod progress;
 pub mod show;
 pub mod svg;
+pub mod terminal;
 pub mod text;
