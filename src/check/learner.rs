@@ -31,6 +31,10 @@ const ALGORITHMS: [&str; 7] = [
 pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<Learner> {
     let mut learners: Vec<Learner> = Vec::new();
     for block in blocks {
+        if let Some(d) = super::names::name_problem(&block.name) {
+            cx.error(d);
+            continue;
+        }
         if block.name.value == "optimal" {
             cx.error(
                 Diagnostic::error(

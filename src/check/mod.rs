@@ -7,6 +7,7 @@
 mod expect;
 mod grid;
 mod learner;
+mod names;
 mod settings;
 
 pub use expect::glyph;
@@ -268,6 +269,11 @@ impl Checker {
         let mut tiles: Vec<(Tile, Option<Span>)> = Vec::new();
         let mut failed = Vec::new();
         for entry in entries {
+            if let Some(d) = names::symbol_problem(&entry.symbol) {
+                self.error(d);
+                failed.push(entry.symbol.value.clone());
+                continue;
+            }
             if let Some((_, Some(first))) =
                 tiles.iter().find(|(t, _)| t.symbol == entry.symbol.value)
             {
@@ -588,6 +594,9 @@ impl Checker {
 /// CS188's numbered exits: a number token that the legend does not name is an exit
 /// paying that number (when the `cs188` legend is in use).
 fn cs188_exit(token: &str) -> Option<Tile> {
+    if !names::symbol_fits(token) {
+        return None;
+    }
     let value: f64 = token.strip_prefix('+').unwrap_or(token).parse().ok()?;
     value.is_finite().then(|| Tile {
         symbol: token.to_owned(),
