@@ -3,13 +3,16 @@
 //! Exit codes: 0 success (all expectations hold), 1 an expectation failed, 2 invalid input
 //! or usage. Diagnostics go to stderr; results to stdout.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod output;
 mod run;
+
+pub(crate) use output::{err, errln, out, outln};
 
 use crate::diagnostic::Style;
 use crate::plan::{self, Policy, Sweeps};
@@ -152,17 +155,14 @@ pub fn main(cli: &Cli) -> ExitCode {
         max_sweeps: cli.max_sweeps,
     };
     let ctx = Ctx { color, limits };
-    match &cli.command {
+    let code = match &cli.command {
         Command::Check { files } => check(&ctx, files),
         Command::Show { file } => with_loaded(&ctx, file, |l| {
-            print!("{}", crate::render::show::show(&l.scenario));
+            out(&crate::render::show::show(&l.scenario));
             ExitCode::SUCCESS
         }),
         Command::Export { file } => with_loaded(&ctx, file, |l| {
-            println!(
-                "{}",
-                crate::render::export::export_json(&l.scenario, &l.mdp)
-            );
+            out_json(crate::render::export::export_json(&l.scenario, &l.mdp));
             ExitCode::SUCCESS
         }),
         Command::Solve {
@@ -193,7 +193,15 @@ pub fn main(cli: &Cli) -> ExitCode {
                 Err(code) => code,
             }
         }),
-    }
+    };
+    output::exit_code(code)
+}
+
+/// JSON on stdout, with a line end; its DEL and C1 characters escaped too.
+pub(crate) fn out_json(json: String) {
+    let mut text = crate::render::terminal::json_visible(json);
+    text.push('\n');
+    out(&text);
 }
 
 pub(crate) struct Ctx {
@@ -215,16 +223,16 @@ impl Ctx {
         match crate::load_path(path, self.limits) {
             Ok(loaded) => {
                 if !loaded.warnings.items.is_empty() {
-                    eprint!("{}", loaded.warnings.render(self.style()));
+                    err(&loaded.warnings.render(self.style()));
                 }
                 Some(loaded)
             }
             Err(LoadError::Invalid(d)) => {
-                eprint!("{}", d.render(self.style()));
+                err(&d.render(self.style()));
                 None
             }
             Err(e @ LoadError::Io { .. }) => {
-                eprintln!("error: {e}");
+                errln(&format!("error: {e}"));
                 None
             }
         }
@@ -253,7 +261,6 @@ fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
             ok = false;
         }
     }
-    let _ = std::io::stdout().flush();
     if ok {
         ExitCode::SUCCESS
     } else {
@@ -272,7 +279,7 @@ fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> E
 /// `--plot DIR` before training: exit 2 when DIR cannot be a directory.
 pub(crate) fn plot_prepare(dir: &Path) -> Result<(), ExitCode> {
     crate::plot::prepare(dir).map_err(|e| {
-        eprintln!("error: {e}");
+        errln(&format!("error: {e}"));
         ExitCode::from(INVALID)
     })
 }
@@ -286,12 +293,12 @@ pub(crate) fn plot_write(
     match crate::plot::write(dir, l, report) {
         Ok(paths) => {
             for p in paths {
-                eprintln!("wrote {}", p.display());
+                errln(&format!("wrote {}", p.display()));
             }
             Ok(())
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            errln(&format!("error: {e}"));
             Err(ExitCode::from(INVALID))
         }
     }
@@ -306,14 +313,16 @@ fn solve(
 ) -> ExitCode {
     let discount = discount.unwrap_or(l.mdp.discount);
     if !(0.0..=1.0).contains(&discount) {
-        eprintln!("error: `--discount` must be between 0 and 1, not {discount}");
+        errln(&format!(
+            "error: `--discount` must be between 0 and 1, not {discount}"
+        ));
         return ExitCode::from(INVALID);
     }
     if let Some(k) = iterations.filter(|&k| k > l.limits.max_sweeps) {
-        eprintln!(
+        errln(&format!(
             "error: `--iterations {k}` is more than the limit of {} sweeps; raise it with `--max-sweeps`",
             l.limits.max_sweeps
-        );
+        ));
         return ExitCode::from(INVALID);
     }
     let sweeps = iterations.map_or_else(
@@ -326,17 +335,14 @@ fn solve(
     let solution = plan::value_iteration(&l.mdp, discount, sweeps);
     let evaluation = plan::evaluate(&l.mdp, discount, Policy::Deterministic(&solution.policy));
     match format {
-        Format::Text => print!(
-            "{}",
-            text::solve_report(
-                &l.scenario,
-                &l.mdp,
-                &file.display().to_string(),
-                &solution,
-                &evaluation
-            )
-        ),
-        Format::Json => println!("{}", crate::render::json::solve_json(&l.mdp, &solution)),
+        Format::Text => out(&text::solve_report(
+            &l.scenario,
+            &l.mdp,
+            &file.display().to_string(),
+            &solution,
+            &evaluation,
+        )),
+        Format::Json => out_json(crate::render::json::solve_json(&l.mdp, &solution)),
     }
     ExitCode::SUCCESS
 }

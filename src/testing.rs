@@ -8,18 +8,18 @@
 //!
 //! This module renders for the command, so it formats numbers (4 decimals).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::Loaded;
 use crate::ast::Span;
-use crate::cli::Ctx;
+use crate::cli::{Ctx, err, errln, outln};
 use crate::diagnostic::{self, Diagnostic};
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::learn::Parallelism;
 use crate::render::describe::{line_of, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
+use crate::render::terminal::pad_right;
 use crate::report::{self, RunReport};
 use crate::scenario::{ArtCell, Claim, Expectation, PathCheck};
 use crate::update::{self, art_rows, cell_token, glyph};
@@ -40,9 +40,9 @@ fn in_ci() -> bool {
 /// Run the `test` subcommand.
 pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> ExitCode {
     let update = if update && in_ci() {
-        eprintln!(
+        errln(
             "warning: `--update` is ignored because `CI` is set: snapshots are never blessed in CI; \
-             run `rlscript test --update` locally and commit the result."
+             run `rlscript test --update` locally and commit the result.",
         );
         false
     } else {
@@ -60,13 +60,16 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
     for path in paths {
         match collect(path) {
             Ok(found) if found.is_empty() => {
-                eprintln!("error: no `.rlgrid` file under `{}`", path.display());
+                errln(&format!(
+                    "error: no `.rlgrid` file under `{}`",
+                    path.display()
+                ));
                 tally.invalid += 1;
                 outcomes.push(TestFile::invalid(&path.display().to_string()));
             }
             Ok(found) => files.extend(found),
             Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", path.display());
+                errln(&format!("error: cannot read `{}`: {e}", path.display()));
                 tally.invalid += 1;
                 outcomes.push(TestFile::invalid(&path.display().to_string()));
             }
@@ -76,15 +79,14 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
         outcomes.push(test_file(ctx, file, update, json, &mut tally));
     }
     if json {
-        println!("{}", TestReport::new(outcomes).to_json());
+        crate::cli::out_json(TestReport::new(outcomes).to_json());
     } else {
-        println!(
+        outln(&format!(
             "{} passed, {} failed",
             tally.passed,
             tally.failed + tally.invalid
-        );
+        ));
     }
-    let _ = std::io::stdout().flush();
     if tally.invalid > 0 {
         ExitCode::from(crate::cli::INVALID)
     } else if tally.failed > 0 {
@@ -122,7 +124,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
     let file = path.display().to_string();
     let Some(loaded) = ctx.load(path) else {
         if !json {
-            println!("FAIL {file}: the file cannot be loaded");
+            outln(&format!("FAIL {file}: the file cannot be loaded"));
         }
         tally.invalid += 1;
         return TestFile::invalid(&file);
@@ -136,7 +138,10 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
         loaded
     };
     let source = loaded.warnings.source.as_str();
+    let renderer = diagnostic::Renderer::new(&file, source, ctx.style());
     let mut stderr = String::new();
+    // The first failures are drawn, the rest counted, as for any file's diagnostics.
+    let (mut shown, mut not_shown) = (0, 0);
     for r in &results {
         let Some(e) = loaded.scenario.expectations.get(r.index) else {
             continue;
@@ -144,19 +149,27 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
         let line = line_of(source, e.span.start);
         let verdict = if r.passed { "PASS" } else { "FAIL" };
         if !json {
-            println!("{verdict} {file}:{line}: {}", statement(source, e));
+            outln(&format!(
+                "{verdict} {file}:{line}: {}",
+                statement(source, e)
+            ));
         }
         if r.passed {
             tally.passed += 1;
         } else {
             tally.failed += 1;
-            let (d, extra) = failure(&loaded, &report, e, r);
-            stderr.push_str(&diagnostic::render(&[d], &file, source, ctx.style()));
-            stderr.push_str(&extra);
+            if shown < diagnostic::MAX_SHOWN {
+                shown += 1;
+                let (d, extra) = failure(&loaded, &report, e, r);
+                stderr.push_str(&renderer.one(&d));
+                stderr.push_str(&extra);
+            } else {
+                not_shown += 1;
+            }
         }
     }
-    let _ = std::io::stdout().flush();
-    eprint!("{stderr}");
+    stderr.push_str(&diagnostic::not_shown(not_shown, &file));
+    err(&stderr);
     TestFile::ran(&file, &loaded.scenario, source, &results)
 }
 
@@ -181,20 +194,21 @@ fn bless(
     let reloaded = match crate::load_str(&new, file, ctx.limits) {
         Ok(l) if l.scenario.expectations.len() == loaded.scenario.expectations.len() => l,
         Ok(_) => {
-            eprintln!(
+            errln(&format!(
                 "error: not updating `{file}`: the rewritten file has other expectations; this is a bug in `rlscript test --update`."
-            );
+            ));
             return loaded;
         }
         Err(e) => {
-            eprintln!(
-                "error: not updating `{file}`: the rewritten file would not load; this is a bug in `rlscript test --update`:\n{e}"
-            );
+            errln(&format!(
+                "error: not updating `{file}`: the rewritten file would not load; this is a bug in `rlscript test --update`:"
+            ));
+            err(&e.to_string());
             return loaded;
         }
     };
     if let Err(e) = update::write_atomically(path, new.as_bytes()) {
-        eprintln!("error: cannot update `{file}`: {e}");
+        errln(&format!("error: cannot update `{file}`: {e}"));
         return loaded;
     }
     for rw in &rewrites {
@@ -206,9 +220,9 @@ fn bless(
                 header(&new, e)
             );
             if json {
-                eprintln!("{line}");
+                errln(&line);
             } else {
-                println!("{line}");
+                outln(&line);
             }
         }
         if let Some(r) = results.iter_mut().find(|r| r.index == rw.index) {
@@ -530,7 +544,7 @@ fn side_by_side(
                 } else {
                     ' '
                 };
-                format!("{t:<width$}{mark}")
+                format!("{}{mark}", pad_right(t, width))
             })
             .collect::<Vec<_>>()
             .join(" ")

@@ -27,23 +27,23 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         Ok(applied) => applied,
         Err(diagnostics) => {
             for d in diagnostics {
-                eprint!("{}", d.render(ctx.style()));
+                super::err(&d.render(ctx.style()));
             }
             return ExitCode::from(INVALID);
         }
     };
     if applied.skipped > 0 {
-        eprintln!(
+        super::errln(&format!(
             "note: {} expectation{} skipped: about learners not selected with `--learner`",
             applied.skipped,
             if applied.skipped == 1 { " is" } else { "s are" }
-        );
+        ));
     }
     let l = &applied.loaded;
     // Fail before training rather than after it when the CSV cannot be written there.
     if let Some(path) = &args.curve_csv {
         if let Err(why) = writable(path) {
-            eprintln!("error: cannot write `{}`: {why}", path.display());
+            super::errln(&format!("error: cannot write `{}`: {why}", path.display()));
             return ExitCode::from(INVALID);
         }
     }
@@ -74,20 +74,22 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
                 width: args.width.or_else(|| stdout_terminal.then(terminal_width)),
                 color: color_on(color, stdout_terminal),
             };
-            print!(
-                "{}",
-                text::run_report_with(&l.scenario, &l.mdp, source, &report, &options)
-            );
+            super::out(&text::run_report_with(
+                &l.scenario,
+                &l.mdp,
+                source,
+                &report,
+                &options,
+            ));
         }
-        Format::Json => println!(
-            "{}",
-            render::json::run_json(&l.scenario, &l.mdp, source, &report)
-        ),
+        Format::Json => {
+            super::out_json(render::json::run_json(&l.scenario, &l.mdp, source, &report))
+        }
     }
     if let Some(path) = &args.curve_csv {
         let csv = render::csv::curves_csv(&report);
         if let Err(e) = crate::update::write_atomically(path, csv.as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
+            super::errln(&format!("error: cannot write `{}`: {e}", path.display()));
             return ExitCode::from(INVALID);
         }
     }

@@ -8,6 +8,7 @@
 
 use std::fmt::Write;
 
+use super::terminal::{pad_left, pad_right, visible};
 use crate::scenario::{
     Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind,
 };
@@ -16,10 +17,10 @@ use crate::scenario::{
 #[must_use]
 pub fn show(scenario: &Scenario) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "scenario: {}", scenario.name);
+    let _ = writeln!(out, "scenario: {}", visible(&scenario.name));
     if let Some(description) = &scenario.description {
         for line in description.lines() {
-            let _ = writeln!(out, "  {line}");
+            let _ = writeln!(out, "  {}", visible(line));
         }
     }
     let _ = writeln!(
@@ -77,7 +78,7 @@ fn grid(out: &mut String, scenario: &Scenario) {
                 if col > 0 {
                     out.push(' ');
                 }
-                let _ = write!(out, "{:>width$}", symbol(s));
+                out.push_str(&pad_left(symbol(s), width));
             }
         }
         out.push('\n');
@@ -123,7 +124,7 @@ fn legend(out: &mut String, scenario: &Scenario) {
                 if *success { ", a success" } else { "" }
             ),
         };
-        let _ = writeln!(out, "  {:<width$}  {what}", tile.symbol);
+        let _ = writeln!(out, "  {}  {what}", pad_right(&tile.symbol, width));
     }
 }
 

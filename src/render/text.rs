@@ -141,7 +141,12 @@ pub fn solve_report(
 
 fn header(out: &mut String, scenario: &Scenario, file: &str) {
     let actions: Vec<&str> = scenario.actions.iter().map(|a| a.name()).collect();
-    let _ = writeln!(out, "{} ({file})", scenario.name);
+    let _ = writeln!(
+        out,
+        "{} ({})",
+        super::terminal::visible(&scenario.name),
+        super::terminal::visible(file)
+    );
     let _ = writeln!(
         out,
         "  {} x {} grid, actions {}, {}, discount {}{}",

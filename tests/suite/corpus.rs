@@ -16,6 +16,7 @@ use std::path::Path;
 
 use rlscript::diagnostic::Style;
 use rlscript::model::Mdp;
+use rlscript::render::terminal::visible;
 use rlscript::scenario::{
     Algorithm, EntryReward, Exploration, InitialValues, Reward, Schedule, StepSize, StopRule,
     TileKind, Visit,
@@ -254,9 +255,9 @@ fn algorithm(a: &Algorithm) -> String {
 fn summary(sc: &Scenario, mdp: &Mdp) -> String {
     let mut out = String::new();
     let w = &mut out;
-    let _ = writeln!(w, "scenario: {}", sc.name);
+    let _ = writeln!(w, "scenario: {}", visible(&sc.name));
     if let Some(d) = &sc.description {
-        let _ = writeln!(w, "description: {d}");
+        let _ = writeln!(w, "description: {}", visible(d));
     }
     let _ = writeln!(w, "grid: {} x {}", sc.rows, sc.cols);
     for r in 0..sc.rows.min(12) {

@@ -7,12 +7,14 @@
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
+//! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 
 mod cli;
 mod corpus;
 mod docs;
 mod learners;
 mod model;
+mod output;
 mod properties;
 mod references;
 mod scenarios;

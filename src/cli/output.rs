@@ -1,0 +1,72 @@
+//! Writing to stdout and stderr without panicking, as `print!` does on a closed pipe or a
+//! full disk.
+//!
+//! stdout: a closed pipe (`rlscript run FILE | head -c1`) ends the output quietly; the rest
+//! of it is dropped, the command finishes its work (a `--curve-csv` file is still written)
+//! and keeps its exit code, as Unix tools end quietly on `SIGPIPE`. Any other write error
+//! (`>/dev/full`) is one line on stderr, the rest of the output is dropped, and the exit
+//! code is 2 ([`exit_code`]). stderr: a write error is ignored, there is nowhere left to
+//! report it.
+
+use std::io::{ErrorKind, Write};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+use crate::render::terminal::visible;
+
+/// What became of stdout: [`OPEN`], [`CLOSED`] (a reader went away) or [`FAILED`].
+static STDOUT: AtomicU8 = AtomicU8::new(OPEN);
+const OPEN: u8 = 0;
+const CLOSED: u8 = 1;
+const FAILED: u8 = 2;
+
+/// Write `text` (already made [`visible`] where it is the user's) to stdout and flush it, so that an error shows here and not at exit.
+pub fn out(text: &str) {
+    if STDOUT.load(Ordering::Relaxed) != OPEN {
+        return;
+    }
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        if e.kind() == ErrorKind::BrokenPipe {
+            STDOUT.store(CLOSED, Ordering::Relaxed);
+        } else {
+            STDOUT.store(FAILED, Ordering::Relaxed);
+            errln(&format!("error: cannot write the output: {e}"));
+        }
+    }
+}
+
+/// One line on stdout, its control characters escaped ([`visible`]).
+pub fn outln(text: &str) {
+    let mut line = visible(text).into_owned();
+    line.push('\n');
+    out(&line);
+}
+
+/// Write `text` (already made [`visible`]) to stderr; a failure is ignored (there is nowhere to report it).
+pub fn err(text: &str) {
+    let mut stderr = std::io::stderr().lock();
+    let _ = stderr
+        .write_all(text.as_bytes())
+        .and_then(|()| stderr.flush());
+}
+
+/// One line on stderr (a message), its control characters escaped ([`visible`]).
+pub fn errln(text: &str) {
+    let mut line = visible(text).into_owned();
+    line.push('\n');
+    err(&line);
+}
+
+/// The command's exit code, or 2 when stdout could not be written.
+#[must_use]
+pub fn exit_code(code: ExitCode) -> ExitCode {
+    if STDOUT.load(Ordering::Relaxed) == FAILED {
+        ExitCode::from(super::INVALID)
+    } else {
+        code
+    }
+}
