@@ -3,7 +3,10 @@
 //! `load`: arbitrary bytes through parse, check, compile and the lints, then every
 //! renderer of diagnostics and scenarios. `run`: the same, then a bounded run: value
 //! iteration, each learner cut to a few short episodes, the expectations, the report
-//! and the `--update` rewrites. Limits are small so that one input takes milliseconds.
+//! and the `--update` rewrites. `render`: a scenario blown up with a long run of one
+//! character (long lines, long symbols, long strings), through the renderers of
+//! diagnostics and `show`, whose output must stay bounded and free of control characters.
+//! Limits are small so that one input takes milliseconds.
 
 use rlscript::diagnostic::Style;
 use rlscript::learn::Parallelism;
@@ -52,4 +55,53 @@ pub fn run(data: &[u8]) {
     let _ = rlscript::render::text::run_report(&loaded.scenario, &loaded.mdp, &source, &report);
     let rewrites = rlscript::update::plan(&source, &loaded, &report, &report.expectations);
     let _ = rlscript::update::apply(&source, &rewrites);
+}
+
+/// The characters a long run may be made of: blanks, a symbol, an escape, a wide one.
+const FILLERS: [char; 8] = [' ', 'x', '\\', '.', '\t', 'é', '\u{1b}', '"'];
+
+/// The source a `render` input stands for: bytes 0-2 give a length (up to 200,000), byte 3
+/// a filler character, and every `@` of the rest becomes that many fillers.
+pub fn blown_up(data: &[u8]) -> Option<String> {
+    let [a, b, c, f, rest @ ..] = data else {
+        return None;
+    };
+    let n = (usize::from(*a) << 16 | usize::from(*b) << 8 | usize::from(*c)) % 200_001;
+    let run: String = std::iter::repeat_n(FILLERS[usize::from(*f) % FILLERS.len()], n).collect();
+    let text = String::from_utf8_lossy(rest);
+    Some(if text.contains('@') {
+        text.replace('@', &run)
+    } else {
+        run + &text
+    })
+}
+
+/// Render the diagnostics (both styles) and `show` of a blown-up source, and check that
+/// what a terminal would get is bounded and has no control character but tabs and line
+/// ends (colour codes aside).
+pub fn render(data: &[u8]) {
+    let Some(source) = blown_up(data) else { return };
+    let shown = match rlscript::load_str(&source, "fuzz.rlgrid", limits()) {
+        Ok(loaded) => {
+            let show = rlscript::render::show::show(&loaded.scenario);
+            assert_no_control(&show);
+            let _ = loaded.warnings.render(Style::Color);
+            loaded.warnings.render(Style::Plain)
+        }
+        Err(LoadError::Invalid(d)) => {
+            let _ = d.render(Style::Color);
+            d.render(Style::Plain)
+        }
+        Err(LoadError::Io { .. }) => unreachable!("no I/O from text"),
+    };
+    assert_no_control(&shown);
+    assert!(shown.len() < 1 << 20, "{} bytes of diagnostics", shown.len());
+    for line in shown.lines() {
+        assert!(line.chars().count() < 1_000, "a line of {} characters", line.len());
+    }
+}
+
+fn assert_no_control(text: &str) {
+    let bad = text.chars().find(|&c| c.is_control() && c != '\n' && c != '\t');
+    assert!(bad.is_none(), "{bad:?} in the output");
 }
