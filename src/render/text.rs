@@ -311,9 +311,10 @@ fn expectations(
     results: &[ExpectationResult],
 ) {
     let _ = writeln!(out, "expectations");
+    let file = super::terminal::visible(file);
     for r in results {
         let e = &scenario.expectations[r.index];
-        let first_line = e.text.lines().next().unwrap_or_default();
+        let first_line = super::terminal::visible(e.text.lines().next().unwrap_or_default());
         let _ = writeln!(
             out,
             "  {} {file}:{}: {first_line}{}",

@@ -288,6 +288,30 @@ fn control_characters_in_file_names_are_escaped() {
 }
 
 #[test]
+fn control_characters_in_the_name_of_a_good_file_are_escaped() {
+    let dir = temp_dir("good-names");
+    let good = dir.join("c\u{1b}[2J\u{9b}.rlgrid");
+    let mut source = open_grid(1, 3);
+    source.push_str("expect optimal path is \"> >\"  # \u{1b}]0;title\u{7}\n");
+    std::fs::write(&good, source).unwrap();
+    for command in ["run", "solve", "test"] {
+        let output = rlscript().arg(command).arg(&good).output().unwrap();
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        assert_eq!(
+            output.status.code(),
+            Some(0),
+            "{command}: {}",
+            stderr_of(&output)
+        );
+        assert!(
+            stdout.contains("c\\u{1b}[2J\\u{9b}.rlgrid"),
+            "{command}: {stdout}"
+        );
+        assert!(!has_control(&stdout), "{command}: {stdout:?}");
+    }
+}
+
+#[test]
 fn show_pads_a_symbol_wider_than_a_format_width() {
     // `check` refuses such a symbol; `show` must still not panic on a scenario built so.
     let mut scenario = rlscript::Scenario::from_str(&open_grid(1, 3), "wide.rlgrid")
