@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use crate::Loaded;
 use crate::diagnostic::Style;
-use crate::files::{self, FileError};
+use crate::files::{self, FileError, shown};
 use crate::render::svg::{self, SvgError};
 use crate::report::RunReport;
 
@@ -88,8 +88,8 @@ pub fn refuse_overlap(
         Some((file, owner)) => Err(PlotError::File(FileError::collision(
             what.to_owned(),
             owner,
-            &path.display().to_string(),
-            &dir.join(file).display().to_string(),
+            &shown(path),
+            &shown(&dir.join(file)),
             "write it elsewhere, or under another name",
         ))),
         None => Ok(()),
@@ -98,10 +98,10 @@ pub fn refuse_overlap(
 
 fn make_dir(dir: &Path) -> Result<(), PlotError> {
     if dir.exists() && !dir.is_dir() {
-        return Err(PlotError::NotADirectory(dir.display().to_string()));
+        return Err(PlotError::NotADirectory(shown(dir)));
     }
     std::fs::create_dir_all(dir).map_err(|error| PlotError::Io {
-        path: dir.display().to_string(),
+        path: shown(dir),
         error,
     })
 }

@@ -82,7 +82,7 @@ impl FileError {
 
     pub(super) fn io(path: &Path, error: io::Error) -> FileError {
         FileError::Io {
-            path: path.display().to_string(),
+            path: shown(path),
             error,
         }
     }
@@ -105,7 +105,7 @@ impl FileError {
 
     pub(super) fn not_writable(path: &Path, why: impl Into<String>, help: &str) -> FileError {
         FileError::NotWritable {
-            path: path.display().to_string(),
+            path: shown(path),
             why: why.into(),
             help: help.to_owned(),
         }
@@ -120,6 +120,12 @@ pub(super) fn reason(error: &io::Error) -> String {
     chars.next().map_or_else(String::new, |c| {
         c.to_lowercase().chain(chars).collect::<String>()
     })
+}
+
+/// A path as messages show it: its control characters escaped, so that a file name cannot
+/// drive the terminal ([`crate::render::terminal::visible`]).
+pub(crate) fn shown(path: &Path) -> String {
+    crate::render::terminal::visible(&path.display().to_string()).into_owned()
 }
 
 #[cfg(test)]

@@ -33,6 +33,7 @@ mod platform;
 
 pub use error::FileError;
 use error::reason;
+pub(crate) use error::shown;
 use platform::{Stdio, hard_links, identity, is_device_or_fifo, keep_owner, stdio_of, sync_dir};
 
 /// A file's length and modification time, taken before it is read.
@@ -187,7 +188,7 @@ fn regular(path: &Path, meta: Metadata) -> Result<Target, FileError> {
         Some(Stdio::Err) => return Ok(Target::Stderr),
         None => {}
     }
-    let shown = path.display().to_string();
+    let shown = shown(path);
     // Root may write anyway; the mode bits say what the owner wants.
     if meta.permissions().readonly() {
         return Err(FileError::ReadOnly { path: shown });
@@ -225,9 +226,7 @@ pub fn same_place(a: &Path, b: &Path) -> bool {
 pub fn prepare(path: &Path, scenario: Option<&Path>) -> Result<(), FileError> {
     if let Some(scenario) = scenario {
         if identity(path).is_some_and(|id| identity(scenario) == Some(id)) {
-            return Err(FileError::Scenario {
-                path: path.display().to_string(),
-            });
+            return Err(FileError::Scenario { path: shown(path) });
         }
     }
     let target = target(path)?;
@@ -268,9 +267,7 @@ pub fn write_atomically(
 ) -> Result<(), FileError> {
     let target = target(path)?;
     if unchanged.is_some() && !matches!(target, Target::Replace { .. }) {
-        return Err(FileError::Changed {
-            path: path.display().to_string(),
-        });
+        return Err(FileError::Changed { path: shown(path) });
     }
     let put = |out: &mut dyn Write| out.write_all(contents).and_then(|()| out.flush());
     match target {
@@ -292,13 +289,13 @@ pub fn write_atomically(
 
 /// Replace (or create) `file` through a temporary file beside it.
 fn replace(
-    shown: &Path,
+    named: &Path,
     file: &Path,
     meta: Option<&Metadata>,
     contents: &[u8],
     unchanged: Option<Unchanged>,
 ) -> Result<(), FileError> {
-    let io = |e| FileError::io(shown, e);
+    let io = |e| FileError::io(named, e);
     let dir = parent(file);
     // The name is shortened so that the temporary name (`.NAME.XXXXXX.rlscript-tmp`) stays
     // within the 255 bytes a file name may have.
@@ -329,9 +326,7 @@ fn replace(
     tmp.as_file().sync_all().map_err(io)?;
     if let Some(unchanged) = unchanged {
         if !still(file, unchanged).map_err(io)? {
-            return Err(FileError::Changed {
-                path: shown.display().to_string(),
-            });
+            return Err(FileError::Changed { path: shown(named) });
         }
     }
     if meta.is_some() {

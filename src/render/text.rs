@@ -144,7 +144,12 @@ pub fn solve_report(
 
 fn header(out: &mut String, scenario: &Scenario, file: &str) {
     let actions: Vec<&str> = scenario.actions.iter().map(|a| a.name()).collect();
-    let _ = writeln!(out, "{} ({file})", scenario.name);
+    let _ = writeln!(
+        out,
+        "{} ({})",
+        super::terminal::visible(&scenario.name),
+        super::terminal::visible(file)
+    );
     let _ = writeln!(
         out,
         "  {} x {} grid, actions {}, {}, discount {}{}",
@@ -429,9 +434,10 @@ fn expectations(
     results: &[ExpectationResult],
 ) {
     let _ = writeln!(out, "expectations");
+    let file = super::terminal::visible(file);
     for r in results {
         let e = &scenario.expectations[r.index];
-        let first_line = e.text.lines().next().unwrap_or_default();
+        let first_line = super::terminal::visible(e.text.lines().next().unwrap_or_default());
         let _ = writeln!(
             out,
             "  {} {file}:{}: {first_line}{}",

@@ -9,6 +9,7 @@
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
+//! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 
 mod cli;
 mod corpus;
@@ -17,6 +18,7 @@ mod files;
 mod learners;
 mod many_runs;
 mod model;
+mod output;
 mod properties;
 mod references;
 mod scenarios;
