@@ -7,7 +7,8 @@
 //! - The greedy path starts at the most likely start cell (the first of equals), takes
 //!   the greedy action and enters the cell the intended move enters (no slip, nominal
 //!   wind); a cliff sends it back to the start, a terminal or an exit ends it, a state
-//!   seen twice ends it as a loop.
+//!   seen twice ends it as a loop. A looping path fails every path claim, `avoids`
+//!   included: a path that never ends has avoided nothing yet.
 //! - Ties: an expected action holds when its value is within 1e-9 of the best.
 //! - `==` and `!=` use the tolerance after `within` (1e-9 when none); `<=`/`>=`/`<`/`>`
 //!   allow the tolerance as slack in the claim's favour.
@@ -210,10 +211,14 @@ impl<'a> Ctx<'a> {
                     PathCheck::Length(cmp, n) => {
                         !path.looped && compare(path.moves.len() as f64, *cmp, *n as f64, 0.0)
                     }
-                    PathCheck::Avoids { tiles, .. } => !path
-                        .cells
-                        .iter()
-                        .any(|&s| tiles.contains(&self.scenario.cells[s])),
+                    // A path that never ends has not avoided anything yet.
+                    PathCheck::Avoids { tiles, .. } => {
+                        !path.looped
+                            && !path
+                                .cells
+                                .iter()
+                                .any(|&s| tiles.contains(&self.scenario.cells[s]))
+                    }
                     PathCheck::Moves(moves) => !path.looped && path.moves == *moves,
                 };
                 (passed, Observed::Path(path), None)
