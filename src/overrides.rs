@@ -202,15 +202,7 @@ fn with_edits(
             Ok(loaded)
         }
         Err(LoadError::Invalid(mut d)) => {
-            // A learner the override made invalid is left out of the copy, so every
-            // expectation about it would also say it does not exist: not news.
-            let known = |d: &Diagnostic| {
-                d.code == "rlgrid::check::unknown_learner"
-                    && edited
-                        .get(d.span.start..d.span.end)
-                        .is_some_and(|name| loaded.scenario.learners.iter().any(|l| l.name == name))
-            };
-            d.items.retain(|d| d.is_error() && !known(d));
+            d.items.retain(Diagnostic::is_error);
             Err(vec![d])
         }
         // load_str reads nothing.

@@ -45,6 +45,13 @@ pub enum SyntaxErrorKind {
         context: Context,
         suggestion: Option<&'static str>,
     },
+    /// As `Expected`, but what was found looks like what is expected, typed the way
+    /// another tool or a word processor writes it (`≥`, curly quotes, `1/n`).
+    Lookalike {
+        expected: Vec<String>,
+        found: String,
+        help: &'static str,
+    },
     /// The file starts with a UTF-8 byte-order mark.
     ByteOrderMark,
     /// The file is empty (or only comments).
@@ -139,6 +146,17 @@ impl From<SyntaxError> for Diagnostic {
                 span,
             )
             .with_label(format!("expected {}", one_of(&expected))),
+            SyntaxErrorKind::Lookalike {
+                expected,
+                found,
+                help,
+            } => Diagnostic::error(
+                "rlgrid::syntax::expected",
+                format!("expected {}, found {found}", one_of(&expected)),
+                span,
+            )
+            .with_label(format!("expected {}", one_of(&expected)))
+            .with_help(help),
             SyntaxErrorKind::UnknownStatement {
                 word,
                 context,
@@ -789,7 +807,7 @@ impl Builder<'_> {
         let known = keywords.contains(&word) || keywords.is_empty();
         if !known {
             let suggestion =
-                suggest(word, keywords.iter().copied()).or_else(|| alias(word, context));
+                alias(word, context).or_else(|| suggest(word, keywords.iter().copied()));
             self.errors.push(SyntaxError {
                 span: Span::new(span.start, span.start + word_len.max(1)),
                 kind: SyntaxErrorKind::UnknownStatement {
@@ -821,12 +839,18 @@ impl Builder<'_> {
                         expected.retain(|w| !continuation.contains(&w.as_str()));
                     }
                 }
+                let found = describe_found(&self.source[at..]);
+                let kind = match lookalike(&self.source[..at], &self.source[at..]) {
+                    Some(help) => SyntaxErrorKind::Lookalike {
+                        expected,
+                        found,
+                        help,
+                    },
+                    None => SyntaxErrorKind::Expected { expected, found },
+                };
                 SyntaxError {
                     span: Span::new(at, at + found_len(&self.source[at..])),
-                    kind: SyntaxErrorKind::Expected {
-                        expected,
-                        found: describe_found(&self.source[at..]),
-                    },
+                    kind,
                 }
             }
             // The strict parse succeeded where the lenient one did not: the line is fine
@@ -944,17 +968,38 @@ fn mixed_line_endings(source: &str) -> Option<SyntaxError> {
     None
 }
 
-/// Words from other tools that mean one of ours.
+/// Words from other tools (CS188, Gymnasium, textbooks) that mean one of ours, as ours
+/// are written.
 fn alias(word: &str, context: Context) -> Option<&'static str> {
     match (context, word) {
         (Context::TopLevel, "gamma") | (Context::Learner, "gamma") => Some("discount"),
         (Context::TopLevel, "map" | "layout") => Some("grid"),
         (Context::TopLevel, "legend" | "tile") => Some("tiles"),
         (Context::TopLevel, "agent" | "algorithm") => Some("learner"),
-        (Context::Learner, "alpha" | "learning") => Some("step"),
+        (Context::TopLevel, "noise") => Some("dynamics noise"),
+        (Context::TopLevel, "living" | "reward") => Some("step reward"),
+        (Context::Learner, "alpha" | "learning" | "lr") => Some("step size"),
         (Context::Learner, "epsilon" | "temperature") => Some("exploration"),
         _ => None,
     }
+}
+
+/// Help for a token that another tool or a word processor writes differently; `before`
+/// is the source up to it and `rest` the source from it.
+fn lookalike(before: &str, rest: &str) -> Option<&'static str> {
+    let c = rest.chars().next()?;
+    Some(match c {
+        '≥' => "write `>=`: comparisons are typed in ASCII.",
+        '≤' => "write `<=`: comparisons are typed in ASCII.",
+        '≠' => "write `!=`: comparisons are typed in ASCII.",
+        '“' | '”' | '„' | '‘' | '’' => {
+            "write straight quotes `\"`: curly quotes come from word processors and do not delimit a string."
+        }
+        'n' if before.ends_with("1/") => {
+            "write `1/N` (capital N) for the sample-average step size 1/N(s, a)."
+        }
+        _ => return None,
+    })
 }
 
 fn location(e: &pest::error::Error<Rule>) -> usize {

@@ -10,7 +10,7 @@ use crate::ast::{
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
-    Subject, TileKind, Window,
+    StopRule, Subject, TileKind, Window,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -21,6 +21,8 @@ struct Context<'a> {
     grid: Option<&'a Grid>,
     actions: &'a [Action],
     learners: &'a [Learner],
+    /// Learners declared with a mistake: already reported, so not "unknown" here.
+    invalid_learners: &'a [String],
     source: &'a str,
 }
 
@@ -29,7 +31,7 @@ pub(super) fn check_expectations(
     stmts: &[&ExpectStmt],
     grid: Option<&Grid>,
     actions: &Option<Vec<Action>>,
-    learners: &[Learner],
+    (learners, invalid_learners): (&[Learner], &[String]),
     source: &str,
 ) -> Vec<Expectation> {
     let Some(actions) = actions else {
@@ -39,6 +41,7 @@ pub(super) fn check_expectations(
         grid,
         actions,
         learners,
+        invalid_learners,
         source,
     };
     stmts
@@ -98,6 +101,9 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     }
     if let Some(i) = ctx.learners.iter().position(|l| l.name == name.value) {
         return Some(Subject::Learner(i));
+    }
+    if ctx.invalid_learners.contains(&name.value) {
+        return None;
     }
     let names: Vec<&str> = ctx
         .learners
@@ -498,6 +504,25 @@ fn quantity(
                     .with_help("`episodes to converge` is about a learner."),
                 );
                 return None;
+            }
+            if let Subject::Learner(i) = subject {
+                let learner = &ctx.learners[i];
+                if !matches!(learner.stop, StopRule::Converged { .. }) {
+                    // Caught here rather than as a failure after all the training.
+                    cx.error(
+                        Diagnostic::error(
+                            "rlgrid::check::misplaced",
+                            format!("`{}` has no convergence rule to meet", learner.name),
+                            q.span,
+                        )
+                        .with_label("never measured")
+                        .with_help(format!(
+                            "give `{}` a rule such as `until converged within 1e-6 for 100 episodes`.",
+                            learner.name
+                        )),
+                    );
+                    return None;
+                }
             }
             Quantity::EpisodesToConverge
         }

@@ -28,8 +28,14 @@ const ALGORITHMS: [&str; 7] = [
     "actor-critic",
 ];
 
-pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<Learner> {
+/// The valid learners, and the names of those with a mistake in their block: they still
+/// exist for the expectations, which must not add "no learner is called" to that mistake.
+pub(super) fn check_learners(
+    cx: &mut Checker,
+    blocks: &[&LearnerBlock],
+) -> (Vec<Learner>, Vec<String>) {
     let mut learners: Vec<Learner> = Vec::new();
+    let mut invalid: Vec<String> = Vec::new();
     for block in blocks {
         if block.name.value == "optimal" {
             cx.error(
@@ -55,11 +61,12 @@ pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<
             );
             continue;
         }
-        if let Some(learner) = check_learner(cx, block) {
-            learners.push(learner);
+        match check_learner(cx, block) {
+            Some(learner) => learners.push(learner),
+            None => invalid.push(block.name.value.clone()),
         }
     }
-    learners
+    (learners, invalid)
 }
 
 fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
@@ -303,6 +310,22 @@ fn algorithm_by_name(name: &str) -> Option<Algorithm> {
     })
 }
 
+/// Our name for an algorithm as textbooks and other tools write it (`REINFORCE`, `mc`).
+fn algorithm_alias(name: &str) -> Option<&'static str> {
+    let lower = name.to_lowercase().replace('_', "-");
+    if let Some(ours) = ALGORITHMS.iter().find(|a| **a == lower) {
+        return Some(ours);
+    }
+    Some(match lower.as_str() {
+        "policy-gradient" | "pg" | "vpg" | "vanilla-policy-gradient" => "reinforce",
+        "mc" | "montecarlo" | "mc-control" => "monte-carlo",
+        "ac" | "a2c" | "actorcritic" => "actor-critic",
+        "doubleq" => "double-q",
+        "expectedsarsa" => "expected-sarsa",
+        _ => return None,
+    })
+}
+
 fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
     let SettingValue::Words(words) = &s.value else {
         return None;
@@ -315,11 +338,10 @@ fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
             name.span,
         )
         .with_label("not an algorithm");
-        cx.error(d.with_help(did_you_mean_or_list(
-            &name.value,
-            &ALGORITHMS,
-            "the algorithms are",
-        )));
+        cx.error(d.with_help(match algorithm_alias(&name.value) {
+            Some(ours) => format!("did you mean `{ours}`?"),
+            None => did_you_mean_or_list(&name.value, &ALGORITHMS, "the algorithms are"),
+        }));
         return None;
     };
     let rest: Vec<&str> = rest.iter().map(|w| w.value.as_str()).collect();

@@ -6,6 +6,7 @@
 
 mod expect;
 mod grid;
+mod hints;
 mod learner;
 mod settings;
 
@@ -70,6 +71,7 @@ pub fn check(
         seen: Vec::new(),
     };
     let scenario = cx.check_file(file, source, default_name, limits);
+    hints::refine(&mut cx.errors, file, source);
     cx.errors.sort_by_key(|d| d.span.start);
     let failed = cx.errors.iter().any(Diagnostic::is_error);
     (if failed { None } else { scenario }, cx.errors)
@@ -165,7 +167,7 @@ impl Checker {
             }
         }
         let (tiles, failed) = self.check_tiles(tile_entries, legend);
-        let learners = learner::check_learners(self, &learners);
+        let (learners, invalid_learners) = learner::check_learners(self, &learners);
         learner::check_work(self, &learners, top.episode_limit, limits);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
@@ -203,8 +205,14 @@ impl Checker {
                 None
             }
         };
-        let expectations =
-            expect::check_expectations(self, &expects, grid.as_ref(), &actions, &learners, source);
+        let expectations = expect::check_expectations(
+            self,
+            &expects,
+            grid.as_ref(),
+            &actions,
+            (&learners, &invalid_learners),
+            source,
+        );
         let (grid, block) = (grid?, grid_block?);
         let goal_cells = grid
             .cells

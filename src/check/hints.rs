@@ -1,0 +1,132 @@
+//! Mistakes whose plain diagnostic points at a consequence, not the cause: the checker's
+//! diagnostics and the file in, the same diagnostics out with each such consequence
+//! replaced by one diagnostic at the real mistake.
+//!
+//! - A comment after a grid row (`S..#   # top row`): `#` is a cell inside a grid, so the
+//!   row grows by the comment's words and the grid looks ragged or full of unknown tiles.
+//! - `# wall` inside `tiles`: there `#` starts a comment, so the line declares nothing and
+//!   every `#` of the grid has no entry in the legend.
+
+use crate::ast::{File, ItemKind, Span, Spanned};
+use crate::diagnostic::Diagnostic;
+
+/// Tile kinds, to recognise a commented-out tile entry such as `# wall`.
+const TILE_KINDS: [&str; 8] = [
+    "floor", "start", "wall", "goal", "hole", "cliff", "teleport", "exit",
+];
+
+/// Replace the diagnostics that only follow from a comment in the wrong place.
+pub(super) fn refine(errors: &mut Vec<Diagnostic>, file: &File, source: &str) {
+    let symbols: Vec<&str> = file
+        .items
+        .iter()
+        .filter_map(|item| match &item.kind {
+            ItemKind::Tiles(entries) => Some(entries),
+            _ => None,
+        })
+        .flatten()
+        .map(|e| e.symbol.value.as_str())
+        .collect();
+    for item in &file.items {
+        match &item.kind {
+            ItemKind::Grid(block) => comment_after_row(errors, &block.lines, block.span, &symbols),
+            ItemKind::Tiles(_) => commented_hash_entry(errors, item.span, source),
+            _ => {}
+        }
+    }
+}
+
+/// Where a row's trailing comment starts: a `#` after a space, followed by words that are
+/// not tiles of the legend.
+fn trailing_comment(line: &str, symbols: &[&str]) -> Option<usize> {
+    line.match_indices(" #").map(|(i, _)| i + 1).find(|&at| {
+        let rest = &line[at + 1..];
+        rest.split_whitespace().any(|w| {
+            !symbols.contains(&w) && w.parse::<f64>().is_err() && !w.chars().all(|c| c == '#')
+        })
+    })
+}
+
+fn comment_after_row(
+    errors: &mut Vec<Diagnostic>,
+    lines: &[Spanned<String>],
+    block: Span,
+    symbols: &[&str],
+) {
+    let Some((line, at)) = lines
+        .iter()
+        .find_map(|l| trailing_comment(&l.value, symbols).map(|at| (l, at)))
+    else {
+        return;
+    };
+    let inside = |d: &Diagnostic| d.span.start >= block.start && d.span.end <= block.end;
+    let follows = |d: &Diagnostic| {
+        inside(d)
+            && matches!(
+                d.code,
+                "rlgrid::check::ragged_grid" | "rlgrid::check::unknown_tile"
+            )
+    };
+    if !errors.iter().any(follows) {
+        return;
+    }
+    errors.retain(|d| !follows(d));
+    let span = Span::new(line.span.start + at, line.span.end);
+    errors.push(
+        Diagnostic::error(
+            "rlgrid::check::comment_in_grid",
+            "a comment cannot follow a grid row: `#` is a cell inside a grid",
+            span,
+        )
+        .with_label("read as cells of the row")
+        .with_help("put the comment on a line of its own before `grid {` or after `}`."),
+    );
+}
+
+/// A `# KIND ...` line in the tiles block, when the grid's `#` cells are unknown tiles.
+fn commented_hash_entry(errors: &mut Vec<Diagnostic>, tiles: Span, source: &str) {
+    let Some(block) = source.get(tiles.start..tiles.end) else {
+        return;
+    };
+    let mut offset = tiles.start;
+    let mut found = None;
+    for line in block.split_inclusive('\n') {
+        let text = line.trim_end();
+        let lead = text.len() - text.trim_start().len();
+        let mut words = text.split_whitespace();
+        if words.next() == Some("#") && words.next().is_some_and(|k| TILE_KINDS.contains(&k)) {
+            found = Some(Span::new(offset + lead, offset + text.len()));
+            break;
+        }
+        offset += line.len();
+    }
+    let Some(entry) = found else {
+        return;
+    };
+    let is_hash = |d: &Diagnostic| {
+        d.code == "rlgrid::check::unknown_tile" && source.get(d.span.start..d.span.end) == Some("#")
+    };
+    let Some(first) = errors.iter().find(|d| is_hash(d)).map(|d| d.span) else {
+        return;
+    };
+    errors.retain(|d| !is_hash(d));
+    errors.push(
+        Diagnostic::error(
+            "rlgrid::check::unquoted_hash",
+            "the symbol `#` must be quoted in `tiles`: unquoted, it starts a comment",
+            entry,
+        )
+        .with_label("a comment, not a tile entry")
+        .with_related(first, "so this `#` has no entry in the legend")
+        .with_help(format!(
+            "write `\"#\"{}`.",
+            source
+                .get(entry.start + 1..entry.end)
+                .unwrap_or_default()
+                .split('#')
+                .next()
+                .unwrap_or_default()
+                .trim_end()
+        )),
+    );
+}
