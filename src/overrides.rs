@@ -8,16 +8,19 @@
 //! value therefore gets the checker's own diagnostic, shown against the edited copy (named
 //! `FILE (with overrides)`) at the line the override wrote; that includes what a setting
 //! does to the rest of the file, such as an expectation's window that no longer fits in
-//! `--episodes`. Only the copy's learners are kept: the scenario, the model and the
-//! expectations (with their spans and lines) stay those of the file as it is on disk, so
-//! the report's line numbers are the file's even when an override added a line.
+//! `--episodes`. Such an expectation does not make the file invalid: it is skipped, with
+//! the checker's message as the reason, and so is every expectation about a learner not
+//! picked with `--learner` ([`Scenario::skipped`](crate::Scenario)). Only the copy's
+//! learners are kept: the scenario, the model and the expectations (with their spans and
+//! lines) stay those of the file as it is on disk, so the report's line numbers are the
+//! file's even when an override added a line.
 //!
 //! A learner name that does not exist, or a `--set` that is not `LEARNER.SETTING=VALUE`, is
 //! reported against the argument itself, shown as a one-line source named after the flag.
 
 use crate::ast::{ItemKind, Span};
 use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean_or_list};
-use crate::scenario::{Claim, Expectation, Subject};
+use crate::scenario::{Claim, Expectation, Skipped, Subject};
 use crate::{Limits, LoadError, Loaded};
 
 /// What the command line asks to change.
@@ -39,12 +42,10 @@ impl Overrides {
     }
 }
 
-/// The scenario to run and how many expectations were left out because they are about a
-/// learner that `--learner` did not select.
+/// The scenario to run; the expectations it leaves out are in `loaded.scenario.skipped`.
 #[derive(Debug)]
 pub struct Applied {
     pub loaded: Loaded,
-    pub skipped: usize,
 }
 
 /// One setting line to write: `(learner index, key, value)`.
@@ -109,8 +110,8 @@ pub fn apply(
     } else {
         with_edits(loaded, &edits, limits)?
     };
-    let skipped = select(&mut loaded, &selected);
-    Ok(Applied { loaded, skipped })
+    select(&mut loaded, &selected);
+    Ok(Applied { loaded })
 }
 
 /// Parse `LEARNER.SETTING=VALUE`; the setting's words may be joined by `_` or `-`.
@@ -177,16 +178,25 @@ fn unknown_learner(flag: &str, arg: &str, span: Span, names: &[&str]) -> Diagnos
     one(flag, arg, d)
 }
 
-/// Write the edits into a copy of the source, load it, and take its learners.
+/// Write the edits into a copy of the source, load it, and take its learners. The
+/// expectations that the edits make invalid are skipped.
 fn with_edits(
     mut loaded: Loaded,
     edits: &[Edit],
     limits: Limits,
 ) -> Result<Loaded, Vec<Diagnostics>> {
     let source = &loaded.warnings.source;
-    let edited = edit_source(source, edits, &loaded);
+    let mut edited = edit_source(source, edits, &loaded);
     let name = format!("{} (with overrides)", loaded.warnings.file_name);
-    match crate::load_str(&edited, &name, limits) {
+    let mut result = crate::load_str(&edited, &name, limits);
+    if let Err(LoadError::Invalid(d)) = &result {
+        if let Some(reasons) = expectation_errors(&edited, d) {
+            blank_expectations(&mut edited, &reasons);
+            skip(&mut loaded, &reasons);
+            result = crate::load_str(&edited, &name, limits);
+        }
+    }
+    match result {
         Ok(copy) => {
             for (learner, new) in loaded
                 .scenario
@@ -215,6 +225,56 @@ fn with_edits(
                 Span::new(0, 0),
             )],
         }]),
+    }
+}
+
+/// When every error of the edited copy lies in `expect` statements: for each of those
+/// statements (by its place among the file's expectations) its span in the copy and the
+/// first error's message. `None` when an error lies elsewhere.
+fn expectation_errors(edited: &str, d: &Diagnostics) -> Option<Vec<(usize, Span, String)>> {
+    let (file, _) = crate::syntax::parse(edited);
+    let statements: Vec<Span> = file
+        .items
+        .iter()
+        .filter(|item| matches!(item.kind, ItemKind::Expect(_)))
+        .map(|item| item.span)
+        .collect();
+    let mut out: Vec<(usize, Span, String)> = Vec::new();
+    for error in d.items.iter().filter(|d| d.is_error()) {
+        let at = statements
+            .iter()
+            .position(|s| s.start <= error.span.start && error.span.end <= s.end)?;
+        if !out.iter().any(|(i, _, _)| *i == at) {
+            out.push((at, statements[at], error.message.clone()));
+        }
+    }
+    (!out.is_empty()).then_some(out)
+}
+
+/// Replace the statements by spaces, keeping line breaks, so every other span holds.
+fn blank_expectations(edited: &mut String, reasons: &[(usize, Span, String)]) {
+    for (_, span, _) in reasons {
+        let blank: String = edited[span.start..span.end]
+            .chars()
+            .map(|c| if c == '\n' || c == '\r' { c } else { ' ' })
+            .collect();
+        edited.replace_range(span.start..span.end, &blank);
+    }
+}
+
+/// Move the file's expectations at these places to `skipped`, with their reasons.
+fn skip(loaded: &mut Loaded, reasons: &[(usize, Span, String)]) {
+    let scenario = &mut loaded.scenario;
+    let all = std::mem::take(&mut scenario.expectations);
+    for (i, e) in all.into_iter().enumerate() {
+        match reasons.iter().find(|(at, _, _)| *at == i) {
+            Some((_, _, reason)) => scenario.skipped.push(Skipped {
+                span: e.span,
+                text: e.text,
+                reason: reason.clone(),
+            }),
+            None => scenario.expectations.push(e),
+        }
     }
 }
 
@@ -266,27 +326,42 @@ fn edit_source(source: &str, edits: &[Edit], loaded: &Loaded) -> String {
 }
 
 /// Keep the `selected` learners (indices in file order) and the expectations about them
-/// or the optimum; how many expectations were dropped.
-fn select(loaded: &mut Loaded, selected: &[usize]) -> usize {
+/// or the optimum; the others are skipped.
+fn select(loaded: &mut Loaded, selected: &[usize]) {
     let scenario = &mut loaded.scenario;
     if selected.len() == scenario.learners.len() {
-        return 0;
+        return;
     }
     let remap = |s: Subject| match s {
-        Subject::Optimal => Some(Subject::Optimal),
-        Subject::Learner(i) => selected.iter().position(|&k| k == i).map(Subject::Learner),
+        Subject::Optimal => Ok(Subject::Optimal),
+        Subject::Learner(i) => selected
+            .iter()
+            .position(|&k| k == i)
+            .map(Subject::Learner)
+            .ok_or(i),
     };
-    let before = scenario.expectations.len();
-    let kept: Vec<Expectation> = std::mem::take(&mut scenario.expectations)
-        .into_iter()
-        .filter_map(|mut e| {
-            e.subject = remap(e.subject)?;
+    let mut kept: Vec<Expectation> = Vec::new();
+    for mut e in std::mem::take(&mut scenario.expectations) {
+        let mapped = remap(e.subject).and_then(|subject| {
+            e.subject = subject;
             if let Claim::Versus { other, .. } = &mut e.claim {
                 *other = remap(*other)?;
             }
-            Some(e)
-        })
-        .collect();
+            Ok(())
+        });
+        match mapped {
+            Ok(()) => kept.push(e),
+            Err(i) => scenario.skipped.push(Skipped {
+                span: e.span,
+                text: e.text,
+                reason: format!(
+                    "`{}` does not run: it is not picked with `--learner`",
+                    scenario.learners[i].name
+                ),
+            }),
+        }
+    }
+    scenario.skipped.sort_by_key(|s| s.span.start);
     scenario.expectations = kept;
     let learners = std::mem::take(&mut scenario.learners);
     scenario.learners = learners
@@ -295,5 +370,4 @@ fn select(loaded: &mut Loaded, selected: &[usize]) -> usize {
         .filter(|(i, _)| selected.contains(i))
         .map(|(_, l)| l)
         .collect();
-    before - scenario.expectations.len()
 }

@@ -428,6 +428,9 @@ pub struct Scenario {
     pub episode_limit: Option<u64>,
     pub learners: Vec<Learner>,
     pub expectations: Vec<Expectation>,
+    /// Expectations left out of this run, in file order; only command-line overrides
+    /// leave any out (the checker makes none).
+    pub skipped: Vec<Skipped>,
     /// Where things were written, for diagnostics of later phases.
     pub spans: SourceSpans,
 }
@@ -584,6 +587,16 @@ pub enum Claim {
     },
     /// The greedy policy equals the value-iteration policy (ties allowed).
     Optimal,
+}
+
+/// An `expect` statement that a run does not evaluate, and why: `--episodes` below its
+/// window, or a learner it is about not picked with `--learner`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skipped {
+    pub span: Span,
+    /// The statement as written, for reports.
+    pub text: String,
+    pub reason: String,
 }
 
 /// A checked `expect` statement.

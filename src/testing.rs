@@ -79,9 +79,8 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
         println!("{}", TestReport::new(outcomes).to_json());
     } else {
         println!(
-            "{} passed, {} failed",
-            tally.passed,
-            tally.failed + tally.invalid
+            "{}",
+            crate::render::text::closing_line(tally.passed, tally.failed + tally.invalid, 0)
         );
     }
     let _ = std::io::stdout().flush();

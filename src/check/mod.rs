@@ -242,6 +242,7 @@ impl Checker {
             episode_limit: top.episode_limit,
             learners,
             expectations,
+            skipped: Vec::new(),
             spans: SourceSpans {
                 grid: block.span,
                 discount: top.discount.as_ref().map(|d| d.span),

@@ -32,13 +32,6 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
             return ExitCode::from(INVALID);
         }
     };
-    if applied.skipped > 0 {
-        eprintln!(
-            "note: {} expectation{} skipped: about learners not selected with `--learner`",
-            applied.skipped,
-            if applied.skipped == 1 { " is" } else { "s are" }
-        );
-    }
     let l = &applied.loaded;
     // Fail before training rather than after it when the CSV cannot be written there.
     if let Some(path) = &args.curve_csv {

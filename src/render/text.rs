@@ -68,7 +68,7 @@ pub fn run_report_with(
         }
         out.push('\n');
     }
-    if !report.expectations.is_empty() {
+    if !report.expectations.is_empty() || !scenario.skipped.is_empty() {
         expectations(
             &mut out,
             scenario,
@@ -306,23 +306,54 @@ fn expectations(
     results: &[ExpectationResult],
 ) {
     let _ = writeln!(out, "expectations");
-    for r in results {
-        let e = &scenario.expectations[r.index];
-        let first_line = e.text.lines().next().unwrap_or_default();
-        let _ = writeln!(
-            out,
-            "  {} {file}:{}: {first_line}{}",
-            if r.passed { "PASS" } else { "FAIL" },
-            line_of(source, e.span.start),
-            if r.passed {
-                String::new()
-            } else {
-                format!("  (got {})", observed(&r.observed))
-            }
+    // (position in the file, line): evaluated and skipped statements in file order.
+    let mut lines: Vec<(usize, String)> = results
+        .iter()
+        .map(|r| {
+            let e = &scenario.expectations[r.index];
+            let first_line = e.text.lines().next().unwrap_or_default();
+            let line = format!(
+                "  {} {file}:{}: {first_line}{}",
+                if r.passed { "PASS" } else { "FAIL" },
+                line_of(source, e.span.start),
+                if r.passed {
+                    String::new()
+                } else {
+                    format!("  (got {})", observed(&r.observed))
+                }
+            );
+            (e.span.start, line)
+        })
+        .collect();
+    lines.extend(scenario.skipped.iter().map(|s| {
+        let first_line = s.text.lines().next().unwrap_or_default();
+        let line = format!(
+            "  SKIP {file}:{}: {first_line}  ({})",
+            line_of(source, s.span.start),
+            s.reason
         );
+        (s.span.start, line)
+    }));
+    lines.sort_by_key(|(at, _)| *at);
+    for (_, line) in lines {
+        let _ = writeln!(out, "{line}");
     }
     let passed = results.iter().filter(|r| r.passed).count();
-    let _ = writeln!(out, "{passed} passed, {} failed", results.len() - passed);
+    let _ = writeln!(
+        out,
+        "{}",
+        closing_line(passed, results.len() - passed, scenario.skipped.len())
+    );
+}
+
+/// `N passed, N failed`, and `, N skipped` when some were skipped.
+#[must_use]
+pub fn closing_line(passed: usize, failed: usize, skipped: usize) -> String {
+    if skipped == 0 {
+        format!("{passed} passed, {failed} failed")
+    } else {
+        format!("{passed} passed, {failed} failed, {skipped} skipped")
+    }
 }
 
 fn exploration(e: &Exploration) -> String {

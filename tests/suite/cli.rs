@@ -381,3 +381,80 @@ fn plot_of_an_invalid_file_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(!dir.exists(), "nothing is created for an invalid file");
 }
+
+/// The lines of the report's expectations section, from `expectations` to the closing line.
+fn expectation_lines(stdout: &str) -> Vec<&str> {
+    stdout
+        .lines()
+        .skip_while(|l| *l != "expectations")
+        .skip(1)
+        .collect()
+}
+
+#[test]
+fn episodes_below_a_window_skip_that_expectation_and_run_the_rest() {
+    // The cliff's line 57 measures the last 100 episodes; 50 are asked for. Its learners do
+    // not learn the cliff's path in 50 episodes, so others fail (exit 1), but the file is
+    // valid and every learner runs.
+    let (stdout, stderr) = outcome(
+        &["run", "scenarios/cliff_walking.rlgrid", "--episodes", "50"],
+        1,
+    );
+    assert!(!stderr.contains("rlgrid::"), "{stderr}");
+    let lines = expectation_lines(&stdout);
+    assert_eq!(
+        lines
+            .iter()
+            .filter(|l| l.trim_start().starts_with("SKIP"))
+            .collect::<Vec<_>>(),
+        [
+            &"  SKIP scenarios/cliff_walking.rlgrid:57: expect sarsa mean return over last 100 episodes > q-learning mean return over last 100 episodes  (the window reaches episode 100, but `sarsa` trains for 50)"
+        ]
+    );
+    assert_eq!(lines.last(), Some(&"2 passed, 4 failed, 1 skipped"));
+    assert!(stdout.contains("q-learning (") && stdout.contains("sarsa ("));
+}
+
+#[test]
+fn expectations_about_learners_not_picked_are_skipped() {
+    let (stdout, _) = outcome(&["run", TINY, "--learner", "q"], 0);
+    let lines = expectation_lines(&stdout);
+    assert!(
+        lines.contains(&"  SKIP tests/cli/tiny.rlgrid:35: expect sarsa success probability >= 0  (`sarsa` does not run: it is not picked with `--learner`)"),
+        "{stdout}"
+    );
+    assert_eq!(lines.last(), Some(&"2 passed, 0 failed, 1 skipped"));
+    // Nothing skipped: the closing line has no `skipped`.
+    let (stdout, _) = outcome(&["run", TINY], 0);
+    assert_eq!(
+        expectation_lines(&stdout).last(),
+        Some(&"3 passed, 0 failed")
+    );
+}
+
+#[test]
+fn skipped_expectations_are_in_the_json_with_their_reason() {
+    let json = json_of(
+        &[
+            "run",
+            TINY,
+            "--format",
+            "json",
+            "--episodes",
+            "2",
+            "--learner",
+            "q",
+        ],
+        0,
+    );
+    let skipped = json["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+    assert_eq!(skipped[0]["line"], 35);
+    assert_eq!(skipped[0]["text"], "expect sarsa success probability >= 0");
+    assert!(
+        skipped[0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("not picked with `--learner`")
+    );
+}

@@ -128,6 +128,7 @@ impl Build {
                 episode_limit: None,
                 learners: Vec::new(),
                 expectations: Vec::new(),
+                skipped: Vec::new(),
                 spans: SourceSpans::default(),
             },
         }

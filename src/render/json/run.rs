@@ -18,7 +18,16 @@ struct RunJson<'a> {
     scenario: ScenarioJson<'a>,
     optimal: OptimalJson,
     learners: Vec<LearnerJson<'a>>,
+    /// Expectations the command line's overrides left out, in file order.
+    skipped: Vec<SkippedJson>,
     passed: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct SkippedJson {
+    line: usize,
+    text: String,
+    reason: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -170,6 +179,15 @@ fn build<'a>(
             .zip(&report.learners)
             .enumerate()
             .map(|(i, (learner, lr))| learner_json(mdp, learner, lr, about(Subject::Learner(i))))
+            .collect(),
+        skipped: scenario
+            .skipped
+            .iter()
+            .map(|s| SkippedJson {
+                line: describe::line_of(source, s.span.start),
+                text: s.text.split_whitespace().collect::<Vec<_>>().join(" "),
+                reason: s.reason.clone(),
+            })
             .collect(),
         passed: report.passed(),
     }
