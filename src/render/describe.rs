@@ -272,7 +272,9 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
     out
 }
 
-fn algorithm(learner: &Learner) -> String {
+/// The algorithm as the file writes it, options included (`reinforce with baseline`).
+#[must_use]
+pub fn algorithm(learner: &Learner) -> String {
     use crate::scenario::{Algorithm, Visit};
     match learner.algorithm {
         Algorithm::MonteCarlo {

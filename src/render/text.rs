@@ -16,7 +16,7 @@ use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
 use crate::render::describe::{line_of, observed};
 use crate::report::{LearnerReport, RunReport};
-use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
+use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
 
 /// Columns between learners drawn side by side.
 const GAP: usize = 4;
@@ -194,11 +194,20 @@ fn learner_section(
     color: bool,
 ) -> Vec<String> {
     let r = &lr.result;
+    // Policy-gradient learners explore through their softmax policy: they have a policy
+    // step size instead of an exploration.
+    let explores = if matches!(
+        learner.algorithm,
+        Algorithm::Reinforce { .. } | Algorithm::ActorCritic
+    ) {
+        format!("policy step size {}", schedule(&learner.policy_step_size))
+    } else {
+        exploration(&learner.exploration)
+    };
     let mut lines = vec![format!(
-        "{} ({}, {}, {}, {} run{})",
+        "{} ({}, {explores}, {}, {} run{})",
         lr.name,
-        lr.algorithm,
-        exploration(&learner.exploration),
+        super::describe::algorithm(learner),
         step_size(&learner.step_size),
         r.runs.len(),
         if r.runs.len() == 1 { "" } else { "s" }
@@ -474,6 +483,40 @@ pub fn fixed(x: f64, decimals: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::side_by_side;
+
+    /// The report of a small corridor with these learner blocks, trained.
+    pub(super) fn report_of(learners: &str) -> String {
+        let source = format!(
+            "grid {{\n  S..G\n}}\ntiles {{\n  S start\n  . floor\n  G goal reward 1\n}}\n\
+             discount 0.9\n{learners}"
+        );
+        let loaded = crate::load_str(&source, "corridor.rlgrid", crate::Limits::default())
+            .unwrap_or_else(|e| panic!("{e}"));
+        let report = crate::report::run(
+            &loaded,
+            "corridor.rlgrid",
+            crate::learn::Parallelism::Serial,
+        );
+        super::run_report(&loaded.scenario, &loaded.mdp, &source, &report)
+    }
+
+    #[test]
+    fn policy_gradient_headers_show_their_own_settings() {
+        let text = report_of(
+            "learner pg {\n  algorithm reinforce with baseline\n  policy step size 0.05\n  \
+             step size 0.2\n  episodes 20\n}\nlearner ac {\n  algorithm actor-critic\n  \
+             episodes 20\n}\n",
+        );
+        assert!(
+            text.contains("\npg (reinforce with baseline, policy step size 0.05, α 0.2, 1 run)\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("\nac (actor-critic, policy step size 0.1, α 0.1, 1 run)\n"),
+            "{text}"
+        );
+        assert!(!text.contains('ε'), "{text}");
+    }
 
     fn block(lines: &[&str]) -> Vec<String> {
         lines.iter().map(|l| (*l).to_owned()).collect()
