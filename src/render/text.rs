@@ -3,9 +3,12 @@
 //!
 //! Stable by construction: fixed decimals, the declared action order, no timings and no
 //! paths other than the one given on the command line, so the output can be snapshotted.
-//! Colour and the width available for drawing learners side by side are [`Options`]; the
-//! defaults (no colour, one learner after another) are what files and snapshots get.
+//! Colour and the width are [`Options`]: within a width, learners go side by side only when
+//! they fit, values go below the arrows (with fewer decimals, then abbreviated) when they do
+//! not fit beside them, and long lines are wrapped. The defaults (no colour, no width, one
+//! learner after another) are what files and snapshots get.
 
+mod curve;
 mod grid;
 
 use std::fmt::Write;
@@ -24,8 +27,9 @@ const GAP: usize = 4;
 /// How the report is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Options {
-    /// Columns available: learners are drawn side by side when they fit. `None`: one after
-    /// another, whatever their width (the stable default for files and snapshots).
+    /// Columns available: learners are drawn side by side when they fit, and every line is
+    /// kept within them (a grid too wide for its arrows aside). `None`: one after another,
+    /// whatever their width (the stable default for files and snapshots).
     pub width: Option<usize>,
     /// ANSI colour: the values as a heat map of shaded cells.
     pub color: bool,
@@ -47,20 +51,20 @@ pub fn run_report_with(
     options: &Options,
 ) -> String {
     let mut out = String::new();
-    header(&mut out, scenario, &report.file);
+    header(&mut out, scenario, &report.file, options.width);
     optimum(
         &mut out,
         scenario,
         mdp,
         &report.optimal,
         &report.optimal_evaluation,
-        options.color,
+        options,
     );
     let sections: Vec<Vec<String>> = scenario
         .learners
         .iter()
         .zip(&report.learners)
-        .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options.color))
+        .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options))
         .collect();
     for group in side_by_side(&sections, options.width) {
         for line in group {
@@ -75,6 +79,7 @@ pub fn run_report_with(
             source,
             &report.file,
             &report.expectations,
+            options.width,
         );
     }
     out
@@ -134,16 +139,22 @@ pub fn solve_report(
     evaluation: &Evaluation,
 ) -> String {
     let mut out = String::new();
-    header(&mut out, scenario, file);
-    optimum(&mut out, scenario, mdp, optimal, evaluation, false);
+    header(&mut out, scenario, file, None);
+    optimum(
+        &mut out,
+        scenario,
+        mdp,
+        optimal,
+        evaluation,
+        &Options::default(),
+    );
     out
 }
 
-fn header(out: &mut String, scenario: &Scenario, file: &str) {
+fn header(out: &mut String, scenario: &Scenario, file: &str, width: Option<usize>) {
     let actions: Vec<&str> = scenario.actions.iter().map(|a| a.name()).collect();
     let _ = writeln!(out, "{} ({file})", scenario.name);
-    let _ = writeln!(
-        out,
+    let model = format!(
         "  {} x {} grid, actions {}, {}, discount {}{}",
         scenario.rows,
         scenario.cols,
@@ -154,6 +165,9 @@ fn header(out: &mut String, scenario: &Scenario, file: &str) {
             .episode_limit
             .map_or(String::new(), |l| format!(", episode limit {l} steps"))
     );
+    for line in wrap(&model, width, "  ") {
+        let _ = writeln!(out, "{line}");
+    }
     out.push('\n');
 }
 
@@ -163,8 +177,9 @@ fn optimum(
     mdp: &Mdp,
     optimal: &Solution,
     evaluation: &Evaluation,
-    color: bool,
+    options: &Options,
 ) {
+    let Options { width, color } = *options;
     let _ = writeln!(
         out,
         "optimal (value iteration: {} sweeps, residual {:.1e}{})",
@@ -178,10 +193,12 @@ fn optimum(
             ", not converged"
         }
     );
-    for line in grid::lines(scenario, mdp, &optimal.policy, &optimal.v, color) {
+    for line in grid::lines(scenario, mdp, &optimal.policy, &optimal.v, color, width) {
         let _ = writeln!(out, "{line}");
     }
-    let _ = writeln!(out, "  {}", evaluation_line(evaluation));
+    for line in wrap(&format!("  {}", evaluation_line(evaluation)), width, "  ") {
+        let _ = writeln!(out, "{line}");
+    }
     out.push('\n');
 }
 
@@ -191,8 +208,9 @@ fn learner_section(
     mdp: &Mdp,
     learner: &Learner,
     lr: &LearnerReport,
-    color: bool,
+    options: &Options,
 ) -> Vec<String> {
+    let Options { width, color } = *options;
     let r = &lr.result;
     // Policy-gradient learners explore through their softmax policy: they have a policy
     // step size instead of an exploration.
@@ -212,25 +230,15 @@ fn learner_section(
         r.runs.len(),
         if r.runs.len() == 1 { "" } else { "s" }
     )];
-    lines.extend(grid::lines(scenario, mdp, &r.policy, &r.v, color));
-    let curve = &r.curves.return_mean;
-    if !curve.is_empty() {
-        let spark = sparkline(curve, 48);
-        lines.push(format!(
-            "  return per episode  {}  ({}-episode means: first {}, last {})",
-            spark.bars,
-            spark.bucket,
-            fixed(spark.first, 1),
-            fixed(spark.last, 1)
-        ));
-    }
-    lines.extend(figures(lr));
+    lines.extend(grid::lines(scenario, mdp, &r.policy, &r.v, color, width));
+    lines.extend(curve::lines(&r.curves.return_mean, width));
+    lines.extend(figures(lr, width));
     lines
 }
 
 /// The figures of a learner as a two-column table: training on the left, the exact
 /// evaluation of its greedy policy on the right.
-fn figures(lr: &LearnerReport) -> Vec<String> {
+fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
     let r = &lr.result;
     let episodes: usize = r
         .runs
@@ -283,9 +291,20 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
         .max()
         .unwrap_or(0);
     let rw = right.iter().map(|(l, _)| l.len()).max().unwrap_or(0);
-    left.iter()
+    let beside: Vec<String> = left
+        .iter()
         .zip(&right)
         .map(|((ll, lv), (rl, rv))| format!("  {ll:<lw$}  {lv:<vw$}    {rl:<rw$}  {rv}"))
+        .collect();
+    if width.is_none_or(|w| beside.iter().all(|l| l.chars().count() <= w)) {
+        return beside;
+    }
+    // Too narrow for two columns: the evaluation below the training.
+    let w = lw.max(rw);
+    left.iter()
+        .map(|(l, v)| (l.as_str(), v))
+        .chain(right.iter().map(|(l, v)| (*l, v)))
+        .map(|(l, v)| format!("  {l:<w$}  {v}"))
         .collect()
 }
 
@@ -313,6 +332,7 @@ fn expectations(
     source: &str,
     file: &str,
     results: &[ExpectationResult],
+    width: Option<usize>,
 ) {
     let _ = writeln!(out, "expectations");
     // (position in the file, line): evaluated and skipped statements in file order.
@@ -345,7 +365,9 @@ fn expectations(
     }));
     lines.sort_by_key(|(at, _)| *at);
     for (_, line) in lines {
-        let _ = writeln!(out, "{line}");
+        for part in wrap(&line, width, "       ") {
+            let _ = writeln!(out, "{part}");
+        }
     }
     let passed = results.iter().filter(|r| r.passed).count();
     let _ = writeln!(
@@ -353,6 +375,32 @@ fn expectations(
         "{}",
         closing_line(passed, results.len() - passed, scenario.skipped.len())
     );
+}
+
+/// `line` cut at spaces into lines of at most `width` columns (a word longer than that
+/// stays whole), the later ones after `indent`.
+fn wrap(line: &str, width: Option<usize>, indent: &str) -> Vec<String> {
+    let Some(width) = width.filter(|&w| grid::visible_width(line) > w) else {
+        return vec![line.to_owned()];
+    };
+    let lead = line.len() - line.trim_start().len();
+    let mut out: Vec<String> = Vec::new();
+    let mut current = line[..lead].to_owned();
+    let mut empty = true;
+    for word in line[lead..].split(' ') {
+        let used = grid::visible_width(&current);
+        if !empty && used + 1 + grid::visible_width(word) > width {
+            out.push(std::mem::replace(&mut current, indent.to_owned()));
+            empty = true;
+        }
+        if !empty {
+            current.push(' ');
+        }
+        current.push_str(word);
+        empty = false;
+    }
+    out.push(current);
+    out
 }
 
 /// `N passed, N failed`, and `, N skipped` when some were skipped.
@@ -420,53 +468,6 @@ fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     .map(|(n, what)| format!("{what} ({n})"))
     .collect();
     parts.join(", ")
-}
-
-/// A learning curve in one line of bars.
-struct Sparkline {
-    bars: String,
-    /// Episodes per bar.
-    bucket: usize,
-    first: f64,
-    last: f64,
-}
-
-/// One bar per bucket of episodes, scaled between the lowest tenth of the bucket means and
-/// the highest: the first episodes of a cliff (-1000 and worse) would otherwise flatten the
-/// rest of the curve into full bars.
-fn sparkline(values: &[f64], width: usize) -> Sparkline {
-    const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
-    let bucket = values.len().div_ceil(width.max(1)).max(1);
-    let means: Vec<f64> = values
-        .chunks(bucket)
-        .map(|c| {
-            #[allow(clippy::cast_precision_loss)]
-            let n = c.len() as f64;
-            c.iter().sum::<f64>() / n
-        })
-        .collect();
-    let mut sorted = means.clone();
-    sorted.sort_by(f64::total_cmp);
-    let lo = sorted[sorted.len() / 10];
-    let hi = sorted[sorted.len() - 1];
-    let bars = means
-        .iter()
-        .map(|&m| {
-            let t = if hi > lo {
-                ((m - lo) / (hi - lo)).clamp(0.0, 1.0)
-            } else {
-                0.5
-            };
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            BARS[((t * 7.0).round() as usize).min(7)]
-        })
-        .collect();
-    Sparkline {
-        bars,
-        bucket,
-        first: means[0],
-        last: means[means.len() - 1],
-    }
 }
 
 /// A number with fixed decimals; `-0.00` is shown as `0.00`.

@@ -281,7 +281,12 @@ fn run_draws_learners_side_by_side_when_wide_enough() {
     insta::assert_snapshot!(wide);
     let (narrow, _) = outcome(&["run", TINY, "--width", "60"], 0);
     let (default, _) = outcome(&["run", TINY], 0);
-    assert_eq!(narrow, default, "too narrow: one after another");
+    // Too narrow: one after another, and every line within the width.
+    assert!(
+        narrow.contains("\nq (") && narrow.contains("\nsarsa ("),
+        "{narrow}"
+    );
+    assert!(narrow.lines().all(|l| l.chars().count() <= 60), "{narrow}");
     assert_ne!(wide, default);
 }
 

@@ -2,6 +2,10 @@
 //! ```rlgrid,err demonstrates a mistake and must fail with an error. Warnings are allowed
 //! in neither kind unless the fence says ```rlgrid,warn. Under a heading that names a
 //! diagnostic code (`docs/diagnostics.md`), the block must produce that very code.
+//!
+//! A ```text block of README.md or `docs/` marked `<!-- output of: rlscript ARGS -->` on the
+//! line above is an excerpt of what the binary prints for those arguments: its lines must
+//! be lines of the real output, in order (a line ending in `...` is the start of one).
 
 use std::path::Path;
 
@@ -97,4 +101,101 @@ fn every_rlgrid_block_in_docs_loads() {
     }
     assert!(count >= 20, "only {count} rlgrid blocks in docs/");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A ```text block of README.md or docs/*.md marked `<!-- output of: rlscript ARGS -->` on
+/// the line before its fence: the arguments, where it is, and its lines.
+type Excerpt = (Vec<String>, String, Vec<String>);
+
+fn excerpts(name: &str, text: &str) -> Vec<Excerpt> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let Some(command) = line
+            .trim()
+            .strip_prefix("<!-- output of: rlscript ")
+            .and_then(|c| c.strip_suffix("-->"))
+        else {
+            continue;
+        };
+        assert_eq!(
+            lines.get(i + 1).map(|l| l.trim()),
+            Some("```text"),
+            "{name}:{}: the marker must stand right above a ```text fence",
+            i + 1
+        );
+        let body: Vec<String> = lines[i + 2..]
+            .iter()
+            .take_while(|l| l.trim() != "```")
+            .map(|l| (*l).to_owned())
+            .collect();
+        let args = command.split_whitespace().map(str::to_owned).collect();
+        out.push((args, format!("{name}:{}", i + 1), body));
+    }
+    out
+}
+
+/// Whether the excerpt's lines appear in the output in order; a line ending in `...` is
+/// the start of an output line.
+fn is_excerpt_of(excerpt: &[String], output: &str) -> Result<(), String> {
+    let mut lines = output.lines();
+    for wanted in excerpt {
+        let matches = |line: &str| match wanted.strip_suffix("...") {
+            Some(start) => line.starts_with(start),
+            None => line == wanted,
+        };
+        if !lines.any(matches) {
+            return Err(format!(
+                "this line is not in the output (in this order):\n{wanted}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn marked_output_excerpts_match_the_binary() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = vec![root.join("README.md")];
+    let mut docs: Vec<_> = std::fs::read_dir(root.join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    docs.sort();
+    files.extend(docs);
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    for path in files {
+        let name = path.strip_prefix(root).unwrap().display().to_string();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (args, place, body) in excerpts(&name, &text) {
+            // As a user's pipe sees it: no colour, no terminal width.
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_rlscript"))
+                .current_dir(root)
+                .env_remove("COLUMNS")
+                .env("NO_COLOR", "1")
+                .args(&args)
+                .output()
+                .unwrap();
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            if let Err(why) = is_excerpt_of(&body, &stdout) {
+                failures.push(format!("{place} (rlscript {}): {why}", args.join(" ")));
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2, "only {checked} marked excerpts");
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn an_excerpt_must_match_line_for_line() {
+    let output = "a\n  b c d\ne\n";
+    let lines = |ls: &[&str]| ls.iter().map(|l| (*l).to_owned()).collect::<Vec<_>>();
+    assert!(is_excerpt_of(&lines(&["a", "e"]), output).is_ok());
+    assert!(is_excerpt_of(&lines(&["  b c ..."]), output).is_ok());
+    assert!(is_excerpt_of(&lines(&["e", "a"]), output).is_err());
+    assert!(is_excerpt_of(&lines(&["  b c"]), output).is_err());
+    assert!(is_excerpt_of(&lines(&["x ..."]), output).is_err());
 }

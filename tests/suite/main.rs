@@ -2,7 +2,8 @@
 //! instead of nine).
 //!
 //! - `corpus`: every `tests/corpus/*.rlgrid` file, its outcome asserted by prefix, then snapshotted.
-//! - `docs`: every ```rlgrid block in `docs/` loads (or fails, for `rlgrid,err`).
+//! - `docs`: every ```rlgrid block in `docs/` loads (or fails, for `rlgrid,err`), and the
+//!   marked output excerpts of README.md and `docs/` match the binary.
 //! - `model`, `references`: compiled models against the reference environments.
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.

@@ -17,7 +17,9 @@ const MAX_DRAWN_ROWS: usize = 40;
 const SHADES: [u8; 12] = [53, 54, 55, 61, 25, 31, 37, 36, 72, 107, 149, 185];
 const RESET: &str = "\x1b[0m";
 
-/// The policy as arrows and the values, side by side: one line per grid row.
+/// The policy as arrows and the values: one line per grid row, the values beside the
+/// arrows. Within `width` columns (none: unlimited), the values go below the arrows when
+/// they do not fit beside them, with fewer decimals, then abbreviated, until they fit.
 #[must_use]
 pub fn lines(
     scenario: &Scenario,
@@ -25,6 +27,7 @@ pub fn lines(
     policy: &[Option<usize>],
     v: &[f64],
     color: bool,
+    width: Option<usize>,
 ) -> Vec<String> {
     if scenario.rows > MAX_DRAWN_ROWS || scenario.cols > MAX_DRAWN_COLS {
         return vec![format!(
@@ -33,13 +36,106 @@ pub fn lines(
         )];
     }
     let arrows = policy_rows(scenario, mdp, policy);
+    let arrow_width = arrows
+        .iter()
+        .flatten()
+        .map(|(s, _)| s.chars().count())
+        .max()
+        .unwrap_or(1);
+    let left: Vec<String> = arrows
+        .iter()
+        .map(|row| {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|(a, kind)| tint(&pad(a, arrow_width), *kind, color))
+                .collect();
+            format!("  {}", cells.join(" "))
+        })
+        .collect();
+    let left_width = left.first().map_or(0, |l| visible_width(l));
+    let fits = |w: usize| width.is_none_or(|limit| w <= limit);
+    let (beside, right) = match Numbers::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, &numbers)| (i == 0, value_rows(scenario, v, color, numbers)))
+        .find(|(beside, right)| {
+            let w = right.first().map_or(0, |r| visible_width(r));
+            if *beside {
+                fits(left_width + 4 + w)
+            } else {
+                fits(2 + w)
+            }
+        }) {
+        Some(found) => found,
+        None => (false, value_rows(scenario, v, color, Numbers::Abbreviated)),
+    };
+    if beside {
+        left.iter()
+            .zip(&right)
+            .map(|(l, r)| format!("{l}    {r}"))
+            .collect()
+    } else {
+        left.into_iter()
+            .chain(right.iter().map(|r| format!("  {r}")))
+            .collect()
+    }
+}
+
+/// How the values are written: fixed decimals, or abbreviated (`-1.2k`) to fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Numbers {
+    Fixed(usize),
+    Abbreviated,
+}
+
+impl Numbers {
+    /// In order of preference: the first beside the arrows, the others below them.
+    const ALL: [Numbers; 5] = [
+        Numbers::Fixed(2),
+        Numbers::Fixed(2),
+        Numbers::Fixed(1),
+        Numbers::Fixed(0),
+        Numbers::Abbreviated,
+    ];
+
+    fn format(self, x: f64) -> String {
+        match self {
+            Numbers::Fixed(d) => fixed(x, d),
+            Numbers::Abbreviated => abbreviate(x),
+        }
+    }
+}
+
+/// A number in at most 5 characters or so: `-14`, `0.9`, `-1.2k`, `3.4M`, `2e12`.
+fn abbreviate(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() {
+        return fixed(x, 0);
+    }
+    if a < 10.0 {
+        return fixed(x, 1);
+    }
+    if a < 1000.0 {
+        return fixed(x, 0);
+    }
+    for (scale, suffix) in [(1e3, "k"), (1e6, "M"), (1e9, "G")] {
+        if a < scale * 999.5 {
+            let decimals = usize::from(a < scale * 9.95);
+            return format!("{}{suffix}", fixed(x / scale, decimals));
+        }
+    }
+    format!("{x:.0e}")
+}
+
+/// The value rows of the grid: walls as `#`, tiles without a value as `.`.
+fn value_rows(scenario: &Scenario, v: &[f64], color: bool, numbers: Numbers) -> Vec<String> {
     let n = scenario.rows * scenario.cols;
     let has_value = |s: usize| !no_value(&scenario.tile_at(scenario.cell_of(s)).kind);
     let values: Vec<String> = (0..n)
         .map(|s| match scenario.tile_at(scenario.cell_of(s)).kind {
             TileKind::Wall => String::from("#"),
             _ if !has_value(s) => String::from("."),
-            _ => fixed(v[s], 2),
+            _ => numbers.format(v[s]),
         })
         .collect();
     let (lo, hi) = (0..n)
@@ -48,18 +144,8 @@ pub fn lines(
             (lo.min(v[s]), hi.max(v[s]))
         });
     let width = values.iter().map(|s| s.chars().count()).max().unwrap_or(1);
-    let arrow_width = arrows
-        .iter()
-        .flatten()
-        .map(|(s, _)| s.chars().count())
-        .max()
-        .unwrap_or(1);
     (0..scenario.rows)
         .map(|r| {
-            let left: Vec<String> = arrows[r]
-                .iter()
-                .map(|(a, kind)| tint(&pad(a, arrow_width), *kind, color))
-                .collect();
             let cells = (0..scenario.cols).map(|c| {
                 let s = r * scenario.cols + c;
                 let text = pad(&values[s], width);
@@ -72,12 +158,11 @@ pub fn lines(
                     format!(" {text} ")
                 }
             });
-            let right = if color {
+            if color {
                 cells.collect::<String>()
             } else {
                 cells.collect::<Vec<_>>().join(" ")
-            };
-            format!("  {}    {right}", left.join(" "))
+            }
         })
         .collect()
 }
@@ -184,6 +269,26 @@ pub fn visible_width(s: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn abbreviated_numbers_stay_short() {
+        let cases = [
+            (-13.0, "-13"),
+            (0.9, "0.9"),
+            (-1664.7, "-1.7k"),
+            (-12_345.0, "-12k"),
+            (3_400_000.0, "3.4M"),
+            (-0.04, "0.0"),
+        ];
+        for (x, text) in cases {
+            assert_eq!(abbreviate(x), text, "{x}");
+        }
+        assert!(
+            abbreviate(-2.5e15).chars().count() <= 6,
+            "{}",
+            abbreviate(-2.5e15)
+        );
+    }
 
     #[test]
     fn escapes_take_no_columns() {
