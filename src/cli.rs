@@ -86,6 +86,9 @@ pub enum Command {
         /// The directory to write into (created when missing).
         #[arg(long, value_name = "DIR", default_value = "plots")]
         out: PathBuf,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Run scenario files (directories are searched for `*.rlgrid`) and check their
     /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
@@ -98,6 +101,9 @@ pub enum Command {
         /// `text` (a line per expectation) or `json` (per file, per expectation; `docs/json.md`).
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
 }
 
@@ -151,7 +157,11 @@ pub fn main(cli: &Cli) -> ExitCode {
         max_episodes: cli.max_episodes,
         max_sweeps: cli.max_sweeps,
     };
-    let ctx = Ctx { color, limits };
+    let ctx = Ctx {
+        color,
+        limits,
+        bar: false,
+    };
     match &cli.command {
         Command::Check { files } => check(&ctx, files),
         Command::Show { file } => with_loaded(&ctx, file, |l| {
@@ -178,12 +188,20 @@ pub fn main(cli: &Cli) -> ExitCode {
             paths,
             update,
             format,
-        } => crate::testing::run(&ctx, paths, *update, *format == Format::Json),
-        Command::Plot { file, out } => with_loaded(&ctx, file, |l| {
+            quiet,
+        } => {
+            let ctx = Ctx {
+                bar: show_bar(*quiet),
+                ..ctx
+            };
+            crate::testing::run(&ctx, paths, *update, *format == Format::Json)
+        }
+        Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
             if let Err(code) = plot_prepare(out) {
                 return code;
             }
-            let report = crate::report::run(
+            let report = crate::render::progress::run_report(
+                show_bar(*quiet),
                 l,
                 &file.display().to_string(),
                 crate::learn::Parallelism::Auto,
@@ -199,6 +217,13 @@ pub fn main(cli: &Cli) -> ExitCode {
 pub(crate) struct Ctx {
     pub color: bool,
     pub limits: Limits,
+    /// Whether training may show the progress bar (see [`show_bar`]).
+    pub bar: bool,
+}
+
+/// The progress bar is drawn on a terminal's stderr only, and never with `--quiet`.
+pub(crate) fn show_bar(quiet: bool) -> bool {
+    !quiet && std::io::stderr().is_terminal()
 }
 
 impl Ctx {

@@ -20,7 +20,7 @@ use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::learn::Parallelism;
 use crate::render::describe::{line_of, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
-use crate::report::{self, RunReport};
+use crate::report::RunReport;
 use crate::scenario::{ArtCell, Claim, Expectation, PathCheck};
 use crate::update::{self, art_rows, cell_token, glyph};
 
@@ -126,7 +126,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
         tally.invalid += 1;
         return TestFile::invalid(&file);
     };
-    let report = report::run(&loaded, &file, Parallelism::Auto);
+    let report = crate::render::progress::run_report(ctx.bar, &loaded, &file, Parallelism::Auto);
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {

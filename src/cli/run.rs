@@ -10,7 +10,6 @@ use super::{ColorChoice, Ctx, Format, INVALID, RunArgs, color_on};
 use crate::learn::Parallelism;
 use crate::overrides::{self, Overrides};
 use crate::render::{self, text};
-use crate::report::{self, Progress};
 
 pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
     let Some(loaded) = ctx.load(&args.file) else {
@@ -49,16 +48,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         Parallelism::Auto
     };
     let name = args.file.display().to_string();
-    let progress = Progress::default();
-    let names: Vec<String> = l.scenario.learners.iter().map(|x| x.name.clone()).collect();
-    let show_bar = !args.quiet && std::io::stderr().is_terminal();
-    let report = render::progress::with_bar(
-        show_bar,
-        Progress::total_episodes(l),
-        &names,
-        &progress,
-        || report::run_observed(l, &name, parallelism, &progress),
-    );
+    let report = render::progress::run_report(super::show_bar(args.quiet), l, &name, parallelism);
     let source = &l.warnings.source;
     match args.format {
         Format::Text => {

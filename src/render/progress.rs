@@ -1,13 +1,34 @@
-//! The progress bar of `rlscript run` on stderr: one bar over every run of every learner,
-//! drawn by a watcher thread from [`Progress`]'s counters (training itself prints nothing).
-//! It appears only once training has lasted [`DELAY`], so quick runs stay silent.
+//! The progress bar of `rlscript run`, `test` and `plot` on stderr: one bar over every run
+//! of every learner, drawn by a watcher thread from [`Progress`]'s counters (training
+//! itself prints nothing). It appears only once training has lasted [`DELAY`], so quick
+//! runs stay silent.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::report::Progress;
+use crate::Loaded;
+use crate::learn::Parallelism;
+use crate::report::{self, Progress, RunReport};
+
+/// Train every learner of `loaded` and check its expectations, with the bar when `show`.
+pub fn run_report(show: bool, loaded: &Loaded, file: &str, parallelism: Parallelism) -> RunReport {
+    let progress = Progress::default();
+    let names: Vec<String> = loaded
+        .scenario
+        .learners
+        .iter()
+        .map(|l| l.name.clone())
+        .collect();
+    with_bar(
+        show,
+        Progress::total_episodes(loaded),
+        &names,
+        &progress,
+        || report::run_observed(loaded, file, parallelism, &progress),
+    )
+}
 
 /// Training shorter than this shows no bar.
 pub const DELAY: Duration = Duration::from_secs(1);

@@ -463,3 +463,27 @@ fn skipped_expectations_are_in_the_json_with_their_reason() {
             .contains("not picked with `--learner`")
     );
 }
+
+#[test]
+fn test_and_plot_take_quiet_and_show_no_bar_without_a_terminal() {
+    // The bar is drawn on a terminal's stderr only (checked by hand under `script`); here
+    // stderr is a pipe, so `test` writes nothing there, and `plot` only the files' names.
+    for args in [&["test", TINY][..], &["test", "--quiet", TINY][..]] {
+        let (stdout, stderr) = outcome(args, 0);
+        assert!(stderr.is_empty(), "{stderr}");
+        assert!(stdout.ends_with("3 passed, 0 failed\n"), "{stdout}");
+    }
+    let dir = temp_dir("plot-quiet");
+    for quiet in [false, true] {
+        let mut cmd = rlscript();
+        cmd.args(["plot", TINY, "--out"]).arg(&dir);
+        if quiet {
+            cmd.arg("-q");
+        }
+        let out = cmd.output().unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.lines().all(|l| l.starts_with("wrote ")), "{stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
