@@ -490,7 +490,23 @@ fn quantity(
         QuantityKind::SuccessProbability => Quantity::SuccessProbability,
         QuantityKind::ExpectedReturn => Quantity::ExpectedReturn,
         QuantityKind::Value(cell) => {
-            let c = ctx.grid?.cell(cx, cell)?;
+            let grid = ctx.grid?;
+            let c = grid.cell(cx, cell)?;
+            if matches!(grid.tile(c).kind, TileKind::Wall) {
+                // A wall is no state: its "value" would be a 0 that any claim could match.
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::not_a_state",
+                        format!(
+                            "a `{}` tile is a wall: it has no value",
+                            grid.tile(c).symbol
+                        ),
+                        cell.span,
+                    )
+                    .with_help("pick a cell the agent can be in."),
+                );
+                return None;
+            }
             Quantity::Value(c)
         }
         QuantityKind::EpisodesToConverge => {
