@@ -251,12 +251,19 @@ fn expectation_errors(edited: &str, d: &Diagnostics) -> Option<Vec<(usize, Span,
     (!out.is_empty()).then_some(out)
 }
 
-/// Replace the statements by spaces, keeping line breaks, so every other span holds.
+/// Replace the statements by spaces, byte for byte and keeping line breaks, so every other
+/// span holds.
 fn blank_expectations(edited: &mut String, reasons: &[(usize, Span, String)]) {
     for (_, span, _) in reasons {
-        let blank: String = edited[span.start..span.end]
-            .chars()
-            .map(|c| if c == '\n' || c == '\r' { c } else { ' ' })
+        let blank: String = edited.as_bytes()[span.start..span.end]
+            .iter()
+            .map(|&b| {
+                if b == b'\n' || b == b'\r' {
+                    char::from(b)
+                } else {
+                    ' '
+                }
+            })
             .collect();
         edited.replace_range(span.start..span.end, &blank);
     }
@@ -370,4 +377,19 @@ fn select(loaded: &mut Loaded, selected: &[usize]) {
         .filter(|(i, _)| selected.contains(i))
         .map(|(_, l)| l)
         .collect();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blanking_keeps_every_byte_offset() {
+        let mut text = String::from("a\nexpect q … ≥ 1  # ü\r\nb");
+        let span = Span::new(2, text.find('\r').unwrap());
+        blank_expectations(&mut text, &[(0, span, String::new())]);
+        assert_eq!(text.len(), "a\nexpect q … ≥ 1  # ü\r\nb".len());
+        assert!(text.ends_with("\r\nb") && text.starts_with("a\n "));
+        assert!(text[2..span.end].bytes().all(|b| b == b' '));
+    }
 }
