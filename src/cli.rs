@@ -135,13 +135,15 @@ pub struct RunArgs {
     /// Override a setting, checked like the file: `--set "sarsa.step size=0.3"`. Repeatable.
     #[arg(long = "set", value_name = "LEARNER.SETTING=VALUE")]
     pub set: Vec<String>,
-    /// Run only this learner, and the expectations about it or `optimal`. Repeatable.
+    /// Run only this learner, and the expectations about it or `optimal` (the others are
+    /// reported as skipped). Repeatable.
     #[arg(long = "learner", value_name = "NAME")]
     pub learners: Vec<String>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Width of the text report in columns: learners are drawn side by side when they fit.
+    /// Width of the text report in columns: learners are drawn side by side when they fit,
+    /// values below the arrows (abbreviated) when they do not fit beside them.
     /// Default: the terminal's width (`COLUMNS`), or one after another when stdout is not a terminal.
     #[arg(long)]
     pub width: Option<usize>,
