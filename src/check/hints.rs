@@ -36,14 +36,14 @@ pub(super) fn refine(errors: &mut Vec<Diagnostic>, file: &File, source: &str) {
     }
 }
 
-/// Where a row's trailing comment starts: a `#` after a space, followed by words that are
-/// not tiles of the legend.
+/// Where a row's trailing comment starts: a `#` after a space, followed by a word (two
+/// letters or more) that is not a tile of the legend. Single characters may be cells of a
+/// built-in legend, so they do not count.
 fn trailing_comment(line: &str, symbols: &[&str]) -> Option<usize> {
     line.match_indices(" #").map(|(i, _)| i + 1).find(|&at| {
-        let rest = &line[at + 1..];
-        rest.split_whitespace().any(|w| {
-            !symbols.contains(&w) && w.parse::<f64>().is_err() && !w.chars().all(|c| c == '#')
-        })
+        line[at + 1..]
+            .split_whitespace()
+            .any(|w| !symbols.contains(&w) && w.chars().filter(|c| c.is_alphabetic()).count() >= 2)
     })
 }
 
@@ -129,4 +129,20 @@ fn commented_hash_entry(errors: &mut Vec<Diagnostic>, tiles: Span, source: &str)
                 .trim_end()
         )),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::trailing_comment;
+
+    #[test]
+    fn a_comment_is_words_after_a_hash() {
+        assert_eq!(trailing_comment("S..#   # top row", &["S", "."]), Some(7));
+        assert_eq!(trailing_comment("S . # G", &["S", ".", "#", "G"]), None);
+        // A built-in legend's cells and CS188's numbered exits are not words.
+        assert_eq!(trailing_comment("S F # H", &[]), None);
+        assert_eq!(trailing_comment("_ _ # +1", &[]), None);
+        // A multi-letter tile of the legend is a cell, not a comment.
+        assert_eq!(trailing_comment("S # ice", &["S", "#", "ice"]), None);
+    }
 }
