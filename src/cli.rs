@@ -89,6 +89,9 @@ pub enum Command {
         /// The directory to write into (created when missing).
         #[arg(long, value_name = "DIR", default_value = "plots")]
         out: PathBuf,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Run scenario files (directories are searched for `*.rlgrid`) and check their
     /// expectations: exit 0 when all hold, 1 when one fails, 2 when a file is invalid.
@@ -101,6 +104,9 @@ pub enum Command {
         /// `text` (a line per expectation) or `json` (per file, per expectation; `docs/json.md`).
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
 }
 
@@ -135,13 +141,15 @@ pub struct RunArgs {
     /// Override a setting, checked like the file: `--set "sarsa.step size=0.3"`. Repeatable.
     #[arg(long = "set", value_name = "LEARNER.SETTING=VALUE")]
     pub set: Vec<String>,
-    /// Run only this learner, and the expectations about it or `optimal`. Repeatable.
+    /// Run only this learner, and the expectations about it or `optimal` (the others are
+    /// reported as skipped). Repeatable.
     #[arg(long = "learner", value_name = "NAME")]
     pub learners: Vec<String>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Width of the text report in columns: learners are drawn side by side when they fit.
+    /// Width of the text report in columns: learners are drawn side by side when they fit,
+    /// values below the arrows (abbreviated) when they do not fit beside them.
     /// Default: the terminal's width (`COLUMNS`), or one after another when stdout is not a terminal.
     #[arg(long)]
     pub width: Option<usize>,
@@ -157,7 +165,11 @@ pub fn main(cli: &Cli) -> ExitCode {
         max_episodes: cli.max_episodes,
         max_sweeps: cli.max_sweeps,
     };
-    let ctx = Ctx { color, limits };
+    let ctx = Ctx {
+        color,
+        limits,
+        bar: false,
+    };
     let code = match &cli.command {
         Command::Check { files } => check(&ctx, files),
         Command::Show { file } => with_loaded(&ctx, file, |l| {
@@ -181,12 +193,20 @@ pub fn main(cli: &Cli) -> ExitCode {
             paths,
             update,
             format,
-        } => crate::testing::run(&ctx, paths, *update, *format == Format::Json),
-        Command::Plot { file, out } => with_loaded(&ctx, file, |l| {
+            quiet,
+        } => {
+            let ctx = Ctx {
+                bar: show_bar(*quiet),
+                ..ctx
+            };
+            crate::testing::run(&ctx, paths, *update, *format == Format::Json)
+        }
+        Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
             if let Err(code) = plot_prepare(&ctx, out, l, file, None) {
                 return code;
             }
-            let report = crate::report::run(
+            let report = crate::render::progress::run_report(
+                show_bar(*quiet),
                 l,
                 &file.display().to_string(),
                 crate::learn::Parallelism::Auto,
@@ -210,6 +230,13 @@ pub(crate) fn out_json(json: String) {
 pub(crate) struct Ctx {
     pub color: bool,
     pub limits: Limits,
+    /// Whether training may show the progress bar (see [`show_bar`]).
+    pub bar: bool,
+}
+
+/// The progress bar is drawn on a terminal's stderr only, and never with `--quiet`.
+pub(crate) fn show_bar(quiet: bool) -> bool {
+    !quiet && std::io::stderr().is_terminal()
 }
 
 impl Ctx {

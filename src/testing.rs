@@ -21,7 +21,7 @@ use crate::learn::Parallelism;
 use crate::render::describe::{line_of, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
 use crate::render::terminal::pad_right;
-use crate::report::{self, RunReport};
+use crate::report::RunReport;
 use crate::scenario::{ArtCell, Claim, Expectation, PathCheck};
 use crate::update::{self, art_rows, cell_token, glyph};
 
@@ -89,10 +89,10 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
     if json {
         crate::cli::out_json(TestReport::new(outcomes).to_json());
     } else {
-        outln(&format!(
-            "{} passed, {} failed",
+        outln(&crate::render::text::closing_line(
             tally.passed,
-            tally.failed + tally.invalid
+            tally.failed + tally.invalid,
+            0,
         ));
     }
     if tally.invalid > 0 {
@@ -163,7 +163,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
         tally.invalid += 1;
         return TestFile::invalid(&file);
     };
-    let report = report::run(&loaded, &file, Parallelism::Auto);
+    let report = crate::render::progress::run_report(ctx.bar, &loaded, &file, Parallelism::Auto);
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {

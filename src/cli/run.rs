@@ -10,7 +10,6 @@ use crate::files;
 use crate::learn::Parallelism;
 use crate::overrides::{self, Overrides};
 use crate::render::{self, text};
-use crate::report::{self, Progress};
 
 pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
     let Some(loaded) = ctx.load(&args.file) else {
@@ -32,13 +31,6 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
             return ExitCode::from(INVALID);
         }
     };
-    if applied.skipped > 0 {
-        super::errln(&format!(
-            "note: {} expectation{} skipped: about learners not selected with `--learner`",
-            applied.skipped,
-            if applied.skipped == 1 { " is" } else { "s are" }
-        ));
-    }
     let l = &applied.loaded;
     // Fail before training rather than after it when an output cannot be written (the
     // pictures' directory first: it is created, and the CSV may go into it).
@@ -59,16 +51,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         Parallelism::Auto
     };
     let name = args.file.display().to_string();
-    let progress = Progress::default();
-    let names: Vec<String> = l.scenario.learners.iter().map(|x| x.name.clone()).collect();
-    let show_bar = !args.quiet && std::io::stderr().is_terminal();
-    let report = render::progress::with_bar(
-        show_bar,
-        Progress::total_episodes(l),
-        &names,
-        &progress,
-        || report::run_observed(l, &name, parallelism, &progress),
-    );
+    let report = render::progress::run_report(super::show_bar(args.quiet), l, &name, parallelism);
     let source = &l.warnings.source;
     match args.format {
         Format::Text => {

@@ -110,6 +110,13 @@ impl Majority {
     pub fn unanimous(&self, s: usize) -> bool {
         self.policy[s].is_none() || self.agreeing[s] == self.runs
     }
+
+    /// Whether more than half of the runs take the majority action in `s` (true where
+    /// there is no choice).
+    #[must_use]
+    pub fn has_majority(&self, s: usize) -> bool {
+        self.policy[s].is_none() || 2 * u64::from(self.agreeing[s]) > u64::from(self.runs)
+    }
 }
 
 /// Each run's policy class, numbered in order of first appearance.

@@ -6,9 +6,12 @@
 //!
 //! Stable by construction: fixed decimals, the declared action order, no timings and no
 //! paths other than the one given on the command line, so the output can be snapshotted.
-//! Colour and the width available for drawing learners side by side are [`Options`]; the
-//! defaults (no colour, one learner after another) are what files and snapshots get.
+//! Colour and the width are [`Options`]: within a width, learners go side by side only when
+//! they fit, values go below the arrows (with fewer decimals, then abbreviated) when they do
+//! not fit beside them, and long lines are wrapped. The defaults (no colour, no width, one
+//! learner after another) are what files and snapshots get.
 
+mod curve;
 mod grid;
 
 use std::fmt::Write;
@@ -19,7 +22,7 @@ use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
 use crate::render::describe::{line_of, observed};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
-use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
+use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
 
 /// Columns between learners drawn side by side.
 const GAP: usize = 4;
@@ -27,8 +30,9 @@ const GAP: usize = 4;
 /// How the report is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Options {
-    /// Columns available: learners are drawn side by side when they fit. `None`: one after
-    /// another, whatever their width (the stable default for files and snapshots).
+    /// Columns available: learners are drawn side by side when they fit, and every line is
+    /// kept within them (a grid too wide for its arrows aside). `None`: one after another,
+    /// whatever their width (the stable default for files and snapshots).
     pub width: Option<usize>,
     /// ANSI colour: the values as a heat map of shaded cells.
     pub color: bool,
@@ -50,20 +54,20 @@ pub fn run_report_with(
     options: &Options,
 ) -> String {
     let mut out = String::new();
-    header(&mut out, scenario, &report.file);
+    header(&mut out, scenario, &report.file, options.width);
     optimum(
         &mut out,
         scenario,
         mdp,
         &report.optimal,
         &report.optimal_evaluation,
-        options.color,
+        options,
     );
     let sections: Vec<Vec<String>> = scenario
         .learners
         .iter()
         .zip(&report.learners)
-        .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options.color))
+        .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options))
         .collect();
     for group in side_by_side(&sections, options.width) {
         for line in group {
@@ -71,13 +75,14 @@ pub fn run_report_with(
         }
         out.push('\n');
     }
-    if !report.expectations.is_empty() {
+    if !report.expectations.is_empty() || !scenario.skipped.is_empty() {
         expectations(
             &mut out,
             scenario,
             source,
             &report.file,
             &report.expectations,
+            options.width,
         );
     }
     out
@@ -137,12 +142,19 @@ pub fn solve_report(
     evaluation: &Evaluation,
 ) -> String {
     let mut out = String::new();
-    header(&mut out, scenario, file);
-    optimum(&mut out, scenario, mdp, optimal, evaluation, false);
+    header(&mut out, scenario, file, None);
+    optimum(
+        &mut out,
+        scenario,
+        mdp,
+        optimal,
+        evaluation,
+        &Options::default(),
+    );
     out
 }
 
-fn header(out: &mut String, scenario: &Scenario, file: &str) {
+fn header(out: &mut String, scenario: &Scenario, file: &str, width: Option<usize>) {
     let actions: Vec<&str> = scenario.actions.iter().map(|a| a.name()).collect();
     let _ = writeln!(
         out,
@@ -150,8 +162,7 @@ fn header(out: &mut String, scenario: &Scenario, file: &str) {
         super::terminal::visible(&scenario.name),
         super::terminal::visible(file)
     );
-    let _ = writeln!(
-        out,
+    let model = format!(
         "  {} x {} grid, actions {}, {}, discount {}{}",
         scenario.rows,
         scenario.cols,
@@ -162,6 +173,9 @@ fn header(out: &mut String, scenario: &Scenario, file: &str) {
             .episode_limit
             .map_or(String::new(), |l| format!(", episode limit {l} steps"))
     );
+    for line in wrap(&model, width, "  ") {
+        let _ = writeln!(out, "{line}");
+    }
     out.push('\n');
 }
 
@@ -171,8 +185,9 @@ fn optimum(
     mdp: &Mdp,
     optimal: &Solution,
     evaluation: &Evaluation,
-    color: bool,
+    options: &Options,
 ) {
+    let Options { width, color } = *options;
     let _ = writeln!(
         out,
         "optimal (value iteration: {} sweeps, residual {:.1e}{})",
@@ -186,10 +201,12 @@ fn optimum(
             ", not converged"
         }
     );
-    for line in grid::lines(scenario, mdp, &optimal.policy, &optimal.v, color) {
+    for line in grid::lines(scenario, mdp, &optimal.policy, &optimal.v, color, width) {
         let _ = writeln!(out, "{line}");
     }
-    let _ = writeln!(out, "  {}", evaluation_line(evaluation));
+    for line in wrap(&format!("  {}", evaluation_line(evaluation)), width, "  ") {
+        let _ = writeln!(out, "{line}");
+    }
     out.push('\n');
 }
 
@@ -199,41 +216,48 @@ fn learner_section(
     mdp: &Mdp,
     learner: &Learner,
     lr: &LearnerReport,
-    color: bool,
+    options: &Options,
 ) -> Vec<String> {
+    let Options { width, color } = *options;
     let r = &lr.result;
+    // Policy-gradient learners explore through their softmax policy: they have a policy
+    // step size instead of an exploration.
+    let explores = if matches!(
+        learner.algorithm,
+        Algorithm::Reinforce { .. } | Algorithm::ActorCritic
+    ) {
+        format!("policy step size {}", schedule(&learner.policy_step_size))
+    } else {
+        exploration(&learner.exploration)
+    };
     let mut lines = vec![format!(
-        "{} ({}, {}, {}, {} run{})",
+        "{} ({}, {explores}, {}, {} run{})",
         lr.name,
-        lr.algorithm,
-        exploration(&learner.exploration),
+        super::describe::algorithm(learner),
         step_size(&learner.step_size),
         r.runs.len(),
         if r.runs.len() == 1 { "" } else { "s" }
     )];
     let m = &r.majority;
     if m.runs > 1 {
-        let marked: Vec<bool> = (0..m.policy.len()).map(|s| !m.unanimous(s)).collect();
+        // The picture keeps the action most runs take, so a route that most runs learned
+        // stays visible; `?` only where no action has more than half of the runs. Every
+        // disagreement is counted, and the weakest listed, below the grid.
+        let marked: Vec<bool> = (0..m.policy.len()).map(|s| !m.has_majority(s)).collect();
         // (`marked_lines` draws tiles without a choice as themselves, marked or not.)
         lines.extend(grid::marked_lines(
-            scenario, mdp, &m.policy, &marked, &r.mean_v, color,
+            scenario, mdp, &m.policy, &marked, &r.mean_v, color, width,
         ));
-        lines.extend(agreement(scenario, mdp, m));
+        for line in agreement(scenario, mdp, m) {
+            lines.extend(wrap(&line, width, "    "));
+        }
     } else {
-        lines.extend(grid::lines(scenario, mdp, &m.policy, &r.mean_v, color));
-    }
-    let curve = &r.curves.return_mean;
-    if !curve.is_empty() {
-        let spark = sparkline(curve, 48);
-        lines.push(format!(
-            "  return per episode  {}  ({}-episode means: first {}, last {})",
-            spark.bars,
-            spark.bucket,
-            fixed(spark.first, 1),
-            fixed(spark.last, 1)
+        lines.extend(grid::lines(
+            scenario, mdp, &m.policy, &r.mean_v, color, width,
         ));
     }
-    lines.extend(figures(lr));
+    lines.extend(curve::lines(&r.curves.return_mean, width));
+    lines.extend(figures(lr, width));
     lines
 }
 
@@ -246,7 +270,7 @@ const LISTED_WIDTH: usize = 78;
 /// policies and the cells where the fewest runs agree.
 fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
     let mut lines = vec![format!(
-        "  arrows: majority action of {} runs, ? where they disagree; values: mean V",
+        "  arrows: majority of {} runs, ? where none has over half; values: mean V",
         m.runs
     )];
     let distinct = m.distinct();
@@ -262,7 +286,7 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         return lines;
     }
     split.sort_by_key(|&s| (m.agreeing[s], s));
-    let mut listed = String::from("   ");
+    let mut listed = String::new();
     let mut count = 0;
     for &s in split.iter().take(LISTED_CELLS) {
         let Some(a) = m.policy[s] else { continue };
@@ -285,16 +309,16 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         count += 1;
     }
     lines.push(format!(
-        "  {distinct} distinct greedy policies, disagreeing at {} cell{}{}",
+        "  {distinct} distinct greedy policies; runs disagree at {} cell{}{}",
         split.len(),
         if split.len() == 1 { "" } else { "s" },
         if split.len() > count {
             "; the fewest agree at"
         } else {
             ":"
-        }
+        },
     ));
-    lines.push(listed);
+    lines.push(format!("   {listed}"));
     lines
 }
 
@@ -302,7 +326,7 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
 /// the exact evaluation of its greedy policy on the right; with several, the training
 /// figures, then the mean, spread and extremes of the figures of each run's greedy
 /// policy.
-fn figures(lr: &LearnerReport) -> Vec<String> {
+fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
     let r = &lr.result;
     let episodes: usize = r
         .runs
@@ -336,7 +360,7 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
         return left
             .iter()
             .map(|(l, v)| format!("  {l:<lw$}  {v}"))
-            .chain(spread_table(lr))
+            .chain(spread_table(lr, width))
             .collect();
     };
     let e = &run.evaluation;
@@ -353,9 +377,20 @@ fn figures(lr: &LearnerReport) -> Vec<String> {
         ),
     ];
     let rw = right.iter().map(|(l, _)| l.len()).max().unwrap_or(0);
-    left.iter()
+    let beside: Vec<String> = left
+        .iter()
         .zip(&right)
         .map(|((ll, lv), (rl, rv))| format!("  {ll:<lw$}  {lv:<vw$}    {rl:<rw$}  {rv}"))
+        .collect();
+    if width.is_none_or(|w| beside.iter().all(|l| l.chars().count() <= w)) {
+        return beside;
+    }
+    // Too narrow for two columns: the evaluation below the training.
+    let w = lw.max(rw);
+    left.iter()
+        .map(|(l, v)| (l.as_str(), v))
+        .chain(right.iter().map(|(l, v)| (*l, v)))
+        .map(|(l, v)| format!("  {l:<w$}  {v}"))
         .collect()
 }
 
@@ -376,7 +411,20 @@ fn widths(rows: &[(String, String)]) -> (usize, usize) {
 
 /// The figures of the runs' greedy policies: mean, standard deviation, minimum and
 /// maximum; `undefined` (`infinite` for the length) when a run's is.
-fn spread_table(lr: &LearnerReport) -> Vec<String> {
+fn spread_table(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
+    let table = spread_rows(lr, false);
+    if width.is_none_or(|w| table.iter().all(|l| l.chars().count() <= w)) {
+        return table;
+    }
+    // Too narrow for the columns: each figure on its own line, wrapped.
+    spread_rows(lr, true)
+        .iter()
+        .flat_map(|l| wrap(l, width, "      "))
+        .collect()
+}
+
+/// The rows of [`spread_table`]: in columns, or `compact` as `label: mean …, sd …, min to max`.
+fn spread_rows(lr: &LearnerReport, compact: bool) -> Vec<String> {
     let f = &lr.figures;
     let undefined = |what: fn(&RunEvaluation) -> bool, word: &str| {
         let n = lr.runs.iter().filter(|r| what(r)).count();
@@ -384,6 +432,13 @@ fn spread_table(lr: &LearnerReport) -> Vec<String> {
     };
     let row =
         |label: &str, s: Option<Spread>, decimals: usize, missing: &dyn Fn() -> String| match s {
+            Some(s) if compact => format!(
+                "  {label}: mean {}, sd {}, {} to {}",
+                fixed(s.mean, decimals),
+                fixed(s.sd, decimals),
+                fixed(s.min, decimals),
+                fixed(s.max, decimals)
+            ),
             Some(s) => format!(
                 "  {label:<24}{:>10}{:>10}{:>10}{:>10}",
                 fixed(s.mean, decimals),
@@ -391,13 +446,19 @@ fn spread_table(lr: &LearnerReport) -> Vec<String> {
                 fixed(s.min, decimals),
                 fixed(s.max, decimals)
             ),
+            None if compact => format!("  {label}: {}", missing()),
             None => format!("  {label:<24}{}", missing()),
         };
-    vec![
+    let heading = if compact {
+        String::from("  each run's greedy policy, over the runs:")
+    } else {
         format!(
             "  {:<24}{:>10}{:>10}{:>10}{:>10}",
             "each run's greedy policy", "mean", "sd", "min", "max"
-        ),
+        )
+    };
+    vec![
+        heading,
         row("success probability", f.success, 4, &|| {
             String::from("none")
         }),
@@ -432,26 +493,86 @@ fn expectations(
     source: &str,
     file: &str,
     results: &[ExpectationResult],
+    width: Option<usize>,
 ) {
     let _ = writeln!(out, "expectations");
+    // (position in the file, line): evaluated and skipped statements in file order.
     let file = super::terminal::visible(file);
-    for r in results {
-        let e = &scenario.expectations[r.index];
-        let first_line = super::terminal::visible(e.text.lines().next().unwrap_or_default());
-        let _ = writeln!(
-            out,
-            "  {} {file}:{}: {first_line}{}",
-            if r.passed { "PASS" } else { "FAIL" },
-            line_of(source, e.span.start),
-            if r.passed {
-                String::new()
-            } else {
-                format!("  (got {})", observed(&r.observed))
-            }
+    let mut lines: Vec<(usize, String)> = results
+        .iter()
+        .map(|r| {
+            let e = &scenario.expectations[r.index];
+            let first_line = super::terminal::visible(e.text.lines().next().unwrap_or_default());
+            let line = format!(
+                "  {} {file}:{}: {first_line}{}",
+                if r.passed { "PASS" } else { "FAIL" },
+                line_of(source, e.span.start),
+                if r.passed {
+                    String::new()
+                } else {
+                    format!("  (got {})", observed(&r.observed))
+                }
+            );
+            (e.span.start, line)
+        })
+        .collect();
+    lines.extend(scenario.skipped.iter().map(|s| {
+        let first_line = super::terminal::visible(s.text.lines().next().unwrap_or_default());
+        let line = format!(
+            "  SKIP {file}:{}: {first_line}  ({})",
+            line_of(source, s.span.start),
+            s.reason
         );
+        (s.span.start, line)
+    }));
+    lines.sort_by_key(|(at, _)| *at);
+    for (_, line) in lines {
+        for part in wrap(&line, width, "       ") {
+            let _ = writeln!(out, "{part}");
+        }
     }
     let passed = results.iter().filter(|r| r.passed).count();
-    let _ = writeln!(out, "{passed} passed, {} failed", results.len() - passed);
+    let _ = writeln!(
+        out,
+        "{}",
+        closing_line(passed, results.len() - passed, scenario.skipped.len())
+    );
+}
+
+/// `line` cut at spaces into lines of at most `width` columns (a word longer than that
+/// stays whole), the later ones after `indent`.
+fn wrap(line: &str, width: Option<usize>, indent: &str) -> Vec<String> {
+    let Some(width) = width.filter(|&w| grid::visible_width(line) > w) else {
+        return vec![line.to_owned()];
+    };
+    let lead = line.len() - line.trim_start().len();
+    let mut out: Vec<String> = Vec::new();
+    let mut current = line[..lead].to_owned();
+    let mut empty = true;
+    for word in line[lead..].split(' ') {
+        let used = grid::visible_width(&current);
+        if !empty && used + 1 + grid::visible_width(word) > width {
+            out.push(std::mem::replace(&mut current, indent.to_owned()));
+            empty = true;
+        }
+        if !empty {
+            current.push(' ');
+        }
+        current.push_str(word);
+        empty = false;
+    }
+    out.push(current);
+    out
+}
+
+/// `N passed, N failed`, and `, N skipped` when some were skipped.
+#[must_use]
+pub fn closing_line(passed: usize, failed: usize, skipped: usize) -> String {
+    if skipped == 0 {
+        format!("{passed} passed, {failed} failed")
+    } else {
+        format!("{passed} passed, {failed} failed, {skipped} skipped")
+    }
 }
 
 fn exploration(e: &Exploration) -> String {
@@ -511,53 +632,6 @@ fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     parts.join(", ")
 }
 
-/// A learning curve in one line of bars.
-struct Sparkline {
-    bars: String,
-    /// Episodes per bar.
-    bucket: usize,
-    first: f64,
-    last: f64,
-}
-
-/// One bar per bucket of episodes, scaled between the lowest tenth of the bucket means and
-/// the highest: the first episodes of a cliff (-1000 and worse) would otherwise flatten the
-/// rest of the curve into full bars.
-fn sparkline(values: &[f64], width: usize) -> Sparkline {
-    const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
-    let bucket = values.len().div_ceil(width.max(1)).max(1);
-    let means: Vec<f64> = values
-        .chunks(bucket)
-        .map(|c| {
-            #[allow(clippy::cast_precision_loss)]
-            let n = c.len() as f64;
-            c.iter().sum::<f64>() / n
-        })
-        .collect();
-    let mut sorted = means.clone();
-    sorted.sort_by(f64::total_cmp);
-    let lo = sorted[sorted.len() / 10];
-    let hi = sorted[sorted.len() - 1];
-    let bars = means
-        .iter()
-        .map(|&m| {
-            let t = if hi > lo {
-                ((m - lo) / (hi - lo)).clamp(0.0, 1.0)
-            } else {
-                0.5
-            };
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            BARS[((t * 7.0).round() as usize).min(7)]
-        })
-        .collect();
-    Sparkline {
-        bars,
-        bucket,
-        first: means[0],
-        last: means[means.len() - 1],
-    }
-}
-
 /// A number with fixed decimals; `-0.00` is shown as `0.00`.
 #[must_use]
 pub fn fixed(x: f64, decimals: usize) -> String {
@@ -572,6 +646,40 @@ pub fn fixed(x: f64, decimals: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::side_by_side;
+
+    /// The report of a small corridor with these learner blocks, trained.
+    pub(super) fn report_of(learners: &str) -> String {
+        let source = format!(
+            "grid {{\n  S..G\n}}\ntiles {{\n  S start\n  . floor\n  G goal reward 1\n}}\n\
+             discount 0.9\n{learners}"
+        );
+        let loaded = crate::load_str(&source, "corridor.rlgrid", crate::Limits::default())
+            .unwrap_or_else(|e| panic!("{e}"));
+        let report = crate::report::run(
+            &loaded,
+            "corridor.rlgrid",
+            crate::learn::Parallelism::Serial,
+        );
+        super::run_report(&loaded.scenario, &loaded.mdp, &source, &report)
+    }
+
+    #[test]
+    fn policy_gradient_headers_show_their_own_settings() {
+        let text = report_of(
+            "learner pg {\n  algorithm reinforce with baseline\n  policy step size 0.05\n  \
+             step size 0.2\n  episodes 20\n}\nlearner ac {\n  algorithm actor-critic\n  \
+             episodes 20\n}\n",
+        );
+        assert!(
+            text.contains("\npg (reinforce with baseline, policy step size 0.05, α 0.2, 1 run)\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("\nac (actor-critic, policy step size 0.1, α 0.1, 1 run)\n"),
+            "{text}"
+        );
+        assert!(!text.contains('ε'), "{text}");
+    }
 
     fn block(lines: &[&str]) -> Vec<String> {
         lines.iter().map(|l| (*l).to_owned()).collect()
