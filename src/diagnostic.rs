@@ -4,6 +4,8 @@
 //! [`Diagnostic`] here, which carries byte-offset spans only. Lines and columns are computed
 //! when [`render`] hands the diagnostics to miette, for the CLI and the snapshot tests alike.
 
+mod window;
+
 use std::fmt;
 
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, SourceCode};
@@ -120,31 +122,57 @@ pub enum Style {
 /// Render diagnostics with miette, each with the file name and its labelled span.
 #[must_use]
 pub fn render(items: &[Diagnostic], file_name: &str, source: &str, style: Style) -> String {
-    let theme = match style {
-        Style::Plain => GraphicalTheme::unicode_nocolor(),
-        Style::Color => GraphicalTheme::unicode(),
-    };
-    let handler = GraphicalReportHandler::new_themed(theme)
-        .with_width(100)
-        .with_links(false);
-    let mut out = String::new();
-    for item in items {
-        let shown = Shown {
-            diagnostic: item,
-            source: NamedSource::new(file_name, source.to_owned()),
-            source_len: source.len(),
+    Renderer::new(file_name, source, style).render(items)
+}
+
+/// Renders the diagnostics of one file, a few at a time if need be, from its source indexed
+/// once: n diagnostics cost n log n, not n times the length of the file.
+pub struct Renderer {
+    handler: GraphicalReportHandler,
+    file_name: String,
+    source: window::Windowed,
+    source_len: usize,
+}
+
+impl Renderer {
+    #[must_use]
+    pub fn new(file_name: &str, source: &str, style: Style) -> Renderer {
+        let theme = match style {
+            Style::Plain => GraphicalTheme::unicode_nocolor(),
+            Style::Color => GraphicalTheme::unicode(),
         };
-        // Writing into a String cannot fail.
-        let _ = handler.render_report(&mut out, &shown);
-        out.push('\n');
+        Renderer {
+            handler: GraphicalReportHandler::new_themed(theme)
+                .with_width(100)
+                .with_links(false),
+            file_name: file_name.to_owned(),
+            source: window::Windowed::new(source),
+            source_len: source.len(),
+        }
     }
-    out
+
+    /// The diagnostics as text, one after another.
+    #[must_use]
+    pub fn render(&self, items: &[Diagnostic]) -> String {
+        let mut out = String::new();
+        for item in items {
+            let shown = Shown {
+                diagnostic: item,
+                source: NamedSource::new(&self.file_name, self.source.clone()),
+                source_len: self.source_len,
+            };
+            // Writing into a String cannot fail.
+            let _ = self.handler.render_report(&mut out, &shown);
+            out.push('\n');
+        }
+        out
+    }
 }
 
 /// A diagnostic bound to its source for miette.
 struct Shown<'a> {
     diagnostic: &'a Diagnostic,
-    source: NamedSource<String>,
+    source: NamedSource<window::Windowed>,
     source_len: usize,
 }
 

@@ -18,7 +18,7 @@ use crate::cli::Ctx;
 use crate::diagnostic::{self, Diagnostic};
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::learn::Parallelism;
-use crate::render::describe::{line_of, quantity_name, statement};
+use crate::render::describe::{LineIndex, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
 use crate::report::{self, RunReport};
 use crate::scenario::{ArtCell, Claim, Expectation, PathCheck};
@@ -137,11 +137,13 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
     };
     let source = loaded.warnings.source.as_str();
     let mut stderr = String::new();
+    let lines = LineIndex::new(source);
+    let renderer = diagnostic::Renderer::new(&file, source, ctx.style());
     for r in &results {
         let Some(e) = loaded.scenario.expectations.get(r.index) else {
             continue;
         };
-        let line = line_of(source, e.span.start);
+        let line = lines.line(e.span.start);
         let verdict = if r.passed { "PASS" } else { "FAIL" };
         if !json {
             println!("{verdict} {file}:{line}: {}", statement(source, e));
@@ -151,7 +153,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
         } else {
             tally.failed += 1;
             let (d, extra) = failure(&loaded, &report, e, r);
-            stderr.push_str(&diagnostic::render(&[d], &file, source, ctx.style()));
+            stderr.push_str(&renderer.render(&[d]));
             stderr.push_str(&extra);
         }
     }
@@ -197,12 +199,19 @@ fn bless(
         eprintln!("error: cannot update `{file}`: {e}");
         return loaded;
     }
+    let lines = LineIndex::new(&new);
+    // Where each expectation's result is, so that many rewrites stay n log n.
+    let position: std::collections::BTreeMap<usize, usize> = results
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (r.index, i))
+        .collect();
     for rw in &rewrites {
         if let Some(e) = reloaded.scenario.expectations.get(rw.index) {
             // With `--format json`, stdout holds the JSON alone.
             let line = format!(
                 "updated {file}:{}: {}",
-                line_of(&new, e.span.start),
+                lines.line(e.span.start),
                 header(&new, e)
             );
             if json {
@@ -211,8 +220,8 @@ fn bless(
                 println!("{line}");
             }
         }
-        if let Some(r) = results.iter_mut().find(|r| r.index == rw.index) {
-            r.passed = true;
+        if let Some(&i) = position.get(&rw.index) {
+            results[i].passed = true;
         }
     }
     reloaded

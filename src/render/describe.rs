@@ -16,7 +16,8 @@ fn num(x: f64) -> String {
     format!("{x:.DECIMALS$}")
 }
 
-/// The 1-based line of byte `at`.
+/// The 1-based line of byte `at`. For the lines of many offsets use [`LineIndex`]: this
+/// counts from the start each time.
 #[must_use]
 pub fn line_of(source: &str, at: usize) -> usize {
     source.as_bytes()[..at.min(source.len())]
@@ -24,6 +25,37 @@ pub fn line_of(source: &str, at: usize) -> usize {
         .filter(|&&b| b == b'\n')
         .count()
         + 1
+}
+
+/// The line numbers of one source, counted as [`line_of`] counts them, built once so that
+/// reporting on n statements costs n log n rather than n times the file's length.
+#[derive(Debug, Clone)]
+pub struct LineIndex {
+    /// The offset of every `\n`, in order.
+    newlines: Vec<usize>,
+    len: usize,
+}
+
+impl LineIndex {
+    #[must_use]
+    pub fn new(source: &str) -> LineIndex {
+        LineIndex {
+            newlines: source
+                .bytes()
+                .enumerate()
+                .filter(|&(_, b)| b == b'\n')
+                .map(|(i, _)| i)
+                .collect(),
+            len: source.len(),
+        }
+    }
+
+    /// The 1-based line of byte `at`, the same as [`line_of`].
+    #[must_use]
+    pub fn line(&self, at: usize) -> usize {
+        let at = at.min(self.len);
+        self.newlines.partition_point(|&n| n < at) + 1
+    }
 }
 
 /// The statement on one line, whitespace collapsed; a policy body is shown as `{ … }`.

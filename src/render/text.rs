@@ -14,7 +14,7 @@ use crate::expect::{ExpectationResult, episode_return};
 use crate::learn::StopReason;
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
-use crate::render::describe::{line_of, observed};
+use crate::render::describe::{LineIndex, observed};
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
 
@@ -306,6 +306,7 @@ fn expectations(
     results: &[ExpectationResult],
 ) {
     let _ = writeln!(out, "expectations");
+    let lines = LineIndex::new(source);
     for r in results {
         let e = &scenario.expectations[r.index];
         let first_line = e.text.lines().next().unwrap_or_default();
@@ -313,7 +314,7 @@ fn expectations(
             out,
             "  {} {file}:{}: {first_line}{}",
             if r.passed { "PASS" } else { "FAIL" },
-            line_of(source, e.span.start),
+            lines.line(e.span.start),
             if r.passed {
                 String::new()
             } else {

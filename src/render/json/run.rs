@@ -135,6 +135,7 @@ fn build<'a>(
     source: &str,
     report: &'a RunReport,
 ) -> RunJson<'a> {
+    let lines = describe::LineIndex::new(source);
     let about = |subject: Subject| -> Vec<ExpectationJson> {
         report
             .expectations
@@ -145,7 +146,7 @@ fn build<'a>(
                     .get(r.index)
                     .is_some_and(|e| e.subject == subject)
             })
-            .filter_map(|r| expectation(scenario, source, r))
+            .filter_map(|r| expectation(scenario, source, &lines, r))
             .collect()
     };
     RunJson {
@@ -261,11 +262,12 @@ fn evaluation(e: &Evaluation, gap: Option<Option<f64>>) -> EvaluationJson {
 pub(super) fn expectation(
     scenario: &Scenario,
     source: &str,
+    lines: &describe::LineIndex,
     r: &ExpectationResult,
 ) -> Option<ExpectationJson> {
     let e = scenario.expectations.get(r.index)?;
     Some(ExpectationJson {
-        line: describe::line_of(source, e.span.start),
+        line: lines.line(e.span.start),
         text: describe::statement(source, e),
         passed: r.passed,
         expected: describe::expected(scenario, e),

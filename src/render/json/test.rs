@@ -56,13 +56,14 @@ impl TestFile {
         source: &str,
         results: &[ExpectationResult],
     ) -> TestFile {
+        let lines = crate::render::describe::LineIndex::new(source);
         let expectations: Vec<TestExpectation> = results
             .iter()
             .filter_map(|r| {
                 let e = scenario.expectations.get(r.index)?;
                 Some(TestExpectation {
                     subject: crate::render::describe::subject_name(scenario, e.subject).to_owned(),
-                    result: expectation(scenario, source, r)?,
+                    result: expectation(scenario, source, &lines, r)?,
                 })
             })
             .collect();
