@@ -1,6 +1,8 @@
 //! Checking `expect` statements: subjects resolved to learners, cells and windows in range,
 //! policy art cut into cells that match the grid.
 
+use std::collections::BTreeMap;
+
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
 use super::{Checker, Grid, action_alias, is_state};
@@ -21,6 +23,8 @@ struct Context<'a> {
     grid: Option<&'a Grid>,
     actions: &'a [Action],
     learners: &'a [Learner],
+    /// Each learner's index by name, so that many expectations resolve in n log n.
+    by_name: BTreeMap<&'a str, usize>,
     source: &'a str,
 }
 
@@ -39,6 +43,11 @@ pub(super) fn check_expectations(
         grid,
         actions,
         learners,
+        by_name: learners
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.name.as_str(), i))
+            .collect(),
         source,
     };
     stmts
@@ -96,7 +105,7 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     if name.value == "optimal" {
         return Some(Subject::Optimal);
     }
-    if let Some(i) = ctx.learners.iter().position(|l| l.name == name.value) {
+    if let Some(&i) = ctx.by_name.get(name.value.as_str()) {
         return Some(Subject::Learner(i));
     }
     let names: Vec<&str> = ctx

@@ -2,6 +2,8 @@
 //!
 //! The defaults are documented in `docs/learners.md`; change both together.
 
+use std::collections::BTreeMap;
+
 use super::Checker;
 use super::settings::{count, finite, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
@@ -30,6 +32,8 @@ const ALGORITHMS: [&str; 7] = [
 
 pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<Learner> {
     let mut learners: Vec<Learner> = Vec::new();
+    // The name span of each learner kept so far: a lookup per block keeps this n log n.
+    let mut declared: BTreeMap<&str, Span> = BTreeMap::new();
     for block in blocks {
         if block.name.value == "optimal" {
             cx.error(
@@ -42,8 +46,7 @@ pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<
             );
             continue;
         }
-        if let Some(first) = learners.iter().find(|l| l.name == block.name.value) {
-            let first = first.name_span;
+        if let Some(&first) = declared.get(block.name.value.as_str()) {
             cx.error(
                 Diagnostic::error(
                     "rlgrid::check::duplicate",
@@ -56,6 +59,7 @@ pub(super) fn check_learners(cx: &mut Checker, blocks: &[&LearnerBlock]) -> Vec<
             continue;
         }
         if let Some(learner) = check_learner(cx, block) {
+            declared.insert(&block.name.value, learner.name_span);
             learners.push(learner);
         }
     }

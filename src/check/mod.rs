@@ -11,6 +11,8 @@ mod settings;
 
 pub use expect::glyph;
 
+use std::collections::{BTreeMap, BTreeSet};
+
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
 use crate::scenario::{
@@ -264,14 +266,13 @@ impl Checker {
         &mut self,
         entries: &[ast::TileEntry],
         legend: Option<Legend>,
-    ) -> (Vec<(Tile, Option<Span>)>, Vec<String>) {
+    ) -> (Vec<(Tile, Option<Span>)>, BTreeSet<String>) {
         let mut tiles: Vec<(Tile, Option<Span>)> = Vec::new();
-        let mut failed = Vec::new();
+        // Where each symbol was first declared: one lookup per entry keeps this n log n.
+        let mut declared: BTreeMap<&str, Span> = BTreeMap::new();
+        let mut failed = BTreeSet::new();
         for entry in entries {
-            if let Some((_, Some(first))) =
-                tiles.iter().find(|(t, _)| t.symbol == entry.symbol.value)
-            {
-                let first = *first;
+            if let Some(&first) = declared.get(entry.symbol.value.as_str()) {
                 self.error(
                     Diagnostic::error(
                         "rlgrid::check::duplicate_tile",
@@ -285,14 +286,19 @@ impl Checker {
                 continue;
             }
             match settings::check_tile(self, entry) {
-                Some(tile) => tiles.push((tile, Some(entry.symbol.span))),
+                Some(tile) => {
+                    declared.insert(&entry.symbol.value, entry.symbol.span);
+                    tiles.push((tile, Some(entry.symbol.span)));
+                }
                 // Remembered so that its cells are not also "not in the legend".
-                None => failed.push(entry.symbol.value.clone()),
+                None => {
+                    failed.insert(entry.symbol.value.clone());
+                }
             }
         }
         if let Some(legend) = legend {
             for tile in legend.tiles() {
-                if !tiles.iter().any(|(t, _)| t.symbol == tile.symbol) {
+                if !declared.contains_key(tile.symbol.as_str()) {
                     tiles.push((tile, None));
                 }
             }
@@ -395,7 +401,7 @@ impl Checker {
         &mut self,
         block: &ast::Block,
         tiles: Vec<(Tile, Option<Span>)>,
-        failed: &[String],
+        failed: &BTreeSet<String>,
         numbered_exits: bool,
         limits: Limits,
     ) -> Option<Grid> {
@@ -451,26 +457,29 @@ impl Checker {
             return None;
         }
         let tile_list: Vec<Tile> = tiles.iter().map(|(t, _)| t.clone()).collect();
+        // Each symbol's tile index (legend entries first, then CS188 exits as they appear):
+        // lookups keep a large grid with a large legend n log n.
+        let mut index: BTreeMap<String, usize> = BTreeMap::new();
+        for (i, t) in tile_list.iter().enumerate() {
+            index.entry(t.symbol.clone()).or_insert(i);
+        }
         let mut extra: Vec<Tile> = Vec::new();
         let mut cells = Vec::with_capacity(n);
         let mut spans = Vec::with_capacity(n);
-        let mut unknown: Vec<String> = Vec::new();
+        let mut unknown: BTreeSet<&str> = BTreeSet::new();
         for token in rows.iter().flatten() {
             spans.push(token.span);
-            if let Some(i) = tile_list.iter().position(|t| t.symbol == token.value) {
+            if let Some(&i) = index.get(&token.value) {
                 cells.push(i);
-            } else if let Some(i) = extra.iter().position(|t| t.symbol == token.value) {
-                cells.push(tile_list.len() + i);
             } else if let Some(exit) = numbered_exits.then(|| cs188_exit(&token.value)).flatten() {
-                cells.push(tile_list.len() + extra.len());
+                let i = tile_list.len() + extra.len();
+                index.insert(token.value.clone(), i);
+                cells.push(i);
                 extra.push(exit);
             } else {
                 cells.push(0);
-                if !unknown.contains(&token.value) {
-                    unknown.push(token.value.clone());
-                    if !failed.contains(&token.value) {
-                        self.unknown_tile(token, &tile_list);
-                    }
+                if unknown.insert(&token.value) && !failed.contains(&token.value) {
+                    self.unknown_tile(token, &tile_list);
                 }
             }
         }
