@@ -117,11 +117,14 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
     }
 }
 
-/// The first words of the lines with a syntax error (a warning is not one).
+/// The first words of the top-level statements with a syntax error (a warning is not one).
+/// A bad line inside a block loses only that line: a learner setting that starts with
+/// `start` says nothing about the start tiles.
 fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> Vec<&'s str> {
     errors
         .iter()
         .filter(|e| !matches!(e.kind, syntax::SyntaxErrorKind::MixedLineEndings { .. }))
+        .filter(|e| e.context == syntax::Context::TopLevel)
         .filter_map(|e| {
             let at = e.span.start.min(source.len());
             let line_start = source[..at].rfind('\n').map_or(0, |i| i + 1);

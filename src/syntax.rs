@@ -20,6 +20,9 @@ use crate::ast::{
     SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, suggest};
+use crate::render::describe::LineIndex;
+
+mod recovery;
 
 #[derive(Parser)]
 #[grammar = "../grammar/rlgrid.pest"]
@@ -30,6 +33,9 @@ struct RlgridParser;
 pub struct SyntaxError {
     pub span: Span,
     pub kind: SyntaxErrorKind,
+    /// Where the line stands: at the top level, the statement is missing from the AST; in
+    /// a block, only the line is.
+    pub context: Context,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -51,8 +57,13 @@ pub enum SyntaxErrorKind {
     Empty,
     /// A block keyword whose `{` is on the next line.
     BraceOnNextLine { keyword: String },
-    /// A block opened at this line runs to the end of the file.
-    UnclosedBlock { keyword: String },
+    /// A block opened at this line (1-based) never gets its `}`; `ends` is the line before
+    /// which it was taken to end, when not the end of the file.
+    UnclosedBlock {
+        keyword: String,
+        line: usize,
+        ends: Option<Span>,
+    },
     /// A string whose closing quote is missing on its line.
     UnterminatedString,
     /// A line ends differently from the first line (a warning: both parse).
@@ -184,13 +195,23 @@ impl From<SyntaxError> for Diagnostic {
             )
             .with_label("`{` expected here")
             .with_help(format!("write `{keyword} {{` on one line; a block's lines follow it, and `}}` closes it on a line of its own.")),
-            SyntaxErrorKind::UnclosedBlock { keyword } => Diagnostic::error(
-                "rlgrid::syntax::unclosed_block",
-                format!("the `{keyword}` block is never closed"),
-                span,
-            )
-            .with_label("this block is never closed")
-            .with_help("close the block with `}` on a line of its own."),
+            SyntaxErrorKind::UnclosedBlock {
+                keyword,
+                line,
+                ends,
+            } => {
+                let d = Diagnostic::error(
+                    "rlgrid::syntax::unclosed_block",
+                    format!("the `{keyword}` block opened at line {line} is never closed"),
+                    span,
+                )
+                .with_label("this block is never closed")
+                .with_help("close the block with `}` on a line of its own.");
+                match ends {
+                    Some(at) => d.with_related(at, "`}` missing before this statement"),
+                    None => d,
+                }
+            }
             SyntaxErrorKind::UnterminatedString => Diagnostic::error(
                 "rlgrid::syntax::unterminated_string",
                 "this string is never closed",
@@ -228,6 +249,7 @@ pub fn parse(source: &str) -> (File, Vec<SyntaxError>) {
         errors.push(SyntaxError {
             span: Span::new(0, 3),
             kind: SyntaxErrorKind::ByteOrderMark,
+            context: Context::TopLevel,
         });
         offset = 3;
     }
@@ -235,32 +257,26 @@ pub fn parse(source: &str) -> (File, Vec<SyntaxError>) {
     let mut builder = Builder {
         source,
         offset,
+        end: source.len(),
+        lines: LineIndex::new(source),
         errors,
         skip: Skip::Nothing,
     };
-    let file = match RlgridParser::parse(Rule::file, text) {
-        Ok(mut pairs) => match pairs.next() {
-            Some(file) => builder.build_file(file),
-            None => File::default(),
-        },
-        // The file rule accepts any text (every line has a fallback), so this is only
-        // reached on pest's own limits; report it where pest stopped.
-        Err(e) => {
-            let span = builder.error_span(&e);
-            builder.errors.push(SyntaxError {
-                span,
-                kind: SyntaxErrorKind::Expected {
-                    expected: vec![String::from("a statement")],
-                    found: describe_found(&source[span.start.min(source.len())..]),
-                },
-            });
-            File::default()
-        }
-    };
+    // Each part ends where a block missing its `}` ends (see `recovery`).
+    let mut items = Vec::new();
+    let mut start = 0;
+    for end in recovery::cuts(text).into_iter().chain([text.len()]) {
+        builder.offset = offset + start;
+        builder.end = offset + end;
+        builder.parse_part(&text[start..end], &mut items);
+        start = end;
+    }
+    let file = File { items };
     if file.items.is_empty() && builder.errors.is_empty() {
         builder.errors.push(SyntaxError {
             span: Span::new(0, source.len().min(1)),
             kind: SyntaxErrorKind::Empty,
+            context: Context::TopLevel,
         });
     }
     builder.errors.extend(mixed_line_endings(source));
@@ -269,8 +285,11 @@ pub fn parse(source: &str) -> (File, Vec<SyntaxError>) {
 
 struct Builder<'s> {
     source: &'s str,
-    /// Bytes skipped before the text pest saw (a byte-order mark).
+    /// Where the part of the source that pest is parsing starts (after a byte-order mark).
     offset: usize,
+    /// Where that part ends: a block still open there is unclosed.
+    end: usize,
+    lines: LineIndex,
     errors: Vec<SyntaxError>,
     /// Top-level bad lines that belong to a block already reported.
     skip: Skip,
@@ -282,8 +301,6 @@ enum Skip {
     Nothing,
     /// A block whose `{` was on its own line: up to its `}`.
     ToClosingBrace,
-    /// An unclosed block: the rest of the file.
-    ToEnd,
 }
 
 impl Builder<'_> {
@@ -292,8 +309,31 @@ impl Builder<'_> {
         Span::new(s.start() + self.offset, s.end() + self.offset)
     }
 
-    fn build_file(&mut self, file: Pair<'_, Rule>) -> File {
-        let mut items = Vec::new();
+    /// Parse one part of the file, adding its statements to `items`.
+    fn parse_part(&mut self, part: &str, items: &mut Vec<Item>) {
+        match RlgridParser::parse(Rule::file, part) {
+            Ok(mut pairs) => {
+                if let Some(file) = pairs.next() {
+                    self.build_file(file, items);
+                }
+            }
+            // The file rule accepts any text (every line has a fallback), so this is only
+            // reached on pest's own limits; report it where pest stopped.
+            Err(e) => {
+                let span = self.error_span(&e);
+                self.errors.push(SyntaxError {
+                    span,
+                    kind: SyntaxErrorKind::Expected {
+                        expected: vec![String::from("a statement")],
+                        found: describe_found(&self.source[span.start.min(self.end)..self.end]),
+                    },
+                    context: Context::TopLevel,
+                });
+            }
+        }
+    }
+
+    fn build_file(&mut self, file: Pair<'_, Rule>, items: &mut Vec<Item>) {
         for pair in file.into_inner() {
             match pair.as_rule() {
                 Rule::bad_line => match self.skip {
@@ -303,13 +343,45 @@ impl Builder<'_> {
                             self.skip = Skip::Nothing;
                         }
                     }
-                    Skip::ToEnd => {}
                 },
                 Rule::EOI => {}
-                _ => items.push(self.build_item(pair)),
+                _ => {
+                    let span = self.span(&pair);
+                    // Only the last statement of a part can run to its end unclosed.
+                    if span.end == self.end
+                        && pair
+                            .clone()
+                            .into_inner()
+                            .flatten()
+                            .any(|p| p.as_rule() == Rule::unclosed)
+                    {
+                        self.unclosed(span);
+                    }
+                    items.push(self.build_item(pair));
+                }
             }
         }
-        File { items }
+    }
+
+    /// Report the block at `span` as never closed, once, at the line that opens it.
+    fn unclosed(&mut self, span: Span) {
+        let text = &self.source[span.start..span.end];
+        let first_line = text.split(['\n', '\r']).next().unwrap_or_default();
+        let keyword = first_line.split_whitespace().next().unwrap_or_default();
+        let ends = (self.end < self.source.len()).then(|| {
+            let rest = &self.source[self.end..];
+            let at = self.end + rest.len() - rest.trim_start_matches([' ', '\t']).len();
+            self.keyword_span(Span::new(at, self.source.len()))
+        });
+        self.errors.push(SyntaxError {
+            span: Span::new(span.start, span.start + first_line.trim_end().len()),
+            kind: SyntaxErrorKind::UnclosedBlock {
+                keyword: keyword.to_owned(),
+                line: self.lines.line(span.start),
+                ends,
+            },
+            context: Context::TopLevel,
+        });
     }
 
     fn build_item(&mut self, pair: Pair<'_, Rule>) -> Item {
@@ -419,9 +491,14 @@ impl Builder<'_> {
     fn build_tiles(&mut self, pairs: pest::iterators::Pairs<'_, Rule>) -> Vec<TileEntry> {
         let mut tiles = Vec::new();
         for pair in pairs {
-            if pair.as_rule() == Rule::bad_inner_line {
-                self.explain(&pair, Context::Tiles);
-                continue;
+            match pair.as_rule() {
+                Rule::bad_inner_line => {
+                    self.explain(&pair, Context::Tiles);
+                    continue;
+                }
+                // Reported with the whole block (`Builder::unclosed`).
+                Rule::unclosed => continue,
+                _ => {}
             }
             let span = self.span(&pair);
             let mut inner = pair.into_inner();
@@ -458,9 +535,14 @@ impl Builder<'_> {
     fn build_starts(&mut self, pairs: pest::iterators::Pairs<'_, Rule>) -> Vec<StartEntry> {
         let mut starts = Vec::new();
         for pair in pairs {
-            if pair.as_rule() == Rule::bad_inner_line {
-                self.explain(&pair, Context::Start);
-                continue;
+            match pair.as_rule() {
+                Rule::bad_inner_line => {
+                    self.explain(&pair, Context::Start);
+                    continue;
+                }
+                // Reported with the whole block (`Builder::unclosed`).
+                Rule::unclosed => continue,
+                _ => {}
             }
             let span = self.span(&pair);
             let mut inner = pair.into_inner();
@@ -550,9 +632,14 @@ impl Builder<'_> {
         let name = self.build_word(&need(inner.next()));
         let mut settings = Vec::new();
         for pair in inner {
-            if pair.as_rule() == Rule::bad_inner_line {
-                self.explain(&pair, Context::Learner);
-                continue;
+            match pair.as_rule() {
+                Rule::bad_inner_line => {
+                    self.explain(&pair, Context::Learner);
+                    continue;
+                }
+                // Reported with the whole block (`Builder::unclosed`).
+                Rule::unclosed => continue,
+                _ => {}
             }
             settings.push(self.build_setting(pair));
         }
@@ -797,12 +884,14 @@ impl Builder<'_> {
                     context,
                     suggestion,
                 },
+                context,
             });
             return;
         }
         // Parse again from the start of the line with the strict rule, which must fill
-        // the line: pest's furthest failure says what was expected there.
-        let rest = &self.source[span.start..];
+        // the line: pest's furthest failure says what was expected there. Only this part
+        // of the file, which pest saw on its own.
+        let rest = &self.source[span.start..self.end];
         pest::set_error_detail(true);
         let result = RlgridParser::parse(context.strict_rule(), rest);
         pest::set_error_detail(false);
@@ -822,28 +911,30 @@ impl Builder<'_> {
                     }
                 }
                 SyntaxError {
-                    span: Span::new(at, at + found_len(&self.source[at..])),
+                    span: Span::new(at, at + found_len(&self.source[at..self.end])),
                     kind: SyntaxErrorKind::Expected {
                         expected,
-                        found: describe_found(&self.source[at..]),
+                        found: describe_found(&self.source[at..self.end]),
                     },
+                    context,
                 }
             }
             // The strict parse succeeded where the lenient one did not: the line is fine
-            // but what follows it is not (e.g. an unclosed block); point at the line.
+            // but what follows it is not; point at the line.
             Ok(_) => SyntaxError {
                 span,
                 kind: SyntaxErrorKind::Expected {
                     expected: vec![String::from("a line end")],
                     found: describe_found(text),
                 },
+                context,
             },
         };
         self.errors.push(error);
     }
 
     /// The errors of a line that are about its block or string, not a token: `{` on the
-    /// next line, a block never closed, a string never closed.
+    /// next line, a string never closed.
     fn explain_block(
         &mut self,
         line: Span,
@@ -857,7 +948,7 @@ impl Builder<'_> {
             .next()
             .unwrap_or_default()
             .to_owned();
-        let rest = &self.source[at..];
+        let rest = &self.source[at..self.end];
         let at_line_end = rest.is_empty() || rest.starts_with(['\n', '\r']);
         if at_line_end
             && expected
@@ -870,6 +961,7 @@ impl Builder<'_> {
             return Some(SyntaxError {
                 span: Span::new(open, at),
                 kind: SyntaxErrorKind::UnterminatedString,
+                context,
             });
         }
         let brace = expected
@@ -881,20 +973,7 @@ impl Builder<'_> {
             return Some(SyntaxError {
                 span: Span::new(at, at + found_len(rest)),
                 kind: SyntaxErrorKind::BraceOnNextLine { keyword },
-            });
-        }
-        let opens = text
-            .split('#')
-            .next()
-            .is_some_and(|t| t.trim_end().ends_with('{'));
-        if at >= self.source.len() && opens {
-            if context == Context::TopLevel {
-                self.skip = Skip::ToEnd;
-            }
-            let end = text.trim_end().len();
-            return Some(SyntaxError {
-                span: Span::new(line.start, line.start + end),
-                kind: SyntaxErrorKind::UnclosedBlock { keyword },
+                context,
             });
         }
         None
@@ -935,6 +1014,7 @@ fn mixed_line_endings(source: &str) -> Option<SyntaxError> {
                         this: kind,
                         first_line,
                     },
+                    context: Context::TopLevel,
                 });
             }
             Some(_) => {}
