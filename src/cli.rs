@@ -40,6 +40,9 @@ pub struct Cli {
     /// The most value-iteration sweeps of a solve (also caps `solve --iterations`).
     #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_SWEEPS)]
     pub max_sweeps: u64,
+    /// The largest scenario file read, in bytes.
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_INPUT_BYTES)]
+    pub max_input_bytes: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -150,6 +153,7 @@ pub fn main(cli: &Cli) -> ExitCode {
         max_steps: cli.max_steps,
         max_episodes: cli.max_episodes,
         max_sweeps: cli.max_sweeps,
+        max_input_bytes: cli.max_input_bytes,
     };
     let ctx = Ctx { color, limits };
     match &cli.command {

@@ -25,6 +25,7 @@ pub mod syntax;
 pub mod testing;
 pub mod update;
 
+use std::io::Read as _;
 use std::path::Path;
 
 pub use check::Limits;
@@ -164,16 +165,54 @@ pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
             "it is a directory, not a scenario file",
         )));
     }
-    let bytes = std::fs::read(path).map_err(io)?;
+    let file = std::fs::File::open(path).map_err(io)?;
+    let bytes = read_at_most(file, limits.max_input_bytes).map_err(io)?;
     load_bytes(&bytes, &name, limits)
+}
+
+/// Read up to `max + 1` bytes: enough to tell a file over the limit, never an unbounded
+/// stream into memory.
+///
+/// # Errors
+/// What reading fails with.
+pub fn read_at_most(reader: impl std::io::Read, max: u64) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    reader.take(max.saturating_add(1)).read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
+/// The diagnostic of input longer than `--max-input-bytes`. Its source is only the start
+/// of the first line (printable characters), for the snippet: the rest was not all read.
+fn too_large(bytes: &[u8], file_name: &str, max: u64) -> LoadError {
+    let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
+    let shown = String::from_utf8_lossy(&first_line[..first_line.len().min(80)]);
+    let source: String = shown.chars().filter(|c| !c.is_control()).collect();
+    let end = source.chars().next().map_or(0, char::len_utf8);
+    LoadError::Invalid(Diagnostics {
+        file_name: file_name.to_owned(),
+        items: vec![
+            Diagnostic::error(
+                "rlgrid::syntax::too_large",
+                format!("the file is larger than the limit of {max} bytes"),
+                ast::Span::new(0, end),
+            )
+            .with_label(format!("more than {max} bytes"))
+            .with_help("raise the limit with `--max-input-bytes` if you mean it."),
+        ],
+        source,
+    })
 }
 
 /// Parse, check and compile a scenario from raw bytes, which need not be UTF-8 (the
 /// first invalid byte is reported as `rlgrid::syntax::not_utf8`).
 ///
 /// # Errors
-/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8.
+/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8 or more of them
+/// than [`Limits::max_input_bytes`].
 pub fn load_bytes(bytes: &[u8], file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
+    if u64::try_from(bytes.len()).map_or(true, |n| n > limits.max_input_bytes) {
+        return Err(too_large(bytes, file_name, limits.max_input_bytes));
+    }
     match std::str::from_utf8(bytes) {
         Ok(source) => load_str(source, file_name, limits),
         Err(e) => {

@@ -16,6 +16,7 @@ pub fn limits() -> Limits {
         max_steps: 1_000_000_000,
         max_episodes: 1_000_000,
         max_sweeps: 2_000,
+        max_input_bytes: rlscript::check::DEFAULT_MAX_INPUT_BYTES,
     }
 }
 

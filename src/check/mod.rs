@@ -27,6 +27,8 @@ pub const DEFAULT_MAX_STEPS: u64 = 100_000_000_000;
 pub const DEFAULT_MAX_EPISODES: u64 = 20_000_000;
 /// The most value-iteration sweeps a solve may make.
 pub const DEFAULT_MAX_SWEEPS: u64 = crate::plan::DEFAULT_MAX_SWEEPS;
+/// The largest file read, in bytes: a grid at the cell limit in any row form fits.
+pub const DEFAULT_MAX_INPUT_BYTES: u64 = 50_000_000;
 
 /// Limits on what a file may ask for, so that bad input cannot exhaust memory or time.
 /// Each is documented in `docs/language.md` ("Limits") and has a command-line flag.
@@ -44,6 +46,8 @@ pub struct Limits {
     /// Value-iteration sweeps (`--max-sweeps`); a solve that needs more is reported as
     /// not converged.
     pub max_sweeps: u64,
+    /// Bytes of a scenario file (`--max-input-bytes`); reading stops one byte past it.
+    pub max_input_bytes: u64,
 }
 
 impl Default for Limits {
@@ -53,6 +57,7 @@ impl Default for Limits {
             max_steps: DEFAULT_MAX_STEPS,
             max_episodes: DEFAULT_MAX_EPISODES,
             max_sweeps: DEFAULT_MAX_SWEEPS,
+            max_input_bytes: DEFAULT_MAX_INPUT_BYTES,
         }
     }
 }

@@ -27,6 +27,31 @@ fn check_a_directory_exits_2() {
 }
 
 #[test]
+fn a_file_over_the_input_limit_exits_2() {
+    // tests/cli/tiny.rlgrid is 554 bytes.
+    assert_cmd_snapshot!(rlscript().args([
+        "check",
+        "--max-input-bytes",
+        "553",
+        "tests/cli/tiny.rlgrid"
+    ]));
+    let at_the_limit = rlscript()
+        .args(["check", "--max-input-bytes", "554", "tests/cli/tiny.rlgrid"])
+        .output()
+        .unwrap();
+    assert_eq!(at_the_limit.status.code(), Some(0), "{at_the_limit:?}");
+}
+
+#[test]
+fn reading_stops_one_byte_past_the_input_limit() {
+    // An endless stream: the read returns, with just enough bytes to tell it is too long.
+    let bytes = rlscript::read_at_most(std::io::repeat(b'#'), 1000).unwrap();
+    assert_eq!(bytes.len(), 1001);
+    let small = rlscript::read_at_most(&b"grid {"[..], 1000).unwrap();
+    assert_eq!(small, b"grid {");
+}
+
+#[test]
 fn limits_are_overridable() {
     // 1000 runs x 10 episodes x 100 steps: within the default limits, not within these.
     assert_cmd_snapshot!(rlscript().args([
