@@ -25,6 +25,7 @@ pub mod syntax;
 pub mod testing;
 pub mod update;
 
+use std::collections::BTreeSet;
 use std::io::Read as _;
 use std::path::Path;
 
@@ -121,7 +122,7 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
 /// The first words of the top-level statements with a syntax error (a warning is not one).
 /// A bad line inside a block loses only that line: a learner setting that starts with
 /// `start` says nothing about the start tiles.
-fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> Vec<&'s str> {
+fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> BTreeSet<&'s str> {
     errors
         .iter()
         .filter(|e| !matches!(e.kind, syntax::SyntaxErrorKind::MixedLineEndings { .. }))
@@ -135,8 +136,8 @@ fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> V
 }
 
 /// Whether a check diagnostic only says that one of these statements is missing.
-fn follows_from(code: &str, unparsed: &[&str]) -> bool {
-    let any = |words: &[&str]| unparsed.iter().any(|w| words.contains(w));
+fn follows_from(code: &str, unparsed: &BTreeSet<&str>) -> bool {
+    let any = |words: &[&str]| words.iter().any(|w| unparsed.contains(w));
     match code {
         "rlgrid::check::no_grid" => any(&["grid"]),
         "rlgrid::check::unknown_tile" => any(&["tiles", "legend"]),
