@@ -7,10 +7,12 @@
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
+//! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
 
 mod cli;
 mod corpus;
 mod docs;
+mod growth;
 mod learners;
 mod model;
 mod properties;
