@@ -5,6 +5,8 @@
 //! bad line is explained here: an unknown first word gets "did you mean", a known one is
 //! parsed again with the strict rule to name what was expected, in words. So all syntax
 //! errors of a file are reported in one pass, and the AST holds every statement that parsed.
+//! A block missing its `}` is found by `recovery` before pest runs: the file is cut where
+//! the block must have ended, each part is parsed once, and the block is reported once.
 //!
 //! Vocabulary: `build_*` turns a pair into an AST node; `explain_*` turns a bad line into
 //! a [`SyntaxError`].
