@@ -27,6 +27,8 @@ pub mod syntax;
 pub mod testing;
 pub mod update;
 
+use std::collections::BTreeSet;
+use std::io::Read as _;
 use std::path::Path;
 
 pub use check::Limits;
@@ -119,11 +121,14 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
     }
 }
 
-/// The first words of the lines with a syntax error (a warning is not one).
-fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> Vec<&'s str> {
+/// The first words of the top-level statements with a syntax error (a warning is not one).
+/// A bad line inside a block loses only that line: a learner setting that starts with
+/// `start` says nothing about the start tiles.
+fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> BTreeSet<&'s str> {
     errors
         .iter()
         .filter(|e| !matches!(e.kind, syntax::SyntaxErrorKind::MixedLineEndings { .. }))
+        .filter(|e| e.context == syntax::Context::TopLevel)
         .filter_map(|e| {
             let at = e.span.start.min(source.len());
             let line_start = source[..at].rfind('\n').map_or(0, |i| i + 1);
@@ -133,8 +138,8 @@ fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> V
 }
 
 /// Whether a check diagnostic only says that one of these statements is missing.
-fn follows_from(code: &str, unparsed: &[&str]) -> bool {
-    let any = |words: &[&str]| unparsed.iter().any(|w| words.contains(w));
+fn follows_from(code: &str, unparsed: &BTreeSet<&str>) -> bool {
+    let any = |words: &[&str]| words.iter().any(|w| unparsed.contains(w));
     match code {
         "rlgrid::check::no_grid" => any(&["grid"]),
         "rlgrid::check::unknown_tile" => any(&["tiles", "legend"]),
@@ -157,16 +162,53 @@ pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
     };
     // A directory, FIFO or device is refused before it is opened: reading one fails
     // differently per platform, blocks, or never ends.
-    let bytes = files::read_regular(path).map_err(io)?;
+    let bytes = files::read_regular(path, limits.max_input_bytes).map_err(io)?;
     load_bytes(&bytes, &name, limits)
+}
+
+/// Read up to `max + 1` bytes: enough to tell a file over the limit, never an unbounded
+/// stream into memory.
+///
+/// # Errors
+/// What reading fails with.
+pub fn read_at_most(reader: impl std::io::Read, max: u64) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    reader.take(max.saturating_add(1)).read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
+/// The diagnostic of input longer than `--max-input-bytes`. Its source is only the start
+/// of the first line (printable characters), for the snippet: the rest was not all read.
+fn too_large(bytes: &[u8], file_name: &str, max: u64) -> LoadError {
+    let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
+    let shown = String::from_utf8_lossy(&first_line[..first_line.len().min(80)]);
+    let source: String = shown.chars().filter(|c| !c.is_control()).collect();
+    let end = source.chars().next().map_or(0, char::len_utf8);
+    LoadError::Invalid(Diagnostics {
+        file_name: file_name.to_owned(),
+        items: vec![
+            Diagnostic::error(
+                "rlgrid::syntax::too_large",
+                format!("the file is larger than the limit of {max} bytes"),
+                ast::Span::new(0, end),
+            )
+            .with_label(format!("more than {max} bytes"))
+            .with_help("raise the limit with `--max-input-bytes` if you mean it."),
+        ],
+        source,
+    })
 }
 
 /// Parse, check and compile a scenario from raw bytes, which need not be UTF-8 (the
 /// first invalid byte is reported as `rlgrid::syntax::not_utf8`).
 ///
 /// # Errors
-/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8.
+/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8 or more of them
+/// than [`Limits::max_input_bytes`].
 pub fn load_bytes(bytes: &[u8], file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
+    if u64::try_from(bytes.len()).map_or(true, |n| n > limits.max_input_bytes) {
+        return Err(too_large(bytes, file_name, limits.max_input_bytes));
+    }
     match std::str::from_utf8(bytes) {
         Ok(source) => load_str(source, file_name, limits),
         Err(e) => {

@@ -18,7 +18,7 @@ use crate::diagnostic::{self, Diagnostic};
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::files::{self, Stamp, Unchanged};
 use crate::learn::Parallelism;
-use crate::render::describe::{line_of, quantity_name, statement};
+use crate::render::describe::{LineIndex, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
 use crate::render::terminal::pad_right;
 use crate::report::RunReport;
@@ -176,11 +176,12 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
     let mut stderr = String::new();
     // The first failures are drawn, the rest counted, as for any file's diagnostics.
     let (mut shown, mut not_shown) = (0, 0);
+    let lines = LineIndex::new(source);
     for r in &results {
         let Some(e) = loaded.scenario.expectations.get(r.index) else {
             continue;
         };
-        let line = line_of(source, e.span.start);
+        let line = lines.line(e.span.start);
         let verdict = if r.passed { "PASS" } else { "FAIL" };
         if !json {
             outln(&format!(
@@ -250,12 +251,19 @@ fn bless(
         err(&e.render(ctx.style()));
         return loaded;
     }
+    let lines = LineIndex::new(&new);
+    // Where each expectation's result is, so that many rewrites stay n log n.
+    let position: std::collections::BTreeMap<usize, usize> = results
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (r.index, i))
+        .collect();
     for rw in &rewrites {
         if let Some(e) = reloaded.scenario.expectations.get(rw.index) {
             // With `--format json`, stdout holds the JSON alone.
             let line = format!(
                 "updated {file}:{}: {}",
-                line_of(&new, e.span.start),
+                lines.line(e.span.start),
                 header(&new, e)
             );
             if json {
@@ -264,8 +272,8 @@ fn bless(
                 outln(&line);
             }
         }
-        if let Some(r) = results.iter_mut().find(|r| r.index == rw.index) {
-            r.passed = true;
+        if let Some(&i) = position.get(&rw.index) {
+            results[i].passed = true;
         }
     }
     reloaded

@@ -2,6 +2,8 @@
 //!
 //! The defaults are documented in `docs/learners.md`; change both together.
 
+use std::collections::BTreeMap;
+
 use super::Checker;
 use super::settings::{count, finite, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
@@ -36,6 +38,8 @@ pub(super) fn check_learners(
 ) -> (Vec<Learner>, Vec<String>) {
     let mut learners: Vec<Learner> = Vec::new();
     let mut invalid: Vec<String> = Vec::new();
+    // The name span of each learner kept so far: a lookup per block keeps this n log n.
+    let mut declared: BTreeMap<&str, Span> = BTreeMap::new();
     for block in blocks {
         if let Some(d) = super::names::name_problem(&block.name) {
             cx.error(d);
@@ -52,8 +56,7 @@ pub(super) fn check_learners(
             );
             continue;
         }
-        if let Some(first) = learners.iter().find(|l| l.name == block.name.value) {
-            let first = first.name_span;
+        if let Some(&first) = declared.get(block.name.value.as_str()) {
             cx.error(
                 Diagnostic::error(
                     "rlgrid::check::duplicate",
@@ -66,7 +69,10 @@ pub(super) fn check_learners(
             continue;
         }
         match check_learner(cx, block) {
-            Some(learner) => learners.push(learner),
+            Some(learner) => {
+                declared.insert(&block.name.value, learner.name_span);
+                learners.push(learner);
+            }
             None => invalid.push(block.name.value.clone()),
         }
     }

@@ -68,24 +68,23 @@ pub struct Unchanged<'a> {
     pub content: &'a [u8],
 }
 
-/// Read a regular file whole; anything else is refused before it is opened.
+/// Read a regular file, at most `max + 1` bytes of it ([`crate::read_at_most`]: enough to
+/// tell a file over the limit); anything else is refused before it is opened.
 ///
 /// # Errors
 /// The I/O error, or one saying what the path is when it is not a regular file.
-pub fn read_regular(path: &Path) -> io::Result<Vec<u8>> {
+pub fn read_regular(path: &Path, max: u64) -> io::Result<Vec<u8>> {
     let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         return Err(not_regular(&meta));
     }
-    let mut file = File::open(path)?;
+    let file = File::open(path)?;
     // The path may have been swapped since it was looked up.
     let opened = file.metadata()?;
     if !opened.is_file() {
         return Err(not_regular(&opened));
     }
-    let mut bytes = Vec::new();
-    file.read_to_end(&mut bytes)?;
-    Ok(bytes)
+    crate::read_at_most(file, max)
 }
 
 fn not_regular(meta: &Metadata) -> io::Error {

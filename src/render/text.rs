@@ -20,7 +20,7 @@ use crate::expect::{ExpectationResult, episode_return};
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
-use crate::render::describe::{line_of, observed};
+use crate::render::describe::{LineIndex, observed};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
 
@@ -498,6 +498,7 @@ fn expectations(
     let _ = writeln!(out, "expectations");
     // (position in the file, line): evaluated and skipped statements in file order.
     let file = super::terminal::visible(file);
+    let index = LineIndex::new(source);
     let mut lines: Vec<(usize, String)> = results
         .iter()
         .map(|r| {
@@ -506,7 +507,7 @@ fn expectations(
             let line = format!(
                 "  {} {file}:{}: {first_line}{}",
                 if r.passed { "PASS" } else { "FAIL" },
-                line_of(source, e.span.start),
+                index.line(e.span.start),
                 if r.passed {
                     String::new()
                 } else {
@@ -520,7 +521,7 @@ fn expectations(
         let first_line = super::terminal::visible(s.text.lines().next().unwrap_or_default());
         let line = format!(
             "  SKIP {file}:{}: {first_line}  ({})",
-            line_of(source, s.span.start),
+            index.line(s.span.start),
             s.reason
         );
         (s.span.start, line)

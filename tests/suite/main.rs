@@ -10,12 +10,14 @@
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
+//! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 
 mod cli;
 mod corpus;
 mod docs;
 mod files;
+mod growth;
 mod learners;
 mod many_runs;
 mod model;
