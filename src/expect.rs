@@ -11,16 +11,28 @@
 //! - Ties: an expected action holds when its value is within 1e-9 of the best.
 //! - `==` and `!=` use the tolerance after `within` (1e-9 when none); `<=`/`>=`/`<`/`>`
 //!   allow the tolerance as slack in the claim's favour.
+//! - The optimum is trusted only when value iteration converged: an expectation that
+//!   reads it (about `optimal`, a gap to the optimum, `policy is optimal`) fails otherwise,
+//!   saying so. Where the optimal return is unbounded, a value, return or gap there has no
+//!   value (the claim fails, saying so) and an action is optimal when it keeps collecting
+//!   (`plan::Unbounded`).
 
 use crate::Loaded;
 use crate::learn::{Episode, StopReason};
 use crate::model::Mdp;
-use crate::plan::{self, Evaluation, Policy};
+use crate::plan::{self, Evaluation, Policy, Unbounded};
 use crate::report::RunReport;
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, PathCheck, Quantity, Scenario, Subject,
     TileKind, Window,
 };
+
+/// Why an expectation on an optimum that did not converge fails.
+const UNCONVERGED: &str =
+    "value iteration did not converge within its sweep limit; raise it with `--max-sweeps`";
+/// Why a value, return or gap of an unbounded optimum has no value.
+const UNBOUNDED: &str =
+    "the optimal return is unbounded (+inf): discount 1 and a loop that pays forever";
 
 /// Values within this of the best action's value are ties.
 pub const TIE_TOLERANCE: f64 = 1e-9;
@@ -77,6 +89,8 @@ struct View<'a> {
     episodes: Vec<&'a [Episode]>,
     stops: Vec<StopReason>,
     evaluation: Option<&'a Evaluation>,
+    /// The optimum's unbounded states, whose optimal actions are given there.
+    unbounded: Option<&'a Unbounded>,
 }
 
 struct Ctx<'a> {
@@ -104,6 +118,14 @@ pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResul
 
 impl<'a> Ctx<'a> {
     fn evaluate(&self, index: usize, e: &Expectation) -> ExpectationResult {
+        if uses_optimum(e) && !self.report.optimal.converged {
+            return ExpectationResult {
+                index,
+                passed: false,
+                observed: Observed::Undefined(UNCONVERGED),
+                other: None,
+            };
+        }
         match (e.in_runs, e.subject) {
             (Some(required), Subject::Learner(i)) => {
                 let runs = &self.report.learners[i].result.runs;
@@ -146,6 +168,7 @@ impl<'a> Ctx<'a> {
                 episodes: Vec::new(),
                 stops: Vec::new(),
                 evaluation: Some(&self.report.optimal_evaluation),
+                unbounded: self.report.optimal.unbounded.as_ref(),
             },
             Subject::Learner(i) => {
                 let l = &self.report.learners[i];
@@ -161,6 +184,7 @@ impl<'a> Ctx<'a> {
                         .collect(),
                     stops: l.result.runs.iter().map(|r| r.stop).collect(),
                     evaluation: Some(&l.evaluation),
+                    unbounded: None,
                 }
             }
         }
@@ -175,6 +199,7 @@ impl<'a> Ctx<'a> {
             episodes: vec![r.episodes.as_slice()],
             stops: vec![r.stop],
             evaluation: None,
+            unbounded: None,
         }
     }
 
@@ -277,6 +302,9 @@ impl<'a> Ctx<'a> {
         if !self.mdp.is_allowed(s, a) {
             return false;
         }
+        if let Some(u) = view.unbounded.filter(|u| u.states[s]) {
+            return u.is_optimal(s, a);
+        }
         let n = self.mdp.n_actions;
         let row = &view.q[s * n..(s + 1) * n];
         let best = self
@@ -345,9 +373,16 @@ impl<'a> Ctx<'a> {
             }
             Quantity::ExpectedReturn => match episode_return(&self.evaluation(view)) {
                 Some(r) => Observed::Number(r),
+                None if self.starts_unbounded(view) => Observed::Undefined(UNBOUNDED),
                 None => Observed::Undefined("the greedy policy may never end an episode"),
             },
-            Quantity::Value(cell) => Observed::Number(view.v[self.scenario.state_of(*cell)]),
+            Quantity::Value(cell) => {
+                let s = self.scenario.state_of(*cell);
+                match view.unbounded {
+                    Some(u) if u.states[s] => Observed::Undefined(UNBOUNDED),
+                    _ => Observed::Number(view.v[s]),
+                }
+            }
             Quantity::EpisodesToConverge => {
                 let mut total = 0.0;
                 for stop in &view.stops {
@@ -365,10 +400,23 @@ impl<'a> Ctx<'a> {
                 let best = episode_return(&self.report.optimal_evaluation);
                 match (best, episode_return(&self.evaluation(view))) {
                     (Some(b), Some(g)) => Observed::Number(b - g),
+                    (None, _) if self.starts_unbounded(&self.view(Subject::Optimal)) => {
+                        Observed::Undefined(UNBOUNDED)
+                    }
                     _ => Observed::Undefined("a policy may never end an episode"),
                 }
             }
         }
+    }
+
+    /// The view is an optimum whose return is unbounded from a start state.
+    fn starts_unbounded(&self, view: &View<'_>) -> bool {
+        view.unbounded.is_some_and(|u| {
+            self.mdp
+                .initial
+                .iter()
+                .any(|&(s, p)| p > 0.0 && u.states[s])
+        })
     }
 
     fn evaluation(&self, view: &View<'_>) -> Evaluation {
@@ -381,6 +429,24 @@ impl<'a> Ctx<'a> {
             ),
         }
     }
+}
+
+/// The expectation reads the optimum: about `optimal`, compared with it, a gap to it,
+/// or `policy is optimal`.
+fn uses_optimum(e: &Expectation) -> bool {
+    let gap = |q: &Quantity| matches!(q, Quantity::GapToOptimum);
+    e.subject == Subject::Optimal
+        || match &e.claim {
+            Claim::Optimal => true,
+            Claim::Number { quantity, .. } => gap(quantity),
+            Claim::Versus {
+                quantity,
+                other,
+                other_quantity,
+                ..
+            } => gap(quantity) || gap(other_quantity) || *other == Subject::Optimal,
+            Claim::Policy { .. } | Claim::ActionAt { .. } | Claim::Path(_) => false,
+        }
 }
 
 /// The expected return of an episode as the model runs it: within the episode limit when

@@ -58,7 +58,7 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
                     scenario.spans.discount.unwrap_or(scenario.spans.grid),
                 )
                 .with_label("undiscounted")
-                .with_help("value iteration reports such a model as diverging; use a discount below 1, or make the loop cost something."),
+                .with_help("the optimum's return is reported as unbounded (`+inf`); use a discount below 1, or make the loop cost something."),
             );
         }
     }

@@ -22,21 +22,28 @@
 //! terminates), so [`Sweeps::exactly`]`(k)` gives CS188's `V_k`. It stops when the
 //! largest change of a sweep is below the tolerance, or after `max_sweeps`
 //! ([`DEFAULT_MAX_SWEEPS`]); running out is reported in [`Solution::converged`],
-//! never a panic or a hang. With discount 1, values that grow without bound are found
-//! before sweeping when some policy can loop forever on paying transitions
-//! ([`endless_reward`]), and while sweeping when a value passes [`DIVERGENCE_BOUND`];
-//! either way the solution is [`Solution::diverged`] and not converged.
+//! never a panic or a hang.
+//!
+//! With discount 1, the states whose optimal return is unbounded are found before
+//! sweeping, from the model's structure ([`unbounded`]): they are valued `+inf` and
+//! take the policy that keeps collecting, and the sweeps value the other states (whose
+//! outcomes never lead to an unbounded one). The solution is then
+//! [`Solution::diverged`]. With [`Sweeps::exactly`] the sweeps run on every state as
+//! CS188 does, `V_k` stays finite, `diverged` still says that the values grow without
+//! bound, and the greedy policy is CS188's exact argmax (see [`cs188_policy`]).
 
 mod backups;
 mod chain;
+mod end_components;
 mod evaluate;
 mod proper;
 mod unbounded;
 
 pub use evaluate::{Evaluation, Horizon, Policy, evaluate, success_in_episode};
-pub use unbounded::endless_reward;
+pub use unbounded::{Unbounded, endless_reward};
 
 use crate::model::Mdp;
+use crate::scenario::Action;
 use backups::Backups;
 
 /// Two values closer than this (absolute) are a tie for greedy extraction.
@@ -45,9 +52,6 @@ pub const TIE_TOLERANCE: f64 = 1e-9;
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 /// Default cap on value-iteration sweeps.
 pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
-/// With discount 1, a value past this magnitude means the values diverge: returns that
-/// large are beyond any gridworld's rewards, and past 2^53 `f64` cannot count them.
-pub const DIVERGENCE_BOUND: f64 = 1e15;
 /// Default cap on policy-iteration improvement steps.
 pub const DEFAULT_MAX_IMPROVEMENTS: u64 = 100_000;
 
@@ -96,10 +100,13 @@ pub struct Solution {
     pub iterations: u64,
     /// The Bellman residual of the returned `V`: `max_s |max_a Q(s, a) - V(s)|`.
     pub residual: f64,
+    /// The finite values met the tolerance (with [`Sweeps::exactly`]: `V_k` is a fixpoint).
     pub converged: bool,
-    /// Discount 1 and values that grow without bound: `v` is where sweeping stopped,
-    /// meaningless as a value, and `converged` is false.
+    /// Discount 1 and some state's optimal return is unbounded: values grow without bound.
     pub diverged: bool,
+    /// Where the optimal return is unbounded (`v` is `+inf` there), and the optimal
+    /// actions that keep collecting; `None` when no state is, and with [`Sweeps::exactly`].
+    pub unbounded: Option<Unbounded>,
 }
 
 /// The allowed actions in bit mask `mask`, in declared order.
@@ -150,14 +157,28 @@ fn sweep(backups: &Backups, old: &[f64], new: &mut [f64]) -> f64 {
 #[must_use]
 pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
     let backups = Backups::new(mdp, discount);
+    let unbounded = if discount >= 1.0 {
+        unbounded::analyse(mdp)
+    } else {
+        None
+    };
+    // `Sweeps::exactly` asks for CS188's `V_k`, even where values grow without bound.
+    let v_k = sweeps.tolerance <= 0.0;
+    let diverged = unbounded.is_some();
+    let pinned = unbounded.filter(|_| !v_k);
     let mut v = vec![0.0; mdp.n_states];
-    let mut next = vec![0.0; mdp.n_states];
+    if let Some(u) = &pinned {
+        // A pinned state backs up to `+inf` again (one of its actions leads back into
+        // the unbounded states, with weight > 0 at discount 1): its change `inf - inf`
+        // is NaN, which `f64::max` in the sweep ignores.
+        for (x, _) in v.iter_mut().zip(&u.states).filter(|(_, u)| **u) {
+            *x = f64::INFINITY;
+        }
+    }
+    let mut next = v.clone();
     let mut iterations = 0;
     let mut settled = false;
-    // Not with `Sweeps::exactly`: CS188's `V_k` is asked for even where values diverge.
-    let guard = discount >= 1.0 && sweeps.tolerance > 0.0;
-    let mut diverged = guard && endless_reward(mdp).is_some();
-    while iterations < sweeps.max_sweeps && !diverged {
+    while iterations < sweeps.max_sweeps {
         let delta = sweep(&backups, &v, &mut next);
         std::mem::swap(&mut v, &mut next);
         iterations += 1;
@@ -168,14 +189,16 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
         if !delta.is_finite() {
             break;
         }
-        if guard && v.iter().any(|x| x.abs() > DIVERGENCE_BOUND) {
-            diverged = true;
-        }
     }
-    let mut solution = finish(mdp, &backups, discount, v, iterations, settled);
-    if diverged {
-        solution.diverged = true;
-        solution.converged = false;
+    let mut solution = finish(mdp, &backups, discount, v, iterations, settled, v_k);
+    solution.diverged = diverged;
+    if let Some(u) = pinned {
+        for (slot, a) in solution.policy.iter_mut().zip(&u.policy) {
+            if a.is_some() {
+                *slot = *a;
+            }
+        }
+        solution.unbounded = Some(u);
     }
     solution
 }
@@ -253,6 +276,7 @@ fn finish(
     v: Vec<f64>,
     iterations: u64,
     settled: bool,
+    v_k: bool,
 ) -> Solution {
     let q = q_of(mdp, backups, &v);
     let backed_up = v_from_q(mdp, &q);
@@ -261,12 +285,15 @@ fn finish(
         .zip(&backed_up)
         .map(|(a, b)| if a == b { 0.0 } else { (a - b).abs() })
         .fold(0.0, f64::max);
-    let mut policy = greedy_policy(mdp, &q);
-    if discount >= 1.0 {
+    let policy = if v_k {
+        cs188_policy(mdp, &q)
+    } else if discount >= 1.0 {
         let n_actions = mdp.n_actions;
         let tied = |s: usize, a: usize| q[s * n_actions + a] >= backed_up[s] - TIE_TOLERANCE;
-        policy = proper::proper_policy(mdp, &tied, Some(&policy));
-    }
+        proper::proper_policy(mdp, &tied, Some(&greedy_policy(mdp, &q)))
+    } else {
+        greedy_policy(mdp, &q)
+    };
     Solution {
         v,
         q,
@@ -275,7 +302,44 @@ fn finish(
         converged: settled || residual == 0.0,
         residual,
         diverged: false,
+        unbounded: None,
     }
+}
+
+/// CS188's order of its actions: `computeActionFromValues` takes, with exact
+/// comparison, the first maximal action of `('north', 'west', 'south', 'east')`.
+const CS188_ORDER: [Action; 4] = [Action::Up, Action::Left, Action::Down, Action::Right];
+
+/// The greedy policy of `V_k` as CS188's grader takes it: the first action with the
+/// exact maximum of `Q`, in CS188's order (up, left, down, right), then any other
+/// action in declared order. No tolerance: CS188 compares nearly converged values
+/// exactly, and a tolerance would pick another action where they differ by 1e-12.
+#[must_use]
+pub fn cs188_policy(mdp: &Mdp, q: &[f64]) -> Vec<Option<usize>> {
+    let n_actions = mdp.n_actions;
+    let position = |a: usize| {
+        CS188_ORDER
+            .iter()
+            .position(|&x| x == mdp.actions[a])
+            .unwrap_or(CS188_ORDER.len() + a)
+    };
+    let mut order: Vec<usize> = (0..n_actions).collect();
+    order.sort_by_key(|&a| position(a));
+    (0..mdp.n_states)
+        .map(|s| {
+            if mdp.terminal[s] || mdp.wall[s] {
+                return None;
+            }
+            let row = &q[s * n_actions..(s + 1) * n_actions];
+            let mut best: Option<usize> = None;
+            for &a in order.iter().filter(|&&a| mdp.is_allowed(s, a)) {
+                if best.is_none_or(|b| row[a] > row[b]) {
+                    best = Some(a);
+                }
+            }
+            best
+        })
+        .collect()
 }
 
 /// Policy iteration: exact evaluation ([`evaluate`]'s solver) and greedy
@@ -320,7 +384,7 @@ pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solu
             }
         }
         if !changed || iterations >= max_improvements {
-            let mut solution = finish(mdp, &backups, discount, v, iterations, false);
+            let mut solution = finish(mdp, &backups, discount, v, iterations, false, false);
             solution.converged = !changed && all_finite;
             return solution;
         }

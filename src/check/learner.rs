@@ -3,7 +3,7 @@
 //! The defaults are documented in `docs/learners.md`; change both together.
 
 use super::Checker;
-use super::settings::{count, finite, integer, probability, probability_named};
+use super::settings::{bounded, count, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
 use crate::scenario::{
@@ -430,7 +430,7 @@ fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
 fn check_initial(cx: &mut Checker, s: &Setting) -> Option<InitialValues> {
     match &s.value {
         SettingValue::Uniform(low, high) => {
-            let (l, h) = (finite(cx, low, "a bound")?, finite(cx, high, "a bound")?);
+            let (l, h) = (bounded(cx, low, "a bound")?, bounded(cx, high, "a bound")?);
             if l >= h {
                 cx.error(
                     Diagnostic::error(
@@ -445,7 +445,7 @@ fn check_initial(cx: &mut Checker, s: &Setting) -> Option<InitialValues> {
             Some(InitialValues::Uniform { low: l, high: h })
         }
         _ => constant(s)
-            .and_then(|n| finite(cx, n, "an initial value"))
+            .and_then(|n| bounded(cx, n, "an initial value"))
             .map(InitialValues::Constant),
     }
 }
@@ -456,7 +456,7 @@ fn check_until(cx: &mut Checker, s: &Setting) -> Option<StopRule> {
             tolerance,
             episodes,
         } => {
-            let tol = finite(cx, tolerance, "a tolerance")?;
+            let tol = bounded(cx, tolerance, "a tolerance")?;
             if tol <= 0.0 {
                 cx.error(
                     Diagnostic::error(
@@ -496,7 +496,7 @@ enum Range {
 }
 
 fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &str, range: Range) -> Option<f64> {
-    let v = finite(cx, n, what)?;
+    let v = bounded(cx, n, what)?;
     let (ok, words) = match range {
         Range::Unit => ((0.0..=1.0).contains(&v), "between 0 and 1"),
         Range::UnitOpenLeft => (v > 0.0 && v <= 1.0, "above 0 and at most 1"),

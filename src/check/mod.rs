@@ -462,6 +462,13 @@ impl Checker {
             } else if let Some(i) = extra.iter().position(|t| t.symbol == token.value) {
                 cells.push(tile_list.len() + i);
             } else if let Some(exit) = numbered_exits.then(|| cs188_exit(&token.value)).flatten() {
+                if let TileKind::Exit {
+                    reward: Reward::Constant(v),
+                    ..
+                } = exit.kind
+                {
+                    settings::within_magnitude(self, v, token.span, "an exit's reward");
+                }
                 cells.push(tile_list.len() + extra.len());
                 extra.push(exit);
             } else {

@@ -4,6 +4,7 @@
 use super::{Checker, Grid, action_alias};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
+use crate::render::describe::literal;
 use crate::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
 };
@@ -523,11 +524,11 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
 pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Reward> {
     match &r.kind {
         RewardExprKind::Constant(v) => {
-            finite(cx, &Spanned::new(*v, r.span), "a reward").map(Reward::Constant)
+            bounded(cx, &Spanned::new(*v, r.span), "a reward").map(Reward::Constant)
         }
         RewardExprKind::Normal { mean, sd } => {
-            let mean = finite(cx, mean, "a mean")?;
-            let s = finite(cx, sd, "a standard deviation")?;
+            let mean = bounded(cx, mean, "a mean")?;
+            let s = bounded(cx, sd, "a standard deviation")?;
             if s <= 0.0 {
                 cx.error(
                     Diagnostic::error(
@@ -544,7 +545,7 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
         RewardExprKind::Choice(items) => {
             let mut out = Vec::new();
             for (v, p) in items {
-                out.push((finite(cx, v, "a reward")?, probability(cx, p)?));
+                out.push((bounded(cx, v, "a reward")?, probability(cx, p)?));
             }
             let total: f64 = out.iter().map(|(_, p)| p).sum();
             if (total - 1.0).abs() > 1e-9 {
@@ -561,6 +562,34 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
             Some(Reward::Choice(out))
         }
     }
+}
+
+/// The largest size of a reward, an initial value or a real-valued setting. Returns are
+/// sums of up to billions of rewards and reports take means of them: bounded inputs keep
+/// every sum finite and its `f64` rounding small, so no report shows `inf` or NaN.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
+/// A finite number of size at most [`MAX_MAGNITUDE`].
+pub(crate) fn bounded(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
+    let v = finite(cx, n, what)?;
+    within_magnitude(cx, v, n.span, what)
+}
+
+/// `v` when its size is at most [`MAX_MAGNITUDE`]; otherwise an error at `span`.
+pub(crate) fn within_magnitude(cx: &mut Checker, v: f64, span: Span, what: &str) -> Option<f64> {
+    if v.abs() <= MAX_MAGNITUDE {
+        return Some(v);
+    }
+    cx.error(
+        Diagnostic::error(
+            "rlgrid::check::too_large",
+            format!("{what} must be between -1e12 and 1e12, not {}", literal(v)),
+            span,
+        )
+        .with_label("too large")
+        .with_help("rewards, initial values and settings are at most 1e12 in size, so that returns and their means stay finite and exact; scale the numbers down."),
+    );
+    None
 }
 
 pub(crate) fn finite(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {

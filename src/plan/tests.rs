@@ -197,7 +197,7 @@ fn greedy_ties_take_the_first_declared_action() {
 }
 
 #[test]
-fn diverging_values_stop_at_the_cap() {
+fn falling_values_stop_at_the_cap() {
     // Discount 1 and a region with no way out: V falls by 1 a sweep, forever.
     let mdp = Grid::new(&["S#G"]).build();
     let sol = value_iteration(
@@ -231,4 +231,34 @@ fn million_states_evaluate_without_recursion() {
     let ev = evaluate(&mdp, 1.0, Policy::Deterministic(&policy));
     assert_eq!(ev.expected_length, Some(1998.0));
     assert_eq!(ev.expected_return, Some(-1998.0));
+}
+
+#[test]
+fn v_k_policy_takes_cs188s_exact_argmax() {
+    // Declared up, right, down, left; CS188's order is north, west, south, east.
+    let mdp = testkit::small();
+    let n = mdp.n_actions;
+    let mut q = vec![0.0; mdp.n_states * n];
+    // State 0: right beats up by 1e-12, which the 1e-9 tie rule would call a tie.
+    q[1] = 9.999_999_999_994_827;
+    q[0] = 9.999_999_999_993_936;
+    // State 1: an exact tie of all four: CS188 takes north (up), then west before south.
+    q[n + 1] = 1.0;
+    q[n] = 1.0;
+    q[n + 2] = 1.0;
+    q[n + 3] = 1.0;
+    // State 2: left and down tie above up and right: west comes before south.
+    q[2 * n + 2] = 3.0;
+    q[2 * n + 3] = 3.0;
+    let policy = cs188_policy(&mdp, &q);
+    assert_eq!(policy[0], Some(1));
+    assert_eq!(
+        greedy_action(&q[..n], mdp.allowed[0]),
+        Some(0),
+        "the 1e-9 rule"
+    );
+    assert_eq!(policy[1], Some(0));
+    assert_eq!(policy[2], Some(3));
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(3));
+    assert_eq!(sol.policy, cs188_policy(&mdp, &sol.q));
 }

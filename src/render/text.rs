@@ -170,7 +170,9 @@ fn optimum(
         "optimal (value iteration: {} sweeps, residual {:.1e}{})",
         optimal.iterations,
         optimal.residual,
-        if optimal.diverged {
+        if optimal.unbounded.is_some() {
+            ", returns unbounded: discount 1 and a loop that pays forever"
+        } else if optimal.diverged {
             ", diverges: discount 1 and a loop that pays forever"
         } else if optimal.converged {
             ""
@@ -181,7 +183,11 @@ fn optimum(
     for line in grid::lines(scenario, mdp, &optimal.policy, &optimal.v, color) {
         let _ = writeln!(out, "{line}");
     }
-    let _ = writeln!(out, "  {}", evaluation_line(evaluation));
+    let unbounded = optimal.unbounded.as_ref().is_some_and(|u| {
+        evaluation.within_limit.is_none()
+            && mdp.initial.iter().any(|&(s, p)| p > 0.0 && u.states[s])
+    });
+    let _ = writeln!(out, "  {}", evaluation_line(evaluation, unbounded));
     out.push('\n');
 }
 
@@ -289,8 +295,14 @@ fn expected_length(e: &Evaluation) -> String {
     }
 }
 
-fn evaluation_line(e: &Evaluation) -> String {
-    let ret = episode_return(e).map_or(String::from("undefined"), |r| fixed(r, 4));
+/// The figures of an exact evaluation; `unbounded`: the return is `+inf` (the optimum's,
+/// from a start whose optimal return is unbounded).
+fn evaluation_line(e: &Evaluation, unbounded: bool) -> String {
+    let ret = match episode_return(e) {
+        Some(r) => fixed(r, 4),
+        None if unbounded => fixed(f64::INFINITY, 4),
+        None => String::from("undefined"),
+    };
     let length = expected_length(e);
     format!(
         "success probability {}, expected return {ret}, expected length {length}",
@@ -432,6 +444,10 @@ fn sparkline(values: &[f64], width: usize) -> Sparkline {
 /// A number with fixed decimals; `-0.00` is shown as `0.00`.
 #[must_use]
 pub fn fixed(x: f64, decimals: usize) -> String {
+    if x == f64::INFINITY {
+        // An unbounded return; Rust would write `inf`.
+        return String::from("+inf");
+    }
     let s = format!("{x:.decimals$}");
     if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
         s[1..].to_owned()

@@ -392,7 +392,7 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
 }
 
 #[test]
-fn an_undiscounted_loop_that_pays_is_reported_not_swept_forever() {
+fn an_undiscounted_loop_that_pays_is_reported_unbounded_not_swept_forever() {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/warn_unbounded_return.rlgrid");
     let (_, result) = load(&path);
@@ -405,13 +405,61 @@ fn an_undiscounted_loop_that_pays_is_reported_not_swept_forever() {
             .any(|d| d.code == "rlgrid::lint::unbounded_return")
     );
     let (solution, _) = rlscript::report::solve(&loaded);
-    assert!(solution.diverged && !solution.converged);
-    assert_eq!(solution.iterations, 0, "found before sweeping");
-    // A loop that pays only on average is caught by the magnitude guard instead.
+    assert!(solution.diverged && solution.converged);
+    assert_eq!(&solution.v[..2], &[f64::INFINITY; 2]);
+    assert_eq!(
+        solution.iterations, 1,
+        "the unbounded states are found before sweeping"
+    );
+    // A loop that pays only on average (+3 then -1) is found from the structure too.
     let source =
         "grid {\n  SA\n}\ntiles {\n  S start\n  A floor reward 3\n}\nstep reward -1\ndiscount 1\n";
     let loaded = rlscript::load_str(source, "average.rlgrid", Limits::default()).unwrap();
     let (solution, _) = rlscript::report::solve(&loaded);
-    assert!(solution.diverged && !solution.converged);
-    assert!(solution.v.iter().all(|v| v.is_finite()));
+    assert!(solution.diverged);
+    assert_eq!(solution.v, vec![f64::INFINITY; 2]);
+}
+
+/// The AIMA and CS188 worlds with a living reward that pays at discount 1: their
+/// expectations hold (the optimum keeps away from the exits), and the optimum's
+/// report shows `+inf`, never 0.
+#[test]
+fn paying_living_rewards_keep_away_from_the_exits() {
+    for name in [
+        "warn_unbounded_aima_living_reward",
+        "warn_unbounded_cs188_living_reward",
+    ] {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/corpus/{name}.rlgrid"));
+        let (file, result) = load(&path);
+        let loaded = result.unwrap_or_else(|e| panic!("{e}"));
+        let report = rlscript::report::run(&loaded, &file, rlscript::learn::Parallelism::Auto);
+        assert!(report.passed(), "{name}: {:?}", report.expectations);
+        let (solution, evaluation) = rlscript::report::solve(&loaded);
+        let source = std::fs::read_to_string(&path).unwrap();
+        let text = rlscript::render::text::solve_report(
+            &loaded.scenario,
+            &loaded.mdp,
+            &file,
+            &solution,
+            &evaluation,
+        );
+        assert!(text.contains("+inf") && !text.contains(" 0.00 "), "{text}");
+        insta::assert_snapshot!(name, text);
+        // Values, returns and gaps of an unbounded optimum have no value.
+        let failing = format!(
+            "{source}expect optimal value at (2, 0) > -1e9\nexpect optimal expected return > 0\n"
+        );
+        let loaded = rlscript::load_str(&failing, &file, Limits::default()).unwrap();
+        let report = rlscript::report::run(&loaded, &file, rlscript::learn::Parallelism::Auto);
+        let last = &report.expectations[report.expectations.len() - 2..];
+        for r in last {
+            assert!(!r.passed);
+            assert!(
+                matches!(r.observed, rlscript::expect::Observed::Undefined(why) if why.contains("unbounded")),
+                "{:?}",
+                r.observed
+            );
+        }
+    }
 }

@@ -6,13 +6,14 @@
 //! - `model`, `references`: compiled models against the reference environments.
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
-//! - `cli`, `test_command`: the binary as a user runs it.
+//! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
 
 mod cli;
 mod corpus;
 mod docs;
 mod learners;
 mod model;
+mod numbers;
 mod properties;
 mod references;
 mod scenarios;

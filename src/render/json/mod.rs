@@ -2,9 +2,9 @@
 //! built from serde structs (schema [`SCHEMA`], every field documented in `docs/json.md`).
 //!
 //! Conventions: states are numbered row-major as in `rlscript export`; actions are named
-//! (`"up"`); a number that is not finite (the `-inf` value of a disallowed action) or
-//! undefined (the return of a policy that never ends) is `null`, since JSON has no
-//! infinity. Wall-clock time appears only as `train_seconds`.
+//! (`"up"`); a number that is not finite (the `-inf` value of a disallowed action, the
+//! `+inf` of an unbounded optimal return, listed in `unbounded`) or undefined (the
+//! return of a policy that never ends) is `null`, since JSON has no infinity. Wall-clock time appears only as `train_seconds`.
 
 mod run;
 mod test;
@@ -62,6 +62,10 @@ struct Solved {
     converged: bool,
     /// Discount 1 and values that grow without bound (see `plan::value_iteration`).
     diverged: bool,
+    /// The states whose optimal return is unbounded (their `values` are `null`); left
+    /// out when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    unbounded: Vec<usize>,
 }
 
 impl Solved {
@@ -74,6 +78,9 @@ impl Solved {
             residual: Num(solution.residual),
             converged: solution.converged,
             diverged: solution.diverged,
+            unbounded: solution.unbounded.as_ref().map_or_else(Vec::new, |u| {
+                (0..u.states.len()).filter(|&s| u.states[s]).collect()
+            }),
         }
     }
 }
@@ -87,7 +94,7 @@ struct SolveJson {
 
 /// `rlscript solve --format json`: `{"schema": 1, "values": [...], "q": [[...]...],
 /// "policy": [...], "iterations": k, "residual": r, "converged": b,
-/// "diverged": b}`.
+/// "diverged": b}`, and `"unbounded": [states]` when some are.
 #[must_use]
 pub fn solve_json(mdp: &Mdp, solution: &Solution) -> String {
     to_string(&SolveJson {
