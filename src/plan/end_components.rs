@@ -28,7 +28,7 @@ const CONSERVING_TIE: f64 = 1e-9;
 /// Relative value iteration stops once the gain's bracket is this narrow (relative).
 const SPAN_TOLERANCE: f64 = 1e-11;
 /// Edge visits allowed for the relative value iteration of one component.
-const GAIN_WORK: u64 = 2_000_000_000;
+const GAIN_WORK: u64 = 100_000_000;
 /// The aperiodicity transform's weight: `h <- h + TAU (T h - h)`.
 const TAU: f64 = 0.5;
 
@@ -194,8 +194,9 @@ fn expected_reward(mdp: &Mdp, s: usize, a: usize) -> f64 {
     mdp.outcomes(s, a).iter().map(|o| o.prob * o.reward).sum()
 }
 
-/// The gain of the end component `states` with actions `mask` (module docs).
-pub(crate) fn gain(mdp: &Mdp, states: &[u32], mask: &[u16]) -> Gain {
+/// The gain of the end component `states` with actions `mask` (module docs); the
+/// conserving actions only when `conserving` is asked for (the sign alone is cheaper).
+pub(crate) fn gain(mdp: &Mdp, states: &[u32], mask: &[u16], conserving: bool) -> Gain {
     let pairs = || {
         states
             .iter()
@@ -212,6 +213,12 @@ pub(crate) fn gain(mdp: &Mdp, states: &[u32], mask: &[u16]) -> Gain {
         return not_positive;
     }
     let surely = pays_on_every_step(mdp, states, mask);
+    if surely && !conserving {
+        return Gain {
+            positive: true,
+            conserving: vec![0; states.len()],
+        };
+    }
     let (lo, h) = relative_values(mdp, states, mask, scale);
     if !surely && lo <= GAIN_ZERO * scale {
         return not_positive;
@@ -246,6 +253,11 @@ fn backup(mdp: &Mdp, s: usize, a: usize, h: &[f64]) -> f64 {
 /// Relative value iteration with the aperiodicity transform: a lower estimate of the
 /// gain (certified while the bracket is open, its midpoint once it has closed) and the
 /// relative values `h` (indexed by state; 0 outside the component).
+///
+/// Synchronous (Jacobi) steps `h <- h + TAU (T h - h)`, renormalised at the first state:
+/// their fixpoint solves `T h = g + h`. (In-place Gauss-Seidel steps would travel faster
+/// but settle on an `h` whose `T h - h` is not constant.) Values travel one cell a step,
+/// so on a large component whose bracket stays open the work cap ends the search.
 fn relative_values(mdp: &Mdp, states: &[u32], mask: &[u16], scale: f64) -> (f64, Vec<f64>) {
     let mut h = vec![0.0; mdp.n_states];
     let mut d = vec![0.0; states.len()];

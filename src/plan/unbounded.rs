@@ -52,26 +52,9 @@ impl Unbounded {
 /// The unbounded states of `mdp` at discount 1, or `None` when there are none.
 #[must_use]
 pub fn analyse(mdp: &Mdp) -> Option<Unbounded> {
-    if !pays_while_continuing(mdp) {
-        return None;
-    }
-    let n = mdp.n_states;
     let preds = Preds::new(mdp);
-    let ecs = end_components::maximal(mdp, &preds);
-    let mut paying = vec![false; n];
-    let mut actions = vec![0u16; n];
-    for states in &ecs.states {
-        let gain = end_components::gain(mdp, states, &ecs.actions);
-        if gain.positive {
-            for (&s, &m) in states.iter().zip(&gain.conserving) {
-                paying[s as usize] = true;
-                actions[s as usize] = m;
-            }
-        }
-    }
-    if !paying.contains(&true) {
-        return None;
-    }
+    let (paying, mut actions) = paying_states(mdp, &preds, true)?;
+    let n = mdp.n_states;
     let states = backwards(mdp, &preds, &paying);
     let reach = reach_probability(mdp, &states, &paying);
     let mut policy = vec![None; n];
@@ -89,12 +72,36 @@ pub fn analyse(mdp: &Mdp) -> Option<Unbounded> {
     })
 }
 
-/// A state reachable from the start whose optimal return is unbounded, if any.
+/// A state reachable from the start whose optimal return is unbounded, if any (the
+/// same states as [`analyse`], without the optimal actions).
 #[must_use]
 pub fn endless_reward(mdp: &Mdp) -> Option<usize> {
-    let u = analyse(mdp)?;
+    let preds = Preds::new(mdp);
+    let (paying, _) = paying_states(mdp, &preds, false)?;
+    let states = backwards(mdp, &preds, &paying);
     let reached = reachable(mdp);
-    (0..mdp.n_states).find(|&s| u.states[s] && reached[s])
+    (0..mdp.n_states).find(|&s| states[s] && reached[s])
+}
+
+/// The paying states (module docs) and, with `conserving`, their optimal actions;
+/// `None` when there are none.
+fn paying_states(mdp: &Mdp, preds: &Preds, conserving: bool) -> Option<(Vec<bool>, Vec<u16>)> {
+    if !pays_while_continuing(mdp) {
+        return None;
+    }
+    let ecs = end_components::maximal(mdp, preds);
+    let mut paying = vec![false; mdp.n_states];
+    let mut actions = vec![0u16; mdp.n_states];
+    for states in &ecs.states {
+        let gain = end_components::gain(mdp, states, &ecs.actions, conserving);
+        if gain.positive {
+            for (&s, &m) in states.iter().zip(&gain.conserving) {
+                paying[s as usize] = true;
+                actions[s as usize] = m;
+            }
+        }
+    }
+    paying.contains(&true).then_some((paying, actions))
 }
 
 /// Some continuing outcome pays more than 0: without one no loop can pay.
@@ -133,7 +140,8 @@ fn reach_q(mdp: &Mdp, s: usize, a: usize, x: &[f64]) -> f64 {
 }
 
 /// The greatest probability of reaching a paying state, per state (1 on paying states,
-/// 0 off `states`): Gauss-Seidel value iteration from 0, which rises to it.
+/// 0 off `states`): Gauss-Seidel value iteration from 0 (forwards then backwards through
+/// the states), which rises to it.
 fn reach_probability(mdp: &Mdp, states: &[bool], paying: &[bool]) -> Vec<f64> {
     let n = mdp.n_states;
     let mut x: Vec<f64> = paying.iter().map(|&p| f64::from(u8::from(p))).collect();
@@ -145,7 +153,7 @@ fn reach_probability(mdp: &Mdp, states: &[bool], paying: &[bool]) -> Vec<f64> {
     let cap = (REACH_WORK / edges.max(1) as u64).clamp(10, 1_000_000);
     for _ in 0..cap {
         let mut change: f64 = 0.0;
-        for &s in &others {
+        for &s in others.iter().chain(others.iter().rev()) {
             let best = mask_actions(mdp.allowed[s])
                 .map(|a| reach_q(mdp, s, a, &x))
                 .fold(0.0, f64::max);
