@@ -363,7 +363,16 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// A quantity as claims see it: a number that is not finite has no value, so no
+    /// comparison can pass on it.
     fn quantity(&self, view: &View<'_>, q: &Quantity) -> Observed {
+        match self.measure(view, q) {
+            Observed::Number(x) if !x.is_finite() => Observed::Undefined("not a finite number"),
+            other => other,
+        }
+    }
+
+    fn measure(&self, view: &View<'_>, q: &Quantity) -> Observed {
         match q {
             Quantity::MeanReturn(w) => window_mean(view, *w, |e| e.ret),
             Quantity::MeanLength(w) => window_mean(view, *w, |e| e.length as f64),

@@ -121,3 +121,46 @@ fn overflowing_inputs_are_diagnostics() {
     assert!(stdout(&o).is_empty());
     assert!(!err.contains("inf") && !err.contains("NaN"), "{err}");
 }
+
+/// Every number that must be finite in a learner's JSON: values, curves and evaluation.
+fn assert_finite(x: &serde_json::Value, path: &str) {
+    match x {
+        serde_json::Value::Number(n) => {
+            assert!(n.as_f64().is_some_and(f64::is_finite), "{path}: {n}");
+        }
+        serde_json::Value::Null => panic!("{path} is null: not finite"),
+        serde_json::Value::Array(xs) => {
+            for (i, x) in xs.iter().enumerate() {
+                assert_finite(x, &format!("{path}[{i}]"));
+            }
+        }
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                assert_finite(x, &format!("{path}.{k}"));
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn inputs_at_the_bound_keep_every_sum_and_mean_finite() {
+    let file = "tests/cli/at_the_bound.rlgrid";
+    let o = rlscript(&["run", file]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o).to_lowercase().replace("reinforce", "");
+    assert!(!text.contains("nan") && !text.contains("inf"), "{text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout(&rlscript(&["run", "--format", "json", file]))).unwrap();
+    let learners = json["learners"].as_array().unwrap();
+    assert_eq!(learners.len(), 21);
+    for l in learners {
+        let name = l["name"].as_str().unwrap();
+        for key in ["values", "curve", "runs"] {
+            assert_finite(&l[key], &format!("{name}.{key}"));
+        }
+        for key in ["success_probability", "expected_return", "expected_length"] {
+            assert_finite(&l["evaluation"][key], &format!("{name}.evaluation.{key}"));
+        }
+    }
+}
