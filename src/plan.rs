@@ -7,7 +7,9 @@
 //!   state (and every action of a terminal or wall state) has `Q = -inf`: never NaN.
 //!   Renderers print it as "no action" (JSON `null`).
 //! - `V(s) = max` over the allowed actions of `Q(s, a)`, and 0 on terminal and wall
-//!   states and on any state without an allowed action.
+//!   states and on any state without an allowed action. The optimum of value iteration
+//!   at discount 1 has `V = +inf` where the optimal return is unbounded, and `Q = +inf`
+//!   for the actions there whose return is unbounded too.
 //! - A transition flagged `terminated` does not bootstrap: its value is its reward.
 //! - Greedy extraction: over allowed actions only; values within [`TIE_TOLERANCE`]
 //!   (absolute) of the maximum are ties, and the first of them in declared action
@@ -25,7 +27,7 @@
 //! never a panic or a hang.
 //!
 //! With discount 1, the states whose optimal return is unbounded are found before
-//! sweeping, from the model's structure ([`unbounded`]): they are valued `+inf` and
+//! sweeping, from the model's structure ([`Unbounded`]): they are valued `+inf` and
 //! take the policy that keeps collecting, and the sweeps value the other states (whose
 //! outcomes never lead to an unbounded one). The solution is then
 //! [`Solution::diverged`]. With [`Sweeps::exactly`] the sweeps run on every state as

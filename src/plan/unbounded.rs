@@ -18,6 +18,10 @@
 //!   probability, except actions that only stay in place; the policy takes, in rounds
 //!   back from the paying states, the first of them that moves closer (as `proper`
 //!   does for ending episodes), so it reaches them with that probability.
+//!
+//! The best gain is exact for the usual living rewards (every move of a component paying
+//! the same); when relative value iteration runs out of work first, the conserving
+//! actions come from its last relative values (they still never leave the component).
 
 use super::end_components::{self, Preds, acts};
 use super::mask_actions;
@@ -73,7 +77,7 @@ pub fn analyse(mdp: &Mdp) -> Option<Unbounded> {
 }
 
 /// A state reachable from the start whose optimal return is unbounded, if any (the
-/// same states as [`analyse`], without the optimal actions).
+/// same states as `analyse`, without the optimal actions).
 #[must_use]
 pub fn endless_reward(mdp: &Mdp) -> Option<usize> {
     let preds = Preds::new(mdp);
