@@ -446,13 +446,15 @@ fn paying_living_rewards_keep_away_from_the_exits() {
         );
         assert!(text.contains("+inf") && !text.contains(" 0.00 "), "{text}");
         insta::assert_snapshot!(name, text);
-        // Values, returns and gaps of an unbounded optimum have no value.
+        // Values, returns and gaps of an unbounded optimum have no value: the claims fail.
         let failing = format!(
-            "{source}expect optimal value at (2, 0) > -1e9\nexpect optimal expected return > 0\n"
+            "{source}expect optimal value at (2, 0) > -1e9\nexpect optimal expected return > 0\n\
+             learner q {{\n  algorithm q-learning\n  episodes 5\n  runs 1\n}}\n\
+             expect q gap to optimum < 1e9\n"
         );
         let loaded = rlscript::load_str(&failing, &file, Limits::default()).unwrap();
         let report = rlscript::report::run(&loaded, &file, rlscript::learn::Parallelism::Auto);
-        let last = &report.expectations[report.expectations.len() - 2..];
+        let last = &report.expectations[report.expectations.len() - 3..];
         for r in last {
             assert!(!r.passed);
             assert!(
