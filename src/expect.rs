@@ -18,11 +18,16 @@
 //! - Ties: an expected action holds when its value is within 1e-9 of the best.
 //! - `==` and `!=` use the tolerance after `within` (1e-9 when none); `<=`/`>=`/`<`/`>`
 //!   allow the tolerance as slack in the claim's favour.
+//! - The optimum is trusted only when value iteration converged: an expectation that
+//!   reads it (about `optimal`, a gap to the optimum, `policy is optimal`) fails otherwise,
+//!   saying so. Where the optimal return is unbounded, a value, return or gap there has no
+//!   value (the claim fails, saying so) and an action is optimal when it keeps collecting
+//!   (`plan::Unbounded`).
 
 use crate::Loaded;
 use crate::learn::{Episode, StopReason, best_actions};
 use crate::model::Mdp;
-use crate::plan::Evaluation;
+use crate::plan::{Evaluation, Unbounded};
 use crate::report::{RunReport, Spread};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, PathCheck, Quantity, Scenario, Subject,
@@ -32,6 +37,13 @@ use crate::scenario::{
 /// Values within this of the best action's value are ties (the runs' best-action masks
 /// are read with it).
 pub const TIE_TOLERANCE: f64 = crate::plan::TIE_TOLERANCE;
+
+/// Why an expectation on an optimum that did not converge fails.
+const UNCONVERGED: &str =
+    "value iteration did not converge within its sweep limit; raise it with `--max-sweeps`";
+/// Why a value, return or gap of an unbounded optimum has no value.
+const UNBOUNDED: &str =
+    "the optimal return is unbounded (+inf): discount 1 and a loop that pays forever";
 
 /// The greedy path from the start.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -96,6 +108,8 @@ struct View<'a> {
     stop: Option<StopReason>,
     evaluation: &'a Evaluation,
     gap: Option<f64>,
+    /// The optimum's unbounded states (`None` for a learner).
+    unbounded: Option<&'a Unbounded>,
 }
 
 struct Ctx<'a> {
@@ -112,8 +126,16 @@ struct Ctx<'a> {
 pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResult> {
     let mdp = &loaded.mdp;
     let n = mdp.n_actions;
+    let unbounded = report.optimal.unbounded.as_ref();
     let optimal_best = (0..mdp.n_states)
-        .map(|s| best_actions(&report.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]))
+        .map(|s| match unbounded.filter(|u| u.states[s]) {
+            // Where the return is unbounded, the optimal actions are those that keep
+            // collecting, not the (infinite) maxima of Q.
+            Some(u) => (0..n)
+                .filter(|&a| mdp.is_allowed(s, a) && u.is_optimal(s, a))
+                .fold(0u16, |mask, a| mask | (1 << a)),
+            None => best_actions(&report.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]),
+        })
         .collect();
     let optimal_return = episode_return(&report.optimal_evaluation);
     let ctx = Ctx {
@@ -134,6 +156,14 @@ pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResul
 
 impl<'a> Ctx<'a> {
     fn evaluate(&self, index: usize, e: &Expectation) -> ExpectationResult {
+        if uses_optimum(e) && !self.report.optimal.converged {
+            return ExpectationResult {
+                index,
+                passed: false,
+                observed: Observed::Undefined(UNCONVERGED),
+                other: None,
+            };
+        }
         let (passed, observed, other) = match (e.in_runs, e.subject) {
             (Some(required), Subject::Learner(_)) => {
                 let views = self.views(e.subject);
@@ -219,6 +249,7 @@ impl<'a> Ctx<'a> {
                 stop: None,
                 evaluation: &self.report.optimal_evaluation,
                 gap: self.optimal_gap,
+                unbounded: self.report.optimal.unbounded.as_ref(),
             }],
             Subject::Learner(i) => {
                 let l = &self.report.learners[i];
@@ -234,6 +265,7 @@ impl<'a> Ctx<'a> {
                         stop: Some(r.stop),
                         evaluation: &e.evaluation,
                         gap: e.gap,
+                        unbounded: None,
                     })
                     .collect()
             }
@@ -413,7 +445,16 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// A quantity as claims see it: a number that is not finite has no value, so no
+    /// comparison can pass on it.
     fn quantity(&self, view: &View<'_>, q: &Quantity) -> Observed {
+        match self.measure(view, q) {
+            Observed::Number(x) if !x.is_finite() => Observed::Undefined("not a finite number"),
+            other => other,
+        }
+    }
+
+    fn measure(&self, view: &View<'_>, q: &Quantity) -> Observed {
         match q {
             Quantity::MeanReturn(w) => window_mean(view, *w, |e| e.ret),
             Quantity::MeanLength(w) => window_mean(view, *w, |e| e.length as f64),
@@ -421,9 +462,16 @@ impl<'a> Ctx<'a> {
             Quantity::SuccessProbability => Observed::Number(view.evaluation.success_in_episode()),
             Quantity::ExpectedReturn => match episode_return(view.evaluation) {
                 Some(r) => Observed::Number(r),
+                None if self.starts_unbounded(view.unbounded) => Observed::Undefined(UNBOUNDED),
                 None => Observed::Undefined("the greedy policy may never end an episode"),
             },
-            Quantity::Value(cell) => Observed::Number(view.v[self.scenario.state_of(*cell)]),
+            Quantity::Value(cell) => {
+                let s = self.scenario.state_of(*cell);
+                match view.unbounded {
+                    Some(u) if u.states[s] => Observed::Undefined(UNBOUNDED),
+                    _ => Observed::Number(view.v[s]),
+                }
+            }
             Quantity::EpisodesToConverge => match view.stop {
                 Some(StopReason::Converged { episode }) => Observed::Number(episode as f64),
                 Some(_) => Observed::Undefined("a run did not meet its convergence rule"),
@@ -431,10 +479,41 @@ impl<'a> Ctx<'a> {
             },
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),
+                None if self.starts_unbounded(self.report.optimal.unbounded.as_ref()) => {
+                    Observed::Undefined(UNBOUNDED)
+                }
                 None => Observed::Undefined("a policy may never end an episode"),
             },
         }
     }
+
+    /// Whether the return is unbounded from a start state, under these unbounded states.
+    fn starts_unbounded(&self, unbounded: Option<&Unbounded>) -> bool {
+        unbounded.is_some_and(|u| {
+            self.mdp
+                .initial
+                .iter()
+                .any(|&(s, p)| p > 0.0 && u.states[s])
+        })
+    }
+}
+
+/// The expectation reads the optimum: about `optimal`, compared with it, a gap to it,
+/// or `policy is optimal`.
+fn uses_optimum(e: &Expectation) -> bool {
+    let gap = |q: &Quantity| matches!(q, Quantity::GapToOptimum);
+    e.subject == Subject::Optimal
+        || match &e.claim {
+            Claim::Optimal => true,
+            Claim::Number { quantity, .. } => gap(quantity),
+            Claim::Versus {
+                quantity,
+                other,
+                other_quantity,
+                ..
+            } => gap(quantity) || gap(other_quantity) || *other == Subject::Optimal,
+            Claim::Policy { .. } | Claim::ActionAt { .. } | Claim::Path(_) => false,
+        }
 }
 
 /// The expected return of an episode as the model runs it: within the episode limit when

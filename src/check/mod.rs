@@ -492,6 +492,13 @@ impl Checker {
             if let Some(&i) = index.get(&token.value) {
                 cells.push(i);
             } else if let Some(exit) = numbered_exits.then(|| cs188_exit(&token.value)).flatten() {
+                if let TileKind::Exit {
+                    reward: Reward::Constant(v),
+                    ..
+                } = exit.kind
+                {
+                    settings::within_magnitude(self, v, token.span, "an exit's reward");
+                }
                 let i = tile_list.len() + extra.len();
                 index.insert(token.value.clone(), i);
                 cells.push(i);

@@ -8,7 +8,7 @@
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `many_runs`: learners of several runs reported and judged by their runs' own policies.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
-//! - `cli`, `test_command`: the binary as a user runs it.
+//! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
@@ -21,6 +21,7 @@ mod growth;
 mod learners;
 mod many_runs;
 mod model;
+mod numbers;
 mod output;
 mod properties;
 mod references;
