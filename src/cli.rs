@@ -31,15 +31,39 @@ pub struct Cli {
     /// The largest grid accepted, in cells.
     #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_CELLS)]
     pub max_cells: usize,
-    /// The most environment steps one learner may ask for: runs x episodes x steps per episode.
+    /// The most environment steps of all the learners together; training stops there.
     #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
-    /// The most episodes one learner may record: runs x episodes.
+    /// The most episodes all the learners may record: runs x episodes, summed.
     #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_EPISODES)]
     pub max_episodes: u64,
     /// The most value-iteration sweeps of a solve (also caps `solve --iterations`).
     #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_SWEEPS)]
     pub max_sweeps: u64,
+    /// The most state updates (states x sweeps) of a solve (also caps `solve --iterations`).
+    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_STATE_SWEEPS)]
+    pub max_state_sweeps: u64,
+    /// The most memory the model and the kept tables may take: bytes, or with a
+    /// suffix K, M or G (powers of 1000), e.g. `8G`.
+    #[arg(long, global = true, value_name = "BYTES", value_parser = parse_bytes,
+          default_value = "4G")]
+    pub max_memory: u64,
+}
+
+/// A byte count: digits, optionally followed by `K`, `M` or `G` (powers of 1000).
+fn parse_bytes(text: &str) -> Result<u64, String> {
+    let text = text.trim();
+    let (digits, scale) = match text.char_indices().last() {
+        Some((i, 'K' | 'k')) => (&text[..i], 1_000),
+        Some((i, 'M' | 'm')) => (&text[..i], 1_000_000),
+        Some((i, 'G' | 'g')) => (&text[..i], 1_000_000_000),
+        _ => (text, 1),
+    };
+    digits
+        .parse::<u64>()
+        .ok()
+        .and_then(|n| n.checked_mul(scale))
+        .ok_or_else(|| format!("`{text}` is not a byte count such as `4000000000` or `4G`"))
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -150,6 +174,8 @@ pub fn main(cli: &Cli) -> ExitCode {
         max_steps: cli.max_steps,
         max_episodes: cli.max_episodes,
         max_sweeps: cli.max_sweeps,
+        max_state_sweeps: cli.max_state_sweeps,
+        max_memory: cli.max_memory,
     };
     let ctx = Ctx { color, limits };
     match &cli.command {
@@ -171,7 +197,7 @@ pub fn main(cli: &Cli) -> ExitCode {
             iterations,
             format,
         } => with_loaded(&ctx, file, |l| {
-            solve(l, file, *discount, *iterations, *format)
+            solve(ctx.style(), l, file, *discount, *iterations, *format)
         }),
         Command::Run(args) => run::run(&ctx, cli.color, args),
         Command::Test {
@@ -188,6 +214,7 @@ pub fn main(cli: &Cli) -> ExitCode {
                 &file.display().to_string(),
                 crate::learn::Parallelism::Auto,
             );
+            print_warnings(ctx.style(), l, &report.warnings);
             match plot_write(out, l, &report) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(code) => code,
@@ -269,6 +296,15 @@ fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> E
     }
 }
 
+/// The cap that stopped value iteration's sweeps on `n_states` states, by its flag.
+fn sweep_flag(limits: &Limits, n_states: usize) -> &'static str {
+    if limits.sweeps_capped_by_work(n_states) {
+        "--max-state-sweeps"
+    } else {
+        "--max-sweeps"
+    }
+}
+
 /// `--plot DIR` before training: exit 2 when DIR cannot be a directory.
 pub(crate) fn plot_prepare(dir: &Path) -> Result<(), ExitCode> {
     crate::plot::prepare(dir).map_err(|e| {
@@ -297,7 +333,18 @@ pub(crate) fn plot_write(
     }
 }
 
+/// A run's warnings on stderr, as diagnostics of the file.
+pub(crate) fn print_warnings(style: Style, l: &Loaded, warnings: &[crate::report::RunWarning]) {
+    if !warnings.is_empty() {
+        eprint!(
+            "{}",
+            crate::render::warnings::diagnostics(l, warnings).render(style)
+        );
+    }
+}
+
 fn solve(
+    style: Style,
     l: &Loaded,
     file: &Path,
     discount: Option<f64>,
@@ -309,22 +356,33 @@ fn solve(
         eprintln!("error: `--discount` must be between 0 and 1, not {discount}");
         return ExitCode::from(INVALID);
     }
-    if let Some(k) = iterations.filter(|&k| k > l.limits.max_sweeps) {
+    let cap = l.limits.sweep_cap(l.mdp.n_states);
+    if let Some(k) = iterations.filter(|&k| k > cap) {
+        let flag = sweep_flag(&l.limits, l.mdp.n_states);
         eprintln!(
-            "error: `--iterations {k}` is more than the limit of {} sweeps; raise it with `--max-sweeps`",
-            l.limits.max_sweeps
+            "error: `--iterations {k}` is more than the limit of {cap} sweeps on {} states; raise it with `{flag}`",
+            l.mdp.n_states
         );
         return ExitCode::from(INVALID);
     }
     let sweeps = iterations.map_or_else(
         || Sweeps {
-            max_sweeps: l.limits.max_sweeps,
+            max_sweeps: cap,
             ..Sweeps::default()
         },
         Sweeps::exactly,
     );
     let solution = plan::value_iteration(&l.mdp, discount, sweeps);
-    let evaluation = plan::evaluate(&l.mdp, discount, Policy::Deterministic(&solution.policy));
+    let policy = Policy::Deterministic(&solution.policy);
+    let evaluation = plan::evaluate_within(&l.mdp, discount, policy, l.limits.max_state_sweeps);
+    let mut warnings = Vec::new();
+    if iterations.is_none() {
+        warnings.extend(crate::report::sweep_warning(l, &solution));
+    }
+    if !evaluation.converged {
+        warnings.push(crate::report::RunWarning::Evaluation { learner: None });
+    }
+    print_warnings(style, l, &warnings);
     match format {
         Format::Text => print!(
             "{}",

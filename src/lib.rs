@@ -104,7 +104,27 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
     };
     match scenario {
         Some(scenario) if !items.iter().any(Diagnostic::is_error) => {
-            let mdp = model::compile(&scenario);
+            // Refused before any of it is allocated; compiling within the budget as well
+            // keeps a bound that missed a case from exhausting memory.
+            let budget = outcome_budget(&scenario, limits);
+            let bound = model::outcome_bound(&scenario);
+            let compiled = if bound > budget {
+                Err(bound)
+            } else {
+                model::compile_within(&scenario, budget).map_err(|e| e.outcomes)
+            };
+            let mdp = match compiled {
+                Ok(mdp) => mdp,
+                Err(outcomes) => {
+                    items.push(model_too_large(&scenario, outcomes, limits));
+                    return Err(LoadError::Invalid(diagnostics(items)));
+                }
+            };
+            let too_long = check::check_steps(&scenario.learners, &mdp, limits);
+            if !too_long.is_empty() {
+                items.extend(too_long);
+                return Err(LoadError::Invalid(diagnostics(items)));
+            }
             items.extend(lint::lint(&scenario, &mdp));
             Ok(Loaded {
                 scenario,
@@ -115,6 +135,38 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
         }
         _ => Err(LoadError::Invalid(diagnostics(items))),
     }
+}
+
+/// How many outcomes the model may have: what the tables leave of `--max-memory`.
+fn outcome_budget(scenario: &Scenario, limits: Limits) -> u64 {
+    let states = (scenario.rows * scenario.cols) as u64;
+    let actions = scenario.actions.len() as u64;
+    let tables = check::kept_bytes(states, actions, &scenario.learners)
+        .saturating_add(check::model_bytes_without_outcomes(states, actions));
+    limits.max_memory.saturating_sub(tables) / std::mem::size_of::<model::Outcome>() as u64
+}
+
+/// The `grid` keyword: where a diagnostic about the whole grid points.
+pub(crate) fn grid_keyword(scenario: &Scenario) -> ast::Span {
+    let start = scenario.spans.grid.start;
+    ast::Span::new(start, start + "grid".len())
+}
+
+/// The model may have `outcomes` outcomes, more than the memory limit leaves room for.
+fn model_too_large(scenario: &Scenario, outcomes: u64, limits: Limits) -> Diagnostic {
+    let bytes = std::mem::size_of::<model::Outcome>() as u64;
+    Diagnostic::error(
+        "rlgrid::check::memory_limit",
+        format!(
+            "the model of {} cells may have {outcomes} outcomes ({} MB), more than the memory limit of {} MB leaves room for",
+            scenario.rows * scenario.cols,
+            outcomes.saturating_mul(bytes).div_ceil(1_000_000),
+            limits.max_memory / 1_000_000
+        ),
+        grid_keyword(scenario),
+    )
+    .with_label("every cell, action, slip and gust of wind makes outcomes")
+    .with_help("use a smaller grid, fewer actions, slips or stochastic winds, or raise the limit with `--max-memory`.")
 }
 
 /// The first words of the lines with a syntax error (a warning is not one).

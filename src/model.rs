@@ -54,6 +54,10 @@
 
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
 
+mod bound;
+
+pub use bound::outcome_bound;
+
 /// One possible result of taking an action in a state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
@@ -132,6 +136,27 @@ impl Mdp {
 /// Compile a checked scenario into its exact MDP (the rules are in the module doc).
 #[must_use]
 pub fn compile(scenario: &Scenario) -> Mdp {
+    // Invariant: without a cap on the outcomes, compiling cannot fail.
+    compile_within(scenario, u64::MAX).expect("no cap on the outcomes")
+}
+
+/// The model has more outcomes than [`compile_within`] was allowed: at least `outcomes`
+/// after `states` of its states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TooLarge {
+    pub outcomes: u64,
+    pub states: usize,
+}
+
+/// As [`compile`], giving up with [`TooLarge`] as soon as the model has more than
+/// `max_outcomes` outcomes (at most `u32::MAX - 1`, what the row offsets can index), so a
+/// model too large for memory is refused before it is allocated.
+///
+/// # Errors
+/// [`TooLarge`] when the outcomes pass `max_outcomes`.
+pub fn compile_within(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> {
+    let max_outcomes =
+        usize::try_from(max_outcomes.min(u64::from(u32::MAX - 1))).unwrap_or(usize::MAX);
     let n_states = scenario.rows * scenario.cols;
     let n_actions = scenario.actions.len();
     let mut rewards = RewardTable::new(scenario);
@@ -149,12 +174,13 @@ pub fn compile(scenario: &Scenario) -> Mdp {
         wall: Vec::with_capacity(n_states),
         allowed: Vec::with_capacity(n_states),
         offsets: Vec::with_capacity(n_states * n_actions + 1),
-        // An upper bound before merging (cliff fan-out aside); untouched capacity costs
-        // no memory on the platforms we ship.
+        // An upper bound before merging (cliff fan-out aside), within the cap; untouched
+        // capacity costs no memory on the platforms we ship.
         outcomes: Vec::with_capacity(
             n_states
                 .saturating_mul(n_actions)
-                .saturating_mul(raw_per_action),
+                .saturating_mul(raw_per_action)
+                .min(max_outcomes),
         ),
         reward_dists: Vec::new(),
         intended: Vec::with_capacity(n_states * n_actions),
@@ -184,18 +210,23 @@ pub fn compile(scenario: &Scenario) -> Mdp {
                     .checked_shl(u32::try_from(a).unwrap_or(u32::MAX))
                     .unwrap_or(0);
             }
+            if mdp.outcomes.len() + scratch.len() > max_outcomes {
+                return Err(TooLarge {
+                    outcomes: (mdp.outcomes.len() + scratch.len()) as u64,
+                    states: s,
+                });
+            }
             push_merged(&mut scratch, &mut mdp.outcomes);
             mdp.offsets.push(offset(mdp.outcomes.len()));
         }
         mdp.allowed.push(allowed);
     }
     mdp.reward_dists = rewards.dists;
-    mdp
+    Ok(mdp)
 }
 
 fn offset(len: usize) -> u32 {
-    // Invariant: a model past 4 billion outcomes (hundreds of gigabytes) cannot have
-    // been allocated in the first place, so the row offsets always fit.
+    // Invariant: `compile_within` caps the outcomes below `u32::MAX`.
     u32::try_from(len).expect("outcome count fits in u32")
 }
 

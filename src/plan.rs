@@ -33,7 +33,7 @@ mod evaluate;
 mod proper;
 mod unbounded;
 
-pub use evaluate::{Evaluation, Horizon, Policy, evaluate, success_in_episode};
+pub use evaluate::{Evaluation, Horizon, Policy, evaluate, evaluate_within, success_in_episode};
 pub use unbounded::endless_reward;
 
 use crate::model::Mdp;
@@ -45,6 +45,9 @@ pub const TIE_TOLERANCE: f64 = 1e-9;
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 /// Default cap on value-iteration sweeps.
 pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
+/// Default work budget, in state updates, of one value iteration (states x sweeps) and
+/// of one exact evaluation ([`evaluate`]): about a minute at the speeds in the README.
+pub const DEFAULT_MAX_STATE_SWEEPS: u64 = 5_000_000_000;
 /// With discount 1, a value past this magnitude means the values diverge: returns that
 /// large are beyond any gridworld's rewards, and past 2^53 `f64` cannot count them.
 pub const DIVERGENCE_BOUND: f64 = 1e15;

@@ -20,6 +20,36 @@ pub struct LearnerReport {
     /// The optimum's expected return minus the greedy policy's, from the start
     /// distribution; `None` when either is undefined.
     pub gap: Option<f64>,
+    /// Recorded episodes cut at the safety cap ([`learn::SAFETY_CAP`] steps, only
+    /// without an `episode limit`): episodes that may never have reached a terminal.
+    pub step_cap_hits: u64,
+}
+
+/// What the figures of a run must be read with: work that a limit cut short, or episodes
+/// that never ended. Rendered as warnings ([`crate::render::warnings`]) on stderr and in
+/// the JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunWarning {
+    /// Value iteration used its `sweeps` before converging; `by_work`: the state-sweep
+    /// budget set the cap, not `--max-sweeps`.
+    SweepBudget { sweeps: u64, by_work: bool },
+    /// `runs` of the `of` runs of learner `learner` (its index in the report) stopped at
+    /// their share of the work budget, `budget` steps for the learner.
+    WorkBudget {
+        learner: usize,
+        runs: u32,
+        of: u32,
+        budget: u64,
+    },
+    /// `hits` of the `episodes` recorded episodes of learner `learner` hit the step cap.
+    StepCap {
+        learner: usize,
+        hits: u64,
+        episodes: u64,
+    },
+    /// The exact evaluation of the optimum's policy (`None`) or of a learner's greedy
+    /// policy did not converge within its work budget: its figures are approximate.
+    Evaluation { learner: Option<usize> },
 }
 
 /// Everything a run of a scenario file found.
@@ -33,6 +63,8 @@ pub struct RunReport {
     pub optimal_evaluation: Evaluation,
     pub learners: Vec<LearnerReport>,
     pub expectations: Vec<ExpectationResult>,
+    /// In order: the solve's, then each learner's.
+    pub warnings: Vec<RunWarning>,
 }
 
 impl RunReport {
@@ -48,12 +80,70 @@ impl RunReport {
 pub fn solve(loaded: &Loaded) -> (Solution, Evaluation) {
     let mdp = &loaded.mdp;
     let sweeps = Sweeps {
-        max_sweeps: loaded.limits.max_sweeps,
+        max_sweeps: loaded.limits.sweep_cap(mdp.n_states),
         ..Sweeps::default()
     };
     let optimal = plan::value_iteration(mdp, mdp.discount, sweeps);
-    let evaluation = plan::evaluate(mdp, mdp.discount, Policy::Deterministic(&optimal.policy));
+    let evaluation = evaluate(loaded, &optimal.policy);
     (optimal, evaluation)
+}
+
+/// The exact evaluation of a policy within the work budget of `loaded`'s limits.
+fn evaluate(loaded: &Loaded, policy: &[Option<usize>]) -> Evaluation {
+    let mdp = &loaded.mdp;
+    let work = loaded.limits.max_state_sweeps;
+    plan::evaluate_within(mdp, mdp.discount, Policy::Deterministic(policy), work)
+}
+
+/// The warning for a solve that ran out of sweeps before converging (not one that
+/// diverged: more sweeps would not help it).
+#[must_use]
+pub fn sweep_warning(loaded: &Loaded, solution: &Solution) -> Option<RunWarning> {
+    let n = loaded.mdp.n_states;
+    let cap = loaded.limits.sweep_cap(n);
+    (!solution.converged && !solution.diverged && solution.iterations >= cap).then_some(
+        RunWarning::SweepBudget {
+            sweeps: solution.iterations,
+            by_work: loaded.limits.sweeps_capped_by_work(n),
+        },
+    )
+}
+
+/// The warnings about learner `index` after training: runs stopped by the work budget,
+/// episodes that hit the step cap.
+fn learner_warnings(index: usize, result: &TrainResult, budget: u64, hits: u64) -> Vec<RunWarning> {
+    let mut out = Vec::new();
+    let stopped = result
+        .runs
+        .iter()
+        .filter(|r| r.stop == learn::StopReason::WorkBudget)
+        .count();
+    if stopped > 0 {
+        out.push(RunWarning::WorkBudget {
+            learner: index,
+            runs: u32::try_from(stopped).unwrap_or(u32::MAX),
+            of: u32::try_from(result.runs.len()).unwrap_or(u32::MAX),
+            budget,
+        });
+    }
+    if hits > 0 {
+        let episodes = result.runs.iter().map(|r| r.episodes.len() as u64).sum();
+        out.push(RunWarning::StepCap {
+            learner: index,
+            hits,
+            episodes,
+        });
+    }
+    out
+}
+
+/// Recorded episodes cut at the safety cap: only possible without an episode limit.
+fn step_cap_hits(mdp: &crate::model::Mdp, result: &TrainResult) -> u64 {
+    if mdp.episode_limit.is_some() {
+        return 0;
+    }
+    let hits = result.runs.iter().flat_map(|r| &r.episodes);
+    hits.filter(|e| e.truncated).count() as u64
 }
 
 /// What a caller can watch from another thread while [`run_observed`] trains.
@@ -95,15 +185,32 @@ pub fn run_observed(
 ) -> RunReport {
     let mdp = &loaded.mdp;
     let (optimal, optimal_evaluation) = solve(loaded);
+    let mut warnings: Vec<RunWarning> = sweep_warning(loaded, &optimal).into_iter().collect();
+    if !optimal_evaluation.converged {
+        warnings.push(RunWarning::Evaluation { learner: None });
+    }
+    // The learners share the step budget in file order: each gets what the ones before it
+    // left, which the seeds fix, so the split does not depend on the threads.
+    let mut steps_left = loaded.limits.max_steps;
     let learners = loaded
         .scenario
         .learners
         .iter()
-        .map(|learner| {
-            let result = learn::train_observed(mdp, learner, parallelism, &progress.episodes_done);
+        .enumerate()
+        .map(|(index, learner)| {
+            let budget = steps_left;
+            let result =
+                learn::train_within(mdp, learner, parallelism, &progress.episodes_done, budget);
+            steps_left = steps_left.saturating_sub(result.total_steps);
+            let step_cap_hits = step_cap_hits(mdp, &result);
+            warnings.extend(learner_warnings(index, &result, budget, step_cap_hits));
             progress.learners_done.fetch_add(1, Ordering::Relaxed);
-            let evaluation =
-                plan::evaluate(mdp, mdp.discount, Policy::Deterministic(&result.policy));
+            let evaluation = evaluate(loaded, &result.policy);
+            if !evaluation.converged {
+                warnings.push(RunWarning::Evaluation {
+                    learner: Some(index),
+                });
+            }
             let gap = match (
                 optimal_evaluation.expected_return,
                 evaluation.expected_return,
@@ -117,6 +224,7 @@ pub fn run_observed(
                 result,
                 evaluation,
                 gap,
+                step_cap_hits,
             }
         })
         .collect();
@@ -127,6 +235,7 @@ pub fn run_observed(
         optimal_evaluation,
         learners,
         expectations: Vec::new(),
+        warnings,
     };
     report.expectations = expect::evaluate_all(loaded, &report);
     report

@@ -236,51 +236,6 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     })
 }
 
-/// Report a learner whose runs, episodes and steps per episode multiply past the limits:
-/// hours of work or memory for every episode's record, asked for by a typo.
-pub(super) fn check_work(
-    cx: &mut Checker,
-    learners: &[Learner],
-    episode_limit: Option<u64>,
-    limits: super::Limits,
-) {
-    for l in learners {
-        let mut per_episode = episode_limit.unwrap_or(crate::learn::SAFETY_CAP);
-        if let StopRule::Steps(budget) = l.stop {
-            per_episode = per_episode.min(budget);
-        }
-        let episodes = u64::from(l.runs).saturating_mul(l.max_episodes);
-        let steps = episodes.saturating_mul(per_episode);
-        if episodes > limits.max_episodes {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::limit",
-                    format!(
-                        "learner `{}` asks for {} runs of {} episodes, {episodes} in all, more than the limit of {}",
-                        l.name, l.runs, l.max_episodes, limits.max_episodes
-                    ),
-                    l.name_span,
-                )
-                .with_label("too many episodes")
-                .with_help("every episode is recorded; use fewer runs or episodes, or raise the limit with `--max-episodes`."),
-            );
-        } else if steps > limits.max_steps {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::limit",
-                    format!(
-                        "learner `{}` may take {steps} steps ({} runs x {} episodes x {per_episode} steps), more than the limit of {}",
-                        l.name, l.runs, l.max_episodes, limits.max_steps
-                    ),
-                    l.name_span,
-                )
-                .with_label("too much work")
-                .with_help("set an `episode limit`, an `until N steps` budget or fewer episodes or runs, or raise the limit with `--max-steps`."),
-            );
-        }
-    }
-}
-
 fn constant(s: &Setting) -> Option<&crate::ast::Number> {
     match &s.value {
         SettingValue::Schedule(ScheduleExpr::Constant(n)) => Some(n),

@@ -4,11 +4,16 @@
 //! contributes what it can, so a file with three mistakes gets three diagnostics. A
 //! `Scenario` is only built when there are no errors, which is what makes it valid.
 
+mod budget;
 mod expect;
 mod grid;
 mod learner;
 mod settings;
 
+pub use budget::{
+    check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,
+    shortest_episode,
+};
 pub use expect::glyph;
 
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
@@ -19,12 +24,17 @@ use crate::scenario::{
 
 /// The largest grid accepted unless the caller raises it (see `docs/language.md`).
 pub const DEFAULT_MAX_CELLS: usize = 4_000_000;
-/// The most environment steps one learner may ask for, over all its runs.
-pub const DEFAULT_MAX_STEPS: u64 = 100_000_000_000;
-/// The most episodes one learner may record, over all its runs (each is kept in memory).
+/// The most environment steps of all the learners of a file (a few minutes of training
+/// on one core; README "Limits").
+pub const DEFAULT_MAX_STEPS: u64 = 10_000_000_000;
+/// The most episodes all the learners of a file may record (each is kept in memory).
 pub const DEFAULT_MAX_EPISODES: u64 = 20_000_000;
 /// The most value-iteration sweeps a solve may make.
 pub const DEFAULT_MAX_SWEEPS: u64 = crate::plan::DEFAULT_MAX_SWEEPS;
+/// The most state updates (states x sweeps) of one value iteration or exact evaluation.
+pub const DEFAULT_MAX_STATE_SWEEPS: u64 = crate::plan::DEFAULT_MAX_STATE_SWEEPS;
+/// The most bytes the model and the kept tables may take.
+pub const DEFAULT_MAX_MEMORY: u64 = 4_000_000_000;
 
 /// Limits on what a file may ask for, so that bad input cannot exhaust memory or time.
 /// Each is documented in `docs/language.md` ("Limits") and has a command-line flag.
@@ -32,16 +42,38 @@ pub const DEFAULT_MAX_SWEEPS: u64 = crate::plan::DEFAULT_MAX_SWEEPS;
 pub struct Limits {
     /// Cells of the grid (`--max-cells`).
     pub max_cells: usize,
-    /// `runs x episodes x steps per episode` of one learner (`--max-steps`), where the
-    /// steps per episode are the `episode limit`, or the safety cap of
-    /// [`crate::learn::SAFETY_CAP`] steps when there is none, and at most an
-    /// `until N steps` budget.
+    /// Environment steps of all the learners together (`--max-steps`). A file whose
+    /// learners certainly take more ([`check_steps`]) is refused; otherwise training
+    /// stops at it (stop reason `work budget`).
     pub max_steps: u64,
-    /// `runs x episodes` of one learner (`--max-episodes`).
+    /// Recorded episodes of all the learners together ([`most_episodes`], `--max-episodes`).
     pub max_episodes: u64,
     /// Value-iteration sweeps (`--max-sweeps`); a solve that needs more is reported as
     /// not converged.
     pub max_sweeps: u64,
+    /// State updates (states x sweeps) of one value iteration (`--max-state-sweeps`),
+    /// which caps its sweeps at `max_state_sweeps / states` ([`Limits::sweep_cap`]),
+    /// and of one exact evaluation ([`crate::plan::evaluate_within`]).
+    pub max_state_sweeps: u64,
+    /// Bytes of the model and of the tables training keeps (`--max-memory`).
+    pub max_memory: u64,
+}
+
+impl Limits {
+    /// The most sweeps value iteration may make on `n_states` states: `max_sweeps`, and
+    /// at most `max_state_sweeps / n_states`, so a large model gets fewer.
+    #[must_use]
+    pub fn sweep_cap(&self, n_states: usize) -> u64 {
+        let states = u64::try_from(n_states.max(1)).unwrap_or(u64::MAX);
+        self.max_sweeps.min(self.max_state_sweeps / states)
+    }
+
+    /// Whether the state-sweep budget, not `max_sweeps`, sets [`Limits::sweep_cap`]
+    /// (which flag raises the cap).
+    #[must_use]
+    pub fn sweeps_capped_by_work(&self, n_states: usize) -> bool {
+        self.sweep_cap(n_states) < self.max_sweeps
+    }
 }
 
 impl Default for Limits {
@@ -51,6 +83,8 @@ impl Default for Limits {
             max_steps: DEFAULT_MAX_STEPS,
             max_episodes: DEFAULT_MAX_EPISODES,
             max_sweeps: DEFAULT_MAX_SWEEPS,
+            max_state_sweeps: DEFAULT_MAX_STATE_SWEEPS,
+            max_memory: DEFAULT_MAX_MEMORY,
         }
     }
 }
@@ -166,7 +200,6 @@ impl Checker {
         }
         let (tiles, failed) = self.check_tiles(tile_entries, legend);
         let learners = learner::check_learners(self, &learners);
-        learner::check_work(self, &learners, top.episode_limit, limits);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
         if grid_block.is_none() {
@@ -193,6 +226,10 @@ impl Checker {
                     .map_or_else(|| Action::ALL.to_vec(), |(actions, _)| actions.clone()),
             ),
         };
+        let size = grid.as_ref().zip(actions.as_ref()).zip(grid_block);
+        let size =
+            size.map(|((g, a), block)| ((g.rows * g.cols) as u64, a.len() as u64, block.span));
+        budget::check_work(self, &learners, size, limits);
         let dynamics = self.check_dynamics(&top, grid.as_ref());
         let start = match (&grid, grid_block) {
             (Some(grid), Some(block)) => self.check_start(starts, grid, block.span, source),

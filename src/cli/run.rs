@@ -66,6 +66,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         &progress,
         || report::run_observed(l, &name, parallelism, &progress),
     );
+    super::print_warnings(ctx.style(), l, &report.warnings);
     let source = &l.warnings.source;
     match args.format {
         Format::Text => {

@@ -70,6 +70,10 @@ pub enum StopReason {
     /// The step budget ran out. An episode cut short by it is not recorded (its
     /// steps count in `steps`; Monte Carlo and REINFORCE do not learn from it).
     StepBudget,
+    /// The run's share of the work budget ([`train_within`]'s `max_steps`, the
+    /// `--max-steps` limit) ran out before its own stop rule held; as with
+    /// [`StopReason::StepBudget`], the episode it cut short is not recorded.
+    WorkBudget,
     Converged {
         episode: u64,
     },
@@ -170,9 +174,26 @@ pub fn train_observed(
     parallelism: Parallelism,
     episodes_done: &AtomicU64,
 ) -> TrainResult {
+    train_within(mdp, learner, parallelism, episodes_done, u64::MAX)
+}
+
+/// As [`train_observed`], within a work budget of `max_steps` environment steps over
+/// all runs. Each run gets the same share, `max_steps / runs`, fixed before any run
+/// starts (a budget shared while running would make the result depend on the threads),
+/// and stops with [`StopReason::WorkBudget`] when its share runs out, keeping what it
+/// learned and recorded so far.
+#[must_use]
+pub fn train_within(
+    mdp: &Mdp,
+    learner: &Learner,
+    parallelism: Parallelism,
+    episodes_done: &AtomicU64,
+    max_steps: u64,
+) -> TrainResult {
     let started = std::time::Instant::now();
     let n = learner.runs.max(1);
-    let one = |i: u32| run_replicate(mdp, learner, i, episodes_done);
+    let share = max_steps / u64::from(n);
+    let one = |i: u32| run_replicate(mdp, learner, i, episodes_done, share);
     let runs: Vec<RunResult> = match parallelism {
         Parallelism::Serial => (0..n).map(one).collect(),
         Parallelism::Auto => (0..n).into_par_iter().map(one).collect(),
@@ -256,6 +277,7 @@ fn run_replicate(
     learner: &Learner,
     replicate: u32,
     episodes_done: &AtomicU64,
+    max_steps: u64,
 ) -> RunResult {
     let mut rng = Rng::replicate(learner.seed, replicate);
     let env = Env::new(mdp, episodes_done);
@@ -270,31 +292,31 @@ fn run_replicate(
     match &learner.algorithm {
         Algorithm::QLearning => with_explorer!(exploration, e => with_width!(mdp, w => {
             let agent = td::QLearning::new(&setup, e, w, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         })),
         Algorithm::Sarsa => with_explorer!(exploration, e => with_width!(mdp, w => {
             let agent = td::Sarsa::new(&setup, e, w, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         })),
         Algorithm::ExpectedSarsa => with_explorer!(exploration, e => with_width!(mdp, w => {
             let agent = td::ExpectedSarsa::new(&setup, e, w, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         })),
         Algorithm::DoubleQ => with_explorer!(exploration, e => with_width!(mdp, w => {
             let agent = td::DoubleQ::new(&setup, e, w, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         })),
         Algorithm::MonteCarlo { visit } => with_explorer!(exploration, e => {
             let agent = monte_carlo::MonteCarlo::new(&setup, e, *visit, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         }),
         Algorithm::Reinforce { baseline } => {
             let agent = policy_gradient::Reinforce::new(&setup, *baseline, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         }
         Algorithm::ActorCritic => {
             let agent = policy_gradient::ActorCritic::new(&setup, rng);
-            drive(&env, learner, agent, rng)
+            drive(&env, learner, agent, rng, max_steps)
         }
     }
 }

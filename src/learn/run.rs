@@ -282,17 +282,25 @@ fn rule_holds<A: Agent>(
     }
 }
 
-/// Runs one replicate to its stop rule.
+/// Runs one replicate to its stop rule, or until it has taken `max_steps` steps (its
+/// share of the work budget).
 pub(crate) fn drive<A: Agent>(
     env: &Env<'_>,
     learner: &Learner,
     mut agent: A,
     rng: &mut Rng,
+    max_steps: u64,
 ) -> RunResult {
     let mdp = env.mdp;
-    let budget = match learner.stop {
+    let until = match learner.stop {
         StopRule::Steps(n) => n,
         _ => u64::MAX,
+    };
+    // The learner's own budget names the stop when both are equal.
+    let (budget, out_of_steps) = if until <= max_steps {
+        (until, StopReason::StepBudget)
+    } else {
+        (max_steps, StopReason::WorkBudget)
     };
     let mut convergence = match learner.stop {
         StopRule::Converged { .. } => Some(Convergence {
@@ -307,14 +315,14 @@ pub(crate) fn drive<A: Agent>(
     let mut stop = StopReason::Episodes;
     for index in 0..learner.max_episodes {
         if steps >= budget {
-            stop = StopReason::StepBudget;
+            stop = out_of_steps;
             break;
         }
         agent.begin_episode(index);
         let (ep, cut) = episode(env, &mut agent, rng, budget - steps);
         steps += ep.length;
         if cut {
-            stop = StopReason::StepBudget;
+            stop = out_of_steps;
             break;
         }
         episodes.push(ep);

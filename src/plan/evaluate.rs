@@ -10,6 +10,10 @@
 //! closed form), a larger one by Gauss-Seidel sweeps to a relative 1e-13 (at most
 //! [`MAX_COMPONENT_SWEEPS`] sweeps, reported in `converged`).
 //!
+//! The work is bounded ([`evaluate_within`]): Gauss-Seidel sweeps and the steps of the
+//! push-forward below each cost one unit per state they visit, and once the budget is
+//! spent the evaluation stops there and reports `converged: false`.
+//!
 //! Improper policies are found by graph structure, never by iterating forever:
 //! with `g = 1`, a closed component (no edge leaves it, none ends the episode) is
 //! never left, so its states' quantity is 0 if every cost on it is 0 (a zero-reward
@@ -25,8 +29,6 @@ use crate::model::Mdp;
 
 /// Cap on Gauss-Seidel sweeps over one component.
 pub const MAX_COMPONENT_SWEEPS: u64 = 1_000_000;
-/// Edge visits allowed per component; large components get fewer sweeps (at least 1000).
-const COMPONENT_WORK: u64 = 4_000_000_000;
 const RELATIVE_TOLERANCE: f64 = 1e-13;
 
 /// A policy to evaluate.
@@ -67,7 +69,8 @@ pub struct Evaluation {
     pub expected_length: Option<f64>,
     /// The same within the MDP's episode limit; `None` when it has none.
     pub within_limit: Option<Horizon>,
-    /// False when some component ran out of sweeps (the values are then approximate).
+    /// False when some component ran out of sweeps or the work budget ran out (the
+    /// values are then approximate).
     pub converged: bool,
 }
 
@@ -82,24 +85,49 @@ impl Evaluation {
     }
 }
 
-/// Evaluates `policy` on `mdp` with this discount.
+/// Evaluates `policy` on `mdp` with this discount, within the default work budget
+/// ([`super::DEFAULT_MAX_STATE_SWEEPS`]).
 #[must_use]
 pub fn evaluate(mdp: &Mdp, discount: f64, policy: Policy<'_>) -> Evaluation {
+    evaluate_within(mdp, discount, policy, super::DEFAULT_MAX_STATE_SWEEPS)
+}
+
+/// As [`evaluate`], within `work` state visits (module doc).
+#[must_use]
+pub fn evaluate_within(mdp: &Mdp, discount: f64, policy: Policy<'_>, work: u64) -> Evaluation {
     let chain = Chain::build(mdp, policy);
     let comps = Components::of(&chain);
-    let (values, ok_v) = solve(&chain, &comps, discount, |e| e.reward);
-    let (success, ok_s) = solve(&chain, &comps, 1.0, success_cost);
-    let (length, ok_l) = solve(&chain, &comps, 1.0, |_| 1.0);
+    let mut work = Work(work);
+    let (values, ok_v) = solve(&chain, &comps, discount, |e| e.reward, &mut work);
+    let (success, ok_s) = solve(&chain, &comps, 1.0, success_cost, &mut work);
+    let (length, ok_l) = solve(&chain, &comps, 1.0, |_| 1.0, &mut work);
     let within_limit = mdp
         .episode_limit
-        .map(|limit| horizon(mdp, &chain, discount, limit));
+        .map(|limit| horizon(mdp, &chain, discount, limit, &mut work));
+    let ok_h = within_limit.as_ref().is_none_or(|(_, ok)| *ok);
     Evaluation {
         expected_return: from_start(mdp, &values),
         success: from_start(mdp, &success).unwrap_or(0.0),
         expected_length: from_start(mdp, &length),
         values,
-        within_limit,
-        converged: ok_v && ok_s && ok_l,
+        within_limit: within_limit.map(|(h, _)| h),
+        converged: ok_v && ok_s && ok_l && ok_h,
+    }
+}
+
+/// State visits left in an evaluation's budget.
+struct Work(u64);
+
+impl Work {
+    /// Spends `n` visits; false when the budget does not have them.
+    fn spend(&mut self, n: usize) -> bool {
+        let n = n as u64;
+        if self.0 < n {
+            self.0 = 0;
+            return false;
+        }
+        self.0 -= n;
+        true
     }
 }
 
@@ -108,11 +136,12 @@ pub fn evaluate(mdp: &Mdp, discount: f64, policy: Policy<'_>) -> Evaluation {
 #[must_use]
 pub fn success_in_episode(mdp: &Mdp, policy: &[Option<usize>]) -> f64 {
     let chain = Chain::build(mdp, Policy::Deterministic(policy));
+    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
     if let Some(limit) = mdp.episode_limit {
-        return horizon(mdp, &chain, 1.0, limit).success;
+        return horizon(mdp, &chain, 1.0, limit, &mut work).0.success;
     }
     let comps = Components::of(&chain);
-    from_start(mdp, &solve(&chain, &comps, 1.0, success_cost).0).unwrap_or(0.0)
+    from_start(mdp, &solve(&chain, &comps, 1.0, success_cost, &mut work).0).unwrap_or(0.0)
 }
 
 /// Per-state values only (policy iteration's evaluation step).
@@ -123,7 +152,8 @@ pub(crate) fn state_values(
 ) -> (Vec<Option<f64>>, bool) {
     let chain = Chain::build(mdp, policy);
     let comps = Components::of(&chain);
-    solve(&chain, &comps, discount, |e| e.reward)
+    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
+    solve(&chain, &comps, discount, |e| e.reward, &mut work)
 }
 
 fn success_cost(e: &Edge) -> f64 {
@@ -143,6 +173,7 @@ fn solve(
     comps: &Components,
     g: f64,
     cost: impl Fn(&Edge) -> f64,
+    work: &mut Work,
 ) -> (Vec<Option<f64>>, bool) {
     let n = chain.n_states();
     let mut x = vec![0.0; n];
@@ -165,7 +196,7 @@ fn solve(
         } else if let [s] = comp {
             x[*s as usize] = single(chain, *s as usize, g, &cost, &x);
         } else {
-            converged &= gauss_seidel(chain, comp, g, &cost, &mut x);
+            converged &= gauss_seidel(chain, comp, g, &cost, &mut x, work);
         }
     }
     let values = x
@@ -211,10 +242,12 @@ fn gauss_seidel(
     g: f64,
     cost: &impl Fn(&Edge) -> f64,
     x: &mut [f64],
+    work: &mut Work,
 ) -> bool {
-    let edges: usize = comp.iter().map(|&s| chain.edges(s as usize).len()).sum();
-    let cap = (COMPONENT_WORK / edges.max(1) as u64).clamp(1_000, MAX_COMPONENT_SWEEPS);
-    for _ in 0..cap {
+    for _ in 0..MAX_COMPONENT_SWEEPS {
+        if !work.spend(comp.len()) {
+            return false;
+        }
         let mut change: f64 = 0.0;
         let mut scale: f64 = 1.0;
         for &s in comp {
@@ -238,8 +271,14 @@ fn gauss_seidel(
     false
 }
 
-/// Pushes the start distribution forward `limit` steps.
-fn horizon(mdp: &Mdp, chain: &Chain, discount: f64, limit: u64) -> Horizon {
+/// Pushes the start distribution forward `limit` steps; false when the work ran out first.
+fn horizon(
+    mdp: &Mdp,
+    chain: &Chain,
+    discount: f64,
+    limit: u64,
+    work: &mut Work,
+) -> (Horizon, bool) {
     let n = chain.n_states();
     let mut mass = vec![0.0; n];
     let mut next_mass = vec![0.0; n];
@@ -266,6 +305,9 @@ fn horizon(mdp: &Mdp, chain: &Chain, discount: f64, limit: u64) -> Horizon {
     for t in 0..limit {
         if active.is_empty() {
             break;
+        }
+        if !work.spend(active.len()) {
+            return (out, false);
         }
         for &s in &active {
             let s = s as usize;
@@ -296,5 +338,5 @@ fn horizon(mdp: &Mdp, chain: &Chain, discount: f64, limit: u64) -> Horizon {
         std::mem::swap(&mut mass, &mut next_mass);
         weight *= discount;
     }
-    out
+    (out, true)
 }

@@ -8,6 +8,7 @@
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 //! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows.
+//! - [`warnings`]: the warnings of a run (limits that cut work short) in words.
 
 pub mod csv;
 pub mod describe;
@@ -17,3 +18,4 @@ pub mod progress;
 pub mod show;
 pub mod svg;
 pub mod text;
+pub mod warnings;

@@ -361,10 +361,12 @@ fn schedule(s: &Schedule) -> String {
 
 fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     let (mut episodes, mut budget, mut converged, mut good) = (0, 0, 0, 0);
+    let mut work = 0;
     for s in stops {
         match s {
             StopReason::Episodes => episodes += 1,
             StopReason::StepBudget => budget += 1,
+            StopReason::WorkBudget => work += 1,
             StopReason::Converged { .. } => converged += 1,
             StopReason::GoodEnough { .. } => good += 1,
         }
@@ -372,6 +374,7 @@ fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     let parts: Vec<String> = [
         (episodes, "all episodes run"),
         (budget, "step budget"),
+        (work, "work budget"),
         (converged, "converged"),
         (good, "good enough"),
     ]

@@ -28,7 +28,7 @@ fn check_a_directory_exits_2() {
 
 #[test]
 fn limits_are_overridable() {
-    // 1000 runs x 10 episodes x 100 steps: within the default limits, not within these.
+    // 1000 runs x 10 episodes of at least 2 steps: within the default limits, not within these.
     assert_cmd_snapshot!(rlscript().args([
         "check",
         "--max-cells",
@@ -40,7 +40,7 @@ fn limits_are_overridable() {
     assert_cmd_snapshot!(rlscript().args([
         "check",
         "--max-steps",
-        "100000",
+        "10000",
         "tests/cli/limits.rlgrid"
     ]));
     let ok = rlscript()

@@ -7,11 +7,13 @@
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it.
+//! - `limits`: the limits on work and memory, up front and while training or solving.
 
 mod cli;
 mod corpus;
 mod docs;
 mod learners;
+mod limits;
 mod model;
 mod properties;
 mod references;

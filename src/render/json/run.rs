@@ -8,7 +8,7 @@ use crate::expect::{ExpectationResult, Observed, episode_return};
 use crate::learn::StopReason;
 use crate::model::Mdp;
 use crate::plan::Evaluation;
-use crate::render::describe;
+use crate::render::{describe, warnings};
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::{Learner, Scenario, Subject};
 
@@ -19,6 +19,16 @@ struct RunJson<'a> {
     optimal: OptimalJson,
     learners: Vec<LearnerJson<'a>>,
     passed: bool,
+    warnings: Vec<WarningJson>,
+}
+
+/// A warning of the run ([`crate::render::warnings`]).
+#[derive(Debug, Serialize)]
+struct WarningJson {
+    code: &'static str,
+    learner: Option<String>,
+    message: String,
+    help: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -49,6 +59,7 @@ struct LearnerJson<'a> {
     total_steps: u64,
     train_seconds: Num,
     stop_reason: &'static str,
+    step_cap_hits: u64,
     runs: Vec<RunJson1>,
     q: Vec<Vec<Num>>,
     values: Vec<Num>,
@@ -172,6 +183,18 @@ fn build<'a>(
             .map(|(i, (learner, lr))| learner_json(mdp, learner, lr, about(Subject::Learner(i))))
             .collect(),
         passed: report.passed(),
+        warnings: {
+            let names: Vec<&str> = report.learners.iter().map(|l| l.name.as_str()).collect();
+            let words = report.warnings.iter().map(|w| warnings::words(w, &names));
+            words
+                .map(|w| WarningJson {
+                    code: w.code,
+                    learner: w.learner,
+                    message: w.message,
+                    help: w.help,
+                })
+                .collect()
+        },
     }
 }
 
@@ -196,6 +219,7 @@ fn learner_json<'a>(
         total_steps: r.total_steps,
         train_seconds: Num(r.wall_time),
         stop_reason: common_stop(r.runs.iter().map(|run| run.stop)),
+        step_cap_hits: lr.step_cap_hits,
         runs: r
             .runs
             .iter()
@@ -227,6 +251,7 @@ pub fn stop_name(stop: StopReason) -> &'static str {
     match stop {
         StopReason::Episodes => "episodes",
         StopReason::StepBudget => "step budget",
+        StopReason::WorkBudget => "work budget",
         StopReason::Converged { .. } => "converged",
         StopReason::GoodEnough { .. } => "good enough",
     }
