@@ -47,7 +47,7 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
 /// Default work budget, in state updates, of one value iteration (states x sweeps) and
 /// of one exact evaluation ([`evaluate`]): about a minute at the speeds in the README.
-pub const DEFAULT_MAX_STATE_SWEEPS: u64 = 5_000_000_000;
+pub const DEFAULT_MAX_STATE_SWEEPS: u64 = 2_000_000_000;
 /// With discount 1, a value past this magnitude means the values diverge: returns that
 /// large are beyond any gridworld's rewards, and past 2^53 `f64` cannot count them.
 pub const DIVERGENCE_BOUND: f64 = 1e15;

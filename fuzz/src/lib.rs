@@ -16,6 +16,8 @@ pub fn limits() -> Limits {
         max_steps: 1_000_000_000,
         max_episodes: 1_000_000,
         max_sweeps: 2_000,
+        max_state_sweeps: 10_000_000,
+        max_memory: 256_000_000,
     }
 }
 

@@ -24,9 +24,9 @@ use crate::scenario::{
 
 /// The largest grid accepted unless the caller raises it (see `docs/language.md`).
 pub const DEFAULT_MAX_CELLS: usize = 4_000_000;
-/// The most environment steps of all the learners of a file (a few minutes of training
-/// on one core; README "Limits").
-pub const DEFAULT_MAX_STEPS: u64 = 10_000_000_000;
+/// The most environment steps of all the learners of a file: under three minutes of
+/// training on one core at the slowest learner's speed (README "Limits").
+pub const DEFAULT_MAX_STEPS: u64 = 2_000_000_000;
 /// The most episodes all the learners of a file may record (each is kept in memory).
 pub const DEFAULT_MAX_EPISODES: u64 = 20_000_000;
 /// The most value-iteration sweeps a solve may make.
