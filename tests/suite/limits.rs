@@ -262,3 +262,18 @@ fn the_exact_evaluation_keeps_to_its_work_budget() {
     let cut = plan::evaluate_within(&loaded.mdp, 0.99, policy, 100);
     assert!(!cut.converged);
 }
+
+#[test]
+fn the_corpus_file_of_every_algorithm_trains_little() {
+    // It once ran REINFORCE for 496 million steps to the step cap (most of a minute).
+    let loaded = load(
+        "tests/corpus/ok_learner_algorithms.rlgrid",
+        Limits::default(),
+    )
+    .unwrap();
+    let report = rlscript::report::run(&loaded, "all.rlgrid", Parallelism::Serial);
+    let steps: u64 = report.learners.iter().map(|l| l.result.total_steps).sum();
+    assert!(steps < 200_000, "{steps} steps");
+    assert!(report.learners.iter().all(|l| l.step_cap_hits == 0));
+    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+}
