@@ -41,7 +41,7 @@ mod evaluate;
 mod proper;
 mod unbounded;
 
-pub use evaluate::{Evaluation, Horizon, Policy, evaluate, success_in_episode};
+pub use evaluate::{Evaluation, Horizon, Policy, evaluate, evaluate_within, success_in_episode};
 pub use unbounded::{Unbounded, endless_reward};
 
 use crate::model::Mdp;
@@ -54,6 +54,9 @@ pub const TIE_TOLERANCE: f64 = 1e-9;
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 /// Default cap on value-iteration sweeps.
 pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
+/// Default work budget, in state updates, of one value iteration (states x sweeps) and
+/// of one exact evaluation ([`evaluate`]): about a minute at the speeds in the README.
+pub const DEFAULT_MAX_STATE_SWEEPS: u64 = 2_000_000_000;
 /// Default cap on policy-iteration improvement steps.
 pub const DEFAULT_MAX_IMPROVEMENTS: u64 = 100_000;
 

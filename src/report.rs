@@ -29,6 +29,9 @@ pub struct LearnerReport {
     pub runs: Vec<RunEvaluation>,
     /// The runs' figures: mean, spread and extremes.
     pub figures: Figures,
+    /// Recorded episodes cut at the safety cap ([`learn::SAFETY_CAP`] steps, only
+    /// without an `episode limit`): episodes that may never have reached a terminal.
+    pub step_cap_hits: u64,
 }
 
 /// The exact evaluation of one run's greedy policy on the model, with the scenario's
@@ -42,6 +45,33 @@ pub struct RunEvaluation {
     pub gap: Option<f64>,
 }
 
+/// What the figures of a run must be read with: work that a limit cut short, or episodes
+/// that never ended. Rendered as warnings ([`crate::render::warnings`]) on stderr and in
+/// the JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunWarning {
+    /// Value iteration used its `sweeps` before converging; `by_work`: the state-sweep
+    /// budget set the cap, not `--max-sweeps`.
+    SweepBudget { sweeps: u64, by_work: bool },
+    /// `runs` of the `of` runs of learner `learner` (its index in the report) stopped at
+    /// their share of the work budget, `budget` steps for the learner.
+    WorkBudget {
+        learner: usize,
+        runs: u32,
+        of: u32,
+        budget: u64,
+    },
+    /// `hits` of the `episodes` recorded episodes of learner `learner` hit the step cap.
+    StepCap {
+        learner: usize,
+        hits: u64,
+        episodes: u64,
+    },
+    /// The exact evaluation of the optimum's policy (`None`) or of a learner's greedy
+    /// policy did not converge within its work budget: its figures are approximate.
+    Evaluation { learner: Option<usize> },
+}
+
 /// Everything a run of a scenario file found.
 #[derive(Debug, Clone)]
 pub struct RunReport {
@@ -53,6 +83,8 @@ pub struct RunReport {
     pub optimal_evaluation: Evaluation,
     pub learners: Vec<LearnerReport>,
     pub expectations: Vec<ExpectationResult>,
+    /// In order: the solve's, then each learner's.
+    pub warnings: Vec<RunWarning>,
 }
 
 impl RunReport {
@@ -68,12 +100,70 @@ impl RunReport {
 pub fn solve(loaded: &Loaded) -> (Solution, Evaluation) {
     let mdp = &loaded.mdp;
     let sweeps = Sweeps {
-        max_sweeps: loaded.limits.max_sweeps,
+        max_sweeps: loaded.limits.sweep_cap(mdp.n_states),
         ..Sweeps::default()
     };
     let optimal = plan::value_iteration(mdp, mdp.discount, sweeps);
-    let evaluation = plan::evaluate(mdp, mdp.discount, Policy::Deterministic(&optimal.policy));
+    let evaluation = evaluate(loaded, &optimal.policy);
     (optimal, evaluation)
+}
+
+/// The exact evaluation of a policy within the work budget of `loaded`'s limits.
+fn evaluate(loaded: &Loaded, policy: &[Option<usize>]) -> Evaluation {
+    let mdp = &loaded.mdp;
+    let work = loaded.limits.max_state_sweeps;
+    plan::evaluate_within(mdp, mdp.discount, Policy::Deterministic(policy), work)
+}
+
+/// The warning for a solve that ran out of sweeps before converging (not one that
+/// diverged: more sweeps would not help it).
+#[must_use]
+pub fn sweep_warning(loaded: &Loaded, solution: &Solution) -> Option<RunWarning> {
+    let n = loaded.mdp.n_states;
+    let cap = loaded.limits.sweep_cap(n);
+    (!solution.converged && !solution.diverged && solution.iterations >= cap).then_some(
+        RunWarning::SweepBudget {
+            sweeps: solution.iterations,
+            by_work: loaded.limits.sweeps_capped_by_work(n),
+        },
+    )
+}
+
+/// The warnings about learner `index` after training: runs stopped by the work budget,
+/// episodes that hit the step cap.
+fn learner_warnings(index: usize, result: &TrainResult, budget: u64, hits: u64) -> Vec<RunWarning> {
+    let mut out = Vec::new();
+    let stopped = result
+        .runs
+        .iter()
+        .filter(|r| r.stop == learn::StopReason::WorkBudget)
+        .count();
+    if stopped > 0 {
+        out.push(RunWarning::WorkBudget {
+            learner: index,
+            runs: u32::try_from(stopped).unwrap_or(u32::MAX),
+            of: u32::try_from(result.runs.len()).unwrap_or(u32::MAX),
+            budget,
+        });
+    }
+    if hits > 0 {
+        let episodes = result.runs.iter().map(|r| r.episodes.len() as u64).sum();
+        out.push(RunWarning::StepCap {
+            learner: index,
+            hits,
+            episodes,
+        });
+    }
+    out
+}
+
+/// Recorded episodes cut at the safety cap: only possible without an episode limit.
+fn step_cap_hits(mdp: &crate::model::Mdp, result: &TrainResult) -> u64 {
+    if mdp.episode_limit.is_some() {
+        return 0;
+    }
+    let hits = result.runs.iter().flat_map(|r| &r.episodes);
+    hits.filter(|e| e.truncated).count() as u64
 }
 
 /// What a caller can watch from another thread while [`run_observed`] trains.
@@ -115,20 +205,39 @@ pub fn run_observed(
 ) -> RunReport {
     let mdp = &loaded.mdp;
     let (optimal, optimal_evaluation) = solve(loaded);
+    let mut warnings: Vec<RunWarning> = sweep_warning(loaded, &optimal).into_iter().collect();
+    if !optimal_evaluation.converged {
+        warnings.push(RunWarning::Evaluation { learner: None });
+    }
+    // The learners share the step budget in file order: each gets what the ones before it
+    // left, which the seeds fix, so the split does not depend on the threads.
+    let mut steps_left = loaded.limits.max_steps;
     let learners = loaded
         .scenario
         .learners
         .iter()
-        .map(|learner| {
-            let result = learn::train_observed(mdp, learner, parallelism, &progress.episodes_done);
+        .enumerate()
+        .map(|(index, learner)| {
+            let budget = steps_left;
+            let result =
+                learn::train_within(mdp, learner, parallelism, &progress.episodes_done, budget);
+            steps_left = steps_left.saturating_sub(result.total_steps);
+            let step_cap_hits = step_cap_hits(mdp, &result);
+            warnings.extend(learner_warnings(index, &result, budget, step_cap_hits));
             progress.learners_done.fetch_add(1, Ordering::Relaxed);
             let runs = evaluate_runs(loaded, &result, &optimal_evaluation, parallelism);
+            if runs.iter().any(|r| !r.evaluation.converged) {
+                warnings.push(RunWarning::Evaluation {
+                    learner: Some(index),
+                });
+            }
             LearnerReport {
                 name: learner.name.clone(),
                 algorithm: learner.algorithm.name(),
                 figures: Figures::of(&runs),
                 result,
                 runs,
+                step_cap_hits,
             }
         })
         .collect();
@@ -139,6 +248,7 @@ pub fn run_observed(
         optimal_evaluation,
         learners,
         expectations: Vec::new(),
+        warnings,
     };
     report.expectations = expect::evaluate_all(loaded, &report);
     report
@@ -151,7 +261,6 @@ fn evaluate_runs(
     optimal: &Evaluation,
     parallelism: Parallelism,
 ) -> Vec<RunEvaluation> {
-    let mdp = &loaded.mdp;
     let class = &result.majority.class;
     // The first run of each policy class, in class order.
     let mut leaders = Vec::new();
@@ -162,7 +271,7 @@ fn evaluate_runs(
     }
     let one = |&run: &usize| {
         let policy = &result.runs[run].policy;
-        let evaluation = plan::evaluate(mdp, mdp.discount, Policy::Deterministic(policy));
+        let evaluation = evaluate(loaded, policy);
         let gap = match (episode_return(optimal), episode_return(&evaluation)) {
             (Some(best), Some(got)) => Some(best - got),
             _ => None,

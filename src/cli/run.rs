@@ -52,6 +52,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
     };
     let name = args.file.display().to_string();
     let report = render::progress::run_report(super::show_bar(args.quiet), l, &name, parallelism);
+    super::print_warnings(ctx.style(), l, &report.warnings);
     let source = &l.warnings.source;
     match args.format {
         Format::Text => {

@@ -13,7 +13,7 @@ use crate::plan;
 
 /// Runs trained together before their tables are folded into the mean; any size gives
 /// the same bits, since the fold always goes in run order.
-pub(super) const CHUNK: u32 = 32;
+pub const CHUNK: u32 = 32;
 
 impl RunResult {
     /// The run as it is kept, read from its final table `q` (flat `s * n_actions + a`)

@@ -9,6 +9,7 @@
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 //! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows.
 //! - [`terminal`]: control characters escaped and columns padded for every text output.
+//! - [`warnings`]: the warnings of a run (limits that cut work short) in words.
 
 pub mod csv;
 pub mod describe;
@@ -19,3 +20,4 @@ pub mod show;
 pub mod svg;
 pub mod terminal;
 pub mod text;
+pub mod warnings;

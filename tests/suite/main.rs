@@ -10,6 +10,7 @@
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
+//! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 
@@ -19,6 +20,7 @@ mod docs;
 mod files;
 mod growth;
 mod learners;
+mod limits;
 mod many_runs;
 mod model;
 mod numbers;

@@ -10,7 +10,7 @@ use crate::expect::{ExpectationResult, Observed, episode_return};
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::Evaluation;
-use crate::render::describe;
+use crate::render::{describe, warnings};
 use crate::report::{LearnerReport, RunReport, Spread, episode_length};
 use crate::scenario::{Learner, Scenario, Subject};
 
@@ -23,6 +23,16 @@ struct RunJson<'a> {
     /// Expectations the command line's overrides left out, in file order.
     skipped: Vec<SkippedJson>,
     passed: bool,
+    warnings: Vec<WarningJson>,
+}
+
+/// A warning of the run ([`crate::render::warnings`]).
+#[derive(Debug, Serialize)]
+struct WarningJson {
+    code: &'static str,
+    learner: Option<String>,
+    message: String,
+    help: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -60,6 +70,7 @@ struct LearnerJson<'a> {
     total_steps: u64,
     train_seconds: Num,
     stop_reason: &'static str,
+    step_cap_hits: u64,
     runs: Vec<RunJson1>,
     mean_q: Vec<Vec<Num>>,
     mean_values: Vec<Num>,
@@ -226,6 +237,18 @@ fn build<'a>(
             })
             .collect(),
         passed: report.passed(),
+        warnings: {
+            let names: Vec<&str> = report.learners.iter().map(|l| l.name.as_str()).collect();
+            let words = report.warnings.iter().map(|w| warnings::words(w, &names));
+            words
+                .map(|w| WarningJson {
+                    code: w.code,
+                    learner: w.learner,
+                    message: w.message,
+                    help: w.help,
+                })
+                .collect()
+        },
     }
 }
 
@@ -250,6 +273,7 @@ fn learner_json<'a>(
         total_steps: r.total_steps,
         train_seconds: Num(r.wall_time),
         stop_reason: common_stop(r.runs.iter().map(|run| run.stop)),
+        step_cap_hits: lr.step_cap_hits,
         runs: r
             .runs
             .iter()
@@ -301,6 +325,7 @@ pub fn stop_name(stop: StopReason) -> &'static str {
     match stop {
         StopReason::Episodes => "episodes",
         StopReason::StepBudget => "step budget",
+        StopReason::WorkBudget => "work budget",
         StopReason::Converged { .. } => "converged",
         StopReason::GoodEnough { .. } => "good enough",
     }
