@@ -111,6 +111,7 @@ pub enum Command {
     /// Train every learner, report, and check the expectations (exit 1 if one fails).
     Run(RunArgs),
     /// Train every learner and write SVG pictures of the run, without the text report.
+    #[cfg(feature = "svg")]
     Plot {
         file: PathBuf,
         /// The directory to write into (created when missing).
@@ -148,6 +149,7 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
     /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.
+    #[cfg(feature = "svg")]
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Also write the averaged learning curves to FILE as CSV, `-` for stdout (`docs/json.md`).
@@ -231,6 +233,7 @@ pub fn main(cli: &Cli) -> ExitCode {
             };
             crate::testing::run(&ctx, paths, *update, *format == Format::Json)
         }
+        #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
             if let Err(code) = plot_prepare(&ctx, out, l, file, None) {
                 return code;
@@ -348,6 +351,7 @@ fn sweep_flag(limits: &Limits, n_states: usize) -> &'static str {
 
 /// `--plot DIR` before training: exit 2 when DIR cannot be a directory, a picture could not
 /// be written there, or the curves CSV would be one of the pictures.
+#[cfg(feature = "svg")]
 pub(crate) fn plot_prepare(
     ctx: &Ctx,
     dir: &Path,
@@ -368,6 +372,7 @@ pub(crate) fn plot_prepare(
 }
 
 /// Write the pictures and name them on stderr; exit 2 when they cannot be written.
+#[cfg(feature = "svg")]
 pub(crate) fn plot_write(
     ctx: &Ctx,
     dir: &Path,

@@ -6,9 +6,15 @@
 //! -> [`learn`] / [`plan`] -> [`report`] -> [`render`] (the only place that formats numbers).
 //! [`plot`] writes the SVG pictures of [`render::svg`] into a directory; [`files`] reads
 //! scenario files and is the one writer of users' files.
+//!
+//! Cargo features (all on by default): `cli` ([`cli`], [`testing`], [`render::progress`]),
+//! `svg` ([`render::svg`], [`plot`]) and `parallel` (threads for replicates and large
+//! sweeps; results are bit-identical without it). The rest is the core, which builds
+//! without any of them, also for `wasm32-unknown-unknown` (`docs/architecture.md`).
 
 pub mod ast;
 pub mod check;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod diagnostic;
 pub mod expect;
@@ -17,13 +23,16 @@ pub mod learn;
 pub mod lint;
 pub mod model;
 pub mod overrides;
+mod parallel;
 pub mod plan;
+#[cfg(feature = "svg")]
 pub mod plot;
 pub mod render;
 pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod syntax;
+#[cfg(feature = "cli")]
 pub mod testing;
 pub mod update;
 

@@ -44,7 +44,9 @@ mod unbounded;
 pub use evaluate::{Evaluation, Horizon, Policy, evaluate, evaluate_within, success_in_episode};
 pub use unbounded::{Unbounded, endless_reward};
 
+use crate::learn::Parallelism;
 use crate::model::Mdp;
+use crate::parallel::Runner;
 use crate::scenario::Action;
 use backups::Backups;
 
@@ -128,7 +130,7 @@ pub(crate) fn mask_actions(mut mask: u16) -> impl Iterator<Item = usize> {
     })
 }
 
-/// Models with at least this many states sweep in parallel (rayon). Each state's new
+/// Models with at least this many states sweep in parallel ([`Runner`]). Each state's new
 /// value depends only on the old table and the largest change is a maximum, so the
 /// result is bit-identical to a serial sweep.
 const PARALLEL_STATES: usize = 1 << 15;
@@ -147,15 +149,13 @@ fn sweep_range(backups: &Backups, old: &[f64], first: usize, new: &mut [f64]) ->
 
 /// One synchronous sweep `new = T(old)`; returns the largest change.
 fn sweep(backups: &Backups, old: &[f64], new: &mut [f64]) -> f64 {
-    use rayon::prelude::*;
     const CHUNK: usize = 1 << 12;
     if new.len() < PARALLEL_STATES {
         return sweep_range(backups, old, 0, new);
     }
-    new.par_chunks_mut(CHUNK)
-        .enumerate()
-        .map(|(c, chunk)| sweep_range(backups, old, c * CHUNK, chunk))
-        .reduce(|| 0.0, f64::max)
+    Runner::new(Parallelism::Auto).max_over_chunks(new, CHUNK, |first, chunk| {
+        sweep_range(backups, old, first, chunk)
+    })
 }
 
 /// Value iteration from `V_0 = 0` with synchronous sweeps.

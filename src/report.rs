@@ -8,11 +8,10 @@
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use rayon::prelude::*;
-
 use crate::Loaded;
 use crate::expect::{self, ExpectationResult, episode_return};
 use crate::learn::{self, Parallelism, TrainResult};
+use crate::parallel::Runner;
 use crate::plan::{self, Evaluation, Policy, Solution, Sweeps};
 
 mod spread;
@@ -284,10 +283,7 @@ fn evaluate_runs(
             gap,
         }
     };
-    let evaluated: Vec<RunEvaluation> = match parallelism {
-        Parallelism::Serial => leaders.iter().map(one).collect(),
-        _ => leaders.par_iter().map(one).collect(),
-    };
+    let evaluated = Runner::new(parallelism).map(0..leaders.len(), |k| one(&leaders[k]));
     class
         .iter()
         .map(|&c| evaluated[c as usize].clone())

@@ -34,6 +34,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
     let l = &applied.loaded;
     // Fail before training rather than after it when an output cannot be written (the
     // pictures' directory first: it is created, and the CSV may go into it).
+    #[cfg(feature = "svg")]
     if let Err(code) = args.plot.as_deref().map_or(Ok(()), |dir| {
         super::plot_prepare(ctx, dir, l, &args.file, args.curve_csv.as_deref())
     }) {
@@ -80,6 +81,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
             return ExitCode::from(INVALID);
         }
     }
+    #[cfg(feature = "svg")]
     if let Err(code) = args
         .plot
         .as_deref()

@@ -3,6 +3,8 @@
 //! the fallbacks keep the portable behaviour (no devices, one link, paths as identity).
 
 /// The standard stream a regular file already receives.
+// Only Unix can tell (the fallback's `stdio_of` is always `None`).
+#[cfg_attr(not(unix), allow(dead_code))]
 pub(super) enum Stdio {
     Out,
     Err,

@@ -8,9 +8,9 @@
 //! every rule out.
 //!
 //! Replicates: run `i` (0-based) draws from [`Rng::replicate`]`(seed, i)` and nothing
-//! else, so runs are independent; they execute in parallel on rayon and are
-//! collected in replicate order, so a result is bit-identical whatever the number of
-//! threads ([`Parallelism`]).
+//! else, so runs are independent; they execute in parallel on rayon (feature
+//! `parallel`) and are collected in replicate order, so a result is bit-identical
+//! whatever the number of threads ([`Parallelism`]), and without the feature.
 //!
 //! Reported numbers:
 //! - an episode's return is the undiscounted sum of its rewards, as in Sutton &
@@ -48,9 +48,9 @@ pub(crate) use runs::best_actions;
 pub use runs::{CHUNK, Majority};
 
 use crate::model::Mdp;
+use crate::parallel::Runner;
 use crate::rng::Rng;
 use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
-use rayon::prelude::*;
 use run::{Env, drive};
 use std::sync::atomic::AtomicU64;
 
@@ -147,7 +147,8 @@ pub struct TrainResult {
     pub curves: Curves,
     /// Environment steps over all runs.
     pub total_steps: u64,
-    /// Wall-clock seconds of training; varies from run to run, never snapshot it.
+    /// Wall-clock seconds of training; varies from run to run, never snapshot it. Always 0
+    /// on `wasm32-unknown-unknown`, which has no clock.
     pub wall_time: f64,
 }
 
@@ -161,6 +162,8 @@ pub enum Parallelism {
     Serial,
     /// A dedicated pool of this many threads.
     Threads(usize),
+    // Without the `parallel` feature `Auto` and `Threads` run serially too
+    // (`crate::parallel`, the one place that decides).
 }
 
 /// Trains `learner` on `mdp` with [`Parallelism::Auto`].
@@ -201,22 +204,14 @@ pub fn train_within(
     episodes_done: &AtomicU64,
     max_steps: u64,
 ) -> TrainResult {
-    let started = std::time::Instant::now();
+    let started = Stopwatch::start();
     let n = learner.runs.max(1);
     let share = max_steps / u64::from(n);
     let one = |i: u32| run_replicate(mdp, learner, i, episodes_done, share);
-    let pool = match parallelism {
-        Parallelism::Threads(k) => rayon::ThreadPoolBuilder::new().num_threads(k).build().ok(),
-        _ => None,
-    };
+    let runner = Runner::new(parallelism);
+    // Replicate indices are `u32`, so each index of the range fits back into one.
     let chunk = |from: u32, to: u32| -> Vec<(RunResult, Vec<f64>)> {
-        match (parallelism, &pool) {
-            (Parallelism::Serial, _) | (Parallelism::Threads(_), None) => {
-                (from..to).map(one).collect()
-            }
-            (_, Some(pool)) => pool.install(|| (from..to).into_par_iter().map(one).collect()),
-            (Parallelism::Auto, None) => (from..to).into_par_iter().map(one).collect(),
-        }
+        runner.map(from as usize..to as usize, |i| one(i as u32))
     };
     // The full tables of at most one chunk of runs exist at once; they are summed in run
     // order, so the mean's bits do not depend on the threads.
@@ -245,7 +240,30 @@ pub fn train_within(
         curves: curves(&runs),
         total_steps: runs.iter().map(|r| r.steps).sum(),
         runs,
-        wall_time: started.elapsed().as_secs_f64(),
+        wall_time: started.seconds(),
+    }
+}
+
+/// Wall-clock time since it started. `wasm32-unknown-unknown` has no clock
+/// (`Instant::now` panics there), so there it reads 0.
+struct Stopwatch {
+    #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
+    started: std::time::Instant,
+}
+
+impl Stopwatch {
+    fn start() -> Stopwatch {
+        Stopwatch {
+            #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
+            started: std::time::Instant::now(),
+        }
+    }
+
+    fn seconds(&self) -> f64 {
+        #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
+        return self.started.elapsed().as_secs_f64();
+        #[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
+        0.0
     }
 }
 

@@ -3,11 +3,12 @@
 //! - [`text`]: the terminal reports of `run` and `solve`.
 //! - [`json`]: the JSON of `run`, `solve` and `test` (`docs/json.md`).
 //! - [`csv`]: the averaged learning curves as CSV.
-//! - [`progress`]: the progress bar on stderr while training.
+//! - [`progress`]: the progress bar on stderr while training (feature `cli`).
 //! - [`describe`]: expectations and learner settings in words, shared by all of them.
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
-//! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows.
+//! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows
+//!   (feature `svg`).
 //! - [`terminal`]: control characters escaped and columns padded for every text output.
 //! - [`warnings`]: the warnings of a run (limits that cut work short) in words.
 
@@ -15,8 +16,10 @@ pub mod csv;
 pub mod describe;
 pub mod export;
 pub mod json;
+#[cfg(feature = "cli")]
 pub mod progress;
 pub mod show;
+#[cfg(feature = "svg")]
 pub mod svg;
 pub mod terminal;
 pub mod text;

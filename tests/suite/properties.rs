@@ -5,7 +5,8 @@
 //! - Planning: value iteration's result satisfies the Bellman equation within its
 //!   tolerance; exact policy evaluation agrees with the mean return of sampled episodes
 //!   within a confidence bound.
-//! - Training: the same seed gives the same result on 1 and on 3 threads.
+//! - Training: the same seed gives the same result on 1 thread, on 3 and on rayon's
+//!   global pool (`Parallelism::Auto`).
 //! - Expectations on learners of several runs: a claim that holds `in at least 100% of
 //!   runs` holds without the suffix too (metric claims at the runs' own extremes, where
 //!   rounding of the mean would show; policy, path and action claims).
@@ -233,13 +234,16 @@ proptest! {
         let loaded = load(&source);
         let learner = &loaded.scenario.learners[0];
         let serial = rlscript::learn::train_with(&loaded.mdp, learner, Parallelism::Serial);
-        let threads = rlscript::learn::train_with(&loaded.mdp, learner, Parallelism::Threads(3));
-        prop_assert_eq!(serial.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
-        prop_assert_eq!(&serial.majority, &threads.majority);
-        prop_assert_eq!(&serial.runs, &threads.runs);
-        prop_assert_eq!(serial.mean_v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_v.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
-        prop_assert_eq!(&serial.curves, &threads.curves);
-        prop_assert_eq!(serial.total_steps, threads.total_steps);
+        // `Auto` is rayon's global pool, and what a build without `parallel` runs serially.
+        for parallelism in [Parallelism::Threads(3), Parallelism::Auto] {
+            let threads = rlscript::learn::train_with(&loaded.mdp, learner, parallelism);
+            prop_assert_eq!(serial.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+            prop_assert_eq!(&serial.majority, &threads.majority);
+            prop_assert_eq!(&serial.runs, &threads.runs);
+            prop_assert_eq!(serial.mean_v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_v.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+            prop_assert_eq!(&serial.curves, &threads.curves);
+            prop_assert_eq!(serial.total_steps, threads.total_steps);
+        }
     }
 }
 
