@@ -15,6 +15,8 @@
 //!   wind); a cliff sends it back to the start, a terminal or an exit ends it, a state
 //!   seen twice ends it as a loop. A looping path fails every path claim, `avoids`
 //!   included: a path that never ends has avoided nothing yet.
+//! - A `policy snapshot` body that no longer fits the map (`scenario::Misfit`) fails,
+//!   its stale cells counted as differing.
 //! - Ties: an expected action holds when its value is within 1e-9 of the best.
 //! - `==` and `!=` use the tolerance after `within` (1e-9 when none); `<=`/`>=`/`<`/`>`
 //!   allow the tolerance as slack in the claim's favour.
@@ -307,15 +309,25 @@ impl<'a> Ctx<'a> {
             Claim::Policy { art, .. } => {
                 let actions = self.actions(view);
                 let differing: Vec<usize> = match art {
-                    Some(art) => (0..self.mdp.n_states)
-                        .filter(|&s| match art.cells[s] {
-                            ArtCell::Action(a) => !self.is_greedy(view, s, a),
-                            ArtCell::Any | ArtCell::Tile => false,
-                        })
-                        .collect(),
+                    Some(art) => {
+                        // A snapshot that no longer fits has no cells when its size is wrong.
+                        let mut differing: Vec<usize> = (0..self.mdp.n_states)
+                            .filter(|&s| match art.cells.get(s) {
+                                Some(ArtCell::Action(a)) => !self.is_greedy(view, s, *a),
+                                _ => false,
+                            })
+                            .collect();
+                        if let Some(misfit) = &art.misfit {
+                            differing.extend(&misfit.cells);
+                            differing.sort_unstable();
+                            differing.dedup();
+                        }
+                        differing
+                    }
                     None => Vec::new(),
                 };
-                let passed = art.is_some() && differing.is_empty();
+                let fits = art.as_ref().is_some_and(|a| a.misfit.is_none());
+                let passed = fits && differing.is_empty();
                 (passed, Observed::Policy { actions, differing }, None)
             }
             Claim::ActionAt { cell, action } => {

@@ -557,6 +557,20 @@ pub enum ArtCell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolicyArt {
     pub cells: Vec<ArtCell>,
+    /// Set when a `policy snapshot` body no longer fits the map (the grid or the actions
+    /// changed since it was written): the expectation fails, and `--update` rewrites it.
+    pub misfit: Option<Misfit>,
+}
+
+/// Why a snapshot body does not fit the map, and the body as drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Misfit {
+    /// "the snapshot has 3 rows, the grid 4".
+    pub reason: String,
+    /// The body's cells as written, row by row, for the side-by-side view.
+    pub drawn: Vec<Vec<String>>,
+    /// The states whose drawn cell does not fit (empty when the size is wrong).
+    pub cells: Vec<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

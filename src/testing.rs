@@ -22,7 +22,7 @@ use crate::render::describe::{LineIndex, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
 use crate::render::terminal::pad_right;
 use crate::report::RunReport;
-use crate::scenario::{ArtCell, Claim, Expectation, PathCheck};
+use crate::scenario::{ArtCell, Claim, Expectation, Misfit, PathCheck, PolicyArt};
 use crate::update::{self, art_rows, cell_token, glyph};
 
 /// Counts over every file.
@@ -539,6 +539,14 @@ fn policy_failure(
     let scenario = &loaded.scenario;
     let learned = art_rows(scenario, actions);
     let (expected, what): (Option<Vec<Vec<String>>>, &str) = match claim {
+        Claim::Policy {
+            art:
+                Some(PolicyArt {
+                    misfit: Some(misfit),
+                    ..
+                }),
+            ..
+        } => return stale_failure(misfit, &learned, differing),
         Claim::Policy { art: Some(art), .. } => (
             Some(
                 (0..scenario.rows)
@@ -601,6 +609,25 @@ fn policy_failure(
     )
 }
 
+/// A snapshot body that no longer fits the map, beside the learned policy.
+fn stale_failure(
+    misfit: &Misfit,
+    learned: &[Vec<String>],
+    differing: &[usize],
+) -> (String, String, String) {
+    (
+        String::from("the snapshot no longer fits the map"),
+        format!(
+            "{}: the map changed since the snapshot was taken. If the new policy is right, run `rlscript test --update`.",
+            misfit.reason
+        ),
+        format!(
+            "  snapshot | learned\n{}\n\n",
+            side_by_side(Some(&misfit.drawn), learned, differing)
+        ),
+    )
+}
+
 /// Two grids side by side, `expected | learned`, differing cells marked `*` on both sides.
 fn side_by_side(
     expected: Option<&[Vec<String>]>,
@@ -630,17 +657,29 @@ fn side_by_side(
             .collect::<Vec<_>>()
             .join(" ")
     };
-    learned
+    let Some(expected) = expected else {
+        return learned
+            .iter()
+            .enumerate()
+            .map(|(r, row)| format!("  {}", draw(r, row)).trim_end().to_owned())
+            .collect::<Vec<_>>()
+            .join("\n");
+    };
+    // A stale snapshot may have other rows and columns than the grid: the left side is
+    // padded to its widest row, and a side without the row is left blank.
+    let left: Vec<String> = expected
         .iter()
         .enumerate()
-        .map(|(r, row)| {
-            let right = draw(r, row);
-            match expected.and_then(|e| e.get(r)) {
-                Some(left) => format!("  {} | {}", draw(r, left), right)
-                    .trim_end()
-                    .to_owned(),
-                None => format!("  {right}").trim_end().to_owned(),
-            }
+        .map(|(r, row)| draw(r, row))
+        .collect();
+    let left_width = left.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    (0..learned.len().max(left.len()))
+        .map(|r| {
+            let l = left.get(r).map_or("", String::as_str);
+            let right = learned.get(r).map_or_else(String::new, |row| draw(r, row));
+            format!("  {} | {right}", pad_right(l, left_width))
+                .trim_end()
+                .to_owned()
         })
         .collect::<Vec<_>>()
         .join("\n")

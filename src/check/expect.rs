@@ -12,7 +12,7 @@ use crate::ast::{
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
-    StopRule, Subject, TileKind, Window,
+    StopRule, Subject, Tile, TileKind, Window,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -160,7 +160,7 @@ fn claim(
                 }
                 None
             } else {
-                Some(policy_art(cx, ctx, art)?)
+                Some(policy_art(cx, ctx, art, *snapshot)?)
             };
             Claim::Policy {
                 art: cells,
@@ -318,7 +318,7 @@ pub fn glyph(action: Action) -> char {
     }
 }
 
-fn from_glyph(c: &str) -> Option<Action> {
+pub(super) fn from_glyph(c: &str) -> Option<Action> {
     Some(match c {
         "^" | "↑" => Action::Up,
         ">" | "→" => Action::Right,
@@ -356,9 +356,42 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
     Some(out)
 }
 
-fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<PolicyArt> {
+/// Cliffs send the agent away at once and exits have one action: nothing to choose.
+pub(super) fn no_choice(tile: &Tile) -> bool {
+    !is_state(tile) || matches!(tile.kind, TileKind::Exit { .. } | TileKind::Cliff)
+}
+
+/// The cells of policy art. A snapshot body that no longer fits the map is kept as a
+/// [`Misfit`](crate::scenario::Misfit) that fails; hand-written art must fit.
+fn policy_art(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    art: &ast::Block,
+    snapshot: bool,
+) -> Option<PolicyArt> {
     let rows = cut_rows(&art.lines, &mut cx.errors);
     let grid = ctx.grid?;
+    if snapshot {
+        if let Some(misfit) = super::snapshot::misfit(cx, grid, ctx.actions, &rows).ok()? {
+            let cells = if misfit.cells.is_empty() {
+                Vec::new()
+            } else {
+                // The stale cells fail through the misfit; the rest are compared as drawn.
+                rows.iter()
+                    .flatten()
+                    .enumerate()
+                    .map(|(s, t)| match super::expect::from_glyph(&t.value) {
+                        Some(a) if misfit.cells.binary_search(&s).is_err() => ArtCell::Action(a),
+                        _ => ArtCell::Any,
+                    })
+                    .collect()
+            };
+            return Some(PolicyArt {
+                cells,
+                misfit: Some(misfit),
+            });
+        }
+    }
     if rows.len() != grid.rows || rows.iter().any(|r| r.len() != grid.cols) {
         let shape = rows.iter().map(Vec::len).max().unwrap_or(0);
         cx.error(
@@ -380,9 +413,7 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
     let mut bad: Vec<&str> = Vec::new();
     for (s, token) in rows.iter().flatten().enumerate() {
         let tile = &grid.tiles[grid.cells[s]];
-        // Cliffs send the agent away at once and exits have one action: nothing to choose.
-        let no_choice =
-            !is_state(tile) || matches!(tile.kind, TileKind::Exit { .. } | TileKind::Cliff);
+        let no_choice = no_choice(tile);
         let cell = if token.value == "?" || token.value == "*" {
             Some(ArtCell::Any)
         } else if no_choice {
@@ -423,7 +454,10 @@ fn policy_art(cx: &mut Checker, ctx: &Context<'_>, art: &ast::Block) -> Option<P
             }
         }
     }
-    bad.is_empty().then_some(PolicyArt { cells })
+    bad.is_empty().then_some(PolicyArt {
+        cells,
+        misfit: None,
+    })
 }
 
 fn window(

@@ -11,6 +11,7 @@ mod hints;
 mod learner;
 mod names;
 mod settings;
+mod snapshot;
 
 pub use budget::{
     check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,

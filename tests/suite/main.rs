@@ -9,6 +9,7 @@
 //! - `many_runs`: learners of several runs reported and judged by their runs' own policies.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
+//! - `stale_snapshot`: a map change fails a pinned policy snapshot, `--update` rewrites it.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
@@ -28,4 +29,5 @@ mod output;
 mod properties;
 mod references;
 mod scenarios;
+mod stale_snapshot;
 mod test_command;

@@ -7,7 +7,7 @@ use std::process::{Command, Output};
 use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
 
 /// The binary, run from the crate root, without the environment that changes its output.
-fn rlscript() -> Command {
+pub(crate) fn rlscript() -> Command {
     let mut cmd = Command::new(get_cargo_bin("rlscript"));
     cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
         .env_remove("NO_COLOR")
@@ -17,16 +17,16 @@ fn rlscript() -> Command {
     cmd
 }
 
-fn run(cmd: &mut Command) -> Output {
+pub(crate) fn run(cmd: &mut Command) -> Output {
     cmd.output().expect("the binary runs")
 }
 
-fn text(bytes: &[u8]) -> String {
+pub(crate) fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// A fresh directory of its own for a test that writes files.
-fn scratch(name: &str) -> PathBuf {
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("test-command-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
