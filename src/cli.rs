@@ -85,6 +85,14 @@ pub enum Format {
     Json,
 }
 
+/// What `rlscript test` writes on stdout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TestFormat {
+    Text,
+    Json,
+    Junit,
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Check files: exit 0 when valid, 2 with diagnostics when not.
@@ -128,9 +136,13 @@ pub enum Command {
         /// Rewrite failing `policy snapshot { }` bodies with the learned policy (refused when `CI` is set).
         #[arg(long)]
         update: bool,
-        /// `text` (a line per expectation) or `json` (per file, per expectation; `docs/json.md`).
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
+        /// `text` (a line per expectation), `json` (per file, per expectation; `docs/json.md`)
+        /// or `junit` (JUnit XML for CI services).
+        #[arg(long, value_enum, default_value_t = TestFormat::Text)]
+        format: TestFormat,
+        /// Test only partition K of N of the sorted files (`K/N` or `count:K/N`, as nextest).
+        #[arg(long, value_name = "K/N")]
+        partition: Option<crate::testing::Partition>,
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
@@ -223,13 +235,14 @@ pub fn main(cli: &Cli) -> ExitCode {
             paths,
             update,
             format,
+            partition,
             quiet,
         } => {
             let ctx = Ctx {
                 bar: show_bar(*quiet),
                 ..ctx
             };
-            crate::testing::run(&ctx, paths, *update, *format == Format::Json)
+            crate::testing::run(&ctx, paths, *update, *format, *partition)
         }
         Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
             if let Err(code) = plot_prepare(&ctx, out, l, file, None) {
@@ -281,20 +294,26 @@ impl Ctx {
 
     /// Load a file, printing its diagnostics (warnings too) to stderr.
     pub fn load(&self, path: &Path) -> Option<Loaded> {
+        self.load_or_diagnostics(path).ok()
+    }
+
+    /// As [`Ctx::load`], and the diagnostics without colour when the file cannot be loaded.
+    pub fn load_or_diagnostics(&self, path: &Path) -> Result<Loaded, String> {
         match crate::load_path(path, self.limits) {
             Ok(loaded) => {
                 if !loaded.warnings.items.is_empty() {
                     err(&loaded.warnings.render(self.style()));
                 }
-                Some(loaded)
+                Ok(loaded)
             }
             Err(LoadError::Invalid(d)) => {
                 err(&d.render(self.style()));
-                None
+                Err(d.render(Style::Plain))
             }
             Err(e @ LoadError::Io { .. }) => {
-                errln(&format!("error: {e}"));
-                None
+                let line = format!("error: {e}");
+                errln(&line);
+                Err(line)
             }
         }
     }

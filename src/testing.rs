@@ -5,21 +5,28 @@
 //! failure on stderr, a closing `N passed, N failed` line, and an exit code: 2 when any file
 //! could not be loaded, else 1 when any expectation failed, else 0. With `--update`, failing
 //! `policy snapshot` bodies are rewritten first ([`crate::update`]), unless `CI` is set.
+//! `--format json` and `--format junit` put the JSON or the JUnit XML alone on stdout;
+//! `--partition K/N` tests a deterministic share of the files ([`Partition`]).
 //!
 //! This module renders for the command, so it formats numbers (4 decimals).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod partition;
+
+pub use partition::Partition;
+
 use crate::Loaded;
 use crate::ast::Span;
-use crate::cli::{Ctx, err, errln, outln};
+use crate::cli::{Ctx, TestFormat, err, errln, outln};
 use crate::diagnostic::{self, Diagnostic};
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::files::{self, Stamp, Unchanged};
 use crate::learn::Parallelism;
 use crate::render::describe::{LineIndex, quantity_name, statement};
 use crate::render::json::{TestFile, TestReport};
+use crate::render::junit::{self, Case, Outcome, Suite};
 use crate::render::terminal::pad_right;
 use crate::report::RunReport;
 use crate::scenario::{ArtCell, Claim, Expectation, Misfit, PathCheck, PolicyArt};
@@ -38,8 +45,36 @@ fn in_ci() -> bool {
     std::env::var_os("CI").is_some_and(|v| !v.is_empty())
 }
 
+/// What the run hands its output, file by file: JSON records or JUnit suites.
+struct Outcomes {
+    format: TestFormat,
+    json: Vec<TestFile>,
+    junit: Vec<Suite>,
+}
+
+impl Outcomes {
+    /// Whether stdout holds a document of its own, so that no line goes there.
+    fn machine(&self) -> bool {
+        self.format != TestFormat::Text
+    }
+
+    fn invalid(&mut self, file: &str, diagnostics: String) {
+        match self.format {
+            TestFormat::Json => self.json.push(TestFile::invalid(file)),
+            TestFormat::Junit => self.junit.push(Suite::invalid(file, diagnostics)),
+            TestFormat::Text => {}
+        }
+    }
+}
+
 /// Run the `test` subcommand.
-pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> ExitCode {
+pub(crate) fn run(
+    ctx: &Ctx,
+    paths: &[PathBuf],
+    update: bool,
+    format: TestFormat,
+    partition: Option<Partition>,
+) -> ExitCode {
     let update = if update && in_ci() {
         errln(
             "warning: `--update` is ignored because `CI` is set: snapshots are never blessed in CI; \
@@ -57,43 +92,53 @@ pub(crate) fn run(ctx: &Ctx, paths: &[PathBuf], update: bool, json: bool) -> Exi
     };
     let mut tally = Tally::default();
     let mut files = Vec::new();
-    let mut outcomes = Vec::new();
+    let mut outcomes = Outcomes {
+        format,
+        json: Vec::new(),
+        junit: Vec::new(),
+    };
+    // Paths that name no file are reported once over all partitions: by the first.
+    let report_paths = partition.is_none_or(Partition::is_first);
     for path in paths {
         let (found, unreadable) = collect(path);
         let none = found.is_empty() && unreadable.is_empty();
+        files.extend(found);
+        if !report_paths {
+            continue;
+        }
         for (entry, error) in unreadable {
             let path = entry.display().to_string();
-            errln(&format!(
+            let line = format!(
                 "error: {}",
                 crate::LoadError::Io {
                     path: path.clone(),
                     error
                 }
-            ));
+            );
+            errln(&line);
             tally.invalid += 1;
-            outcomes.push(TestFile::invalid(&path));
+            outcomes.invalid(&path, line);
         }
         if none {
-            errln(&format!(
-                "error: no `.rlgrid` file under `{}`",
-                path.display()
-            ));
+            let line = format!("error: no `.rlgrid` file under `{}`", path.display());
+            errln(&line);
             tally.invalid += 1;
-            outcomes.push(TestFile::invalid(&path.display().to_string()));
+            outcomes.invalid(&path.display().to_string(), line);
         }
-        files.extend(found);
     }
-    for file in &files {
-        outcomes.push(test_file(ctx, file, update, json, &mut tally));
+    for (i, file) in files.iter().enumerate() {
+        if partition.is_none_or(|p| p.holds(i)) {
+            test_file(ctx, file, update, &mut outcomes, &mut tally);
+        }
     }
-    if json {
-        crate::cli::out_json(TestReport::new(outcomes).to_json());
-    } else {
-        outln(&crate::render::text::closing_line(
+    match format {
+        TestFormat::Json => crate::cli::out_json(TestReport::new(outcomes.json).to_json()),
+        TestFormat::Junit => crate::cli::out(&junit::render(&outcomes.junit)),
+        TestFormat::Text => outln(&crate::render::text::closing_line(
             tally.passed,
             tally.failed + tally.invalid,
             0,
-        ));
+        )),
     }
     if tally.invalid > 0 {
         ExitCode::from(crate::cli::INVALID)
@@ -151,28 +196,37 @@ fn relative(p: PathBuf) -> PathBuf {
     p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p)
 }
 
-/// Run one file: its lines on stdout (none with `json`), failure diagnostics on stderr.
-fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally) -> TestFile {
+/// Run one file: its lines on stdout (none for JSON or JUnit), failure diagnostics on
+/// stderr, its record in `outcomes`.
+fn test_file(ctx: &Ctx, path: &Path, update: bool, outcomes: &mut Outcomes, tally: &mut Tally) {
     let file = path.display().to_string();
+    let machine = outcomes.machine();
     // Taken before the file is read: `--update` writes only while the file is as read.
     let stamp = update.then(|| Stamp::of(path).ok()).flatten();
-    let Some(loaded) = ctx.load(path) else {
-        if !json {
-            outln(&format!("FAIL {file}: the file cannot be loaded"));
+    let loaded = match ctx.load_or_diagnostics(path) {
+        Ok(loaded) => loaded,
+        Err(diagnostics) => {
+            if !machine {
+                outln(&format!("FAIL {file}: the file cannot be loaded"));
+            }
+            tally.invalid += 1;
+            outcomes.invalid(&file, diagnostics);
+            return;
         }
-        tally.invalid += 1;
-        return TestFile::invalid(&file);
     };
     let report = crate::render::progress::run_report(ctx.bar, &loaded, &file, Parallelism::Auto);
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {
-        bless(ctx, path, stamp, loaded, &report, &mut results, json)
+        bless(ctx, path, stamp, loaded, &report, &mut results, machine)
     } else {
         loaded
     };
     let source = loaded.warnings.source.as_str();
     let renderer = diagnostic::Renderer::new(&file, source, ctx.style());
+    let junit = (outcomes.format == TestFormat::Junit)
+        .then(|| diagnostic::Renderer::new(&file, source, diagnostic::Style::Plain));
+    let mut cases = Vec::new();
     let mut stderr = String::new();
     // The first failures are drawn, the rest counted, as for any file's diagnostics.
     let (mut shown, mut not_shown) = (0, 0);
@@ -183,7 +237,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
         };
         let line = lines.line(e.span.start);
         let verdict = if r.passed { "PASS" } else { "FAIL" };
-        if !json {
+        if !machine {
             outln(&format!(
                 "{verdict} {file}:{line}: {}",
                 statement(source, e)
@@ -193,19 +247,62 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, json: bool, tally: &mut Tally
             tally.passed += 1;
         } else {
             tally.failed += 1;
+        }
+        let failed = (!r.passed).then(|| failure(&loaded, &report, e, r));
+        if let Some((d, extra)) = &failed {
             if shown < diagnostic::MAX_SHOWN {
                 shown += 1;
-                let (d, extra) = failure(&loaded, &report, e, r);
-                stderr.push_str(&renderer.one(&d));
-                stderr.push_str(&extra);
+                stderr.push_str(&renderer.one(d));
+                stderr.push_str(extra);
             } else {
                 not_shown += 1;
             }
         }
+        if let Some(plain) = &junit {
+            let outcome = match failed {
+                None => Outcome::Passed,
+                Some((d, extra)) => Outcome::Failed {
+                    message: d.help.clone().unwrap_or_else(|| d.message.clone()),
+                    text: plain.one(&d) + &extra,
+                },
+            };
+            cases.push((e.span.start, case(line, &statement(source, e), outcome)));
+        }
     }
     stderr.push_str(&diagnostic::not_shown(not_shown, &file));
     err(&stderr);
-    TestFile::ran(&file, &loaded.scenario, source, &results)
+    match outcomes.format {
+        TestFormat::Json => {
+            outcomes
+                .json
+                .push(TestFile::ran(&file, &loaded.scenario, source, &results))
+        }
+        TestFormat::Junit => {
+            cases.extend(loaded.scenario.skipped.iter().map(|s| {
+                let outcome = Outcome::Skipped(s.reason.clone());
+                (
+                    s.span.start,
+                    case(lines.line(s.span.start), &s.text, outcome),
+                )
+            }));
+            // In file order, skipped statements among the others.
+            cases.sort_by_key(|(at, _)| *at);
+            outcomes.junit.push(Suite {
+                name: file,
+                cases: cases.into_iter().map(|(_, c)| c).collect(),
+            });
+        }
+        TestFormat::Text => {}
+    }
+}
+
+/// The testcase of the statement at `line`: `line 12: expect ...`.
+fn case(line: usize, statement: &str, outcome: Outcome) -> Case {
+    let statement = statement.split_whitespace().collect::<Vec<_>>().join(" ");
+    Case {
+        name: format!("line {line}: {statement}"),
+        outcome,
+    }
 }
 
 /// Rewrite failing snapshots in the file; those written count as passed. Gives the file as
@@ -217,7 +314,7 @@ fn bless(
     loaded: Loaded,
     report: &RunReport,
     results: &mut [ExpectationResult],
-    json: bool,
+    machine: bool,
 ) -> Loaded {
     let file = &path.display().to_string();
     let source = loaded.warnings.source.as_str();
@@ -260,13 +357,13 @@ fn bless(
         .collect();
     for rw in &rewrites {
         if let Some(e) = reloaded.scenario.expectations.get(rw.index) {
-            // With `--format json`, stdout holds the JSON alone.
+            // With `--format json` or `junit`, stdout holds the document alone.
             let line = format!(
                 "updated {file}:{}: {}",
                 lines.line(e.span.start),
                 header(&new, e)
             );
-            if json {
+            if machine {
                 errln(&line);
             } else {
                 outln(&line);

@@ -2,6 +2,7 @@
 //!
 //! - [`text`]: the terminal reports of `run` and `solve`.
 //! - [`json`]: the JSON of `run`, `solve` and `test` (`docs/json.md`).
+//! - [`junit`]: the JUnit XML of `test --format junit`.
 //! - [`csv`]: the averaged learning curves as CSV.
 //! - [`progress`]: the progress bar on stderr while training.
 //! - [`describe`]: expectations and learner settings in words, shared by all of them.
@@ -15,6 +16,7 @@ pub mod csv;
 pub mod describe;
 pub mod export;
 pub mod json;
+pub mod junit;
 pub mod progress;
 pub mod show;
 pub mod svg;

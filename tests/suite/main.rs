@@ -10,6 +10,7 @@
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
 //! - `stale_snapshot`: a map change fails a pinned policy snapshot, `--update` rewrites it.
+//! - `test_formats`: `test --format junit` parsed back, `test --partition K/N` shares.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
@@ -31,3 +32,4 @@ mod references;
 mod scenarios;
 mod stale_snapshot;
 mod test_command;
+mod test_formats;
