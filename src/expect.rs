@@ -68,9 +68,11 @@ pub enum Observed {
     Action(Option<Action>),
     /// The greedy policy per state (`None` where there is no choice) and the states that differ
     /// from the expected art or the optimum.
+    /// `stale`: the snapshot no longer fits the map, so it fails whatever differs.
     Policy {
         actions: Vec<Option<Action>>,
         differing: Vec<usize>,
+        stale: bool,
     },
     /// `in at least P% of runs`: how many runs held.
     Runs {
@@ -326,9 +328,14 @@ impl<'a> Ctx<'a> {
                     }
                     None => Vec::new(),
                 };
-                let fits = art.as_ref().is_some_and(|a| a.misfit.is_none());
-                let passed = fits && differing.is_empty();
-                (passed, Observed::Policy { actions, differing }, None)
+                let stale = art.as_ref().is_some_and(|a| a.misfit.is_some());
+                let passed = art.is_some() && !stale && differing.is_empty();
+                let observed = Observed::Policy {
+                    actions,
+                    differing,
+                    stale,
+                };
+                (passed, observed, None)
             }
             Claim::ActionAt { cell, action } => {
                 let s = self.scenario.state_of(*cell);
@@ -385,11 +392,13 @@ impl<'a> Ctx<'a> {
                         None => false,
                     })
                     .collect();
-                (
-                    differing.is_empty(),
-                    Observed::Policy { actions, differing },
-                    None,
-                )
+                let differing_empty = differing.is_empty();
+                let observed = Observed::Policy {
+                    actions,
+                    differing,
+                    stale: false,
+                };
+                (differing_empty, observed, None)
             }
         }
     }

@@ -455,9 +455,12 @@ fn failure_parts(
                 extra,
             )
         }
-        (Observed::Policy { actions, differing }, claim) => {
-            policy_failure(loaded, report, claim, actions, differing)
-        }
+        (
+            Observed::Policy {
+                actions, differing, ..
+            },
+            claim,
+        ) => policy_failure(loaded, report, claim, actions, differing),
         (Observed::Path(path), Claim::Path(check)) => path_failure(loaded, path, check),
         (Observed::Action(got), Claim::ActionAt { cell, action }) => {
             let got = got.map_or_else(|| String::from("no action"), |a| format!("`{}`", a.name()));

@@ -142,6 +142,17 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             quantity_name(other_quantity)
         ),
         Claim::Policy { art: None, .. } => String::from("a policy snapshot (empty)"),
+        Claim::Policy {
+            art:
+                Some(crate::scenario::PolicyArt {
+                    misfit: Some(misfit),
+                    ..
+                }),
+            ..
+        } => format!(
+            "the snapshot drawn in the file, which no longer fits the map: {}",
+            misfit.reason
+        ),
         Claim::Policy { .. } => String::from("the greedy policy drawn in the file"),
         Claim::ActionAt { cell, action } => {
             format!("`{}` at ({}, {})", action.name(), cell.row, cell.col)
@@ -196,6 +207,7 @@ pub fn observed(o: &Observed) -> String {
             format!("path \"{moves}\" of {} moves, {end}", p.moves.len())
         }
         Observed::Action(a) => a.map_or(String::from("no action"), |a| format!("`{}`", a.name())),
+        Observed::Policy { stale: true, .. } => String::from("the snapshot no longer fits the map"),
         Observed::Policy { differing, .. } => match differing.len() {
             1 => String::from("1 cell differs"),
             n => format!("{n} cells differ"),

@@ -132,3 +132,31 @@ fn a_stale_snapshot_of_several_runs_is_rewritten_with_question_marks() {
     insta::assert_snapshot!(&after[after.find("expect").expect("expect")..]);
     assert_eq!(test(&dir, false).0, Some(0));
 }
+
+/// The JSON of a stale snapshot says why it fails, also when no cell can be compared.
+#[test]
+fn json_says_the_snapshot_no_longer_fits() {
+    let out = run(rlscript().args([
+        "test",
+        "--format",
+        "json",
+        "tests/fixtures/fail_stale_snapshot.rlgrid",
+    ]));
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let expectations = v["files"][0]["expectations"].as_array().expect("array");
+    assert_eq!(expectations.len(), 3);
+    for e in expectations {
+        assert_eq!(e["passed"], false, "{e}");
+        let expected = e["expected"].as_str().expect("expected");
+        assert!(expected.contains("no longer fits the map: "), "{e}");
+        assert_eq!(e["actual"], "the snapshot no longer fits the map", "{e}");
+    }
+    assert!(
+        expectations[1]["expected"]
+            .as_str()
+            .is_some_and(|s| s.ends_with("the snapshot has 3 rows, the grid 4")),
+        "{}",
+        expectations[1]
+    );
+}
