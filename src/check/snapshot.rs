@@ -7,6 +7,8 @@
 //!
 //! Hand-written `policy { }` art stays strict ([`super::expect`]): nothing rewrites it.
 
+use std::collections::BTreeSet;
+
 use super::grid::CellToken;
 use super::{Checker, Grid};
 use crate::diagnostic::Diagnostic;
@@ -26,9 +28,11 @@ pub(super) fn misfit(
     actions: &[Action],
     rows: &[Vec<CellToken>],
 ) -> Result<Option<Misfit>, ()> {
+    // A set, so that a large body against a large legend is read in n log n.
+    let symbols: BTreeSet<&str> = grid.tiles.iter().map(|t| t.symbol.as_str()).collect();
     let mut unreadable: Vec<&str> = Vec::new();
     for token in rows.iter().flatten() {
-        if !readable(grid, &token.value) && !unreadable.contains(&token.value.as_str()) {
+        if !readable(&symbols, &token.value) && !unreadable.contains(&token.value.as_str()) {
             unreadable.push(&token.value);
             cx.error(
                 Diagnostic::error(
@@ -81,11 +85,11 @@ pub(super) fn misfit(
 }
 
 /// Whether a token is policy art at all, whatever cell it is drawn on.
-fn readable(grid: &Grid, token: &str) -> bool {
+fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
     token == "?"
         || token == "*"
         || super::expect::from_glyph(token).is_some()
-        || grid.tiles.iter().any(|t| t.symbol == token)
+        || symbols.contains(token)
 }
 
 fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {

@@ -128,7 +128,7 @@ pub fn render(suites: &[Suite]) -> String {
                 Outcome::Error(text) => {
                     let _ = writeln!(
                         out,
-                        "{head}>\n      <error message=\"the file cannot be loaded\" type=\"rlgrid::invalid\">{}</error>\n    </testcase>",
+                        "{head}>\n      <error message=\"the file cannot be loaded\" type=\"invalid file\">{}</error>\n    </testcase>",
                         escape_text(text)
                     );
                 }

@@ -104,6 +104,7 @@ fn junit_has_one_testcase_per_expectation_and_the_text_counts() {
         if invalid.iter().any(|f| f == file) {
             assert_eq!((cases.len(), errored), (1, 1), "{file}");
             let error = cases[0].first_element_child().expect("error");
+            assert_eq!(error.attribute("type"), Some("invalid file"));
             assert!(
                 error.text().unwrap_or("").contains("rlgrid::check::"),
                 "{file}: the error carries the diagnostics"
