@@ -8,7 +8,7 @@
 //! `--format json` and `--format junit` put the JSON or the JUnit XML alone on stdout;
 //! `--partition K/N` tests a deterministic share of the files ([`Partition`]).
 //!
-//! This module renders for the command: [`failure`] explains a failed expectation, and
+//! This module renders for the command: `failure` explains a failed expectation, and
 //! formats its numbers (4 decimals).
 
 use std::path::{Path, PathBuf};
