@@ -15,6 +15,8 @@
 //!   wind); a cliff sends it back to the start, a terminal or an exit ends it, a state
 //!   seen twice ends it as a loop. A looping path fails every path claim, `avoids`
 //!   included: a path that never ends has avoided nothing yet.
+//! - A `policy snapshot` body that no longer fits the map (`scenario::Misfit`) fails,
+//!   its stale cells counted as differing.
 //! - Ties: an expected action holds when its value is within 1e-9 of the best.
 //! - `==` and `!=` use the tolerance after `within` (1e-9 when none); `<=`/`>=`/`<`/`>`
 //!   allow the tolerance as slack in the claim's favour.
@@ -66,9 +68,11 @@ pub enum Observed {
     Action(Option<Action>),
     /// The greedy policy per state (`None` where there is no choice) and the states that differ
     /// from the expected art or the optimum.
+    /// `stale`: the snapshot no longer fits the map, so it fails whatever differs.
     Policy {
         actions: Vec<Option<Action>>,
         differing: Vec<usize>,
+        stale: bool,
     },
     /// `in at least P% of runs`: how many runs held.
     Runs {
@@ -307,16 +311,31 @@ impl<'a> Ctx<'a> {
             Claim::Policy { art, .. } => {
                 let actions = self.actions(view);
                 let differing: Vec<usize> = match art {
-                    Some(art) => (0..self.mdp.n_states)
-                        .filter(|&s| match art.cells[s] {
-                            ArtCell::Action(a) => !self.is_greedy(view, s, a),
-                            ArtCell::Any | ArtCell::Tile => false,
-                        })
-                        .collect(),
+                    Some(art) => {
+                        // A snapshot that no longer fits has no cells when its size is wrong.
+                        let mut differing: Vec<usize> = (0..self.mdp.n_states)
+                            .filter(|&s| match art.cells.get(s) {
+                                Some(ArtCell::Action(a)) => !self.is_greedy(view, s, *a),
+                                _ => false,
+                            })
+                            .collect();
+                        if let Some(misfit) = &art.misfit {
+                            differing.extend(&misfit.cells);
+                            differing.sort_unstable();
+                            differing.dedup();
+                        }
+                        differing
+                    }
                     None => Vec::new(),
                 };
-                let passed = art.is_some() && differing.is_empty();
-                (passed, Observed::Policy { actions, differing }, None)
+                let stale = art.as_ref().is_some_and(|a| a.misfit.is_some());
+                let passed = art.is_some() && !stale && differing.is_empty();
+                let observed = Observed::Policy {
+                    actions,
+                    differing,
+                    stale,
+                };
+                (passed, observed, None)
             }
             Claim::ActionAt { cell, action } => {
                 let s = self.scenario.state_of(*cell);
@@ -373,11 +392,13 @@ impl<'a> Ctx<'a> {
                         None => false,
                     })
                     .collect();
-                (
-                    differing.is_empty(),
-                    Observed::Policy { actions, differing },
-                    None,
-                )
+                let differing_empty = differing.is_empty();
+                let observed = Observed::Policy {
+                    actions,
+                    differing,
+                    stale: false,
+                };
+                (differing_empty, observed, None)
             }
         }
     }
