@@ -15,6 +15,7 @@ mod run;
 pub(crate) use output::{err, errln, out, outln};
 
 use crate::diagnostic::Style;
+use crate::diagnostic::json::FileJson;
 use crate::plan::{self, Policy, Sweeps};
 use crate::render::text;
 use crate::{Limits, LoadError, Loaded};
@@ -99,6 +100,10 @@ pub enum Command {
     Check {
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// `text` (diagnostics on stderr) or `json` (every file's diagnostics as one JSON
+        /// document on stdout, nothing on stderr; `docs/json.md`).
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
     },
     /// Print the grid, its legend and the dynamics in words.
     Show { file: PathBuf },
@@ -215,7 +220,14 @@ pub fn main(cli: &Cli) -> ExitCode {
         bar: false,
     };
     let code = match &cli.command {
-        Command::Check { files } => check(&ctx, files),
+        Command::Check {
+            files,
+            format: Format::Text,
+        } => check(&ctx, files),
+        Command::Check {
+            files,
+            format: Format::Json,
+        } => check_json(&ctx, files),
         Command::Show { file } => with_loaded(&ctx, file, |l| {
             out(&crate::render::show::show(&l.scenario));
             ExitCode::SUCCESS
@@ -300,8 +312,9 @@ impl Ctx {
         self.load_or_diagnostics(path).ok()
     }
 
-    /// As [`Ctx::load`], and the diagnostics without colour when the file cannot be loaded.
-    pub fn load_or_diagnostics(&self, path: &Path) -> Result<Loaded, String> {
+    /// As [`Ctx::load`], and the diagnostics without colour and as data when the file
+    /// cannot be loaded.
+    pub fn load_or_diagnostics(&self, path: &Path) -> Result<Loaded, (String, FileJson)> {
         match crate::load_path(path, self.limits) {
             Ok(loaded) => {
                 if !loaded.warnings.items.is_empty() {
@@ -311,12 +324,13 @@ impl Ctx {
             }
             Err(LoadError::Invalid(d)) => {
                 err(&d.render(self.style()));
-                Err(d.render(Style::Plain))
+                Err((d.render(Style::Plain), FileJson::new(&d)))
             }
             Err(e @ LoadError::Io { .. }) => {
                 let line = format!("error: {e}");
                 errln(&line);
-                Err(line)
+                let json = FileJson::unreadable(&path.display().to_string(), &e.to_string());
+                Err((line, json))
             }
         }
     }
@@ -345,6 +359,28 @@ fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
         }
     }
     if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(INVALID)
+    }
+}
+
+/// `check --format json`: the diagnostics of every file on stdout, none on stderr.
+fn check_json(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
+    use crate::diagnostic::json::CheckJson;
+    let files: Vec<FileJson> = files
+        .iter()
+        .map(|file| match crate::load_path(file, ctx.limits) {
+            Ok(loaded) => FileJson::new(&loaded.warnings),
+            Err(LoadError::Invalid(d)) => FileJson::new(&d),
+            Err(e @ LoadError::Io { .. }) => {
+                FileJson::unreadable(&file.display().to_string(), &e.to_string())
+            }
+        })
+        .collect();
+    let valid = files.iter().all(|f| f.valid);
+    out_json(CheckJson::new(files).to_json());
+    if valid {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(INVALID)

@@ -2,7 +2,8 @@
 //!
 //! Each phase has its own error type (a span and a flat kind); they all turn into a
 //! [`Diagnostic`] here, which carries byte-offset spans only. Lines and columns are computed
-//! when [`render`] hands the diagnostics to miette, for the CLI and the snapshot tests alike.
+//! when [`render`] hands the diagnostics to miette, for the CLI and the snapshot tests alike,
+//! or when [`json`] turns them into data for editors and tools.
 
 use std::collections::HashMap;
 use std::fmt;
@@ -13,6 +14,7 @@ use crate::ast::Span;
 use crate::render::terminal::{shorten, visible};
 
 mod excerpt;
+pub mod json;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {

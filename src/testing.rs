@@ -24,6 +24,7 @@ use failure::failure;
 use crate::Loaded;
 use crate::cli::{Ctx, TestFormat, err, errln, outln};
 use crate::diagnostic;
+use crate::diagnostic::json::FileJson;
 use crate::expect::ExpectationResult;
 use crate::files::{self, Stamp, Unchanged};
 use crate::learn::Parallelism;
@@ -60,9 +61,10 @@ impl Outcomes {
         self.format != TestFormat::Text
     }
 
-    fn invalid(&mut self, file: &str, diagnostics: String) {
+    /// A file that cannot be run: its diagnostics as text (for JUnit) and as data (JSON).
+    fn invalid(&mut self, file: &str, diagnostics: String, json: FileJson) {
         match self.format {
-            TestFormat::Json => self.json.push(TestFile::invalid(file)),
+            TestFormat::Json => self.json.push(TestFile::invalid(json)),
             TestFormat::Junit => self.junit.push(Suite::invalid(file, diagnostics)),
             TestFormat::Text => {}
         }
@@ -110,22 +112,23 @@ pub(crate) fn run(
         }
         for (entry, error) in unreadable {
             let path = entry.display().to_string();
-            let line = format!(
-                "error: {}",
-                crate::LoadError::Io {
-                    path: path.clone(),
-                    error
-                }
-            );
+            let message = crate::LoadError::Io {
+                path: path.clone(),
+                error,
+            }
+            .to_string();
+            let line = format!("error: {message}");
             errln(&line);
             tally.invalid += 1;
-            outcomes.invalid(&path, line);
+            outcomes.invalid(&path, line, FileJson::unreadable(&path, &message));
         }
         if none {
-            let line = format!("error: no `.rlgrid` file under `{}`", path.display());
+            let path = path.display().to_string();
+            let message = format!("no `.rlgrid` file under `{path}`");
+            let line = format!("error: {message}");
             errln(&line);
             tally.invalid += 1;
-            outcomes.invalid(&path.display().to_string(), line);
+            outcomes.invalid(&path, line, FileJson::unreadable(&path, &message));
         }
     }
     for (i, file) in files.iter().enumerate() {
@@ -207,12 +210,12 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, outcomes: &mut Outcomes, tall
     let stamp = update.then(|| Stamp::of(path).ok()).flatten();
     let loaded = match ctx.load_or_diagnostics(path) {
         Ok(loaded) => loaded,
-        Err(diagnostics) => {
+        Err((diagnostics, json)) => {
             if !machine {
                 outln(&format!("FAIL {file}: the file cannot be loaded"));
             }
             tally.invalid += 1;
-            outcomes.invalid(&file, diagnostics);
+            outcomes.invalid(&file, diagnostics, json);
             return;
         }
     };

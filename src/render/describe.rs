@@ -56,6 +56,15 @@ impl LineIndex {
         let at = at.min(self.len);
         self.newlines.partition_point(|&n| n < at) + 1
     }
+
+    /// The byte offset where the line of byte `at` begins.
+    #[must_use]
+    pub fn line_start(&self, at: usize) -> usize {
+        match self.line(at) {
+            1 => 0,
+            line => self.newlines[line - 2] + 1,
+        }
+    }
 }
 
 /// The statement on one line, whitespace collapsed; a policy body is shown as `{ … }`.

@@ -18,6 +18,7 @@
 
 mod cli;
 mod corpus;
+mod diagnostics_json;
 mod docs;
 mod files;
 mod growth;

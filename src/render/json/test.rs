@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::SCHEMA;
 use super::run::{ExpectationJson, expectation};
+use crate::diagnostic::json::{DiagnosticJson, FileJson};
 use crate::expect::ExpectationResult;
 use crate::scenario::Scenario;
 
@@ -17,7 +18,8 @@ pub struct TestReport {
     failed: usize,
 }
 
-/// One file: `loaded` is false when it has errors (its diagnostics go to stderr).
+/// One file: `loaded` is false when it has errors (its diagnostics go to stderr, and as
+/// data into `diagnostics`, as `check --format json` gives them).
 #[derive(Debug, Serialize)]
 pub struct TestFile {
     file: String,
@@ -25,6 +27,10 @@ pub struct TestFile {
     expectations: Vec<TestExpectation>,
     passed: usize,
     failed: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    diagnostics: Option<Vec<DiagnosticJson>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    not_shown: Option<usize>,
 }
 
 /// One expectation of a file, with the learner (or `optimal`) it is about.
@@ -36,15 +42,17 @@ pub struct TestExpectation {
 }
 
 impl TestFile {
-    /// A file that could not be loaded: it counts as one failure.
+    /// A file that could not be loaded, with its diagnostics: it counts as one failure.
     #[must_use]
-    pub fn invalid(file: &str) -> TestFile {
+    pub fn invalid(diagnostics: FileJson) -> TestFile {
         TestFile {
-            file: file.to_owned(),
+            file: diagnostics.file,
             loaded: false,
             expectations: Vec::new(),
             passed: 0,
             failed: 1,
+            diagnostics: Some(diagnostics.diagnostics),
+            not_shown: Some(diagnostics.not_shown),
         }
     }
 
@@ -74,6 +82,8 @@ impl TestFile {
             failed: expectations.len() - passed,
             passed,
             expectations,
+            diagnostics: None,
+            not_shown: None,
         }
     }
 }
