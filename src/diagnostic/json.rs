@@ -96,21 +96,21 @@ impl FileJson {
     /// The diagnostics of a file that was read.
     #[must_use]
     pub fn new(diagnostics: &Diagnostics) -> FileJson {
-        let lines = LineIndex::new(&diagnostics.source);
-        let items = &diagnostics.items;
+        let items = &diagnostics.items[..diagnostics.items.len().min(MAX_SHOWN)];
+        let positions = Positions::new(&diagnostics.source, items);
         let json = |d: &Diagnostic| DiagnosticJson {
             code: d.code,
             severity: severity(d.severity),
             message: text(&d.message),
-            labels: labels(&lines, &diagnostics.source, d),
+            labels: labels(&positions, d),
             help: d.help.as_deref().map(text),
             file: diagnostics.file_name.clone(),
         };
         FileJson {
             file: diagnostics.file_name.clone(),
             valid: !diagnostics.has_errors(),
-            diagnostics: items.iter().take(MAX_SHOWN).map(json).collect(),
-            not_shown: items.len().saturating_sub(MAX_SHOWN),
+            diagnostics: items.iter().map(json).collect(),
+            not_shown: diagnostics.items.len() - items.len(),
         }
     }
 
@@ -146,41 +146,116 @@ fn text(s: &str) -> String {
     shorten(s, MAX_TEXT_CHARS).into_owned()
 }
 
-fn labels(lines: &LineIndex, source: &str, d: &Diagnostic) -> Vec<LabelJson> {
-    let label = |span: Span, label: &str, primary: bool| LabelJson {
-        span: SpanJson {
-            start: span.start,
-            end: span.end,
-        },
-        start: position(lines, source, span.start),
-        end: position(lines, source, span.end),
-        text: text(label),
-        primary,
-    };
-    std::iter::once(label(d.span, &d.label, true))
-        .chain(
-            d.related
-                .iter()
-                .take(MAX_RELATED)
-                .map(|(span, text)| label(*span, text, false)),
-        )
+/// The spans of a diagnostic's labels: the primary one, then at most `MAX_RELATED` others.
+fn spans(d: &Diagnostic) -> impl Iterator<Item = (Span, &str, bool)> {
+    std::iter::once((d.span, d.label.as_str(), true)).chain(
+        d.related
+            .iter()
+            .take(MAX_RELATED)
+            .map(|(span, text)| (*span, text.as_str(), false)),
+    )
+}
+
+fn labels(positions: &Positions<'_>, d: &Diagnostic) -> Vec<LabelJson> {
+    spans(d)
+        .map(|(span, label, primary)| LabelJson {
+            span: SpanJson {
+                start: span.start,
+                end: span.end,
+            },
+            start: positions.get(span.start),
+            end: positions.get(span.end),
+            text: text(label),
+            primary,
+        })
         .collect()
 }
 
-/// The line and columns of byte `at` (clamped to the source, and back to a character's
-/// start should it fall inside one).
-fn position(lines: &LineIndex, source: &str, at: usize) -> Position {
+/// The positions of every label's ends, found in one walk in the order of the offsets, so
+/// that many labels on one long line cost that line once rather than once each.
+struct Positions<'s> {
+    source: &'s str,
+    lines: LineIndex,
+    /// Sorted offsets (on character boundaries) and their positions.
+    at: Vec<usize>,
+    found: Vec<Position>,
+}
+
+impl<'s> Positions<'s> {
+    fn new(source: &'s str, items: &[Diagnostic]) -> Positions<'s> {
+        let lines = LineIndex::new(source);
+        let mut at: Vec<usize> = items
+            .iter()
+            .flat_map(spans)
+            .flat_map(|(span, _, _)| [span.start, span.end])
+            .map(|a| boundary(source, a))
+            .collect();
+        at.sort_unstable();
+        at.dedup();
+        let mut found: Vec<Position> = Vec::with_capacity(at.len());
+        let mut previous: Option<(usize, Position)> = None;
+        for &a in &at {
+            let line = lines.line(a);
+            let (from, base) = match previous {
+                Some((p, pos)) if pos.line == line => (p, pos),
+                _ => (lines.line_start(a), Position::line_start(line)),
+            };
+            let pos = base.advanced(&source[from..a]);
+            found.push(pos);
+            previous = Some((a, pos));
+        }
+        Positions {
+            source,
+            lines,
+            at,
+            found,
+        }
+    }
+
+    /// The position of `at`, one of the offsets given to [`Positions::new`].
+    fn get(&self, at: usize) -> Position {
+        let a = boundary(self.source, at);
+        match self.at.binary_search(&a) {
+            Ok(i) => self.found[i],
+            // Not one of the offsets found: counted from its line's start instead.
+            Err(_) => position(&self.lines, self.source, a),
+        }
+    }
+}
+
+impl Position {
+    fn line_start(line: usize) -> Position {
+        Position {
+            line,
+            column: 1,
+            column_utf16: 1,
+        }
+    }
+
+    /// The position after `text`, which holds no line end.
+    fn advanced(self, text: &str) -> Position {
+        Position {
+            line: self.line,
+            column: self.column + text.chars().count(),
+            column_utf16: self.column_utf16 + text.encode_utf16().count(),
+        }
+    }
+}
+
+/// `at` clamped to the source, and back to a character's start should it fall inside one.
+fn boundary(source: &str, at: usize) -> usize {
     let mut at = at.min(source.len());
     while !source.is_char_boundary(at) {
         at -= 1;
     }
+    at
+}
+
+/// The line and columns of byte `at`, counted from its line's start.
+fn position(lines: &LineIndex, source: &str, at: usize) -> Position {
+    let at = boundary(source, at);
     let start = lines.line_start(at);
-    let before = &source[start..at];
-    Position {
-        line: lines.line(at),
-        column: before.chars().count() + 1,
-        column_utf16: before.encode_utf16().count() + 1,
-    }
+    Position::line_start(lines.line(at)).advanced(&source[start..at])
 }
 
 #[cfg(test)]
@@ -211,5 +286,18 @@ mod tests {
         // Inside the emoji: back to its start; past the end: the end.
         assert_eq!(position(&lines, source, 5).column, 1);
         assert_eq!(position(&lines, source, 99).line, 3);
+    }
+
+    #[test]
+    fn one_walk_finds_what_each_line_start_gives() {
+        let source = "a😀b\ncé d😀\n\nxyz";
+        let lines = LineIndex::new(source);
+        let items: Vec<Diagnostic> = (0..source.len())
+            .map(|i| Diagnostic::error("rlgrid::test", "m", Span::new(i, i + 2)))
+            .collect();
+        let positions = Positions::new(source, &items);
+        for at in 0..=source.len() + 1 {
+            assert_eq!(positions.get(at), position(&lines, source, at), "at {at}");
+        }
     }
 }
