@@ -128,11 +128,11 @@ pub(crate) fn shown(path: &Path) -> String {
     crate::render::terminal::visible(&path.display().to_string()).into_owned()
 }
 
-#[cfg(test)]
+// The OS's wording is checked on Unix only: Windows words its errors differently.
+#[cfg(all(test, unix))]
 mod tests {
     use super::*;
 
-    #[cfg(unix)]
     #[test]
     fn reasons_are_lower_case_without_the_error_number() {
         let e = io::Error::from_raw_os_error(2);

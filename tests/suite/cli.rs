@@ -516,3 +516,11 @@ fn test_and_plot_take_quiet_and_show_no_bar_without_a_terminal() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn version_prints_the_crate_version() {
+    let out = rlscript().arg("--version").output().expect("run rlscript");
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = String::from_utf8(out.stdout).expect("utf-8");
+    assert_eq!(stdout, format!("rlscript {}\n", env!("CARGO_PKG_VERSION")));
+}
