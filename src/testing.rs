@@ -220,6 +220,8 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, outcomes: &mut Outcomes, tall
         }
     };
     let report = crate::render::progress::run_report(ctx.bar, &loaded, &file, Parallelism::Auto);
+    // As `run` does: a limit that cut the work short, or episodes that never ended.
+    crate::cli::print_warnings(ctx.style(), &loaded, &report.warnings);
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {

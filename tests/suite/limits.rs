@@ -277,3 +277,17 @@ fn the_corpus_file_of_every_algorithm_trains_little() {
     assert!(report.learners.iter().all(|l| l.step_cap_hits == 0));
     assert!(report.warnings.is_empty(), "{:?}", report.warnings);
 }
+
+#[test]
+fn test_prints_the_warnings_of_a_run_as_run_does() {
+    let out = rlscript()
+        .args(["test", "tests/cli/runaway.rlgrid", "--max-steps", "6000000"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("rlgrid::run::work_budget"), "{stderr}");
+    assert!(stderr.contains("rlgrid::run::step_cap"), "{stderr}");
+    // The warnings do not change what `test` reports on stdout or its exit code.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(!stdout.contains("rlgrid::run"), "{stdout}");
+}
