@@ -204,12 +204,12 @@ impl<'a> Ctx<'a> {
                 cmp,
                 value,
                 tolerance,
-            } => {
-                let got = self.mean_quantity(&views, quantity);
-                let passed =
-                    matches!(got, Observed::Number(x) if compare(x, *cmp, *value, *tolerance));
-                (passed, got, None)
-            }
+            } => number_claim(
+                self.mean_quantity(&views, quantity),
+                *cmp,
+                *value,
+                *tolerance,
+            ),
             Claim::Versus {
                 quantity,
                 cmp,
@@ -370,12 +370,7 @@ impl<'a> Ctx<'a> {
                 cmp,
                 value,
                 tolerance,
-            } => {
-                let got = self.quantity(view, quantity);
-                let passed =
-                    matches!(got, Observed::Number(x) if compare(x, *cmp, *value, *tolerance));
-                (passed, got, None)
-            }
+            } => number_claim(self.quantity(view, quantity), *cmp, *value, *tolerance),
             Claim::Versus {
                 quantity,
                 cmp,
@@ -517,6 +512,17 @@ impl<'a> Ctx<'a> {
                 .any(|&(s, p)| p > 0.0 && u.states[s])
         })
     }
+}
+
+/// A number claim on what was observed: it holds only on a number that compares as claimed.
+fn number_claim(
+    got: Observed,
+    cmp: Comparison,
+    value: f64,
+    tolerance: f64,
+) -> (bool, Observed, Option<Observed>) {
+    let passed = matches!(got, Observed::Number(x) if compare(x, cmp, value, tolerance));
+    (passed, got, None)
 }
 
 /// The expectation reads the optimum: about `optimal`, compared with it, a gap to it,
