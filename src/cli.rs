@@ -1,24 +1,36 @@
-//! The command line: clap definitions and the subcommands.
-//!
-//! Exit codes: 0 success (all expectations hold), 1 an expectation failed, 2 invalid input
-//! or usage. Diagnostics go to stderr; results to stdout.
+//! The command line: the clap definitions and the dispatch to the subcommands, one file
+//! each under `cli/`. Each subcommand is a thin layer over the library's entry points
+//! (load, [`crate::overrides::apply`], [`crate::Loaded::train`] or
+//! [`crate::Loaded::solve`], [`crate::report::RunReport::new`], [`crate::render`]) and
+//! returns a [`CliError`]; [`error::exit`] alone prints it and decides the exit code: 0
+//! success (all expectations hold), 1 an expectation failed, 2 invalid input or usage.
+//! Diagnostics go to stderr; results to stdout.
 
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::ffi::OsString;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod check;
+mod context;
+mod error;
+mod export;
 mod output;
+#[cfg(feature = "svg")]
+mod plot;
 mod run;
+mod show;
+mod solve;
+mod test;
 
-pub(crate) use output::{err, errln, out, outln};
+pub use error::CliError;
+pub use test::Partition;
 
+use crate::Limits;
 use crate::diagnostic::Style;
-use crate::diagnostic::json::FileJson;
-use crate::plan::{self, Policy, Sweeps};
-use crate::render::text;
-use crate::{Limits, LoadError, Loaded};
+use crate::report::SolveOptions;
+use context::{Ctx, show_bar, use_color};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -80,6 +92,7 @@ pub enum ColorChoice {
     Never,
 }
 
+/// What `check`, `solve` and `run` write on stdout.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Text,
@@ -148,7 +161,7 @@ pub enum Command {
         format: TestFormat,
         /// Test only partition K of N of the sorted files (`K/N` or `count:K/N`, as nextest).
         #[arg(long, value_name = "K/N")]
-        partition: Option<crate::testing::Partition>,
+        partition: Option<Partition>,
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
@@ -201,11 +214,25 @@ pub struct RunArgs {
     pub width: Option<usize>,
 }
 
-/// Run the command line; the exit code to return.
+/// Parse the arguments and run the command; the exit code to return.
 #[must_use]
-pub fn main(cli: &Cli) -> ExitCode {
-    let color = use_color(cli.color);
-    let limits = Limits {
+pub fn main(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitCode {
+    match Cli::try_parse_from(args) {
+        Ok(cli) => {
+            let ctx = Ctx {
+                color: use_color(cli.color),
+                limits: limits(&cli),
+                bar: false,
+            };
+            error::exit(execute(&cli, &ctx), ctx.style())
+        }
+        Err(e) => error::exit(Err(CliError::Usage(e)), Style::Plain),
+    }
+}
+
+/// The limits the global flags set.
+fn limits(cli: &Cli) -> Limits {
+    Limits {
         max_cells: cli.max_cells,
         max_steps: cli.max_steps,
         max_episodes: cli.max_episodes,
@@ -213,38 +240,28 @@ pub fn main(cli: &Cli) -> ExitCode {
         max_input_bytes: cli.max_input_bytes,
         max_state_sweeps: cli.max_state_sweeps,
         max_memory: cli.max_memory,
-    };
-    let ctx = Ctx {
-        color,
-        limits,
-        bar: false,
-    };
-    let code = match &cli.command {
-        Command::Check {
-            files,
-            format: Format::Text,
-        } => check(&ctx, files),
-        Command::Check {
-            files,
-            format: Format::Json,
-        } => check_json(&ctx, files),
-        Command::Show { file } => with_loaded(&ctx, file, |l| {
-            out(&crate::render::show::show(&l.scenario));
-            ExitCode::SUCCESS
-        }),
-        Command::Export { file } => with_loaded(&ctx, file, |l| {
-            out_json(crate::render::export::export_json(&l.scenario, &l.mdp));
-            ExitCode::SUCCESS
-        }),
+    }
+}
+
+/// Run the parsed command line.
+fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
+    match &cli.command {
+        Command::Check { files, format } => check::check(ctx, files, *format),
+        Command::Show { file } => show::show(ctx, file),
+        Command::Export { file } => export::export(ctx, file),
         Command::Solve {
             file,
             discount,
             iterations,
             format,
-        } => with_loaded(&ctx, file, |l| {
-            solve(ctx.style(), l, file, *discount, *iterations, *format)
-        }),
-        Command::Run(args) => run::run(&ctx, cli.color, args),
+        } => {
+            let options = SolveOptions {
+                discount: *discount,
+                iterations: *iterations,
+            };
+            solve::solve(ctx, file, &options, *format)
+        }
+        Command::Run(args) => run::run(ctx, cli.color, args),
         Command::Test {
             paths,
             update,
@@ -254,258 +271,11 @@ pub fn main(cli: &Cli) -> ExitCode {
         } => {
             let ctx = Ctx {
                 bar: show_bar(*quiet),
-                ..ctx
+                ..*ctx
             };
-            crate::testing::run(&ctx, paths, *update, *format, *partition)
+            test::test(&ctx, paths, *update, *format, *partition)
         }
         #[cfg(feature = "svg")]
-        Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
-            if let Err(code) = plot_prepare(&ctx, out, l, file, None) {
-                return code;
-            }
-            let report = crate::render::progress::run_report(
-                show_bar(*quiet),
-                l,
-                &file.display().to_string(),
-                crate::learn::Parallelism::Auto,
-            );
-            print_warnings(ctx.style(), l, &report.warnings);
-            match plot_write(&ctx, out, l, &report) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(code) => code,
-            }
-        }),
-    };
-    output::exit_code(code)
-}
-
-/// JSON on stdout, with a line end; its DEL and C1 characters escaped too.
-pub(crate) fn out_json(json: String) {
-    let mut text = crate::render::terminal::json_visible(json);
-    text.push('\n');
-    out(&text);
-}
-
-pub(crate) struct Ctx {
-    pub color: bool,
-    pub limits: Limits,
-    /// Whether training may show the progress bar (see [`show_bar`]).
-    pub bar: bool,
-}
-
-/// The progress bar is drawn on a terminal's stderr only, and never with `--quiet`.
-pub(crate) fn show_bar(quiet: bool) -> bool {
-    !quiet && std::io::stderr().is_terminal()
-}
-
-impl Ctx {
-    pub fn style(&self) -> Style {
-        if self.color {
-            Style::Color
-        } else {
-            Style::Plain
-        }
+        Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
     }
-
-    /// Load a file, printing its diagnostics (warnings too) to stderr.
-    pub fn load(&self, path: &Path) -> Option<Loaded> {
-        self.load_or_diagnostics(path).ok()
-    }
-
-    /// As [`Ctx::load`], and the diagnostics without colour and as data when the file
-    /// cannot be loaded.
-    pub fn load_or_diagnostics(&self, path: &Path) -> Result<Loaded, (String, FileJson)> {
-        match crate::load_path(path, self.limits) {
-            Ok(loaded) => {
-                if !loaded.warnings.items.is_empty() {
-                    err(&loaded.warnings.render(self.style()));
-                }
-                Ok(loaded)
-            }
-            Err(LoadError::Invalid(d)) => {
-                err(&d.render(self.style()));
-                Err((d.render(Style::Plain), FileJson::new(&d)))
-            }
-            Err(e @ LoadError::Io { .. }) => {
-                let line = format!("error: {e}");
-                errln(&line);
-                let json = FileJson::unreadable(&path.display().to_string(), &e.to_string());
-                Err((line, json))
-            }
-        }
-    }
-}
-
-fn use_color(choice: ColorChoice) -> bool {
-    color_on(choice, std::io::stderr().is_terminal())
-}
-
-/// Colour for a stream: `always`, `never`, or (auto) on a terminal unless `NO_COLOR` is set.
-pub(crate) fn color_on(choice: ColorChoice, terminal: bool) -> bool {
-    match choice {
-        ColorChoice::Always => true,
-        ColorChoice::Never => false,
-        ColorChoice::Auto => std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && terminal,
-    }
-}
-
-pub(crate) const INVALID: u8 = 2;
-
-fn check(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
-    let mut ok = true;
-    for file in files {
-        if ctx.load(file).is_none() {
-            ok = false;
-        }
-    }
-    if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(INVALID)
-    }
-}
-
-/// `check --format json`: the diagnostics of every file on stdout, none on stderr.
-fn check_json(ctx: &Ctx, files: &[PathBuf]) -> ExitCode {
-    use crate::diagnostic::json::CheckJson;
-    let files: Vec<FileJson> = files
-        .iter()
-        .map(|file| match crate::load_path(file, ctx.limits) {
-            Ok(loaded) => FileJson::new(&loaded.warnings),
-            Err(LoadError::Invalid(d)) => FileJson::new(&d),
-            Err(e @ LoadError::Io { .. }) => {
-                FileJson::unreadable(&file.display().to_string(), &e.to_string())
-            }
-        })
-        .collect();
-    let valid = files.iter().all(|f| f.valid);
-    out_json(CheckJson::new(files).to_json());
-    if valid {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(INVALID)
-    }
-}
-
-/// Load a file and run `f` on it; exit 2 when it cannot be loaded.
-fn with_loaded(ctx: &Ctx, file: &Path, f: impl FnOnce(&Loaded) -> ExitCode) -> ExitCode {
-    match ctx.load(file) {
-        Some(loaded) => f(&loaded),
-        None => ExitCode::from(INVALID),
-    }
-}
-
-/// The cap that stopped value iteration's sweeps on `n_states` states, by its flag.
-fn sweep_flag(limits: &Limits, n_states: usize) -> &'static str {
-    if limits.sweeps_capped_by_work(n_states) {
-        "--max-state-sweeps"
-    } else {
-        "--max-sweeps"
-    }
-}
-
-/// `--plot DIR` before training: exit 2 when DIR cannot be a directory, a picture could not
-/// be written there, or the curves CSV would be one of the pictures.
-#[cfg(feature = "svg")]
-pub(crate) fn plot_prepare(
-    ctx: &Ctx,
-    dir: &Path,
-    l: &Loaded,
-    scenario: &Path,
-    csv: Option<&Path>,
-) -> Result<(), ExitCode> {
-    crate::plot::prepare(dir, l, scenario)
-        .and_then(|()| {
-            csv.map_or(Ok(()), |csv| {
-                crate::plot::refuse_overlap(dir, l, csv, "the curves CSV")
-            })
-        })
-        .map_err(|e| {
-            err(&e.render(ctx.style()));
-            ExitCode::from(INVALID)
-        })
-}
-
-/// Write the pictures and name them on stderr; exit 2 when they cannot be written.
-#[cfg(feature = "svg")]
-pub(crate) fn plot_write(
-    ctx: &Ctx,
-    dir: &Path,
-    l: &Loaded,
-    report: &crate::report::RunReport,
-) -> Result<(), ExitCode> {
-    match crate::plot::write(dir, l, report) {
-        Ok(paths) => {
-            for p in paths {
-                errln(&format!("wrote {}", p.display()));
-            }
-            Ok(())
-        }
-        Err(e) => {
-            err(&e.render(ctx.style()));
-            Err(ExitCode::from(INVALID))
-        }
-    }
-}
-
-/// A run's warnings on stderr, as diagnostics of the file.
-pub(crate) fn print_warnings(style: Style, l: &Loaded, warnings: &[crate::report::RunWarning]) {
-    if !warnings.is_empty() {
-        err(&crate::render::warnings::diagnostics(l, warnings).render(style));
-    }
-}
-
-fn solve(
-    style: Style,
-    l: &Loaded,
-    file: &Path,
-    discount: Option<f64>,
-    iterations: Option<u64>,
-    format: Format,
-) -> ExitCode {
-    let discount = discount.unwrap_or(l.mdp.discount);
-    if !(0.0..=1.0).contains(&discount) {
-        errln(&format!(
-            "error: `--discount` must be between 0 and 1, not {discount}"
-        ));
-        return ExitCode::from(INVALID);
-    }
-    let cap = l.limits.sweep_cap(l.mdp.n_states);
-    if let Some(k) = iterations.filter(|&k| k > cap) {
-        let flag = sweep_flag(&l.limits, l.mdp.n_states);
-        errln(&format!(
-            "error: `--iterations {k}` is more than the limit of {cap} sweeps on {} states; raise it with `{flag}`",
-            l.mdp.n_states
-        ));
-        return ExitCode::from(INVALID);
-    }
-    let sweeps = iterations.map_or_else(
-        || Sweeps {
-            max_sweeps: cap,
-            ..Sweeps::default()
-        },
-        Sweeps::exactly,
-    );
-    let solution = plan::value_iteration(&l.mdp, discount, sweeps);
-    let policy = Policy::Deterministic(&solution.policy);
-    let evaluation = plan::evaluate_within(&l.mdp, discount, policy, l.limits.max_state_sweeps);
-    let mut warnings = Vec::new();
-    if iterations.is_none() {
-        warnings.extend(crate::report::sweep_warning(l, &solution));
-    }
-    if !evaluation.converged {
-        warnings.push(crate::report::RunWarning::Evaluation { learner: None });
-    }
-    print_warnings(style, l, &warnings);
-    match format {
-        Format::Text => out(&text::solve_report(
-            &l.scenario,
-            &l.mdp,
-            &file.display().to_string(),
-            &solution,
-            &evaluation,
-        )),
-        Format::Json => out_json(crate::render::json::solve_json(&l.mdp, &solution)),
-    }
-    ExitCode::SUCCESS
 }

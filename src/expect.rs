@@ -1,5 +1,6 @@
-//! Evaluating `expect` statements against a run: the checked [`Expectation`]s of the
-//! scenario and the [`RunReport`] in, one [`ExpectationResult`] per statement out.
+//! Evaluating `expect` statements against a training: the checked [`Expectation`]s of the
+//! scenario and the [`Training`] in, one [`ExpectationResult`] per statement out
+//! ([`evaluate`]; [`crate::report::RunReport::new`] keeps them with the training).
 //!
 //! What is measured (documented in `docs/expectations.md`):
 //! - A learner is seen run by run: each run through its own greedy policy, best actions,
@@ -30,7 +31,7 @@ use crate::Loaded;
 use crate::learn::{Episode, StopReason, best_actions};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Unbounded};
-use crate::report::{RunReport, Spread};
+use crate::report::{Spread, Training};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, PathCheck, Quantity, Scenario, Subject,
     TileKind, Window,
@@ -119,18 +120,18 @@ struct View<'a> {
 struct Ctx<'a> {
     scenario: &'a Scenario,
     mdp: &'a Mdp,
-    report: &'a RunReport,
+    training: &'a Training,
     /// The optimum's best actions per state.
     optimal_best: Vec<u16>,
     optimal_gap: Option<f64>,
 }
 
-/// Evaluate every expectation of the scenario.
+/// Evaluate every expectation of the scenario against its training, in file order.
 #[must_use]
-pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResult> {
+pub fn evaluate(loaded: &Loaded, training: &Training) -> Vec<ExpectationResult> {
     let mdp = &loaded.mdp;
     let n = mdp.n_actions;
-    let unbounded = report.optimal.unbounded.as_ref();
+    let unbounded = training.optimal.unbounded.as_ref();
     let optimal_best = (0..mdp.n_states)
         .map(|s| match unbounded.filter(|u| u.states[s]) {
             // Where the return is unbounded, the optimal actions are those that keep
@@ -138,14 +139,14 @@ pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResul
             Some(u) => (0..n)
                 .filter(|&a| mdp.is_allowed(s, a) && u.is_optimal(s, a))
                 .fold(0u16, |mask, a| mask | (1 << a)),
-            None => best_actions(&report.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]),
+            None => best_actions(&training.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]),
         })
         .collect();
-    let optimal_return = episode_return(&report.optimal_evaluation);
+    let optimal_return = episode_return(&training.optimal_evaluation);
     let ctx = Ctx {
         scenario: &loaded.scenario,
         mdp,
-        report,
+        training,
         optimal_best,
         optimal_gap: optimal_return.map(|_| 0.0),
     };
@@ -160,7 +161,7 @@ pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResul
 
 impl<'a> Ctx<'a> {
     fn evaluate(&self, index: usize, e: &Expectation) -> ExpectationResult {
-        if uses_optimum(e) && !self.report.optimal.converged {
+        if uses_optimum(e) && !self.training.optimal.converged {
             return ExpectationResult {
                 index,
                 passed: false,
@@ -247,16 +248,16 @@ impl<'a> Ctx<'a> {
         match subject {
             Subject::Optimal => vec![View {
                 best: &self.optimal_best,
-                v: &self.report.optimal.v,
-                policy: &self.report.optimal.policy,
+                v: &self.training.optimal.v,
+                policy: &self.training.optimal.policy,
                 episodes: &[],
                 stop: None,
-                evaluation: &self.report.optimal_evaluation,
+                evaluation: &self.training.optimal_evaluation,
                 gap: self.optimal_gap,
-                unbounded: self.report.optimal.unbounded.as_ref(),
+                unbounded: self.training.optimal.unbounded.as_ref(),
             }],
             Subject::Learner(i) => {
-                let l = &self.report.learners[i];
+                let l = &self.training.learners[i];
                 l.result
                     .runs
                     .iter()
@@ -495,7 +496,7 @@ impl<'a> Ctx<'a> {
             },
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),
-                None if self.starts_unbounded(self.report.optimal.unbounded.as_ref()) => {
+                None if self.starts_unbounded(self.training.optimal.unbounded.as_ref()) => {
                     Observed::Undefined(UNBOUNDED)
                 }
                 None => Observed::Undefined("a policy may never end an episode"),

@@ -7,7 +7,7 @@
 //! [`plot`] writes the SVG pictures of [`render::svg`] into a directory; [`files`] reads
 //! scenario files and is the one writer of users' files.
 //!
-//! Cargo features (all on by default): `cli` ([`cli`], [`testing`], [`render::progress`]),
+//! Cargo features (all on by default): `cli` ([`cli`], [`render::progress`]),
 //! `svg` ([`render::svg`], [`plot`]) and `parallel` (threads for replicates and large
 //! sweeps; results are bit-identical without it). The rest is the core, which builds
 //! without any of them, also for `wasm32-unknown-unknown` (`docs/architecture.md`).
@@ -32,8 +32,6 @@ pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod syntax;
-#[cfg(feature = "cli")]
-pub mod testing;
 pub mod update;
 
 use std::collections::BTreeSet;

@@ -135,6 +135,7 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
     let (scenario, mdp) = (&loaded.scenario, &loaded.mdp);
     let mut out = Vec::new();
     if report
+        .training
         .learners
         .iter()
         .any(|l| !l.result.curves.return_mean.is_empty())
@@ -144,7 +145,7 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
             svg::curves_svg(report, scenario)?,
         ));
     }
-    for lr in &report.learners {
+    for lr in &report.training.learners {
         out.push((file_name(&lr.name), svg::learner_svg(scenario, mdp, lr)?));
     }
     out.push((

@@ -57,9 +57,15 @@ pub fn greedy_actions(
 ) -> Vec<Option<Action>> {
     let action = |a: Option<usize>| a.map(|a| loaded.mdp.actions[a]);
     match subject {
-        Subject::Optimal => report.optimal.policy.iter().map(|&a| action(a)).collect(),
+        Subject::Optimal => report
+            .training
+            .optimal
+            .policy
+            .iter()
+            .map(|&a| action(a))
+            .collect(),
         Subject::Learner(i) => {
-            let m = &report.learners[i].result.majority;
+            let m = &report.training.learners[i].result.majority;
             (0..m.policy.len())
                 .map(|s| action(m.policy[s].filter(|_| m.unanimous(s))))
                 .collect()
@@ -204,7 +210,7 @@ fn disagree(loaded: &Loaded, report: &RunReport, subject: Subject) -> bool {
     let Subject::Learner(i) = subject else {
         return false;
     };
-    let m = &report.learners[i].result.majority;
+    let m = &report.training.learners[i].result.majority;
     let scenario = &loaded.scenario;
     (0..m.policy.len())
         .any(|s| !m.unanimous(s) && !no_choice(&scenario.tiles[scenario.cells[s]].kind))

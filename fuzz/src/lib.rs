@@ -53,7 +53,7 @@ pub fn run(data: &[u8]) {
         learner.runs = learner.runs.min(2);
         learner.max_episodes = learner.max_episodes.min(20);
     }
-    let report = rlscript::report::run(&loaded, "fuzz.rlgrid", Parallelism::Serial);
+    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
     let source = loaded.warnings.source.clone();
     let _ = rlscript::render::text::run_report(&loaded.scenario, &loaded.mdp, &source, &report);
     let rewrites = rlscript::update::plan(&source, &loaded, &report, &report.expectations);

@@ -5,11 +5,10 @@
 //! of it is dropped, the command finishes its work (a `--curve-csv` file is still written)
 //! and keeps its exit code, as Unix tools end quietly on `SIGPIPE`. Any other write error
 //! (`>/dev/full`) is one line on stderr, the rest of the output is dropped, and the exit
-//! code is 2 ([`exit_code`]). stderr: a write error is ignored, there is nowhere left to
+//! code is 2 ([`super::error::exit`]). stderr: a write error is ignored, there is nowhere left to
 //! report it.
 
 use std::io::{ErrorKind, Write};
-use std::process::ExitCode;
 use std::sync::atomic::{AtomicU8, Ordering};
 
 use crate::render::terminal::visible;
@@ -61,12 +60,14 @@ pub fn errln(text: &str) {
     err(&line);
 }
 
-/// The command's exit code, or 2 when stdout could not be written.
-#[must_use]
-pub fn exit_code(code: ExitCode) -> ExitCode {
-    if STDOUT.load(Ordering::Relaxed) == FAILED {
-        ExitCode::from(super::INVALID)
-    } else {
-        code
-    }
+/// Whether writing stdout failed (not a reader that went away): the command exits 2.
+pub(crate) fn stdout_failed() -> bool {
+    STDOUT.load(Ordering::Relaxed) == FAILED
+}
+
+/// JSON on stdout, with a line end; its DEL and C1 characters escaped too.
+pub fn out_json(json: String) {
+    let mut text = crate::render::terminal::json_visible(json);
+    text.push('\n');
+    out(&text);
 }

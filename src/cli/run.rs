@@ -1,20 +1,21 @@
 //! `rlscript run`: load, apply the command line's overrides, train (with a progress bar on
-//! a terminal), print the report as text or JSON, write the curves CSV, and exit 0 when
-//! every expectation holds, 1 when one fails, 2 on invalid input.
+//! a terminal), print the report as text or JSON, write the curves CSV and the pictures;
+//! an expectation that fails is [`CliError::Failed`].
 
 use std::io::IsTerminal;
-use std::process::ExitCode;
 
-use super::{ColorChoice, Ctx, Format, INVALID, RunArgs, color_on};
+use super::context::{Ctx, color_on, show_bar};
+use super::error::CliError;
+use super::output::{out, out_json};
+use super::{ColorChoice, Format, RunArgs};
 use crate::files;
 use crate::learn::Parallelism;
 use crate::overrides::{self, Overrides};
 use crate::render::{self, text};
+use crate::report::RunReport;
 
-pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
-    let Some(loaded) = ctx.load(&args.file) else {
-        return ExitCode::from(INVALID);
-    };
+pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> Result<(), CliError> {
+    let loaded = ctx.load(&args.file)?;
     let wanted = Overrides {
         seed: args.seed,
         episodes: args.episodes,
@@ -22,38 +23,25 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
         set: args.set.clone(),
         learners: args.learners.clone(),
     };
-    let applied = match overrides::apply(loaded, &wanted, ctx.limits) {
-        Ok(applied) => applied,
-        Err(diagnostics) => {
-            for d in diagnostics {
-                super::err(&d.render(ctx.style()));
-            }
-            return ExitCode::from(INVALID);
-        }
-    };
+    let applied = overrides::apply(loaded, &wanted, ctx.limits).map_err(CliError::Overrides)?;
     let l = &applied.loaded;
     // Fail before training rather than after it when an output cannot be written (the
     // pictures' directory first: it is created, and the CSV may go into it).
     #[cfg(feature = "svg")]
-    if let Err(code) = args.plot.as_deref().map_or(Ok(()), |dir| {
-        super::plot_prepare(ctx, dir, l, &args.file, args.curve_csv.as_deref())
-    }) {
-        return code;
+    if let Some(dir) = &args.plot {
+        super::plot::prepare(dir, l, &args.file, args.curve_csv.as_deref())?;
     }
     if let Some(path) = &args.curve_csv {
-        if let Err(e) = files::prepare(path, Some(&args.file)) {
-            super::err(&e.render(ctx.style()));
-            return ExitCode::from(INVALID);
-        }
+        files::prepare(path, Some(&args.file))?;
     }
     let parallelism = if args.serial {
         Parallelism::Serial
     } else {
         Parallelism::Auto
     };
-    let name = args.file.display().to_string();
-    let report = render::progress::run_report(super::show_bar(args.quiet), l, &name, parallelism);
-    super::print_warnings(ctx.style(), l, &report.warnings);
+    let training = render::progress::train(show_bar(args.quiet), l, parallelism);
+    let report = RunReport::new(l, training);
+    ctx.print_run_warnings(l, &report.training.warnings);
     let source = &l.warnings.source;
     match args.format {
         Format::Text => {
@@ -62,7 +50,7 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
                 width: args.width.or_else(|| stdout_terminal.then(terminal_width)),
                 color: color_on(color, stdout_terminal),
             };
-            super::out(&text::run_report_with(
+            out(&text::run_report_with(
                 &l.scenario,
                 &l.mdp,
                 source,
@@ -70,29 +58,20 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> ExitCode {
                 &options,
             ));
         }
-        Format::Json => {
-            super::out_json(render::json::run_json(&l.scenario, &l.mdp, source, &report))
-        }
+        Format::Json => out_json(render::json::run_json(&l.scenario, &l.mdp, source, &report)),
     }
     if let Some(path) = &args.curve_csv {
         let csv = render::csv::curves_csv_with(&report, args.per_run);
-        if let Err(e) = files::write_atomically(path, csv.as_bytes(), None) {
-            super::err(&e.render(ctx.style()));
-            return ExitCode::from(INVALID);
-        }
+        files::write_atomically(path, csv.as_bytes(), None)?;
     }
     #[cfg(feature = "svg")]
-    if let Err(code) = args
-        .plot
-        .as_deref()
-        .map_or(Ok(()), |dir| super::plot_write(ctx, dir, l, &report))
-    {
-        return code;
+    if let Some(dir) = &args.plot {
+        super::plot::write(dir, l, &report)?;
     }
     if report.passed() {
-        ExitCode::SUCCESS
+        Ok(())
     } else {
-        ExitCode::from(1)
+        Err(CliError::Failed)
     }
 }
 

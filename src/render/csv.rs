@@ -19,7 +19,7 @@ pub fn curves_csv(report: &RunReport) -> String {
 #[must_use]
 pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
     let mut out = String::from("episode");
-    for l in &report.learners {
+    for l in &report.training.learners {
         let _ = write!(out, ",{0}_return_mean,{0}_return_sd", l.name);
         if per_run {
             for k in 1..=l.result.runs.len() {
@@ -29,6 +29,7 @@ pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
     }
     out.push('\n');
     let rows = report
+        .training
         .learners
         .iter()
         .map(|l| l.result.curves.return_mean.len())
@@ -41,7 +42,7 @@ pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
     };
     for e in 0..rows {
         let _ = write!(out, "{}", e + 1);
-        for l in &report.learners {
+        for l in &report.training.learners {
             let c = &l.result.curves;
             let _ = write!(
                 out,

@@ -10,10 +10,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::Loaded;
 use crate::learn::Parallelism;
-use crate::report::{self, Progress, RunReport};
+use crate::report::{Progress, TrainOptions, Training};
 
-/// Train every learner of `loaded` and check its expectations, with the bar when `show`.
-pub fn run_report(show: bool, loaded: &Loaded, file: &str, parallelism: Parallelism) -> RunReport {
+/// Train every learner of `loaded` ([`Loaded::train`]), with the bar when `show`.
+pub fn train(show: bool, loaded: &Loaded, parallelism: Parallelism) -> Training {
     let progress = Progress::default();
     let names: Vec<String> = loaded
         .scenario
@@ -26,7 +26,12 @@ pub fn run_report(show: bool, loaded: &Loaded, file: &str, parallelism: Parallel
         Progress::total_episodes(loaded),
         &names,
         &progress,
-        || report::run_observed(loaded, file, parallelism, &progress),
+        || {
+            loaded.train(&TrainOptions {
+                parallelism,
+                progress: Some(&progress),
+            })
+        },
     )
 }
 

@@ -54,19 +54,19 @@ pub fn run_report_with(
     options: &Options,
 ) -> String {
     let mut out = String::new();
-    header(&mut out, scenario, &report.file, options.width);
+    header(&mut out, scenario, &report.training.file, options.width);
     optimum(
         &mut out,
         scenario,
         mdp,
-        &report.optimal,
-        &report.optimal_evaluation,
+        &report.training.optimal,
+        &report.training.optimal_evaluation,
         options,
     );
     let sections: Vec<Vec<String>> = scenario
         .learners
         .iter()
-        .zip(&report.learners)
+        .zip(&report.training.learners)
         .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options))
         .collect();
     for group in side_by_side(&sections, options.width) {
@@ -80,7 +80,7 @@ pub fn run_report_with(
             &mut out,
             scenario,
             source,
-            &report.file,
+            &report.training.file,
             &report.expectations,
             options.width,
         );
@@ -676,11 +676,8 @@ mod tests {
         );
         let loaded = crate::load_str(&source, "corridor.rlgrid", crate::Limits::default())
             .unwrap_or_else(|e| panic!("{e}"));
-        let report = crate::report::run(
-            &loaded,
-            "corridor.rlgrid",
-            crate::learn::Parallelism::Serial,
-        );
+        let options = crate::report::TrainOptions::new(crate::learn::Parallelism::Serial);
+        let report = loaded.run(&options);
         super::run_report(&loaded.scenario, &loaded.mdp, &source, &report)
     }
 

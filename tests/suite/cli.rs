@@ -88,6 +88,51 @@ fn solve_iterations_past_the_sweep_limit_exit_2() {
 }
 
 #[test]
+fn solve_a_discount_outside_0_to_1_exits_2_with_nothing_on_stdout() {
+    for discount in ["1.5", "-0.1", "NaN"] {
+        let out = rlscript()
+            .args([
+                "solve",
+                &format!("--discount={discount}"),
+                "tests/cli/tiny.rlgrid",
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{out:?}");
+        assert!(out.stdout.is_empty(), "{out:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            stderr,
+            format!("error: `--discount` must be between 0 and 1, not {discount}\n")
+        );
+    }
+    // At the ends of the range it solves.
+    for discount in ["0", "1"] {
+        let json = json_of(
+            &[
+                "solve",
+                "--discount",
+                discount,
+                "--format",
+                "json",
+                "tests/cli/tiny.rlgrid",
+            ],
+            0,
+        );
+        assert_eq!(json["converged"], true, "{json}");
+    }
+}
+
+#[test]
+fn help_and_version_exit_0_on_stdout() {
+    for flag in ["--help", "--version"] {
+        let out = rlscript().arg(flag).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{out:?}");
+        assert!(!out.stdout.is_empty() && out.stderr.is_empty(), "{out:?}");
+    }
+}
+
+#[test]
 fn usage_errors_exit_2() {
     let out = rlscript().args(["frobnicate"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));

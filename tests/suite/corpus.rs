@@ -392,6 +392,12 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
     out
 }
 
+/// The optimum of a report: the scenario's discount, to tolerance.
+fn optimum(loaded: &Loaded) -> rlscript::report::Solved {
+    let options = rlscript::report::SolveOptions::default();
+    loaded.solve(&options).unwrap_or_else(|e| panic!("{e}"))
+}
+
 #[test]
 fn an_undiscounted_loop_that_pays_is_reported_unbounded_not_swept_forever() {
     let path =
@@ -405,7 +411,7 @@ fn an_undiscounted_loop_that_pays_is_reported_unbounded_not_swept_forever() {
             .iter()
             .any(|d| d.code == "rlgrid::lint::unbounded_return")
     );
-    let (solution, _) = rlscript::report::solve(&loaded);
+    let solution = optimum(&loaded).solution;
     assert!(solution.diverged && solution.converged);
     assert_eq!(&solution.v[..2], &[f64::INFINITY; 2]);
     assert_eq!(
@@ -416,7 +422,7 @@ fn an_undiscounted_loop_that_pays_is_reported_unbounded_not_swept_forever() {
     let source =
         "grid {\n  SA\n}\ntiles {\n  S start\n  A floor reward 3\n}\nstep reward -1\ndiscount 1\n";
     let loaded = rlscript::load_str(source, "average.rlgrid", Limits::default()).unwrap();
-    let (solution, _) = rlscript::report::solve(&loaded);
+    let solution = optimum(&loaded).solution;
     assert!(solution.diverged);
     assert_eq!(solution.v, vec![f64::INFINITY; 2]);
 }
@@ -434,16 +440,18 @@ fn paying_living_rewards_keep_away_from_the_exits() {
             Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/corpus/{name}.rlgrid"));
         let (file, result) = load(&path);
         let loaded = result.unwrap_or_else(|e| panic!("{e}"));
-        let report = rlscript::report::run(&loaded, &file, rlscript::learn::Parallelism::Auto);
+        let report = loaded.run(&rlscript::report::TrainOptions::new(
+            rlscript::learn::Parallelism::Auto,
+        ));
         assert!(report.passed(), "{name}: {:?}", report.expectations);
-        let (solution, evaluation) = rlscript::report::solve(&loaded);
+        let optimum = optimum(&loaded);
         let source = std::fs::read_to_string(&path).unwrap();
         let text = rlscript::render::text::solve_report(
             &loaded.scenario,
             &loaded.mdp,
             &file,
-            &solution,
-            &evaluation,
+            &optimum.solution,
+            &optimum.evaluation,
         );
         assert!(text.contains("+inf") && !text.contains(" 0.00 "), "{text}");
         insta::assert_snapshot!(name, text);
@@ -454,7 +462,9 @@ fn paying_living_rewards_keep_away_from_the_exits() {
              expect q gap to optimum < 1e9\n"
         );
         let loaded = rlscript::load_str(&failing, &file, Limits::default()).unwrap();
-        let report = rlscript::report::run(&loaded, &file, rlscript::learn::Parallelism::Auto);
+        let report = loaded.run(&rlscript::report::TrainOptions::new(
+            rlscript::learn::Parallelism::Auto,
+        ));
         let last = &report.expectations[report.expectations.len() - 3..];
         for r in last {
             assert!(!r.passed);

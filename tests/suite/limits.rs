@@ -137,11 +137,11 @@ fn learners_share_the_step_budget_in_file_order() {
     .unwrap();
     let two = format!("{source}learner again {{\n  algorithm q-learning\n}}\n");
     let loaded = rlscript::load_str(&two, "two.rlgrid", limits).unwrap();
-    let report = rlscript::report::run(&loaded, "two.rlgrid", Parallelism::Serial);
-    assert_eq!(report.learners[0].result.total_steps, 2_000_000);
-    assert_eq!(report.learners[1].result.total_steps, 0);
+    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    assert_eq!(report.training.learners[0].result.total_steps, 2_000_000);
+    assert_eq!(report.training.learners[1].result.total_steps, 0);
     assert!(
-        report.learners[1]
+        report.training.learners[1]
             .result
             .runs
             .iter()
@@ -271,11 +271,26 @@ fn the_corpus_file_of_every_algorithm_trains_little() {
         Limits::default(),
     )
     .unwrap();
-    let report = rlscript::report::run(&loaded, "all.rlgrid", Parallelism::Serial);
-    let steps: u64 = report.learners.iter().map(|l| l.result.total_steps).sum();
+    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    let steps: u64 = report
+        .training
+        .learners
+        .iter()
+        .map(|l| l.result.total_steps)
+        .sum();
     assert!(steps < 200_000, "{steps} steps");
-    assert!(report.learners.iter().all(|l| l.step_cap_hits == 0));
-    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+    assert!(
+        report
+            .training
+            .learners
+            .iter()
+            .all(|l| l.step_cap_hits == 0)
+    );
+    assert!(
+        report.training.warnings.is_empty(),
+        "{:?}",
+        report.training.warnings
+    );
 }
 
 #[test]

@@ -38,7 +38,7 @@ fn loaded(source: &str) -> Loaded {
 }
 
 fn report(loaded: &Loaded) -> RunReport {
-    rlscript::report::run(loaded, FILE, Parallelism::Auto)
+    loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto))
 }
 
 /// A fresh directory of its own for a test that writes files.
@@ -53,7 +53,7 @@ fn scratch(name: &str) -> PathBuf {
 fn every_run_is_evaluated_on_its_own_policy_not_the_mean_tables() {
     let loaded = loaded(&source());
     let report = report(&loaded);
-    let lr = &report.learners[0];
+    let lr = &report.training.learners[0];
     let mdp = &loaded.mdp;
     // The trap this file sets: the mean table's greedy policy never reaches the goal.
     let of_mean = plan::greedy_policy(mdp, &lr.result.mean_q);
@@ -170,7 +170,7 @@ fn csv_gives_each_run_its_curve_on_request() {
         )
     );
     let report = report(&loaded(&source()));
-    let runs = &report.learners[0].result.runs;
+    let runs = &report.training.learners[0].result.runs;
     for (e, line) in lines.enumerate() {
         let cells: Vec<f64> = line
             .split(',')
@@ -189,11 +189,14 @@ fn csv_gives_each_run_its_curve_on_request() {
 fn the_value_map_draws_disagreement() {
     let loaded = loaded(&source());
     let report = report(&loaded);
-    let svg =
-        rlscript::render::svg::learner_svg(&loaded.scenario, &loaded.mdp, &report.learners[0])
-            .expect("draws");
+    let svg = rlscript::render::svg::learner_svg(
+        &loaded.scenario,
+        &loaded.mdp,
+        &report.training.learners[0],
+    )
+    .expect("draws");
     assert!(svg.contains("majority greedy action of 4 runs and mean state values"));
-    let m = &report.learners[0].result.majority;
+    let m = &report.training.learners[0].result.majority;
     let split = (0..16).filter(|&s| !m.unanimous(s)).count();
     // One share label per cell where the runs disagree, e.g. `75%`, and faint arrows.
     let share = |l: &str| {

@@ -250,7 +250,7 @@ proptest! {
 /// Metric claims on learner `l` at the extremes of its runs' figures (`>= min`, `<= max`,
 /// `== x` when every run has `x`), and policy, path and action claims.
 fn claims_about_runs(loaded: &Loaded, report: &rlscript::report::RunReport) -> Vec<String> {
-    let lr = &report.learners[0];
+    let lr = &report.training.learners[0];
     let start = loaded.scenario.start.0[0].0;
     let s = loaded.scenario.state_of(start);
     let window = |run: &rlscript::learn::RunResult, f: fn(&rlscript::learn::Episode) -> f64| {
@@ -343,14 +343,14 @@ proptest! {
             "{source}episode limit 30 steps\nlearner l {{\n  algorithm {algorithm}\n  exploration epsilon-greedy 0.2\n  episodes 40\n  runs {runs}\n  seed {seed}\n}}\n"
         );
         let first = load(&source);
-        let report = rlscript::report::run(&first, "random.rlgrid", Parallelism::Auto);
+        let report = first.run(&rlscript::report::TrainOptions::new(Parallelism::Auto));
         let claims = claims_about_runs(&first, &report);
         let mut with = source.clone();
         for claim in &claims {
             let _ = writeln!(with, "expect l {claim} in at least 100% of runs\nexpect l {claim}");
         }
         let loaded = load(&with);
-        let results = rlscript::report::run(&loaded, "random.rlgrid", Parallelism::Auto).expectations;
+        let results = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto)).expectations;
         prop_assert_eq!(results.len(), 2 * claims.len());
         let mut held = 0;
         for (claim, pair) in claims.iter().zip(results.chunks(2)) {
@@ -440,7 +440,7 @@ proptest! {
     #[test]
     fn update_changes_only_the_snapshot_bodies(source in snapshot_file()) {
         let loaded = load(&source);
-        let report = rlscript::report::run(&loaded, "snap.rlgrid", Parallelism::Serial);
+        let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
         let rewrites = rlscript::update::plan(&source, &loaded, &report, &report.expectations);
         prop_assert!(!rewrites.is_empty(), "an empty snapshot never holds");
         let new = rlscript::update::apply(&source, &rewrites);
@@ -471,7 +471,7 @@ proptest! {
         }
         // The result loads, its snapshots hold, and a second update changes nothing.
         let again = load(&new);
-        let report = rlscript::report::run(&again, "snap.rlgrid", Parallelism::Serial);
+        let report = again.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
         prop_assert!(report.passed());
         prop_assert!(rlscript::update::plan(&new, &again, &report, &report.expectations).is_empty());
     }

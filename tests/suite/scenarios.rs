@@ -18,7 +18,7 @@ fn shipped_scenarios() {
             "{name} has warnings:\n{}",
             loaded.warnings
         );
-        let report = rlscript::report::run(&loaded, &name, Parallelism::Auto);
+        let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto));
         let rendered = text::run_report(&loaded.scenario, &loaded.mdp, &source, &report);
         assert!(
             report.passed(),
@@ -37,11 +37,18 @@ fn one_thread_and_all_threads_give_the_same_report() {
     ))
     .unwrap();
     let loaded = rlscript::load_str(&source, name, rlscript::Limits::default()).unwrap();
-    let serial = rlscript::report::run(&loaded, name, Parallelism::Serial);
-    let parallel = rlscript::report::run(&loaded, name, Parallelism::Threads(4));
+    let serial = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    let parallel = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Threads(
+        4,
+    )));
     let text = |r| text::run_report(&loaded.scenario, &loaded.mdp, &source, r);
     assert_eq!(text(&serial), text(&parallel));
-    for (a, b) in serial.learners.iter().zip(&parallel.learners) {
+    for (a, b) in serial
+        .training
+        .learners
+        .iter()
+        .zip(&parallel.training.learners)
+    {
         let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&a.result.mean_q), bits(&b.result.mean_q), "{}", a.name);
         assert_eq!(a.result.curves, b.result.curves, "{}", a.name);
@@ -57,7 +64,7 @@ fn cliff_report(width: usize, color: bool) -> String {
     ))
     .unwrap();
     let loaded = rlscript::load_str(&source, name, rlscript::Limits::default()).unwrap();
-    let report = rlscript::report::run(&loaded, name, Parallelism::Auto);
+    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto));
     let options = text::Options {
         width: Some(width),
         color,

@@ -208,7 +208,7 @@ fn build<'a>(
         schema: SCHEMA,
         scenario: ScenarioJson {
             name: &scenario.name,
-            file: &report.file,
+            file: &report.training.file,
             rows: scenario.rows,
             cols: scenario.cols,
             actions: scenario.actions.iter().map(|a| a.name()).collect(),
@@ -216,14 +216,14 @@ fn build<'a>(
             episode_limit: scenario.episode_limit,
         },
         optimal: OptimalJson {
-            solved: Solved::new(mdp, &report.optimal),
-            evaluation: evaluation(&report.optimal_evaluation, None),
+            solved: Solved::new(mdp, &report.training.optimal),
+            evaluation: evaluation(&report.training.optimal_evaluation, None),
             expectations: about(Subject::Optimal),
         },
         learners: scenario
             .learners
             .iter()
-            .zip(&report.learners)
+            .zip(&report.training.learners)
             .enumerate()
             .map(|(i, (learner, lr))| learner_json(mdp, learner, lr, about(Subject::Learner(i))))
             .collect(),
@@ -238,8 +238,17 @@ fn build<'a>(
             .collect(),
         passed: report.passed(),
         warnings: {
-            let names: Vec<&str> = report.learners.iter().map(|l| l.name.as_str()).collect();
-            let words = report.warnings.iter().map(|w| warnings::words(w, &names));
+            let names: Vec<&str> = report
+                .training
+                .learners
+                .iter()
+                .map(|l| l.name.as_str())
+                .collect();
+            let words = report
+                .training
+                .warnings
+                .iter()
+                .map(|w| warnings::words(w, &names));
             words
                 .map(|w| WarningJson {
                     code: w.code,

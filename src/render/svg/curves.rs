@@ -92,6 +92,7 @@ struct CurveData<'a> {
 impl<'a> CurveData<'a> {
     fn new(report: &'a RunReport, scenario: &Scenario) -> Self {
         let learners: Vec<&LearnerReport> = report
+            .training
             .learners
             .iter()
             .filter(|l| !l.result.curves.return_mean.is_empty())
@@ -102,7 +103,7 @@ impl<'a> CurveData<'a> {
             .max()
             .unwrap_or(0);
         let optimum = (scenario.discount >= 1.0)
-            .then(|| episode_return(&report.optimal_evaluation))
+            .then(|| episode_return(&report.training.optimal_evaluation))
             .flatten()
             .filter(|r| r.is_finite());
         let half = smoothing_half_width(episodes);

@@ -40,8 +40,8 @@ pub fn optimal_svg(scenario: &Scenario, mdp: &Mdp, report: &RunReport) -> Result
         scenario,
         mdp,
         "optimal (value iteration)",
-        &report.optimal.policy,
-        &report.optimal.v,
+        &report.training.optimal.policy,
+        &report.training.optimal.v,
         None,
     )
 }

@@ -43,7 +43,7 @@ learner s {
 
 fn tiny(parallelism: Parallelism) -> (Loaded, RunReport) {
     let loaded = crate::load_str(TINY, "tiny.rlgrid", Limits::default()).unwrap();
-    let report = crate::report::run(&loaded, "tiny.rlgrid", parallelism);
+    let report = loaded.run(&crate::report::TrainOptions::new(parallelism));
     (loaded, report)
 }
 
@@ -77,7 +77,7 @@ fn pictures_are_the_same_bytes_whatever_the_threads() {
         curves_svg(&r1, &l1.scenario).unwrap(),
         curves_svg(&r2, &l2.scenario).unwrap()
     );
-    for (a, b) in r1.learners.iter().zip(&r2.learners) {
+    for (a, b) in r1.training.learners.iter().zip(&r2.training.learners) {
         assert_eq!(
             learner_svg(&l1.scenario, &l1.mdp, a).unwrap(),
             learner_svg(&l2.scenario, &l2.mdp, b).unwrap()

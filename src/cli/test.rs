@@ -2,8 +2,9 @@
 //!
 //! Takes paths (files, or directories searched recursively for `*.rlgrid`), gives one
 //! `PASS`/`FAIL file:line: statement` line per expectation on stdout, a diagnostic for each
-//! failure on stderr, a closing `N passed, N failed` line, and an exit code: 2 when any file
-//! could not be loaded, else 1 when any expectation failed, else 0. With `--update`, failing
+//! failure on stderr, a closing `N passed, N failed` line, and the outcome:
+//! [`CliError::Invalid`] when any file could not be loaded, else [`CliError::Failed`] when
+//! any expectation failed. With `--update`, failing
 //! `policy snapshot` bodies are rewritten first ([`crate::update`]), unless `CI` is set.
 //! `--format json` and `--format junit` put the JSON or the JUnit XML alone on stdout;
 //! `--partition K/N` tests a deterministic share of the files ([`Partition`]).
@@ -12,19 +13,22 @@
 //! formats its numbers (4 decimals).
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
+mod collect;
 mod failure;
 mod partition;
 
 pub use partition::Partition;
 
+use collect::collect;
 use failure::failure;
 
-use crate::Loaded;
-use crate::cli::{Ctx, TestFormat, err, errln, outln};
-use crate::diagnostic;
+use super::TestFormat;
+use super::context::Ctx;
+use super::error::CliError;
+use super::output::{err, errln, out, out_json, outln};
 use crate::diagnostic::json::FileJson;
+use crate::diagnostic::{self, Style};
 use crate::expect::ExpectationResult;
 use crate::files::{self, Stamp, Unchanged};
 use crate::learn::Parallelism;
@@ -34,6 +38,7 @@ use crate::render::junit::{self, Case, Outcome, Suite};
 use crate::report::RunReport;
 use crate::scenario::{Claim, Expectation};
 use crate::update;
+use crate::{LoadError, Loaded};
 
 /// Counts over every file.
 #[derive(Debug, Default)]
@@ -58,7 +63,10 @@ struct Outcomes {
 impl Outcomes {
     /// Whether stdout holds a document of its own, so that no line goes there.
     fn machine(&self) -> bool {
-        self.format != TestFormat::Text
+        match self.format {
+            TestFormat::Text => false,
+            TestFormat::Json | TestFormat::Junit => true,
+        }
     }
 
     /// A file that cannot be run: its diagnostics as text (for JUnit) and as data (JSON).
@@ -72,13 +80,13 @@ impl Outcomes {
 }
 
 /// Run the `test` subcommand.
-pub(crate) fn run(
+pub(crate) fn test(
     ctx: &Ctx,
     paths: &[PathBuf],
     update: bool,
     format: TestFormat,
     partition: Option<Partition>,
-) -> ExitCode {
+) -> Result<(), CliError> {
     let update = if update && in_ci() {
         errln(
             "warning: `--update` is ignored because `CI` is set: snapshots are never blessed in CI; \
@@ -137,8 +145,8 @@ pub(crate) fn run(
         }
     }
     match format {
-        TestFormat::Json => crate::cli::out_json(TestReport::new(outcomes.json).to_json()),
-        TestFormat::Junit => crate::cli::out(&junit::render(&outcomes.junit)),
+        TestFormat::Json => out_json(TestReport::new(outcomes.json).to_json()),
+        TestFormat::Junit => out(&junit::render(&outcomes.junit)),
         TestFormat::Text => outln(&crate::render::text::closing_line(
             tally.passed,
             tally.failed + tally.invalid,
@@ -146,59 +154,33 @@ pub(crate) fn run(
         )),
     }
     if tally.invalid > 0 {
-        ExitCode::from(crate::cli::INVALID)
+        Err(CliError::Invalid)
     } else if tally.failed > 0 {
-        ExitCode::from(1)
+        Err(CliError::Failed)
     } else {
-        ExitCode::SUCCESS
+        Ok(())
     }
 }
 
-/// The scenario files named by `path`: itself, or every `*.rlgrid` below it, sorted; and
-/// the entries that could not be read (a directory that cannot be listed is reported and
-/// the walk goes on with the rest). Links to directories are not followed, so a walk ends.
-fn collect(path: &Path) -> (Vec<PathBuf>, Vec<(PathBuf, std::io::Error)>) {
-    let mut out = Vec::new();
-    let mut unreadable = Vec::new();
-    match std::fs::metadata(path) {
-        Ok(meta) if meta.is_dir() => {}
-        Ok(_) => return (vec![path.to_path_buf()], unreadable),
-        Err(e) => return (out, vec![(path.to_path_buf(), e)]),
-    }
-    let mut stack = vec![path.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        let entries = match std::fs::read_dir(&dir) {
-            Ok(entries) => entries,
-            Err(e) => {
-                unreadable.push((relative(dir), e));
-                continue;
-            }
-        };
-        for entry in entries {
-            let entry = match entry {
-                Ok(entry) => entry,
-                Err(e) => {
-                    unreadable.push((relative(dir.clone()), e));
-                    continue;
-                }
-            };
-            let p = entry.path();
-            match entry.file_type() {
-                Ok(t) if t.is_dir() => stack.push(p),
-                Ok(_) if p.extension().is_some_and(|e| e == "rlgrid") => out.push(relative(p)),
-                Ok(_) => {}
-                Err(e) => unreadable.push((relative(p), e)),
-            }
+/// Load a file, printing its diagnostics (warnings too) to stderr; when it cannot be
+/// loaded, its diagnostics without colour and as data too.
+fn load(ctx: &Ctx, path: &Path) -> Result<Loaded, (String, FileJson)> {
+    match crate::load_path(path, ctx.limits) {
+        Ok(loaded) => {
+            ctx.print_warnings(&loaded);
+            Ok(loaded)
+        }
+        Err(LoadError::Invalid(d)) => {
+            err(&d.render(ctx.style()));
+            Err((d.render(Style::Plain), FileJson::new(&d)))
+        }
+        Err(e @ LoadError::Io { .. }) => {
+            let line = format!("error: {e}");
+            errln(&line);
+            let json = FileJson::unreadable(&path.display().to_string(), &e.to_string());
+            Err((line, json))
         }
     }
-    out.sort();
-    unreadable.sort_by(|a, b| a.0.cmp(&b.0));
-    (out, unreadable)
-}
-
-/// `./a.rlgrid` reads better as `a.rlgrid`; the path stays relative.
-fn relative(p: PathBuf) -> PathBuf {
-    p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p)
 }
 
 /// Run one file: its lines on stdout (none for JSON or JUnit), failure diagnostics on
@@ -208,7 +190,7 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, outcomes: &mut Outcomes, tall
     let machine = outcomes.machine();
     // Taken before the file is read: `--update` writes only while the file is as read.
     let stamp = update.then(|| Stamp::of(path).ok()).flatten();
-    let loaded = match ctx.load_or_diagnostics(path) {
+    let loaded = match load(ctx, path) {
         Ok(loaded) => loaded,
         Err((diagnostics, json)) => {
             if !machine {
@@ -219,20 +201,31 @@ fn test_file(ctx: &Ctx, path: &Path, update: bool, outcomes: &mut Outcomes, tall
             return;
         }
     };
-    let report = crate::render::progress::run_report(ctx.bar, &loaded, &file, Parallelism::Auto);
+    let training = crate::render::progress::train(ctx.bar, &loaded, Parallelism::Auto);
+    let report = RunReport::new(&loaded, training);
     // As `run` does: a limit that cut the work short, or episodes that never ended.
-    crate::cli::print_warnings(ctx.style(), &loaded, &report.warnings);
+    ctx.print_run_warnings(&loaded, &report.training.warnings);
     let mut results = report.expectations.clone();
     // After an update, lines and statements are those of the file as it now is.
     let loaded = if update {
-        bless(ctx, path, stamp, loaded, &report, &mut results, machine)
+        bless(
+            ctx,
+            path,
+            stamp,
+            loaded,
+            &report,
+            &mut results,
+            outcomes.format,
+        )
     } else {
         loaded
     };
     let source = loaded.warnings.source.as_str();
     let renderer = diagnostic::Renderer::new(&file, source, ctx.style());
-    let junit = (outcomes.format == TestFormat::Junit)
-        .then(|| diagnostic::Renderer::new(&file, source, diagnostic::Style::Plain));
+    let junit = match outcomes.format {
+        TestFormat::Junit => Some(diagnostic::Renderer::new(&file, source, Style::Plain)),
+        TestFormat::Text | TestFormat::Json => None,
+    };
     let mut cases = Vec::new();
     let mut stderr = String::new();
     // The first failures are drawn, the rest counted, as for any file's diagnostics.
@@ -321,7 +314,7 @@ fn bless(
     loaded: Loaded,
     report: &RunReport,
     results: &mut [ExpectationResult],
-    machine: bool,
+    format: TestFormat,
 ) -> Loaded {
     let file = &path.display().to_string();
     let source = loaded.warnings.source.as_str();
@@ -370,10 +363,9 @@ fn bless(
                 lines.line(e.span.start),
                 header(&new, e)
             );
-            if machine {
-                errln(&line);
-            } else {
-                outln(&line);
+            match format {
+                TestFormat::Text => outln(&line),
+                TestFormat::Json | TestFormat::Junit => errln(&line),
             }
         }
         if let Some(&i) = position.get(&rw.index) {

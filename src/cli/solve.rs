@@ -1,0 +1,33 @@
+//! `rlscript solve FILE`: value iteration ([`crate::Loaded::solve`]) with the scenario's
+//! discount or `--discount`, to tolerance or `--iterations` sweeps, as text or JSON.
+
+use std::path::Path;
+
+use super::Format;
+use super::context::Ctx;
+use super::error::CliError;
+use super::output::{out, out_json};
+use crate::render::{json, text};
+use crate::report::SolveOptions;
+
+pub(crate) fn solve(
+    ctx: &Ctx,
+    file: &Path,
+    options: &SolveOptions,
+    format: Format,
+) -> Result<(), CliError> {
+    let l = ctx.load(file)?;
+    let solved = l.solve(options)?;
+    ctx.print_run_warnings(&l, &solved.warnings);
+    match format {
+        Format::Text => out(&text::solve_report(
+            &l.scenario,
+            &l.mdp,
+            &file.display().to_string(),
+            &solved.solution,
+            &solved.evaluation,
+        )),
+        Format::Json => out_json(json::solve_json(&l.mdp, &solved.solution)),
+    }
+    Ok(())
+}

@@ -1,0 +1,219 @@
+//! The one solve path: value iteration on a [`Loaded`] model and the exact evaluation of
+//! its greedy policy, within the loaded limits. Training solves through it for the
+//! optimum of a report ([`Loaded::train`]), and so does `rlscript solve` with its
+//! `--discount` and `--iterations`.
+
+use crate::Loaded;
+use crate::plan::{self, Evaluation, Policy, Solution, Sweeps};
+
+use super::RunWarning;
+
+/// How to solve: by default the scenario's discount, to the default tolerance.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SolveOptions {
+    /// This discount instead of the scenario's.
+    pub discount: Option<f64>,
+    /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance.
+    pub iterations: Option<u64>,
+}
+
+/// The optimum of a model: value iteration's solution, the exact evaluation of its policy
+/// from the start distribution, and what they must be read with.
+#[derive(Debug, Clone)]
+pub struct Solved {
+    pub solution: Solution,
+    pub evaluation: Evaluation,
+    /// A solve to tolerance cut short by the sweep budget, an evaluation that did not
+    /// converge; in that order.
+    pub warnings: Vec<RunWarning>,
+}
+
+/// Options that cannot be solved with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SolveError {
+    /// A discount outside [0, 1] (or not a number).
+    Discount(f64),
+    /// More sweeps than the limits allow on the model's `states`; `by_work`: the
+    /// state-sweep budget sets the cap, not `--max-sweeps`.
+    Iterations {
+        iterations: u64,
+        cap: u64,
+        states: usize,
+        by_work: bool,
+    },
+}
+
+impl std::fmt::Display for SolveError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            SolveError::Discount(discount) => {
+                write!(f, "`--discount` must be between 0 and 1, not {discount}")
+            }
+            SolveError::Iterations {
+                iterations,
+                cap,
+                states,
+                by_work,
+            } => write!(
+                f,
+                "`--iterations {iterations}` is more than the limit of {cap} sweeps on {states} states; raise it with `{}`",
+                sweep_flag(by_work)
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+/// The flag that raises value iteration's sweep cap.
+fn sweep_flag(by_work: bool) -> &'static str {
+    if by_work {
+        "--max-state-sweeps"
+    } else {
+        "--max-sweeps"
+    }
+}
+
+impl Loaded {
+    /// Solve the model exactly: value iteration, then the exact evaluation of its greedy
+    /// policy, each within the limits it was loaded under.
+    ///
+    /// # Errors
+    /// [`SolveError`] when the discount is not in [0, 1] or the iterations are more than
+    /// the sweep cap ([`crate::Limits::sweep_cap`]).
+    pub fn solve(&self, options: &SolveOptions) -> Result<Solved, SolveError> {
+        let n_states = self.mdp.n_states;
+        let discount = options.discount.unwrap_or(self.mdp.discount);
+        if !(0.0..=1.0).contains(&discount) {
+            return Err(SolveError::Discount(discount));
+        }
+        let cap = self.limits.sweep_cap(n_states);
+        if let Some(k) = options.iterations.filter(|&k| k > cap) {
+            return Err(SolveError::Iterations {
+                iterations: k,
+                cap,
+                states: n_states,
+                by_work: self.limits.sweeps_capped_by_work(n_states),
+            });
+        }
+        Ok(self.solve_within_limits(discount, options.iterations))
+    }
+
+    /// The optimum of a report: the scenario's discount (checked when it loaded), to
+    /// tolerance.
+    pub(super) fn optimum(&self) -> Solved {
+        self.solve_within_limits(self.mdp.discount, None)
+    }
+
+    /// Value iteration with `discount`, `iterations` sweeps (at most the cap) or to
+    /// tolerance, and the evaluation of its policy.
+    fn solve_within_limits(&self, discount: f64, iterations: Option<u64>) -> Solved {
+        let mdp = &self.mdp;
+        let cap = self.limits.sweep_cap(mdp.n_states);
+        let sweeps = iterations.map_or_else(
+            || Sweeps {
+                max_sweeps: cap,
+                ..Sweeps::default()
+            },
+            |k| Sweeps::exactly(k.min(cap)),
+        );
+        let solution = plan::value_iteration(mdp, discount, sweeps);
+        let policy = Policy::Deterministic(&solution.policy);
+        let evaluation = plan::evaluate_within(mdp, discount, policy, self.limits.max_state_sweeps);
+        let mut warnings = Vec::new();
+        // Only a solve to tolerance can run out of sweeps; one that diverged would not
+        // converge with more of them.
+        let cut_short = !solution.converged && !solution.diverged && solution.iterations >= cap;
+        if iterations.is_none() && cut_short {
+            warnings.push(RunWarning::SweepBudget {
+                sweeps: solution.iterations,
+                by_work: self.limits.sweeps_capped_by_work(mdp.n_states),
+            });
+        }
+        if !evaluation.converged {
+            warnings.push(RunWarning::Evaluation { learner: None });
+        }
+        Solved {
+            solution,
+            evaluation,
+            warnings,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SolveError, SolveOptions};
+    use crate::learn::Parallelism;
+    use crate::report::TrainOptions;
+    use crate::{Limits, Loaded};
+
+    fn corridor(limits: Limits) -> Loaded {
+        let source = "grid {\n  S..G\n}\ntiles {\n  S start\n  . floor\n  G goal reward 1\n}\n\
+                      discount 0.9\nlearner q {\n  algorithm q-learning\n  episodes 3\n}\n";
+        crate::load_str(source, "corridor.rlgrid", limits).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn a_report_takes_its_optimum_from_the_default_solve() {
+        let loaded = corridor(Limits::default());
+        let solved = loaded.solve(&SolveOptions::default()).unwrap();
+        let training = loaded.train(&TrainOptions::new(Parallelism::Serial));
+        assert_eq!(training.optimal.v, solved.solution.v);
+        assert_eq!(training.optimal.iterations, solved.solution.iterations);
+        assert_eq!(
+            training.optimal_evaluation.expected_return,
+            solved.evaluation.expected_return
+        );
+        // V(S) = 0.9^2: the goal's reward two steps after the first move.
+        assert!(
+            (solved.solution.v[0] - 0.81).abs() < 1e-9,
+            "{:?}",
+            solved.solution.v
+        );
+    }
+
+    #[test]
+    fn options_change_the_discount_and_the_sweeps() {
+        let loaded = corridor(Limits::default());
+        let options = SolveOptions {
+            discount: Some(0.5),
+            iterations: Some(1),
+        };
+        let solved = loaded.solve(&options).unwrap();
+        assert_eq!(solved.solution.iterations, 1);
+        // After one sweep only the cell next to the goal has a value: its reward.
+        assert_eq!(solved.solution.v[..3], [0.0, 0.0, 1.0]);
+        let options = SolveOptions {
+            discount: Some(0.5),
+            iterations: None,
+        };
+        let v = loaded.solve(&options).unwrap().solution.v;
+        assert!((v[0] - 0.25).abs() < 1e-9, "{v:?}");
+    }
+
+    #[test]
+    fn options_outside_the_limits_are_errors_not_panics() {
+        let loaded = corridor(Limits::default());
+        for discount in [1.5, -0.1, f64::NAN] {
+            let options = SolveOptions {
+                discount: Some(discount),
+                iterations: None,
+            };
+            let e = loaded.solve(&options).unwrap_err();
+            assert!(matches!(e, SolveError::Discount(d) if d.to_bits() == discount.to_bits()));
+        }
+        let loaded = corridor(Limits {
+            max_sweeps: 10,
+            ..Limits::default()
+        });
+        let options = SolveOptions {
+            discount: None,
+            iterations: Some(11),
+        };
+        assert_eq!(
+            loaded.solve(&options).unwrap_err().to_string(),
+            "`--iterations 11` is more than the limit of 10 sweeps on 4 states; raise it with `--max-sweeps`"
+        );
+    }
+}

@@ -1,0 +1,178 @@
+//! Training every learner of a [`Loaded`] scenario: the optimum first ([`Loaded::solve`]),
+//! then each learner in file order within its share of the step budget, and the exact
+//! evaluation of each run's greedy policy. Gives a [`Training`]; the expectations are
+//! judged afterwards ([`crate::expect::evaluate`]). Prints nothing.
+
+use std::sync::atomic::Ordering;
+
+use crate::Loaded;
+use crate::expect::episode_return;
+use crate::learn::{self, Parallelism, TrainResult};
+use crate::parallel::Runner;
+use crate::plan::{self, Evaluation, Policy, Solution};
+
+use super::{Figures, LearnerReport, Progress, RunEvaluation, RunWarning};
+
+/// How to train: on which threads, and what to count for a watcher.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TrainOptions<'a> {
+    /// How replicates are spread over threads; the result is the same for all.
+    pub parallelism: Parallelism,
+    /// Counters to update as training goes, for a progress bar on another thread.
+    pub progress: Option<&'a Progress>,
+}
+
+impl TrainOptions<'_> {
+    /// Training on these threads, watched by no one.
+    #[must_use]
+    pub fn new(parallelism: Parallelism) -> Self {
+        TrainOptions {
+            parallelism,
+            progress: None,
+        }
+    }
+}
+
+/// What training a scenario found: the optimum and every trained learner. No expectation
+/// has been judged yet ([`super::RunReport::new`] does that).
+#[derive(Debug, Clone)]
+pub struct Training {
+    pub scenario: String,
+    /// The file as it was named when loaded (never made absolute).
+    pub file: String,
+    /// Value iteration on the model with the scenario's discount.
+    pub optimal: Solution,
+    pub optimal_evaluation: Evaluation,
+    pub learners: Vec<LearnerReport>,
+    /// In order: the solve's, then each learner's.
+    pub warnings: Vec<RunWarning>,
+}
+
+impl Loaded {
+    /// Solve the model, then train and evaluate every learner.
+    #[must_use]
+    pub fn train(&self, options: &TrainOptions) -> Training {
+        let mdp = &self.mdp;
+        let parallelism = options.parallelism;
+        let unwatched = Progress::default();
+        let progress = options.progress.unwrap_or(&unwatched);
+        let optimum = self.optimum();
+        let mut warnings = optimum.warnings;
+        // The learners share the step budget in file order: each gets what the ones before it
+        // left, which the seeds fix, so the split does not depend on the threads.
+        let mut steps_left = self.limits.max_steps;
+        let learners = self
+            .scenario
+            .learners
+            .iter()
+            .enumerate()
+            .map(|(index, learner)| {
+                let budget = steps_left;
+                let result =
+                    learn::train_within(mdp, learner, parallelism, &progress.episodes_done, budget);
+                steps_left = steps_left.saturating_sub(result.total_steps);
+                let step_cap_hits = step_cap_hits(mdp, &result);
+                warnings.extend(learner_warnings(index, &result, budget, step_cap_hits));
+                progress.learners_done.fetch_add(1, Ordering::Relaxed);
+                let runs = evaluate_runs(self, &result, &optimum.evaluation, parallelism);
+                if runs.iter().any(|r| !r.evaluation.converged) {
+                    warnings.push(RunWarning::Evaluation {
+                        learner: Some(index),
+                    });
+                }
+                LearnerReport {
+                    name: learner.name.clone(),
+                    algorithm: learner.algorithm.name(),
+                    figures: Figures::of(&runs),
+                    result,
+                    runs,
+                    step_cap_hits,
+                }
+            })
+            .collect();
+        Training {
+            scenario: self.scenario.name.clone(),
+            file: self.warnings.file_name.clone(),
+            optimal: optimum.solution,
+            optimal_evaluation: optimum.evaluation,
+            learners,
+            warnings,
+        }
+    }
+}
+
+/// The warnings about learner `index` after training: runs stopped by the work budget,
+/// episodes that hit the step cap.
+fn learner_warnings(index: usize, result: &TrainResult, budget: u64, hits: u64) -> Vec<RunWarning> {
+    let mut out = Vec::new();
+    let stopped = result
+        .runs
+        .iter()
+        .filter(|r| r.stop == learn::StopReason::WorkBudget)
+        .count();
+    if stopped > 0 {
+        out.push(RunWarning::WorkBudget {
+            learner: index,
+            runs: u32::try_from(stopped).unwrap_or(u32::MAX),
+            of: u32::try_from(result.runs.len()).unwrap_or(u32::MAX),
+            budget,
+        });
+    }
+    if hits > 0 {
+        let episodes = result.runs.iter().map(|r| r.episodes.len() as u64).sum();
+        out.push(RunWarning::StepCap {
+            learner: index,
+            hits,
+            episodes,
+        });
+    }
+    out
+}
+
+/// Recorded episodes cut at the safety cap: only possible without an episode limit.
+fn step_cap_hits(mdp: &crate::model::Mdp, result: &TrainResult) -> u64 {
+    if mdp.episode_limit.is_some() {
+        return 0;
+    }
+    let hits = result.runs.iter().flat_map(|r| &r.episodes);
+    hits.filter(|e| e.truncated).count() as u64
+}
+
+/// The evaluation of every run's greedy policy: each distinct policy is evaluated once.
+fn evaluate_runs(
+    loaded: &Loaded,
+    result: &TrainResult,
+    optimal: &Evaluation,
+    parallelism: Parallelism,
+) -> Vec<RunEvaluation> {
+    let class = &result.majority.class;
+    // The first run of each policy class, in class order.
+    let mut leaders = Vec::new();
+    for (run, &c) in class.iter().enumerate() {
+        if c as usize == leaders.len() {
+            leaders.push(run);
+        }
+    }
+    let mdp = &loaded.mdp;
+    let work = loaded.limits.max_state_sweeps;
+    let one = |&run: &usize| {
+        let policy = Policy::Deterministic(&result.runs[run].policy);
+        let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
+        let gap = match (episode_return(optimal), episode_return(&evaluation)) {
+            (Some(best), Some(got)) => Some(best - got),
+            _ => None,
+        };
+        RunEvaluation {
+            evaluation: Evaluation {
+                values: Vec::new(),
+                ..evaluation
+            },
+            gap,
+        }
+    };
+    let evaluated = Runner::new(parallelism).map(0..leaders.len(), |k| one(&leaders[k]));
+    class
+        .iter()
+        .map(|&c| evaluated[c as usize].clone())
+        .collect()
+}
