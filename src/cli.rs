@@ -2,7 +2,7 @@
 //! each under `cli/`. Each subcommand is a thin layer over the library's entry points
 //! (load, [`crate::overrides::apply`], [`crate::Loaded::train`] or
 //! [`crate::Loaded::solve`], [`crate::report::RunReport::new`], [`crate::render`]) and
-//! returns a [`CliError`]; [`error::exit`] alone prints it and decides the exit code: 0
+//! returns a [`CliError`]; `error::exit` alone prints it and decides the exit code: 0
 //! success (all expectations hold), 1 an expectation failed, 2 invalid input or usage.
 //! Diagnostics go to stderr; results to stdout.
 
