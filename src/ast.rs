@@ -4,6 +4,9 @@
 //! [`Span`] of byte offsets into the source; lines and columns are computed only when
 //! a diagnostic is rendered.
 
+/// The comparisons of `expect` are the checked scenario's own: one type for both phases.
+pub use crate::scenario::Comparison;
+
 /// A half-open range of byte offsets into the source.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, PartialOrd, Ord)]
 pub struct Span {
@@ -181,8 +184,8 @@ pub struct LearnerBlock {
 /// One line of a learner block.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Setting {
-    /// The setting's name as written, words joined by one space (`step size`).
-    pub key: Spanned<String>,
+    /// The setting's key; the span covers its words as written.
+    pub key: Spanned<crate::vocab::LearnerSetting>,
     pub span: Span,
     pub value: SettingValue,
 }
@@ -254,26 +257,16 @@ pub enum ClaimExpr {
         action: Spanned<String>,
     },
     PathReachesGoal(Span),
-    PathLength(Spanned<Cmp>, Number),
+    PathLength(Spanned<Comparison>, Number),
     /// `path avoids cliff`: a tile kind or a symbol.
     PathAvoids(Spanned<String>),
     /// `path is "^>>>>>>>>>>>v"`.
     PathIs(Spanned<String>),
     Number {
         quantity: QuantityExpr,
-        cmp: Spanned<Cmp>,
+        cmp: Spanned<Comparison>,
         rhs: Rhs,
     },
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Cmp {
-    Eq,
-    Ne,
-    Lt,
-    Le,
-    Gt,
-    Ge,
 }
 
 #[derive(Debug, Clone, PartialEq)]

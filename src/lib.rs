@@ -12,6 +12,7 @@
 //! sweeps; results are bit-identical without it). The rest is the core, which builds
 //! without any of them, also for `wasm32-unknown-unknown` (`docs/architecture.md`).
 
+pub mod art;
 pub mod ast;
 pub mod check;
 #[cfg(feature = "cli")]
@@ -35,6 +36,7 @@ pub mod syntax;
 #[cfg(feature = "cli")]
 pub mod testing;
 pub mod update;
+pub mod vocab;
 
 use std::collections::BTreeSet;
 use std::io::Read as _;

@@ -313,7 +313,7 @@ fn edit_source(source: &str, edits: &[Edit], loaded: &Loaded) -> String {
         match block
             .settings
             .iter()
-            .find(|s| squash(&s.key.value) == squash(key))
+            .find(|s| squash(s.key.value.name()) == squash(key))
         {
             Some(s) => patches.push((s.span.start, s.span.end - s.span.start, line)),
             None => {

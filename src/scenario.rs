@@ -4,6 +4,8 @@
 //! probabilities are in [0, 1] and sum to 1, cells are inside the grid, names are
 //! resolved to indices, and every learner setting is in range. Spans are kept only
 //! where a later phase reports against the source (expectations, learner names).
+//! The words a file writes for these types (names, parse forms, families) are in
+//! [`crate::vocab`]; their glyphs in policy art are in [`crate::art`].
 
 use crate::ast::Span;
 
@@ -44,45 +46,6 @@ impl Action {
         Action::Stay,
         Action::Exit,
     ];
-
-    /// The name used in files, JSON and `export`.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Action::Up => "up",
-            Action::Right => "right",
-            Action::Down => "down",
-            Action::Left => "left",
-            Action::UpRight => "up-right",
-            Action::DownRight => "down-right",
-            Action::DownLeft => "down-left",
-            Action::UpLeft => "up-left",
-            Action::Stay => "stay",
-            Action::Exit => "exit",
-        }
-    }
-
-    #[must_use]
-    pub fn from_name(name: &str) -> Option<Action> {
-        Action::ALL.into_iter().find(|a| a.name() == name)
-    }
-
-    /// The arrow drawn for this action in policy art.
-    #[must_use]
-    pub fn arrow(self) -> char {
-        match self {
-            Action::Up => '^',
-            Action::Right => '>',
-            Action::Down => 'v',
-            Action::Left => '<',
-            Action::UpRight => '/',
-            Action::DownRight => '\\',
-            Action::DownLeft => '/',
-            Action::UpLeft => '\\',
-            Action::Stay => 'o',
-            Action::Exit => 'x',
-        }
-    }
 
     /// `(d_row, d_col)` of the move; `(0, 0)` for `stay` and `exit`.
     #[must_use]
@@ -342,22 +305,6 @@ pub enum Algorithm {
     ActorCritic,
 }
 
-impl Algorithm {
-    /// The name used in files and JSON.
-    #[must_use]
-    pub fn name(&self) -> &'static str {
-        match self {
-            Algorithm::QLearning => "q-learning",
-            Algorithm::Sarsa => "sarsa",
-            Algorithm::ExpectedSarsa => "expected-sarsa",
-            Algorithm::DoubleQ => "double-q",
-            Algorithm::MonteCarlo { .. } => "monte-carlo",
-            Algorithm::Reinforce { .. } => "reinforce",
-            Algorithm::ActorCritic => "actor-critic",
-        }
-    }
-}
-
 #[derive(Debug, Clone, PartialEq)]
 pub enum InitialValues {
     Constant(f64),
@@ -483,6 +430,16 @@ pub enum Comparison {
 }
 
 impl Comparison {
+    pub const ALL: [Comparison; 6] = [
+        Comparison::Eq,
+        Comparison::Ne,
+        Comparison::Lt,
+        Comparison::Le,
+        Comparison::Gt,
+        Comparison::Ge,
+    ];
+
+    /// The symbol as written in files and reports.
     #[must_use]
     pub fn symbol(self) -> &'static str {
         match self {
@@ -493,6 +450,12 @@ impl Comparison {
             Comparison::Gt => ">",
             Comparison::Ge => ">=",
         }
+    }
+
+    /// The parse form: the comparison written as `symbol` (`<=`).
+    #[must_use]
+    pub fn from_symbol(symbol: &str) -> Option<Comparison> {
+        Comparison::ALL.into_iter().find(|c| c.symbol() == symbol)
     }
 }
 

@@ -17,12 +17,14 @@ use pest::{error::ErrorVariant, error::InputLocation};
 use pest_derive::Parser;
 
 use crate::ast::{
-    Block, ClaimExpr, Cmp, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
+    Block, ClaimExpr, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
     QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr, Setting,
     SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
 };
-use crate::diagnostic::{Diagnostic, suggest};
+use crate::diagnostic::{Diagnostic, backticked, suggest};
 use crate::render::describe::LineIndex;
+use crate::scenario::Comparison;
+use crate::vocab::LearnerSetting;
 
 mod recovery;
 
@@ -94,9 +96,9 @@ pub enum Context {
 
 impl Context {
     /// The words that start a line here.
-    fn keywords(self) -> &'static [&'static str] {
+    fn keywords(self) -> Vec<&'static str> {
         match self {
-            Context::TopLevel => &[
+            Context::TopLevel => vec![
                 "scenario",
                 "description",
                 "grid",
@@ -114,19 +116,18 @@ impl Context {
                 "learner",
                 "expect",
             ],
-            Context::Learner => &[
-                "algorithm",
-                "exploration",
-                "policy",
-                "step",
-                "discount",
-                "initial",
-                "episodes",
-                "runs",
-                "seed",
-                "until",
-            ],
-            Context::Tiles | Context::Start => &[],
+            // A setting's first word starts its line (`step` of `step size`).
+            Context::Learner => {
+                let mut words: Vec<&'static str> = Vec::new();
+                for setting in LearnerSetting::ALL {
+                    let first = setting.name().split(' ').next().unwrap_or_default();
+                    if !words.contains(&first) {
+                        words.push(first);
+                    }
+                }
+                words
+            }
+            Context::Tiles | Context::Start => Vec::new(),
         }
     }
 
@@ -188,10 +189,10 @@ impl From<SyntaxError> for Diagnostic {
                          `start`, `step reward`, `bump reward`, `actions`, `dynamics`, `stay probability`, \
                          `wind`, `discount`, `episode limit`, `learner`, `expect`.",
                     ),
-                    None if context == Context::Learner => d.with_help(
-                        "a learner setting is one of `algorithm`, `exploration`, `step size`, \
-                         `policy step size`, `discount`, `initial values`, `episodes`, `runs`, `seed`, `until`.",
-                    ),
+                    None if context == Context::Learner => d.with_help(format!(
+                        "a learner setting is one of {}.",
+                        backticked(LearnerSetting::ALL.map(LearnerSetting::name))
+                    )),
                     None => d,
                 }
             }
@@ -670,26 +671,27 @@ impl Builder<'_> {
         let span = self.span(&pair);
         let rule = pair.as_rule();
         let key = match rule {
-            Rule::algorithm_set => "algorithm",
-            Rule::exploration_set => "exploration",
-            Rule::policy_step_set => "policy step size",
-            Rule::step_size_set => "step size",
-            Rule::learner_discount_set => "discount",
-            Rule::initial_set => "initial values",
-            Rule::episodes_set => "episodes",
-            Rule::runs_set => "runs",
-            Rule::seed_set => "seed",
-            Rule::until_set => "until",
+            Rule::algorithm_set => LearnerSetting::Algorithm,
+            Rule::exploration_set => LearnerSetting::Exploration,
+            Rule::policy_step_set => LearnerSetting::PolicyStepSize,
+            Rule::step_size_set => LearnerSetting::StepSize,
+            Rule::learner_discount_set => LearnerSetting::Discount,
+            Rule::initial_set => LearnerSetting::InitialValues,
+            Rule::episodes_set => LearnerSetting::Episodes,
+            Rule::runs_set => LearnerSetting::Runs,
+            Rule::seed_set => LearnerSetting::Seed,
+            Rule::until_set => LearnerSetting::Until,
             other => unreachable_rule(other),
         };
+        let words = key.name().split(' ').count();
         let key_len = self.source[span.start..span.end]
             .split_whitespace()
-            .take(key.split(' ').count())
+            .take(words)
             .map(str::len)
             .sum::<usize>()
-            + key.split(' ').count()
+            + words
             - 1;
-        let key = Spanned::new(key.to_owned(), Span::new(span.start, span.start + key_len));
+        let key = Spanned::new(key, Span::new(span.start, span.start + key_len));
         let mut inner = pair.into_inner();
         let value = match rule {
             Rule::algorithm_set => {
@@ -837,15 +839,9 @@ impl Builder<'_> {
         }
     }
 
-    fn build_cmp(&self, pair: &Pair<'_, Rule>) -> Spanned<Cmp> {
-        let cmp = match pair.as_str() {
-            "==" => Cmp::Eq,
-            "!=" => Cmp::Ne,
-            "<" => Cmp::Lt,
-            "<=" => Cmp::Le,
-            ">" => Cmp::Gt,
-            _ => Cmp::Ge,
-        };
+    fn build_cmp(&self, pair: &Pair<'_, Rule>) -> Spanned<Comparison> {
+        // The grammar admits only the six symbols; `>=` is the one left.
+        let cmp = Comparison::from_symbol(pair.as_str()).unwrap_or(Comparison::Ge);
         Spanned::new(cmp, self.span(pair))
     }
 
@@ -1060,8 +1056,8 @@ fn alias(word: &str, context: Context) -> Option<&'static str> {
         (Context::TopLevel, "agent" | "algorithm") => Some("learner"),
         (Context::TopLevel, "noise") => Some("dynamics noise"),
         (Context::TopLevel, "living" | "reward") => Some("step reward"),
-        (Context::Learner, "alpha" | "learning" | "lr") => Some("step size"),
-        (Context::Learner, "epsilon" | "temperature") => Some("exploration"),
+        (Context::Learner, "alpha" | "learning" | "lr") => Some(LearnerSetting::StepSize.name()),
+        (Context::Learner, "epsilon" | "temperature") => Some(LearnerSetting::Exploration.name()),
         _ => None,
     }
 }

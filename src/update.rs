@@ -20,7 +20,7 @@ use std::ops::Range;
 use crate::Loaded;
 use crate::expect::ExpectationResult;
 use crate::report::RunReport;
-use crate::scenario::{Action, Claim, Expectation, Scenario, Subject, TileKind};
+use crate::scenario::{Action, Claim, Expectation, Subject};
 
 /// The new text of one snapshot body.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -32,17 +32,8 @@ pub struct Rewrite {
     pub text: String,
 }
 
-/// The glyph of an action in policy art, as the checker reads it back.
-pub use crate::check::glyph;
-
-/// Cells where the agent has nothing to choose: drawn as their tile in policy art.
-#[must_use]
-pub fn no_choice(kind: &TileKind) -> bool {
-    matches!(
-        kind,
-        TileKind::Wall | TileKind::Goal | TileKind::Hole | TileKind::Exit { .. } | TileKind::Cliff
-    )
-}
+/// Policy art is drawn by [`crate::art`], which the checker reads it back with.
+pub use crate::art::{art_rows, cell_token, glyph};
 
 /// The comment that says what `?` means in a snapshot of several runs.
 pub const DISAGREE_NOTE: &str = "# ?: the runs' greedy actions disagree here; any action passes";
@@ -65,46 +56,6 @@ pub fn greedy_actions(
                 .collect()
         }
     }
-}
-
-/// The token drawn for state `s` in policy art.
-#[must_use]
-pub fn cell_token(scenario: &Scenario, s: usize, action: Option<Action>) -> String {
-    let tile = &scenario.tiles[scenario.cells[s]];
-    if no_choice(&tile.kind) {
-        if symbol_reads_back(&tile.symbol, scenario.cols) {
-            tile.symbol.clone()
-        } else {
-            String::from("?")
-        }
-    } else {
-        action.map_or_else(|| String::from("?"), |a| glyph(a).to_string())
-    }
-}
-
-/// Whether a tile symbol, written as a cell of token-mode art, is read back as that cell:
-/// it must be one token and must not look like a quoted or list row or a closing `}`.
-/// A one-column grid is read in character mode, where a cell is one character.
-fn symbol_reads_back(symbol: &str, cols: usize) -> bool {
-    !symbol.is_empty()
-        && !symbol.chars().any(char::is_whitespace)
-        && !symbol.starts_with(['"', '[', '}', '?', '*'])
-        && (cols > 1 || symbol.chars().count() == 1)
-}
-
-/// The rows of the greedy policy as policy-art tokens.
-#[must_use]
-pub fn art_rows(scenario: &Scenario, actions: &[Option<Action>]) -> Vec<Vec<String>> {
-    (0..scenario.rows)
-        .map(|r| {
-            (0..scenario.cols)
-                .map(|c| {
-                    let s = r * scenario.cols + c;
-                    cell_token(scenario, s, actions.get(s).copied().flatten())
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// The rewrites of every snapshot whose expectation does not hold (an empty body never holds).
@@ -207,7 +158,7 @@ fn disagree(loaded: &Loaded, report: &RunReport, subject: Subject) -> bool {
     let m = &report.learners[i].result.majority;
     let scenario = &loaded.scenario;
     (0..m.policy.len())
-        .any(|s| !m.unanimous(s) && !no_choice(&scenario.tiles[scenario.cells[s]].kind))
+        .any(|s| !m.unanimous(s) && !scenario.tiles[scenario.cells[s]].kind.has_no_choice())
 }
 
 /// The blanks at the start of the line that holds byte `at`.
@@ -254,13 +205,5 @@ mod tests {
             text: String::from("\r\n  >\r\n}"),
         };
         assert_eq!(apply(src, &[r]), "héllo {\r\n  >\r\n}\r\nrest");
-    }
-
-    #[test]
-    fn symbols_that_would_not_read_back_are_wildcards() {
-        assert!(symbol_reads_back("-100", 3));
-        assert!(!symbol_reads_back("-100", 1));
-        assert!(!symbol_reads_back(" ", 3));
-        assert!(!symbol_reads_back("[", 3));
     }
 }

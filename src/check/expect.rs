@@ -5,14 +5,15 @@ use std::collections::BTreeMap;
 
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
-use super::{Checker, Grid, action_alias, is_state};
+use super::{Checker, Grid};
+use crate::art;
 use crate::ast::{
-    self, ClaimExpr, Cmp, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
+    self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
 use crate::scenario::{
-    Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
-    StopRule, Subject, Tile, TileKind, Window,
+    Action, ArtCell, Claim, Expectation, Learner, PathCheck, PolicyArt, Quantity, StopRule,
+    Subject, TileKind, Window,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -134,17 +135,6 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     None
 }
 
-fn comparison(cmp: Cmp) -> Comparison {
-    match cmp {
-        Cmp::Eq => Comparison::Eq,
-        Cmp::Ne => Comparison::Ne,
-        Cmp::Lt => Comparison::Lt,
-        Cmp::Le => Comparison::Le,
-        Cmp::Gt => Comparison::Gt,
-        Cmp::Ge => Comparison::Ge,
-    }
-}
-
 fn claim(
     cx: &mut Checker,
     ctx: &Context<'_>,
@@ -174,7 +164,7 @@ fn claim(
             let grid = ctx.grid?;
             let c = grid.cell(cx, cell)?;
             let a = a?;
-            if !is_state(grid.tile(c)) {
+            if !grid.tile(c).kind.is_state() {
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::not_a_state",
@@ -190,10 +180,7 @@ fn claim(
         ClaimExpr::PathReachesGoal(_) => Claim::Path(PathCheck::ReachesGoal),
         ClaimExpr::PathLength(cmp, n) => {
             let v = integer(cx, n, "a path length")?;
-            Claim::Path(PathCheck::Length(
-                comparison(cmp.value),
-                u64::try_from(v).ok()?,
-            ))
+            Claim::Path(PathCheck::Length(cmp.value, u64::try_from(v).ok()?))
         }
         ClaimExpr::PathAvoids(what) => {
             let tiles: Vec<usize> = ctx
@@ -201,7 +188,7 @@ fn claim(
                 .tiles
                 .iter()
                 .enumerate()
-                .filter(|(_, t)| t.symbol == what.value || kind_name(&t.kind) == what.value)
+                .filter(|(_, t)| t.symbol == what.value || t.kind.name() == what.value)
                 .map(|(i, _)| i)
                 .collect();
             if tiles.is_empty() {
@@ -248,7 +235,7 @@ fn claim(
                     };
                     Claim::Number {
                         quantity: q,
-                        cmp: comparison(cmp.value),
+                        cmp: cmp.value,
                         value: v,
                         tolerance: tol,
                     }
@@ -261,7 +248,7 @@ fn claim(
                     let other_q = self::quantity(cx, ctx, other, other_q)?;
                     Claim::Versus {
                         quantity: q,
-                        cmp: comparison(cmp.value),
+                        cmp: cmp.value,
                         other,
                         other_quantity: other_q,
                     }
@@ -271,21 +258,8 @@ fn claim(
     })
 }
 
-pub(crate) fn kind_name(kind: &TileKind) -> &'static str {
-    match kind {
-        TileKind::Floor => "floor",
-        TileKind::Start => "start",
-        TileKind::Wall => "wall",
-        TileKind::Goal => "goal",
-        TileKind::Hole => "hole",
-        TileKind::Cliff => "cliff",
-        TileKind::Teleport { .. } => "teleport",
-        TileKind::Exit { .. } => "exit",
-    }
-}
-
 fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> Option<Action> {
-    let found = Action::from_name(&word.value).or_else(|| action_alias(&word.value));
+    let found = Action::from_name(&word.value).or_else(|| Action::from_alias(&word.value));
     match found {
         Some(a) if ctx.actions.contains(&a) => Some(a),
         _ => {
@@ -301,39 +275,6 @@ fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> O
     }
 }
 
-/// The glyph of an action in policy art and path strings; also accepted when reading.
-#[must_use]
-pub fn glyph(action: Action) -> char {
-    match action {
-        Action::Up => '^',
-        Action::Right => '>',
-        Action::Down => 'v',
-        Action::Left => '<',
-        Action::UpRight => '↗',
-        Action::DownRight => '↘',
-        Action::DownLeft => '↙',
-        Action::UpLeft => '↖',
-        Action::Stay => 'o',
-        Action::Exit => 'x',
-    }
-}
-
-pub(super) fn from_glyph(c: &str) -> Option<Action> {
-    Some(match c {
-        "^" | "↑" => Action::Up,
-        ">" | "→" => Action::Right,
-        "v" | "↓" => Action::Down,
-        "<" | "←" => Action::Left,
-        "↗" => Action::UpRight,
-        "↘" => Action::DownRight,
-        "↙" => Action::DownLeft,
-        "↖" => Action::UpLeft,
-        "o" => Action::Stay,
-        "x" => Action::Exit,
-        _ => return None,
-    })
-}
-
 fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> Option<Vec<Action>> {
     let text = moves.value.as_str();
     let words: Vec<&str> = if text.contains(' ') || text.contains(',') {
@@ -345,7 +286,7 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
     };
     let mut out = Vec::new();
     for w in words {
-        match from_glyph(w).or_else(|| Action::from_name(w)) {
+        match Action::from_glyph(w).or_else(|| Action::from_name(w)) {
             Some(a) if ctx.actions.contains(&a) => out.push(a),
             _ => {
                 cx.error(Diagnostic::error("rlgrid::check::bad_path", format!("`{w}` is not a move of this scenario"), moves.span).with_help("write the path as arrows `^ > v <` (diagonals `↗ ↘ ↙ ↖`, `o` for stay), or as action names separated by spaces."));
@@ -354,11 +295,6 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
         }
     }
     Some(out)
-}
-
-/// Cliffs send the agent away at once and exits have one action: nothing to choose.
-pub(super) fn no_choice(tile: &Tile) -> bool {
-    !is_state(tile) || matches!(tile.kind, TileKind::Exit { .. } | TileKind::Cliff)
 }
 
 /// The cells of policy art. A snapshot body that no longer fits the map is kept as a
@@ -380,7 +316,7 @@ fn policy_art(
                 rows.iter()
                     .flatten()
                     .enumerate()
-                    .map(|(s, t)| match super::expect::from_glyph(&t.value) {
+                    .map(|(s, t)| match Action::from_glyph(&t.value) {
                         Some(a) if misfit.cells.binary_search(&s).is_err() => ArtCell::Action(a),
                         _ => ArtCell::Any,
                     })
@@ -413,17 +349,8 @@ fn policy_art(
     let mut bad: Vec<&str> = Vec::new();
     for (s, token) in rows.iter().flatten().enumerate() {
         let tile = &grid.tiles[grid.cells[s]];
-        let no_choice = no_choice(tile);
-        let cell = if token.value == "?" || token.value == "*" {
-            Some(ArtCell::Any)
-        } else if no_choice {
-            (token.value == tile.symbol).then_some(ArtCell::Tile)
-        } else {
-            from_glyph(&token.value)
-                .filter(|a| ctx.actions.contains(a))
-                .map(ArtCell::Action)
-        };
-        match cell {
+        let no_choice = tile.kind.has_no_choice();
+        match art::read_cell(&token.value, tile, ctx.actions) {
             Some(c) => cells.push(c),
             None if bad.contains(&token.value.as_str()) => {}
             None => {
@@ -438,7 +365,7 @@ fn policy_art(
                         "draw the action as one of {} (or `?` for any).",
                         ctx.actions
                             .iter()
-                            .map(|a| format!("`{}`", glyph(*a)))
+                            .map(|a| format!("`{}`", a.glyph()))
                             .collect::<Vec<_>>()
                             .join(" ")
                     )

@@ -9,8 +9,9 @@ use super::settings::{bounded, count, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
 use crate::scenario::{
-    Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule, Visit,
+    Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule,
 };
+use crate::vocab::{AlgorithmFamily, ExplorationName, LearnerSetting as Key};
 
 pub const DEFAULT_EPSILON: f64 = 0.1;
 pub const DEFAULT_STEP_SIZE: f64 = 0.1;
@@ -19,16 +20,6 @@ pub const DEFAULT_EPISODES: u64 = 500;
 /// Replicates are capped so that a typo cannot ask for hours of work.
 pub const MAX_RUNS: u64 = 100_000;
 pub const DEFAULT_GOOD_ENOUGH_EVERY: u64 = 10;
-
-const ALGORITHMS: [&str; 7] = [
-    "q-learning",
-    "sarsa",
-    "expected-sarsa",
-    "double-q",
-    "monte-carlo",
-    "reinforce",
-    "actor-critic",
-];
 
 /// The valid learners, and the names of those with a mistake in their block: they still
 /// exist for the expectations, which must not add "no learner is called" to that mistake.
@@ -81,156 +72,31 @@ pub(super) fn check_learners(
 
 fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     let errors_before = cx.errors.len();
-    let get = |key: &str| {
-        block
-            .settings
-            .iter()
-            .filter(|s| s.key.value == key)
-            .collect::<Vec<_>>()
-    };
-    let one = |cx: &mut Checker, key: &'static str| -> Option<&Setting> {
-        let found = get(key);
-        for extra in found.iter().skip(1) {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::duplicate",
-                    format!("`{key}` is given twice"),
-                    extra.key.span,
-                )
-                .with_related(found[0].key.span, "first given here")
-                .with_help(format!("keep one `{key}`.")),
-            );
-        }
-        found.first().copied()
-    };
-    let algorithm = match one(cx, "algorithm") {
+    let algorithm = match one(cx, block, Key::Algorithm) {
         Some(s) => check_algorithm(cx, s)?,
-        None => match algorithm_by_name(&block.name.value) {
-            Some(a) => a,
-            None => {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::missing_algorithm",
-                        format!("learner `{}` has no `algorithm`", block.name.value),
-                        block.name.span,
-                    )
-                    .with_help(format!(
-                        "add a line `algorithm NAME` with one of {}.",
-                        ALGORITHMS.map(|a| format!("`{a}`")).join(", ")
-                    )),
-                );
-                return None;
-            }
-        },
+        None => default_algorithm(cx, block)?,
     };
-    let policy_gradient = matches!(
-        algorithm,
-        Algorithm::Reinforce { .. } | Algorithm::ActorCritic
-    );
-    let exploration = match one(cx, "exploration") {
-        Some(s) if policy_gradient => {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    format!(
-                        "`{}` explores through its own softmax policy",
-                        algorithm.name()
-                    ),
-                    s.key.span,
-                )
-                .with_help("remove `exploration`; tune `policy step size` instead."),
-            );
-            None
-        }
-        Some(s) => check_exploration(cx, s),
-        None => Some(Exploration::EpsilonGreedy(Schedule::Constant(
-            DEFAULT_EPSILON,
-        ))),
-    };
-    let monte_carlo = matches!(algorithm, Algorithm::MonteCarlo { .. });
-    let step_size = match one(cx, "step size") {
-        Some(s) => match &s.value {
-            SettingValue::SampleAverage(_) => Some(StepSize::SampleAverage),
-            SettingValue::Schedule(e) => {
-                schedule(cx, e, "a step size", Range::UnitOpenLeft).map(StepSize::Schedule)
-            }
-            _ => None,
-        },
-        None if monte_carlo => Some(StepSize::SampleAverage),
-        None => Some(StepSize::Schedule(Schedule::Constant(DEFAULT_STEP_SIZE))),
-    };
-    let policy_step_size = match one(cx, "policy step size") {
-        Some(s) if !policy_gradient => {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    format!("`{}` has no policy parameters", algorithm.name()),
-                    s.key.span,
-                )
-                .with_help("`policy step size` is for `reinforce` and `actor-critic`."),
-            );
-            None
-        }
-        Some(s) => match &s.value {
-            SettingValue::Schedule(e) => schedule(cx, e, "a policy step size", Range::Positive),
-            _ => None,
-        },
-        None => Some(Schedule::Constant(DEFAULT_POLICY_STEP_SIZE)),
-    };
-    let discount = match one(cx, "discount") {
+    let exploration = exploration_of(cx, block, &algorithm);
+    let step_size = step_size_of(cx, block, &algorithm);
+    let policy_step_size = policy_step_size_of(cx, block, &algorithm);
+    let discount = match one(cx, block, Key::Discount) {
         Some(s) => constant(s).and_then(|n| {
             let v = probability_named(cx, n, "the learner's discount")?;
             Some(Some(v))
         }),
         None => Some(None),
     };
-    let initial = match one(cx, "initial values") {
+    let initial = match one(cx, block, Key::InitialValues) {
         Some(s) => check_initial(cx, s),
         None => Some(InitialValues::Constant(0.0)),
     };
-    let episodes = match one(cx, "episodes") {
+    let episodes = match one(cx, block, Key::Episodes) {
         Some(s) => constant(s).and_then(|n| count(cx, n, "the number of episodes")),
         None => Some(DEFAULT_EPISODES),
     };
-    let runs = match one(cx, "runs") {
-        Some(s) => constant(s).and_then(|n| {
-            let v = count(cx, n, "the number of runs")?;
-            if v > MAX_RUNS {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::limit",
-                        format!("{v} runs is more than the limit of {MAX_RUNS}"),
-                        n.span,
-                    )
-                    .with_help(
-                        "use fewer runs; their curves are averaged, so a few hundred are plenty.",
-                    ),
-                );
-                return None;
-            }
-            u32::try_from(v).ok()
-        }),
-        None => Some(1),
-    };
-    let seed = match one(cx, "seed") {
-        Some(s) => constant(s).and_then(|n| {
-            let v = integer(cx, n, "a seed")?;
-            if v < 0 {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        "a seed must not be negative",
-                        n.span,
-                    )
-                    .with_help("use a whole number from 0 up."),
-                );
-                return None;
-            }
-            u64::try_from(v).ok()
-        }),
-        None => Some(0),
-    };
-    let stop = match one(cx, "until") {
+    let runs = one(cx, block, Key::Runs).map_or(Some(1), |s| check_runs(cx, s));
+    let seed = one(cx, block, Key::Seed).map_or(Some(0), |s| check_seed(cx, s));
+    let stop = match one(cx, block, Key::Until) {
         Some(s) => check_until(cx, s),
         None => Some(StopRule::Episodes),
     };
@@ -253,6 +119,150 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     })
 }
 
+/// The block's setting `key`, reporting every repeat of it.
+fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Setting> {
+    let found: Vec<&Setting> = block
+        .settings
+        .iter()
+        .filter(|s| s.key.value == key)
+        .collect();
+    let name = key.name();
+    for extra in found.iter().skip(1) {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::duplicate",
+                format!("`{name}` is given twice"),
+                extra.key.span,
+            )
+            .with_related(found[0].key.span, "first given here")
+            .with_help(format!("keep one `{name}`.")),
+        );
+    }
+    found.first().copied()
+}
+
+/// The algorithm a learner without `algorithm` gets from its name.
+fn default_algorithm(cx: &mut Checker, block: &LearnerBlock) -> Option<Algorithm> {
+    let found = Algorithm::from_name(&block.name.value);
+    if found.is_none() {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::missing_algorithm",
+                format!("learner `{}` has no `algorithm`", block.name.value),
+                block.name.span,
+            )
+            .with_help(format!(
+                "add a line `algorithm NAME` with one of {}.",
+                Algorithm::names().map(|a| format!("`{a}`")).join(", ")
+            )),
+        );
+    }
+    found
+}
+
+fn exploration_of(
+    cx: &mut Checker,
+    block: &LearnerBlock,
+    algorithm: &Algorithm,
+) -> Option<Exploration> {
+    let setting = one(cx, block, Key::Exploration);
+    match setting {
+        Some(s) if !Key::Exploration.applies_to(algorithm) => {
+            cx.error(
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    format!(
+                        "`{}` explores through its own softmax policy",
+                        algorithm.name()
+                    ),
+                    s.key.span,
+                )
+                .with_help("remove `exploration`; tune `policy step size` instead."),
+            );
+            None
+        }
+        Some(s) => check_exploration(cx, s),
+        None => Some(Exploration::EpsilonGreedy(Schedule::Constant(
+            DEFAULT_EPSILON,
+        ))),
+    }
+}
+
+fn step_size_of(cx: &mut Checker, block: &LearnerBlock, algorithm: &Algorithm) -> Option<StepSize> {
+    let setting = one(cx, block, Key::StepSize);
+    match setting {
+        Some(s) => match &s.value {
+            SettingValue::SampleAverage(_) => Some(StepSize::SampleAverage),
+            SettingValue::Schedule(e) => {
+                schedule(cx, e, "a step size", Range::UnitOpenLeft).map(StepSize::Schedule)
+            }
+            _ => None,
+        },
+        None if algorithm.family() == AlgorithmFamily::MonteCarlo => Some(StepSize::SampleAverage),
+        None => Some(StepSize::Schedule(Schedule::Constant(DEFAULT_STEP_SIZE))),
+    }
+}
+
+fn policy_step_size_of(
+    cx: &mut Checker,
+    block: &LearnerBlock,
+    algorithm: &Algorithm,
+) -> Option<Schedule> {
+    let setting = one(cx, block, Key::PolicyStepSize);
+    match setting {
+        Some(s) if !Key::PolicyStepSize.applies_to(algorithm) => {
+            cx.error(
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    format!("`{}` has no policy parameters", algorithm.name()),
+                    s.key.span,
+                )
+                .with_help("`policy step size` is for `reinforce` and `actor-critic`."),
+            );
+            None
+        }
+        Some(s) => match &s.value {
+            SettingValue::Schedule(e) => schedule(cx, e, "a policy step size", Range::Positive),
+            _ => None,
+        },
+        None => Some(Schedule::Constant(DEFAULT_POLICY_STEP_SIZE)),
+    }
+}
+
+fn check_runs(cx: &mut Checker, s: &Setting) -> Option<u32> {
+    let n = constant(s)?;
+    let v = count(cx, n, "the number of runs")?;
+    if v > MAX_RUNS {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::limit",
+                format!("{v} runs is more than the limit of {MAX_RUNS}"),
+                n.span,
+            )
+            .with_help("use fewer runs; their curves are averaged, so a few hundred are plenty."),
+        );
+        return None;
+    }
+    u32::try_from(v).ok()
+}
+
+fn check_seed(cx: &mut Checker, s: &Setting) -> Option<u64> {
+    let n = constant(s)?;
+    let v = integer(cx, n, "a seed")?;
+    if v < 0 {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::out_of_range",
+                "a seed must not be negative",
+                n.span,
+            )
+            .with_help("use a whole number from 0 up."),
+        );
+        return None;
+    }
+    u64::try_from(v).ok()
+}
+
 fn constant(s: &Setting) -> Option<&crate::ast::Number> {
     match &s.value {
         SettingValue::Schedule(ScheduleExpr::Constant(n)) => Some(n),
@@ -260,92 +270,38 @@ fn constant(s: &Setting) -> Option<&crate::ast::Number> {
     }
 }
 
-fn algorithm_by_name(name: &str) -> Option<Algorithm> {
-    Some(match name {
-        "q-learning" | "qlearning" | "q" => Algorithm::QLearning,
-        "sarsa" => Algorithm::Sarsa,
-        "expected-sarsa" => Algorithm::ExpectedSarsa,
-        "double-q" | "double-q-learning" => Algorithm::DoubleQ,
-        "monte-carlo" => Algorithm::MonteCarlo {
-            visit: Visit::First,
-        },
-        "reinforce" => Algorithm::Reinforce { baseline: false },
-        "actor-critic" => Algorithm::ActorCritic,
-        _ => return None,
-    })
-}
-
-/// Our name for an algorithm as textbooks and other tools write it (`REINFORCE`, `mc`).
-fn algorithm_alias(name: &str) -> Option<&'static str> {
-    let lower = name.to_lowercase().replace('_', "-");
-    if let Some(ours) = ALGORITHMS.iter().find(|a| **a == lower) {
-        return Some(ours);
-    }
-    Some(match lower.as_str() {
-        "policy-gradient" | "pg" | "vpg" | "vanilla-policy-gradient" => "reinforce",
-        "mc" | "montecarlo" | "mc-control" => "monte-carlo",
-        "ac" | "a2c" | "actorcritic" => "actor-critic",
-        "doubleq" => "double-q",
-        "expectedsarsa" => "expected-sarsa",
-        _ => return None,
-    })
-}
-
 fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
     let SettingValue::Words(words) = &s.value else {
         return None;
     };
     let (name, rest) = words.split_first()?;
-    let Some(mut algorithm) = algorithm_by_name(&name.value) else {
+    let Some(algorithm) = Algorithm::from_name(&name.value) else {
         let d = Diagnostic::error(
             "rlgrid::check::unknown_algorithm",
             format!("unknown algorithm `{}`", name.value),
             name.span,
         )
         .with_label("not an algorithm");
-        cx.error(d.with_help(match algorithm_alias(&name.value) {
+        cx.error(d.with_help(match Algorithm::alias(&name.value) {
             Some(ours) => format!("did you mean `{ours}`?"),
-            None => did_you_mean_or_list(&name.value, &ALGORITHMS, "the algorithms are"),
+            None => did_you_mean_or_list(&name.value, &Algorithm::names(), "the algorithms are"),
         }));
         return None;
     };
     let rest: Vec<&str> = rest.iter().map(|w| w.value.as_str()).collect();
-    let ok = match (&mut algorithm, rest.as_slice()) {
-        (_, []) => true,
-        (Algorithm::MonteCarlo { visit }, ["first-visit"]) => {
-            *visit = Visit::First;
-            true
-        }
-        (Algorithm::MonteCarlo { visit }, ["every-visit"]) => {
-            *visit = Visit::Every;
-            true
-        }
-        (Algorithm::Reinforce { baseline }, ["with", "baseline"]) => {
-            *baseline = true;
-            true
-        }
-        _ => false,
-    };
-    if !ok {
+    let with_options = algorithm.with_options(&rest);
+    if with_options.is_none() {
         let span = words[1].span.join(words[words.len() - 1].span);
-        let help = match algorithm {
-            Algorithm::MonteCarlo { .. } => {
-                "`monte-carlo` takes `first-visit` (the default) or `every-visit`."
-            }
-            Algorithm::Reinforce { .. } => "`reinforce` takes `with baseline`.",
-            _ => "this algorithm takes no options.",
-        };
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::unknown_option",
                 format!("`{}` has no option `{}`", name.value, rest.join(" ")),
                 span,
             )
-            .with_help(help),
+            .with_help(algorithm.options_help()),
         );
-        return None;
     }
-    Some(algorithm)
+    with_options
 }
 
 fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
@@ -362,53 +318,45 @@ fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
             .with_help(format!("write e.g. `exploration {} 0.1`.", name.value)),
         );
     };
-    match name.value.as_str() {
-        "greedy" | "uniform" | "random" => {
-            if let Some(v) = value {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::misplaced",
-                        format!("`{}` takes no value", name.value),
-                        schedule_span(v),
-                    )
-                    .with_help("remove the value."),
-                );
-                return None;
-            }
-            Some(if name.value == "greedy" {
-                Exploration::Greedy
-            } else {
-                Exploration::Uniform
-            })
+    let Some(kind) = ExplorationName::from_name(&name.value) else {
+        let names = ExplorationName::ALL.map(ExplorationName::name);
+        let d = Diagnostic::error(
+            "rlgrid::check::unknown_exploration",
+            format!("unknown exploration `{}`", name.value),
+            name.span,
+        )
+        .with_label("not an exploration policy");
+        cx.error(match suggest(&name.value, names) {
+            Some(s) => d.with_help(format!("did you mean `{s}`?")),
+            None => d.with_help(
+                "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
+            ),
+        });
+        return None;
+    };
+    match (kind, value) {
+        (ExplorationName::Greedy | ExplorationName::Uniform, Some(v)) => {
+            cx.error(
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    format!("`{}` takes no value", name.value),
+                    schedule_span(v),
+                )
+                .with_help("remove the value."),
+            );
+            None
         }
-        "epsilon-greedy" => match value {
-            Some(v) => schedule(cx, v, "epsilon", Range::Unit).map(Exploration::EpsilonGreedy),
-            None => {
-                needs(cx, "an epsilon");
-                None
-            }
-        },
-        "softmax" | "boltzmann" => match value {
-            Some(v) => schedule(cx, v, "a temperature", Range::Positive).map(Exploration::Softmax),
-            None => {
-                needs(cx, "a temperature");
-                None
-            }
-        },
-        other => {
-            let names = ["greedy", "epsilon-greedy", "softmax", "uniform"];
-            let d = Diagnostic::error(
-                "rlgrid::check::unknown_exploration",
-                format!("unknown exploration `{other}`"),
-                name.span,
-            )
-            .with_label("not an exploration policy");
-            cx.error(match suggest(other, names) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(
-                    "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
-                ),
-            });
+        (ExplorationName::Greedy, None) => Some(Exploration::Greedy),
+        (ExplorationName::Uniform, None) => Some(Exploration::Uniform),
+        (ExplorationName::EpsilonGreedy, Some(v)) => {
+            schedule(cx, v, "epsilon", Range::Unit).map(Exploration::EpsilonGreedy)
+        }
+        (ExplorationName::Softmax, Some(v)) => {
+            schedule(cx, v, "a temperature", Range::Positive).map(Exploration::Softmax)
+        }
+        (ExplorationName::EpsilonGreedy | ExplorationName::Softmax, None) => {
+            // `value()` names what these two take.
+            needs(cx, kind.value().unwrap_or_default());
             None
         }
     }

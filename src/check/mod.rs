@@ -8,7 +8,7 @@ mod budget;
 mod expect;
 mod grid;
 mod hints;
-mod learner;
+pub(crate) mod learner;
 mod names;
 mod settings;
 mod snapshot;
@@ -17,8 +17,6 @@ pub use budget::{
     check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,
     shortest_episode,
 };
-pub use expect::glyph;
-
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
@@ -676,25 +674,6 @@ fn cs188_exit(token: &str) -> Option<Tile> {
     })
 }
 
-/// Names of actions in other tools, mapped to ours.
-pub(crate) fn action_alias(word: &str) -> Option<Action> {
-    match word {
-        "north" | "n" => Some(Action::Up),
-        "east" | "e" => Some(Action::Right),
-        "south" | "s" => Some(Action::Down),
-        "west" | "w" => Some(Action::Left),
-        "northeast" | "north-east" => Some(Action::UpRight),
-        "southeast" | "south-east" => Some(Action::DownRight),
-        "southwest" | "south-west" => Some(Action::DownLeft),
-        "northwest" | "north-west" => Some(Action::UpLeft),
-        _ => None,
-    }
-}
-
-pub(crate) fn is_state(tile: &Tile) -> bool {
-    !matches!(tile.kind, TileKind::Wall) && !tile.kind.is_terminal()
-}
-
 /// A start distribution: the block's entries, or uniform over start tiles.
 impl Checker {
     fn check_start(
@@ -714,7 +693,7 @@ impl Checker {
                     continue;
                 };
                 let tile = grid.tile(cell);
-                if !is_state(tile) || matches!(tile.kind, TileKind::Cliff) {
+                if !tile.kind.is_state() || matches!(tile.kind, TileKind::Cliff) {
                     ok = false;
                     self.error(
                         Diagnostic::error(
@@ -722,10 +701,7 @@ impl Checker {
                             format!("cannot start on a `{}` tile", tile.symbol),
                             entry.cell.span,
                         )
-                        .with_label({
-                            let kind = expect::kind_name(&tile.kind);
-                            format!("{} {kind} tile", settings::article(kind))
-                        })
+                        .with_label(format!("{} tile", tile.kind.kind_name().with_article()))
                         .with_help("start cells must be tiles the agent acts on: not a wall, cliff, goal, hole or exit."),
                     );
                 }

@@ -1,13 +1,14 @@
 //! Checking the scenario's own settings: legend entries, rewards, actions, dynamics, wind,
 //! discount and the episode limit.
 
-use super::{Checker, Grid, action_alias};
+use super::{Checker, Grid};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
 use crate::render::describe::literal;
 use crate::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
 };
+use crate::vocab::{TileKindName, article};
 
 /// The top-level settings as they were given (each at most once).
 #[derive(Default)]
@@ -22,10 +23,6 @@ pub(crate) struct TopSettings {
     pub discount: Option<Spanned<f64>>,
     pub episode_limit: Option<u64>,
 }
-
-const TILE_KINDS: [&str; 8] = [
-    "floor", "start", "wall", "goal", "hole", "cliff", "teleport", "exit",
-];
 
 impl Checker {
     // `first` reports a repeated statement; it must run for its side effect, which a
@@ -84,15 +81,15 @@ impl Checker {
         let mut actions = Vec::new();
         let mut ok = true;
         for word in words {
-            let named: Vec<Action> = match word.value.as_str() {
-                "compass" => vec![Action::Up, Action::Right, Action::Down, Action::Left],
-                "king" => Action::ALL[..8].to_vec(),
-                name => match Action::from_name(name) {
+            let named: Vec<Action> = match Action::family(&word.value) {
+                Some(family) => family.to_vec(),
+                None => match Action::from_name(&word.value) {
                     Some(a) => vec![a],
                     None => {
                         ok = false;
+                        let name = word.value.as_str();
                         let names = Action::ALL.map(Action::name);
-                        let help = match action_alias(name) {
+                        let help = match Action::from_alias(name) {
                             Some(a) => format!("`{name}` is called `{}` here.", a.name()),
                             None => match suggest(name, names) {
                                 Some(s) => format!("did you mean `{s}`?"),
@@ -173,12 +170,11 @@ impl Checker {
     }
 
     fn check_wind(&mut self, top: &mut TopSettings, w: &ast::WindExpr, keyword: Span, span: Span) {
-        let direction = match w.direction.value.as_str() {
-            "up" => Some(Action::Up),
-            "down" => Some(Action::Down),
-            "left" => Some(Action::Left),
-            "right" => Some(Action::Right),
-            other => {
+        let compass = Action::from_name(&w.direction.value).filter(|a| Action::COMPASS.contains(a));
+        let direction = match compass {
+            Some(a) => Some(a),
+            None => {
+                let other = &w.direction.value;
                 self.error(
                     Diagnostic::error(
                         "rlgrid::check::bad_wind",
@@ -356,23 +352,106 @@ impl Checker {
     }
 }
 
-/// "a" or "an" before a word, by its first letter (enough for our own names).
-pub(crate) fn article(word: &str) -> &'static str {
-    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
-    }
-}
-
 /// Check one legend entry.
 pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Tile> {
-    let kind_name = entry.kind.value.as_str();
+    let written = entry.kind.value.as_str();
+    let name = TileKindName::from_name(written);
     let reward = match &entry.reward {
         Some(r) => Some((check_reward(cx, &r.value)?, r.plus_step)),
         None => None,
     };
-    let needs_reward = |cx: &mut Checker, what: &str| {
+    if !modifiers_fit(cx, entry, name) {
+        return None;
+    }
+    let entry_reward = match &reward {
+        None => EntryReward::Step,
+        Some((r, None)) => EntryReward::Instead(r.clone()),
+        Some((r, Some(_))) => EntryReward::PlusStep(r.clone()),
+    };
+    let Some(name) = name else {
+        let d = Diagnostic::error(
+            "rlgrid::check::unknown_tile_kind",
+            format!("unknown tile kind `{written}`"),
+            entry.kind.span,
+        )
+        .with_label("not a tile kind");
+        let kinds = TileKindName::ALL.map(TileKindName::name);
+        cx.error(d.with_help(did_you_mean_or_list(written, &kinds, "tile kinds are")));
+        return None;
+    };
+    let kind = match name {
+        TileKindName::Floor => TileKind::Floor,
+        TileKindName::Start => TileKind::Start,
+        TileKindName::Goal => TileKind::Goal,
+        TileKindName::Hole => TileKind::Hole,
+        TileKindName::Cliff => TileKind::Cliff,
+        TileKindName::Wall => {
+            if let Some(r) = &entry.reward {
+                cx.error(Diagnostic::error("rlgrid::check::misplaced", "a wall is never entered, so it pays no reward", r.value.span).with_help("a blocked move pays `bump reward` (or the step reward); remove this reward."));
+                return None;
+            }
+            TileKind::Wall
+        }
+        TileKindName::Teleport | TileKindName::Exit => paying_kind(cx, entry, name, reward)?,
+    };
+    // Teleports and exits pay through their own action, never on entry.
+    let entry_reward = if name.needs_reward() {
+        EntryReward::Step
+    } else {
+        entry_reward
+    };
+    Some(Tile {
+        symbol: entry.symbol.value.clone(),
+        kind,
+        entry: entry_reward,
+    })
+}
+
+/// Whether `to (row, col)` and `then back to start` are on the only kinds they belong to.
+fn modifiers_fit(cx: &mut Checker, entry: &ast::TileEntry, name: Option<TileKindName>) -> bool {
+    if entry.to.is_some() && name != Some(TileKindName::Teleport) {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::misplaced",
+                "only a `teleport` tile leads `to` a cell",
+                entry.to.as_ref().map_or(entry.span, |t| t.span),
+            )
+            .with_help("remove `to (row, col)`, or make the tile a `teleport`."),
+        );
+        return false;
+    }
+    if let Some(span) = entry.back_to_start {
+        if name != Some(TileKindName::Cliff) {
+            cx.error(
+                Diagnostic::error(
+                    "rlgrid::check::misplaced",
+                    "only a `cliff` tile sends the agent back to start",
+                    span,
+                )
+                .with_help(
+                    "use kind `cliff` for a tile that sends the agent back to a start tile.",
+                ),
+            );
+            return false;
+        }
+    }
+    true
+}
+
+/// A teleport or an exit: the kinds that pay through their own action.
+fn paying_kind(
+    cx: &mut Checker,
+    entry: &ast::TileEntry,
+    name: TileKindName,
+    reward: Option<(Reward, Option<Span>)>,
+) -> Option<TileKind> {
+    let kind_name = name.name();
+    let Some((r, plus)) = reward else {
+        let what = if name == TileKindName::Teleport {
+            "to (0, 0) "
+        } else {
+            ""
+        };
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::missing_reward",
@@ -384,140 +463,61 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
                 entry.symbol.value
             )),
         );
+        return None;
     };
-    if entry.to.is_some() && kind_name != "teleport" {
+    if let Some(span) = plus {
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::misplaced",
-                "only a `teleport` tile leads `to` a cell",
-                entry.to.as_ref().map_or(entry.span, |t| t.span),
+                format!(
+                    "{} `{kind_name}` pays its reward instead of the step reward",
+                    article(kind_name)
+                ),
+                span,
             )
-            .with_help("remove `to (row, col)`, or make the tile a `teleport`."),
+            .with_help("remove `plus step reward`."),
         );
         return None;
     }
-    if let Some(span) = entry.back_to_start {
-        if kind_name != "cliff" {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    "only a `cliff` tile sends the agent back to start",
-                    span,
-                )
-                .with_help(
-                    "use kind `cliff` for a tile that sends the agent back to a start tile.",
-                ),
-            );
-            return None;
-        }
+    if name == TileKindName::Exit {
+        let success = r.mean() > 0.0;
+        return Some(TileKind::Exit { reward: r, success });
     }
-    let entry_reward = match &reward {
-        None => EntryReward::Step,
-        Some((r, None)) => EntryReward::Instead(r.clone()),
-        Some((r, Some(_))) => EntryReward::PlusStep(r.clone()),
-    };
-    let kind = match kind_name {
-        "floor" => TileKind::Floor,
-        "start" => TileKind::Start,
-        "goal" => TileKind::Goal,
-        "hole" => TileKind::Hole,
-        "cliff" => TileKind::Cliff,
-        "wall" => {
-            if let Some(r) = &entry.reward {
-                cx.error(Diagnostic::error("rlgrid::check::misplaced", "a wall is never entered, so it pays no reward", r.value.span).with_help("a blocked move pays `bump reward` (or the step reward); remove this reward."));
-                return None;
-            }
-            TileKind::Wall
-        }
-        "teleport" | "exit" => {
-            let Some((r, plus)) = reward else {
-                needs_reward(
-                    cx,
-                    if kind_name == "teleport" {
-                        "to (0, 0) "
-                    } else {
-                        ""
-                    },
-                );
-                return None;
-            };
-            if let Some(span) = plus {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::misplaced",
-                        format!(
-                            "{} `{kind_name}` pays its reward instead of the step reward",
-                            article(kind_name)
-                        ),
-                        span,
-                    )
-                    .with_help("remove `plus step reward`."),
-                );
-                return None;
-            }
-            if kind_name == "exit" {
-                let success = r.mean() > 0.0;
-                TileKind::Exit { reward: r, success }
-            } else {
-                let Some(to) = &entry.to else {
-                    cx.error(
-                        Diagnostic::error(
-                            "rlgrid::check::missing_target",
-                            "a `teleport` needs a target",
-                            entry.kind.span,
-                        )
-                        .with_help(format!(
-                            "write e.g. `{} teleport to (4, 1) reward 10`.",
-                            entry.symbol.value
-                        )),
-                    );
-                    return None;
-                };
-                let (row, col) = (&to.value.0, &to.value.1);
-                let cell = match (integer(cx, row, "a row"), integer(cx, col, "a column")) {
-                    #[allow(clippy::cast_sign_loss, clippy::cast_possible_truncation)]
-                    (Some(r), Some(c)) if r >= 0 && c >= 0 => Cell {
-                        row: r as usize,
-                        col: c as usize,
-                    },
-                    _ => {
-                        cx.error(Diagnostic::error(
-                            "rlgrid::check::cell_outside",
-                            "a teleport target must be a cell (row, col) of the grid",
-                            to.span,
-                        ));
-                        return None;
-                    }
-                };
-                TileKind::Teleport {
-                    to: cell,
-                    reward: r,
-                }
-            }
-        }
-        other => {
-            let mut d = Diagnostic::error(
-                "rlgrid::check::unknown_tile_kind",
-                format!("unknown tile kind `{other}`"),
+    let to = teleport_target(cx, entry)?;
+    Some(TileKind::Teleport { to, reward: r })
+}
+
+fn teleport_target(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Cell> {
+    let Some(to) = &entry.to else {
+        cx.error(
+            Diagnostic::error(
+                "rlgrid::check::missing_target",
+                "a `teleport` needs a target",
                 entry.kind.span,
             )
-            .with_label("not a tile kind");
-            d = d.with_help(did_you_mean_or_list(other, &TILE_KINDS, "tile kinds are"));
-            cx.error(d);
-            return None;
+            .with_help(format!(
+                "write e.g. `{} teleport to (4, 1) reward 10`.",
+                entry.symbol.value
+            )),
+        );
+        return None;
+    };
+    let (row, col) = (&to.value.0, &to.value.1);
+    match (integer(cx, row, "a row"), integer(cx, col, "a column")) {
+        #[allow(clippy::cast_sign_loss, clippy::cast_possible_truncation)]
+        (Some(r), Some(c)) if r >= 0 && c >= 0 => Some(Cell {
+            row: r as usize,
+            col: c as usize,
+        }),
+        _ => {
+            cx.error(Diagnostic::error(
+                "rlgrid::check::cell_outside",
+                "a teleport target must be a cell (row, col) of the grid",
+                to.span,
+            ));
+            None
         }
-    };
-    // Teleports and exits pay through their own action, never on entry.
-    let entry_reward = if matches!(kind, TileKind::Teleport { .. } | TileKind::Exit { .. }) {
-        EntryReward::Step
-    } else {
-        entry_reward
-    };
-    Some(Tile {
-        symbol: entry.symbol.value.clone(),
-        kind,
-        entry: entry_reward,
-    })
+    }
 }
 
 /// A reward expression: finite numbers, a positive standard deviation, probabilities that sum to 1.

@@ -11,6 +11,7 @@ use std::collections::BTreeSet;
 
 use super::grid::CellToken;
 use super::{Checker, Grid};
+use crate::art;
 use crate::diagnostic::Diagnostic;
 use crate::scenario::{Action, Misfit, Tile};
 
@@ -86,10 +87,7 @@ pub(super) fn misfit(
 
 /// Whether a token is policy art at all, whatever cell it is drawn on.
 fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
-    token == "?"
-        || token == "*"
-        || super::expect::from_glyph(token).is_some()
-        || symbols.contains(token)
+    art::is_any(token) || Action::from_glyph(token).is_some() || symbols.contains(token)
 }
 
 fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
@@ -112,22 +110,21 @@ fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
 }
 
 fn fit(tile: &Tile, actions: &[Action], token: &str) -> Fit {
-    if token == "?" || token == "*" {
+    if art::is_any(token) {
         return Fit::Fits;
     }
-    let no_choice = super::expect::no_choice(tile);
+    let no_choice = tile.kind.has_no_choice();
     if no_choice && token == tile.symbol {
         return Fit::Fits;
     }
-    let kind = super::expect::kind_name(&tile.kind);
-    let article = if kind.starts_with('e') { "an" } else { "a" };
-    match super::expect::from_glyph(token) {
-        Some(_) if no_choice => Fit::Stale(format!("is not an action on {article} {kind}")),
+    let kind = tile.kind.kind_name().with_article();
+    match Action::from_glyph(token) {
+        Some(_) if no_choice => Fit::Stale(format!("is not an action on {kind}")),
         Some(a) if actions.contains(&a) => Fit::Fits,
         Some(_) => Fit::Stale(String::from("is not an action of this scenario")),
-        None if no_choice => Fit::Stale(format!("is not the tile there, {article} {kind}")),
+        None if no_choice => Fit::Stale(format!("is not the tile there, {kind}")),
         None => Fit::Stale(format!(
-            "is a tile, but the cell is now {article} {kind} with a choice of action"
+            "is a tile, but the cell is now {kind} with a choice of action"
         )),
     }
 }

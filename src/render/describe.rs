@@ -2,12 +2,12 @@
 //! was observed, and a learner's settings as the file would write them. Shared by the text
 //! report, `rlscript test` and the JSON, so they all say the same thing.
 
-use crate::check::glyph;
 use crate::expect::{ExpectationResult, Observed};
 use crate::scenario::{
     Claim, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity, Scenario,
     Schedule, StepSize, StopRule, Subject, Window,
 };
+use crate::vocab::LearnerSetting;
 
 /// Numbers in expectation descriptions have this many decimals.
 pub const DECIMALS: usize = 4;
@@ -173,7 +173,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             PathCheck::Moves(moves) => {
                 format!(
                     "path `{}`",
-                    moves.iter().map(|&a| glyph(a)).collect::<String>()
+                    moves.iter().map(|&a| a.glyph()).collect::<String>()
                 )
             }
         },
@@ -205,7 +205,7 @@ pub fn observed(o: &Observed) -> String {
         Observed::Number(x) => num(*x),
         Observed::Undefined(why) => format!("no value: {why}"),
         Observed::Path(p) => {
-            let moves: String = p.moves.iter().map(|&a| glyph(a)).collect();
+            let moves: String = p.moves.iter().map(|&a| a.glyph()).collect();
             let end = if p.reached_goal {
                 "reaches a goal"
             } else if p.looped {
@@ -282,27 +282,25 @@ pub fn schedule(s: &Schedule) -> String {
 /// (or `--set learner.key=value`) writes them; shortest round-trip numbers.
 #[must_use]
 pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
-    let mut out = vec![("algorithm", algorithm(learner))];
-    if !matches!(
-        learner.algorithm,
-        crate::scenario::Algorithm::Reinforce { .. } | crate::scenario::Algorithm::ActorCritic
-    ) {
-        out.push(("exploration", exploration(&learner.exploration)));
+    use LearnerSetting as Key;
+    let mut out = vec![(Key::Algorithm, algorithm(learner))];
+    if Key::Exploration.applies_to(&learner.algorithm) {
+        out.push((Key::Exploration, exploration(&learner.exploration)));
     } else {
-        out.push(("policy step size", schedule(&learner.policy_step_size)));
+        out.push((Key::PolicyStepSize, schedule(&learner.policy_step_size)));
     }
     out.push((
-        "step size",
+        Key::StepSize,
         match &learner.step_size {
             StepSize::SampleAverage => String::from("1/N"),
             StepSize::Schedule(s) => schedule(s),
         },
     ));
     if let Some(d) = learner.discount {
-        out.push(("discount", literal(d)));
+        out.push((Key::Discount, literal(d)));
     }
     out.push((
-        "initial values",
+        Key::InitialValues,
         match learner.initial {
             InitialValues::Constant(v) => literal(v),
             InitialValues::Uniform { low, high } => {
@@ -310,51 +308,47 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
             }
         },
     ));
-    out.push(("episodes", learner.max_episodes.to_string()));
-    match &learner.stop {
-        StopRule::Episodes => {}
-        StopRule::Steps(n) => out.push(("until", format!("{n} steps"))),
+    out.push((Key::Episodes, learner.max_episodes.to_string()));
+    if let Some(until) = stop_rule(&learner.stop) {
+        out.push((Key::Until, until));
+    }
+    out.push((Key::Runs, learner.runs.to_string()));
+    out.push((Key::Seed, learner.seed.to_string()));
+    out.into_iter()
+        .map(|(key, value)| (key.name(), value))
+        .collect()
+}
+
+/// The stop rule as `until` writes it; `None` for all episodes.
+fn stop_rule(stop: &StopRule) -> Option<String> {
+    match stop {
+        StopRule::Episodes => None,
+        StopRule::Steps(n) => Some(format!("{n} steps")),
         StopRule::Converged {
             tolerance,
             episodes,
-        } => out.push((
-            "until",
-            format!(
-                "converged within {} for {episodes} episodes",
-                literal(*tolerance)
-            ),
+        } => Some(format!(
+            "converged within {} for {episodes} episodes",
+            literal(*tolerance)
         )),
-        StopRule::GoodEnough { level, every } => out.push((
-            "until",
-            format!(
-                "success probability {} every {every} episodes",
-                literal(*level)
-            ),
+        StopRule::GoodEnough { level, every } => Some(format!(
+            "success probability {} every {every} episodes",
+            literal(*level)
         )),
     }
-    out.push(("runs", learner.runs.to_string()));
-    out.push(("seed", learner.seed.to_string()));
-    out
 }
 
 /// The algorithm as the file writes it, options included (`reinforce with baseline`).
 #[must_use]
 pub fn algorithm(learner: &Learner) -> String {
-    use crate::scenario::{Algorithm, Visit};
-    match learner.algorithm {
-        Algorithm::MonteCarlo {
-            visit: Visit::Every,
-        } => String::from("monte-carlo every-visit"),
-        Algorithm::Reinforce { baseline: true } => String::from("reinforce with baseline"),
-        ref a => a.name().to_owned(),
-    }
+    learner.algorithm.written().to_owned()
 }
 
 fn exploration(e: &Exploration) -> String {
     match e {
-        Exploration::Greedy => String::from("greedy"),
-        Exploration::Uniform => String::from("uniform"),
-        Exploration::EpsilonGreedy(s) => format!("epsilon-greedy {}", schedule(s)),
-        Exploration::Softmax(s) => format!("softmax {}", schedule(s)),
+        Exploration::Greedy | Exploration::Uniform => e.name().to_owned(),
+        Exploration::EpsilonGreedy(s) | Exploration::Softmax(s) => {
+            format!("{} {}", e.name(), schedule(s))
+        }
     }
 }

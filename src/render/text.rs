@@ -22,7 +22,7 @@ use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
 use crate::render::describe::{LineIndex, observed};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
-use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
+use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
 
 /// Columns between learners drawn side by side.
 const GAP: usize = 4;
@@ -229,10 +229,7 @@ fn learner_section(
     let r = &lr.result;
     // Policy-gradient learners explore through their softmax policy: they have a policy
     // step size instead of an exploration.
-    let explores = if matches!(
-        learner.algorithm,
-        Algorithm::Reinforce { .. } | Algorithm::ActorCritic
-    ) {
+    let explores = if learner.algorithm.is_policy_gradient() {
         format!("policy step size {}", schedule(&learner.policy_step_size))
     } else {
         exploration(&learner.exploration)
@@ -281,7 +278,7 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         m.runs
     )];
     let distinct = m.distinct();
-    let drawn = |s: usize| !crate::update::no_choice(&scenario.tile_at(scenario.cell_of(s)).kind);
+    let drawn = |s: usize| !scenario.tile_at(scenario.cell_of(s)).kind.has_no_choice();
     let mut split: Vec<usize> = (0..m.policy.len())
         .filter(|&s| !m.unanimous(s) && drawn(s))
         .collect();
@@ -302,7 +299,7 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
             " ({}, {}) {} {} of {}",
             cell.row,
             cell.col,
-            crate::check::glyph(mdp.actions[a]),
+            mdp.actions[a].glyph(),
             m.agreeing[s],
             m.runs
         );

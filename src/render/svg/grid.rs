@@ -145,7 +145,7 @@ pub fn grid_svg(
         for s in 0..scenario.rows * scenario.cols {
             let kind = &scenario.tile_at(scenario.cell_of(s)).kind;
             let share = majority
-                .filter(|m| !m.unanimous(s) && !crate::update::no_choice(kind))
+                .filter(|m| !m.unanimous(s) && !kind.has_no_choice())
                 .map(|m| f64::from(m.agreeing[s]) / f64::from(m.runs));
             let drawn = Drawn { policy, v, share };
             draw_cell(&root, &layout, scenario, mdp, s, &drawn, (lo, hi))?;

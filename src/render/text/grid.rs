@@ -4,7 +4,6 @@
 //! of the grid) and the tiles are tinted; without, the same text with no escape codes.
 
 use super::fixed;
-use crate::check::glyph;
 use crate::model::Mdp;
 use crate::scenario::{Scenario, TileKind};
 
@@ -224,9 +223,11 @@ fn policy_rows(
                     };
                     match policy[s] {
                         Some(_) if kind == Kind::Arrow && marked.get(s) == Some(&true) => {
-                            (String::from("?"), kind)
+                            (String::from(crate::art::ANY), kind)
                         }
-                        Some(a) if kind == Kind::Arrow => (glyph(mdp.actions[a]).to_string(), kind),
+                        Some(a) if kind == Kind::Arrow => {
+                            (mdp.actions[a].glyph().to_string(), kind)
+                        }
                         _ => (tile.symbol.clone(), kind),
                     }
                 })

@@ -1,0 +1,655 @@
+//! The vocabulary of the language: every word a file writes for a tile kind, an action, an
+//! algorithm, an exploration policy or a learner setting, with its parse forms (aliases
+//! included), its family and a one-line meaning, as methods on the types.
+//!
+//! The types themselves are the checked scenario's ([`crate::scenario`]); their words live
+//! here, in one file, so that the parser, the checker, the renderers and the front ends
+//! (hover, completion) read the same list, and a new word is added in one place. The
+//! glyphs of policy art are in [`crate::art`], the one module that reads and writes it.
+//! Nothing here formats a number.
+
+use crate::scenario::{Action, Algorithm, Exploration, TileKind, Visit};
+
+/// A tile kind as the legend names it, without the data some kinds carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum TileKindName {
+    Floor,
+    Start,
+    Wall,
+    Goal,
+    Hole,
+    Cliff,
+    Teleport,
+    Exit,
+}
+
+impl TileKindName {
+    /// Every kind, in the order the docs and the diagnostics list them.
+    pub const ALL: [TileKindName; 8] = [
+        TileKindName::Floor,
+        TileKindName::Start,
+        TileKindName::Wall,
+        TileKindName::Goal,
+        TileKindName::Hole,
+        TileKindName::Cliff,
+        TileKindName::Teleport,
+        TileKindName::Exit,
+    ];
+
+    /// The kind as written in `tiles { ... }`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            TileKindName::Floor => "floor",
+            TileKindName::Start => "start",
+            TileKindName::Wall => "wall",
+            TileKindName::Goal => "goal",
+            TileKindName::Hole => "hole",
+            TileKindName::Cliff => "cliff",
+            TileKindName::Teleport => "teleport",
+            TileKindName::Exit => "exit",
+        }
+    }
+
+    /// The parse form: the kind a legend entry names.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<TileKindName> {
+        TileKindName::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The name with its article, as diagnostics say it: `an exit`, `a wall`.
+    #[must_use]
+    pub fn with_article(self) -> String {
+        format!("{} {}", article(self.name()), self.name())
+    }
+
+    /// What the kind does, in one line (for hover and docs).
+    #[must_use]
+    pub fn meaning(self) -> &'static str {
+        match self {
+            TileKindName::Floor => "a cell the agent moves on",
+            TileKindName::Start => "a floor cell an episode may start on",
+            TileKindName::Wall => "never entered: a move into it leaves the agent where it was",
+            TileKindName::Goal => "terminal, counted as success",
+            TileKindName::Hole => "terminal, counted as failure",
+            TileKindName::Cliff => "pays its reward and sends the agent back to a start tile",
+            TileKindName::Teleport => {
+                "every action on it pays its reward and moves the agent to its target"
+            }
+            TileKindName::Exit => "the only action is `exit`, which pays its reward and ends",
+        }
+    }
+
+    /// Whether a legend entry of this kind must give a reward.
+    #[must_use]
+    pub fn needs_reward(self) -> bool {
+        matches!(self, TileKindName::Teleport | TileKindName::Exit)
+    }
+}
+
+impl TileKind {
+    /// The kind's name, without its data.
+    #[must_use]
+    pub fn kind_name(&self) -> TileKindName {
+        match self {
+            TileKind::Floor => TileKindName::Floor,
+            TileKind::Start => TileKindName::Start,
+            TileKind::Wall => TileKindName::Wall,
+            TileKind::Goal => TileKindName::Goal,
+            TileKind::Hole => TileKindName::Hole,
+            TileKind::Cliff => TileKindName::Cliff,
+            TileKind::Teleport { .. } => TileKindName::Teleport,
+            TileKind::Exit { .. } => TileKindName::Exit,
+        }
+    }
+
+    /// The kind as written in `tiles { ... }`.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        self.kind_name().name()
+    }
+
+    /// The family of cells the agent is in and acts on: not a wall, goal or hole.
+    #[must_use]
+    pub fn is_state(&self) -> bool {
+        !matches!(self, TileKind::Wall) && !self.is_terminal()
+    }
+
+    /// Cells where the agent has nothing to choose (walls, goals, holes, exits, cliffs):
+    /// policy art draws them as their tile, not as an arrow.
+    #[must_use]
+    pub fn has_no_choice(&self) -> bool {
+        !self.is_state() || matches!(self, TileKind::Exit { .. } | TileKind::Cliff)
+    }
+}
+
+/// "a" or "an" before a word, by its first letter (enough for our own names).
+#[must_use]
+pub fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+impl Action {
+    /// The four compass moves, the default actions.
+    pub const COMPASS: [Action; 4] = [Action::Up, Action::Right, Action::Down, Action::Left];
+
+    /// The name used in files, JSON and `export`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Action::Up => "up",
+            Action::Right => "right",
+            Action::Down => "down",
+            Action::Left => "left",
+            Action::UpRight => "up-right",
+            Action::DownRight => "down-right",
+            Action::DownLeft => "down-left",
+            Action::UpLeft => "up-left",
+            Action::Stay => "stay",
+            Action::Exit => "exit",
+        }
+    }
+
+    /// The parse form: the action of a name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Action> {
+        Action::ALL.into_iter().find(|a| a.name() == name)
+    }
+
+    /// Names of actions in other tools (compass points), mapped to ours: accepted where an
+    /// action is asked about, suggested where actions are declared.
+    #[must_use]
+    pub fn from_alias(word: &str) -> Option<Action> {
+        match word {
+            "north" | "n" => Some(Action::Up),
+            "east" | "e" => Some(Action::Right),
+            "south" | "s" => Some(Action::Down),
+            "west" | "w" => Some(Action::Left),
+            "northeast" | "north-east" => Some(Action::UpRight),
+            "southeast" | "south-east" => Some(Action::DownRight),
+            "southwest" | "south-west" => Some(Action::DownLeft),
+            "northwest" | "north-west" => Some(Action::UpLeft),
+            _ => None,
+        }
+    }
+
+    /// The families an `actions` statement may name at once: `compass` (the four moves)
+    /// and `king` (the eight, diagonals included).
+    #[must_use]
+    pub fn family(word: &str) -> Option<&'static [Action]> {
+        match word {
+            "compass" => Some(&Action::COMPASS),
+            "king" => Some(&Action::ALL[..8]),
+            _ => None,
+        }
+    }
+}
+
+/// What a learner learns from, for the settings that apply to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AlgorithmFamily {
+    /// One-step temporal-difference control of a Q table.
+    TemporalDifference,
+    /// Monte Carlo control: the returns of whole episodes.
+    MonteCarlo,
+    /// A softmax policy of its own: it explores through it and has a policy step size.
+    PolicyGradient,
+}
+
+impl Algorithm {
+    /// Every algorithm, its options at their defaults, in the order the docs list them.
+    pub const ALL: [Algorithm; 7] = [
+        Algorithm::QLearning,
+        Algorithm::Sarsa,
+        Algorithm::ExpectedSarsa,
+        Algorithm::DoubleQ,
+        Algorithm::MonteCarlo {
+            visit: Visit::First,
+        },
+        Algorithm::Reinforce { baseline: false },
+        Algorithm::ActorCritic,
+    ];
+
+    /// The name used in files and JSON.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Algorithm::QLearning => "q-learning",
+            Algorithm::Sarsa => "sarsa",
+            Algorithm::ExpectedSarsa => "expected-sarsa",
+            Algorithm::DoubleQ => "double-q",
+            Algorithm::MonteCarlo { .. } => "monte-carlo",
+            Algorithm::Reinforce { .. } => "reinforce",
+            Algorithm::ActorCritic => "actor-critic",
+        }
+    }
+
+    /// Every algorithm's name, as [`Algorithm::ALL`] orders them.
+    #[must_use]
+    pub fn names() -> [&'static str; 7] {
+        Algorithm::ALL.map(|a| a.name())
+    }
+
+    /// The parse form: the algorithm of a name (options at their defaults), including the
+    /// spellings a learner's name may have (`q`, `qlearning`, `double-q-learning`).
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Algorithm> {
+        match name {
+            "qlearning" | "q" => Some(Algorithm::QLearning),
+            "double-q-learning" => Some(Algorithm::DoubleQ),
+            _ => Algorithm::ALL.into_iter().find(|a| a.name() == name),
+        }
+    }
+
+    /// Our name for an algorithm as textbooks and other tools write it (`REINFORCE`, `mc`).
+    #[must_use]
+    pub fn alias(name: &str) -> Option<&'static str> {
+        let lower = name.to_lowercase().replace('_', "-");
+        if let Some(ours) = Algorithm::ALL.iter().find(|a| a.name() == lower) {
+            return Some(ours.name());
+        }
+        Some(match lower.as_str() {
+            "policy-gradient" | "pg" | "vpg" | "vanilla-policy-gradient" => "reinforce",
+            "mc" | "montecarlo" | "mc-control" => "monte-carlo",
+            "ac" | "a2c" | "actorcritic" => "actor-critic",
+            "doubleq" => "double-q",
+            "expectedsarsa" => "expected-sarsa",
+            _ => return None,
+        })
+    }
+
+    /// The algorithm with the options it was given, from the words after its name; `None`
+    /// when it has no such option.
+    #[must_use]
+    pub fn with_options(&self, words: &[&str]) -> Option<Algorithm> {
+        match (self, words) {
+            (a, []) => Some(a.clone()),
+            (Algorithm::MonteCarlo { .. }, ["first-visit"]) => Some(Algorithm::MonteCarlo {
+                visit: Visit::First,
+            }),
+            (Algorithm::MonteCarlo { .. }, ["every-visit"]) => Some(Algorithm::MonteCarlo {
+                visit: Visit::Every,
+            }),
+            (Algorithm::Reinforce { .. }, ["with", "baseline"]) => {
+                Some(Algorithm::Reinforce { baseline: true })
+            }
+            _ => None,
+        }
+    }
+
+    /// The options the algorithm takes, as a help sentence.
+    #[must_use]
+    pub fn options_help(&self) -> &'static str {
+        match self {
+            Algorithm::MonteCarlo { .. } => {
+                "`monte-carlo` takes `first-visit` (the default) or `every-visit`."
+            }
+            Algorithm::Reinforce { .. } => "`reinforce` takes `with baseline`.",
+            _ => "this algorithm takes no options.",
+        }
+    }
+
+    /// The algorithm as a file writes it, options included (`reinforce with baseline`).
+    #[must_use]
+    pub fn written(&self) -> &'static str {
+        match self {
+            Algorithm::MonteCarlo {
+                visit: Visit::Every,
+            } => "monte-carlo every-visit",
+            Algorithm::Reinforce { baseline: true } => "reinforce with baseline",
+            a => a.name(),
+        }
+    }
+
+    #[must_use]
+    pub fn family(&self) -> AlgorithmFamily {
+        match self {
+            Algorithm::QLearning | Algorithm::Sarsa | Algorithm::ExpectedSarsa => {
+                AlgorithmFamily::TemporalDifference
+            }
+            Algorithm::DoubleQ => AlgorithmFamily::TemporalDifference,
+            Algorithm::MonteCarlo { .. } => AlgorithmFamily::MonteCarlo,
+            Algorithm::Reinforce { .. } | Algorithm::ActorCritic => AlgorithmFamily::PolicyGradient,
+        }
+    }
+
+    /// REINFORCE and actor-critic: a softmax policy of their own, so no `exploration` and a
+    /// `policy step size`.
+    #[must_use]
+    pub fn is_policy_gradient(&self) -> bool {
+        self.family() == AlgorithmFamily::PolicyGradient
+    }
+
+    /// The update rule in one line (`docs/learners.md` has them in full).
+    #[must_use]
+    pub fn update_rule(&self) -> &'static str {
+        match self {
+            Algorithm::QLearning => "Q(S, A) ← Q(S, A) + α [R + γ max_a Q(S', a) − Q(S, A)]",
+            Algorithm::Sarsa => "Q(S, A) ← Q(S, A) + α [R + γ Q(S', A') − Q(S, A)]",
+            Algorithm::ExpectedSarsa => {
+                "Q(S, A) ← Q(S, A) + α [R + γ Σ_a π(a | S') Q(S', a) − Q(S, A)]"
+            }
+            Algorithm::DoubleQ => {
+                "Q1(S, A) ← Q1(S, A) + α [R + γ Q2(S', argmax_a Q1(S', a)) − Q1(S, A)], Q1 and Q2 at random"
+            }
+            Algorithm::MonteCarlo { .. } => "Q(S_t, A_t) ← Q(S_t, A_t) + α [G_t − Q(S_t, A_t)]",
+            Algorithm::Reinforce { .. } => {
+                "θ(S_t, b) ← θ(S_t, b) + β γ^t (G_t − b(S_t)) (1[b = A_t] − π(b | S_t))"
+            }
+            Algorithm::ActorCritic => {
+                "δ = R + γ v(S') − v(S); v(S) ← v(S) + α δ; θ(S, b) ← θ(S, b) + β I δ (1[b = A] − π(b | S))"
+            }
+        }
+    }
+}
+
+/// An exploration policy as `exploration` names it, without its schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExplorationName {
+    Greedy,
+    EpsilonGreedy,
+    Softmax,
+    Uniform,
+}
+
+impl ExplorationName {
+    pub const ALL: [ExplorationName; 4] = [
+        ExplorationName::Greedy,
+        ExplorationName::EpsilonGreedy,
+        ExplorationName::Softmax,
+        ExplorationName::Uniform,
+    ];
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            ExplorationName::Greedy => "greedy",
+            ExplorationName::EpsilonGreedy => "epsilon-greedy",
+            ExplorationName::Softmax => "softmax",
+            ExplorationName::Uniform => "uniform",
+        }
+    }
+
+    /// The parse form, aliases included (`random`, `boltzmann`).
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<ExplorationName> {
+        match name {
+            "random" => Some(ExplorationName::Uniform),
+            "boltzmann" => Some(ExplorationName::Softmax),
+            _ => ExplorationName::ALL.into_iter().find(|e| e.name() == name),
+        }
+    }
+
+    /// What its value is, when it takes one: `an epsilon`, `a temperature`.
+    #[must_use]
+    pub fn value(self) -> Option<&'static str> {
+        match self {
+            ExplorationName::EpsilonGreedy => Some("an epsilon"),
+            ExplorationName::Softmax => Some("a temperature"),
+            ExplorationName::Greedy | ExplorationName::Uniform => None,
+        }
+    }
+
+    /// How it picks the action, in one line.
+    #[must_use]
+    pub fn rule(self) -> &'static str {
+        match self {
+            ExplorationName::Greedy => "always a greedy action, ties broken at random",
+            ExplorationName::EpsilonGreedy => {
+                "with probability ε a uniformly random action, otherwise a greedy one"
+            }
+            ExplorationName::Softmax => "action a with probability ∝ exp(Q(S, a) / T)",
+            ExplorationName::Uniform => "a uniformly random action, whatever the values",
+        }
+    }
+}
+
+impl Exploration {
+    #[must_use]
+    pub fn kind_name(&self) -> ExplorationName {
+        match self {
+            Exploration::Greedy => ExplorationName::Greedy,
+            Exploration::EpsilonGreedy(_) => ExplorationName::EpsilonGreedy,
+            Exploration::Softmax(_) => ExplorationName::Softmax,
+            Exploration::Uniform => ExplorationName::Uniform,
+        }
+    }
+
+    /// The name as `exploration` writes it.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        self.kind_name().name()
+    }
+}
+
+/// A setting of a learner block, by its key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum LearnerSetting {
+    Algorithm,
+    Exploration,
+    StepSize,
+    PolicyStepSize,
+    Discount,
+    InitialValues,
+    Episodes,
+    Runs,
+    Seed,
+    Until,
+}
+
+impl LearnerSetting {
+    /// Every setting, in the order the docs and diagnostics list them.
+    pub const ALL: [LearnerSetting; 10] = [
+        LearnerSetting::Algorithm,
+        LearnerSetting::Exploration,
+        LearnerSetting::StepSize,
+        LearnerSetting::PolicyStepSize,
+        LearnerSetting::Discount,
+        LearnerSetting::InitialValues,
+        LearnerSetting::Episodes,
+        LearnerSetting::Runs,
+        LearnerSetting::Seed,
+        LearnerSetting::Until,
+    ];
+
+    /// The key as written, words joined by one space (`step size`).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            LearnerSetting::Algorithm => "algorithm",
+            LearnerSetting::Exploration => "exploration",
+            LearnerSetting::StepSize => "step size",
+            LearnerSetting::PolicyStepSize => "policy step size",
+            LearnerSetting::Discount => "discount",
+            LearnerSetting::InitialValues => "initial values",
+            LearnerSetting::Episodes => "episodes",
+            LearnerSetting::Runs => "runs",
+            LearnerSetting::Seed => "seed",
+            LearnerSetting::Until => "until",
+        }
+    }
+
+    /// The parse form: a key as written, whatever its spaces (`stepsize`, `step  size`).
+    #[must_use]
+    pub fn from_name(key: &str) -> Option<LearnerSetting> {
+        let squash = |k: &str| k.split_whitespace().collect::<String>();
+        let key = squash(key);
+        LearnerSetting::ALL
+            .into_iter()
+            .find(|s| squash(s.name()) == key)
+    }
+
+    /// The default when the block does not give it (`docs/learners.md`, "Settings").
+    #[must_use]
+    pub fn default_value(self) -> &'static str {
+        match self {
+            LearnerSetting::Algorithm => "from the learner's name",
+            LearnerSetting::Exploration => "epsilon-greedy 0.1",
+            LearnerSetting::StepSize => "0.1 (`monte-carlo`: 1/N)",
+            LearnerSetting::PolicyStepSize => "0.1",
+            LearnerSetting::Discount => "the scenario's",
+            LearnerSetting::InitialValues => "0",
+            LearnerSetting::Episodes => "500",
+            LearnerSetting::Runs => "1",
+            LearnerSetting::Seed => "0",
+            LearnerSetting::Until => "all episodes",
+        }
+    }
+
+    /// The values it accepts, in words.
+    #[must_use]
+    pub fn range(self) -> &'static str {
+        match self {
+            LearnerSetting::Algorithm => "one of the algorithms, with its options",
+            LearnerSetting::Exploration => {
+                "`greedy`, `epsilon-greedy E` (E in [0, 1]), `softmax T` (T > 0) or `uniform`"
+            }
+            LearnerSetting::StepSize => "a schedule in (0, 1], or `1/N`",
+            LearnerSetting::PolicyStepSize => "a schedule above 0",
+            LearnerSetting::Discount => "a number from 0 to 1",
+            LearnerSetting::InitialValues => {
+                "a number, or `uniform LOW HIGH`, at most 1e12 in size"
+            }
+            LearnerSetting::Episodes => "a whole number of at least 1",
+            LearnerSetting::Runs => "a whole number from 1 to 100000",
+            LearnerSetting::Seed => "a whole number from 0 up",
+            LearnerSetting::Until => {
+                "`N steps`, `converged within TOL for N episodes` or `success probability P [every N episodes]`"
+            }
+        }
+    }
+
+    /// What the setting means, in one line (for hover and docs).
+    #[must_use]
+    pub fn meaning(self) -> &'static str {
+        match self {
+            LearnerSetting::Algorithm => "the learning algorithm and its options",
+            LearnerSetting::Exploration => {
+                "the behaviour policy of value-based learners while they train"
+            }
+            LearnerSetting::StepSize => {
+                "α of the value table (the critic or baseline for policy-gradient learners)"
+            }
+            LearnerSetting::PolicyStepSize => {
+                "β of the softmax preferences (REINFORCE, actor-critic)"
+            }
+            LearnerSetting::Discount => "overrides the scenario's discount for this learner",
+            LearnerSetting::InitialValues => "the values every table entry starts from",
+            LearnerSetting::Episodes => "the most episodes a run trains, whatever the stop rule",
+            LearnerSetting::Runs => "independent replicates, each with its own seed",
+            LearnerSetting::Seed => "the seed of replicate 0; a seed reproduces a run bit for bit",
+            LearnerSetting::Until => "a rule that stops training before the last episode",
+        }
+    }
+
+    /// Whether the algorithm reads this setting: `exploration` is not for policy-gradient
+    /// learners, `policy step size` only for them.
+    #[must_use]
+    pub fn applies_to(self, algorithm: &Algorithm) -> bool {
+        match self {
+            LearnerSetting::Exploration => !algorithm.is_policy_gradient(),
+            LearnerSetting::PolicyStepSize => algorithm.is_policy_gradient(),
+            _ => true,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::learner::{
+        DEFAULT_EPISODES, DEFAULT_EPSILON, DEFAULT_POLICY_STEP_SIZE, DEFAULT_STEP_SIZE,
+    };
+    use crate::render::describe::literal;
+
+    #[test]
+    fn every_name_parses_back() {
+        for k in TileKindName::ALL {
+            assert_eq!(TileKindName::from_name(k.name()), Some(k));
+        }
+        for a in Action::ALL {
+            assert_eq!(Action::from_name(a.name()), Some(a));
+        }
+        for a in Algorithm::ALL {
+            assert_eq!(Algorithm::from_name(a.name()), Some(a.clone()));
+            assert_eq!(Algorithm::alias(&a.name().to_uppercase()), Some(a.name()));
+        }
+        for e in ExplorationName::ALL {
+            assert_eq!(ExplorationName::from_name(e.name()), Some(e));
+        }
+        for s in LearnerSetting::ALL {
+            assert_eq!(LearnerSetting::from_name(s.name()), Some(s));
+        }
+        assert_eq!(
+            LearnerSetting::from_name("stepsize"),
+            Some(LearnerSetting::StepSize)
+        );
+    }
+
+    #[test]
+    fn written_algorithms_read_back_with_their_options() {
+        for written in [
+            "monte-carlo every-visit",
+            "reinforce with baseline",
+            "sarsa",
+        ] {
+            let mut words = written.split(' ');
+            let base = Algorithm::from_name(words.next().unwrap()).unwrap();
+            let rest: Vec<&str> = words.collect();
+            assert_eq!(base.with_options(&rest).unwrap().written(), written);
+        }
+        assert_eq!(Algorithm::Sarsa.with_options(&["every-visit"]), None);
+    }
+
+    #[test]
+    fn only_policy_gradient_learners_take_a_policy_step_size() {
+        let pg: Vec<&str> = Algorithm::ALL
+            .iter()
+            .filter(|a| LearnerSetting::PolicyStepSize.applies_to(a))
+            .map(Algorithm::name)
+            .collect();
+        assert_eq!(pg, ["reinforce", "actor-critic"]);
+        assert!(
+            Algorithm::ALL
+                .iter()
+                .all(|a| LearnerSetting::Exploration.applies_to(a) != a.is_policy_gradient())
+        );
+    }
+
+    #[test]
+    fn the_defaults_in_words_are_the_checker_s() {
+        let d = LearnerSetting::default_value;
+        assert!(d(LearnerSetting::StepSize).starts_with(&literal(DEFAULT_STEP_SIZE)));
+        assert_eq!(
+            d(LearnerSetting::PolicyStepSize),
+            literal(DEFAULT_POLICY_STEP_SIZE)
+        );
+        assert_eq!(
+            d(LearnerSetting::Exploration),
+            format!("epsilon-greedy {}", literal(DEFAULT_EPSILON))
+        );
+        assert_eq!(d(LearnerSetting::Episodes), DEFAULT_EPISODES.to_string());
+    }
+
+    #[test]
+    fn no_choice_cells_are_walls_terminals_exits_and_cliffs() {
+        let no_choice: Vec<&str> = [
+            TileKind::Floor,
+            TileKind::Start,
+            TileKind::Wall,
+            TileKind::Goal,
+            TileKind::Hole,
+            TileKind::Cliff,
+        ]
+        .iter()
+        .filter(|k| k.has_no_choice())
+        .map(TileKind::name)
+        .collect();
+        assert_eq!(no_choice, ["wall", "goal", "hole", "cliff"]);
+        assert_eq!(TileKindName::Exit.with_article(), "an exit");
+    }
+}
