@@ -9,11 +9,7 @@
 
 use crate::ast::{File, ItemKind, Span, Spanned};
 use crate::diagnostic::Diagnostic;
-
-/// Tile kinds, to recognise a commented-out tile entry such as `# wall`.
-const TILE_KINDS: [&str; 8] = [
-    "floor", "start", "wall", "goal", "hole", "cliff", "teleport", "exit",
-];
+use crate::vocab::TileKindName;
 
 /// Replace the diagnostics that only follow from a comment in the wrong place.
 pub(super) fn refine(errors: &mut Vec<Diagnostic>, file: &File, source: &str) {
@@ -94,7 +90,11 @@ fn commented_hash_entry(errors: &mut Vec<Diagnostic>, tiles: Span, source: &str)
         let text = line.trim_end();
         let lead = text.len() - text.trim_start().len();
         let mut words = text.split_whitespace();
-        if words.next() == Some("#") && words.next().is_some_and(|k| TILE_KINDS.contains(&k)) {
+        if words.next() == Some("#")
+            && words
+                .next()
+                .is_some_and(|k| TileKindName::from_name(k).is_some())
+        {
             found = Some(Span::new(offset + lead, offset + text.len()));
             break;
         }

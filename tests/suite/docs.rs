@@ -199,3 +199,48 @@ fn an_excerpt_must_match_line_for_line() {
     assert!(is_excerpt_of(&lines(&["  b c"]), output).is_err());
     assert!(is_excerpt_of(&lines(&["x ..."]), output).is_err());
 }
+
+/// Every diagnostic code the crate's source can produce (each is written as a string
+/// literal `"rlgrid::TOPIC::NAME"`), sorted, each once.
+fn codes_in_source(dir: &Path, out: &mut std::collections::BTreeSet<String>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            codes_in_source(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            for (at, _) in text.match_indices("\"rlgrid::") {
+                let rest = &text[at + 1..];
+                let code: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_lowercase() || *c == '_' || *c == ':')
+                    .collect();
+                // Unit tests' placeholder `rlgrid::test` names no topic: not a code.
+                if rest[code.len()..].starts_with('"') && code.matches("::").count() == 2 {
+                    out.insert(code);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn every_code_in_the_source_has_its_section_in_the_diagnostics_reference() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut codes = std::collections::BTreeSet::new();
+    codes_in_source(&root.join("src"), &mut codes);
+    let reference = std::fs::read_to_string(root.join("docs/diagnostics.md")).unwrap();
+    let headed = |code: &str| {
+        reference
+            .lines()
+            .any(|l| l.starts_with("### `") && l.split('`').nth(1) == Some(code))
+    };
+    // The checker alone has over 40; fewer means the scan missed them.
+    assert!(codes.len() > 60, "only {} codes found", codes.len());
+    assert!(codes.contains("rlgrid::expect::failed"));
+    let missing: Vec<&String> = codes.iter().filter(|c| !headed(c)).collect();
+    assert!(
+        missing.is_empty(),
+        "not in docs/diagnostics.md: {missing:?}"
+    );
+}
