@@ -99,17 +99,18 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
     );
     // A file in which no statement parsed has its syntax errors (or `syntax::empty`);
     // the checker would only add that there is no grid.
-    let (scenario, check_diagnostics) = if file.items.is_empty() {
+    let (scenario, check_errors) = if file.items.is_empty() {
         (None, Vec::new())
     } else {
-        check::check(&file, source, &stem, limits)
+        check::check_errors(&file, source, &stem, limits)
     };
     // A statement that did not parse is missing from the AST: what the checker says
     // about its absence (no grid, symbols not in the legend, ...) would only repeat that.
     items.extend(
-        check_diagnostics
+        check_errors
             .into_iter()
-            .filter(|d| !follows_from(d.code, &unparsed)),
+            .filter(|e| !follows_from(&e.kind, &unparsed))
+            .map(check::CheckError::into_diagnostic),
     );
     items.sort_by_key(|d| d.span.start);
     let diagnostics = |items| Diagnostics {
@@ -201,13 +202,15 @@ fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> B
 }
 
 /// Whether a check diagnostic only says that one of these statements is missing.
-fn follows_from(code: &str, unparsed: &BTreeSet<&str>) -> bool {
+fn follows_from(kind: &check::CheckErrorKind, unparsed: &BTreeSet<&str>) -> bool {
+    use check::{CheckErrorKind as Kind, ExpectError, GridError};
     let any = |words: &[&str]| words.iter().any(|w| unparsed.contains(w));
-    match code {
-        "rlgrid::check::no_grid" => any(&["grid"]),
-        "rlgrid::check::unknown_tile" => any(&["tiles", "legend"]),
-        "rlgrid::check::no_start" => any(&["start", "tiles", "legend"]),
-        "rlgrid::check::unknown_learner" => any(&["learner"]),
+    match kind {
+        Kind::Grid(GridError::NoGrid) => any(&["grid"]),
+        Kind::Grid(GridError::UnknownTile { .. })
+        | Kind::Expect(ExpectError::NoSuchTile { .. }) => any(&["tiles", "legend"]),
+        Kind::Grid(GridError::NoStart) => any(&["start", "tiles", "legend"]),
+        Kind::Expect(ExpectError::UnknownLearner { .. }) => any(&["learner"]),
         _ => false,
     }
 }

@@ -5,12 +5,11 @@ use std::collections::BTreeMap;
 
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
-use super::{Checker, Grid};
+use super::{Checker, ExpectError, Grid};
 use crate::art;
 use crate::ast::{
     self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
 };
-use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
 use crate::scenario::{
     Action, ArtCell, Claim, Expectation, Learner, PathCheck, PolicyArt, Quantity, StopRule,
     Subject, TileKind, Window,
@@ -66,25 +65,11 @@ fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Optio
         Some(p) => {
             let v = finite(cx, p, "a percentage")?;
             if !(0.0..=100.0).contains(&v) {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        format!("{v}% is not a share of runs"),
-                        p.span,
-                    )
-                    .with_help("write a percentage from 0% to 100%."),
-                );
+                cx.report(ExpectError::BadShare { percent: v }, p.span);
                 return None;
             }
             if subject == Subject::Optimal {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::misplaced",
-                        "the optimum has no runs",
-                        p.span,
-                    )
-                    .with_help("`in at least P% of runs` is for learners."),
-                );
+                cx.report(ExpectError::OptimumHasNoRuns, p.span);
                 return None;
             }
             Some(v / 100.0)
@@ -115,23 +100,17 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     if ctx.invalid_learners.contains(&name.value) {
         return None;
     }
-    let names: Vec<&str> = ctx
+    let known = ctx
         .learners
         .iter()
-        .map(|l| l.name.as_str())
-        .chain(["optimal"])
+        .map(|l| l.name.clone())
+        .chain([String::from("optimal")])
         .collect();
-    let d = Diagnostic::error(
-        "rlgrid::check::unknown_learner",
-        format!("no learner is called `{}`", name.value),
-        name.span,
-    )
-    .with_label("unknown learner");
-    cx.error(d.with_help(did_you_mean_or_list(
-        &name.value,
-        &names,
-        "expectations are about",
-    )));
+    let unknown = ExpectError::UnknownLearner {
+        name: name.value.clone(),
+        known,
+    };
+    cx.report(unknown, name.span);
     None
 }
 
@@ -145,7 +124,7 @@ fn claim(
         ClaimExpr::Policy { snapshot, art } => {
             let cells = if art.lines.is_empty() {
                 if !snapshot {
-                    cx.error(Diagnostic::error("rlgrid::check::empty_policy", "the expected policy is empty", art.span).with_help("draw the policy as arrows, or write `policy snapshot { }` and run `rlscript test --update` to fill it in."));
+                    cx.report(ExpectError::EmptyPolicy, art.span);
                     return None;
                 }
                 None
@@ -165,14 +144,8 @@ fn claim(
             let c = grid.cell(cx, cell)?;
             let a = a?;
             if !grid.tile(c).kind.is_state() {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::not_a_state",
-                        format!("no action is taken on a `{}` tile", grid.tile(c).symbol),
-                        cell.span,
-                    )
-                    .with_help("pick a cell the agent can act in."),
-                );
+                let symbol = grid.tile(c).symbol.clone();
+                cx.report(ExpectError::NoActionOn { symbol }, cell.span);
                 return None;
             }
             Claim::ActionAt { cell: c, action: a }
@@ -192,16 +165,8 @@ fn claim(
                 .map(|(i, _)| i)
                 .collect();
             if tiles.is_empty() {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::unknown_tile",
-                        format!("no tile is `{}`", what.value),
-                        what.span,
-                    )
-                    .with_help(
-                        "name a tile kind such as `cliff` or `hole`, or a symbol of the legend.",
-                    ),
-                );
+                let name = what.value.clone();
+                cx.report(ExpectError::NoSuchTile { name }, what.span);
                 return None;
             }
             Claim::Path(PathCheck::Avoids {
@@ -219,14 +184,7 @@ fn claim(
                         Some(t) => {
                             let t = finite(cx, &t.clone(), "a tolerance")?;
                             if t < 0.0 {
-                                cx.error(
-                                    Diagnostic::error(
-                                        "rlgrid::check::out_of_range",
-                                        "a tolerance must not be negative",
-                                        tolerance.as_ref()?.span,
-                                    )
-                                    .with_help("write e.g. `within 0.01`."),
-                                );
+                                cx.report(ExpectError::NegativeTolerance, tolerance.as_ref()?.span);
                                 return None;
                             }
                             t
@@ -263,13 +221,11 @@ fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> O
     match found {
         Some(a) if ctx.actions.contains(&a) => Some(a),
         _ => {
-            let names: Vec<&str> = ctx.actions.iter().map(|a| a.name()).collect();
-            let d = Diagnostic::error(
-                "rlgrid::check::unknown_action",
-                format!("`{}` is not an action of this scenario", word.value),
-                word.span,
-            );
-            cx.error(d.with_help(did_you_mean_or_list(&word.value, &names, "the actions are")));
+            let not_one = ExpectError::NotAnAction {
+                word: word.value.clone(),
+                actions: ctx.actions.iter().map(|a| a.name().to_owned()).collect(),
+            };
+            cx.report(not_one, word.span);
             None
         }
     }
@@ -289,7 +245,8 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
         match Action::from_glyph(w).or_else(|| Action::from_name(w)) {
             Some(a) if ctx.actions.contains(&a) => out.push(a),
             _ => {
-                cx.error(Diagnostic::error("rlgrid::check::bad_path", format!("`{w}` is not a move of this scenario"), moves.span).with_help("write the path as arrows `^ > v <` (diagonals `↗ ↘ ↙ ↖`, `o` for stay), or as action names separated by spaces."));
+                let word = w.to_owned();
+                cx.report(ExpectError::BadPath { word }, moves.span);
                 return None;
             }
         }
@@ -330,19 +287,13 @@ fn policy_art(
     }
     if rows.len() != grid.rows || rows.iter().any(|r| r.len() != grid.cols) {
         let shape = rows.iter().map(Vec::len).max().unwrap_or(0);
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::policy_shape",
-                format!(
-                    "the policy is {} x {shape}, the grid is {} x {}",
-                    rows.len(),
-                    grid.rows,
-                    grid.cols
-                ),
-                art.span,
-            )
-            .with_help("draw one arrow per cell, in rows and columns like the grid."),
-        );
+        let shape = ExpectError::PolicyShape {
+            rows: rows.len(),
+            cols: shape,
+            grid_rows: grid.rows,
+            grid_cols: grid.cols,
+        };
+        cx.report(shape, art.span);
         return None;
     }
     let mut cells = Vec::with_capacity(grid.rows * grid.cols);
@@ -355,29 +306,12 @@ fn policy_art(
             None if bad.contains(&token.value.as_str()) => {}
             None => {
                 bad.push(&token.value);
-                let help = if no_choice {
-                    format!(
-                        "this cell is a `{}` tile, where there is no choice: draw it as `{}` or `?`.",
-                        tile.symbol, tile.symbol
-                    )
-                } else {
-                    format!(
-                        "draw the action as one of {} (or `?` for any).",
-                        ctx.actions
-                            .iter()
-                            .map(|a| format!("`{}`", a.glyph()))
-                            .collect::<Vec<_>>()
-                            .join(" ")
-                    )
+                let bad_cell = ExpectError::BadPolicyCell {
+                    token: token.value.clone(),
+                    tile: no_choice.then(|| tile.symbol.clone()),
+                    glyphs: ctx.actions.iter().map(|a| a.glyph()).collect(),
                 };
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::bad_policy_cell",
-                        format!("`{}` is not an action here", token.value),
-                        token.span,
-                    )
-                    .with_help(help),
-                );
+                cx.report(bad_cell, token.span);
             }
         }
     }
@@ -394,14 +328,7 @@ fn window(
     w: &Spanned<WindowExpr>,
 ) -> Option<Window> {
     let Subject::Learner(i) = subject else {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::misplaced",
-                "the optimum is not trained, so it has no episodes",
-                w.span,
-            )
-            .with_help("measure episodes of a learner."),
-        );
+        cx.report(ExpectError::OptimumHasNoEpisodes, w.span);
         return None;
     };
     let episodes = ctx.learners[i].max_episodes;
@@ -417,31 +344,19 @@ fn window(
         WindowExpr::Range(a, b) => {
             let (first, last) = (count(cx, a, "an episode")?, count(cx, b, "an episode")?);
             if first > last {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        format!("episodes {first}..{last} is empty"),
-                        w.span,
-                    )
-                    .with_help("write the first episode first; episodes count from 1."),
-                );
+                cx.report(ExpectError::EmptyWindow { first, last }, w.span);
                 return None;
             }
             (Window::Range { first, last }, last)
         }
     };
     if last > episodes {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                format!(
-                    "the window reaches episode {last}, but `{}` trains for {episodes}",
-                    ctx.learners[i].name
-                ),
-                w.span,
-            )
-            .with_help("measure within the learner's episodes, or train it for more."),
-        );
+        let too_long = ExpectError::WindowTooLong {
+            last,
+            learner: ctx.learners[i].name.clone(),
+            episodes,
+        };
+        cx.report(too_long, w.span);
         return None;
     }
     Some(window)
@@ -464,49 +379,23 @@ fn quantity(
             let c = grid.cell(cx, cell)?;
             if matches!(grid.tile(c).kind, TileKind::Wall) {
                 // A wall is no state: its "value" would be a 0 that any claim could match.
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::not_a_state",
-                        format!(
-                            "a `{}` tile is a wall: it has no value",
-                            grid.tile(c).symbol
-                        ),
-                        cell.span,
-                    )
-                    .with_help("pick a cell the agent can be in."),
-                );
+                let symbol = grid.tile(c).symbol.clone();
+                cx.report(ExpectError::WallHasNoValue { symbol }, cell.span);
                 return None;
             }
             Quantity::Value(c)
         }
         QuantityKind::EpisodesToConverge => {
             if subject == Subject::Optimal {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::misplaced",
-                        "the optimum is not trained",
-                        q.span,
-                    )
-                    .with_help("`episodes to converge` is about a learner."),
-                );
+                cx.report(ExpectError::OptimumNotTrained, q.span);
                 return None;
             }
             if let Subject::Learner(i) = subject {
                 let learner = &ctx.learners[i];
                 if !matches!(learner.stop, StopRule::Converged { .. }) {
                     // Caught here rather than as a failure after all the training.
-                    cx.error(
-                        Diagnostic::error(
-                            "rlgrid::check::misplaced",
-                            format!("`{}` has no convergence rule to meet", learner.name),
-                            q.span,
-                        )
-                        .with_label("never measured")
-                        .with_help(format!(
-                            "give `{}` a rule such as `until converged within 1e-6 for 100 episodes`.",
-                            learner.name
-                        )),
-                    );
+                    let learner = learner.name.clone();
+                    cx.report(ExpectError::NoConvergenceRule { learner }, q.span);
                     return None;
                 }
             }

@@ -6,14 +6,14 @@
 //! when any of its rows has a space between cells; the other forms are told by their
 //! first character.
 
+use super::{CheckError, GridError};
 use crate::ast::{Span, Spanned};
-use crate::diagnostic::Diagnostic;
 
 /// One cell as written, with its span.
 pub type CellToken = Spanned<String>;
 
 /// Cut every line of a block into cells. Errors (tabs, bad list rows) are pushed to `errors`.
-pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<Diagnostic>) -> Vec<Vec<CellToken>> {
+pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<CheckError>) -> Vec<Vec<CellToken>> {
     let tokens = lines.iter().any(|line| {
         !is_list_row(&line.value) && !is_quoted_row(&line.value) && line.value.contains(' ')
     });
@@ -22,11 +22,7 @@ pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<Diagnostic>) -> Vec<
         .map(|line| {
             if let Some(at) = line.value.find('\t') {
                 let start = line.span.start + at;
-                errors.push(
-                    Diagnostic::error("rlgrid::check::tab_in_grid", "tab inside a grid row", Span::new(start, start + 1))
-                        .with_label("a tab")
-                        .with_help("separate cells with spaces: a tab's width differs between editors, so the row would not look like the grid it is."),
-                );
+                errors.push(CheckError::new(GridError::Tab, Span::new(start, start + 1)));
             }
             if is_list_row(&line.value) {
                 cut_list_row(line, errors)
@@ -96,7 +92,7 @@ fn cut_quoted_row(line: &Spanned<String>) -> Vec<CellToken> {
 }
 
 /// `[' ',' ',' ',+1],`: quoted characters or numbers between commas.
-fn cut_list_row(line: &Spanned<String>, errors: &mut Vec<Diagnostic>) -> Vec<CellToken> {
+fn cut_list_row(line: &Spanned<String>, errors: &mut Vec<CheckError>) -> Vec<CellToken> {
     let text = &line.value;
     let close = text.rfind(']').unwrap_or(text.len());
     let mut cells = Vec::new();
@@ -117,14 +113,10 @@ fn cut_list_row(line: &Spanned<String>, errors: &mut Vec<Diagnostic>) -> Vec<Cel
             None => trimmed.to_owned(),
         };
         if value.is_empty() {
-            errors.push(
-                Diagnostic::error(
-                    "rlgrid::check::bad_list_row",
-                    "empty cell in a list row",
-                    Span::new(start, start + trimmed.len()),
-                )
-                .with_help("a CS188 layout cell is `' '`, `'#'`, `'S'` or a number."),
-            );
+            errors.push(CheckError::new(
+                GridError::EmptyListCell,
+                Span::new(start, start + trimmed.len()),
+            ));
             continue;
         }
         cells.push(Spanned::new(value, Span::new(start, start + trimmed.len())));

@@ -7,12 +7,12 @@
 //! - `# wall` inside `tiles`: there `#` starts a comment, so the line declares nothing and
 //!   every `#` of the grid has no entry in the legend.
 
+use super::{CheckError, CheckErrorKind, GridError};
 use crate::ast::{File, ItemKind, Span, Spanned};
-use crate::diagnostic::Diagnostic;
 use crate::vocab::TileKindName;
 
 /// Replace the diagnostics that only follow from a comment in the wrong place.
-pub(super) fn refine(errors: &mut Vec<Diagnostic>, file: &File, source: &str) {
+pub(super) fn refine(errors: &mut Vec<CheckError>, file: &File, source: &str) {
     let symbols: Vec<&str> = file
         .items
         .iter()
@@ -44,7 +44,7 @@ fn trailing_comment(line: &str, symbols: &[&str]) -> Option<usize> {
 }
 
 fn comment_after_row(
-    errors: &mut Vec<Diagnostic>,
+    errors: &mut Vec<CheckError>,
     lines: &[Spanned<String>],
     block: Span,
     symbols: &[&str],
@@ -55,12 +55,12 @@ fn comment_after_row(
     else {
         return;
     };
-    let inside = |d: &Diagnostic| d.span.start >= block.start && d.span.end <= block.end;
-    let follows = |d: &Diagnostic| {
-        inside(d)
+    let inside = |e: &CheckError| e.span.start >= block.start && e.span.end <= block.end;
+    let follows = |e: &CheckError| {
+        inside(e)
             && matches!(
-                d.code,
-                "rlgrid::check::ragged_grid" | "rlgrid::check::unknown_tile"
+                e.kind,
+                CheckErrorKind::Grid(GridError::Ragged { .. } | GridError::UnknownTile { .. })
             )
     };
     if !errors.iter().any(follows) {
@@ -68,19 +68,11 @@ fn comment_after_row(
     }
     errors.retain(|d| !follows(d));
     let span = Span::new(line.span.start + at, line.span.end);
-    errors.push(
-        Diagnostic::error(
-            "rlgrid::check::comment_in_grid",
-            "a comment cannot follow a grid row: `#` is a cell inside a grid",
-            span,
-        )
-        .with_label("read as cells of the row")
-        .with_help("put the comment on a line of its own before `grid {` or after `}`."),
-    );
+    errors.push(CheckError::new(GridError::CommentInGrid, span));
 }
 
 /// A `# KIND ...` line in the tiles block, when the grid's `#` cells are unknown tiles.
-fn commented_hash_entry(errors: &mut Vec<Diagnostic>, tiles: Span, source: &str) {
+fn commented_hash_entry(errors: &mut Vec<CheckError>, tiles: Span, source: &str) {
     let Some(block) = source.get(tiles.start..tiles.end) else {
         return;
     };
@@ -103,32 +95,26 @@ fn commented_hash_entry(errors: &mut Vec<Diagnostic>, tiles: Span, source: &str)
     let Some(entry) = found else {
         return;
     };
-    let is_hash = |d: &Diagnostic| {
-        d.code == "rlgrid::check::unknown_tile" && source.get(d.span.start..d.span.end) == Some("#")
+    let is_hash = |e: &CheckError| {
+        matches!(e.kind, CheckErrorKind::Grid(GridError::UnknownTile { .. }))
+            && source.get(e.span.start..e.span.end) == Some("#")
     };
     let Some(first) = errors.iter().find(|d| is_hash(d)).map(|d| d.span) else {
         return;
     };
     errors.retain(|d| !is_hash(d));
-    errors.push(
-        Diagnostic::error(
-            "rlgrid::check::unquoted_hash",
-            "the symbol `#` must be quoted in `tiles`: unquoted, it starts a comment",
-            entry,
-        )
-        .with_label("a comment, not a tile entry")
-        .with_related(first, "so this `#` has no entry in the legend")
-        .with_help(format!(
-            "write `\"#\"{}`.",
-            source
-                .get(entry.start + 1..entry.end)
-                .unwrap_or_default()
-                .split('#')
-                .next()
-                .unwrap_or_default()
-                .trim_end()
-        )),
-    );
+    let fix = source
+        .get(entry.start + 1..entry.end)
+        .unwrap_or_default()
+        .split('#')
+        .next()
+        .unwrap_or_default()
+        .trim_end()
+        .to_owned();
+    errors.push(CheckError::new(
+        GridError::UnquotedHash { first, fix },
+        entry,
+    ));
 }
 
 #[cfg(test)]

@@ -4,10 +4,9 @@
 
 use std::collections::BTreeMap;
 
-use super::Checker;
 use super::settings::{bounded, count, integer, probability, probability_named};
+use super::{Checker, LearnerError};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
-use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
 use crate::scenario::{
     Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule,
 };
@@ -37,26 +36,15 @@ pub(super) fn check_learners(
             continue;
         }
         if block.name.value == "optimal" {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::reserved_name",
-                    "`optimal` is reserved for the value-iteration optimum",
-                    block.name.span,
-                )
-                .with_help("give the learner another name."),
-            );
+            cx.report(LearnerError::ReservedName, block.name.span);
             continue;
         }
         if let Some(&first) = declared.get(block.name.value.as_str()) {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::duplicate",
-                    format!("learner `{}` is declared twice", block.name.value),
-                    block.name.span,
-                )
-                .with_related(first, "first declared here")
-                .with_help("give every learner its own name."),
-            );
+            let twice = LearnerError::DuplicateLearner {
+                name: block.name.value.clone(),
+                first,
+            };
+            cx.report(twice, block.name.span);
             continue;
         }
         match check_learner(cx, block) {
@@ -126,16 +114,11 @@ fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Se
         .iter()
         .filter(|s| s.key.value == key)
         .collect();
-    let name = key.name();
     for extra in found.iter().skip(1) {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::duplicate",
-                format!("`{name}` is given twice"),
-                extra.key.span,
-            )
-            .with_related(found[0].key.span, "first given here")
-            .with_help(format!("keep one `{name}`.")),
+        let first = found[0].key.span;
+        cx.report(
+            LearnerError::DuplicateSetting { key, first },
+            extra.key.span,
         );
     }
     found.first().copied()
@@ -145,17 +128,8 @@ fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Se
 fn default_algorithm(cx: &mut Checker, block: &LearnerBlock) -> Option<Algorithm> {
     let found = Algorithm::from_name(&block.name.value);
     if found.is_none() {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::missing_algorithm",
-                format!("learner `{}` has no `algorithm`", block.name.value),
-                block.name.span,
-            )
-            .with_help(format!(
-                "add a line `algorithm NAME` with one of {}.",
-                Algorithm::names().map(|a| format!("`{a}`")).join(", ")
-            )),
-        );
+        let learner = block.name.value.clone();
+        cx.report(LearnerError::MissingAlgorithm { learner }, block.name.span);
     }
     found
 }
@@ -168,17 +142,11 @@ fn exploration_of(
     let setting = one(cx, block, Key::Exploration);
     match setting {
         Some(s) if !Key::Exploration.applies_to(algorithm) => {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    format!(
-                        "`{}` explores through its own softmax policy",
-                        algorithm.name()
-                    ),
-                    s.key.span,
-                )
-                .with_help("remove `exploration`; tune `policy step size` instead."),
-            );
+            let not_for = LearnerError::NotForAlgorithm {
+                key: Key::Exploration,
+                algorithm: algorithm.name(),
+            };
+            cx.report(not_for, s.key.span);
             None
         }
         Some(s) => check_exploration(cx, s),
@@ -211,14 +179,11 @@ fn policy_step_size_of(
     let setting = one(cx, block, Key::PolicyStepSize);
     match setting {
         Some(s) if !Key::PolicyStepSize.applies_to(algorithm) => {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    format!("`{}` has no policy parameters", algorithm.name()),
-                    s.key.span,
-                )
-                .with_help("`policy step size` is for `reinforce` and `actor-critic`."),
-            );
+            let not_for = LearnerError::NotForAlgorithm {
+                key: Key::PolicyStepSize,
+                algorithm: algorithm.name(),
+            };
+            cx.report(not_for, s.key.span);
             None
         }
         Some(s) => match &s.value {
@@ -233,14 +198,7 @@ fn check_runs(cx: &mut Checker, s: &Setting) -> Option<u32> {
     let n = constant(s)?;
     let v = count(cx, n, "the number of runs")?;
     if v > MAX_RUNS {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::limit",
-                format!("{v} runs is more than the limit of {MAX_RUNS}"),
-                n.span,
-            )
-            .with_help("use fewer runs; their curves are averaged, so a few hundred are plenty."),
-        );
+        cx.report(LearnerError::TooManyRuns { runs: v }, n.span);
         return None;
     }
     u32::try_from(v).ok()
@@ -250,14 +208,7 @@ fn check_seed(cx: &mut Checker, s: &Setting) -> Option<u64> {
     let n = constant(s)?;
     let v = integer(cx, n, "a seed")?;
     if v < 0 {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                "a seed must not be negative",
-                n.span,
-            )
-            .with_help("use a whole number from 0 up."),
-        );
+        cx.report(LearnerError::NegativeSeed, n.span);
         return None;
     }
     u64::try_from(v).ok()
@@ -276,30 +227,22 @@ fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
     };
     let (name, rest) = words.split_first()?;
     let Some(algorithm) = Algorithm::from_name(&name.value) else {
-        let d = Diagnostic::error(
-            "rlgrid::check::unknown_algorithm",
-            format!("unknown algorithm `{}`", name.value),
-            name.span,
-        )
-        .with_label("not an algorithm");
-        cx.error(d.with_help(match Algorithm::alias(&name.value) {
-            Some(ours) => format!("did you mean `{ours}`?"),
-            None => did_you_mean_or_list(&name.value, &Algorithm::names(), "the algorithms are"),
-        }));
+        let unknown = LearnerError::UnknownAlgorithm {
+            name: name.value.clone(),
+        };
+        cx.report(unknown, name.span);
         return None;
     };
     let rest: Vec<&str> = rest.iter().map(|w| w.value.as_str()).collect();
     let with_options = algorithm.with_options(&rest);
     if with_options.is_none() {
         let span = words[1].span.join(words[words.len() - 1].span);
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::unknown_option",
-                format!("`{}` has no option `{}`", name.value, rest.join(" ")),
-                span,
-            )
-            .with_help(algorithm.options_help()),
-        );
+        let unknown = LearnerError::UnknownOption {
+            algorithm,
+            name: name.value.clone(),
+            words: rest.join(" "),
+        };
+        cx.report(unknown, span);
     }
     with_options
 }
@@ -308,42 +251,17 @@ fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
     let SettingValue::NamedSchedule(name, value) = &s.value else {
         return None;
     };
-    let needs = |cx: &mut Checker, what: &str| {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::missing_value",
-                format!("`{}` needs {what}", name.value),
-                name.span,
-            )
-            .with_help(format!("write e.g. `exploration {} 0.1`.", name.value)),
-        );
-    };
     let Some(kind) = ExplorationName::from_name(&name.value) else {
-        let names = ExplorationName::ALL.map(ExplorationName::name);
-        let d = Diagnostic::error(
-            "rlgrid::check::unknown_exploration",
-            format!("unknown exploration `{}`", name.value),
-            name.span,
-        )
-        .with_label("not an exploration policy");
-        cx.error(match suggest(&name.value, names) {
-            Some(s) => d.with_help(format!("did you mean `{s}`?")),
-            None => d.with_help(
-                "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
-            ),
-        });
+        let unknown = LearnerError::UnknownExploration {
+            name: name.value.clone(),
+        };
+        cx.report(unknown, name.span);
         return None;
     };
     match (kind, value) {
         (ExplorationName::Greedy | ExplorationName::Uniform, Some(v)) => {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    format!("`{}` takes no value", name.value),
-                    schedule_span(v),
-                )
-                .with_help("remove the value."),
-            );
+            let name = name.value.clone();
+            cx.report(LearnerError::TakesNoValue { name }, schedule_span(v));
             None
         }
         (ExplorationName::Greedy, None) => Some(Exploration::Greedy),
@@ -355,8 +273,12 @@ fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
             schedule(cx, v, "a temperature", Range::Positive).map(Exploration::Softmax)
         }
         (ExplorationName::EpsilonGreedy | ExplorationName::Softmax, None) => {
-            // `value()` names what these two take.
-            needs(cx, kind.value().unwrap_or_default());
+            let needs = LearnerError::MissingValue {
+                name: name.value.clone(),
+                // `value()` names what these two take.
+                what: kind.value().unwrap_or_default(),
+            };
+            cx.report(needs, name.span);
             None
         }
     }
@@ -367,14 +289,8 @@ fn check_initial(cx: &mut Checker, s: &Setting) -> Option<InitialValues> {
         SettingValue::Uniform(low, high) => {
             let (l, h) = (bounded(cx, low, "a bound")?, bounded(cx, high, "a bound")?);
             if l >= h {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        format!("the range {l} to {h} is empty"),
-                        low.span.join(high.span),
-                    )
-                    .with_help("write the lower bound first: `uniform -0.01 0.01`."),
-                );
+                let empty = LearnerError::EmptyRange { low: l, high: h };
+                cx.report(empty, low.span.join(high.span));
                 return None;
             }
             Some(InitialValues::Uniform { low: l, high: h })
@@ -393,14 +309,7 @@ fn check_until(cx: &mut Checker, s: &Setting) -> Option<StopRule> {
         } => {
             let tol = bounded(cx, tolerance, "a tolerance")?;
             if tol <= 0.0 {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        "a tolerance must be positive",
-                        tolerance.span,
-                    )
-                    .with_help("write e.g. `1e-6`."),
-                );
+                cx.report(LearnerError::TolerancePositive, tolerance.span);
                 return None;
             }
             Some(StopRule::Converged {
@@ -430,7 +339,7 @@ enum Range {
     Positive,
 }
 
-fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &str, range: Range) -> Option<f64> {
+fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &'static str, range: Range) -> Option<f64> {
     let v = bounded(cx, n, what)?;
     let (ok, words) = match range {
         Range::Unit => ((0.0..=1.0).contains(&v), "between 0 and 1"),
@@ -438,21 +347,19 @@ fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &str, range: Range) -> Opt
         Range::Positive => (v > 0.0, "above 0"),
     };
     if !ok {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                format!("{what} must be {words}, not {v}"),
-                n.span,
-            )
-            .with_label("out of range")
-            .with_help(format!("{what} is a number {words}.")),
-        );
+        let value = v;
+        cx.report(LearnerError::OutOfRange { what, words, value }, n.span);
         return None;
     }
     Some(v)
 }
 
-fn schedule(cx: &mut Checker, e: &ScheduleExpr, what: &str, range: Range) -> Option<Schedule> {
+fn schedule(
+    cx: &mut Checker,
+    e: &ScheduleExpr,
+    what: &'static str,
+    range: Range,
+) -> Option<Schedule> {
     match e {
         ScheduleExpr::Constant(n) => in_range(cx, n, what, range).map(Schedule::Constant),
         ScheduleExpr::Linear {

@@ -5,6 +5,7 @@
 //! `Scenario` is only built when there are no errors, which is what makes it valid.
 
 mod budget;
+mod error;
 mod expect;
 mod grid;
 mod hints;
@@ -17,6 +18,7 @@ pub use budget::{
     check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,
     shortest_episode,
 };
+pub use error::{CheckError, CheckErrorKind, ExpectError, GridError, LearnerError};
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
@@ -99,7 +101,7 @@ impl Default for Limits {
 
 /// Check a parsed file. `default_name` names the scenario when the file does not.
 ///
-/// Returns the scenario (when there are no errors) and every diagnostic, warnings included.
+/// Returns the scenario (when there are no errors) and every diagnostic.
 #[must_use]
 pub fn check(
     file: &File,
@@ -107,26 +109,45 @@ pub fn check(
     default_name: &str,
     limits: Limits,
 ) -> (Option<Scenario>, Vec<Diagnostic>) {
+    let (scenario, errors) = check_errors(file, source, default_name, limits);
+    let diagnostics = errors.into_iter().map(CheckError::into_diagnostic);
+    (scenario, diagnostics.collect())
+}
+
+/// As [`check`], with the errors as data, in source order.
+#[must_use]
+pub fn check_errors(
+    file: &File,
+    source: &str,
+    default_name: &str,
+    limits: Limits,
+) -> (Option<Scenario>, Vec<CheckError>) {
     let mut cx = Checker {
         errors: Vec::new(),
         seen: Vec::new(),
     };
     let scenario = cx.check_file(file, source, default_name, limits);
     hints::refine(&mut cx.errors, file, source);
-    cx.errors.sort_by_key(|d| d.span.start);
-    let failed = cx.errors.iter().any(Diagnostic::is_error);
+    cx.errors.sort_by_key(|e| e.span.start);
+    // Every error of the checker is an error: none is a warning.
+    let failed = !cx.errors.is_empty();
     (if failed { None } else { scenario }, cx.errors)
 }
 
 pub(crate) struct Checker {
-    pub(crate) errors: Vec<Diagnostic>,
+    pub(crate) errors: Vec<CheckError>,
     /// Statements seen so far, to report one given twice.
     seen: Vec<(&'static str, Span)>,
 }
 
 impl Checker {
     pub(crate) fn error(&mut self, diagnostic: Diagnostic) {
-        self.errors.push(diagnostic);
+        self.errors.push(diagnostic.into());
+    }
+
+    /// Report a mistake of kind `kind` at `span`.
+    pub(crate) fn report(&mut self, kind: impl Into<CheckErrorKind>, span: Span) {
+        self.errors.push(CheckError::new(kind, span));
     }
 
     /// Report a statement given a second time; true when it is the first.
@@ -212,15 +233,7 @@ impl Checker {
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
         if grid_block.is_none() {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::no_grid",
-                    "the scenario has no `grid`",
-                    Span::new(0, 0),
-                )
-                .with_label("expected a grid in this file")
-                .with_help("declare the map as `grid {`, one row of cells per line, then `}`."),
-            );
+            self.report(GridError::NoGrid, Span::new(0, 0));
         }
         // Without a valid grid, everything that does not need it is still checked, so a
         // bad grid does not hide the file's other mistakes.
@@ -434,19 +447,13 @@ impl Grid {
         let (row, col) = &cell.value;
         let found = self.contains(row.value, col.value);
         if found.is_none() {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::cell_outside",
-                    format!("cell ({}, {}) is not in the grid", row.value, col.value),
-                    cell.span,
-                )
-                .with_label("outside the grid")
-                .with_help(format!(
-                    "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
-                    self.rows.saturating_sub(1),
-                    self.cols.saturating_sub(1)
-                )),
-            );
+            let outside = GridError::CellOutside {
+                row: row.value,
+                col: col.value,
+                rows: self.rows,
+                cols: self.cols,
+            };
+            cx.report(outside, cell.span);
         }
         found
     }
@@ -463,15 +470,7 @@ impl Checker {
     ) -> Option<Grid> {
         let rows = grid::cut_rows(&block.lines, &mut self.errors);
         if rows.is_empty() || rows.iter().all(Vec::is_empty) {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::empty_grid",
-                    "the grid has no cells",
-                    block.span,
-                )
-                .with_label("empty grid")
-                .with_help("write one row of cells per line between `{` and `}`."),
-            );
+            self.report(GridError::EmptyGrid, block.span);
             return None;
         }
         let cols = rows[0].len();
@@ -482,31 +481,22 @@ impl Checker {
                 let span = row.first().map_or(block.lines[i].span, |f| {
                     f.span.join(row[row.len() - 1].span)
                 });
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::ragged_grid",
-                        format!("row {i} has {} cells, but row 0 has {cols}", row.len()),
-                        span,
-                    )
-                    .with_label(format!("{} cells", row.len()))
-                    .with_related(block.lines[0].span, format!("{cols} cells"))
-                    .with_help("every row of the grid must have the same number of cells."),
-                );
+                let ragged_row = GridError::Ragged {
+                    row: i,
+                    cells: row.len(),
+                    cols,
+                    first_row: block.lines[0].span,
+                };
+                self.report(ragged_row, span);
             }
         }
         let n = rows.len().saturating_mul(cols);
         if n > limits.max_cells {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::grid_too_large",
-                    format!(
-                        "the grid has {n} cells, more than the limit of {}",
-                        limits.max_cells
-                    ),
-                    block.span,
-                )
-                .with_help("raise the limit with `--max-cells` if you mean it."),
-            );
+            let too_large = GridError::TooLarge {
+                cells: n,
+                limit: limits.max_cells,
+            };
+            self.report(too_large, block.span);
             return None;
         }
         if ragged {
@@ -563,49 +553,25 @@ impl Checker {
     }
 
     fn unknown_tile(&mut self, token: &grid::CellToken, tiles: &[Tile]) {
-        let mut d = Diagnostic::error(
-            "rlgrid::check::unknown_tile",
-            format!("`{}` has no entry in the legend", token.value),
-            token.span,
-        )
-        .with_label("unknown tile");
-        let symbols: Vec<&str> = tiles.iter().map(|t| t.symbol.as_str()).collect();
-        d = match suggest(&token.value, symbols.iter().copied()) {
-            Some(s) if token.value.chars().count() > 1 => {
-                d.with_help(format!("did you mean `{s}`?"))
-            }
-            _ if symbols.is_empty() => d.with_help(format!(
-                "declare it in `tiles {{ ... }}`, e.g. `{} floor`, or use a built-in `legend`.",
-                token.value
-            )),
-            _ => d.with_help(format!(
-                "declare it in `tiles {{ ... }}`; the legend has {}.",
-                symbols
-                    .iter()
-                    .map(|s| format!("`{s}`"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )),
+        let unknown = GridError::UnknownTile {
+            symbol: token.value.clone(),
+            legend: tiles.iter().map(|t| t.symbol.clone()).collect(),
         };
-        self.error(d);
+        self.report(unknown, token.span);
     }
 
     fn check_teleports(&mut self, grid: &Grid, tiles: &[(Tile, Option<Span>)]) {
         for (tile, span) in tiles {
             if let TileKind::Teleport { to, .. } = &tile.kind {
                 if to.row >= grid.rows || to.col >= grid.cols {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::cell_outside",
-                            format!("teleport `{}` leads to ({}, {}), outside the grid", tile.symbol, to.row, to.col),
-                            span.unwrap_or_default(),
-                        )
-                        .with_help(format!(
-                            "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
-                            grid.rows - 1,
-                            grid.cols - 1
-                        )),
-                    );
+                    let outside = GridError::TeleportOutside {
+                        symbol: tile.symbol.clone(),
+                        row: to.row,
+                        col: to.col,
+                        rows: grid.rows,
+                        cols: grid.cols,
+                    };
+                    self.report(outside, span.unwrap_or_default());
                     continue;
                 }
                 let target = grid.tile(*to);
@@ -616,17 +582,11 @@ impl Checker {
                         | TileKind::Teleport { .. }
                         | TileKind::Exit { .. }
                 ) {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::bad_teleport",
-                            format!(
-                                "teleport `{}` leads to a `{}` tile",
-                                tile.symbol, target.symbol
-                            ),
-                            span.unwrap_or_default(),
-                        )
-                        .with_help("a teleport must lead to a floor, start, goal or hole tile."),
-                    );
+                    let bad = GridError::BadTeleport {
+                        symbol: tile.symbol.clone(),
+                        target: target.symbol.clone(),
+                    };
+                    self.report(bad, span.unwrap_or_default());
                 }
             }
         }
@@ -765,11 +725,7 @@ impl Checker {
             })
             .collect();
         if cells.is_empty() {
-            self.error(
-                Diagnostic::error("rlgrid::check::no_start", "the grid has no start tile", grid_span)
-                    .with_label("no start tile in this grid")
-                    .with_help("mark a cell with a tile of kind `start` (e.g. `S start` in `tiles`), or give a `start { (row, col) probability }` block."),
-            );
+            self.report(GridError::NoStart, grid_span);
             return None;
         }
         #[allow(clippy::cast_precision_loss)]

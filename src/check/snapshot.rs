@@ -10,9 +10,8 @@
 use std::collections::BTreeSet;
 
 use super::grid::CellToken;
-use super::{Checker, Grid};
+use super::{Checker, ExpectError, Grid};
 use crate::art;
-use crate::diagnostic::Diagnostic;
 use crate::scenario::{Action, Misfit, Tile};
 
 /// How one drawn cell of a snapshot relates to the map.
@@ -35,15 +34,10 @@ pub(super) fn misfit(
     for token in rows.iter().flatten() {
         if !readable(&symbols, &token.value) && !unreadable.contains(&token.value.as_str()) {
             unreadable.push(&token.value);
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::bad_policy_cell",
-                    format!("`{}` is not an action here", token.value),
-                    token.span,
-                )
-                .with_help(
-                    "draw an arrow, `?` for any action, or the tile's symbol where there is no choice; or empty the snapshot and run `rlscript test --update`.",
-                ),
+            let token_text = token.value.clone();
+            cx.report(
+                ExpectError::UnreadableSnapshotCell { token: token_text },
+                token.span,
             );
         }
     }

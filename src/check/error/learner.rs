@@ -1,0 +1,200 @@
+//! The mistakes of learner blocks (`check::learner`).
+
+use super::Render;
+use crate::ast::Span;
+use crate::check::learner::MAX_RUNS;
+use crate::diagnostic::{did_you_mean_or_list, suggest};
+use crate::scenario::Algorithm;
+use crate::vocab::{ExplorationName, LearnerSetting};
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum LearnerError {
+    /// A learner named `optimal`.
+    ReservedName,
+    /// A second learner of this name.
+    DuplicateLearner {
+        name: String,
+        first: Span,
+    },
+    /// A second line of this setting in one block.
+    DuplicateSetting {
+        key: LearnerSetting,
+        first: Span,
+    },
+    /// No `algorithm`, and the name is none.
+    MissingAlgorithm {
+        learner: String,
+    },
+    UnknownAlgorithm {
+        name: String,
+    },
+    /// Words after the algorithm's name that are none of its options.
+    UnknownOption {
+        algorithm: Algorithm,
+        name: String,
+        words: String,
+    },
+    /// `exploration` or `policy step size` on an algorithm that does not read it.
+    NotForAlgorithm {
+        key: LearnerSetting,
+        algorithm: &'static str,
+    },
+    UnknownExploration {
+        name: String,
+    },
+    /// `epsilon-greedy` or `softmax` without its value.
+    MissingValue {
+        name: String,
+        what: &'static str,
+    },
+    /// `greedy` or `uniform` with a value.
+    TakesNoValue {
+        name: String,
+    },
+    TooManyRuns {
+        runs: u64,
+    },
+    NegativeSeed,
+    EmptyRange {
+        low: f64,
+        high: f64,
+    },
+    TolerancePositive,
+    /// A schedule's value outside its range (`between 0 and 1`).
+    OutOfRange {
+        what: &'static str,
+        words: &'static str,
+        value: f64,
+    },
+}
+
+impl Render for LearnerError {
+    fn code(&self) -> &'static str {
+        match self {
+            LearnerError::ReservedName => "rlgrid::check::reserved_name",
+            LearnerError::DuplicateLearner { .. } | LearnerError::DuplicateSetting { .. } => {
+                "rlgrid::check::duplicate"
+            }
+            LearnerError::MissingAlgorithm { .. } => "rlgrid::check::missing_algorithm",
+            LearnerError::UnknownAlgorithm { .. } => "rlgrid::check::unknown_algorithm",
+            LearnerError::UnknownOption { .. } => "rlgrid::check::unknown_option",
+            LearnerError::NotForAlgorithm { .. } | LearnerError::TakesNoValue { .. } => {
+                "rlgrid::check::misplaced"
+            }
+            LearnerError::UnknownExploration { .. } => "rlgrid::check::unknown_exploration",
+            LearnerError::MissingValue { .. } => "rlgrid::check::missing_value",
+            LearnerError::TooManyRuns { .. } => "rlgrid::check::limit",
+            LearnerError::NegativeSeed
+            | LearnerError::EmptyRange { .. }
+            | LearnerError::TolerancePositive
+            | LearnerError::OutOfRange { .. } => "rlgrid::check::out_of_range",
+        }
+    }
+
+    fn message(&self) -> String {
+        match self {
+            LearnerError::ReservedName => {
+                String::from("`optimal` is reserved for the value-iteration optimum")
+            }
+            LearnerError::DuplicateLearner { name, .. } => {
+                format!("learner `{name}` is declared twice")
+            }
+            LearnerError::DuplicateSetting { key, .. } => {
+                format!("`{}` is given twice", key.name())
+            }
+            LearnerError::MissingAlgorithm { learner } => {
+                format!("learner `{learner}` has no `algorithm`")
+            }
+            LearnerError::UnknownAlgorithm { name } => format!("unknown algorithm `{name}`"),
+            LearnerError::UnknownOption { name, words, .. } => {
+                format!("`{name}` has no option `{words}`")
+            }
+            LearnerError::NotForAlgorithm { key, algorithm } => match key {
+                LearnerSetting::Exploration => {
+                    format!("`{algorithm}` explores through its own softmax policy")
+                }
+                _ => format!("`{algorithm}` has no policy parameters"),
+            },
+            LearnerError::UnknownExploration { name } => format!("unknown exploration `{name}`"),
+            LearnerError::MissingValue { name, what } => format!("`{name}` needs {what}"),
+            LearnerError::TakesNoValue { name } => format!("`{name}` takes no value"),
+            LearnerError::TooManyRuns { runs } => {
+                format!("{runs} runs is more than the limit of {MAX_RUNS}")
+            }
+            LearnerError::NegativeSeed => String::from("a seed must not be negative"),
+            LearnerError::EmptyRange { low, high } => format!("the range {low} to {high} is empty"),
+            LearnerError::TolerancePositive => String::from("a tolerance must be positive"),
+            LearnerError::OutOfRange { what, words, value } => {
+                format!("{what} must be {words}, not {value}")
+            }
+        }
+    }
+
+    fn label(&self) -> Option<String> {
+        let label = match self {
+            LearnerError::UnknownAlgorithm { .. } => "not an algorithm",
+            LearnerError::UnknownExploration { .. } => "not an exploration policy",
+            LearnerError::OutOfRange { .. } => "out of range",
+            _ => return None,
+        };
+        Some(label.to_owned())
+    }
+
+    fn help(&self) -> Option<String> {
+        Some(match self {
+            LearnerError::ReservedName => String::from("give the learner another name."),
+            LearnerError::DuplicateLearner { .. } => {
+                String::from("give every learner its own name.")
+            }
+            LearnerError::DuplicateSetting { key, .. } => format!("keep one `{}`.", key.name()),
+            LearnerError::MissingAlgorithm { .. } => format!(
+                "add a line `algorithm NAME` with one of {}.",
+                Algorithm::names().map(|a| format!("`{a}`")).join(", ")
+            ),
+            LearnerError::UnknownAlgorithm { name } => match Algorithm::alias(name) {
+                Some(ours) => format!("did you mean `{ours}`?"),
+                None => did_you_mean_or_list(name, &Algorithm::names(), "the algorithms are"),
+            },
+            LearnerError::UnknownOption { algorithm, .. } => algorithm.options_help().to_owned(),
+            LearnerError::NotForAlgorithm { key, .. } => String::from(match key {
+                LearnerSetting::Exploration => {
+                    "remove `exploration`; tune `policy step size` instead."
+                }
+                _ => "`policy step size` is for `reinforce` and `actor-critic`.",
+            }),
+            LearnerError::UnknownExploration { name } => {
+                match suggest(name, ExplorationName::ALL.map(ExplorationName::name)) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => String::from(
+                        "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
+                    ),
+                }
+            }
+            LearnerError::MissingValue { name, .. } => {
+                format!("write e.g. `exploration {name} 0.1`.")
+            }
+            LearnerError::TakesNoValue { .. } => String::from("remove the value."),
+            LearnerError::TooManyRuns { .. } => String::from(
+                "use fewer runs; their curves are averaged, so a few hundred are plenty.",
+            ),
+            LearnerError::NegativeSeed => String::from("use a whole number from 0 up."),
+            LearnerError::EmptyRange { .. } => {
+                String::from("write the lower bound first: `uniform -0.01 0.01`.")
+            }
+            LearnerError::TolerancePositive => String::from("write e.g. `1e-6`."),
+            LearnerError::OutOfRange { what, words, .. } => format!("{what} is a number {words}."),
+        })
+    }
+
+    fn related(&self) -> Vec<(Span, String)> {
+        match self {
+            LearnerError::DuplicateLearner { first, .. } => {
+                vec![(*first, String::from("first declared here"))]
+            }
+            LearnerError::DuplicateSetting { first, .. } => {
+                vec![(*first, String::from("first given here"))]
+            }
+            _ => Vec::new(),
+        }
+    }
+}
