@@ -322,3 +322,30 @@ impl Scenario {
         load_path(path.as_ref(), Limits::default()).map(|l| l.scenario)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn codes(source: &str) -> Vec<&'static str> {
+        match load_str(source, "t.rlgrid", Limits::default()) {
+            Err(LoadError::Invalid(d)) => d.items.iter().map(|d| d.code).collect(),
+            other => panic!("expected diagnostics, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_statement_that_did_not_parse_is_not_also_reported_missing() {
+        // `grid` does not parse: its syntax error stands alone, without `no_grid`.
+        let broken_grid = "grid S.G\ntiles {\n  . floor\n}\n";
+        let found = codes(broken_grid);
+        assert!(!found.contains(&"rlgrid::check::no_grid"), "{found:?}");
+        assert!(
+            found.iter().any(|c| c.starts_with("rlgrid::syntax::")),
+            "{found:?}"
+        );
+        // With no `grid` statement at all, the checker says so.
+        let no_grid = "tiles {\n  . floor\n}\n";
+        assert!(codes(no_grid).contains(&"rlgrid::check::no_grid"));
+    }
+}

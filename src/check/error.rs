@@ -9,10 +9,14 @@
 mod expect;
 mod grid;
 mod learner;
+mod settings;
+mod tiles;
 
 pub use expect::ExpectError;
 pub use grid::GridError;
 pub use learner::LearnerError;
+pub use settings::{NumberError, SettingError, Sum};
+pub use tiles::TileError;
 
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
@@ -31,6 +35,9 @@ pub enum CheckErrorKind {
     Expect(ExpectError),
     Grid(GridError),
     Learner(LearnerError),
+    Number(NumberError),
+    Setting(SettingError),
+    Tile(TileError),
     /// A diagnostic written where it was found: the topics that have no kind enum yet.
     Written(Diagnostic),
 }
@@ -56,6 +63,9 @@ impl CheckErrorKind {
             CheckErrorKind::Expect(e) => e,
             CheckErrorKind::Grid(e) => e,
             CheckErrorKind::Learner(e) => e,
+            CheckErrorKind::Number(e) => e,
+            CheckErrorKind::Setting(e) => e,
+            CheckErrorKind::Tile(e) => e,
             CheckErrorKind::Written(d) => d,
         }
     }
@@ -136,5 +146,23 @@ impl From<GridError> for CheckErrorKind {
 impl From<ExpectError> for CheckErrorKind {
     fn from(e: ExpectError) -> CheckErrorKind {
         CheckErrorKind::Expect(e)
+    }
+}
+
+impl From<NumberError> for CheckErrorKind {
+    fn from(e: NumberError) -> CheckErrorKind {
+        CheckErrorKind::Number(e)
+    }
+}
+
+impl From<SettingError> for CheckErrorKind {
+    fn from(e: SettingError) -> CheckErrorKind {
+        CheckErrorKind::Setting(e)
+    }
+}
+
+impl From<TileError> for CheckErrorKind {
+    fn from(e: TileError) -> CheckErrorKind {
+        CheckErrorKind::Tile(e)
     }
 }

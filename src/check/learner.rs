@@ -31,8 +31,8 @@ pub(super) fn check_learners(
     // The name span of each learner kept so far: a lookup per block keeps this n log n.
     let mut declared: BTreeMap<&str, Span> = BTreeMap::new();
     for block in blocks {
-        if let Some(d) = super::names::name_problem(&block.name) {
-            cx.error(d);
+        if let Some(problem) = super::names::name_problem(&block.name) {
+            cx.report(problem, block.name.span);
             continue;
         }
         if block.name.value == "optimal" {

@@ -18,11 +18,14 @@ pub use budget::{
     check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,
     shortest_episode,
 };
-pub use error::{CheckError, CheckErrorKind, ExpectError, GridError, LearnerError};
+pub use error::{
+    CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
+    Sum, TileError,
+};
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
-use crate::diagnostic::{Diagnostic, suggest};
+use crate::diagnostic::Diagnostic;
 use crate::scenario::{
     Action, Cell, EntryReward, Reward, Scenario, SourceSpans, StartDistribution, Tile, TileKind,
 };
@@ -154,16 +157,7 @@ impl Checker {
     pub(crate) fn first(&mut self, name: &'static str, span: Span) -> bool {
         if let Some((_, first)) = self.seen.iter().find(|(n, _)| *n == name) {
             let first = *first;
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::duplicate",
-                    format!("`{name}` is given twice"),
-                    span,
-                )
-                .with_label("given again here")
-                .with_related(first, "first given here")
-                .with_help(format!("keep one `{name}`.")),
-            );
+            self.report(SettingError::DuplicateStatement { name, first }, span);
             return false;
         }
         self.seen.push((name, span));
@@ -313,13 +307,8 @@ impl Checker {
             "frozen-lake" | "frozen_lake" | "frozenlake" => Some(Legend::FrozenLake),
             "cs188" => Some(Legend::Cs188),
             other => {
-                let mut d = Diagnostic::error("rlgrid::check::unknown_legend", format!("unknown legend `{other}`"), word.span)
-                    .with_label("not a built-in legend")
-                    .with_help("the built-in legends are `frozen-lake` (S F H G) and `cs188` (`#`, `S`, numbered exits).");
-                if let Some(s) = suggest(other, ["frozen-lake", "cs188"]) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
-                }
-                self.error(d);
+                let name = other.to_owned();
+                self.report(TileError::UnknownLegend { name }, word.span);
                 None
             }
         }
@@ -336,21 +325,16 @@ impl Checker {
         let mut declared: BTreeMap<&str, Span> = BTreeMap::new();
         let mut failed = BTreeSet::new();
         for entry in entries {
-            if let Some(d) = names::symbol_problem(&entry.symbol) {
-                self.error(d);
+            if let Some(problem) = names::symbol_problem(&entry.symbol) {
+                self.report(problem, entry.symbol.span);
                 failed.insert(entry.symbol.value.clone());
                 continue;
             }
             if let Some(&first) = declared.get(entry.symbol.value.as_str()) {
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::duplicate_tile",
-                        format!("tile `{}` is declared twice", entry.symbol.value),
-                        entry.symbol.span,
-                    )
-                    .with_label("declared again here")
-                    .with_related(first, "first declared here")
-                    .with_help("give each symbol one meaning."),
+                let symbol = entry.symbol.value.clone();
+                self.report(
+                    TileError::DuplicateTile { symbol, first },
+                    entry.symbol.span,
                 );
                 continue;
             }
@@ -599,17 +583,10 @@ impl Checker {
         for (tile, span) in tiles {
             if let EntryReward::PlusStep(r) = &tile.entry {
                 if !r.is_constant() {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::two_random_rewards",
-                            format!(
-                                "tile `{}` adds a random reward to a random step reward",
-                                tile.symbol
-                            ),
-                            span.unwrap_or_default(),
-                        )
-                        .with_label("a random reward plus the step reward")
-                        .with_help("make the step reward or the tile's reward a constant."),
+                    let symbol = tile.symbol.clone();
+                    self.report(
+                        TileError::TwoRandomRewards { symbol },
+                        span.unwrap_or_default(),
                     );
                 }
             }
@@ -655,26 +632,15 @@ impl Checker {
                 let tile = grid.tile(cell);
                 if !tile.kind.is_state() || matches!(tile.kind, TileKind::Cliff) {
                     ok = false;
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::bad_start",
-                            format!("cannot start on a `{}` tile", tile.symbol),
-                            entry.cell.span,
-                        )
-                        .with_label(format!("{} tile", tile.kind.kind_name().with_article()))
-                        .with_help("start cells must be tiles the agent acts on: not a wall, cliff, goal, hole or exit."),
-                    );
+                    let bad = SettingError::BadStart {
+                        symbol: tile.symbol.clone(),
+                        kind: tile.kind.kind_name().with_article(),
+                    };
+                    self.report(bad, entry.cell.span);
                 }
                 if dist.iter().any(|(c, _)| *c == cell) {
                     ok = false;
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::duplicate",
-                            "this start cell is listed twice",
-                            entry.cell.span,
-                        )
-                        .with_help("list each start cell once."),
-                    );
+                    self.report(SettingError::DuplicateStart, entry.cell.span);
                 }
                 match p {
                     Some(p) => dist.push((cell, p)),
@@ -690,27 +656,14 @@ impl Checker {
                     !line.is_empty() && line != "}"
                 });
                 if !written {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::empty_start",
-                            "the `start` block lists no cells",
-                            span,
-                        )
-                        .with_help("list start cells as `(row, col) probability`, one per line, or remove the block to start uniformly on the start tiles."),
-                    );
+                    self.report(SettingError::EmptyStart, span);
                 }
                 return None;
             }
             let total: f64 = dist.iter().map(|(_, p)| p).sum();
             if ok && (total - 1.0).abs() > 1e-9 {
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::probabilities_sum",
-                        format!("start probabilities sum to {total}, not 1"),
-                        span,
-                    )
-                    .with_help("make the probabilities of the start cells add up to 1."),
-                );
+                let what = Sum::Start;
+                self.report(SettingError::ProbabilitiesSum { what, total }, span);
                 ok = false;
             }
             dist.retain(|(_, p)| *p > 0.0);

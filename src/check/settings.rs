@@ -1,14 +1,12 @@
 //! Checking the scenario's own settings: legend entries, rewards, actions, dynamics, wind,
 //! discount and the episode limit.
 
-use super::{Checker, Grid};
+use super::{Checker, Grid, NumberError, SettingError, Sum, TileError};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
-use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
-use crate::render::describe::literal;
 use crate::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
 };
-use crate::vocab::{TileKindName, article};
+use crate::vocab::TileKindName;
 
 /// The top-level settings as they were given (each at most once).
 #[derive(Default)]
@@ -87,27 +85,8 @@ impl Checker {
                     Some(a) => vec![a],
                     None => {
                         ok = false;
-                        let name = word.value.as_str();
-                        let names = Action::ALL.map(Action::name);
-                        let help = match Action::from_alias(name) {
-                            Some(a) => format!("`{name}` is called `{}` here.", a.name()),
-                            None => match suggest(name, names) {
-                                Some(s) => format!("did you mean `{s}`?"),
-                                None => format!(
-                                    "actions are {}, or `compass` and `king` for the four and eight moves.",
-                                    names.map(|n| format!("`{n}`")).join(", ")
-                                ),
-                            },
-                        };
-                        self.error(
-                            Diagnostic::error(
-                                "rlgrid::check::unknown_action",
-                                format!("unknown action `{name}`"),
-                                word.span,
-                            )
-                            .with_label("not an action")
-                            .with_help(help),
-                        );
+                        let name = word.value.clone();
+                        self.report(SettingError::UnknownAction { name }, word.span);
                         continue;
                     }
                 },
@@ -115,14 +94,7 @@ impl Checker {
             for a in named {
                 if actions.contains(&a) {
                     ok = false;
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::duplicate",
-                            format!("action `{}` is listed twice", a.name()),
-                            word.span,
-                        )
-                        .with_help("list each action once."),
-                    );
+                    self.report(SettingError::DuplicateAction { action: a }, word.span);
                 } else {
                     actions.push(a);
                 }
@@ -145,25 +117,11 @@ impl Checker {
             return Some(actions);
         };
         if has_exit && !actions.contains(&Action::Exit) {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::missing_exit",
-                    "the grid has exit tiles but `exit` is not an action",
-                    *span,
-                )
-                .with_help("add `exit` to the actions: on an exit tile it is the only action."),
-            );
+            self.report(SettingError::MissingExit, *span);
             return None;
         }
         if actions.iter().all(|a| *a == Action::Exit) {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::no_moves",
-                    "no move action is declared",
-                    *span,
-                )
-                .with_help("declare moves such as `actions up right down left`."),
-            );
+            self.report(SettingError::NoMoves, *span);
             return None;
         }
         Some(actions.clone())
@@ -174,15 +132,8 @@ impl Checker {
         let direction = match compass {
             Some(a) => Some(a),
             None => {
-                let other = &w.direction.value;
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::bad_wind",
-                        format!("wind cannot blow `{other}`"),
-                        w.direction.span,
-                    )
-                    .with_help("the wind blows `up`, `down`, `left` or `right`."),
-                );
+                let direction = w.direction.value.clone();
+                self.report(SettingError::WindDirection { direction }, w.direction.span);
                 None
             }
         };
@@ -206,10 +157,10 @@ impl Checker {
                     top.wind_row = entry;
                 }
             }
-            other => self.error(
-                Diagnostic::error("rlgrid::check::bad_wind", format!("wind per `{other}`?"), w.per.span)
-                    .with_help("write `wind up per column ...` (one strength per column) or `wind right per row ...` (one per row)."),
-            ),
+            other => {
+                let per = other.to_owned();
+                self.report(SettingError::WindPer { per }, w.per.span);
+            }
         }
     }
 
@@ -274,25 +225,17 @@ impl Checker {
                 "stay" => Slip::Stay,
                 other => {
                     ok = false;
-                    let mut d = Diagnostic::error("rlgrid::check::unknown_slip", format!("unknown direction `{other}` in the dynamics table"), name.span)
-                        .with_help("the directions, relative to the intended move, are `forward`, `left`, `right`, `back` and `stay`.");
-                    if let Some(s) = suggest(other, ["forward", "left", "right", "back", "stay"]) {
-                        d = d.with_help(format!("did you mean `{s}`?"));
-                    }
-                    self.error(d);
+                    let name_text = other.to_owned();
+                    self.report(SettingError::UnknownSlip { name: name_text }, name.span);
                     continue;
                 }
             };
             if slips.iter().any(|(s, _)| *s == slip) {
                 ok = false;
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::duplicate",
-                        format!("`{}` is given twice in the dynamics table", name.value),
-                        name.span,
-                    )
-                    .with_help("give each direction once."),
-                );
+                let twice = SettingError::DuplicateSlip {
+                    name: name.value.clone(),
+                };
+                self.report(twice, name.span);
             }
             match probability(self, p) {
                 Some(p) => slips.push((slip, p)),
@@ -302,14 +245,8 @@ impl Checker {
         let total: f64 = slips.iter().map(|(_, p)| p).sum();
         if ok && (total - 1.0).abs() > 1e-9 {
             let span = entries[0].0.span.join(entries[entries.len() - 1].1.span);
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::probabilities_sum",
-                    format!("the dynamics probabilities sum to {total}, not 1"),
-                    span,
-                )
-                .with_help("make `forward`, `left`, `right`, `back` and `stay` add up to 1."),
-            );
+            let what = Sum::Dynamics;
+            self.report(SettingError::ProbabilitiesSum { what, total }, span);
             return None;
         }
         ok.then_some(slips)
@@ -324,14 +261,8 @@ impl Checker {
             if let Some((_, strengths, _, span)) = entry {
                 if strengths.len() != n {
                     ok = false;
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::wind_size",
-                            format!("{} wind strengths for {n} {what}s", strengths.len()),
-                            *span,
-                        )
-                        .with_help(format!("give one strength per {what}, {n} in all.")),
-                    );
+                    let count = strengths.len();
+                    self.report(SettingError::WindSize { count, n, what }, *span);
                 }
             }
         }
@@ -369,14 +300,8 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
         Some((r, Some(_))) => EntryReward::PlusStep(r.clone()),
     };
     let Some(name) = name else {
-        let d = Diagnostic::error(
-            "rlgrid::check::unknown_tile_kind",
-            format!("unknown tile kind `{written}`"),
-            entry.kind.span,
-        )
-        .with_label("not a tile kind");
-        let kinds = TileKindName::ALL.map(TileKindName::name);
-        cx.error(d.with_help(did_you_mean_or_list(written, &kinds, "tile kinds are")));
+        let name = written.to_owned();
+        cx.report(TileError::UnknownKind { name }, entry.kind.span);
         return None;
     };
     let kind = match name {
@@ -387,7 +312,7 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
         TileKindName::Cliff => TileKind::Cliff,
         TileKindName::Wall => {
             if let Some(r) = &entry.reward {
-                cx.error(Diagnostic::error("rlgrid::check::misplaced", "a wall is never entered, so it pays no reward", r.value.span).with_help("a blocked move pays `bump reward` (or the step reward); remove this reward."));
+                cx.report(TileError::WallReward, r.value.span);
                 return None;
             }
             TileKind::Wall
@@ -410,28 +335,13 @@ pub(super) fn check_tile(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Til
 /// Whether `to (row, col)` and `then back to start` are on the only kinds they belong to.
 fn modifiers_fit(cx: &mut Checker, entry: &ast::TileEntry, name: Option<TileKindName>) -> bool {
     if entry.to.is_some() && name != Some(TileKindName::Teleport) {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::misplaced",
-                "only a `teleport` tile leads `to` a cell",
-                entry.to.as_ref().map_or(entry.span, |t| t.span),
-            )
-            .with_help("remove `to (row, col)`, or make the tile a `teleport`."),
-        );
+        let span = entry.to.as_ref().map_or(entry.span, |t| t.span);
+        cx.report(TileError::ToOnNonTeleport, span);
         return false;
     }
     if let Some(span) = entry.back_to_start {
         if name != Some(TileKindName::Cliff) {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::misplaced",
-                    "only a `cliff` tile sends the agent back to start",
-                    span,
-                )
-                .with_help(
-                    "use kind `cliff` for a tile that sends the agent back to a start tile.",
-                ),
-            );
+            cx.report(TileError::BackToStartOnNonCliff, span);
             return false;
         }
     }
@@ -445,38 +355,16 @@ fn paying_kind(
     name: TileKindName,
     reward: Option<(Reward, Option<Span>)>,
 ) -> Option<TileKind> {
-    let kind_name = name.name();
     let Some((r, plus)) = reward else {
-        let what = if name == TileKindName::Teleport {
-            "to (0, 0) "
-        } else {
-            ""
-        };
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::missing_reward",
-                format!("{} `{kind_name}` tile needs a reward", article(kind_name)),
-                entry.kind.span,
-            )
-            .with_help(format!(
-                "write e.g. `{} {kind_name} {what}reward 10`.",
-                entry.symbol.value
-            )),
+        let symbol = entry.symbol.value.clone();
+        cx.report(
+            TileError::MissingReward { kind: name, symbol },
+            entry.kind.span,
         );
         return None;
     };
     if let Some(span) = plus {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::misplaced",
-                format!(
-                    "{} `{kind_name}` pays its reward instead of the step reward",
-                    article(kind_name)
-                ),
-                span,
-            )
-            .with_help("remove `plus step reward`."),
-        );
+        cx.report(TileError::PlusStepOnPaying { kind: name }, span);
         return None;
     }
     if name == TileKindName::Exit {
@@ -489,17 +377,8 @@ fn paying_kind(
 
 fn teleport_target(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Cell> {
     let Some(to) = &entry.to else {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::missing_target",
-                "a `teleport` needs a target",
-                entry.kind.span,
-            )
-            .with_help(format!(
-                "write e.g. `{} teleport to (4, 1) reward 10`.",
-                entry.symbol.value
-            )),
-        );
+        let symbol = entry.symbol.value.clone();
+        cx.report(TileError::MissingTarget { symbol }, entry.kind.span);
         return None;
     };
     let (row, col) = (&to.value.0, &to.value.1);
@@ -510,11 +389,7 @@ fn teleport_target(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Cell> {
             col: c as usize,
         }),
         _ => {
-            cx.error(Diagnostic::error(
-                "rlgrid::check::cell_outside",
-                "a teleport target must be a cell (row, col) of the grid",
-                to.span,
-            ));
+            cx.report(TileError::TargetNotACell, to.span);
             None
         }
     }
@@ -530,14 +405,7 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
             let mean = bounded(cx, mean, "a mean")?;
             let s = bounded(cx, sd, "a standard deviation")?;
             if s <= 0.0 {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        "a standard deviation must be positive",
-                        sd.span,
-                    )
-                    .with_help("use a number above 0, or a constant reward."),
-                );
+                cx.report(SettingError::NonPositiveSd, sd.span);
                 return None;
             }
             Some(Reward::Normal { mean, sd: s })
@@ -549,14 +417,8 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
             }
             let total: f64 = out.iter().map(|(_, p)| p).sum();
             if (total - 1.0).abs() > 1e-9 {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::probabilities_sum",
-                        format!("the choice's probabilities sum to {total}, not 1"),
-                        r.span,
-                    )
-                    .with_help("make the probabilities after `with` add up to 1."),
-                );
+                let what = Sum::Choice;
+                cx.report(SettingError::ProbabilitiesSum { what, total }, r.span);
                 return None;
             }
             Some(Reward::Choice(out))
@@ -570,37 +432,30 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
 /// A finite number of size at most [`MAX_MAGNITUDE`].
-pub(crate) fn bounded(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
+pub(crate) fn bounded(cx: &mut Checker, n: &Number, what: &'static str) -> Option<f64> {
     let v = finite(cx, n, what)?;
     within_magnitude(cx, v, n.span, what)
 }
 
 /// `v` when its size is at most [`MAX_MAGNITUDE`]; otherwise an error at `span`.
-pub(crate) fn within_magnitude(cx: &mut Checker, v: f64, span: Span, what: &str) -> Option<f64> {
+pub(crate) fn within_magnitude(
+    cx: &mut Checker,
+    v: f64,
+    span: Span,
+    what: &'static str,
+) -> Option<f64> {
     if v.abs() <= MAX_MAGNITUDE {
         return Some(v);
     }
-    cx.error(
-        Diagnostic::error(
-            "rlgrid::check::too_large",
-            format!("{what} must be between -1e12 and 1e12, not {}", literal(v)),
-            span,
-        )
-        .with_label("too large")
-        .with_help("rewards, initial values and settings are at most 1e12 in size, so that returns and their means stay finite and exact; scale the numbers down."),
-    );
+    cx.report(NumberError::TooLarge { what, value: v }, span);
     None
 }
 
-pub(crate) fn finite(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
+pub(crate) fn finite(cx: &mut Checker, n: &Number, what: &'static str) -> Option<f64> {
     if n.value.is_finite() {
         Some(n.value)
     } else {
-        cx.error(
-            Diagnostic::error("rlgrid::check::bad_number", format!("{what} must be a finite number"), n.span)
-                .with_label("too large or not a number")
-                .with_help("write a number within about ±1.8e308; fractions like `1/3` need a non-zero denominator."),
-        );
+        cx.report(NumberError::NotFinite { what }, n.span);
         None
     }
 }
@@ -609,52 +464,27 @@ pub(crate) fn probability(cx: &mut Checker, n: &Number) -> Option<f64> {
     probability_named(cx, n, "a probability")
 }
 
-pub(crate) fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Option<f64> {
+pub(crate) fn probability_named(cx: &mut Checker, n: &Number, what: &'static str) -> Option<f64> {
     let v = finite(cx, n, what)?;
     if (0.0..=1.0).contains(&v) {
         Some(v)
     } else {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                format!("{what} must be between 0 and 1, not {v}"),
-                n.span,
-            )
-            .with_label("outside [0, 1]")
-            .with_help(format!("{what} is a number from 0 to 1.")),
-        );
+        cx.report(NumberError::NotProbability { what, value: v }, n.span);
         None
     }
 }
 
 /// A whole number.
-pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &str) -> Option<i64> {
+pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &'static str) -> Option<i64> {
     let v = finite(cx, n, what)?;
     #[allow(clippy::cast_precision_loss)]
     let in_range = v.abs() <= (1u64 << 53) as f64;
     if !in_range {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                format!("{what} is too large"),
-                n.span,
-            )
-            .with_label("more than 2^53")
-            .with_help(
-                "whole numbers go up to 9007199254740992 (2^53), beyond which they are not exact.",
-            ),
-        );
+        cx.report(NumberError::BeyondExact { what }, n.span);
         return None;
     }
     if v.fract() != 0.0 {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::not_integer",
-                format!("{what} must be a whole number, not {v}"),
-                n.span,
-            )
-            .with_help("write a whole number such as `3`."),
-        );
+        cx.report(NumberError::NotInteger { what, value: v }, n.span);
         return None;
     }
     #[allow(clippy::cast_possible_truncation)]
@@ -662,18 +492,10 @@ pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &str) -> Option<i64> {
 }
 
 /// A whole number of at least 1.
-pub(crate) fn count(cx: &mut Checker, n: &Number, what: &str) -> Option<u64> {
+pub(crate) fn count(cx: &mut Checker, n: &Number, what: &'static str) -> Option<u64> {
     let v = integer(cx, n, what)?;
     if v < 1 {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                format!("{what} must be at least 1, not {v}"),
-                n.span,
-            )
-            .with_label("zero or negative")
-            .with_help(format!("{what} is a whole number of at least 1.")),
-        );
+        cx.report(NumberError::BelowOne { what, value: v }, n.span);
         return None;
     }
     #[allow(clippy::cast_sign_loss)]

@@ -215,8 +215,10 @@ fn codes_in_source(dir: &Path, out: &mut std::collections::BTreeSet<String>) {
                     .chars()
                     .take_while(|c| c.is_ascii_lowercase() || *c == '_' || *c == ':')
                     .collect();
-                // Unit tests' placeholder `rlgrid::test` names no topic: not a code.
-                if rest[code.len()..].starts_with('"') && code.matches("::").count() == 2 {
+                // Unit tests' placeholder `rlgrid::test` and prefixes such as
+                // `rlgrid::syntax::` are no codes.
+                let whole = code.matches("::").count() == 2 && !code.ends_with(':');
+                if rest[code.len()..].starts_with('"') && whole {
                     out.insert(code);
                 }
             }
