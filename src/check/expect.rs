@@ -11,8 +11,8 @@ use crate::ast::{
     self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
 };
 use crate::scenario::{
-    Action, ArtCell, Claim, Expectation, Learner, PathCheck, PolicyArt, Quantity, StopRule,
-    Subject, TileKind, Window,
+    Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
+    StopRule, Subject, TileKind, Window,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -176,41 +176,53 @@ fn claim(
         }
         ClaimExpr::PathIs(moves) => Claim::Path(PathCheck::Moves(path_moves(cx, ctx, moves)?)),
         ClaimExpr::Number { quantity, cmp, rhs } => {
-            let q = self::quantity(cx, ctx, subject, quantity)?;
-            match rhs {
-                Rhs::Value { value, tolerance } => {
-                    let v = finite(cx, value, "a value")?;
-                    let tol = match tolerance {
-                        Some(t) => {
-                            let t = finite(cx, &t.clone(), "a tolerance")?;
-                            if t < 0.0 {
-                                cx.report(ExpectError::NegativeTolerance, tolerance.as_ref()?.span);
-                                return None;
-                            }
-                            t
-                        }
-                        None => DEFAULT_TOLERANCE,
-                    };
-                    Claim::Number {
-                        quantity: q,
-                        cmp: cmp.value,
-                        value: v,
-                        tolerance: tol,
+            number_claim(cx, ctx, subject, quantity, cmp.value, rhs)?
+        }
+    })
+}
+
+/// A quantity compared with a number, or with a quantity of another subject.
+fn number_claim(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    subject: Subject,
+    quantity: &QuantityExpr,
+    cmp: Comparison,
+    rhs: &Rhs,
+) -> Option<Claim> {
+    let q = self::quantity(cx, ctx, subject, quantity)?;
+    Some(match rhs {
+        Rhs::Value { value, tolerance } => {
+            let v = finite(cx, value, "a value")?;
+            let tol = match tolerance {
+                Some(t) => {
+                    let t = finite(cx, &t.clone(), "a tolerance")?;
+                    if t < 0.0 {
+                        cx.report(ExpectError::NegativeTolerance, tolerance.as_ref()?.span);
+                        return None;
                     }
+                    t
                 }
-                Rhs::Other {
-                    subject: other,
-                    quantity: other_q,
-                } => {
-                    let other = self::subject(cx, ctx, other)?;
-                    let other_q = self::quantity(cx, ctx, other, other_q)?;
-                    Claim::Versus {
-                        quantity: q,
-                        cmp: cmp.value,
-                        other,
-                        other_quantity: other_q,
-                    }
-                }
+                None => DEFAULT_TOLERANCE,
+            };
+            Claim::Number {
+                quantity: q,
+                cmp,
+                value: v,
+                tolerance: tol,
+            }
+        }
+        Rhs::Other {
+            subject: other,
+            quantity: other_q,
+        } => {
+            let other = self::subject(cx, ctx, other)?;
+            let other_q = self::quantity(cx, ctx, other, other_q)?;
+            Claim::Versus {
+                quantity: q,
+                cmp,
+                other,
+                other_quantity: other_q,
             }
         }
     })

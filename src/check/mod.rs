@@ -164,22 +164,10 @@ impl Checker {
         true
     }
 
-    fn check_file(
-        &mut self,
-        file: &File,
-        source: &str,
-        default_name: &str,
-        limits: Limits,
-    ) -> Option<Scenario> {
-        let mut name = None;
-        let mut description = None;
-        let mut grid_block = None;
-        let mut tile_entries: &[ast::TileEntry] = &[];
-        let mut legend = None;
-        let mut starts = None;
-        let mut learners = Vec::new();
-        let mut expects = Vec::new();
-        let mut top = settings::TopSettings::default();
+    /// The file's statements by topic, each top-level one at most once (a repeat is
+    /// reported); the scenario's own settings are checked on the way.
+    fn statements<'f>(&mut self, file: &'f File) -> Statements<'f> {
+        let mut st = Statements::default();
         for item in &file.items {
             let Item {
                 keyword,
@@ -189,39 +177,60 @@ impl Checker {
             match kind {
                 ItemKind::Scenario(s) => {
                     if self.first("scenario", *keyword) {
-                        name = Some(s.value.clone());
+                        st.name = Some(s.value.clone());
                     }
                 }
                 ItemKind::Description(s) => {
                     if self.first("description", *keyword) {
-                        description = Some(s.value.clone());
+                        st.description = Some(s.value.clone());
                     }
                 }
                 ItemKind::Grid(block) => {
                     if self.first("grid", *keyword) {
-                        grid_block = Some(block);
+                        st.grid_block = Some(block);
                     }
                 }
                 ItemKind::Tiles(entries) => {
                     if self.first("tiles", *keyword) {
-                        tile_entries = entries;
+                        st.tile_entries = entries;
                     }
                 }
                 ItemKind::Legend(word) => {
                     if self.first("legend", *keyword) {
-                        legend = self.check_legend_name(word);
+                        st.legend = self.check_legend_name(word);
                     }
                 }
                 ItemKind::Start(entries) => {
                     if self.first("start", *keyword) {
-                        starts = Some((entries.as_slice(), *span));
+                        st.starts = Some((entries.as_slice(), *span));
                     }
                 }
-                ItemKind::Learner(block) => learners.push(block),
-                ItemKind::Expect(stmt) => expects.push(stmt),
-                other => self.check_setting(&mut top, other, *keyword, *span),
+                ItemKind::Learner(block) => st.learners.push(block),
+                ItemKind::Expect(stmt) => st.expects.push(stmt),
+                other => self.check_setting(&mut st.top, other, *keyword, *span),
             }
         }
+        st
+    }
+
+    fn check_file(
+        &mut self,
+        file: &File,
+        source: &str,
+        default_name: &str,
+        limits: Limits,
+    ) -> Option<Scenario> {
+        let Statements {
+            name,
+            description,
+            grid_block,
+            tile_entries,
+            legend,
+            starts,
+            learners,
+            expects,
+            top,
+        } = self.statements(file);
         let (tiles, failed) = self.check_tiles(tile_entries, legend);
         let (learners, invalid_learners) = learner::check_learners(self, &learners);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
@@ -249,6 +258,7 @@ impl Checker {
         let dynamics = self.check_dynamics(&top, grid.as_ref());
         let start = match (&grid, grid_block) {
             (Some(grid), Some(block)) => self.check_start(starts, grid, block.span, source),
+            // Without a grid only the probabilities can be checked.
             _ => {
                 for entry in starts.map_or(&[][..], |(entries, _)| entries) {
                     settings::probability(self, &entry.probability);
@@ -265,18 +275,7 @@ impl Checker {
             source,
         );
         let (grid, block) = (grid?, grid_block?);
-        let goal_cells = grid
-            .cells
-            .iter()
-            .enumerate()
-            .filter(|&(_, &t)| {
-                matches!(
-                    grid.tiles[t].kind,
-                    TileKind::Goal | TileKind::Exit { success: true, .. }
-                )
-            })
-            .map(|(s, _)| (s, grid.spans[s]))
-            .collect();
+        let goal_cells = goal_cells(&grid);
         Some(Scenario {
             name: name.unwrap_or_else(|| default_name.to_owned()),
             description,
@@ -358,6 +357,35 @@ impl Checker {
         }
         (tiles, failed)
     }
+}
+
+/// The statements of a file by topic, as [`Checker::statements`] gathers them.
+#[derive(Default)]
+struct Statements<'f> {
+    name: Option<String>,
+    description: Option<String>,
+    grid_block: Option<&'f ast::Block>,
+    tile_entries: &'f [ast::TileEntry],
+    legend: Option<Legend>,
+    starts: Option<(&'f [ast::StartEntry], Span)>,
+    learners: Vec<&'f ast::LearnerBlock>,
+    expects: Vec<&'f ast::ExpectStmt>,
+    top: settings::TopSettings,
+}
+
+/// Every goal and success exit with the span of its cell, in state order.
+fn goal_cells(grid: &Grid) -> Vec<(usize, Span)> {
+    grid.cells
+        .iter()
+        .enumerate()
+        .filter(|&(_, &t)| {
+            matches!(
+                grid.tiles[t].kind,
+                TileKind::Goal | TileKind::Exit { success: true, .. }
+            )
+        })
+        .map(|(s, _)| (s, grid.spans[s]))
+        .collect()
 }
 
 /// The built-in legends.
@@ -458,6 +486,37 @@ impl Checker {
             return None;
         }
         let cols = rows[0].len();
+        let ragged = self.ragged_rows(block, &rows);
+        let n = rows.len().saturating_mul(cols);
+        if n > limits.max_cells {
+            let too_large = GridError::TooLarge {
+                cells: n,
+                limit: limits.max_cells,
+            };
+            self.report(too_large, block.span);
+            return None;
+        }
+        if ragged {
+            return None;
+        }
+        let tile_list: Vec<Tile> = tiles.iter().map(|(t, _)| t.clone()).collect();
+        let (cells, extra) = self.resolve_cells(&rows, &tile_list, failed, numbered_exits)?;
+        let mut all = tile_list;
+        all.extend(extra);
+        let grid = Grid {
+            rows: rows.len(),
+            cols,
+            tiles: all,
+            cells,
+            spans: rows.iter().flatten().map(|t| t.span).collect(),
+        };
+        self.check_teleports(&grid, &tiles);
+        Some(grid)
+    }
+
+    /// Report every row whose length differs from the first's; true when there is one.
+    fn ragged_rows(&mut self, block: &ast::Block, rows: &[Vec<grid::CellToken>]) -> bool {
+        let cols = rows[0].len();
         let mut ragged = false;
         for (i, row) in rows.iter().enumerate().skip(1) {
             if row.len() != cols {
@@ -474,19 +533,18 @@ impl Checker {
                 self.report(ragged_row, span);
             }
         }
-        let n = rows.len().saturating_mul(cols);
-        if n > limits.max_cells {
-            let too_large = GridError::TooLarge {
-                cells: n,
-                limit: limits.max_cells,
-            };
-            self.report(too_large, block.span);
-            return None;
-        }
-        if ragged {
-            return None;
-        }
-        let tile_list: Vec<Tile> = tiles.iter().map(|(t, _)| t.clone()).collect();
+        ragged
+    }
+
+    /// Each cell's index into the tiles, and the CS188 exits the cells add to them;
+    /// `None` when a cell is not in the legend (reported).
+    fn resolve_cells(
+        &mut self,
+        rows: &[Vec<grid::CellToken>],
+        tile_list: &[Tile],
+        failed: &BTreeSet<String>,
+        numbered_exits: bool,
+    ) -> Option<(Vec<usize>, Vec<Tile>)> {
         // Each symbol's tile index (legend entries first, then CS188 exits as they appear):
         // lookups keep a large grid with a large legend n log n.
         let mut index: BTreeMap<String, usize> = BTreeMap::new();
@@ -494,11 +552,9 @@ impl Checker {
             index.entry(t.symbol.clone()).or_insert(i);
         }
         let mut extra: Vec<Tile> = Vec::new();
-        let mut cells = Vec::with_capacity(n);
-        let mut spans = Vec::with_capacity(n);
+        let mut cells = Vec::with_capacity(rows.len() * rows[0].len());
         let mut unknown: BTreeSet<&str> = BTreeSet::new();
         for token in rows.iter().flatten() {
-            spans.push(token.span);
             if let Some(&i) = index.get(&token.value) {
                 cells.push(i);
             } else if let Some(exit) = numbered_exits.then(|| cs188_exit(&token.value)).flatten() {
@@ -516,24 +572,11 @@ impl Checker {
             } else {
                 cells.push(0);
                 if unknown.insert(&token.value) && !failed.contains(&token.value) {
-                    self.unknown_tile(token, &tile_list);
+                    self.unknown_tile(token, tile_list);
                 }
             }
         }
-        if !unknown.is_empty() {
-            return None;
-        }
-        let mut all = tile_list;
-        all.extend(extra);
-        let grid = Grid {
-            rows: rows.len(),
-            cols,
-            tiles: all,
-            cells,
-            spans,
-        };
-        self.check_teleports(&grid, &tiles);
-        Some(grid)
+        unknown.is_empty().then_some((cells, extra))
     }
 
     fn unknown_tile(&mut self, token: &grid::CellToken, tiles: &[Tile]) {
@@ -621,54 +664,7 @@ impl Checker {
         source: &str,
     ) -> Option<StartDistribution> {
         if let Some((entries, span)) = starts {
-            let mut dist: Vec<(Cell, f64)> = Vec::new();
-            let mut ok = true;
-            for entry in entries {
-                let p = settings::probability(self, &entry.probability);
-                let Some(cell) = grid.cell(self, &entry.cell) else {
-                    ok = false;
-                    continue;
-                };
-                let tile = grid.tile(cell);
-                if !tile.kind.is_state() || matches!(tile.kind, TileKind::Cliff) {
-                    ok = false;
-                    let bad = SettingError::BadStart {
-                        symbol: tile.symbol.clone(),
-                        kind: tile.kind.kind_name().with_article(),
-                    };
-                    self.report(bad, entry.cell.span);
-                }
-                if dist.iter().any(|(c, _)| *c == cell) {
-                    ok = false;
-                    self.report(SettingError::DuplicateStart, entry.cell.span);
-                }
-                match p {
-                    Some(p) => dist.push((cell, p)),
-                    None => ok = false,
-                }
-            }
-            if entries.is_empty() {
-                // A block whose lines did not parse has its syntax errors already.
-                // Only `start {`, `}`, blanks and comments: nothing was written.
-                let text = source.get(span.start..span.end).unwrap_or_default();
-                let written = text.lines().skip(1).any(|line| {
-                    let line = line.split('#').next().unwrap_or_default().trim();
-                    !line.is_empty() && line != "}"
-                });
-                if !written {
-                    self.report(SettingError::EmptyStart, span);
-                }
-                return None;
-            }
-            let total: f64 = dist.iter().map(|(_, p)| p).sum();
-            if ok && (total - 1.0).abs() > 1e-9 {
-                let what = Sum::Start;
-                self.report(SettingError::ProbabilitiesSum { what, total }, span);
-                ok = false;
-            }
-            dist.retain(|(_, p)| *p > 0.0);
-            dist.sort_by_key(|(c, _)| *c);
-            return ok.then_some(StartDistribution(dist));
+            return self.start_block(entries, span, grid, source);
         }
         let cells: Vec<Cell> = (0..grid.rows * grid.cols)
             .filter(|&s| grid.tiles[grid.cells[s]].kind == TileKind::Start)
@@ -686,5 +682,63 @@ impl Checker {
         Some(StartDistribution(
             cells.into_iter().map(|c| (c, p)).collect(),
         ))
+    }
+
+    /// The distribution of a `start { (row, col) probability ... }` block.
+    fn start_block(
+        &mut self,
+        entries: &[ast::StartEntry],
+        span: Span,
+        grid: &Grid,
+        source: &str,
+    ) -> Option<StartDistribution> {
+        let mut dist: Vec<(Cell, f64)> = Vec::new();
+        let mut ok = true;
+        for entry in entries {
+            let p = settings::probability(self, &entry.probability);
+            let Some(cell) = grid.cell(self, &entry.cell) else {
+                ok = false;
+                continue;
+            };
+            let tile = grid.tile(cell);
+            if !tile.kind.is_state() || matches!(tile.kind, TileKind::Cliff) {
+                ok = false;
+                let bad = SettingError::BadStart {
+                    symbol: tile.symbol.clone(),
+                    kind: tile.kind.kind_name().with_article(),
+                };
+                self.report(bad, entry.cell.span);
+            }
+            if dist.iter().any(|(c, _)| *c == cell) {
+                ok = false;
+                self.report(SettingError::DuplicateStart, entry.cell.span);
+            }
+            match p {
+                Some(p) => dist.push((cell, p)),
+                None => ok = false,
+            }
+        }
+        if entries.is_empty() {
+            // A block whose lines did not parse has its syntax errors already.
+            // Only `start {`, `}`, blanks and comments: nothing was written.
+            let text = source.get(span.start..span.end).unwrap_or_default();
+            let written = text.lines().skip(1).any(|line| {
+                let line = line.split('#').next().unwrap_or_default().trim();
+                !line.is_empty() && line != "}"
+            });
+            if !written {
+                self.report(SettingError::EmptyStart, span);
+            }
+            return None;
+        }
+        let total: f64 = dist.iter().map(|(_, p)| p).sum();
+        if ok && (total - 1.0).abs() > 1e-9 {
+            let what = Sum::Start;
+            self.report(SettingError::ProbabilitiesSum { what, total }, span);
+            ok = false;
+        }
+        dist.retain(|(_, p)| *p > 0.0);
+        dist.sort_by_key(|(c, _)| *c);
+        ok.then_some(StartDistribution(dist))
     }
 }
