@@ -220,19 +220,10 @@ impl Checker {
         default_name: &str,
         limits: Limits,
     ) -> Option<Scenario> {
-        let Statements {
-            name,
-            description,
-            grid_block,
-            tile_entries,
-            legend,
-            starts,
-            learners,
-            expects,
-            top,
-        } = self.statements(file);
-        let (tiles, failed) = self.check_tiles(tile_entries, legend);
-        let (learners, invalid_learners) = learner::check_learners(self, &learners);
+        let st = self.statements(file);
+        let (grid_block, legend, top) = (st.grid_block, st.legend, &st.top);
+        let (tiles, failed) = self.check_tiles(st.tile_entries, legend);
+        let (learners, invalid_learners) = learner::check_learners(self, &st.learners);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
         if grid_block.is_none() {
@@ -244,7 +235,8 @@ impl Checker {
             self.check_grid(block, tiles, &failed, legend == Some(Legend::Cs188), limits)
         });
         let actions = match &grid {
-            Some(grid) => self.check_actions(&top, grid),
+            Some(grid) => self.check_actions(top, grid),
+            // Without a grid, expectations are checked against the actions as declared.
             None => Some(
                 top.actions
                     .as_ref()
@@ -252,23 +244,13 @@ impl Checker {
             ),
         };
         let size = grid.as_ref().zip(actions.as_ref()).zip(grid_block);
-        let size =
-            size.map(|((g, a), block)| ((g.rows * g.cols) as u64, a.len() as u64, block.span));
+        let size = size.map(|((g, a), b)| ((g.rows * g.cols) as u64, a.len() as u64, b.span));
         budget::check_work(self, &learners, size, limits);
-        let dynamics = self.check_dynamics(&top, grid.as_ref());
-        let start = match (&grid, grid_block) {
-            (Some(grid), Some(block)) => self.check_start(starts, grid, block.span, source),
-            // Without a grid only the probabilities can be checked.
-            _ => {
-                for entry in starts.map_or(&[][..], |(entries, _)| entries) {
-                    settings::probability(self, &entry.probability);
-                }
-                None
-            }
-        };
+        let dynamics = self.check_dynamics(top, grid.as_ref());
+        let start = self.start_of(st.starts, grid.as_ref().zip(grid_block), source);
         let expectations = expect::check_expectations(
             self,
-            &expects,
+            &st.expects,
             grid.as_ref(),
             &actions,
             (&learners, &invalid_learners),
@@ -277,8 +259,8 @@ impl Checker {
         let (grid, block) = (grid?, grid_block?);
         let goal_cells = goal_cells(&grid);
         Some(Scenario {
-            name: name.unwrap_or_else(|| default_name.to_owned()),
-            description,
+            name: st.name.unwrap_or_else(|| default_name.to_owned()),
+            description: st.description,
             rows: grid.rows,
             cols: grid.cols,
             tiles: grid.tiles,
@@ -286,7 +268,7 @@ impl Checker {
             start: start?,
             actions: actions?,
             step_reward,
-            bump_reward: top.bump_reward,
+            bump_reward: top.bump_reward.clone(),
             dynamics: dynamics?,
             discount: top.discount.as_ref().map_or(1.0, |d| d.value),
             episode_limit: top.episode_limit,
@@ -299,6 +281,23 @@ impl Checker {
                 goal_cells,
             },
         })
+    }
+
+    /// The start distribution on a valid grid (and its block); without one, only the
+    /// probabilities of a `start` block can be checked.
+    fn start_of(
+        &mut self,
+        starts: Option<(&[ast::StartEntry], Span)>,
+        grid: Option<(&Grid, &ast::Block)>,
+        source: &str,
+    ) -> Option<StartDistribution> {
+        if let Some((grid, block)) = grid {
+            return self.check_start(starts, grid, block.span, source);
+        }
+        for entry in starts.map_or(&[][..], |(entries, _)| entries) {
+            settings::probability(self, &entry.probability);
+        }
+        None
     }
 
     fn check_legend_name(&mut self, word: &Spanned<String>) -> Option<Legend> {
