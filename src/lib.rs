@@ -12,6 +12,7 @@
 //! sweeps; results are bit-identical without it). The rest is the core, which builds
 //! without any of them, also for `wasm32-unknown-unknown` (`docs/architecture.md`).
 
+pub mod art;
 pub mod ast;
 pub mod check;
 #[cfg(feature = "cli")]
@@ -33,6 +34,7 @@ pub mod rng;
 pub mod scenario;
 pub mod syntax;
 pub mod update;
+pub mod vocab;
 
 use std::collections::BTreeSet;
 use std::io::Read as _;
@@ -95,17 +97,18 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
     );
     // A file in which no statement parsed has its syntax errors (or `syntax::empty`);
     // the checker would only add that there is no grid.
-    let (scenario, check_diagnostics) = if file.items.is_empty() {
+    let (scenario, check_errors) = if file.items.is_empty() {
         (None, Vec::new())
     } else {
-        check::check(&file, source, &stem, limits)
+        check::check_errors(&file, source, &stem, limits)
     };
     // A statement that did not parse is missing from the AST: what the checker says
     // about its absence (no grid, symbols not in the legend, ...) would only repeat that.
     items.extend(
-        check_diagnostics
+        check_errors
             .into_iter()
-            .filter(|d| !follows_from(d.code, &unparsed)),
+            .filter(|e| !follows_from(&e.kind, &unparsed))
+            .map(check::CheckError::into_diagnostic),
     );
     items.sort_by_key(|d| d.span.start);
     let diagnostics = |items| Diagnostics {
@@ -197,13 +200,15 @@ fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> B
 }
 
 /// Whether a check diagnostic only says that one of these statements is missing.
-fn follows_from(code: &str, unparsed: &BTreeSet<&str>) -> bool {
+fn follows_from(kind: &check::CheckErrorKind, unparsed: &BTreeSet<&str>) -> bool {
+    use check::{CheckErrorKind as Kind, ExpectError, GridError};
     let any = |words: &[&str]| words.iter().any(|w| unparsed.contains(w));
-    match code {
-        "rlgrid::check::no_grid" => any(&["grid"]),
-        "rlgrid::check::unknown_tile" => any(&["tiles", "legend"]),
-        "rlgrid::check::no_start" => any(&["start", "tiles", "legend"]),
-        "rlgrid::check::unknown_learner" => any(&["learner"]),
+    match kind {
+        Kind::Grid(GridError::NoGrid) => any(&["grid"]),
+        Kind::Grid(GridError::UnknownTile { .. })
+        | Kind::Expect(ExpectError::NoSuchTile { .. }) => any(&["tiles", "legend"]),
+        Kind::Grid(GridError::NoStart) => any(&["start", "tiles", "legend"]),
+        Kind::Expect(ExpectError::UnknownLearner { .. }) => any(&["learner"]),
         _ => false,
     }
 }
@@ -313,5 +318,32 @@ impl Scenario {
     /// As [`load_path`].
     pub fn from_path(path: impl AsRef<Path>) -> Result<Scenario, LoadError> {
         load_path(path.as_ref(), Limits::default()).map(|l| l.scenario)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn codes(source: &str) -> Vec<&'static str> {
+        match load_str(source, "t.rlgrid", Limits::default()) {
+            Err(LoadError::Invalid(d)) => d.items.iter().map(|d| d.code).collect(),
+            other => panic!("expected diagnostics, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_statement_that_did_not_parse_is_not_also_reported_missing() {
+        // `grid` does not parse: its syntax error stands alone, without `no_grid`.
+        let broken_grid = "grid S.G\ntiles {\n  . floor\n}\n";
+        let found = codes(broken_grid);
+        assert!(!found.contains(&"rlgrid::check::no_grid"), "{found:?}");
+        assert!(
+            found.iter().any(|c| c.starts_with("rlgrid::syntax::")),
+            "{found:?}"
+        );
+        // With no `grid` statement at all, the checker says so.
+        let no_grid = "tiles {\n  . floor\n}\n";
+        assert!(codes(no_grid).contains(&"rlgrid::check::no_grid"));
     }
 }

@@ -5,14 +5,14 @@ use std::collections::BTreeMap;
 
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
-use super::{Checker, Grid, action_alias, is_state};
+use super::{Checker, ExpectError, Grid};
+use crate::art;
 use crate::ast::{
-    self, ClaimExpr, Cmp, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
+    self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
 };
-use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
-    StopRule, Subject, Tile, TileKind, Window,
+    StopRule, Subject, TileKind, Window,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -65,25 +65,11 @@ fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Optio
         Some(p) => {
             let v = finite(cx, p, "a percentage")?;
             if !(0.0..=100.0).contains(&v) {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        format!("{v}% is not a share of runs"),
-                        p.span,
-                    )
-                    .with_help("write a percentage from 0% to 100%."),
-                );
+                cx.report(ExpectError::BadShare { percent: v }, p.span);
                 return None;
             }
             if subject == Subject::Optimal {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::misplaced",
-                        "the optimum has no runs",
-                        p.span,
-                    )
-                    .with_help("`in at least P% of runs` is for learners."),
-                );
+                cx.report(ExpectError::OptimumHasNoRuns, p.span);
                 return None;
             }
             Some(v / 100.0)
@@ -114,35 +100,18 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     if ctx.invalid_learners.contains(&name.value) {
         return None;
     }
-    let names: Vec<&str> = ctx
+    let known = ctx
         .learners
         .iter()
-        .map(|l| l.name.as_str())
-        .chain(["optimal"])
+        .map(|l| l.name.clone())
+        .chain([String::from("optimal")])
         .collect();
-    let d = Diagnostic::error(
-        "rlgrid::check::unknown_learner",
-        format!("no learner is called `{}`", name.value),
-        name.span,
-    )
-    .with_label("unknown learner");
-    cx.error(d.with_help(did_you_mean_or_list(
-        &name.value,
-        &names,
-        "expectations are about",
-    )));
+    let unknown = ExpectError::UnknownLearner {
+        name: name.value.clone(),
+        known,
+    };
+    cx.report(unknown, name.span);
     None
-}
-
-fn comparison(cmp: Cmp) -> Comparison {
-    match cmp {
-        Cmp::Eq => Comparison::Eq,
-        Cmp::Ne => Comparison::Ne,
-        Cmp::Lt => Comparison::Lt,
-        Cmp::Le => Comparison::Le,
-        Cmp::Gt => Comparison::Gt,
-        Cmp::Ge => Comparison::Ge,
-    }
 }
 
 fn claim(
@@ -155,7 +124,7 @@ fn claim(
         ClaimExpr::Policy { snapshot, art } => {
             let cells = if art.lines.is_empty() {
                 if !snapshot {
-                    cx.error(Diagnostic::error("rlgrid::check::empty_policy", "the expected policy is empty", art.span).with_help("draw the policy as arrows, or write `policy snapshot { }` and run `rlscript test --update` to fill it in."));
+                    cx.report(ExpectError::EmptyPolicy, art.span);
                     return None;
                 }
                 None
@@ -174,15 +143,9 @@ fn claim(
             let grid = ctx.grid?;
             let c = grid.cell(cx, cell)?;
             let a = a?;
-            if !is_state(grid.tile(c)) {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::not_a_state",
-                        format!("no action is taken on a `{}` tile", grid.tile(c).symbol),
-                        cell.span,
-                    )
-                    .with_help("pick a cell the agent can act in."),
-                );
+            if !grid.tile(c).kind.is_state() {
+                let symbol = grid.tile(c).symbol.clone();
+                cx.report(ExpectError::NoActionOn { symbol }, cell.span);
                 return None;
             }
             Claim::ActionAt { cell: c, action: a }
@@ -190,10 +153,7 @@ fn claim(
         ClaimExpr::PathReachesGoal(_) => Claim::Path(PathCheck::ReachesGoal),
         ClaimExpr::PathLength(cmp, n) => {
             let v = integer(cx, n, "a path length")?;
-            Claim::Path(PathCheck::Length(
-                comparison(cmp.value),
-                u64::try_from(v).ok()?,
-            ))
+            Claim::Path(PathCheck::Length(cmp.value, u64::try_from(v).ok()?))
         }
         ClaimExpr::PathAvoids(what) => {
             let tiles: Vec<usize> = ctx
@@ -201,20 +161,12 @@ fn claim(
                 .tiles
                 .iter()
                 .enumerate()
-                .filter(|(_, t)| t.symbol == what.value || kind_name(&t.kind) == what.value)
+                .filter(|(_, t)| t.symbol == what.value || t.kind.name() == what.value)
                 .map(|(i, _)| i)
                 .collect();
             if tiles.is_empty() {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::unknown_tile",
-                        format!("no tile is `{}`", what.value),
-                        what.span,
-                    )
-                    .with_help(
-                        "name a tile kind such as `cliff` or `hole`, or a symbol of the legend.",
-                    ),
-                );
+                let name = what.value.clone();
+                cx.report(ExpectError::NoSuchTile { name }, what.span);
                 return None;
             }
             Claim::Path(PathCheck::Avoids {
@@ -224,114 +176,71 @@ fn claim(
         }
         ClaimExpr::PathIs(moves) => Claim::Path(PathCheck::Moves(path_moves(cx, ctx, moves)?)),
         ClaimExpr::Number { quantity, cmp, rhs } => {
-            let q = self::quantity(cx, ctx, subject, quantity)?;
-            match rhs {
-                Rhs::Value { value, tolerance } => {
-                    let v = finite(cx, value, "a value")?;
-                    let tol = match tolerance {
-                        Some(t) => {
-                            let t = finite(cx, &t.clone(), "a tolerance")?;
-                            if t < 0.0 {
-                                cx.error(
-                                    Diagnostic::error(
-                                        "rlgrid::check::out_of_range",
-                                        "a tolerance must not be negative",
-                                        tolerance.as_ref()?.span,
-                                    )
-                                    .with_help("write e.g. `within 0.01`."),
-                                );
-                                return None;
-                            }
-                            t
-                        }
-                        None => DEFAULT_TOLERANCE,
-                    };
-                    Claim::Number {
-                        quantity: q,
-                        cmp: comparison(cmp.value),
-                        value: v,
-                        tolerance: tol,
+            number_claim(cx, ctx, subject, quantity, cmp.value, rhs)?
+        }
+    })
+}
+
+/// A quantity compared with a number, or with a quantity of another subject.
+fn number_claim(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    subject: Subject,
+    quantity: &QuantityExpr,
+    cmp: Comparison,
+    rhs: &Rhs,
+) -> Option<Claim> {
+    let q = self::quantity(cx, ctx, subject, quantity)?;
+    Some(match rhs {
+        Rhs::Value { value, tolerance } => {
+            let v = finite(cx, value, "a value")?;
+            let tol = match tolerance {
+                Some(t) => {
+                    let t = finite(cx, &t.clone(), "a tolerance")?;
+                    if t < 0.0 {
+                        cx.report(ExpectError::NegativeTolerance, tolerance.as_ref()?.span);
+                        return None;
                     }
+                    t
                 }
-                Rhs::Other {
-                    subject: other,
-                    quantity: other_q,
-                } => {
-                    let other = self::subject(cx, ctx, other)?;
-                    let other_q = self::quantity(cx, ctx, other, other_q)?;
-                    Claim::Versus {
-                        quantity: q,
-                        cmp: comparison(cmp.value),
-                        other,
-                        other_quantity: other_q,
-                    }
-                }
+                None => DEFAULT_TOLERANCE,
+            };
+            Claim::Number {
+                quantity: q,
+                cmp,
+                value: v,
+                tolerance: tol,
+            }
+        }
+        Rhs::Other {
+            subject: other,
+            quantity: other_q,
+        } => {
+            let other = self::subject(cx, ctx, other)?;
+            let other_q = self::quantity(cx, ctx, other, other_q)?;
+            Claim::Versus {
+                quantity: q,
+                cmp,
+                other,
+                other_quantity: other_q,
             }
         }
     })
 }
 
-pub(crate) fn kind_name(kind: &TileKind) -> &'static str {
-    match kind {
-        TileKind::Floor => "floor",
-        TileKind::Start => "start",
-        TileKind::Wall => "wall",
-        TileKind::Goal => "goal",
-        TileKind::Hole => "hole",
-        TileKind::Cliff => "cliff",
-        TileKind::Teleport { .. } => "teleport",
-        TileKind::Exit { .. } => "exit",
-    }
-}
-
 fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> Option<Action> {
-    let found = Action::from_name(&word.value).or_else(|| action_alias(&word.value));
+    let found = Action::from_name(&word.value).or_else(|| Action::from_alias(&word.value));
     match found {
         Some(a) if ctx.actions.contains(&a) => Some(a),
         _ => {
-            let names: Vec<&str> = ctx.actions.iter().map(|a| a.name()).collect();
-            let d = Diagnostic::error(
-                "rlgrid::check::unknown_action",
-                format!("`{}` is not an action of this scenario", word.value),
-                word.span,
-            );
-            cx.error(d.with_help(did_you_mean_or_list(&word.value, &names, "the actions are")));
+            let not_one = ExpectError::NotAnAction {
+                word: word.value.clone(),
+                actions: ctx.actions.iter().map(|a| a.name().to_owned()).collect(),
+            };
+            cx.report(not_one, word.span);
             None
         }
     }
-}
-
-/// The glyph of an action in policy art and path strings; also accepted when reading.
-#[must_use]
-pub fn glyph(action: Action) -> char {
-    match action {
-        Action::Up => '^',
-        Action::Right => '>',
-        Action::Down => 'v',
-        Action::Left => '<',
-        Action::UpRight => '↗',
-        Action::DownRight => '↘',
-        Action::DownLeft => '↙',
-        Action::UpLeft => '↖',
-        Action::Stay => 'o',
-        Action::Exit => 'x',
-    }
-}
-
-pub(super) fn from_glyph(c: &str) -> Option<Action> {
-    Some(match c {
-        "^" | "↑" => Action::Up,
-        ">" | "→" => Action::Right,
-        "v" | "↓" => Action::Down,
-        "<" | "←" => Action::Left,
-        "↗" => Action::UpRight,
-        "↘" => Action::DownRight,
-        "↙" => Action::DownLeft,
-        "↖" => Action::UpLeft,
-        "o" => Action::Stay,
-        "x" => Action::Exit,
-        _ => return None,
-    })
 }
 
 fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> Option<Vec<Action>> {
@@ -345,20 +254,16 @@ fn path_moves(cx: &mut Checker, ctx: &Context<'_>, moves: &Spanned<String>) -> O
     };
     let mut out = Vec::new();
     for w in words {
-        match from_glyph(w).or_else(|| Action::from_name(w)) {
+        match Action::from_glyph(w).or_else(|| Action::from_name(w)) {
             Some(a) if ctx.actions.contains(&a) => out.push(a),
             _ => {
-                cx.error(Diagnostic::error("rlgrid::check::bad_path", format!("`{w}` is not a move of this scenario"), moves.span).with_help("write the path as arrows `^ > v <` (diagonals `↗ ↘ ↙ ↖`, `o` for stay), or as action names separated by spaces."));
+                let word = w.to_owned();
+                cx.report(ExpectError::BadPath { word }, moves.span);
                 return None;
             }
         }
     }
     Some(out)
-}
-
-/// Cliffs send the agent away at once and exits have one action: nothing to choose.
-pub(super) fn no_choice(tile: &Tile) -> bool {
-    !is_state(tile) || matches!(tile.kind, TileKind::Exit { .. } | TileKind::Cliff)
 }
 
 /// The cells of policy art. A snapshot body that no longer fits the map is kept as a
@@ -380,7 +285,7 @@ fn policy_art(
                 rows.iter()
                     .flatten()
                     .enumerate()
-                    .map(|(s, t)| match super::expect::from_glyph(&t.value) {
+                    .map(|(s, t)| match Action::from_glyph(&t.value) {
                         Some(a) if misfit.cells.binary_search(&s).is_err() => ArtCell::Action(a),
                         _ => ArtCell::Any,
                     })
@@ -394,63 +299,31 @@ fn policy_art(
     }
     if rows.len() != grid.rows || rows.iter().any(|r| r.len() != grid.cols) {
         let shape = rows.iter().map(Vec::len).max().unwrap_or(0);
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::policy_shape",
-                format!(
-                    "the policy is {} x {shape}, the grid is {} x {}",
-                    rows.len(),
-                    grid.rows,
-                    grid.cols
-                ),
-                art.span,
-            )
-            .with_help("draw one arrow per cell, in rows and columns like the grid."),
-        );
+        let shape = ExpectError::PolicyShape {
+            rows: rows.len(),
+            cols: shape,
+            grid_rows: grid.rows,
+            grid_cols: grid.cols,
+        };
+        cx.report(shape, art.span);
         return None;
     }
     let mut cells = Vec::with_capacity(grid.rows * grid.cols);
     let mut bad: Vec<&str> = Vec::new();
     for (s, token) in rows.iter().flatten().enumerate() {
         let tile = &grid.tiles[grid.cells[s]];
-        let no_choice = no_choice(tile);
-        let cell = if token.value == "?" || token.value == "*" {
-            Some(ArtCell::Any)
-        } else if no_choice {
-            (token.value == tile.symbol).then_some(ArtCell::Tile)
-        } else {
-            from_glyph(&token.value)
-                .filter(|a| ctx.actions.contains(a))
-                .map(ArtCell::Action)
-        };
-        match cell {
+        let no_choice = tile.kind.has_no_choice();
+        match art::read_cell(&token.value, tile, ctx.actions) {
             Some(c) => cells.push(c),
             None if bad.contains(&token.value.as_str()) => {}
             None => {
                 bad.push(&token.value);
-                let help = if no_choice {
-                    format!(
-                        "this cell is a `{}` tile, where there is no choice: draw it as `{}` or `?`.",
-                        tile.symbol, tile.symbol
-                    )
-                } else {
-                    format!(
-                        "draw the action as one of {} (or `?` for any).",
-                        ctx.actions
-                            .iter()
-                            .map(|a| format!("`{}`", glyph(*a)))
-                            .collect::<Vec<_>>()
-                            .join(" ")
-                    )
+                let bad_cell = ExpectError::BadPolicyCell {
+                    token: token.value.clone(),
+                    tile: no_choice.then(|| tile.symbol.clone()),
+                    glyphs: ctx.actions.iter().map(|a| a.glyph()).collect(),
                 };
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::bad_policy_cell",
-                        format!("`{}` is not an action here", token.value),
-                        token.span,
-                    )
-                    .with_help(help),
-                );
+                cx.report(bad_cell, token.span);
             }
         }
     }
@@ -467,14 +340,7 @@ fn window(
     w: &Spanned<WindowExpr>,
 ) -> Option<Window> {
     let Subject::Learner(i) = subject else {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::misplaced",
-                "the optimum is not trained, so it has no episodes",
-                w.span,
-            )
-            .with_help("measure episodes of a learner."),
-        );
+        cx.report(ExpectError::OptimumHasNoEpisodes, w.span);
         return None;
     };
     let episodes = ctx.learners[i].max_episodes;
@@ -490,31 +356,19 @@ fn window(
         WindowExpr::Range(a, b) => {
             let (first, last) = (count(cx, a, "an episode")?, count(cx, b, "an episode")?);
             if first > last {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::out_of_range",
-                        format!("episodes {first}..{last} is empty"),
-                        w.span,
-                    )
-                    .with_help("write the first episode first; episodes count from 1."),
-                );
+                cx.report(ExpectError::EmptyWindow { first, last }, w.span);
                 return None;
             }
             (Window::Range { first, last }, last)
         }
     };
     if last > episodes {
-        cx.error(
-            Diagnostic::error(
-                "rlgrid::check::out_of_range",
-                format!(
-                    "the window reaches episode {last}, but `{}` trains for {episodes}",
-                    ctx.learners[i].name
-                ),
-                w.span,
-            )
-            .with_help("measure within the learner's episodes, or train it for more."),
-        );
+        let too_long = ExpectError::WindowTooLong {
+            last,
+            learner: ctx.learners[i].name.clone(),
+            episodes,
+        };
+        cx.report(too_long, w.span);
         return None;
     }
     Some(window)
@@ -537,49 +391,23 @@ fn quantity(
             let c = grid.cell(cx, cell)?;
             if matches!(grid.tile(c).kind, TileKind::Wall) {
                 // A wall is no state: its "value" would be a 0 that any claim could match.
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::not_a_state",
-                        format!(
-                            "a `{}` tile is a wall: it has no value",
-                            grid.tile(c).symbol
-                        ),
-                        cell.span,
-                    )
-                    .with_help("pick a cell the agent can be in."),
-                );
+                let symbol = grid.tile(c).symbol.clone();
+                cx.report(ExpectError::WallHasNoValue { symbol }, cell.span);
                 return None;
             }
             Quantity::Value(c)
         }
         QuantityKind::EpisodesToConverge => {
             if subject == Subject::Optimal {
-                cx.error(
-                    Diagnostic::error(
-                        "rlgrid::check::misplaced",
-                        "the optimum is not trained",
-                        q.span,
-                    )
-                    .with_help("`episodes to converge` is about a learner."),
-                );
+                cx.report(ExpectError::OptimumNotTrained, q.span);
                 return None;
             }
             if let Subject::Learner(i) = subject {
                 let learner = &ctx.learners[i];
                 if !matches!(learner.stop, StopRule::Converged { .. }) {
                     // Caught here rather than as a failure after all the training.
-                    cx.error(
-                        Diagnostic::error(
-                            "rlgrid::check::misplaced",
-                            format!("`{}` has no convergence rule to meet", learner.name),
-                            q.span,
-                        )
-                        .with_label("never measured")
-                        .with_help(format!(
-                            "give `{}` a rule such as `until converged within 1e-6 for 100 episodes`.",
-                            learner.name
-                        )),
-                    );
+                    let learner = learner.name.clone();
+                    cx.report(ExpectError::NoConvergenceRule { learner }, q.span);
                     return None;
                 }
             }

@@ -5,10 +5,11 @@
 //! `Scenario` is only built when there are no errors, which is what makes it valid.
 
 mod budget;
+mod error;
 mod expect;
 mod grid;
 mod hints;
-mod learner;
+pub(crate) mod learner;
 mod names;
 mod settings;
 mod snapshot;
@@ -17,12 +18,14 @@ pub use budget::{
     check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,
     shortest_episode,
 };
-pub use expect::glyph;
-
+pub use error::{
+    CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
+    Sum, TileError,
+};
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
-use crate::diagnostic::{Diagnostic, suggest};
+use crate::diagnostic::Diagnostic;
 use crate::scenario::{
     Action, Cell, EntryReward, Reward, Scenario, SourceSpans, StartDistribution, Tile, TileKind,
 };
@@ -101,7 +104,7 @@ impl Default for Limits {
 
 /// Check a parsed file. `default_name` names the scenario when the file does not.
 ///
-/// Returns the scenario (when there are no errors) and every diagnostic, warnings included.
+/// Returns the scenario (when there are no errors) and every diagnostic.
 #[must_use]
 pub fn check(
     file: &File,
@@ -109,64 +112,62 @@ pub fn check(
     default_name: &str,
     limits: Limits,
 ) -> (Option<Scenario>, Vec<Diagnostic>) {
+    let (scenario, errors) = check_errors(file, source, default_name, limits);
+    let diagnostics = errors.into_iter().map(CheckError::into_diagnostic);
+    (scenario, diagnostics.collect())
+}
+
+/// As [`check`], with the errors as data, in source order.
+#[must_use]
+pub fn check_errors(
+    file: &File,
+    source: &str,
+    default_name: &str,
+    limits: Limits,
+) -> (Option<Scenario>, Vec<CheckError>) {
     let mut cx = Checker {
         errors: Vec::new(),
         seen: Vec::new(),
     };
     let scenario = cx.check_file(file, source, default_name, limits);
     hints::refine(&mut cx.errors, file, source);
-    cx.errors.sort_by_key(|d| d.span.start);
-    let failed = cx.errors.iter().any(Diagnostic::is_error);
+    cx.errors.sort_by_key(|e| e.span.start);
+    // Every error of the checker is an error: none is a warning.
+    let failed = !cx.errors.is_empty();
     (if failed { None } else { scenario }, cx.errors)
 }
 
 pub(crate) struct Checker {
-    pub(crate) errors: Vec<Diagnostic>,
+    pub(crate) errors: Vec<CheckError>,
     /// Statements seen so far, to report one given twice.
     seen: Vec<(&'static str, Span)>,
 }
 
 impl Checker {
     pub(crate) fn error(&mut self, diagnostic: Diagnostic) {
-        self.errors.push(diagnostic);
+        self.errors.push(diagnostic.into());
+    }
+
+    /// Report a mistake of kind `kind` at `span`.
+    pub(crate) fn report(&mut self, kind: impl Into<CheckErrorKind>, span: Span) {
+        self.errors.push(CheckError::new(kind, span));
     }
 
     /// Report a statement given a second time; true when it is the first.
     pub(crate) fn first(&mut self, name: &'static str, span: Span) -> bool {
         if let Some((_, first)) = self.seen.iter().find(|(n, _)| *n == name) {
             let first = *first;
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::duplicate",
-                    format!("`{name}` is given twice"),
-                    span,
-                )
-                .with_label("given again here")
-                .with_related(first, "first given here")
-                .with_help(format!("keep one `{name}`.")),
-            );
+            self.report(SettingError::DuplicateStatement { name, first }, span);
             return false;
         }
         self.seen.push((name, span));
         true
     }
 
-    fn check_file(
-        &mut self,
-        file: &File,
-        source: &str,
-        default_name: &str,
-        limits: Limits,
-    ) -> Option<Scenario> {
-        let mut name = None;
-        let mut description = None;
-        let mut grid_block = None;
-        let mut tile_entries: &[ast::TileEntry] = &[];
-        let mut legend = None;
-        let mut starts = None;
-        let mut learners = Vec::new();
-        let mut expects = Vec::new();
-        let mut top = settings::TopSettings::default();
+    /// The file's statements by topic, each top-level one at most once (a repeat is
+    /// reported); the scenario's own settings are checked on the way.
+    fn statements<'f>(&mut self, file: &'f File) -> Statements<'f> {
+        let mut st = Statements::default();
         for item in &file.items {
             let Item {
                 keyword,
@@ -176,53 +177,57 @@ impl Checker {
             match kind {
                 ItemKind::Scenario(s) => {
                     if self.first("scenario", *keyword) {
-                        name = Some(s.value.clone());
+                        st.name = Some(s.value.clone());
                     }
                 }
                 ItemKind::Description(s) => {
                     if self.first("description", *keyword) {
-                        description = Some(s.value.clone());
+                        st.description = Some(s.value.clone());
                     }
                 }
                 ItemKind::Grid(block) => {
                     if self.first("grid", *keyword) {
-                        grid_block = Some(block);
+                        st.grid_block = Some(block);
                     }
                 }
                 ItemKind::Tiles(entries) => {
                     if self.first("tiles", *keyword) {
-                        tile_entries = entries;
+                        st.tile_entries = entries;
                     }
                 }
                 ItemKind::Legend(word) => {
                     if self.first("legend", *keyword) {
-                        legend = self.check_legend_name(word);
+                        st.legend = self.check_legend_name(word);
                     }
                 }
                 ItemKind::Start(entries) => {
                     if self.first("start", *keyword) {
-                        starts = Some((entries.as_slice(), *span));
+                        st.starts = Some((entries.as_slice(), *span));
                     }
                 }
-                ItemKind::Learner(block) => learners.push(block),
-                ItemKind::Expect(stmt) => expects.push(stmt),
-                other => self.check_setting(&mut top, other, *keyword, *span),
+                ItemKind::Learner(block) => st.learners.push(block),
+                ItemKind::Expect(stmt) => st.expects.push(stmt),
+                other => self.check_setting(&mut st.top, other, *keyword, *span),
             }
         }
-        let (tiles, failed) = self.check_tiles(tile_entries, legend);
-        let (learners, invalid_learners) = learner::check_learners(self, &learners);
+        st
+    }
+
+    fn check_file(
+        &mut self,
+        file: &File,
+        source: &str,
+        default_name: &str,
+        limits: Limits,
+    ) -> Option<Scenario> {
+        let st = self.statements(file);
+        let (grid_block, legend, top) = (st.grid_block, st.legend, &st.top);
+        let (tiles, failed) = self.check_tiles(st.tile_entries, legend);
+        let (learners, invalid_learners) = learner::check_learners(self, &st.learners);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
         if grid_block.is_none() {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::no_grid",
-                    "the scenario has no `grid`",
-                    Span::new(0, 0),
-                )
-                .with_label("expected a grid in this file")
-                .with_help("declare the map as `grid {`, one row of cells per line, then `}`."),
-            );
+            self.report(GridError::NoGrid, Span::new(0, 0));
         }
         // Without a valid grid, everything that does not need it is still checked, so a
         // bad grid does not hide the file's other mistakes.
@@ -230,7 +235,8 @@ impl Checker {
             self.check_grid(block, tiles, &failed, legend == Some(Legend::Cs188), limits)
         });
         let actions = match &grid {
-            Some(grid) => self.check_actions(&top, grid),
+            Some(grid) => self.check_actions(top, grid),
+            // Without a grid, expectations are checked against the actions as declared.
             None => Some(
                 top.actions
                     .as_ref()
@@ -238,43 +244,23 @@ impl Checker {
             ),
         };
         let size = grid.as_ref().zip(actions.as_ref()).zip(grid_block);
-        let size =
-            size.map(|((g, a), block)| ((g.rows * g.cols) as u64, a.len() as u64, block.span));
+        let size = size.map(|((g, a), b)| ((g.rows * g.cols) as u64, a.len() as u64, b.span));
         budget::check_work(self, &learners, size, limits);
-        let dynamics = self.check_dynamics(&top, grid.as_ref());
-        let start = match (&grid, grid_block) {
-            (Some(grid), Some(block)) => self.check_start(starts, grid, block.span, source),
-            _ => {
-                for entry in starts.map_or(&[][..], |(entries, _)| entries) {
-                    settings::probability(self, &entry.probability);
-                }
-                None
-            }
-        };
+        let dynamics = self.check_dynamics(top, grid.as_ref());
+        let start = self.start_of(st.starts, grid.as_ref().zip(grid_block), source);
         let expectations = expect::check_expectations(
             self,
-            &expects,
+            &st.expects,
             grid.as_ref(),
             &actions,
             (&learners, &invalid_learners),
             source,
         );
         let (grid, block) = (grid?, grid_block?);
-        let goal_cells = grid
-            .cells
-            .iter()
-            .enumerate()
-            .filter(|&(_, &t)| {
-                matches!(
-                    grid.tiles[t].kind,
-                    TileKind::Goal | TileKind::Exit { success: true, .. }
-                )
-            })
-            .map(|(s, _)| (s, grid.spans[s]))
-            .collect();
+        let goal_cells = goal_cells(&grid);
         Some(Scenario {
-            name: name.unwrap_or_else(|| default_name.to_owned()),
-            description,
+            name: st.name.unwrap_or_else(|| default_name.to_owned()),
+            description: st.description,
             rows: grid.rows,
             cols: grid.cols,
             tiles: grid.tiles,
@@ -282,7 +268,7 @@ impl Checker {
             start: start?,
             actions: actions?,
             step_reward,
-            bump_reward: top.bump_reward,
+            bump_reward: top.bump_reward.clone(),
             dynamics: dynamics?,
             discount: top.discount.as_ref().map_or(1.0, |d| d.value),
             episode_limit: top.episode_limit,
@@ -297,18 +283,30 @@ impl Checker {
         })
     }
 
+    /// The start distribution on a valid grid (and its block); without one, only the
+    /// probabilities of a `start` block can be checked.
+    fn start_of(
+        &mut self,
+        starts: Option<(&[ast::StartEntry], Span)>,
+        grid: Option<(&Grid, &ast::Block)>,
+        source: &str,
+    ) -> Option<StartDistribution> {
+        if let Some((grid, block)) = grid {
+            return self.check_start(starts, grid, block.span, source);
+        }
+        for entry in starts.map_or(&[][..], |(entries, _)| entries) {
+            settings::probability(self, &entry.probability);
+        }
+        None
+    }
+
     fn check_legend_name(&mut self, word: &Spanned<String>) -> Option<Legend> {
         match word.value.as_str() {
             "frozen-lake" | "frozen_lake" | "frozenlake" => Some(Legend::FrozenLake),
             "cs188" => Some(Legend::Cs188),
             other => {
-                let mut d = Diagnostic::error("rlgrid::check::unknown_legend", format!("unknown legend `{other}`"), word.span)
-                    .with_label("not a built-in legend")
-                    .with_help("the built-in legends are `frozen-lake` (S F H G) and `cs188` (`#`, `S`, numbered exits).");
-                if let Some(s) = suggest(other, ["frozen-lake", "cs188"]) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
-                }
-                self.error(d);
+                let name = other.to_owned();
+                self.report(TileError::UnknownLegend { name }, word.span);
                 None
             }
         }
@@ -325,21 +323,16 @@ impl Checker {
         let mut declared: BTreeMap<&str, Span> = BTreeMap::new();
         let mut failed = BTreeSet::new();
         for entry in entries {
-            if let Some(d) = names::symbol_problem(&entry.symbol) {
-                self.error(d);
+            if let Some(problem) = names::symbol_problem(&entry.symbol) {
+                self.report(problem, entry.symbol.span);
                 failed.insert(entry.symbol.value.clone());
                 continue;
             }
             if let Some(&first) = declared.get(entry.symbol.value.as_str()) {
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::duplicate_tile",
-                        format!("tile `{}` is declared twice", entry.symbol.value),
-                        entry.symbol.span,
-                    )
-                    .with_label("declared again here")
-                    .with_related(first, "first declared here")
-                    .with_help("give each symbol one meaning."),
+                let symbol = entry.symbol.value.clone();
+                self.report(
+                    TileError::DuplicateTile { symbol, first },
+                    entry.symbol.span,
                 );
                 continue;
             }
@@ -363,6 +356,35 @@ impl Checker {
         }
         (tiles, failed)
     }
+}
+
+/// The statements of a file by topic, as [`Checker::statements`] gathers them.
+#[derive(Default)]
+struct Statements<'f> {
+    name: Option<String>,
+    description: Option<String>,
+    grid_block: Option<&'f ast::Block>,
+    tile_entries: &'f [ast::TileEntry],
+    legend: Option<Legend>,
+    starts: Option<(&'f [ast::StartEntry], Span)>,
+    learners: Vec<&'f ast::LearnerBlock>,
+    expects: Vec<&'f ast::ExpectStmt>,
+    top: settings::TopSettings,
+}
+
+/// Every goal and success exit with the span of its cell, in state order.
+fn goal_cells(grid: &Grid) -> Vec<(usize, Span)> {
+    grid.cells
+        .iter()
+        .enumerate()
+        .filter(|&(_, &t)| {
+            matches!(
+                grid.tiles[t].kind,
+                TileKind::Goal | TileKind::Exit { success: true, .. }
+            )
+        })
+        .map(|(s, _)| (s, grid.spans[s]))
+        .collect()
 }
 
 /// The built-in legends.
@@ -436,19 +458,13 @@ impl Grid {
         let (row, col) = &cell.value;
         let found = self.contains(row.value, col.value);
         if found.is_none() {
-            cx.error(
-                Diagnostic::error(
-                    "rlgrid::check::cell_outside",
-                    format!("cell ({}, {}) is not in the grid", row.value, col.value),
-                    cell.span,
-                )
-                .with_label("outside the grid")
-                .with_help(format!(
-                    "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
-                    self.rows.saturating_sub(1),
-                    self.cols.saturating_sub(1)
-                )),
-            );
+            let outside = GridError::CellOutside {
+                row: row.value,
+                col: col.value,
+                rows: self.rows,
+                cols: self.cols,
+            };
+            cx.report(outside, cell.span);
         }
         found
     }
@@ -465,17 +481,40 @@ impl Checker {
     ) -> Option<Grid> {
         let rows = grid::cut_rows(&block.lines, &mut self.errors);
         if rows.is_empty() || rows.iter().all(Vec::is_empty) {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::empty_grid",
-                    "the grid has no cells",
-                    block.span,
-                )
-                .with_label("empty grid")
-                .with_help("write one row of cells per line between `{` and `}`."),
-            );
+            self.report(GridError::EmptyGrid, block.span);
             return None;
         }
+        let cols = rows[0].len();
+        let ragged = self.ragged_rows(block, &rows);
+        let n = rows.len().saturating_mul(cols);
+        if n > limits.max_cells {
+            let too_large = GridError::TooLarge {
+                cells: n,
+                limit: limits.max_cells,
+            };
+            self.report(too_large, block.span);
+            return None;
+        }
+        if ragged {
+            return None;
+        }
+        let tile_list: Vec<Tile> = tiles.iter().map(|(t, _)| t.clone()).collect();
+        let (cells, extra) = self.resolve_cells(&rows, &tile_list, failed, numbered_exits)?;
+        let mut all = tile_list;
+        all.extend(extra);
+        let grid = Grid {
+            rows: rows.len(),
+            cols,
+            tiles: all,
+            cells,
+            spans: rows.iter().flatten().map(|t| t.span).collect(),
+        };
+        self.check_teleports(&grid, &tiles);
+        Some(grid)
+    }
+
+    /// Report every row whose length differs from the first's; true when there is one.
+    fn ragged_rows(&mut self, block: &ast::Block, rows: &[Vec<grid::CellToken>]) -> bool {
         let cols = rows[0].len();
         let mut ragged = false;
         for (i, row) in rows.iter().enumerate().skip(1) {
@@ -484,37 +523,27 @@ impl Checker {
                 let span = row.first().map_or(block.lines[i].span, |f| {
                     f.span.join(row[row.len() - 1].span)
                 });
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::ragged_grid",
-                        format!("row {i} has {} cells, but row 0 has {cols}", row.len()),
-                        span,
-                    )
-                    .with_label(format!("{} cells", row.len()))
-                    .with_related(block.lines[0].span, format!("{cols} cells"))
-                    .with_help("every row of the grid must have the same number of cells."),
-                );
+                let ragged_row = GridError::Ragged {
+                    row: i,
+                    cells: row.len(),
+                    cols,
+                    first_row: block.lines[0].span,
+                };
+                self.report(ragged_row, span);
             }
         }
-        let n = rows.len().saturating_mul(cols);
-        if n > limits.max_cells {
-            self.error(
-                Diagnostic::error(
-                    "rlgrid::check::grid_too_large",
-                    format!(
-                        "the grid has {n} cells, more than the limit of {}",
-                        limits.max_cells
-                    ),
-                    block.span,
-                )
-                .with_help("raise the limit with `--max-cells` if you mean it."),
-            );
-            return None;
-        }
-        if ragged {
-            return None;
-        }
-        let tile_list: Vec<Tile> = tiles.iter().map(|(t, _)| t.clone()).collect();
+        ragged
+    }
+
+    /// Each cell's index into the tiles, and the CS188 exits the cells add to them;
+    /// `None` when a cell is not in the legend (reported).
+    fn resolve_cells(
+        &mut self,
+        rows: &[Vec<grid::CellToken>],
+        tile_list: &[Tile],
+        failed: &BTreeSet<String>,
+        numbered_exits: bool,
+    ) -> Option<(Vec<usize>, Vec<Tile>)> {
         // Each symbol's tile index (legend entries first, then CS188 exits as they appear):
         // lookups keep a large grid with a large legend n log n.
         let mut index: BTreeMap<String, usize> = BTreeMap::new();
@@ -522,11 +551,9 @@ impl Checker {
             index.entry(t.symbol.clone()).or_insert(i);
         }
         let mut extra: Vec<Tile> = Vec::new();
-        let mut cells = Vec::with_capacity(n);
-        let mut spans = Vec::with_capacity(n);
+        let mut cells = Vec::with_capacity(rows.len() * rows[0].len());
         let mut unknown: BTreeSet<&str> = BTreeSet::new();
         for token in rows.iter().flatten() {
-            spans.push(token.span);
             if let Some(&i) = index.get(&token.value) {
                 cells.push(i);
             } else if let Some(exit) = numbered_exits.then(|| cs188_exit(&token.value)).flatten() {
@@ -544,70 +571,33 @@ impl Checker {
             } else {
                 cells.push(0);
                 if unknown.insert(&token.value) && !failed.contains(&token.value) {
-                    self.unknown_tile(token, &tile_list);
+                    self.unknown_tile(token, tile_list);
                 }
             }
         }
-        if !unknown.is_empty() {
-            return None;
-        }
-        let mut all = tile_list;
-        all.extend(extra);
-        let grid = Grid {
-            rows: rows.len(),
-            cols,
-            tiles: all,
-            cells,
-            spans,
-        };
-        self.check_teleports(&grid, &tiles);
-        Some(grid)
+        unknown.is_empty().then_some((cells, extra))
     }
 
     fn unknown_tile(&mut self, token: &grid::CellToken, tiles: &[Tile]) {
-        let mut d = Diagnostic::error(
-            "rlgrid::check::unknown_tile",
-            format!("`{}` has no entry in the legend", token.value),
-            token.span,
-        )
-        .with_label("unknown tile");
-        let symbols: Vec<&str> = tiles.iter().map(|t| t.symbol.as_str()).collect();
-        d = match suggest(&token.value, symbols.iter().copied()) {
-            Some(s) if token.value.chars().count() > 1 => {
-                d.with_help(format!("did you mean `{s}`?"))
-            }
-            _ if symbols.is_empty() => d.with_help(format!(
-                "declare it in `tiles {{ ... }}`, e.g. `{} floor`, or use a built-in `legend`.",
-                token.value
-            )),
-            _ => d.with_help(format!(
-                "declare it in `tiles {{ ... }}`; the legend has {}.",
-                symbols
-                    .iter()
-                    .map(|s| format!("`{s}`"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )),
+        let unknown = GridError::UnknownTile {
+            symbol: token.value.clone(),
+            legend: tiles.iter().map(|t| t.symbol.clone()).collect(),
         };
-        self.error(d);
+        self.report(unknown, token.span);
     }
 
     fn check_teleports(&mut self, grid: &Grid, tiles: &[(Tile, Option<Span>)]) {
         for (tile, span) in tiles {
             if let TileKind::Teleport { to, .. } = &tile.kind {
                 if to.row >= grid.rows || to.col >= grid.cols {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::cell_outside",
-                            format!("teleport `{}` leads to ({}, {}), outside the grid", tile.symbol, to.row, to.col),
-                            span.unwrap_or_default(),
-                        )
-                        .with_help(format!(
-                            "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
-                            grid.rows - 1,
-                            grid.cols - 1
-                        )),
-                    );
+                    let outside = GridError::TeleportOutside {
+                        symbol: tile.symbol.clone(),
+                        row: to.row,
+                        col: to.col,
+                        rows: grid.rows,
+                        cols: grid.cols,
+                    };
+                    self.report(outside, span.unwrap_or_default());
                     continue;
                 }
                 let target = grid.tile(*to);
@@ -618,17 +608,11 @@ impl Checker {
                         | TileKind::Teleport { .. }
                         | TileKind::Exit { .. }
                 ) {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::bad_teleport",
-                            format!(
-                                "teleport `{}` leads to a `{}` tile",
-                                tile.symbol, target.symbol
-                            ),
-                            span.unwrap_or_default(),
-                        )
-                        .with_help("a teleport must lead to a floor, start, goal or hole tile."),
-                    );
+                    let bad = GridError::BadTeleport {
+                        symbol: tile.symbol.clone(),
+                        target: target.symbol.clone(),
+                    };
+                    self.report(bad, span.unwrap_or_default());
                 }
             }
         }
@@ -641,17 +625,10 @@ impl Checker {
         for (tile, span) in tiles {
             if let EntryReward::PlusStep(r) = &tile.entry {
                 if !r.is_constant() {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::two_random_rewards",
-                            format!(
-                                "tile `{}` adds a random reward to a random step reward",
-                                tile.symbol
-                            ),
-                            span.unwrap_or_default(),
-                        )
-                        .with_label("a random reward plus the step reward")
-                        .with_help("make the step reward or the tile's reward a constant."),
+                    let symbol = tile.symbol.clone();
+                    self.report(
+                        TileError::TwoRandomRewards { symbol },
+                        span.unwrap_or_default(),
                     );
                 }
             }
@@ -676,25 +653,6 @@ fn cs188_exit(token: &str) -> Option<Tile> {
     })
 }
 
-/// Names of actions in other tools, mapped to ours.
-pub(crate) fn action_alias(word: &str) -> Option<Action> {
-    match word {
-        "north" | "n" => Some(Action::Up),
-        "east" | "e" => Some(Action::Right),
-        "south" | "s" => Some(Action::Down),
-        "west" | "w" => Some(Action::Left),
-        "northeast" | "north-east" => Some(Action::UpRight),
-        "southeast" | "south-east" => Some(Action::DownRight),
-        "southwest" | "south-west" => Some(Action::DownLeft),
-        "northwest" | "north-west" => Some(Action::UpLeft),
-        _ => None,
-    }
-}
-
-pub(crate) fn is_state(tile: &Tile) -> bool {
-    !matches!(tile.kind, TileKind::Wall) && !tile.kind.is_terminal()
-}
-
 /// A start distribution: the block's entries, or uniform over start tiles.
 impl Checker {
     fn check_start(
@@ -705,81 +663,7 @@ impl Checker {
         source: &str,
     ) -> Option<StartDistribution> {
         if let Some((entries, span)) = starts {
-            let mut dist: Vec<(Cell, f64)> = Vec::new();
-            let mut ok = true;
-            for entry in entries {
-                let p = settings::probability(self, &entry.probability);
-                let Some(cell) = grid.cell(self, &entry.cell) else {
-                    ok = false;
-                    continue;
-                };
-                let tile = grid.tile(cell);
-                if !is_state(tile) || matches!(tile.kind, TileKind::Cliff) {
-                    ok = false;
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::bad_start",
-                            format!("cannot start on a `{}` tile", tile.symbol),
-                            entry.cell.span,
-                        )
-                        .with_label({
-                            let kind = expect::kind_name(&tile.kind);
-                            format!("{} {kind} tile", settings::article(kind))
-                        })
-                        .with_help("start cells must be tiles the agent acts on: not a wall, cliff, goal, hole or exit."),
-                    );
-                }
-                if dist.iter().any(|(c, _)| *c == cell) {
-                    ok = false;
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::duplicate",
-                            "this start cell is listed twice",
-                            entry.cell.span,
-                        )
-                        .with_help("list each start cell once."),
-                    );
-                }
-                match p {
-                    Some(p) => dist.push((cell, p)),
-                    None => ok = false,
-                }
-            }
-            if entries.is_empty() {
-                // A block whose lines did not parse has its syntax errors already.
-                // Only `start {`, `}`, blanks and comments: nothing was written.
-                let text = source.get(span.start..span.end).unwrap_or_default();
-                let written = text.lines().skip(1).any(|line| {
-                    let line = line.split('#').next().unwrap_or_default().trim();
-                    !line.is_empty() && line != "}"
-                });
-                if !written {
-                    self.error(
-                        Diagnostic::error(
-                            "rlgrid::check::empty_start",
-                            "the `start` block lists no cells",
-                            span,
-                        )
-                        .with_help("list start cells as `(row, col) probability`, one per line, or remove the block to start uniformly on the start tiles."),
-                    );
-                }
-                return None;
-            }
-            let total: f64 = dist.iter().map(|(_, p)| p).sum();
-            if ok && (total - 1.0).abs() > 1e-9 {
-                self.error(
-                    Diagnostic::error(
-                        "rlgrid::check::probabilities_sum",
-                        format!("start probabilities sum to {total}, not 1"),
-                        span,
-                    )
-                    .with_help("make the probabilities of the start cells add up to 1."),
-                );
-                ok = false;
-            }
-            dist.retain(|(_, p)| *p > 0.0);
-            dist.sort_by_key(|(c, _)| *c);
-            return ok.then_some(StartDistribution(dist));
+            return self.start_block(entries, span, grid, source);
         }
         let cells: Vec<Cell> = (0..grid.rows * grid.cols)
             .filter(|&s| grid.tiles[grid.cells[s]].kind == TileKind::Start)
@@ -789,11 +673,7 @@ impl Checker {
             })
             .collect();
         if cells.is_empty() {
-            self.error(
-                Diagnostic::error("rlgrid::check::no_start", "the grid has no start tile", grid_span)
-                    .with_label("no start tile in this grid")
-                    .with_help("mark a cell with a tile of kind `start` (e.g. `S start` in `tiles`), or give a `start { (row, col) probability }` block."),
-            );
+            self.report(GridError::NoStart, grid_span);
             return None;
         }
         #[allow(clippy::cast_precision_loss)]
@@ -801,5 +681,63 @@ impl Checker {
         Some(StartDistribution(
             cells.into_iter().map(|c| (c, p)).collect(),
         ))
+    }
+
+    /// The distribution of a `start { (row, col) probability ... }` block.
+    fn start_block(
+        &mut self,
+        entries: &[ast::StartEntry],
+        span: Span,
+        grid: &Grid,
+        source: &str,
+    ) -> Option<StartDistribution> {
+        let mut dist: Vec<(Cell, f64)> = Vec::new();
+        let mut ok = true;
+        for entry in entries {
+            let p = settings::probability(self, &entry.probability);
+            let Some(cell) = grid.cell(self, &entry.cell) else {
+                ok = false;
+                continue;
+            };
+            let tile = grid.tile(cell);
+            if !tile.kind.is_state() || matches!(tile.kind, TileKind::Cliff) {
+                ok = false;
+                let bad = SettingError::BadStart {
+                    symbol: tile.symbol.clone(),
+                    kind: tile.kind.kind_name().with_article(),
+                };
+                self.report(bad, entry.cell.span);
+            }
+            if dist.iter().any(|(c, _)| *c == cell) {
+                ok = false;
+                self.report(SettingError::DuplicateStart, entry.cell.span);
+            }
+            match p {
+                Some(p) => dist.push((cell, p)),
+                None => ok = false,
+            }
+        }
+        if entries.is_empty() {
+            // A block whose lines did not parse has its syntax errors already.
+            // Only `start {`, `}`, blanks and comments: nothing was written.
+            let text = source.get(span.start..span.end).unwrap_or_default();
+            let written = text.lines().skip(1).any(|line| {
+                let line = line.split('#').next().unwrap_or_default().trim();
+                !line.is_empty() && line != "}"
+            });
+            if !written {
+                self.report(SettingError::EmptyStart, span);
+            }
+            return None;
+        }
+        let total: f64 = dist.iter().map(|(_, p)| p).sum();
+        if ok && (total - 1.0).abs() > 1e-9 {
+            let what = Sum::Start;
+            self.report(SettingError::ProbabilitiesSum { what, total }, span);
+            ok = false;
+        }
+        dist.retain(|(_, p)| *p > 0.0);
+        dist.sort_by_key(|(c, _)| *c);
+        ok.then_some(StartDistribution(dist))
     }
 }
