@@ -33,22 +33,22 @@ pub struct Cli {
     #[arg(long, global = true, value_enum, default_value_t = ColorChoice::Auto)]
     pub color: ColorChoice,
     /// The largest grid accepted, in cells.
-    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_CELLS)]
+    #[arg(long, global = true, default_value_t = crate::limits::DEFAULT_MAX_CELLS)]
     pub max_cells: usize,
     /// The most environment steps of all the learners together; training stops there.
-    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_STEPS)]
+    #[arg(long, global = true, default_value_t = crate::limits::DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
     /// The most episodes all the learners may record: runs x episodes, summed.
-    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_EPISODES)]
+    #[arg(long, global = true, default_value_t = crate::limits::DEFAULT_MAX_EPISODES)]
     pub max_episodes: u64,
     /// The most value-iteration sweeps of a solve (also caps `solve --iterations`).
-    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_SWEEPS)]
+    #[arg(long, global = true, default_value_t = crate::limits::DEFAULT_MAX_SWEEPS)]
     pub max_sweeps: u64,
     /// The largest scenario file read, in bytes.
-    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_INPUT_BYTES)]
+    #[arg(long, global = true, default_value_t = crate::limits::DEFAULT_MAX_INPUT_BYTES)]
     pub max_input_bytes: u64,
     /// The most state updates (states x sweeps) of a solve (also caps `solve --iterations`).
-    #[arg(long, global = true, default_value_t = crate::check::DEFAULT_MAX_STATE_SWEEPS)]
+    #[arg(long, global = true, default_value_t = crate::limits::DEFAULT_MAX_STATE_SWEEPS)]
     pub max_state_sweeps: u64,
     /// The most memory the model and the kept tables may take: bytes, or with a
     /// suffix K, M or G (powers of 1000), e.g. `8G`.

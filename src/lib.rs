@@ -20,6 +20,7 @@ pub mod diagnostic;
 pub mod expect;
 pub mod files;
 pub mod learn;
+pub mod limits;
 pub mod lint;
 pub mod model;
 pub mod overrides;
@@ -40,8 +41,8 @@ use std::collections::BTreeSet;
 use std::io::Read as _;
 use std::path::Path;
 
-pub use check::Limits;
 pub use diagnostic::{Diagnostic, Diagnostics};
+pub use limits::Limits;
 pub use scenario::Scenario;
 
 /// Why a file could not be loaded.

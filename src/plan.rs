@@ -45,6 +45,7 @@ pub use evaluate::{Evaluation, Horizon, Policy, evaluate, evaluate_within, succe
 pub use unbounded::{Unbounded, endless_reward};
 
 use crate::learn::Parallelism;
+use crate::limits::DEFAULT_MAX_SWEEPS;
 use crate::model::Mdp;
 use crate::parallel::Runner;
 use crate::scenario::Action;
@@ -54,11 +55,6 @@ use backups::Backups;
 pub const TIE_TOLERANCE: f64 = 1e-9;
 /// Default stopping tolerance of value iteration on the largest change of a sweep.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
-/// Default cap on value-iteration sweeps.
-pub const DEFAULT_MAX_SWEEPS: u64 = 100_000;
-/// Default work budget, in state updates, of one value iteration (states x sweeps) and
-/// of one exact evaluation ([`evaluate`]): about a minute at the speeds in the README.
-pub const DEFAULT_MAX_STATE_SWEEPS: u64 = 2_000_000_000;
 /// Default cap on policy-iteration improvement steps.
 pub const DEFAULT_MAX_IMPROVEMENTS: u64 = 100_000;
 

@@ -28,7 +28,7 @@ pub struct LearnerReport {
     pub runs: Vec<RunEvaluation>,
     /// The runs' figures: mean, spread and extremes.
     pub figures: Figures,
-    /// Recorded episodes cut at the safety cap ([`learn::SAFETY_CAP`] steps, only
+    /// Recorded episodes cut at the safety cap ([`crate::limits::SAFETY_CAP`] steps, only
     /// without an `episode limit`): episodes that may never have reached a terminal.
     pub step_cap_hits: u64,
 }

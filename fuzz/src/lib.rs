@@ -19,7 +19,7 @@ pub fn limits() -> Limits {
         max_steps: 1_000_000_000,
         max_episodes: 1_000_000,
         max_sweeps: 2_000,
-        max_input_bytes: rlscript::check::DEFAULT_MAX_INPUT_BYTES,
+        max_input_bytes: rlscript::limits::DEFAULT_MAX_INPUT_BYTES,
         max_state_sweeps: 10_000_000,
         max_memory: 256_000_000,
     }

@@ -9,10 +9,11 @@
 //! compiled ([`crate::model::compile_within`]), within what the tables leave of
 //! `--max-memory`.
 
-use super::{Checker, Limits};
+use super::Checker;
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
-use crate::learn::{Episode, SAFETY_CAP};
+use crate::learn::Episode;
+use crate::limits::{CHUNK, Limits, SAFETY_CAP};
 use crate::model::Mdp;
 use crate::scenario::{Learner, StopRule};
 
@@ -130,7 +131,7 @@ pub fn check_steps(learners: &[Learner], mdp: &Mdp, limits: Limits) -> Vec<Diagn
 ///
 /// Per run: its greedy policy, best-action mask (`u16`) and state values per state, and a
 /// record of every episode. While training: the full tables (`f64` per state-action pair)
-/// of at most [`crate::learn::CHUNK`] runs at once, and the table they are summed into.
+/// of at most [`CHUNK`] runs at once, and the table they are summed into.
 /// Per learner: the mean table and values, the majority policy with its agreement counts,
 /// and the averaged curves.
 #[must_use]
@@ -144,7 +145,7 @@ pub fn kept_bytes(n_states: u64, n_actions: u64, learners: &[Learner]) -> u64 {
             let runs = u64::from(l.runs.max(1));
             let episodes = most_episodes(l) / runs;
             let per_run = per_state.saturating_add(episodes.saturating_mul(episode));
-            let training = table.saturating_mul(runs.min(u64::from(crate::learn::CHUNK)) + 1);
+            let training = table.saturating_mul(runs.min(u64::from(CHUNK)) + 1);
             let summary = table
                 .saturating_add(n_states.saturating_mul(F64 + ACTION + 4))
                 .saturating_add(episodes.saturating_mul(CURVE_POINT));

@@ -43,10 +43,10 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
-pub use run::SAFETY_CAP;
+pub use runs::Majority;
 pub(crate) use runs::best_actions;
-pub use runs::{CHUNK, Majority};
 
+use crate::limits::CHUNK;
 use crate::model::Mdp;
 use crate::parallel::Runner;
 use crate::rng::Rng;
@@ -63,7 +63,7 @@ pub struct Episode {
     pub length: u64,
     /// The episode ended by reaching a goal.
     pub success: bool,
-    /// The episode was cut at the episode limit (or [`SAFETY_CAP`]), not terminated.
+    /// The episode was cut at the episode limit (or [`crate::limits::SAFETY_CAP`]), not terminated.
     pub truncated: bool,
 }
 
@@ -217,8 +217,8 @@ pub fn train_within(
     // order, so the mean's bits do not depend on the threads.
     let mut runs: Vec<RunResult> = Vec::with_capacity(n as usize);
     let mut q_sum: Vec<f64> = Vec::new();
-    for from in (0..n).step_by(runs::CHUNK as usize) {
-        for (run, q) in chunk(from, n.min(from.saturating_add(runs::CHUNK))) {
+    for from in (0..n).step_by(CHUNK as usize) {
+        for (run, q) in chunk(from, n.min(from.saturating_add(CHUNK))) {
             add_into(&mut q_sum, &q);
             runs.push(run);
         }

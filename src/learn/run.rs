@@ -13,13 +13,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::table::Watch;
 use super::{Episode, RunResult, StopReason};
+use crate::limits::SAFETY_CAP;
 use crate::model::{Mdp, Outcome};
 use crate::plan;
 use crate::rng::Rng;
 use crate::scenario::{Learner, Reward, StopRule};
-
-/// Steps after which an episode of an MDP without an episode limit is truncated.
-pub const SAFETY_CAP: u64 = 1_000_000;
 
 pub(crate) struct Env<'a> {
     pub mdp: &'a Mdp,

@@ -5,15 +5,11 @@
 //! agree with it.
 //!
 //! Memory: a run keeps one `Option<usize>` (16 bytes), one `u16` and one `f64` per state,
-//! plus its episodes; the full tables of at most [`CHUNK`] runs exist at once.
+//! plus its episodes; the full tables of at most [`crate::limits::CHUNK`] runs exist at once.
 
 use super::{Episode, RunResult, StopReason};
 use crate::model::Mdp;
 use crate::plan;
-
-/// Runs trained together before their tables are folded into the mean; any size gives
-/// the same bits, since the fold always goes in run order.
-pub const CHUNK: u32 = 32;
 
 impl RunResult {
     /// The run as it is kept, read from its final table `q` (flat `s * n_actions + a`)

@@ -86,10 +86,15 @@ impl Evaluation {
 }
 
 /// Evaluates `policy` on `mdp` with this discount, within the default work budget
-/// ([`super::DEFAULT_MAX_STATE_SWEEPS`]).
+/// ([`crate::limits::DEFAULT_MAX_STATE_SWEEPS`]).
 #[must_use]
 pub fn evaluate(mdp: &Mdp, discount: f64, policy: Policy<'_>) -> Evaluation {
-    evaluate_within(mdp, discount, policy, super::DEFAULT_MAX_STATE_SWEEPS)
+    evaluate_within(
+        mdp,
+        discount,
+        policy,
+        crate::limits::DEFAULT_MAX_STATE_SWEEPS,
+    )
 }
 
 /// As [`evaluate`], within `work` state visits (module doc).
@@ -136,7 +141,7 @@ impl Work {
 #[must_use]
 pub fn success_in_episode(mdp: &Mdp, policy: &[Option<usize>]) -> f64 {
     let chain = Chain::build(mdp, Policy::Deterministic(policy));
-    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
+    let mut work = Work(crate::limits::DEFAULT_MAX_STATE_SWEEPS);
     if let Some(limit) = mdp.episode_limit {
         return horizon(mdp, &chain, 1.0, limit, &mut work).0.success;
     }
@@ -152,7 +157,7 @@ pub(crate) fn state_values(
 ) -> (Vec<Option<f64>>, bool) {
     let chain = Chain::build(mdp, policy);
     let comps = Components::of(&chain);
-    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
+    let mut work = Work(crate::limits::DEFAULT_MAX_STATE_SWEEPS);
     solve(&chain, &comps, discount, |e| e.reward, &mut work)
 }
 

@@ -57,7 +57,7 @@ pub fn words(warning: &RunWarning, names: &[&str]) -> Words {
             ),
             help: format!(
                 "episodes are cut at {} steps when the scenario has no `episode limit`; explore (e.g. `exploration epsilon-greedy 0.1`) or set an `episode limit`.",
-                crate::learn::SAFETY_CAP
+                crate::limits::SAFETY_CAP
             ),
             learner: Some(name(learner)),
         },
