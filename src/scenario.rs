@@ -397,8 +397,11 @@ pub struct Learner {
     pub step_size: StepSize,
     /// The step size of the policy parameters (REINFORCE, actor-critic).
     pub policy_step_size: Schedule,
-    /// Overrides the scenario's discount when set.
-    pub discount: Option<f64>,
+    /// The discount the learner uses: its own when the block sets one, else the
+    /// scenario's (resolved once, by the checker).
+    pub discount: f64,
+    /// The block's own `discount`, as written; `None` when it uses the scenario's.
+    pub own_discount: Option<f64>,
     pub initial: InitialValues,
     pub max_episodes: u64,
     pub stop: StopRule,

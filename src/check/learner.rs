@@ -32,9 +32,11 @@ const ALGORITHMS: [&str; 7] = [
 
 /// The valid learners, and the names of those with a mistake in their block: they still
 /// exist for the expectations, which must not add "no learner is called" to that mistake.
+/// `scenario_discount` is the discount of a learner that sets none.
 pub(super) fn check_learners(
     cx: &mut Checker,
     blocks: &[&LearnerBlock],
+    scenario_discount: f64,
 ) -> (Vec<Learner>, Vec<String>) {
     let mut learners: Vec<Learner> = Vec::new();
     let mut invalid: Vec<String> = Vec::new();
@@ -68,7 +70,7 @@ pub(super) fn check_learners(
             );
             continue;
         }
-        match check_learner(cx, block) {
+        match check_learner(cx, block, scenario_discount) {
             Some(learner) => {
                 declared.insert(&block.name.value, learner.name_span);
                 learners.push(learner);
@@ -79,7 +81,11 @@ pub(super) fn check_learners(
     (learners, invalid)
 }
 
-fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
+fn check_learner(
+    cx: &mut Checker,
+    block: &LearnerBlock,
+    scenario_discount: f64,
+) -> Option<Learner> {
     let errors_before = cx.errors.len();
     let get = |key: &str| {
         block
@@ -177,7 +183,7 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
         },
         None => Some(Schedule::Constant(DEFAULT_POLICY_STEP_SIZE)),
     };
-    let discount = match one(cx, "discount") {
+    let own_discount = match one(cx, "discount") {
         Some(s) => constant(s).and_then(|n| {
             let v = probability_named(cx, n, "the learner's discount")?;
             Some(Some(v))
@@ -244,7 +250,8 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
         exploration: exploration.unwrap_or(Exploration::Greedy),
         step_size: step_size?,
         policy_step_size: policy_step_size?,
-        discount: discount?,
+        discount: own_discount?.unwrap_or(scenario_discount),
+        own_discount: own_discount?,
         initial: initial?,
         max_episodes: episodes?,
         stop: stop?,

@@ -139,7 +139,8 @@ impl Checker {
             }
         }
         let (tiles, failed) = self.check_tiles(tile_entries, legend);
-        let (learners, invalid_learners) = learner::check_learners(self, &learners);
+        let discount = top.discount.as_ref().map_or(1.0, |d| d.value);
+        let (learners, invalid_learners) = learner::check_learners(self, &learners, discount);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
         if grid_block.is_none() {
@@ -213,7 +214,7 @@ impl Checker {
             step_reward,
             bump_reward: top.bump_reward,
             dynamics: dynamics?,
-            discount: top.discount.as_ref().map_or(1.0, |d| d.value),
+            discount,
             episode_limit: top.episode_limit,
             learners,
             expectations,

@@ -26,7 +26,8 @@
 //!   only: no policy is read from it. For policy-gradient learners the tables are the
 //!   softmax preferences.
 //!
-//! The discount is `learner.discount`, or the MDP's when that is `None`.
+//! The discount is `learner.discount`, which the checker resolved (the learner's own or
+//! the scenario's).
 
 mod explore;
 mod monte_carlo;
@@ -233,7 +234,7 @@ pub fn train_within(
     }
     TrainResult {
         table,
-        discount: learner.discount.unwrap_or(mdp.discount),
+        discount: learner.discount,
         mean_q: divided(q_sum, runs.len()),
         mean_v: divided(mean_v, runs.len()),
         majority: Majority::of(&runs),
@@ -271,7 +272,6 @@ impl Stopwatch {
 pub(crate) struct Setup<'a> {
     pub mdp: &'a Mdp,
     pub learner: &'a Learner,
-    pub discount: f64,
     /// The stop rule reads the change watch.
     pub watch: bool,
 }
@@ -327,7 +327,6 @@ fn run_replicate(
     let setup = Setup {
         mdp,
         learner,
-        discount: learner.discount.unwrap_or(mdp.discount),
         watch: matches!(learner.stop, StopRule::Converged { .. }),
     };
     let rng = &mut rng;

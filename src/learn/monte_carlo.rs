@@ -45,7 +45,7 @@ impl<'a, E: Explore> MonteCarlo<'a, E> {
             q: initial_q(mdp, &setup.learner.initial, rng),
             n_actions: mdp.n_actions,
             alpha: StepSizes::new(&setup.learner.step_size, len),
-            gamma: setup.discount,
+            gamma: setup.learner.discount,
             watch: Watch::new(setup.watch, mdp.n_states),
             explore,
             visit,

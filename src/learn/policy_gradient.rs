@@ -48,7 +48,7 @@ impl<'a> Actor<'a> {
             n_actions: mdp.n_actions,
             alpha: StepSizes::new(&setup.learner.step_size, mdp.n_states),
             beta: Scheduled::new(&setup.learner.policy_step_size),
-            gamma: setup.discount,
+            gamma: setup.learner.discount,
             watch: Watch::new(setup.watch, mdp.n_states),
         }
     }

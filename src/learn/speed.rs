@@ -54,7 +54,7 @@ fn hand_q_learning(mdp: &crate::model::Mdp, episodes: u64, seed: u64) -> (Vec<f6
 #[test]
 fn train_matches_the_hand_written_loop() {
     let mdp = testkit::cliff();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.step_size = alpha(0.5);
     l.max_episodes = 200;
     l.seed = 9;

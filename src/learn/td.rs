@@ -74,7 +74,7 @@ impl<'a, E: Explore, W: Width> Core<'a, E, W> {
             q: initial_q(mdp, &setup.learner.initial, rng),
             width,
             alpha: StepSizes::new(&setup.learner.step_size, len),
-            gamma: setup.discount,
+            gamma: setup.learner.discount,
             watch: Watch::new(setup.watch, mdp.n_states),
             explore,
         }

@@ -260,8 +260,12 @@ pub(crate) fn self_loop(p: f64) -> Mdp {
     }
 }
 
-/// A learner with the defaults `docs/learners.md` lists.
-pub(crate) fn learner(algorithm: crate::scenario::Algorithm) -> crate::scenario::Learner {
+/// A learner with the defaults `docs/learners.md` lists, on `mdp` (whose discount it
+/// uses, as the checker resolves a learner without its own).
+pub(crate) fn learner(
+    mdp: &Mdp,
+    algorithm: crate::scenario::Algorithm,
+) -> crate::scenario::Learner {
     use crate::scenario::{Exploration, InitialValues, Learner, Schedule, StepSize, StopRule};
     Learner {
         name: "test".into(),
@@ -270,7 +274,8 @@ pub(crate) fn learner(algorithm: crate::scenario::Algorithm) -> crate::scenario:
         exploration: Exploration::EpsilonGreedy(Schedule::Constant(0.1)),
         step_size: StepSize::Schedule(Schedule::Constant(0.1)),
         policy_step_size: Schedule::Constant(0.1),
-        discount: None,
+        discount: mdp.discount,
+        own_discount: None,
         initial: InitialValues::Constant(0.0),
         max_episodes: 500,
         stop: StopRule::Episodes,

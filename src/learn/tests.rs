@@ -46,7 +46,7 @@ fn mean_length(result: &TrainResult, from: usize, to: usize) -> f64 {
 #[test]
 fn q_learning_converges_to_q_star() {
     let mdp = testkit::small();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.exploration = Exploration::Uniform;
     l.step_size = alpha(0.5);
     l.max_episodes = 3000;
@@ -66,7 +66,7 @@ fn q_learning_converges_to_q_star() {
 #[test]
 fn cliff_sarsa_earns_more_q_learning_walks_the_edge() {
     let mdp = testkit::cliff();
-    let mut l = learner(Algorithm::Sarsa);
+    let mut l = learner(&mdp, Algorithm::Sarsa);
     l.step_size = alpha(0.5);
     l.runs = 50;
     let sarsa = train(&mdp, &l);
@@ -103,7 +103,7 @@ fn uniform_behaviour_q_learning_optimal_sarsa_not() {
     g.discount = 0.9;
     let mdp = g.build();
     let star = value_iteration(&mdp, 0.9, Sweeps::default());
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.exploration = Exploration::Uniform;
     l.max_episodes = 2000;
     let gap = |result: &TrainResult| {
@@ -121,7 +121,7 @@ fn uniform_behaviour_q_learning_optimal_sarsa_not() {
 #[test]
 fn windy_sarsa_gets_faster() {
     let mdp = testkit::windy();
-    let mut l = learner(Algorithm::Sarsa);
+    let mut l = learner(&mdp, Algorithm::Sarsa);
     l.step_size = alpha(0.5);
     l.max_episodes = 200;
     l.runs = 10;
@@ -146,7 +146,7 @@ fn results_are_identical_across_runs_and_threads() {
         },
         Algorithm::ActorCritic,
     ] {
-        let mut l = learner(algorithm);
+        let mut l = learner(&mdp, algorithm);
         l.runs = 6;
         l.max_episodes = 50;
         l.initial = InitialValues::Uniform {
@@ -205,7 +205,7 @@ fn every_algorithm_learns_the_tiny_grid() {
         Algorithm::ActorCritic,
     ];
     for algorithm in algorithms {
-        let mut l = learner(algorithm.clone());
+        let mut l = learner(&mdp, algorithm.clone());
         l.runs = 20;
         l.max_episodes = 500;
         let result = train(&mdp, &l);
@@ -234,7 +234,7 @@ fn first_and_every_visit_differ_as_they_should() {
     // length L, first visit holds G_0 = L, every visit the mean (L + 1) / 2.
     let mdp = testkit::self_loop(0.7);
     for visit in [Visit::First, Visit::Every] {
-        let mut l = learner(Algorithm::MonteCarlo { visit });
+        let mut l = learner(&mdp, Algorithm::MonteCarlo { visit });
         l.step_size = StepSize::SampleAverage;
         l.max_episodes = 1;
         l.runs = 30;
@@ -259,7 +259,7 @@ fn first_and_every_visit_differ_as_they_should() {
     }
     // Both are consistent: the sample average over many episodes tends to 1 / (1 - p).
     for visit in [Visit::First, Visit::Every] {
-        let mut l = learner(Algorithm::MonteCarlo { visit });
+        let mut l = learner(&mdp, Algorithm::MonteCarlo { visit });
         l.step_size = StepSize::SampleAverage;
         l.max_episodes = 20_000;
         let q = train(&mdp, &l).mean_q[0];
@@ -331,7 +331,7 @@ fn greedy_ties_are_broken_uniformly() {
 #[test]
 fn step_budget_stops_exactly() {
     let mdp = testkit::cliff();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.stop = StopRule::Steps(1234);
     l.runs = 3;
     let result = train(&mdp, &l);
@@ -347,7 +347,7 @@ fn step_budget_stops_exactly() {
 fn converged_and_good_enough_stop_early() {
     // Greedy with optimistic values (0 against -1 a step) finds the shortest path.
     let mdp = Grid::new(&["S..#", "..#G", "...."]).build();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.step_size = alpha(1.0);
     l.exploration = eps(0.0);
     l.max_episodes = 5000;
@@ -365,7 +365,7 @@ fn converged_and_good_enough_stop_early() {
     assert_eq!(path.len(), 7, "{path:?}");
 
     let mdp = testkit::small();
-    let mut l = learner(Algorithm::Sarsa);
+    let mut l = learner(&mdp, Algorithm::Sarsa);
     l.max_episodes = 5000;
     l.stop = StopRule::GoodEnough {
         level: 1.0,
@@ -388,7 +388,7 @@ fn episode_limit_truncates_and_curves_count_runs() {
     let mut g = Grid::new(&testkit::CLIFF);
     g.episode_limit = Some(30);
     let mdp = g.build();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.runs = 4;
     l.max_episodes = 40;
     let result = train(&mdp, &l);
@@ -411,9 +411,12 @@ fn stochastic_rewards_are_sampled() {
     mdp.reward_dists = vec![crate::scenario::Reward::Normal { mean: 2.0, sd: 1.0 }];
     mdp.outcomes[1].reward = 2.0;
     mdp.outcomes[1].reward_dist = 0;
-    let mut l = learner(Algorithm::MonteCarlo {
-        visit: Visit::Every,
-    });
+    let mut l = learner(
+        &mdp,
+        Algorithm::MonteCarlo {
+            visit: Visit::Every,
+        },
+    );
     l.step_size = StepSize::SampleAverage;
     l.max_episodes = 4000;
     let result = train(&mdp, &l);
@@ -441,7 +444,7 @@ fn every_exploration_learns_the_tiny_grid() {
     ];
     for exploration in explorations {
         for algorithm in [Algorithm::QLearning, Algorithm::ExpectedSarsa] {
-            let mut l = learner(algorithm.clone());
+            let mut l = learner(&mdp, algorithm.clone());
             l.exploration = exploration.clone();
             l.runs = 10;
             let result = train(&mdp, &l);
@@ -456,13 +459,13 @@ fn every_exploration_learns_the_tiny_grid() {
 }
 
 #[test]
-fn the_learners_discount_overrides_the_models() {
+fn training_uses_the_learners_discount_not_the_models() {
     let mdp = testkit::small();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.exploration = Exploration::Uniform;
     l.step_size = alpha(0.5);
     l.max_episodes = 3000;
-    l.discount = Some(0.5);
+    l.discount = 0.5;
     let result = train(&mdp, &l);
     assert_eq!(result.discount, 0.5);
     let star = value_iteration(&mdp, 0.5, Sweeps::default());
@@ -481,7 +484,7 @@ fn actions_that_are_not_allowed_are_never_taken() {
     let mut mdp = Grid::new(&["S..G"]).build();
     mdp.allowed[0] = 0b0010;
     for algorithm in [Algorithm::Sarsa, Algorithm::DoubleQ, Algorithm::ActorCritic] {
-        let mut l = learner(algorithm);
+        let mut l = learner(&mdp, algorithm);
         l.exploration = Exploration::Uniform;
         if matches!(l.algorithm, Algorithm::ActorCritic) {
             l.exploration = Exploration::Greedy;

@@ -298,7 +298,7 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
             StepSize::Schedule(s) => schedule(s),
         },
     ));
-    if let Some(d) = learner.discount {
+    if let Some(d) = learner.own_discount {
         out.push(("discount", literal(d)));
     }
     out.push((

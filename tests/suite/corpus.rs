@@ -340,7 +340,7 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         ) {
             let _ = writeln!(w, "  policy step size: {}", schedule(&l.policy_step_size));
         }
-        if let Some(g) = l.discount {
+        if let Some(g) = l.own_discount {
             let _ = writeln!(w, "  discount: {}", num(g));
         }
         let initial = match l.initial {

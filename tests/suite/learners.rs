@@ -209,3 +209,21 @@ fn frozen_lake_8x8_evaluation_agrees_with_value_iteration_and_backward_dp() {
         within.success
     );
 }
+
+/// The checker resolves each learner's discount once: its own, or the scenario's; training
+/// uses that value and reports it.
+#[test]
+fn a_learners_discount_is_its_own_or_the_scenarios() {
+    let source = "grid {\n  S.G\n}\ntiles {\n  S start\n  . floor\n  G goal\n}\ndiscount 0.9\n\
+                  learner own {\n  algorithm q-learning\n  discount 0.5\n  episodes 3\n}\n\
+                  learner inherited {\n  algorithm sarsa\n  episodes 3\n}\n";
+    let l = rlscript::load_str(source, "discounts.rlgrid", Limits::default()).expect("valid");
+    let [own, inherited] = &l.scenario.learners[..] else {
+        panic!("two learners");
+    };
+    assert_eq!((own.discount, own.own_discount), (0.5, Some(0.5)));
+    assert_eq!((inherited.discount, inherited.own_discount), (0.9, None));
+    let trained = learn::train(&l.mdp, inherited);
+    assert_eq!(trained.discount, 0.9);
+    assert_eq!(learn::train(&l.mdp, own).discount, 0.5);
+}
