@@ -141,7 +141,7 @@ pub fn evaluate_all(loaded: &Loaded, report: &RunReport) -> Vec<ExpectationResul
             None => best_actions(&report.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]),
         })
         .collect();
-    let optimal_return = episode_return(&report.optimal_evaluation);
+    let optimal_return = report.optimal_evaluation.return_in_episode();
     let ctx = Ctx {
         scenario: &loaded.scenario,
         mdp,
@@ -476,7 +476,7 @@ impl<'a> Ctx<'a> {
             Quantity::MeanLength(w) => window_mean(view, *w, |e| e.length as f64),
             Quantity::SuccessRate(w) => window_mean(view, *w, |e| f64::from(u8::from(e.success))),
             Quantity::SuccessProbability => Observed::Number(view.evaluation.success_in_episode()),
-            Quantity::ExpectedReturn => match episode_return(view.evaluation) {
+            Quantity::ExpectedReturn => match view.evaluation.return_in_episode() {
                 Some(r) => Observed::Number(r),
                 None if self.starts_unbounded(view.unbounded) => Observed::Undefined(UNBOUNDED),
                 None => Observed::Undefined("the greedy policy may never end an episode"),
@@ -541,16 +541,6 @@ fn uses_optimum(e: &Expectation) -> bool {
             } => gap(quantity) || gap(other_quantity) || *other == Subject::Optimal,
             Claim::Policy { .. } | Claim::ActionAt { .. } | Claim::Path(_) => false,
         }
-}
-
-/// The expected return of an episode as the model runs it: within the episode limit when
-/// there is one.
-#[must_use]
-pub fn episode_return(e: &Evaluation) -> Option<f64> {
-    match &e.within_limit {
-        Some(h) => Some(h.expected_return),
-        None => e.expected_return,
-    }
 }
 
 fn most_likely_start(mdp: &Mdp) -> usize {

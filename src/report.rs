@@ -9,7 +9,7 @@
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use crate::Loaded;
-use crate::expect::{self, ExpectationResult, episode_return};
+use crate::expect::{self, ExpectationResult};
 use crate::learn::{self, Parallelism, TrainResult};
 use crate::parallel::Runner;
 use crate::plan::{self, Evaluation, Policy, Solution, Sweeps};
@@ -40,7 +40,7 @@ pub struct RunEvaluation {
     /// Its figures from the start distribution; `values` (per state) is not kept.
     pub evaluation: Evaluation,
     /// The optimum's expected return minus the policy's (both as the model runs an
-    /// episode, [`episode_return`]); `None` when either is undefined.
+    /// episode, [`Evaluation::return_in_episode`]); `None` when either is undefined.
     pub gap: Option<f64>,
 }
 
@@ -271,7 +271,7 @@ fn evaluate_runs(
     let one = |&run: &usize| {
         let policy = &result.runs[run].policy;
         let evaluation = evaluate(loaded, policy);
-        let gap = match (episode_return(optimal), episode_return(&evaluation)) {
+        let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
             (Some(best), Some(got)) => Some(best - got),
             _ => None,
         };

@@ -83,6 +83,17 @@ impl Evaluation {
             .as_ref()
             .map_or(self.success, |h| h.success)
     }
+
+    /// The expected return of an episode as the MDP runs it: within the episode limit
+    /// when there is one, otherwise without limit (`None` where that is undefined).
+    /// What `expected return` expectations and the gap to the optimum compare.
+    #[must_use]
+    pub fn return_in_episode(&self) -> Option<f64> {
+        match &self.within_limit {
+            Some(h) => Some(h.expected_return),
+            None => self.expected_return,
+        }
+    }
 }
 
 /// Evaluates `policy` on `mdp` with this discount, within the default work budget

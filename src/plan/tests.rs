@@ -165,6 +165,12 @@ fn stochastic_policy_and_horizon() {
     assert!(close(h.success, 1.0 - 0.75 * 0.75, 1e-15));
     assert!(close(h.expected_length, 1.0 + 0.75, 1e-15));
     assert!(close(ev.success_in_episode(), h.success, 0.0));
+    // Within two steps the return is -1.75, not the unlimited -4.
+    assert!(close(h.expected_return, -1.75, 1e-15));
+    assert_eq!(ev.return_in_episode(), Some(h.expected_return));
+    g.episode_limit = None;
+    let unlimited = evaluate(&g.build(), 1.0, Policy::Stochastic(&uniform));
+    assert_eq!(unlimited.return_in_episode(), unlimited.expected_return);
 }
 
 #[test]

@@ -16,7 +16,7 @@ mod grid;
 
 use std::fmt::Write;
 
-use crate::expect::{ExpectationResult, episode_return};
+use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
@@ -375,7 +375,8 @@ fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
         ("success probability", fixed(e.success_in_episode(), 4)),
         (
             "expected return",
-            episode_return(e).map_or(String::from("undefined"), |r| fixed(r, 4)),
+            e.return_in_episode()
+                .map_or(String::from("undefined"), |r| fixed(r, 4)),
         ),
         ("expected length", expected_length(e)),
         (
@@ -470,7 +471,7 @@ fn spread_rows(lr: &LearnerReport, compact: bool) -> Vec<String> {
             String::from("none")
         }),
         row("expected return", f.expected_return, 4, &|| {
-            undefined(|r| episode_return(&r.evaluation).is_none(), "undefined")
+            undefined(|r| r.evaluation.return_in_episode().is_none(), "undefined")
         }),
         row("expected length", f.expected_length, 2, &|| {
             undefined(|r| episode_length(&r.evaluation).is_none(), "infinite")
@@ -488,7 +489,7 @@ fn expected_length(e: &Evaluation) -> String {
 /// The figures of an exact evaluation; `unbounded`: the return is `+inf` (the optimum's,
 /// from a start whose optimal return is unbounded).
 fn evaluation_line(e: &Evaluation, unbounded: bool) -> String {
-    let ret = match episode_return(e) {
+    let ret = match e.return_in_episode() {
         Some(r) => fixed(r, 4),
         None if unbounded => fixed(f64::INFINITY, 4),
         None => String::from("undefined"),

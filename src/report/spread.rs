@@ -2,7 +2,6 @@
 //! reports their mean, sample standard deviation, minimum and maximum.
 
 use super::RunEvaluation;
-use crate::expect::episode_return;
 use crate::plan::Evaluation;
 
 /// A figure over runs.
@@ -52,7 +51,7 @@ impl Spread {
 pub struct Figures {
     /// Probability of reaching a goal in an episode ([`Evaluation::success_in_episode`]).
     pub success: Option<Spread>,
-    /// The expected return of an episode ([`episode_return`]).
+    /// The expected return of an episode ([`Evaluation::return_in_episode`]).
     pub expected_return: Option<Spread>,
     /// The expected length of an episode ([`episode_length`]).
     pub expected_length: Option<Spread>,
@@ -66,7 +65,7 @@ impl Figures {
         let each = |f: &dyn Fn(&RunEvaluation) -> Option<f64>| Spread::of(runs.iter().map(f));
         Figures {
             success: each(&|r| Some(r.evaluation.success_in_episode())),
-            expected_return: each(&|r| episode_return(&r.evaluation)),
+            expected_return: each(&|r| r.evaluation.return_in_episode()),
             expected_length: each(&|r| episode_length(&r.evaluation)),
             gap: each(&|r| r.gap),
         }

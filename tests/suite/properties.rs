@@ -271,7 +271,7 @@ fn claims_about_runs(loaded: &Loaded, report: &rlscript::report::RunReport) -> V
             String::from("expected return"),
             lr.runs
                 .iter()
-                .map(|r| rlscript::expect::episode_return(&r.evaluation))
+                .map(|r| r.evaluation.return_in_episode())
                 .collect(),
         ),
         (

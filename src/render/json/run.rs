@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use super::{Num, SCHEMA, Solved, nums, policy_names, q_rows};
-use crate::expect::{ExpectationResult, Observed, episode_return};
+use crate::expect::{ExpectationResult, Observed};
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::Evaluation;
@@ -346,7 +346,7 @@ fn common_stop(mut stops: impl Iterator<Item = StopReason>) -> &'static str {
 fn evaluation(e: &Evaluation, gap: Option<Option<f64>>) -> EvaluationJson {
     EvaluationJson {
         success_probability: Num(e.success_in_episode()),
-        expected_return: episode_return(e).map(Num),
+        expected_return: e.return_in_episode().map(Num),
         expected_length: episode_length(e).map(Num),
         gap_to_optimum: gap.map(|g| g.map(Num)),
     }

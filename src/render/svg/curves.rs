@@ -9,7 +9,6 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
 use super::{FONT, SvgError, text_style};
-use crate::expect::episode_return;
 use crate::render::text::fixed;
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::Scenario;
@@ -102,7 +101,7 @@ impl<'a> CurveData<'a> {
             .max()
             .unwrap_or(0);
         let optimum = (scenario.discount >= 1.0)
-            .then(|| episode_return(&report.optimal_evaluation))
+            .then(|| report.optimal_evaluation.return_in_episode())
             .flatten()
             .filter(|r| r.is_finite());
         let half = smoothing_half_width(episodes);
