@@ -380,8 +380,9 @@ impl<'a> Ctx<'a> {
             Claim::Optimal => {
                 let actions = self.actions(view);
                 let optimal = &self.views(Subject::Optimal)[0];
-                let differing: Vec<usize> = reachable(self.mdp, view.policy)
-                    .into_iter()
+                let reached = self.mdp.reachable(Some(view.policy));
+                let differing: Vec<usize> = (0..self.mdp.n_states)
+                    .filter(|&s| reached[s])
                     .filter(|&s| match view.policy[s] {
                         Some(a) => !self.is_greedy(optimal, s, self.mdp.actions[a]),
                         None => false,
@@ -551,28 +552,6 @@ fn most_likely_start(mdp: &Mdp) -> usize {
         }
     }
     best.0
-}
-
-/// States the policy can reach from the start under the model's real dynamics.
-fn reachable(mdp: &Mdp, policy: &[Option<usize>]) -> Vec<usize> {
-    let mut seen = vec![false; mdp.n_states];
-    let mut stack: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
-    let mut out = Vec::new();
-    while let Some(s) = stack.pop() {
-        if std::mem::replace(&mut seen[s], true) {
-            continue;
-        }
-        out.push(s);
-        if let Some(a) = policy[s] {
-            for o in mdp.outcomes(s, a) {
-                if o.prob > 0.0 && !o.terminated {
-                    stack.push(o.next as usize);
-                }
-            }
-        }
-    }
-    out.sort_unstable();
-    out
 }
 
 /// The mean over the run's episodes in the window.

@@ -10,7 +10,7 @@ use crate::scenario::{Scenario, TileKind};
 /// discount 1 without a reachable terminal.
 #[must_use]
 pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
-    let reached = reachable(mdp);
+    let reached = mdp.reachable(None);
     let mut warnings = Vec::new();
     // Reached terminal states first: on a large grid that spares a pass over every
     // outcome (a goal is reachable in almost every scenario).
@@ -107,23 +107,4 @@ fn entered(mdp: &Mdp, reached: &[bool]) -> Vec<bool> {
         }
     }
     entered
-}
-
-/// States reachable from the start distribution through outcomes of positive probability.
-fn reachable(mdp: &Mdp) -> Vec<bool> {
-    let mut seen = vec![false; mdp.n_states];
-    let mut stack: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
-    while let Some(s) = stack.pop() {
-        if std::mem::replace(&mut seen[s], true) {
-            continue;
-        }
-        for a in 0..mdp.n_actions {
-            for o in mdp.outcomes(s, a) {
-                if o.prob > 0.0 && !seen[o.next as usize] {
-                    stack.push(o.next as usize);
-                }
-            }
-        }
-    }
-    seen
 }

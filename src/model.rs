@@ -55,6 +55,7 @@
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
 
 mod bound;
+mod reach;
 
 pub use bound::outcome_bound;
 

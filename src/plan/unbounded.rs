@@ -83,7 +83,7 @@ pub fn endless_reward(mdp: &Mdp) -> Option<usize> {
     let preds = Preds::new(mdp);
     let (paying, _) = paying_states(mdp, &preds, false)?;
     let states = backwards(mdp, &preds, &paying);
-    let reached = reachable(mdp);
+    let reached = mdp.reachable(None);
     (0..mdp.n_states).find(|&s| states[s] && reached[s])
 }
 
@@ -239,25 +239,6 @@ fn approach(
             .next()
             .or_else(|| mask_actions(mdp.allowed[s]).next());
     }
-}
-
-/// States reachable from the start distribution.
-fn reachable(mdp: &Mdp) -> Vec<bool> {
-    let mut seen = vec![false; mdp.n_states];
-    let mut stack: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
-    while let Some(s) = stack.pop() {
-        if std::mem::replace(&mut seen[s], true) {
-            continue;
-        }
-        for a in mask_actions(mdp.allowed[s]) {
-            for o in mdp.outcomes(s, a) {
-                if o.prob > 0.0 && !o.terminated && !seen[o.next as usize] {
-                    stack.push(o.next as usize);
-                }
-            }
-        }
-    }
-    seen
 }
 
 #[cfg(test)]
