@@ -10,6 +10,7 @@ use crate::ast::{
     self, ClaimExpr, Cmp, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list};
+use crate::render::number::literal;
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
     StopRule, Subject, Tile, TileKind, Window,
@@ -68,7 +69,7 @@ fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Optio
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::out_of_range",
-                        format!("{v}% is not a share of runs"),
+                        format!("{}% is not a share of runs", literal(v)),
                         p.span,
                     )
                     .with_help("write a percentage from 0% to 100%."),

@@ -8,6 +8,7 @@ use super::Checker;
 use super::settings::{bounded, count, integer, probability, probability_named};
 use crate::ast::{LearnerBlock, ScheduleExpr, Setting, SettingValue, Span, Spanned};
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
+use crate::render::number::literal;
 use crate::scenario::{
     Algorithm, Exploration, InitialValues, Learner, Schedule, StepSize, StopRule, Visit,
 };
@@ -429,7 +430,7 @@ fn check_initial(cx: &mut Checker, s: &Setting) -> Option<InitialValues> {
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::out_of_range",
-                        format!("the range {l} to {h} is empty"),
+                        format!("the range {} to {} is empty", literal(l), literal(h)),
                         low.span.join(high.span),
                     )
                     .with_help("write the lower bound first: `uniform -0.01 0.01`."),
@@ -500,7 +501,7 @@ fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &str, range: Range) -> Opt
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::out_of_range",
-                format!("{what} must be {words}, not {v}"),
+                format!("{what} must be {words}, not {}", literal(v)),
                 n.span,
             )
             .with_label("out of range")

@@ -24,6 +24,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, suggest};
 use crate::limits::Limits;
+use crate::render::number::literal;
 use crate::scenario::{
     Action, Cell, EntryReward, Reward, Scenario, SourceSpans, StartDistribution, Tile, TileKind,
 };
@@ -700,7 +701,7 @@ impl Checker {
                 self.error(
                     Diagnostic::error(
                         "rlgrid::check::probabilities_sum",
-                        format!("start probabilities sum to {total}, not 1"),
+                        format!("start probabilities sum to {}, not 1", literal(total)),
                         span,
                     )
                     .with_help("make the probabilities of the start cells add up to 1."),

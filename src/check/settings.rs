@@ -4,7 +4,7 @@
 use super::{Checker, Grid, action_alias};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::diagnostic::{Diagnostic, did_you_mean_or_list, suggest};
-use crate::render::describe::literal;
+use crate::render::number::literal;
 use crate::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
 };
@@ -309,7 +309,10 @@ impl Checker {
             self.error(
                 Diagnostic::error(
                     "rlgrid::check::probabilities_sum",
-                    format!("the dynamics probabilities sum to {total}, not 1"),
+                    format!(
+                        "the dynamics probabilities sum to {}, not 1",
+                        literal(total)
+                    ),
                     span,
                 )
                 .with_help("make `forward`, `left`, `right`, `back` and `stay` add up to 1."),
@@ -552,7 +555,10 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
                 cx.error(
                     Diagnostic::error(
                         "rlgrid::check::probabilities_sum",
-                        format!("the choice's probabilities sum to {total}, not 1"),
+                        format!(
+                            "the choice's probabilities sum to {}, not 1",
+                            literal(total)
+                        ),
                         r.span,
                     )
                     .with_help("make the probabilities after `with` add up to 1."),
@@ -617,7 +623,7 @@ pub(crate) fn probability_named(cx: &mut Checker, n: &Number, what: &str) -> Opt
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::out_of_range",
-                format!("{what} must be between 0 and 1, not {v}"),
+                format!("{what} must be between 0 and 1, not {}", literal(v)),
                 n.span,
             )
             .with_label("outside [0, 1]")
@@ -650,7 +656,7 @@ pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &str) -> Option<i64> {
         cx.error(
             Diagnostic::error(
                 "rlgrid::check::not_integer",
-                format!("{what} must be a whole number, not {v}"),
+                format!("{what} must be a whole number, not {}", literal(v)),
                 n.span,
             )
             .with_help("write a whole number such as `3`."),

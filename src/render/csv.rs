@@ -6,7 +6,7 @@
 
 use std::fmt::Write;
 
-use crate::render::describe::literal;
+use crate::render::number::literal;
 use crate::report::RunReport;
 
 /// The CSV text, header included.

@@ -4,17 +4,11 @@
 
 use crate::check::glyph;
 use crate::expect::{ExpectationResult, Observed};
+use crate::render::number::{claim, literal, percent};
 use crate::scenario::{
     Claim, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity, Scenario,
     Schedule, StepSize, StopRule, Subject, Window,
 };
-
-/// Numbers in expectation descriptions have this many decimals.
-pub const DECIMALS: usize = 4;
-
-fn num(x: f64) -> String {
-    format!("{x:.DECIMALS$}")
-}
 
 /// The 1-based line of byte `at`. For the lines of many offsets use [`LineIndex`]: this
 /// counts from the start each time.
@@ -127,7 +121,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             tolerance,
         } => {
             let within = if *tolerance > crate::expect::TIE_TOLERANCE {
-                format!(" within {}", num(*tolerance))
+                format!(" within {}", claim(*tolerance))
             } else {
                 String::new()
             };
@@ -135,7 +129,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
                 "{} {} {}{within}",
                 quantity_name(quantity),
                 cmp.symbol(),
-                num(*value)
+                claim(*value)
             )
         }
         Claim::Versus {
@@ -180,13 +174,9 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         Claim::Optimal => String::from("the optimal policy"),
     };
     match e.in_runs {
-        Some(p) => format!("{claim} in at least {}% of runs", fixed_percent(p)),
+        Some(p) => format!("{claim} in at least {}% of runs", percent(p)),
         None => claim,
     }
-}
-
-fn fixed_percent(p: f64) -> String {
-    crate::render::show::number(p * 100.0)
 }
 
 /// What was observed, in words; for a comparison with another subject, both sides.
@@ -202,7 +192,7 @@ pub fn actual(result: &ExpectationResult) -> String {
 #[must_use]
 pub fn observed(o: &Observed) -> String {
     match o {
-        Observed::Number(x) => num(*x),
+        Observed::Number(x) => claim(*x),
         Observed::Undefined(why) => format!("no value: {why}"),
         Observed::Path(p) => {
             let moves: String = p.moves.iter().map(|&a| glyph(a)).collect();
@@ -225,10 +215,7 @@ pub fn observed(o: &Observed) -> String {
             holding,
             runs,
             required,
-        } => format!(
-            "{holding} of {runs} runs, needed {}%",
-            fixed_percent(*required)
-        ),
+        } => format!("{holding} of {runs} runs, needed {}%", percent(*required)),
         Observed::EveryRun {
             holding,
             runs,
@@ -241,17 +228,6 @@ pub fn observed(o: &Observed) -> String {
                 observed(o)
             ),
         },
-    }
-}
-
-/// A number as a file may write it: the shortest text that reads back as the same `f64`,
-/// with an exponent when it is very small or very large.
-#[must_use]
-pub fn literal(x: f64) -> String {
-    if x != 0.0 && (x.abs() < 1e-6 || x.abs() >= 1e15) {
-        format!("{x:e}")
-    } else {
-        x.to_string()
     }
 }
 

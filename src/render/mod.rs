@@ -10,6 +10,7 @@
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 //! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows
 //!   (feature `svg`).
+//! - [`number`]: every way a number is written, each a named function.
 //! - [`terminal`]: control characters escaped and columns padded for every text output.
 //! - [`warnings`]: the warnings of a run (limits that cut work short) in words.
 
@@ -18,6 +19,7 @@ pub mod describe;
 pub mod export;
 pub mod json;
 pub mod junit;
+pub mod number;
 #[cfg(feature = "cli")]
 pub mod progress;
 pub mod show;

@@ -8,6 +8,7 @@
 
 use std::fmt::Write;
 
+use super::number::compact;
 use super::terminal::{pad_left, pad_right, visible};
 use crate::scenario::{
     Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind,
@@ -50,7 +51,7 @@ pub fn show(scenario: &Scenario) -> String {
         |r| format!("{} (a move blocked by a wall or the edge)", reward(r)),
     );
     let _ = writeln!(out, "bump reward: {bump}");
-    let _ = writeln!(out, "discount: {}", number(scenario.discount));
+    let _ = writeln!(out, "discount: {}", compact(scenario.discount));
     let limit = scenario.episode_limit.map_or_else(
         || "none".to_string(),
         |l| format!("{l} steps (truncates, does not terminate)"),
@@ -147,8 +148,8 @@ fn dynamics(dynamics: &Dynamics) -> String {
     {
         format!(
             "intended move with probability {}, each perpendicular move with {}",
-            number(p(Slip::Forward)),
-            number(p(Slip::Left))
+            compact(p(Slip::Forward)),
+            compact(p(Slip::Left))
         )
     } else {
         let parts: Vec<String> = slips
@@ -161,7 +162,7 @@ fn dynamics(dynamics: &Dynamics) -> String {
                     Slip::Back => "reversed",
                     Slip::Stay => "stay",
                 };
-                format!("{name} {}", number(*p))
+                format!("{name} {}", compact(*p))
             })
             .collect();
         format!("with probability: {}", parts.join(", "))
@@ -171,7 +172,7 @@ fn dynamics(dynamics: &Dynamics) -> String {
         let _ = write!(
             text,
             "; before that, stays in place with probability {}",
-            number(dynamics.stay_probability)
+            compact(dynamics.stay_probability)
         );
     }
     text
@@ -209,7 +210,7 @@ fn start(scenario: &Scenario) -> String {
         _ => {
             let list: Vec<String> = cells
                 .iter()
-                .map(|(c, p)| format!("{} {}", cell(*c), number(*p)))
+                .map(|(c, p)| format!("{} {}", cell(*c), compact(*p)))
                 .collect();
             list.join(", ")
         }
@@ -231,14 +232,14 @@ fn cell(c: Cell) -> String {
 /// A reward in words: `-1`, `normal(mean -1, sd 2)`, `one of 0 (1/2), -10 (1/2)`.
 fn reward(r: &Reward) -> String {
     match r {
-        Reward::Constant(v) => number(*v),
+        Reward::Constant(v) => compact(*v),
         Reward::Normal { mean, sd } => {
-            format!("normal(mean {}, sd {})", number(*mean), number(*sd))
+            format!("normal(mean {}, sd {})", compact(*mean), compact(*sd))
         }
         Reward::Choice(items) => {
             let list: Vec<String> = items
                 .iter()
-                .map(|(v, p)| format!("{} ({})", number(*v), number(*p)))
+                .map(|(v, p)| format!("{} ({})", compact(*v), compact(*p)))
                 .collect();
             format!("one of {}", list.join(", "))
         }
@@ -252,9 +253,9 @@ pub fn declared(dynamics: &crate::scenario::Dynamics) -> String {
     use crate::scenario::Declared;
     match dynamics.declared {
         Declared::Deterministic => String::from("deterministic"),
-        Declared::Noise(p) => format!("noise {}", number(p)),
+        Declared::Noise(p) => format!("noise {}", compact(p)),
         Declared::Slippery { success_rate } => {
-            format!("slippery, success rate {}", number(success_rate))
+            format!("slippery, success rate {}", compact(success_rate))
         }
         Declared::Table => dynamics
             .slips
@@ -267,71 +268,9 @@ pub fn declared(dynamics: &crate::scenario::Dynamics) -> String {
                     Slip::Back => "back",
                     Slip::Stay => "stay",
                 };
-                format!("{name} {}", number(*p))
+                format!("{name} {}", compact(*p))
             })
             .collect::<Vec<_>>()
             .join(", "),
-    }
-}
-
-/// A number for people: integers without a point (`-100`), short decimals as such
-/// (`0.8`, `0.05`), simple fractions that have no short decimal as `n/d` (`1/3`), else
-/// the shortest decimal within 1e-12 of it (`0.09999999999999998` is `0.1`).
-#[must_use]
-pub fn number(x: f64) -> String {
-    if !x.is_finite() {
-        return x.to_string();
-    }
-    let decimal = shortest(x);
-    let fraction_part = decimal.split('.').nth(1).map_or(0, str::len);
-    if fraction_part > 4 {
-        for d in 2..=12u32 {
-            let scaled = x * f64::from(d);
-            let n = scaled.round();
-            if n != 0.0 && (scaled - n).abs() < 1e-9 && n.abs() < 1e6 {
-                return format!("{n}/{d}");
-            }
-        }
-    }
-    decimal
-}
-
-fn shortest(x: f64) -> String {
-    for precision in 0..=15 {
-        let text = format!("{x:.precision$}");
-        if text
-            .parse::<f64>()
-            .is_ok_and(|y| (y - x).abs() <= 1e-12 * x.abs().max(1.0))
-        {
-            let text = if text.contains('.') {
-                text.trim_end_matches('0').trim_end_matches('.').to_string()
-            } else {
-                text
-            };
-            return if text == "-0" { "0".to_string() } else { text };
-        }
-    }
-    x.to_string()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::number;
-
-    #[test]
-    fn numbers_are_compact() {
-        assert_eq!(number(-100.0), "-100");
-        assert_eq!(number(0.8), "0.8");
-        assert_eq!(number(0.09999999999999998), "0.1");
-        assert_eq!(number(1.0 / 3.0), "1/3");
-        assert_eq!(number(2.0 / 3.0), "2/3");
-        assert_eq!(number(-0.04), "-0.04");
-        assert_eq!(number(0.0), "0");
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(number(0.05), "0.05");
-        assert_eq!(number(0.123456789), "0.123456789");
-        assert_eq!(number(1.0 / 7.0), "1/7");
-        assert_eq!(number(1e-10), "0.0000000001");
-        assert_eq!(number(2.5e-5), "0.000025");
     }
 }

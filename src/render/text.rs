@@ -21,6 +21,7 @@ use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
 use crate::render::describe::{LineIndex, observed};
+use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
 
@@ -190,9 +191,9 @@ fn optimum(
     let Options { width, color } = *options;
     let _ = writeln!(
         out,
-        "optimal (value iteration: {} sweeps, residual {:.1e}{})",
+        "optimal (value iteration: {} sweeps, residual {}{})",
         optimal.iterations,
-        optimal.residual,
+        scientific(optimal.residual, 1),
         if optimal.unbounded.is_some() {
             ", returns unbounded: discount 1 and a loop that pays forever"
         } else if optimal.diverged {
@@ -607,7 +608,7 @@ fn step_size(s: &StepSize) -> String {
 }
 
 fn schedule(s: &Schedule) -> String {
-    use crate::render::show::number;
+    use crate::render::number::compact as number;
     match s {
         Schedule::Constant(v) => number(*v),
         Schedule::Linear { from, to, episodes } => format!(
@@ -648,21 +649,6 @@ fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     .map(|(n, what)| format!("{what} ({n})"))
     .collect();
     parts.join(", ")
-}
-
-/// A number with fixed decimals; `-0.00` is shown as `0.00`.
-#[must_use]
-pub fn fixed(x: f64, decimals: usize) -> String {
-    if x == f64::INFINITY {
-        // An unbounded return; Rust would write `inf`.
-        return String::from("+inf");
-    }
-    let s = format!("{x:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_owned()
-    } else {
-        s
-    }
 }
 
 #[cfg(test)]

@@ -6,14 +6,11 @@ use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
 use crate::render::describe::quantity_name;
+use crate::render::number::{claim, fixed};
 use crate::render::terminal::pad_right;
 use crate::report::RunReport;
 use crate::scenario::{ArtCell, Claim, Expectation, Misfit, PathCheck, PolicyArt};
 use crate::update::{self, art_rows, cell_token, glyph};
-
-fn num(x: f64) -> String {
-    format!("{x:.4}")
-}
 
 /// The diagnostic of a failed expectation and text to print after it (policy grids).
 pub(super) fn failure(
@@ -49,9 +46,9 @@ fn failure_parts(
         ) => (
             format!("held in {holding} of {runs} runs"),
             format!(
-                "expected it to hold in at least {:.1}% of runs, it held in {:.1}%.",
-                required * 100.0,
-                share(*holding, *runs) * 100.0
+                "expected it to hold in at least {}% of runs, it held in {}%.",
+                fixed(required * 100.0, 1),
+                fixed(share(*holding, *runs) * 100.0, 1)
             ),
             String::new(),
         ),
@@ -107,7 +104,7 @@ fn failure_parts(
             },
         ) => {
             let within = if *tolerance > crate::expect::TIE_TOLERANCE {
-                format!(" within {}", num(*tolerance))
+                format!(" within {}", claim(*tolerance))
             } else {
                 String::new()
             };
@@ -115,15 +112,15 @@ fn failure_parts(
                 "{} {} {}{within}",
                 quantity_name(quantity),
                 cmp.symbol(),
-                num(*value)
+                claim(*value)
             );
             match observed {
                 Observed::Number(x) => (
-                    format!("actual {}", num(*x)),
+                    format!("actual {}", claim(*x)),
                     format!(
                         "expected `{expected}`, actual {} (difference {}).",
-                        num(*x),
-                        num(x - value)
+                        claim(*x),
+                        claim(x - value)
                     ),
                     String::new(),
                 ),
@@ -151,11 +148,11 @@ fn failure_parts(
             );
             match (observed, &r.other) {
                 (Observed::Number(x), Some(Observed::Number(y))) => (
-                    format!("actual {} vs {}", num(*x), num(*y)),
+                    format!("actual {} vs {}", claim(*x), claim(*y)),
                     format!(
                         "expected `{expected}`: this side is {}, `{other_name}` is {}.",
-                        num(*x),
-                        num(*y)
+                        claim(*x),
+                        claim(*y)
                     ),
                     String::new(),
                 ),
@@ -190,7 +187,7 @@ fn undefined(expected: &str, observed: &Observed) -> (String, String, String) {
 
 fn describe(observed: &Observed) -> String {
     match observed {
-        Observed::Number(x) => num(*x),
+        Observed::Number(x) => claim(*x),
         Observed::Undefined(why) => (*why).to_owned(),
         Observed::Path(p) => format!("the path `{}`", moves(p)),
         Observed::Action(a) => {

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
 use super::{FONT, SvgError, text_style};
-use crate::render::text::fixed;
+use crate::render::number::fixed;
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::Scenario;
 

@@ -10,7 +10,7 @@ use plotters::style::text_anchor::HPos;
 use super::{SvgError, text_style};
 use crate::learn::Majority;
 use crate::model::Mdp;
-use crate::render::text::fixed;
+use crate::render::number::fixed;
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::{Action, Scenario, TileKind};
 

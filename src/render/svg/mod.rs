@@ -7,7 +7,7 @@
 //! library. Text widths are only estimated (plotters' naive layout), which is why the
 //! layout leaves generous room around labels.
 //!
-//! Deterministic by construction: no timings, no ids, numbers through [`fixed`](crate::render::text::fixed), and
+//! Deterministic by construction: no timings, no ids, numbers through [`fixed`](crate::render::number::fixed), and
 //! learners in declaration order, so the same report always gives the same bytes.
 //!
 //! - `curves.rs`: [`curves_svg`], the chart of the learning curves;

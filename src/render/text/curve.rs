@@ -1,7 +1,8 @@
 //! The learning curve of the text report: a sparkline of the mean return per episode,
 //! one bar per bucket of episodes, with the range its bars span.
 
-use super::{fixed, grid};
+use super::grid;
+use crate::render::number::fixed;
 
 /// The learning curve as a sparkline with the range its bars span: one line, or two when
 /// the range would not fit after bars of a useful length within `width`.

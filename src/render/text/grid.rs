@@ -3,9 +3,9 @@
 //! are a heat map (ANSI 256-colour background shades from the lowest to the highest value
 //! of the grid) and the tiles are tinted; without, the same text with no escape codes.
 
-use super::fixed;
 use crate::check::glyph;
 use crate::model::Mdp;
+use crate::render::number::{abbreviated, fixed};
 use crate::scenario::{Scenario, TileKind};
 
 /// Grids wider than this are summarised instead of drawn.
@@ -116,30 +116,9 @@ impl Numbers {
     fn format(self, x: f64) -> String {
         match self {
             Numbers::Fixed(d) => fixed(x, d),
-            Numbers::Abbreviated => abbreviate(x),
+            Numbers::Abbreviated => abbreviated(x),
         }
     }
-}
-
-/// A number in at most 5 characters or so: `-14`, `0.9`, `-1.2k`, `3.4M`, `2e12`.
-fn abbreviate(x: f64) -> String {
-    let a = x.abs();
-    if !x.is_finite() {
-        return fixed(x, 0);
-    }
-    if a < 10.0 {
-        return fixed(x, 1);
-    }
-    if a < 1000.0 {
-        return fixed(x, 0);
-    }
-    for (scale, suffix) in [(1e3, "k"), (1e6, "M"), (1e9, "G")] {
-        if a < scale * 999.5 {
-            let decimals = usize::from(a < scale * 9.95);
-            return format!("{}{suffix}", fixed(x / scale, decimals));
-        }
-    }
-    format!("{x:.0e}")
 }
 
 /// The value rows of the grid: walls as `#`, tiles without a value as `.`.
@@ -288,26 +267,6 @@ pub fn visible_width(s: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn abbreviated_numbers_stay_short() {
-        let cases = [
-            (-13.0, "-13"),
-            (0.9, "0.9"),
-            (-1664.7, "-1.7k"),
-            (-12_345.0, "-12k"),
-            (3_400_000.0, "3.4M"),
-            (-0.04, "0.0"),
-        ];
-        for (x, text) in cases {
-            assert_eq!(abbreviate(x), text, "{x}");
-        }
-        assert!(
-            abbreviate(-2.5e15).chars().count() <= 6,
-            "{}",
-            abbreviate(-2.5e15)
-        );
-    }
 
     #[test]
     fn escapes_take_no_columns() {
