@@ -22,172 +22,262 @@
 //! Numbers are JSON numbers written in their shortest round-trip form (`0.1`, `1.0`);
 //! the checker keeps every reward and probability finite, and a non-finite value would
 //! be written as `null` rather than break the document.
+//!
+//! Written with serde like every other JSON of the crate ([`Num`] for the numbers); the
+//! layout is a [`Formatter`] that puts each top-level key on its own line, and each
+//! element of `allowed`, `P` and the reward lists too.
 
-use std::fmt::Write;
+use serde::ser::{Serialize, SerializeSeq, Serializer};
+use serde_json::ser::Formatter;
 
 use crate::model::{Mdp, Outcome};
+use crate::render::json::Num;
 use crate::scenario::{Reward, Scenario};
+
+/// The top-level arrays written one element per line.
+const ONE_PER_LINE: [&str; 4] = ["allowed", "P", "reward_distributions", "stochastic_rewards"];
 
 /// The model as a JSON document (see the module doc for the layout).
 #[must_use]
 pub fn export_json(scenario: &Scenario, mdp: &Mdp) -> String {
-    let mut out = String::with_capacity(64 + mdp.outcomes.len() * 24 + mdp.n_states * 24);
-    out.push_str("{\n");
-    field(&mut out, "name", &string(&scenario.name));
-    field(&mut out, "rows", &mdp.rows.to_string());
-    field(&mut out, "cols", &mdp.cols.to_string());
-    let names: Vec<String> = mdp.actions.iter().map(|a| string(a.name())).collect();
-    field(&mut out, "actions", &format!("[{}]", names.join(", ")));
-    field(&mut out, "n_states", &mdp.n_states.to_string());
-    field(&mut out, "n_actions", &mdp.n_actions.to_string());
-    let mut discount = String::new();
-    number(&mut discount, mdp.discount);
-    field(&mut out, "discount", &discount);
-    let limit = mdp
-        .episode_limit
-        .map_or("null".to_string(), |l| l.to_string());
-    field(&mut out, "episode_limit", &limit);
+    let stochastic = !mdp.reward_dists.is_empty();
+    let export = Export {
+        name: &scenario.name,
+        rows: mdp.rows,
+        cols: mdp.cols,
+        actions: mdp.actions.iter().map(|a| a.name()).collect(),
+        n_states: mdp.n_states,
+        n_actions: mdp.n_actions,
+        discount: Num(mdp.discount),
+        episode_limit: mdp.episode_limit,
+        initial: mdp.initial.iter().map(|&(s, p)| (s, Num(p))).collect(),
+        terminal: states(&mdp.terminal),
+        walls: states(&mdp.wall),
+        allowed: Allowed(mdp),
+        p: Transitions(mdp),
+        reward_distributions: stochastic
+            .then(|| mdp.reward_dists.iter().map(Distribution::of).collect()),
+        stochastic_rewards: stochastic.then_some(StochasticRewards(mdp)),
+    };
+    let mut out = Vec::with_capacity(64 + mdp.outcomes.len() * 24 + mdp.n_states * 24);
+    let mut serializer = serde_json::Serializer::with_formatter(&mut out, Lines::default());
+    // Writing into memory cannot fail, and every map key is a string.
+    export
+        .serialize(&mut serializer)
+        .expect("the export serializes");
+    // serde_json writes UTF-8 only.
+    let mut text = String::from_utf8(out).expect("serde_json writes UTF-8");
+    text.push('\n');
+    text
+}
 
-    let mut initial = String::from("[");
-    for (i, &(s, p)) in mdp.initial.iter().enumerate() {
-        if i > 0 {
-            initial.push_str(", ");
-        }
-        let _ = write!(initial, "[{s}, ");
-        number(&mut initial, p);
-        initial.push(']');
+#[derive(serde::Serialize)]
+struct Export<'a> {
+    name: &'a str,
+    rows: usize,
+    cols: usize,
+    actions: Vec<&'static str>,
+    n_states: usize,
+    n_actions: usize,
+    discount: Num,
+    episode_limit: Option<u64>,
+    initial: Vec<(usize, Num)>,
+    terminal: Vec<usize>,
+    walls: Vec<usize>,
+    allowed: Allowed<'a>,
+    #[serde(rename = "P")]
+    p: Transitions<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reward_distributions: Option<Vec<Distribution>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stochastic_rewards: Option<StochasticRewards<'a>>,
+}
+
+fn states(flags: &[bool]) -> Vec<usize> {
+    (0..flags.len()).filter(|&s| flags[s]).collect()
+}
+
+/// Per state, the indices of its allowed actions; serialized as it goes, so the largest
+/// models are not copied first.
+struct Allowed<'a>(&'a Mdp);
+
+impl Serialize for Allowed<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mdp = self.0;
+        s.collect_seq((0..mdp.n_states).map(|st| mdp.allowed_actions(st).collect::<Vec<_>>()))
     }
-    initial.push(']');
-    field(&mut out, "initial", &initial);
-    field(&mut out, "terminal", &states(&mdp.terminal));
-    field(&mut out, "walls", &states(&mdp.wall));
+}
 
-    out.push_str("  \"allowed\": [\n");
-    for s in 0..mdp.n_states {
-        out.push_str("    [");
-        for (i, a) in mdp.allowed_actions(s).enumerate() {
-            if i > 0 {
-                out.push_str(", ");
-            }
-            let _ = write!(out, "{a}");
-        }
-        out.push(']');
-        out.push_str(if s + 1 < mdp.n_states { ",\n" } else { "\n" });
+/// `P[s][a]`: `[probability, next_state, reward, terminated]` per outcome.
+struct Transitions<'a>(&'a Mdp);
+
+impl Serialize for Transitions<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mdp = self.0;
+        let outcome = |o: &Outcome| (Num(o.prob), o.next, Num(o.reward), o.terminated);
+        let state = |st: usize| {
+            (0..mdp.n_actions)
+                .map(|a| mdp.outcomes(st, a).iter().map(outcome).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        };
+        s.collect_seq((0..mdp.n_states).map(state))
     }
-    out.push_str("  ],\n");
+}
 
-    out.push_str("  \"P\": [\n");
-    for s in 0..mdp.n_states {
-        out.push_str("    [");
-        for a in 0..mdp.n_actions {
-            if a > 0 {
-                out.push_str(", ");
-            }
-            out.push('[');
-            for (i, o) in mdp.outcomes(s, a).iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                out.push('[');
-                number(&mut out, o.prob);
-                let _ = write!(out, ", {}, ", o.next);
-                number(&mut out, o.reward);
-                out.push_str(if o.terminated { ", true]" } else { ", false]" });
-            }
-            out.push(']');
-        }
-        out.push(']');
-        out.push_str(if s + 1 < mdp.n_states { ",\n" } else { "\n" });
-    }
-    out.push_str("  ]");
+/// `[state, action, outcome_index, distribution_index]` of every stochastic reward.
+struct StochasticRewards<'a>(&'a Mdp);
 
-    if !mdp.reward_dists.is_empty() {
-        out.push_str(",\n  \"reward_distributions\": [\n");
-        for (i, dist) in mdp.reward_dists.iter().enumerate() {
-            out.push_str("    ");
-            distribution(&mut out, dist);
-            out.push_str(if i + 1 < mdp.reward_dists.len() {
-                ",\n"
-            } else {
-                "\n"
-            });
-        }
-        out.push_str("  ],\n  \"stochastic_rewards\": [");
-        let mut first = true;
-        for s in 0..mdp.n_states {
+impl Serialize for StochasticRewards<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mdp = self.0;
+        let mut seq = s.serialize_seq(None)?;
+        for st in 0..mdp.n_states {
             for a in 0..mdp.n_actions {
-                for (i, o) in mdp.outcomes(s, a).iter().enumerate() {
-                    if o.reward_dist == Outcome::CONSTANT_REWARD {
-                        continue;
+                for (i, o) in mdp.outcomes(st, a).iter().enumerate() {
+                    if o.reward_dist != Outcome::CONSTANT_REWARD {
+                        seq.serialize_element(&(st, a, i, o.reward_dist))?;
                     }
-                    out.push_str(if first { "\n    " } else { ",\n    " });
-                    first = false;
-                    let _ = write!(out, "[{s}, {a}, {i}, {}]", o.reward_dist);
                 }
             }
         }
-        out.push_str("\n  ]");
-    }
-    out.push_str("\n}\n");
-    out
-}
-
-/// One `"key": value,` line (every key but the last, `P` or the distributions).
-fn field(out: &mut String, key: &str, value: &str) {
-    let _ = writeln!(out, "  \"{key}\": {value},");
-}
-
-fn states(flags: &[bool]) -> String {
-    let list: Vec<String> = flags
-        .iter()
-        .enumerate()
-        .filter(|(_, f)| **f)
-        .map(|(s, _)| s.to_string())
-        .collect();
-    format!("[{}]", list.join(", "))
-}
-
-fn string(s: &str) -> String {
-    serde_json::Value::String(s.to_string()).to_string()
-}
-
-/// A float as a JSON number in shortest round-trip form; `null` if not finite.
-fn number(out: &mut String, x: f64) {
-    match serde_json::Number::from_f64(x) {
-        Some(n) => {
-            let _ = write!(out, "{n}");
-        }
-        None => out.push_str("null"),
+        seq.end()
     }
 }
 
-fn distribution(out: &mut String, dist: &Reward) {
-    match dist {
-        Reward::Constant(r) => {
-            out.push_str("{\"kind\": \"constant\", \"value\": ");
-            number(out, *r);
-            out.push('}');
+#[derive(serde::Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+enum Distribution {
+    Constant { value: Num },
+    Normal { mean: Num, sd: Num },
+    Choice { values: Vec<(Num, Num)> },
+}
+
+impl Distribution {
+    fn of(dist: &Reward) -> Distribution {
+        match dist {
+            Reward::Constant(r) => Distribution::Constant { value: Num(*r) },
+            Reward::Normal { mean, sd } => Distribution::Normal {
+                mean: Num(*mean),
+                sd: Num(*sd),
+            },
+            Reward::Choice(items) => Distribution::Choice {
+                values: items.iter().map(|&(v, p)| (Num(v), Num(p))).collect(),
+            },
         }
-        Reward::Normal { mean, sd } => {
-            out.push_str("{\"kind\": \"normal\", \"mean\": ");
-            number(out, *mean);
-            out.push_str(", \"sd\": ");
-            number(out, *sd);
-            out.push('}');
+    }
+}
+
+/// What a `[` or `{` opened.
+#[derive(Clone, Copy, PartialEq)]
+enum Open {
+    /// The document: one key per line.
+    Top,
+    /// A top-level array of [`ONE_PER_LINE`]: one element per line.
+    Lines,
+    /// Anything else: on one line, `, ` between elements and entries.
+    Inline,
+}
+
+/// The export's layout as a serde_json formatter (module docs).
+#[derive(Default)]
+struct Lines {
+    open: Vec<Open>,
+    /// The top-level key being written, and whether it is being written now.
+    key: String,
+    in_top_key: bool,
+}
+
+impl Lines {
+    fn innermost(&self) -> Open {
+        self.open.last().copied().unwrap_or(Open::Inline)
+    }
+}
+
+impl Formatter for Lines {
+    fn begin_array<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        let lines = self.innermost() == Open::Top && ONE_PER_LINE.contains(&self.key.as_str());
+        self.open
+            .push(if lines { Open::Lines } else { Open::Inline });
+        w.write_all(b"[")
+    }
+
+    fn end_array<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        match self.open.pop() {
+            Some(Open::Lines) => w.write_all(b"\n  ]"),
+            _ => w.write_all(b"]"),
         }
-        Reward::Choice(items) => {
-            out.push_str("{\"kind\": \"choice\", \"values\": [");
-            for (i, &(v, p)) in items.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                out.push('[');
-                number(out, v);
-                out.push_str(", ");
-                number(out, p);
-                out.push(']');
+    }
+
+    fn begin_array_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        match (self.innermost(), first) {
+            (Open::Lines, true) => w.write_all(b"\n    "),
+            (Open::Lines, false) => w.write_all(b",\n    "),
+            (_, true) => Ok(()),
+            (_, false) => w.write_all(b", "),
+        }
+    }
+
+    fn end_array_value<W: ?Sized + std::io::Write>(&mut self, _: &mut W) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    fn begin_object<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.open.push(if self.open.is_empty() {
+            Open::Top
+        } else {
+            Open::Inline
+        });
+        w.write_all(b"{")
+    }
+
+    fn end_object<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        match self.open.pop() {
+            Some(Open::Top) => w.write_all(b"\n}"),
+            _ => w.write_all(b"}"),
+        }
+    }
+
+    fn begin_object_key<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        match (self.innermost(), first) {
+            (Open::Top, first) => {
+                self.in_top_key = true;
+                self.key.clear();
+                w.write_all(if first { b"\n  " } else { b",\n  " })
             }
-            out.push_str("]}");
+            (_, true) => Ok(()),
+            (_, false) => w.write_all(b", "),
         }
+    }
+
+    fn end_object_key<W: ?Sized + std::io::Write>(&mut self, _: &mut W) -> std::io::Result<()> {
+        self.in_top_key = false;
+        Ok(())
+    }
+
+    fn write_string_fragment<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        fragment: &str,
+    ) -> std::io::Result<()> {
+        if self.in_top_key {
+            self.key.push_str(fragment);
+        }
+        w.write_all(fragment.as_bytes())
+    }
+
+    fn begin_object_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        w.write_all(b": ")
+    }
+
+    fn end_object_value<W: ?Sized + std::io::Write>(&mut self, _: &mut W) -> std::io::Result<()> {
+        Ok(())
     }
 }
