@@ -6,8 +6,8 @@ use crate::check::glyph;
 use crate::expect::{ExpectationResult, Observed};
 use crate::render::number::{claim, literal, percent};
 use crate::scenario::{
-    Claim, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity, Scenario,
-    Schedule, StepSize, StopRule, Subject, Window,
+    Cell, Claim, Comparison, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity,
+    Scenario, Schedule, StepSize, StopRule, Subject, Window,
 };
 
 /// The 1-based line of byte `at`. For the lines of many offsets use [`LineIndex`]: this
@@ -79,6 +79,12 @@ pub fn statement(source: &str, e: &Expectation) -> String {
 }
 
 /// The name of a subject: a learner's name or `optimal`.
+/// A cell as every text output writes it: `(row, col)`, row 0 at the top.
+#[must_use]
+pub fn cell(c: Cell) -> String {
+    format!("({}, {})", c.row, c.col)
+}
+
 #[must_use]
 pub fn subject_name(scenario: &Scenario, subject: Subject) -> &str {
     match subject {
@@ -104,10 +110,46 @@ pub fn quantity_name(q: &Quantity) -> String {
         Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
         Quantity::SuccessProbability => String::from("success probability"),
         Quantity::ExpectedReturn => String::from("expected return"),
-        Quantity::Value(c) => format!("value at ({}, {})", c.row, c.col),
+        Quantity::Value(c) => format!("value at {}", cell(*c)),
         Quantity::EpisodesToConverge => String::from("episodes to converge"),
         Quantity::GapToOptimum => String::from("gap to optimum"),
     }
+}
+
+/// A number claim in words: `expected return >= -13.0000 within 0.0100` (the tolerance
+/// only when it is wider than a tie).
+#[must_use]
+pub fn number_claim(quantity: &Quantity, cmp: Comparison, value: f64, tolerance: f64) -> String {
+    let within = if tolerance > crate::expect::TIE_TOLERANCE {
+        format!(" within {}", claim(tolerance))
+    } else {
+        String::new()
+    };
+    format!(
+        "{} {} {}{within}",
+        quantity_name(quantity),
+        cmp.symbol(),
+        claim(value)
+    )
+}
+
+/// A claim comparing with another subject in words: `expected return >= optimal expected
+/// return`.
+#[must_use]
+pub fn versus_claim(
+    scenario: &Scenario,
+    quantity: &Quantity,
+    cmp: Comparison,
+    other: Subject,
+    other_quantity: &Quantity,
+) -> String {
+    format!(
+        "{} {} {} {}",
+        quantity_name(quantity),
+        cmp.symbol(),
+        subject_name(scenario, other),
+        quantity_name(other_quantity)
+    )
 }
 
 /// What the claim of an expectation asks for, in words (without its subject).
@@ -119,31 +161,13 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             cmp,
             value,
             tolerance,
-        } => {
-            let within = if *tolerance > crate::expect::TIE_TOLERANCE {
-                format!(" within {}", claim(*tolerance))
-            } else {
-                String::new()
-            };
-            format!(
-                "{} {} {}{within}",
-                quantity_name(quantity),
-                cmp.symbol(),
-                claim(*value)
-            )
-        }
+        } => number_claim(quantity, *cmp, *value, *tolerance),
         Claim::Versus {
             quantity,
             cmp,
             other,
             other_quantity,
-        } => format!(
-            "{} {} {} {}",
-            quantity_name(quantity),
-            cmp.symbol(),
-            subject_name(scenario, *other),
-            quantity_name(other_quantity)
-        ),
+        } => versus_claim(scenario, quantity, *cmp, *other, other_quantity),
         Claim::Policy { art: None, .. } => String::from("a policy snapshot (empty)"),
         Claim::Policy {
             art:
@@ -158,7 +182,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         ),
         Claim::Policy { .. } => String::from("the greedy policy drawn in the file"),
         Claim::ActionAt { cell, action } => {
-            format!("`{}` at ({}, {})", action.name(), cell.row, cell.col)
+            format!("`{}` at {}", action.name(), self::cell(*cell))
         }
         Claim::Path(check) => match check {
             PathCheck::ReachesGoal => String::from("path reaches a goal"),

@@ -8,11 +8,10 @@
 
 use std::fmt::Write;
 
+use super::describe::cell;
 use super::number::compact;
 use super::terminal::{pad_left, pad_right, visible};
-use crate::scenario::{
-    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind,
-};
+use crate::scenario::{Action, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind};
 
 /// The scenario as text (see the module doc).
 #[must_use]
@@ -223,10 +222,6 @@ fn plural(n: usize, noun: &str) -> String {
     } else {
         format!("{n} {noun}s")
     }
-}
-
-fn cell(c: Cell) -> String {
-    format!("({}, {})", c.row, c.col)
 }
 
 /// A reward in words: `-1`, `normal(mean -1, sd 2)`, `one of 0 (1/2), -10 (1/2)`.

@@ -20,7 +20,7 @@ use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
-use crate::render::describe::{LineIndex, observed};
+use crate::render::describe::{LineIndex, cell, observed};
 use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
@@ -298,11 +298,9 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
     let mut count = 0;
     for &s in split.iter().take(LISTED_CELLS) {
         let Some(a) = m.policy[s] else { continue };
-        let cell = scenario.cell_of(s);
         let item = format!(
-            " ({}, {}) {} {} of {}",
-            cell.row,
-            cell.col,
+            " {} {} {} of {}",
+            cell(scenario.cell_of(s)),
             crate::check::glyph(mdp.actions[a]),
             m.agreeing[s],
             m.runs

@@ -5,7 +5,7 @@ use crate::Loaded;
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
-use crate::render::describe::quantity_name;
+use crate::render::describe::{self, number_claim, subject_name, versus_claim};
 use crate::render::number::{claim, fixed};
 use crate::render::terminal::pad_right;
 use crate::report::RunReport;
@@ -86,10 +86,9 @@ fn failure_parts(
             (
                 format!("the greedy action is {got}"),
                 format!(
-                    "expected `{}` at ({}, {}), the greedy action there is {got}.",
+                    "expected `{}` at {}, the greedy action there is {got}.",
                     action.name(),
-                    cell.row,
-                    cell.col
+                    describe::cell(*cell)
                 ),
                 String::new(),
             )
@@ -103,17 +102,7 @@ fn failure_parts(
                 tolerance,
             },
         ) => {
-            let within = if *tolerance > crate::expect::TIE_TOLERANCE {
-                format!(" within {}", claim(*tolerance))
-            } else {
-                String::new()
-            };
-            let expected = format!(
-                "{} {} {}{within}",
-                quantity_name(quantity),
-                cmp.symbol(),
-                claim(*value)
-            );
+            let expected = number_claim(quantity, *cmp, *value, *tolerance);
             match observed {
                 Observed::Number(x) => (
                     format!("actual {}", claim(*x)),
@@ -136,16 +125,8 @@ fn failure_parts(
                 other_quantity,
             },
         ) => {
-            let other_name = match other {
-                crate::scenario::Subject::Optimal => "optimal",
-                crate::scenario::Subject::Learner(i) => loaded.scenario.learners[*i].name.as_str(),
-            };
-            let expected = format!(
-                "{} {} {other_name} {}",
-                quantity_name(quantity),
-                cmp.symbol(),
-                quantity_name(other_quantity)
-            );
+            let other_name = subject_name(&loaded.scenario, *other);
+            let expected = versus_claim(&loaded.scenario, quantity, *cmp, *other, other_quantity);
             match (observed, &r.other) {
                 (Observed::Number(x), Some(Observed::Number(y))) => (
                     format!("actual {} vs {}", claim(*x), claim(*y)),
@@ -213,7 +194,7 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
     } else {
         let end = path.cells.last().copied().unwrap_or(0);
         let c = loaded.scenario.cell_of(end);
-        format!("it ends at ({}, {}) without reaching a goal", c.row, c.col)
+        format!("it ends at {} without reaching a goal", describe::cell(c))
     };
     let label = format!("the greedy path is `{}` ({n} moves)", moves(path));
     let help = match check {
@@ -232,8 +213,8 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
                 .map(|&s| loaded.scenario.cell_of(s));
             match at {
                 Some(c) => format!(
-                    "expected the path to avoid `{name}`, it enters ({}, {}).",
-                    c.row, c.col
+                    "expected the path to avoid `{name}`, it enters {}.",
+                    describe::cell(c)
                 ),
                 None => format!("expected the path to avoid `{name}`; {ending}."),
             }
