@@ -79,6 +79,16 @@ pub fn statement(source: &str, e: &Expectation) -> String {
 }
 
 /// The name of a subject: a learner's name or `optimal`.
+/// A count and its noun, the noun in the plural unless the count is 1: `1 run`, `50 runs`.
+#[must_use]
+pub fn plural(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// A cell as every text output writes it: `(row, col)`, row 0 at the top.
 #[must_use]
 pub fn cell(c: Cell) -> String {
@@ -356,5 +366,19 @@ fn exploration(e: &Exploration) -> String {
         Exploration::Uniform => String::from("uniform"),
         Exploration::EpsilonGreedy(s) => format!("epsilon-greedy {}", schedule(s)),
         Exploration::Softmax(s) => format!("softmax {}", schedule(s)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cell, plural};
+    use crate::scenario::Cell;
+
+    #[test]
+    fn counts_and_cells_in_words() {
+        assert_eq!(plural(1, "run"), "1 run");
+        assert_eq!(plural(0, "run"), "0 runs");
+        assert_eq!(plural(50, "cell"), "50 cells");
+        assert_eq!(cell(Cell { row: 3, col: 11 }), "(3, 11)");
     }
 }

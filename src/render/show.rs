@@ -8,7 +8,7 @@
 
 use std::fmt::Write;
 
-use super::describe::cell;
+use super::describe::{cell, plural};
 use super::number::compact;
 use super::terminal::{pad_left, pad_right, visible};
 use crate::scenario::{Action, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind};
@@ -213,14 +213,6 @@ fn start(scenario: &Scenario) -> String {
                 .collect();
             list.join(", ")
         }
-    }
-}
-
-fn plural(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
     }
 }
 

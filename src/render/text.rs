@@ -20,7 +20,7 @@ use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
-use crate::render::describe::{LineIndex, cell, observed};
+use crate::render::describe::{LineIndex, cell, observed, plural};
 use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Algorithm, Exploration, Learner, Scenario, Schedule, StepSize};
@@ -239,12 +239,11 @@ fn learner_section(
         exploration(&learner.exploration)
     };
     let mut lines = vec![format!(
-        "{} ({}, {explores}, {}, {} run{})",
+        "{} ({}, {explores}, {}, {})",
         lr.name,
         super::describe::algorithm(learner),
         step_size(&learner.step_size),
-        r.runs.len(),
-        if r.runs.len() == 1 { "" } else { "s" }
+        plural(r.runs.len(), "run")
     )];
     let m = &r.majority;
     if m.runs > 1 {
@@ -315,9 +314,8 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         count += 1;
     }
     lines.push(format!(
-        "  {distinct} distinct greedy policies; runs disagree at {} cell{}{}",
-        split.len(),
-        if split.len() == 1 { "" } else { "s" },
+        "  {distinct} distinct greedy policies; runs disagree at {}{}",
+        plural(split.len(), "cell"),
         if split.len() > count {
             "; the fewest agree at"
         } else {

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
 use super::{FONT, SvgError, text_style};
+use crate::render::describe::plural;
 use crate::render::number::fixed;
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::Scenario;
@@ -258,9 +259,7 @@ fn y_range(means: &[f64], optimum: Option<f64>) -> YRange {
 fn curves_note(data: &CurveData<'_>) -> String {
     let runs: Vec<usize> = data.learners.iter().map(|l| l.result.runs.len()).collect();
     let over = match runs.as_slice() {
-        [first, rest @ ..] if rest.iter().all(|r| r == first) => {
-            format!("{first} run{}", if *first == 1 { "" } else { "s" })
-        }
+        [first, rest @ ..] if rest.iter().all(|r| r == first) => plural(*first, "run"),
         _ => String::from("runs"),
     };
     let mut note = format!("mean over {over}, band ±1 sd over runs");
