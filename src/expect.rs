@@ -142,7 +142,7 @@ pub fn evaluate(loaded: &Loaded, training: &Training) -> Vec<ExpectationResult> 
             None => best_actions(&training.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]),
         })
         .collect();
-    let optimal_return = episode_return(&training.optimal_evaluation);
+    let optimal_return = training.optimal_evaluation.return_in_episode();
     let ctx = Ctx {
         scenario: &loaded.scenario,
         mdp,
@@ -381,8 +381,9 @@ impl<'a> Ctx<'a> {
             Claim::Optimal => {
                 let actions = self.actions(view);
                 let optimal = &self.views(Subject::Optimal)[0];
-                let differing: Vec<usize> = reachable(self.mdp, view.policy)
-                    .into_iter()
+                let reached = self.mdp.reachable(Some(view.policy));
+                let differing: Vec<usize> = (0..self.mdp.n_states)
+                    .filter(|&s| reached[s])
                     .filter(|&s| match view.policy[s] {
                         Some(a) => !self.is_greedy(optimal, s, self.mdp.actions[a]),
                         None => false,
@@ -477,7 +478,7 @@ impl<'a> Ctx<'a> {
             Quantity::MeanLength(w) => window_mean(view, *w, |e| e.length as f64),
             Quantity::SuccessRate(w) => window_mean(view, *w, |e| f64::from(u8::from(e.success))),
             Quantity::SuccessProbability => Observed::Number(view.evaluation.success_in_episode()),
-            Quantity::ExpectedReturn => match episode_return(view.evaluation) {
+            Quantity::ExpectedReturn => match view.evaluation.return_in_episode() {
                 Some(r) => Observed::Number(r),
                 None if self.starts_unbounded(view.unbounded) => Observed::Undefined(UNBOUNDED),
                 None => Observed::Undefined("the greedy policy may never end an episode"),
@@ -544,16 +545,6 @@ fn uses_optimum(e: &Expectation) -> bool {
         }
 }
 
-/// The expected return of an episode as the model runs it: within the episode limit when
-/// there is one.
-#[must_use]
-pub fn episode_return(e: &Evaluation) -> Option<f64> {
-    match &e.within_limit {
-        Some(h) => Some(h.expected_return),
-        None => e.expected_return,
-    }
-}
-
 fn most_likely_start(mdp: &Mdp) -> usize {
     let mut best = mdp.initial[0];
     for &(s, p) in &mdp.initial {
@@ -562,28 +553,6 @@ fn most_likely_start(mdp: &Mdp) -> usize {
         }
     }
     best.0
-}
-
-/// States the policy can reach from the start under the model's real dynamics.
-fn reachable(mdp: &Mdp, policy: &[Option<usize>]) -> Vec<usize> {
-    let mut seen = vec![false; mdp.n_states];
-    let mut stack: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
-    let mut out = Vec::new();
-    while let Some(s) = stack.pop() {
-        if std::mem::replace(&mut seen[s], true) {
-            continue;
-        }
-        out.push(s);
-        if let Some(a) = policy[s] {
-            for o in mdp.outcomes(s, a) {
-                if o.prob > 0.0 && !o.terminated {
-                    stack.push(o.next as usize);
-                }
-            }
-        }
-    }
-    out.sort_unstable();
-    out
 }
 
 /// The mean over the run's episodes in the window.

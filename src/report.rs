@@ -60,7 +60,7 @@ pub struct LearnerReport {
     pub runs: Vec<RunEvaluation>,
     /// The runs' figures: mean, spread and extremes.
     pub figures: Figures,
-    /// Recorded episodes cut at the safety cap ([`crate::learn::SAFETY_CAP`] steps, only
+    /// Recorded episodes cut at the safety cap ([`crate::limits::SAFETY_CAP`] steps, only
     /// without an `episode limit`): episodes that may never have reached a terminal.
     pub step_cap_hits: u64,
 }
@@ -72,7 +72,7 @@ pub struct RunEvaluation {
     /// Its figures from the start distribution; `values` (per state) is not kept.
     pub evaluation: Evaluation,
     /// The optimum's expected return minus the policy's (both as the model runs an
-    /// episode, [`crate::expect::episode_return`]); `None` when either is undefined.
+    /// episode, [`Evaluation::return_in_episode`]); `None` when either is undefined.
     pub gap: Option<f64>,
 }
 

@@ -564,7 +564,7 @@ mod tests {
     use crate::check::learner::{
         DEFAULT_EPISODES, DEFAULT_EPSILON, DEFAULT_POLICY_STEP_SIZE, DEFAULT_STEP_SIZE,
     };
-    use crate::render::describe::literal;
+    use crate::render::number::literal;
 
     #[test]
     fn every_name_parses_back() {

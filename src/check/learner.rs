@@ -22,9 +22,11 @@ pub const DEFAULT_GOOD_ENOUGH_EVERY: u64 = 10;
 
 /// The valid learners, and the names of those with a mistake in their block: they still
 /// exist for the expectations, which must not add "no learner is called" to that mistake.
+/// `scenario_discount` is the discount of a learner that sets none.
 pub(super) fn check_learners(
     cx: &mut Checker,
     blocks: &[&LearnerBlock],
+    scenario_discount: f64,
 ) -> (Vec<Learner>, Vec<String>) {
     let mut learners: Vec<Learner> = Vec::new();
     let mut invalid: Vec<String> = Vec::new();
@@ -47,7 +49,7 @@ pub(super) fn check_learners(
             cx.report(twice, block.name.span);
             continue;
         }
-        match check_learner(cx, block) {
+        match check_learner(cx, block, scenario_discount) {
             Some(learner) => {
                 declared.insert(&block.name.value, learner.name_span);
                 learners.push(learner);
@@ -58,7 +60,11 @@ pub(super) fn check_learners(
     (learners, invalid)
 }
 
-fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
+fn check_learner(
+    cx: &mut Checker,
+    block: &LearnerBlock,
+    scenario_discount: f64,
+) -> Option<Learner> {
     let errors_before = cx.errors.len();
     let algorithm = match one(cx, block, Key::Algorithm) {
         Some(s) => check_algorithm(cx, s)?,
@@ -67,7 +73,7 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
     let exploration = exploration_of(cx, block, &algorithm);
     let step_size = step_size_of(cx, block, &algorithm);
     let policy_step_size = policy_step_size_of(cx, block, &algorithm);
-    let discount = match one(cx, block, Key::Discount) {
+    let own_discount = match one(cx, block, Key::Discount) {
         Some(s) => constant(s).and_then(|n| {
             let v = probability_named(cx, n, "the learner's discount")?;
             Some(Some(v))
@@ -98,7 +104,8 @@ fn check_learner(cx: &mut Checker, block: &LearnerBlock) -> Option<Learner> {
         exploration: exploration.unwrap_or(Exploration::Greedy),
         step_size: step_size?,
         policy_step_size: policy_step_size?,
-        discount: discount?,
+        discount: own_discount?.unwrap_or(scenario_discount),
+        own_discount: own_discount?,
         initial: initial?,
         max_episodes: episodes?,
         stop: stop?,

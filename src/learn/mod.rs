@@ -26,7 +26,8 @@
 //!   only: no policy is read from it. For policy-gradient learners the tables are the
 //!   softmax preferences.
 //!
-//! The discount is `learner.discount`, or the MDP's when that is `None`.
+//! The discount is `learner.discount`, which the checker resolved (the learner's own or
+//! the scenario's).
 
 mod explore;
 mod monte_carlo;
@@ -43,10 +44,10 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
-pub use run::SAFETY_CAP;
+pub use runs::Majority;
 pub(crate) use runs::best_actions;
-pub use runs::{CHUNK, Majority};
 
+use crate::limits::CHUNK;
 use crate::model::Mdp;
 use crate::parallel::Runner;
 use crate::rng::Rng;
@@ -63,7 +64,7 @@ pub struct Episode {
     pub length: u64,
     /// The episode ended by reaching a goal.
     pub success: bool,
-    /// The episode was cut at the episode limit (or [`SAFETY_CAP`]), not terminated.
+    /// The episode was cut at the episode limit (or [`crate::limits::SAFETY_CAP`]), not terminated.
     pub truncated: bool,
 }
 
@@ -217,8 +218,8 @@ pub fn train_within(
     // order, so the mean's bits do not depend on the threads.
     let mut runs: Vec<RunResult> = Vec::with_capacity(n as usize);
     let mut q_sum: Vec<f64> = Vec::new();
-    for from in (0..n).step_by(runs::CHUNK as usize) {
-        for (run, q) in chunk(from, n.min(from.saturating_add(runs::CHUNK))) {
+    for from in (0..n).step_by(CHUNK as usize) {
+        for (run, q) in chunk(from, n.min(from.saturating_add(CHUNK))) {
             add_into(&mut q_sum, &q);
             runs.push(run);
         }
@@ -233,7 +234,7 @@ pub fn train_within(
     }
     TrainResult {
         table,
-        discount: learner.discount.unwrap_or(mdp.discount),
+        discount: learner.discount,
         mean_q: divided(q_sum, runs.len()),
         mean_v: divided(mean_v, runs.len()),
         majority: Majority::of(&runs),
@@ -271,7 +272,6 @@ impl Stopwatch {
 pub(crate) struct Setup<'a> {
     pub mdp: &'a Mdp,
     pub learner: &'a Learner,
-    pub discount: f64,
     /// The stop rule reads the change watch.
     pub watch: bool,
 }
@@ -327,7 +327,6 @@ fn run_replicate(
     let setup = Setup {
         mdp,
         learner,
-        discount: learner.discount.unwrap_or(mdp.discount),
         watch: matches!(learner.stop, StopRule::Converged { .. }),
     };
     let rng = &mut rng;

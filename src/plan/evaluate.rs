@@ -83,13 +83,29 @@ impl Evaluation {
             .as_ref()
             .map_or(self.success, |h| h.success)
     }
+
+    /// The expected return of an episode as the MDP runs it: within the episode limit
+    /// when there is one, otherwise without limit (`None` where that is undefined).
+    /// What `expected return` expectations and the gap to the optimum compare.
+    #[must_use]
+    pub fn return_in_episode(&self) -> Option<f64> {
+        match &self.within_limit {
+            Some(h) => Some(h.expected_return),
+            None => self.expected_return,
+        }
+    }
 }
 
 /// Evaluates `policy` on `mdp` with this discount, within the default work budget
-/// ([`super::DEFAULT_MAX_STATE_SWEEPS`]).
+/// ([`crate::limits::DEFAULT_MAX_STATE_SWEEPS`]).
 #[must_use]
 pub fn evaluate(mdp: &Mdp, discount: f64, policy: Policy<'_>) -> Evaluation {
-    evaluate_within(mdp, discount, policy, super::DEFAULT_MAX_STATE_SWEEPS)
+    evaluate_within(
+        mdp,
+        discount,
+        policy,
+        crate::limits::DEFAULT_MAX_STATE_SWEEPS,
+    )
 }
 
 /// As [`evaluate`], within `work` state visits (module doc).
@@ -136,7 +152,7 @@ impl Work {
 #[must_use]
 pub fn success_in_episode(mdp: &Mdp, policy: &[Option<usize>]) -> f64 {
     let chain = Chain::build(mdp, Policy::Deterministic(policy));
-    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
+    let mut work = Work(crate::limits::DEFAULT_MAX_STATE_SWEEPS);
     if let Some(limit) = mdp.episode_limit {
         return horizon(mdp, &chain, 1.0, limit, &mut work).0.success;
     }
@@ -152,7 +168,7 @@ pub(crate) fn state_values(
 ) -> (Vec<Option<f64>>, bool) {
     let chain = Chain::build(mdp, policy);
     let comps = Components::of(&chain);
-    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
+    let mut work = Work(crate::limits::DEFAULT_MAX_STATE_SWEEPS);
     solve(&chain, &comps, discount, |e| e.reward, &mut work)
 }
 

@@ -3,18 +3,12 @@
 //! report, `rlscript test` and the JSON, so they all say the same thing.
 
 use crate::expect::{ExpectationResult, Observed};
+use crate::render::number::{claim, literal, percent};
 use crate::scenario::{
-    Claim, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity, Scenario,
-    Schedule, StepSize, StopRule, Subject, Window,
+    Cell, Claim, Comparison, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity,
+    Scenario, Schedule, StepSize, StopRule, Subject, Window,
 };
 use crate::vocab::LearnerSetting;
-
-/// Numbers in expectation descriptions have this many decimals.
-pub const DECIMALS: usize = 4;
-
-fn num(x: f64) -> String {
-    format!("{x:.DECIMALS$}")
-}
 
 /// The 1-based line of byte `at`. For the lines of many offsets use [`LineIndex`]: this
 /// counts from the start each time.
@@ -85,6 +79,22 @@ pub fn statement(source: &str, e: &Expectation) -> String {
 }
 
 /// The name of a subject: a learner's name or `optimal`.
+/// A count and its noun, the noun in the plural unless the count is 1: `1 run`, `50 runs`.
+#[must_use]
+pub fn plural(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// A cell as every text output writes it: `(row, col)`, row 0 at the top.
+#[must_use]
+pub fn cell(c: Cell) -> String {
+    format!("({}, {})", c.row, c.col)
+}
+
 #[must_use]
 pub fn subject_name(scenario: &Scenario, subject: Subject) -> &str {
     match subject {
@@ -110,10 +120,46 @@ pub fn quantity_name(q: &Quantity) -> String {
         Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
         Quantity::SuccessProbability => String::from("success probability"),
         Quantity::ExpectedReturn => String::from("expected return"),
-        Quantity::Value(c) => format!("value at ({}, {})", c.row, c.col),
+        Quantity::Value(c) => format!("value at {}", cell(*c)),
         Quantity::EpisodesToConverge => String::from("episodes to converge"),
         Quantity::GapToOptimum => String::from("gap to optimum"),
     }
+}
+
+/// A number claim in words: `expected return >= -13.0000 within 0.0100` (the tolerance
+/// only when it is wider than a tie).
+#[must_use]
+pub fn number_claim(quantity: &Quantity, cmp: Comparison, value: f64, tolerance: f64) -> String {
+    let within = if tolerance > crate::expect::TIE_TOLERANCE {
+        format!(" within {}", claim(tolerance))
+    } else {
+        String::new()
+    };
+    format!(
+        "{} {} {}{within}",
+        quantity_name(quantity),
+        cmp.symbol(),
+        claim(value)
+    )
+}
+
+/// A claim comparing with another subject in words: `expected return >= optimal expected
+/// return`.
+#[must_use]
+pub fn versus_claim(
+    scenario: &Scenario,
+    quantity: &Quantity,
+    cmp: Comparison,
+    other: Subject,
+    other_quantity: &Quantity,
+) -> String {
+    format!(
+        "{} {} {} {}",
+        quantity_name(quantity),
+        cmp.symbol(),
+        subject_name(scenario, other),
+        quantity_name(other_quantity)
+    )
 }
 
 /// What the claim of an expectation asks for, in words (without its subject).
@@ -125,31 +171,13 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             cmp,
             value,
             tolerance,
-        } => {
-            let within = if *tolerance > crate::expect::TIE_TOLERANCE {
-                format!(" within {}", num(*tolerance))
-            } else {
-                String::new()
-            };
-            format!(
-                "{} {} {}{within}",
-                quantity_name(quantity),
-                cmp.symbol(),
-                num(*value)
-            )
-        }
+        } => number_claim(quantity, *cmp, *value, *tolerance),
         Claim::Versus {
             quantity,
             cmp,
             other,
             other_quantity,
-        } => format!(
-            "{} {} {} {}",
-            quantity_name(quantity),
-            cmp.symbol(),
-            subject_name(scenario, *other),
-            quantity_name(other_quantity)
-        ),
+        } => versus_claim(scenario, quantity, *cmp, *other, other_quantity),
         Claim::Policy { art: None, .. } => String::from("a policy snapshot (empty)"),
         Claim::Policy {
             art:
@@ -164,7 +192,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         ),
         Claim::Policy { .. } => String::from("the greedy policy drawn in the file"),
         Claim::ActionAt { cell, action } => {
-            format!("`{}` at ({}, {})", action.name(), cell.row, cell.col)
+            format!("`{}` at {}", action.name(), self::cell(*cell))
         }
         Claim::Path(check) => match check {
             PathCheck::ReachesGoal => String::from("path reaches a goal"),
@@ -180,13 +208,9 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         Claim::Optimal => String::from("the optimal policy"),
     };
     match e.in_runs {
-        Some(p) => format!("{claim} in at least {}% of runs", fixed_percent(p)),
+        Some(p) => format!("{claim} in at least {}% of runs", percent(p)),
         None => claim,
     }
-}
-
-fn fixed_percent(p: f64) -> String {
-    crate::render::show::number(p * 100.0)
 }
 
 /// What was observed, in words; for a comparison with another subject, both sides.
@@ -202,7 +226,7 @@ pub fn actual(result: &ExpectationResult) -> String {
 #[must_use]
 pub fn observed(o: &Observed) -> String {
     match o {
-        Observed::Number(x) => num(*x),
+        Observed::Number(x) => claim(*x),
         Observed::Undefined(why) => format!("no value: {why}"),
         Observed::Path(p) => {
             let moves: String = p.moves.iter().map(|&a| a.glyph()).collect();
@@ -225,10 +249,7 @@ pub fn observed(o: &Observed) -> String {
             holding,
             runs,
             required,
-        } => format!(
-            "{holding} of {runs} runs, needed {}%",
-            fixed_percent(*required)
-        ),
+        } => format!("{holding} of {runs} runs, needed {}%", percent(*required)),
         Observed::EveryRun {
             holding,
             runs,
@@ -241,17 +262,6 @@ pub fn observed(o: &Observed) -> String {
                 observed(o)
             ),
         },
-    }
-}
-
-/// A number as a file may write it: the shortest text that reads back as the same `f64`,
-/// with an exponent when it is very small or very large.
-#[must_use]
-pub fn literal(x: f64) -> String {
-    if x != 0.0 && (x.abs() < 1e-6 || x.abs() >= 1e15) {
-        format!("{x:e}")
-    } else {
-        x.to_string()
     }
 }
 
@@ -296,7 +306,7 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
             StepSize::Schedule(s) => schedule(s),
         },
     ));
-    if let Some(d) = learner.discount {
+    if let Some(d) = learner.own_discount {
         out.push((Key::Discount, literal(d)));
     }
     out.push((
@@ -350,5 +360,19 @@ fn exploration(e: &Exploration) -> String {
         Exploration::EpsilonGreedy(s) | Exploration::Softmax(s) => {
             format!("{} {}", e.name(), schedule(s))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cell, plural};
+    use crate::scenario::Cell;
+
+    #[test]
+    fn counts_and_cells_in_words() {
+        assert_eq!(plural(1, "run"), "1 run");
+        assert_eq!(plural(0, "run"), "0 runs");
+        assert_eq!(plural(50, "cell"), "50 cells");
+        assert_eq!(cell(Cell { row: 3, col: 11 }), "(3, 11)");
     }
 }

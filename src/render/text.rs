@@ -16,11 +16,12 @@ mod grid;
 
 use std::fmt::Write;
 
-use crate::expect::{ExpectationResult, episode_return};
+use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Solution};
-use crate::render::describe::{LineIndex, observed};
+use crate::render::describe::{LineIndex, cell, observed, plural};
+use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
 
@@ -190,9 +191,9 @@ fn optimum(
     let Options { width, color } = *options;
     let _ = writeln!(
         out,
-        "optimal (value iteration: {} sweeps, residual {:.1e}{})",
+        "optimal (value iteration: {} sweeps, residual {}{})",
         optimal.iterations,
-        optimal.residual,
+        scientific(optimal.residual, 1),
         if optimal.unbounded.is_some() {
             ", returns unbounded: discount 1 and a loop that pays forever"
         } else if optimal.diverged {
@@ -235,12 +236,11 @@ fn learner_section(
         exploration(&learner.exploration)
     };
     let mut lines = vec![format!(
-        "{} ({}, {explores}, {}, {} run{})",
+        "{} ({}, {explores}, {}, {})",
         lr.name,
         super::describe::algorithm(learner),
         step_size(&learner.step_size),
-        r.runs.len(),
-        if r.runs.len() == 1 { "" } else { "s" }
+        plural(r.runs.len(), "run")
     )];
     let m = &r.majority;
     if m.runs > 1 {
@@ -294,11 +294,9 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
     let mut count = 0;
     for &s in split.iter().take(LISTED_CELLS) {
         let Some(a) = m.policy[s] else { continue };
-        let cell = scenario.cell_of(s);
         let item = format!(
-            " ({}, {}) {} {} of {}",
-            cell.row,
-            cell.col,
+            " {} {} {} of {}",
+            cell(scenario.cell_of(s)),
             mdp.actions[a].glyph(),
             m.agreeing[s],
             m.runs
@@ -313,9 +311,8 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         count += 1;
     }
     lines.push(format!(
-        "  {distinct} distinct greedy policies; runs disagree at {} cell{}{}",
-        split.len(),
-        if split.len() == 1 { "" } else { "s" },
+        "  {distinct} distinct greedy policies; runs disagree at {}{}",
+        plural(split.len(), "cell"),
         if split.len() > count {
             "; the fewest agree at"
         } else {
@@ -372,7 +369,8 @@ fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
         ("success probability", fixed(e.success_in_episode(), 4)),
         (
             "expected return",
-            episode_return(e).map_or(String::from("undefined"), |r| fixed(r, 4)),
+            e.return_in_episode()
+                .map_or(String::from("undefined"), |r| fixed(r, 4)),
         ),
         ("expected length", expected_length(e)),
         (
@@ -467,7 +465,7 @@ fn spread_rows(lr: &LearnerReport, compact: bool) -> Vec<String> {
             String::from("none")
         }),
         row("expected return", f.expected_return, 4, &|| {
-            undefined(|r| episode_return(&r.evaluation).is_none(), "undefined")
+            undefined(|r| r.evaluation.return_in_episode().is_none(), "undefined")
         }),
         row("expected length", f.expected_length, 2, &|| {
             undefined(|r| episode_length(&r.evaluation).is_none(), "infinite")
@@ -485,7 +483,7 @@ fn expected_length(e: &Evaluation) -> String {
 /// The figures of an exact evaluation; `unbounded`: the return is `+inf` (the optimum's,
 /// from a start whose optimal return is unbounded).
 fn evaluation_line(e: &Evaluation, unbounded: bool) -> String {
-    let ret = match episode_return(e) {
+    let ret = match e.return_in_episode() {
         Some(r) => fixed(r, 4),
         None if unbounded => fixed(f64::INFINITY, 4),
         None => String::from("undefined"),
@@ -603,7 +601,7 @@ fn step_size(s: &StepSize) -> String {
 }
 
 fn schedule(s: &Schedule) -> String {
-    use crate::render::show::number;
+    use crate::render::number::compact as number;
     match s {
         Schedule::Constant(v) => number(*v),
         Schedule::Linear { from, to, episodes } => format!(
@@ -644,21 +642,6 @@ fn stop_reasons(stops: impl Iterator<Item = StopReason>) -> String {
     .map(|(n, what)| format!("{what} ({n})"))
     .collect();
     parts.join(", ")
-}
-
-/// A number with fixed decimals; `-0.00` is shown as `0.00`.
-#[must_use]
-pub fn fixed(x: f64, decimals: usize) -> String {
-    if x == f64::INFINITY {
-        // An unbounded return; Rust would write `inf`.
-        return String::from("+inf");
-    }
-    let s = format!("{x:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_owned()
-    } else {
-        s
-    }
 }
 
 #[cfg(test)]

@@ -6,7 +6,6 @@
 use std::sync::atomic::Ordering;
 
 use crate::Loaded;
-use crate::expect::episode_return;
 use crate::learn::{self, Parallelism, TrainResult};
 use crate::parallel::Runner;
 use crate::plan::{self, Evaluation, Policy, Solution};
@@ -158,7 +157,7 @@ fn evaluate_runs(
     let one = |&run: &usize| {
         let policy = Policy::Deterministic(&result.runs[run].policy);
         let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
-        let gap = match (episode_return(optimal), episode_return(&evaluation)) {
+        let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
             (Some(best), Some(got)) => Some(best - got),
             _ => None,
         };

@@ -2,6 +2,7 @@
 
 use super::Render;
 use crate::diagnostic::did_you_mean_or_list;
+use crate::render::number::literal;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum ExpectError {
@@ -103,7 +104,9 @@ impl Render for ExpectError {
     fn message(&self) -> String {
         match self {
             ExpectError::UnknownLearner { name, .. } => format!("no learner is called `{name}`"),
-            ExpectError::BadShare { percent } => format!("{percent}% is not a share of runs"),
+            ExpectError::BadShare { percent } => {
+                format!("{}% is not a share of runs", literal(*percent))
+            }
             ExpectError::OptimumHasNoRuns => String::from("the optimum has no runs"),
             ExpectError::EmptyPolicy => String::from("the expected policy is empty"),
             ExpectError::NoActionOn { symbol } => {

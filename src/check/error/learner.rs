@@ -4,6 +4,7 @@ use super::Render;
 use crate::ast::Span;
 use crate::check::learner::MAX_RUNS;
 use crate::diagnostic::{did_you_mean_or_list, suggest};
+use crate::render::number::literal;
 use crate::scenario::Algorithm;
 use crate::vocab::{ExplorationName, LearnerSetting};
 
@@ -122,10 +123,12 @@ impl Render for LearnerError {
                 format!("{runs} runs is more than the limit of {MAX_RUNS}")
             }
             LearnerError::NegativeSeed => String::from("a seed must not be negative"),
-            LearnerError::EmptyRange { low, high } => format!("the range {low} to {high} is empty"),
+            LearnerError::EmptyRange { low, high } => {
+                format!("the range {} to {} is empty", literal(*low), literal(*high))
+            }
             LearnerError::TolerancePositive => String::from("a tolerance must be positive"),
             LearnerError::OutOfRange { what, words, value } => {
-                format!("{what} must be {words}, not {value}")
+                format!("{what} must be {words}, not {}", literal(*value))
             }
         }
     }

@@ -4,7 +4,7 @@
 use super::Render;
 use crate::ast::Span;
 use crate::diagnostic::suggest;
-use crate::render::describe::literal;
+use crate::render::number::literal;
 use crate::scenario::Action;
 
 /// The directions of a dynamics table, relative to the intended move.
@@ -113,9 +113,15 @@ impl Render for SettingError {
                 format!("`{name}` is given twice in the dynamics table")
             }
             SettingError::ProbabilitiesSum { what, total } => match what {
-                Sum::Dynamics => format!("the dynamics probabilities sum to {total}, not 1"),
-                Sum::Choice => format!("the choice's probabilities sum to {total}, not 1"),
-                Sum::Start => format!("start probabilities sum to {total}, not 1"),
+                Sum::Dynamics => format!(
+                    "the dynamics probabilities sum to {}, not 1",
+                    literal(*total)
+                ),
+                Sum::Choice => format!(
+                    "the choice's probabilities sum to {}, not 1",
+                    literal(*total)
+                ),
+                Sum::Start => format!("start probabilities sum to {}, not 1", literal(*total)),
             },
             SettingError::NonPositiveSd => String::from("a standard deviation must be positive"),
             SettingError::BadStart { symbol, .. } => {
@@ -255,11 +261,11 @@ impl Render for NumberError {
             }
             NumberError::NotFinite { what } => format!("{what} must be a finite number"),
             NumberError::NotProbability { what, value } => {
-                format!("{what} must be between 0 and 1, not {value}")
+                format!("{what} must be between 0 and 1, not {}", literal(*value))
             }
             NumberError::BeyondExact { what } => format!("{what} is too large"),
             NumberError::NotInteger { what, value } => {
-                format!("{what} must be a whole number, not {value}")
+                format!("{what} must be a whole number, not {}", literal(*value))
             }
             NumberError::BelowOne { what, value } => {
                 format!("{what} must be at least 1, not {value}")

@@ -5,15 +5,12 @@ use crate::Loaded;
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
 use crate::expect::{ExpectationResult, GreedyPath, Observed};
-use crate::render::describe::quantity_name;
+use crate::render::describe::{self, number_claim, subject_name, versus_claim};
+use crate::render::number::{claim, fixed};
 use crate::render::terminal::pad_right;
 use crate::report::RunReport;
 use crate::scenario::{ArtCell, Claim, Expectation, Misfit, PathCheck, PolicyArt};
 use crate::update::{self, art_rows, cell_token, glyph};
-
-fn num(x: f64) -> String {
-    format!("{x:.4}")
-}
 
 /// The diagnostic of a failed expectation and text to print after it (policy grids).
 pub(super) fn failure(
@@ -49,9 +46,9 @@ fn failure_parts(
         ) => (
             format!("held in {holding} of {runs} runs"),
             format!(
-                "expected it to hold in at least {:.1}% of runs, it held in {:.1}%.",
-                required * 100.0,
-                share(*holding, *runs) * 100.0
+                "expected it to hold in at least {}% of runs, it held in {}%.",
+                fixed(required * 100.0, 1),
+                fixed(share(*holding, *runs) * 100.0, 1)
             ),
             String::new(),
         ),
@@ -89,10 +86,9 @@ fn failure_parts(
             (
                 format!("the greedy action is {got}"),
                 format!(
-                    "expected `{}` at ({}, {}), the greedy action there is {got}.",
+                    "expected `{}` at {}, the greedy action there is {got}.",
                     action.name(),
-                    cell.row,
-                    cell.col
+                    describe::cell(*cell)
                 ),
                 String::new(),
             )
@@ -106,24 +102,14 @@ fn failure_parts(
                 tolerance,
             },
         ) => {
-            let within = if *tolerance > crate::expect::TIE_TOLERANCE {
-                format!(" within {}", num(*tolerance))
-            } else {
-                String::new()
-            };
-            let expected = format!(
-                "{} {} {}{within}",
-                quantity_name(quantity),
-                cmp.symbol(),
-                num(*value)
-            );
+            let expected = number_claim(quantity, *cmp, *value, *tolerance);
             match observed {
                 Observed::Number(x) => (
-                    format!("actual {}", num(*x)),
+                    format!("actual {}", claim(*x)),
                     format!(
                         "expected `{expected}`, actual {} (difference {}).",
-                        num(*x),
-                        num(x - value)
+                        claim(*x),
+                        claim(x - value)
                     ),
                     String::new(),
                 ),
@@ -139,23 +125,15 @@ fn failure_parts(
                 other_quantity,
             },
         ) => {
-            let other_name = match other {
-                crate::scenario::Subject::Optimal => "optimal",
-                crate::scenario::Subject::Learner(i) => loaded.scenario.learners[*i].name.as_str(),
-            };
-            let expected = format!(
-                "{} {} {other_name} {}",
-                quantity_name(quantity),
-                cmp.symbol(),
-                quantity_name(other_quantity)
-            );
+            let other_name = subject_name(&loaded.scenario, *other);
+            let expected = versus_claim(&loaded.scenario, quantity, *cmp, *other, other_quantity);
             match (observed, &r.other) {
                 (Observed::Number(x), Some(Observed::Number(y))) => (
-                    format!("actual {} vs {}", num(*x), num(*y)),
+                    format!("actual {} vs {}", claim(*x), claim(*y)),
                     format!(
                         "expected `{expected}`: this side is {}, `{other_name}` is {}.",
-                        num(*x),
-                        num(*y)
+                        claim(*x),
+                        claim(*y)
                     ),
                     String::new(),
                 ),
@@ -190,7 +168,7 @@ fn undefined(expected: &str, observed: &Observed) -> (String, String, String) {
 
 fn describe(observed: &Observed) -> String {
     match observed {
-        Observed::Number(x) => num(*x),
+        Observed::Number(x) => claim(*x),
         Observed::Undefined(why) => (*why).to_owned(),
         Observed::Path(p) => format!("the path `{}`", moves(p)),
         Observed::Action(a) => {
@@ -216,7 +194,7 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
     } else {
         let end = path.cells.last().copied().unwrap_or(0);
         let c = loaded.scenario.cell_of(end);
-        format!("it ends at ({}, {}) without reaching a goal", c.row, c.col)
+        format!("it ends at {} without reaching a goal", describe::cell(c))
     };
     let label = format!("the greedy path is `{}` ({n} moves)", moves(path));
     let help = match check {
@@ -235,8 +213,8 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
                 .map(|&s| loaded.scenario.cell_of(s));
             match at {
                 Some(c) => format!(
-                    "expected the path to avoid `{name}`, it enters ({}, {}).",
-                    c.row, c.col
+                    "expected the path to avoid `{name}`, it enters {}.",
+                    describe::cell(c)
                 ),
                 None => format!("expected the path to avoid `{name}`; {ending}."),
             }

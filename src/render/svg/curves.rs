@@ -9,8 +9,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
 use super::{FONT, SvgError, text_style};
-use crate::expect::episode_return;
-use crate::render::text::fixed;
+use crate::render::describe::plural;
+use crate::render::number::fixed;
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::Scenario;
 
@@ -103,7 +103,7 @@ impl<'a> CurveData<'a> {
             .max()
             .unwrap_or(0);
         let optimum = (scenario.discount >= 1.0)
-            .then(|| episode_return(&report.training.optimal_evaluation))
+            .then(|| report.training.optimal_evaluation.return_in_episode())
             .flatten()
             .filter(|r| r.is_finite());
         let half = smoothing_half_width(episodes);
@@ -260,9 +260,7 @@ fn y_range(means: &[f64], optimum: Option<f64>) -> YRange {
 fn curves_note(data: &CurveData<'_>) -> String {
     let runs: Vec<usize> = data.learners.iter().map(|l| l.result.runs.len()).collect();
     let over = match runs.as_slice() {
-        [first, rest @ ..] if rest.iter().all(|r| r == first) => {
-            format!("{first} run{}", if *first == 1 { "" } else { "s" })
-        }
+        [first, rest @ ..] if rest.iter().all(|r| r == first) => plural(*first, "run"),
         _ => String::from("runs"),
     };
     let mut note = format!("mean over {over}, band ±1 sd over runs");
