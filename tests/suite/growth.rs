@@ -20,7 +20,7 @@ type Make = dyn Fn(usize) -> String;
 
 /// How much slower 8 times the input may be: linear with a generous constant.
 const MAX_RATIO: f64 = 32.0;
-const REPETITIONS: usize = 3;
+const REPETITIONS: usize = 5;
 
 /// The least time of `work` on the file of size `n` and of size `8n`.
 fn times(make: &Make, n: usize, work: &dyn Fn(&str)) -> (Duration, Duration) {
@@ -146,7 +146,7 @@ fn check_grows_linearly() {
                     format!("learner q{i} {{\n  algorithm q-learning\n}}\n")
                 })
             }),
-            64,
+            256,
         ),
         ("random lines, seed 1", Box::new(|n| random_file(1, n)), 64),
         ("random lines, seed 2", Box::new(|n| random_file(2, n)), 64),
