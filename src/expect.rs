@@ -414,51 +414,7 @@ impl<'a> Ctx<'a> {
     }
 
     fn greedy_path(&self, policy: &[Option<usize>]) -> GreedyPath {
-        let mdp = self.mdp;
-        let start = most_likely_start(mdp);
-        let mut path = GreedyPath {
-            moves: Vec::new(),
-            cells: vec![start],
-            reached_goal: false,
-            looped: false,
-        };
-        let mut seen = vec![false; mdp.n_states];
-        let mut s = start;
-        loop {
-            if std::mem::replace(&mut seen[s], true) {
-                path.looped = true;
-                return path;
-            }
-            let Some(a) = policy[s] else { return path };
-            let action = mdp.actions[a];
-            path.moves.push(action);
-            let cell = mdp.intended[s * mdp.n_actions + a] as usize;
-            let tile = &self.scenario.tiles[self.scenario.cells[cell]];
-            match &tile.kind {
-                TileKind::Exit { success, .. } if action == Action::Exit => {
-                    path.reached_goal = *success;
-                    return path;
-                }
-                TileKind::Goal => {
-                    path.cells.push(cell);
-                    path.reached_goal = true;
-                    return path;
-                }
-                TileKind::Hole => {
-                    path.cells.push(cell);
-                    return path;
-                }
-                TileKind::Cliff => {
-                    path.cells.push(cell);
-                    path.cells.push(start);
-                    s = start;
-                }
-                _ => {
-                    path.cells.push(cell);
-                    s = cell;
-                }
-            }
-        }
+        greedy_path(self.scenario, self.mdp, policy)
     }
 
     /// A quantity as claims see it: a number that is not finite has no value, so no
@@ -550,6 +506,56 @@ pub fn episode_return(e: &Evaluation) -> Option<f64> {
     match &e.within_limit {
         Some(h) => Some(h.expected_return),
         None => e.expected_return,
+    }
+}
+
+/// The path `policy` takes from the most likely start, following each action's intended
+/// cell, as `path` expectations read it (also for front ends that draw it).
+#[must_use]
+pub fn greedy_path(scenario: &Scenario, mdp: &Mdp, policy: &[Option<usize>]) -> GreedyPath {
+    let start = most_likely_start(mdp);
+    let mut path = GreedyPath {
+        moves: Vec::new(),
+        cells: vec![start],
+        reached_goal: false,
+        looped: false,
+    };
+    let mut seen = vec![false; mdp.n_states];
+    let mut s = start;
+    loop {
+        if std::mem::replace(&mut seen[s], true) {
+            path.looped = true;
+            return path;
+        }
+        let Some(a) = policy[s] else { return path };
+        let action = mdp.actions[a];
+        path.moves.push(action);
+        let cell = mdp.intended[s * mdp.n_actions + a] as usize;
+        let tile = &scenario.tiles[scenario.cells[cell]];
+        match &tile.kind {
+            TileKind::Exit { success, .. } if action == Action::Exit => {
+                path.reached_goal = *success;
+                return path;
+            }
+            TileKind::Goal => {
+                path.cells.push(cell);
+                path.reached_goal = true;
+                return path;
+            }
+            TileKind::Hole => {
+                path.cells.push(cell);
+                return path;
+            }
+            TileKind::Cliff => {
+                path.cells.push(cell);
+                path.cells.push(start);
+                s = start;
+            }
+            _ => {
+                path.cells.push(cell);
+                s = cell;
+            }
+        }
     }
 }
 

@@ -18,6 +18,7 @@ pub use budget::{
     shortest_episode,
 };
 pub use expect::glyph;
+pub use grid::{CellToken, cut_rows};
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -1,0 +1,121 @@
+// The playground end to end in headless Chromium: the cliff's report, a typo's
+// diagnostic and its fix, accepting a snapshot, a shared link, live mode. Screenshots
+// of the main states go to docs/images/playground-*.png (docs/playground.md shows them).
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+
+import { open, start } from './browser.mjs';
+
+const images = fileURLToPath(new URL('../../../docs/images/', import.meta.url));
+const shot = (page, name) => page.screenshot({ path: `${images}playground-${name}.png` });
+
+let session;
+let page;
+
+before(async () => {
+  session = await start();
+  page = await open(session.browser, session.url);
+});
+after(() => session.close());
+
+const editorText = () => page.evaluate(() => window.playground.text());
+const diagnostics = () => page.locator('#diagnostics li').allTextContents();
+
+/** Run and wait for the report of this run. */
+async function run() {
+  const before = await page.locator('#status').textContent();
+  await page.click('#run');
+  await page.waitForFunction((old) => {
+    const s = document.querySelector('#status').textContent;
+    return s !== old && s.startsWith('ran in');
+  }, before);
+}
+
+/** The number of steps in a map's caption (`... — greedy path: 13 steps`). */
+async function pathSteps(name) {
+  const caption = await page.locator(`figure[data-name="${name}"] figcaption`).textContent();
+  return Number(/greedy path: (\d+) steps/.exec(caption)[1]);
+}
+
+test('the cliff: Q-learning takes the 13-step path along the edge, SARSA a longer, safer one', async () => {
+  await page.selectOption('#examples', 'cliff_walking.rlgrid');
+  await run();
+  assert.equal(await pathSteps('optimal'), 13);
+  assert.equal(await pathSteps('q-learning'), 13);
+  assert.ok((await pathSteps('sarsa')) > 13);
+  const expectations = await page.locator('#expectations li').allTextContents();
+  assert.ok(expectations.some((e) => e.startsWith('PASS') && e.includes('expect q-learning path length == 13')));
+  assert.ok(expectations.every((e) => e.startsWith('PASS')), expectations.join('\n'));
+  assert.equal(await page.locator('#summary').textContent(), '7 passed, 0 failed');
+  assert.ok((await page.locator('#cli-text').textContent()).includes('q-learning (q-learning, ε-greedy 0.1, α 0.5, 50 runs)'));
+  await shot(page, 'cliff');
+});
+
+test('a typo gets the diagnostic with "did you mean `floor`", and fixing it clears it', async () => {
+  const word = page.locator('.cm-line', { hasText: /^\s*\. floor$/ }).getByText('floor');
+  await word.dblclick();
+  await page.keyboard.type('flor');
+  await page.waitForSelector('#diagnostics li.error');
+  const listed = await diagnostics();
+  assert.equal(listed.length, 1);
+  assert.match(listed[0], /cliff_walking\.rlgrid:14:5 error: unknown tile kind `flor` rlgrid::check::unknown_tile_kind/);
+  assert.match(listed[0], /help: did you mean `floor`\?/);
+  await page.locator('.cm-lintRange-error').first().hover();
+  const tooltip = await page.locator('.cm-tooltip-lint').textContent({ timeout: 5000 });
+  assert.match(tooltip, /unknown tile kind `flor`/);
+  assert.match(tooltip, /help: did you mean `floor`\?/);
+  assert.ok(await page.locator('#run').isDisabled());
+  await shot(page, 'diagnostic');
+
+  await page.locator('.cm-line', { hasText: /^\s*\. flor$/ }).getByText('flor').dblclick();
+  await page.keyboard.type('floor');
+  await page.waitForFunction(() => document.querySelectorAll('#diagnostics li').length === 0);
+  assert.equal(await page.locator('.cm-lintRange-error').count(), 0);
+  assert.ok(!(await page.locator('#run').isDisabled()));
+});
+
+test('an empty snapshot offers "accept", which writes the learned policy into the editor', async () => {
+  await page.locator('.cm-content').click();
+  await page.keyboard.press('Control+End');
+  await page.keyboard.type('\nexpect q-learning policy snapshot { }');
+  await run();
+  const failing = page.locator('#expectations li.fail', { hasText: 'expect q-learning policy snapshot' });
+  assert.equal(await failing.count(), 1);
+  await failing.locator('button.accept').click();
+  const text = await editorText();
+  assert.match(text, /expect q-learning policy snapshot \{[^\n]*\n(\s+[^\n]+\n){4}\s*\}\s*$/);
+  await run();
+  const passing = page.locator('#expectations li.pass', { hasText: 'expect q-learning policy snapshot' });
+  assert.equal(await passing.count(), 1);
+  await page.locator('.cm-scroller').evaluate((e) => { e.scrollTop = e.scrollHeight; });
+  await shot(page, 'snapshot');
+});
+
+test('a shared link gives the same text', async () => {
+  const text = await editorText();
+  const shared = await open(session.browser, page.url());
+  const restored = await shared.evaluate(() => window.playground.text());
+  assert.equal(restored, text);
+  await shared.context().close();
+});
+
+test('live mode: a slider re-runs with the override, a clicked cell changes the text', async () => {
+  await page.selectOption('#examples', 'cliff_walking.rlgrid');
+  await run();
+  await page.selectOption('#live-learner', 'sarsa');
+  const before = await page.locator('#status').textContent();
+  await page.locator('#live-epsilon').fill('0');
+  await page.waitForFunction((old) => document.querySelector('#status').textContent !== old, before);
+  await page.waitForFunction(() => document.querySelector('#status').textContent.startsWith('ran in'));
+  const settings = await page.locator('#cli-text').textContent();
+  assert.ok(settings.includes('sarsa (sarsa, ε-greedy 0, α 0.5, 50 runs)'), settings.slice(0, 400));
+
+  const grid = (t) => t.split('\n').slice(7, 11).join('\n');
+  const old = grid(await editorText());
+  await page.locator('figure[data-name="optimal"] .cell[data-row="0"][data-col="0"]').click();
+  const changed = grid(await editorText());
+  assert.notEqual(changed, old);
+  assert.equal(changed.split('\n')[0].trim()[0], 'S');
+  await shot(page, 'live');
+});
