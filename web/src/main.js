@@ -12,7 +12,17 @@ import { renderDiagnostics, renderExpectations, renderFigures, renderSummary } f
 const $ = (id) => document.getElementById(id);
 
 const module = await WebAssembly.compileStreaming(fetch('rlscript.wasm'));
-const api = bind((await WebAssembly.instantiate(module, {})).exports);
+let api = bind((await WebAssembly.instantiate(module, {})).exports);
+const checkSafely = (text, options) => {
+  try {
+    return api.check(text, options);
+  } catch (e) {
+    // A trap (out of memory) leaves the instance unusable: start a new one for the next check.
+    WebAssembly.instantiate(module, {}).then((i) => { api = bind(i.exports); });
+    $('status').textContent = `the check stopped: ${e.message}`;
+    return { schema: 1, files: [{ file: options.file, valid: false, diagnostics: [], not_shown: 0 }] };
+  }
+};
 const worker = new Worker('worker.js', { type: 'module' });
 worker.postMessage({ type: 'module', module });
 
@@ -63,7 +73,7 @@ select.addEventListener('change', () => {
 let liveTimer = null;
 const editor = createEditor($('editor'), {
   text: initial.text,
-  check: (text) => api.check(text, { file: state.file }),
+  check: (text) => checkSafely(text, { file: state.file }),
   onChecked(file) {
     renderDiagnostics($('diagnostics'), file);
     $('run').disabled = !file.valid;
@@ -116,6 +126,8 @@ async function run() {
     state.step = null;
     show(answer);
     $('status').textContent = answer.ok ? `ran in ${Math.round(performance.now() - started)} ms` : 'invalid';
+    // Counts finished runs, so that a test can wait for the next one.
+    $('status').dataset.runs = String(Number($('status').dataset.runs ?? 0) + 1);
   } catch (e) {
     $('status').textContent = `the run failed: ${e.message}`;
   } finally {

@@ -22,14 +22,17 @@ after(() => session.close());
 const editorText = () => page.evaluate(() => window.playground.text());
 const diagnostics = () => page.locator('#diagnostics li').allTextContents();
 
+/** How many runs have finished. */
+const runs = () => page.evaluate(() => Number(document.querySelector('#status').dataset.runs ?? 0));
+
+/** Wait for the run after the `done`-th to finish. */
+const nextRun = (done) => page.waitForFunction((n) => Number(document.querySelector('#status').dataset.runs ?? 0) > n, done);
+
 /** Run and wait for the report of this run. */
 async function run() {
-  const before = await page.locator('#status').textContent();
+  const done = await runs();
   await page.click('#run');
-  await page.waitForFunction((old) => {
-    const s = document.querySelector('#status').textContent;
-    return s !== old && s.startsWith('ran in');
-  }, before);
+  await nextRun(done);
 }
 
 /** The number of steps in a map's caption (`... — greedy path: 13 steps`). */
@@ -104,10 +107,9 @@ test('live mode: a slider re-runs with the override, a clicked cell changes the 
   await page.selectOption('#examples', 'cliff_walking.rlgrid');
   await run();
   await page.selectOption('#live-learner', 'sarsa');
-  const before = await page.locator('#status').textContent();
+  const done = await runs();
   await page.locator('#live-epsilon').fill('0');
-  await page.waitForFunction((old) => document.querySelector('#status').textContent !== old, before);
-  await page.waitForFunction(() => document.querySelector('#status').textContent.startsWith('ran in'));
+  await nextRun(done);
   const settings = await page.locator('#cli-text').textContent();
   assert.ok(settings.includes('sarsa (sarsa, ε-greedy 0, α 0.5, 50 runs)'), settings.slice(0, 400));
 
@@ -117,5 +119,6 @@ test('live mode: a slider re-runs with the override, a clicked cell changes the 
   const changed = grid(await editorText());
   assert.notEqual(changed, old);
   assert.equal(changed.split('\n')[0].trim()[0], 'S');
+  await page.locator('.cm-scroller').evaluate((e) => { e.scrollTop = 0; });
   await shot(page, 'live');
 });
