@@ -2,7 +2,8 @@
 // dist/, a static folder for any static host. The shipped scenarios are bundled as the
 // examples menu, so the page needs nothing but its own files.
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
+import { createHash } from 'node:crypto';
+import { copyFileSync, mkdirSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as esbuild from 'esbuild';
@@ -49,6 +50,11 @@ await esbuild.build({
   logLevel: 'warning',
 });
 for (const file of ['index.html', 'style.css']) copyFileSync(join(web, 'src', file), join(dist, file));
+// The service worker's cache is named after the files it caches.
+const hash = createHash('sha256');
+for (const file of readdirSync(dist).sort()) hash.update(file).update(readFileSync(join(dist, file)));
+const sw = readFileSync(join(web, 'src', 'sw.js'), 'utf8').replace('__BUILD__', hash.digest('hex').slice(0, 16));
+writeFileSync(join(dist, 'sw.js'), sw);
 
 const size = statSync(join(dist, 'rlscript.wasm')).size;
 const total = readdirSync(dist).reduce((n, f) => n + statSync(join(dist, f)).size, 0);

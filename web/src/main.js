@@ -275,6 +275,13 @@ $('step-play').addEventListener('click', () => {
   }, 250);
 });
 
+// Offline once loaded: the service worker keeps the page's files (web/src/sw.js).
+if ('serviceWorker' in navigator) {
+  navigator.serviceWorker.register('sw.js').catch(() => {
+    // Not a secure context (a file:// page): the page works, only not offline.
+  });
+}
+
 // For the browser tests: the text as the editor holds it.
 window.playground = { text };
 window.rlscript.ready = true;

@@ -122,3 +122,20 @@ test('live mode: a slider re-runs with the override, a clicked cell changes the 
   await page.locator('.cm-scroller').evaluate((e) => { e.scrollTop = 0; });
   await shot(page, 'live');
 });
+
+test('offline once loaded: without a network the page reloads from its cache, checks and runs', { timeout: 60_000 }, async () => {
+  await page.evaluate(() => navigator.serviceWorker.ready);
+  await page.context().setOffline(true);
+  try {
+    await page.reload();
+    await page.waitForFunction(() => window.rlscript?.ready === true);
+    const file = await page.evaluate(() => window.rlscript.check('grid {\n  S.G\n}\ntiles {\n  S start\n  . flor\n  G goal\n}\n', { file: 'offline.rlgrid' }).files[0]);
+    assert.equal(file.valid, false);
+    assert.equal(file.diagnostics[0].help, 'did you mean `floor`?');
+    await page.selectOption('#examples', 'cliff_walking.rlgrid');
+    await run();
+    assert.equal(await pathSteps('q-learning'), 13);
+  } finally {
+    await page.context().setOffline(false);
+  }
+});
