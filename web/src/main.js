@@ -275,6 +275,48 @@ $('step-play').addEventListener('click', () => {
   }, 250);
 });
 
+/** "Watch it learn", as `rlscript watch` does: the chosen learner's map after K, 2K, ...
+ * episodes, in 20 frames. A run of N episodes is the first N episodes of a longer one
+ * (same seeds), so each frame is the learner as it was after N episodes. */
+let watching = false;
+async function watch() {
+  if (watching || !state.answer?.ok) {
+    watching = false;
+    return;
+  }
+  const name = $('live-learner').value;
+  const learner = state.answer.report.learners.find((l) => l.name === name);
+  if (!learner) return;
+  const total = state.live.episodes ?? learner.episodes;
+  const every = Math.max(1, Math.round(total / 20));
+  const set = (liveOptions().set ?? []).filter((s) => !s.startsWith(`${name}.episodes=`));
+  watching = true;
+  $('watch-play').textContent = '■ stop';
+  let frames = 0;
+  try {
+    for (let n = every; watching; n = Math.min(n + every, total)) {
+      const options = { file: state.file, view: true, learners: [name], episodes: n, set };
+      const answer = await runInWorker(text(), options);
+      if (!answer.ok) break;
+      const l = answer.report.learners[0];
+      const path = answer.paths.learners[0];
+      const figure = document.createElement('figure');
+      const caption = document.createElement('figcaption');
+      caption.textContent = `${name} after ${n} episodes — greedy path: ${path.cells.length - 1} steps${path.reached_goal ? '' : ' (does not reach a goal)'}`;
+      figure.append(caption, mapSvg({ scenario: answer.report.scenario, map: answer.map, values: l.mean_values, policy: l.majority_policy, agreement: l.agreement, path: path.cells, agent: null }));
+      $('watch').replaceChildren(figure);
+      frames += 1;
+      $('watch').dataset.frames = String(frames);
+      $('watch-text').textContent = `after ${n} of ${total} episodes`;
+      if (n >= total) break;
+    }
+  } finally {
+    watching = false;
+    $('watch-play').textContent = '▶ watch it learn';
+  }
+}
+$('watch-play').addEventListener('click', watch);
+
 // Offline once loaded: the service worker keeps the page's files (web/src/sw.js).
 if ('serviceWorker' in navigator) {
   navigator.serviceWorker.register('sw.js').catch(() => {

@@ -139,3 +139,16 @@ test('offline once loaded: without a network the page reloads from its cache, ch
     await page.context().setOffline(false);
   }
 });
+
+test('watch it learn: the learner\'s map after more and more episodes, up to all of them', { timeout: 120_000 }, async () => {
+  await page.selectOption('#examples', 'cliff_walking.rlgrid');
+  await run();
+  await page.selectOption('#live-learner', 'q-learning');
+  await page.click('#watch-play');
+  await page.waitForFunction(() => document.querySelector('#watch-text').textContent === 'after 500 of 500 episodes', null, { timeout: 100_000 });
+  assert.equal(await page.locator('#watch').getAttribute('data-frames'), '20');
+  const caption = await page.locator('#watch figcaption').textContent();
+  assert.equal(caption, 'q-learning after 500 episodes — greedy path: 13 steps');
+  await page.locator('#watch').scrollIntoViewIfNeeded();
+  await shot(page, 'watch');
+});
