@@ -43,7 +43,7 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
-pub use run::SAFETY_CAP;
+pub use run::{EPISODE_OBSERVER, SAFETY_CAP};
 pub(crate) use runs::best_actions;
 pub use runs::{CHUNK, Majority};
 

@@ -21,6 +21,12 @@ use crate::scenario::{Learner, Reward, StopRule};
 /// Steps after which an episode of an MDP without an episode limit is truncated.
 pub const SAFETY_CAP: u64 = 1_000_000;
 
+/// A function told of every recorded episode, with the count `episodes_done` has reached,
+/// for a front end that cannot watch the counter from another thread (the playground
+/// trains on the one thread of its Web Worker). Set once by that front end; it only
+/// observes, so results are the same with it or without it.
+pub static EPISODE_OBSERVER: std::sync::OnceLock<fn(u64)> = std::sync::OnceLock::new();
+
 pub(crate) struct Env<'a> {
     pub mdp: &'a Mdp,
     /// Incremented after each recorded episode, for progress display only.
@@ -326,7 +332,10 @@ pub(crate) fn drive<A: Agent>(
             break;
         }
         episodes.push(ep);
-        env.episodes_done.fetch_add(1, Ordering::Relaxed);
+        let done = env.episodes_done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(observe) = EPISODE_OBSERVER.get() {
+            observe(done);
+        }
         if let Some(reason) = rule_holds(mdp, learner, &mut agent, convergence.as_mut(), index + 1)
         {
             stop = reason;

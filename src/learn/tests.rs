@@ -495,3 +495,26 @@ fn actions_that_are_not_allowed_are_never_taken() {
         assert_eq!(result.runs[0].policy[0], Some(1));
     }
 }
+
+#[test]
+fn the_episode_observer_sees_every_episode_and_changes_nothing() {
+    use std::sync::atomic::Ordering;
+    // Process-wide, like the observer: other tests' episodes may be counted as well.
+    static CALLS: AtomicU64 = AtomicU64::new(0);
+    fn observe(_done: u64) {
+        CALLS.fetch_add(1, Ordering::Relaxed);
+    }
+    let mdp = tiny();
+    let mut l = learner(Algorithm::QLearning);
+    l.runs = 4;
+    l.max_episodes = 10;
+    let unobserved = train(&mdp, &l);
+    let set = EPISODE_OBSERVER.set(observe).is_ok();
+    assert!(set, "only this test sets the observer");
+    let counter = AtomicU64::new(0);
+    let observed = train_observed(&mdp, &l, Parallelism::Serial, &counter);
+    assert_eq!(counter.load(Ordering::Relaxed), 40);
+    assert!(CALLS.load(Ordering::Relaxed) >= 40);
+    assert_eq!(observed.mean_q, unobserved.mean_q);
+    assert_eq!(observed.curves.return_mean, unobserved.curves.return_mean);
+}

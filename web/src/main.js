@@ -3,7 +3,7 @@
 // `check(text, options)` and `solve(text, options)` answer at once; `run(text, options)`
 // trains in the worker and resolves to the JSON of `rlscript run --format json`.
 import examples from 'examples';
-import { bind, RlscriptError } from './rlscript.js';
+import { bind, imports, RlscriptError } from './rlscript.js';
 import { createEditor, setText } from './editor.js';
 import { curvesSvg, mapSvg } from './draw.js';
 import { keep, restore } from './share.js';
@@ -12,13 +12,13 @@ import { renderDiagnostics, renderExpectations, renderFigures, renderSummary } f
 const $ = (id) => document.getElementById(id);
 
 const module = await WebAssembly.compileStreaming(fetch('rlscript.wasm'));
-let api = bind((await WebAssembly.instantiate(module, {})).exports);
+let api = bind((await WebAssembly.instantiate(module, imports())).exports);
 const checkSafely = (text, options) => {
   try {
     return api.check(text, options);
   } catch (e) {
     // A trap (out of memory) leaves the instance unusable: start a new one for the next check.
-    WebAssembly.instantiate(module, {}).then((i) => { api = bind(i.exports); });
+    WebAssembly.instantiate(module, imports()).then((i) => { api = bind(i.exports); });
     $('status').textContent = `the check stopped: ${e.message}`;
     return { schema: 1, files: [{ file: options.file, valid: false, diagnostics: [], not_shown: 0 }] };
   }
@@ -32,16 +32,18 @@ worker.onmessage = ({ data }) => {
   const job = pending.get(data.id);
   if (!job) return;
   if (data.type === 'started') return job.started?.();
+  if (data.type === 'progress') return job.progress?.(data.done, data.total);
   pending.delete(data.id);
   if (data.type === 'done') job.resolve(data.answer);
   else job.reject(new Error(data.message));
 };
 
-/** Train in the worker; the answer of `runAll`. */
-function runInWorker(text, options, started) {
+/** Train in the worker; the answer of `runAll`. `started()` and `progress(done, total)`
+ * are told how it goes. */
+function runInWorker(text, options, started, progress) {
   const id = nextId++;
   return new Promise((resolve, reject) => {
-    pending.set(id, { resolve, reject, started });
+    pending.set(id, { resolve, reject, started, progress });
     worker.postMessage({ id, text, options });
   });
 }
@@ -119,9 +121,21 @@ async function run() {
   $('run').disabled = true;
   try {
     const options = { file: state.file, view: true, ...liveOptions() };
-    const answer = await runInWorker(text(), options, () => {
-      $('progress-text').textContent = 'training';
-    });
+    const bar = progress.querySelector('.bar');
+    bar.style.width = '0';
+    const answer = await runInWorker(
+      text(),
+      options,
+      () => {
+        $('progress-text').textContent = 'training';
+      },
+      (done, total) => {
+        progress.classList.remove('busy');
+        progress.dataset.updates = String(Number(progress.dataset.updates ?? 0) + 1);
+        bar.style.width = `${(100 * done) / Math.max(total, 1)}%`;
+        $('progress-text').textContent = `${done} of ${total} episodes`;
+      },
+    );
     state.answer = answer;
     state.step = null;
     show(answer);

@@ -18,10 +18,17 @@ export class RlscriptError extends Error {
   }
 }
 
-/** Instantiate the module from its bytes (or a compiled `WebAssembly.Module`). */
-export async function instantiate(source) {
+/** What the module imports: `rl_progress(done, total)` after every recorded episode of
+ * a run (`done` of at most `total` episodes), given to `onProgress`. */
+export function imports(onProgress) {
+  return { env: { rl_progress: (done, total) => onProgress?.(done, total) } };
+}
+
+/** Instantiate the module from its bytes (or a compiled `WebAssembly.Module`);
+ * `onProgress(done, total)` is told of every episode a run records. */
+export async function instantiate(source, onProgress) {
   const module = source instanceof WebAssembly.Module ? source : await WebAssembly.compile(source);
-  const instance = await WebAssembly.instantiate(module, {});
+  const instance = await WebAssembly.instantiate(module, imports(onProgress));
   return bind(instance.exports);
 }
 

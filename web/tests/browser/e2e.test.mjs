@@ -44,6 +44,8 @@ async function pathSteps(name) {
 test('the cliff: Q-learning takes the 13-step path along the edge, SARSA a longer, safer one', async () => {
   await page.selectOption('#examples', 'cliff_walking.rlgrid');
   await run();
+  // The bar followed the episodes (a message at most every 50 ms of training).
+  assert.ok(Number(await page.locator('#progress').getAttribute('data-updates')) > 0);
   assert.equal(await pathSteps('optimal'), 13);
   assert.equal(await pathSteps('q-learning'), 13);
   assert.ok((await pathSteps('sarsa')) > 13);

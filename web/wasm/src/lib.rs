@@ -11,7 +11,7 @@
 //! are built from the core's own JSON strings without re-serialising them, so they are
 //! those strings byte for byte (`web/src/rlscript.js` documents each answer).
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::fmt::Write as _;
 
 use rlscript::diagnostic::json::{CheckJson, FileJson};
@@ -25,6 +25,23 @@ use serde::Deserialize;
 thread_local! {
     /// The answer of the last operation; JavaScript reads it before the next call.
     static RESULT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+    /// The most episodes the run under way can record, for [`observe`].
+    static TOTAL_EPISODES: Cell<u64> = const { Cell::new(0) };
+}
+
+#[link(wasm_import_module = "env")]
+unsafe extern "C" {
+    /// JavaScript's progress: `done` of at most `total` episodes recorded (numbers, not
+    /// BigInts, on the JavaScript side; exact below 2^53).
+    fn rl_progress(done: f64, total: f64);
+}
+
+/// The core's episode observer: tells JavaScript how far the run has come.
+#[allow(clippy::cast_precision_loss)]
+fn observe(done: u64) {
+    let total = TOTAL_EPISODES.with(Cell::get);
+    // SAFETY: an imported function of two numbers, which the page always provides.
+    unsafe { rl_progress(done as f64, total as f64) };
 }
 
 /// A request from JavaScript.
@@ -237,6 +254,8 @@ fn run(request: &Request) -> String {
         Err(diagnostics) => return invalid(&diagnostics),
     };
     let l = &applied.loaded;
+    TOTAL_EPISODES.with(|t| t.set(rlscript::report::Progress::total_episodes(l)));
+    rlscript::learn::EPISODE_OBSERVER.get_or_init(|| observe);
     let report = rlscript::report::run(l, &request.file, Parallelism::Serial);
     let source = &l.warnings.source;
     let run_warnings = render::warnings::diagnostics(l, &report.warnings);
