@@ -105,6 +105,15 @@ test('a shared link gives the same text', async () => {
   await shared.context().close();
 });
 
+test('without a link, a new visit starts from the last text (local storage)', async () => {
+  const text = await editorText();
+  const again = await page.context().newPage();
+  await again.goto(session.url);
+  await again.waitForFunction(() => window.rlscript?.ready === true);
+  assert.equal(await again.evaluate(() => window.playground.text()), text);
+  await again.close();
+});
+
 test('live mode: a slider re-runs with the override, a clicked cell changes the text', async () => {
   await page.selectOption('#examples', 'cliff_walking.rlgrid');
   await run();
