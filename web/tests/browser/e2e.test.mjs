@@ -8,7 +8,7 @@ import { fileURLToPath } from 'node:url';
 import { open, start } from './browser.mjs';
 
 const images = fileURLToPath(new URL('../../../docs/images/', import.meta.url));
-const shot = (page, name) => page.screenshot({ path: `${images}playground-${name}.png` });
+const shot = (page, name, fullPage = false) => page.screenshot({ path: `${images}playground-${name}.png`, fullPage });
 
 let session;
 let page;
@@ -54,7 +54,7 @@ test('the cliff: Q-learning takes the 13-step path along the edge, SARSA a longe
   assert.ok(expectations.every((e) => e.startsWith('PASS')), expectations.join('\n'));
   assert.equal(await page.locator('#summary').textContent(), '7 passed, 0 failed');
   assert.ok((await page.locator('#cli-text').textContent()).includes('q-learning (q-learning, ε-greedy 0.1, α 0.5, 50 runs)'));
-  await shot(page, 'cliff');
+  await shot(page, 'cliff', true);
 });
 
 test('a typo gets the diagnostic with "did you mean `floor`", and fixing it clears it', async () => {
