@@ -22,6 +22,7 @@ pub use error::{
     CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
     Sum, TileError,
 };
+pub use grid::{CellToken, cut_rows};
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::ast::{self, File, Item, ItemKind, Span, Spanned};

@@ -44,6 +44,7 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
+pub use run::EPISODE_OBSERVER;
 pub use runs::Majority;
 pub(crate) use runs::best_actions;
 

@@ -19,6 +19,12 @@ use crate::plan;
 use crate::rng::Rng;
 use crate::scenario::{Learner, Reward, StopRule};
 
+/// A function told of every recorded episode, with the count `episodes_done` has reached,
+/// for a front end that cannot watch the counter from another thread (the playground
+/// trains on the one thread of its Web Worker). Set once by that front end; it only
+/// observes, so results are the same with it or without it.
+pub static EPISODE_OBSERVER: std::sync::OnceLock<fn(u64)> = std::sync::OnceLock::new();
+
 pub(crate) struct Env<'a> {
     pub mdp: &'a Mdp,
     /// Incremented after each recorded episode, for progress display only.
@@ -324,7 +330,10 @@ pub(crate) fn drive<A: Agent>(
             break;
         }
         episodes.push(ep);
-        env.episodes_done.fetch_add(1, Ordering::Relaxed);
+        let done = env.episodes_done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(observe) = EPISODE_OBSERVER.get() {
+            observe(done);
+        }
         if let Some(reason) = rule_holds(mdp, learner, &mut agent, convergence.as_mut(), index + 1)
         {
             stop = reason;
