@@ -1,6 +1,8 @@
 // The playground end to end in headless Chromium: the cliff's report, a typo's
 // diagnostic and its fix, accepting a snapshot, a shared link, live mode. Screenshots
-// of the main states go to docs/images/playground-*.png (docs/playground.md shows them).
+// of the main states are taken every time, and written to docs/images/playground-*.png
+// (docs/playground.md shows them) only with PLAYGROUND_SCREENSHOTS=1, so that a test run
+// leaves the checkout as it was.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
@@ -8,7 +10,9 @@ import { fileURLToPath } from 'node:url';
 import { open, start } from './browser.mjs';
 
 const images = fileURLToPath(new URL('../../../docs/images/', import.meta.url));
-const shot = (page, name, fullPage = false) => page.screenshot({ path: `${images}playground-${name}.png`, fullPage });
+const keep = process.env.PLAYGROUND_SCREENSHOTS === '1';
+const shot = (page, name, fullPage = false) =>
+  page.screenshot({ path: keep ? `${images}playground-${name}.png` : undefined, fullPage });
 
 let session;
 let page;
