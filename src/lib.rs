@@ -4,7 +4,8 @@
 //! source -> [`syntax`] (the only module that touches pest) -> [`ast`] (byte-offset spans)
 //! -> [`check`] -> [`scenario::Scenario`] (cannot be invalid) -> [`model::Mdp`] (flat arrays)
 //! -> [`learn`] / [`plan`] -> [`report`] -> [`render`] (the only place that formats numbers).
-//! [`plot`] writes the SVG pictures of [`render::svg`] into a directory; [`files`] reads
+//! [`sim`] steps the model one transition at a time for front ends that draw their own
+//! uniforms (the Python package's Gymnasium environment). [`plot`] writes the SVG pictures of [`render::svg`] into a directory; [`files`] reads
 //! scenario files and is the one writer of users' files.
 //!
 //! Cargo features (all on by default): `cli` ([`cli`], [`testing`], [`render::progress`]),
@@ -31,6 +32,7 @@ pub mod render;
 pub mod report;
 pub mod rng;
 pub mod scenario;
+pub mod sim;
 pub mod syntax;
 #[cfg(feature = "cli")]
 pub mod testing;

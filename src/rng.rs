@@ -105,9 +105,17 @@ impl Rng {
     pub fn normal(&mut self, mean: f64, sd: f64) -> f64 {
         let u1 = self.uniform();
         let u2 = self.uniform();
-        let radius = (-2.0 * (1.0 - u1).ln()).sqrt();
-        mean + sd * radius * (std::f64::consts::TAU * u2).cos()
+        box_muller(u1, u2, mean, sd)
     }
+}
+
+/// A normal draw from two uniforms in [0, 1) (Box–Muller, cosine branch): what
+/// [`Rng::normal`] computes, for callers that draw the uniforms themselves ([`crate::sim`]).
+#[inline]
+#[must_use]
+pub fn box_muller(u1: f64, u2: f64, mean: f64, sd: f64) -> f64 {
+    let radius = (-2.0 * (1.0 - u1).ln()).sqrt();
+    mean + sd * radius * (std::f64::consts::TAU * u2).cos()
 }
 
 #[cfg(test)]

@@ -7,6 +7,8 @@
 //! - [`progress`]: the progress bar on stderr while training (feature `cli`).
 //! - [`describe`]: expectations and learner settings in words, shared by all of them.
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
+//! - [`frame`]: the map with the agent on it, as text or an RGB raster (the Gymnasium
+//!   environment's `render()`).
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 //! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows
 //!   (feature `svg`).
@@ -16,6 +18,7 @@
 pub mod csv;
 pub mod describe;
 pub mod export;
+pub mod frame;
 pub mod json;
 pub mod junit;
 #[cfg(feature = "cli")]

@@ -10,6 +10,7 @@ use plotters::style::text_anchor::HPos;
 use super::{SvgError, text_style};
 use crate::learn::Majority;
 use crate::model::Mdp;
+use crate::render::frame;
 use crate::render::text::fixed;
 use crate::report::{LearnerReport, RunReport};
 use crate::scenario::{Action, Scenario, TileKind};
@@ -91,11 +92,16 @@ impl GridLayout {
     }
 }
 
-const WALL: RGBColor = RGBColor(48, 48, 48);
-const TERMINAL: RGBColor = RGBColor(242, 242, 242);
-const GOAL: RGBColor = RGBColor(0, 140, 70);
-const HOLE: RGBColor = RGBColor(200, 30, 30);
-const NO_VALUE: RGBColor = RGBColor(190, 190, 190);
+// The tile colours, shared with the raster frames of `render::frame`.
+const WALL: RGBColor = rgb(frame::WALL);
+const TERMINAL: RGBColor = rgb(frame::TERMINAL);
+const GOAL: RGBColor = rgb(frame::GOAL);
+const HOLE: RGBColor = rgb(frame::HOLE);
+const NO_VALUE: RGBColor = rgb(frame::NO_VALUE);
+
+const fn rgb([r, g, b]: frame::Rgb) -> RGBColor {
+    RGBColor(r, g, b)
+}
 
 /// The grid as a heat map of `v` (viridis, from the lowest to the highest value of the
 /// states that have one) with an arrow for the greedy action of `policy` on every
