@@ -74,7 +74,8 @@ fn load_error(py: Python<'_>, error: &LoadError, file: &str) -> PyErr {
 fn invalid(py: Python<'_>, diagnostics: &[Diagnostics]) -> PyErr {
     let message: Vec<String> = diagnostics.iter().map(|d| d.render(Style::Plain)).collect();
     let files = diagnostics.iter().map(FileJson::new).collect();
-    scenario_error(py, message.join(""), files)
+    // A traceback ends with the message: no blank lines after the help.
+    scenario_error(py, message.join("").trim_end().to_owned(), files)
 }
 
 /// The limits of the command line's `--max-*` flags, by their Python names.
