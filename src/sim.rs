@@ -32,7 +32,17 @@ pub struct Transition {
 /// The start state that the uniform `u` picks from `mdp.initial` (0 when it is empty).
 #[must_use]
 pub fn start(mdp: &Mdp, u: f64) -> usize {
-    pick(&mdp.initial, |&(_, p)| p, u).map_or(0, |&(s, _)| s)
+    // The first start whose cumulative probability passes `u`, as the training loop
+    // picks it; the last one when rounding leaves `u` past them all.
+    let mut cum = 0.0;
+    mdp.initial
+        .iter()
+        .find(|&&(_, p)| {
+            cum += p;
+            u < cum
+        })
+        .or(mdp.initial.last())
+        .map_or(0, |&(s, _)| s)
 }
 
 /// The probability that an episode starts in each state.
@@ -49,12 +59,7 @@ pub fn start_distribution(mdp: &Mdp) -> Vec<f64> {
 /// `draw` when it is stochastic (see the module doc for disallowed actions).
 #[must_use]
 pub fn step(mdp: &Mdp, s: usize, a: usize, u: f64, draw: impl FnMut() -> f64) -> Transition {
-    let outcomes = if a < mdp.n_actions {
-        mdp.outcomes(s, a)
-    } else {
-        &[]
-    };
-    let Some(o) = pick(outcomes, |o| o.prob, u) else {
+    let Some(o) = outcome(mdp, s, a, u) else {
         return Transition {
             next: s,
             reward: 0.0,
@@ -71,6 +76,18 @@ pub fn step(mdp: &Mdp, s: usize, a: usize, u: f64, draw: impl FnMut() -> f64) ->
         terminated: o.terminated || mdp.allowed[next] == 0,
         success: o.success,
     }
+}
+
+/// The outcome of `(s, a)` that the uniform `u` picks: the first whose cumulative
+/// probability `cum` passes `u`, as the training loop picks it; `None` when `a` is not
+/// allowed in `s` (or is no action at all).
+#[must_use]
+pub fn outcome(mdp: &Mdp, s: usize, a: usize, u: f64) -> Option<&Outcome> {
+    if a >= mdp.n_actions {
+        return None;
+    }
+    let outcomes = mdp.outcomes(s, a);
+    outcomes.iter().find(|o| u < o.cum).or(outcomes.last())
 }
 
 /// The reward of outcome `o`: its constant, or a draw from its distribution.
@@ -92,19 +109,6 @@ fn reward(mdp: &Mdp, o: &Outcome, mut draw: impl FnMut() -> f64) -> f64 {
             items.last().map_or(o.reward, |&(value, _)| value)
         }
     }
-}
-
-/// The first item whose cumulative probability passes `u`; the last one when rounding
-/// leaves `u` past them all; `None` when there are no items.
-fn pick<T>(items: &[T], prob: impl Fn(&T) -> f64, u: f64) -> Option<&T> {
-    let mut cum = 0.0;
-    items
-        .iter()
-        .find(|item| {
-            cum += prob(item);
-            u < cum
-        })
-        .or(items.last())
 }
 
 #[cfg(test)]

@@ -167,36 +167,33 @@ class Scenario:
 
 
 def _with_arrays(value: Any) -> Any:
-    """Lists of numbers (and nested lists of them) become numpy arrays."""
+    """Every list of numbers, and list of equal rows of numbers, becomes a numpy array."""
     if isinstance(value, dict):
         return {k: _with_arrays(v) for k, v in value.items()}
     if isinstance(value, list):
-        if value and _numeric(value):
-            try:
-                return np.array(
-                    [np.nan if x is None else x for x in value]
-                    if not isinstance(value[0], list)
-                    else [[np.nan if x is None else x for x in row] for row in value],
-                    dtype=np.float64 if _has_float(value) else np.int64,
-                )
-            except (TypeError, ValueError):
-                pass
-        return [_with_arrays(v) for v in value]
+        array = _numbers(value)
+        return [_with_arrays(v) for v in value] if array is None else array
     return value
 
 
-def _numeric(value: List[Any]) -> bool:
-    flat = value if not isinstance(value[0], list) else [x for row in value for x in row]
-    if isinstance(value[0], list) and not all(isinstance(r, list) for r in value):
-        return False
-    return any(x is not None for x in flat) and all(
-        x is None or (isinstance(x, (int, float)) and not isinstance(x, bool)) for x in flat
+def _numbers(value: List[Any]) -> Optional[np.ndarray]:
+    """The list as an array (``null`` as ``nan``), or ``None`` when it is not numbers."""
+    table = bool(value) and all(isinstance(row, list) for row in value)
+    rows = value if table else [value]
+    flat = [x for row in rows for x in row]
+    is_number = [isinstance(x, (int, float)) and not isinstance(x, bool) for x in flat]
+    if (
+        not any(is_number)
+        or len({len(row) for row in rows}) != 1
+        or not all(n or x is None for n, x in zip(is_number, flat))
+    ):
+        return None
+    floats = any(x is None or isinstance(x, float) for x in flat)
+    array = np.array(
+        [[np.nan if x is None else x for x in row] for row in rows],
+        dtype=np.float64 if floats else np.int64,
     )
-
-
-def _has_float(value: List[Any]) -> bool:
-    flat = value if not isinstance(value[0], list) else [x for row in value for x in row]
-    return any(x is None or isinstance(x, float) for x in flat)
+    return array if table else array[0]
 
 
 def load(path_or_text: PathOrText, **limits: int) -> Scenario:

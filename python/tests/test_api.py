@@ -167,3 +167,14 @@ def test_training_releases_the_gil():
     worker.join()
     inside = [t for t in samples if window["start"] < t < window["end"]]
     assert len(inside) > 1000
+
+
+def test_report_lists_of_numbers_become_arrays_and_the_rest_stays():
+    report = rlscript.load(CLIFF).run(episodes=10, runs=2, learner="sarsa")
+    learner = report["learners"][0]
+    assert learner["curve"]["runs"].dtype == np.int64
+    assert learner["mean_values"].dtype == np.float64
+    assert isinstance(learner["majority_policy"], list)
+    assert learner["majority_policy"][47] is None
+    assert report["scenario"]["actions"] == ["up", "right", "down", "left"]
+    assert np.isnan(learner["agreement"][47])

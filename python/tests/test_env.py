@@ -186,3 +186,17 @@ def test_registration_works_with_gymnasium_make_and_its_wrappers():
     )
     wrapped.reset(seed=0)
     assert "\x1b[41m" in wrapped.render()
+
+
+def test_a_stochastic_reward_is_drawn_from_the_envs_generator():
+    noisy = TINY.replace("episode limit 3 steps", "step reward choice(-1 with 0.5, -2 with 0.5)")
+    env = rlscript.make(noisy, episode_limit=None)
+
+    def rewards(seed):
+        env.reset(seed=seed)
+        return [env.step(3)[1] for _ in range(200)]
+
+    assert rewards(5) == rewards(5)
+    assert set(rewards(5)) == {-1.0, -2.0}
+    assert 60 < rewards(5).count(-1.0) < 140
+    assert env.P[0][3] == [(1.0, 0, -1.5, False)]

@@ -119,6 +119,14 @@ def homogeneity_p(a, b):
     return chi_square_sf(statistic, (len(keys) - 1))
 
 
+def test_the_homogeneity_test_tells_samples_apart():
+    same = Counter({"a": 3300, "b": 3350, "c": 3350})
+    assert homogeneity_p(same, same) == pytest.approx(1.0)
+    # 36% against 33% of 10,000 draws is beyond chance.
+    skewed = Counter({"a": 3600, "b": 3200, "c": 3200})
+    assert homogeneity_p(same, skewed) < 0.001
+
+
 def sample(env, state, action, steps, seed):
     env.reset(seed=seed)
     seen = Counter()
