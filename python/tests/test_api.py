@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rlscript
-from conftest import scenario
+from conftest import ROOT, scenario
 
 CLIFF = scenario("cliff_walking")
 BAD = "grid {\n  S.G\n}\ntiles {\n  S start\n  . flor\n  G goal\n}\n"
@@ -178,3 +178,18 @@ def test_report_lists_of_numbers_become_arrays_and_the_rest_stays():
     assert learner["majority_policy"][47] is None
     assert report["scenario"]["actions"] == ["up", "right", "down", "left"]
     assert np.isnan(learner["agreement"][47])
+
+
+def test_warnings_are_reported_but_do_not_stop_loading(tmp_path):
+    path = ROOT / "tests/corpus/warn_no_terminal.rlgrid"
+    codes = [d["code"] for d in rlscript.check(path)]
+    assert codes == ["rlgrid::lint::no_terminal"]
+    assert rlscript.check(path)[0]["severity"] == "warning"
+    assert "rlgrid::lint::no_terminal" in rlscript.load(path).warnings
+    assert rlscript.load(CLIFF).warnings == ""
+
+
+def test_a_directory_is_not_a_scenario(tmp_path):
+    with pytest.raises(rlscript.ScenarioError) as caught:
+        rlscript.load(tmp_path)
+    assert [d["code"] for d in caught.value.diagnostics] == ["rlgrid::io::unreadable"]

@@ -4,8 +4,8 @@
 //! `render()` returns: [`ansi`] for `render_mode="ansi"` (the grid's symbols, the agent's
 //! cell highlighted in red as Gymnasium's toy-text environments do, after the last action
 //! in parentheses) and [`rgb`] for `"rgb_array"` (cells in the colours of the SVG
-//! pictures, [`render::svg`](crate::render) when built with `svg`, and the agent as a
-//! disc). Both are bounded: the image has at most [`MAX_SIDE`] pixels a side when the grid
+//! pictures, [`render::svg`](crate::render) when built with `svg`, outlined in light grey
+//! when they are large enough, and the agent as a disc). Both are bounded: the image has at most [`MAX_SIDE`] pixels a side when the grid
 //! fits, and one pixel a cell when it does not.
 
 use std::fmt::Write as _;
@@ -23,6 +23,9 @@ pub const NO_VALUE: Rgb = [190, 190, 190];
 const FLOOR: Rgb = [255, 255, 255];
 const TELEPORT: Rgb = [200, 215, 240];
 const AGENT: Rgb = [30, 60, 160];
+const GRID_LINE: Rgb = [210, 210, 210];
+/// Below this many pixels a cell, its outline would outweigh its colour (as in the SVG).
+const OUTLINED: usize = 16;
 
 /// The longest side of an image whose cells are at least one pixel.
 pub const MAX_SIDE: usize = 512;
@@ -85,6 +88,9 @@ pub fn rgb(scenario: &Scenario, agent: usize) -> Image {
         let (row, col) = (s / scenario.cols, s % scenario.cols);
         let kind = &scenario.tiles[scenario.cells[s]].kind;
         image.fill(row * cell, col * cell, cell, 0, background(kind));
+        if cell >= OUTLINED {
+            image.outline(row * cell, col * cell, cell, GRID_LINE);
+        }
         if let Some((colour, inset)) = mark(kind, cell) {
             image.fill(row * cell, col * cell, cell, inset, colour);
         }
@@ -128,6 +134,16 @@ impl Image {
             for x in left + inset..left + cell - inset {
                 self.put(y, x, colour);
             }
+        }
+    }
+
+    /// The one-pixel border of the cell at (`top`, `left`).
+    fn outline(&mut self, top: usize, left: usize, cell: usize, colour: Rgb) {
+        for i in 0..cell {
+            self.put(top, left + i, colour);
+            self.put(top + cell - 1, left + i, colour);
+            self.put(top + i, left, colour);
+            self.put(top + i, left + cell - 1, colour);
         }
     }
 
@@ -181,6 +197,10 @@ mod tests {
         assert_eq!(at(96, 32), HOLE);
         assert_eq!(at(65, 1), TERMINAL);
         assert_eq!(at(96, 96), GOAL);
+        assert_eq!(
+            [at(0, 0), at(63, 10), at(64, 10), at(127, 127)],
+            [GRID_LINE; 4]
+        );
     }
 
     #[test]
@@ -190,5 +210,6 @@ mod tests {
         let image = rgb(&scenario(&source), 0);
         assert_eq!((image.width, image.height), (601, 2));
         assert_eq!(image.pixels[..3], AGENT);
+        assert_eq!(image.pixels[3..6], FLOOR);
     }
 }
