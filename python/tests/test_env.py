@@ -200,3 +200,22 @@ def test_a_stochastic_reward_is_drawn_from_the_envs_generator():
     assert set(rewards(5)) == {-1.0, -2.0}
     assert 60 < rewards(5).count(-1.0) < 140
     assert env.P[0][3] == [(1.0, 0, -1.5, False)]
+
+
+def test_vector_environments_agree_in_a_process_and_across_processes():
+    rlscript.register(scenario("frozen_lake_4x4"), id="Lake-rlgrid-vector-v0")
+
+    def trace(mode):
+        envs = gymnasium.make_vec("Lake-rlgrid-vector-v0", num_envs=3, vectorization_mode=mode)
+        try:
+            steps = [envs.reset(seed=1)[0].tolist()]
+            for action in [1, 2, 2, 1, 1, 2, 1, 2]:
+                obs, reward, terminated, truncated, _ = envs.step([action] * 3)
+                steps.append((obs.tolist(), reward.tolist(), terminated.tolist()))
+            return steps
+        finally:
+            envs.close()
+
+    sync = trace("sync")
+    assert sync == trace("async")
+    assert len({tuple(obs) for obs, _, _ in sync[1:]}) > 1
