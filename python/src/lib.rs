@@ -107,6 +107,38 @@ fn limits_from(options: Option<&Bound<'_, PyDict>>) -> PyResult<Limits> {
     Ok(limits)
 }
 
+/// The limits as `limits_from` reads them back.
+fn limits_dict<'py>(py: Python<'py>, limits: &Limits) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("max_cells", limits.max_cells)?;
+    out.set_item("max_steps", limits.max_steps)?;
+    out.set_item("max_episodes", limits.max_episodes)?;
+    out.set_item("max_sweeps", limits.max_sweeps)?;
+    out.set_item("max_input_bytes", limits.max_input_bytes)?;
+    out.set_item("max_state_sweeps", limits.max_state_sweeps)?;
+    out.set_item("max_memory", limits.max_memory)?;
+    Ok(out)
+}
+
+/// Load a scenario from its text under a file's name: how a pickled model comes back.
+#[pyfunction]
+#[pyo3(signature = (text, file, limits=None))]
+fn load_source(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    limits: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Model> {
+    let limits = limits_from(limits)?;
+    let result = py.detach(|| rlscript::load_str(text, file, limits));
+    result
+        .map(|loaded| Model {
+            loaded,
+            file: file.to_owned(),
+        })
+        .map_err(|e| load_error(py, &e, file))
+}
+
 /// Load a scenario file.
 #[pyfunction]
 #[pyo3(signature = (path, limits=None))]
@@ -186,6 +218,23 @@ fn finite(x: Option<f64>) -> Option<f64> {
 
 #[pymethods]
 impl Model {
+    /// Pickled as its text, name and limits (copies and worker processes load it again).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (String, String, Bound<'py, PyDict>))> {
+        let load = py.import("rlscript._rlscript")?.getattr("load_source")?;
+        let source = self.loaded.warnings.source.clone();
+        Ok((
+            load,
+            (
+                source,
+                self.file.clone(),
+                limits_dict(py, &self.loaded.limits)?,
+            ),
+        ))
+    }
     #[getter]
     fn file(&self) -> &str {
         &self.file
@@ -221,6 +270,11 @@ impl Model {
     #[getter]
     fn episode_limit(&self) -> Option<u64> {
         self.loaded.mdp.episode_limit
+    }
+    /// The limits it was loaded under, by their Python names.
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        limits_dict(py, &self.loaded.limits)
     }
     /// The warnings of the file, rendered (empty when there are none).
     #[getter]
@@ -389,6 +443,7 @@ fn _rlscript(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
     m.add_function(wrap_pyfunction!(load_path, m)?)?;
     m.add_function(wrap_pyfunction!(load_text, m)?)?;
+    m.add_function(wrap_pyfunction!(load_source, m)?)?;
     m.add_function(wrap_pyfunction!(check_json, m)?)?;
     Ok(())
 }

@@ -219,3 +219,23 @@ def test_vector_environments_agree_in_a_process_and_across_processes():
     sync = trace("sync")
     assert sync == trace("async")
     assert len({tuple(obs) for obs, _, _ in sync[1:]}) > 1
+
+
+def test_a_copy_of_an_environment_goes_on_exactly_like_it():
+    import copy
+    import pickle
+
+    env = rlscript.make(scenario("frozen_lake_8x8"), max_cells=100)
+    env.reset(seed=11)
+    for action in [1, 2, 2]:
+        env.step(action)
+    actions = [1, 2, 1, 2, 1, 2, 2, 1, 1, 1]
+
+    def trace(e):
+        return [(o, r, t, u, info["prob"]) for o, r, t, u, info in map(e.step, actions)]
+
+    twins = [copy.deepcopy(env), pickle.loads(pickle.dumps(env))]
+    for twin in twins:
+        assert twin._model.file == env._model.file
+        assert twin._model.limits["max_cells"] == 100
+    assert [trace(t) for t in twins] == [trace(env)] * 2
