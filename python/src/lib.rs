@@ -39,25 +39,26 @@ struct Model {
     file: String,
 }
 
-/// Raise `ScenarioError` with `message` and the diagnostics of `files`.
+/// `ScenarioError` with `message`, and the diagnostics of `files` as its `diagnostics`.
 fn scenario_error(py: Python<'_>, message: String, files: Vec<FileJson>) -> PyErr {
+    let all = FileJson {
+        file: String::new(),
+        valid: false,
+        diagnostics: files.into_iter().flat_map(|f| f.diagnostics).collect(),
+        not_shown: 0,
+    };
+    let json = CheckJson::new(vec![all]).to_json();
     let err = ScenarioError::new_err(message);
-    let json = CheckJson::new(files).to_json();
-    if let Ok(parsed) = py
+    let attached = py
         .import("json")
-        .and_then(|json_module| json_module.call_method1("loads", (json,)))
-        .and_then(|doc| doc.get_item("files"))
-    {
-        let diagnostics = parsed.try_iter().ok().into_iter().flatten().flatten();
-        let mut all = Vec::new();
-        for file in diagnostics {
-            if let Ok(items) = file.get_item("diagnostics") {
-                all.extend(items.try_iter().into_iter().flatten().flatten());
-            }
-        }
-        let _ = err.value(py).setattr("diagnostics", all);
+        .and_then(|module| module.call_method1("loads", (json,)))
+        .and_then(|doc| doc.get_item("files")?.get_item(0)?.get_item("diagnostics"))
+        .and_then(|list| err.value(py).setattr("diagnostics", list));
+    // Only a broken interpreter fails here; then that failure is the error to see.
+    match attached {
+        Ok(()) => err,
+        Err(broken) => broken,
     }
-    err
 }
 
 fn load_error(py: Python<'_>, error: &LoadError, file: &str) -> PyErr {
