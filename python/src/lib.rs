@@ -158,14 +158,7 @@ fn load_path(py: Python<'_>, path: &str, limits: Option<&Bound<'_, PyDict>>) -> 
 #[pyfunction]
 #[pyo3(signature = (text, limits=None))]
 fn load_text(py: Python<'_>, text: &str, limits: Option<&Bound<'_, PyDict>>) -> PyResult<Model> {
-    let limits = limits_from(limits)?;
-    let result = py.detach(|| rlscript::load_str(text, TEXT_NAME, limits));
-    result
-        .map(|loaded| Model {
-            loaded,
-            file: TEXT_NAME.to_owned(),
-        })
-        .map_err(|e| load_error(py, &e, TEXT_NAME))
+    load_source(py, text, TEXT_NAME, limits)
 }
 
 /// The diagnostics of a file or text as `rlscript check --format json` gives them.
