@@ -72,3 +72,14 @@ def test_each_python_block_marked_with_its_output_prints_it():
         assert printed.getvalue() == expected
         checked += 1
     assert checked >= 1
+
+
+@pytest.mark.parametrize("doc", DOCS)
+def test_every_python_block_runs(doc):
+    lines = (ROOT / doc).read_text().splitlines()
+    starts = [i for i, line in enumerate(lines) if line.strip() == "```python"]
+    assert starts, f"{doc} has no python block"
+    for i in starts:
+        code = fenced_after(lines, i - 1, "python")
+        with contextlib.redirect_stdout(io.StringIO()):
+            exec(compile(code, f"{doc}:{i + 1}", "exec"), {"__name__": "__docs__"})
