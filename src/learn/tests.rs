@@ -508,7 +508,7 @@ fn the_episode_observer_sees_every_episode_and_changes_nothing() {
         CALLS.fetch_add(1, Ordering::Relaxed);
     }
     let mdp = tiny();
-    let mut l = learner(Algorithm::QLearning);
+    let mut l = learner(&mdp, Algorithm::QLearning);
     l.runs = 4;
     l.max_episodes = 10;
     let unobserved = train(&mdp, &l);
