@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod fmt;
 mod output;
 mod run;
 
@@ -153,6 +154,15 @@ pub enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Lay scenario files out canonically, in place (directories are searched for
+    /// `*.rlgrid`; `-` formats stdin to stdout).
+    Fmt {
+        /// Files or directories; the current directory when none is given.
+        paths: Vec<PathBuf>,
+        /// Write nothing: print a unified diff of each file that is not formatted, exit 1.
+        #[arg(long)]
+        check: bool,
+    },
 }
 
 /// The arguments of `rlscript run`.
@@ -258,6 +268,7 @@ pub fn main(cli: &Cli) -> ExitCode {
             };
             crate::testing::run(&ctx, paths, *update, *format, *partition)
         }
+        Command::Fmt { paths, check } => fmt::fmt(&ctx, paths, *check),
         #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
             if let Err(code) = plot_prepare(&ctx, out, l, file, None) {

@@ -19,6 +19,7 @@ pub mod cli;
 pub mod diagnostic;
 pub mod expect;
 pub mod files;
+pub mod format;
 pub mod learn;
 pub mod lint;
 pub mod model;

@@ -157,7 +157,7 @@ pub(crate) fn run(
 /// The scenario files named by `path`: itself, or every `*.rlgrid` below it, sorted; and
 /// the entries that could not be read (a directory that cannot be listed is reported and
 /// the walk goes on with the rest). Links to directories are not followed, so a walk ends.
-fn collect(path: &Path) -> (Vec<PathBuf>, Vec<(PathBuf, std::io::Error)>) {
+pub(crate) fn collect(path: &Path) -> (Vec<PathBuf>, Vec<(PathBuf, std::io::Error)>) {
     let mut out = Vec::new();
     let mut unreadable = Vec::new();
     match std::fs::metadata(path) {

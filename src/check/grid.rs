@@ -14,9 +14,7 @@ pub type CellToken = Spanned<String>;
 
 /// Cut every line of a block into cells. Errors (tabs, bad list rows) are pushed to `errors`.
 pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<Diagnostic>) -> Vec<Vec<CellToken>> {
-    let tokens = lines.iter().any(|line| {
-        !is_list_row(&line.value) && !is_quoted_row(&line.value) && line.value.contains(' ')
-    });
+    let tokens = token_rows(lines.iter().map(|line| line.value.as_str()));
     lines
         .iter()
         .map(|line| {
@@ -41,11 +39,18 @@ pub fn cut_rows(lines: &[Spanned<String>], errors: &mut Vec<Diagnostic>) -> Vec<
         .collect()
 }
 
-fn is_list_row(text: &str) -> bool {
+/// Whether a block's rows (trimmed) are cut into whitespace-separated tokens: when any row
+/// that is not a list or quoted row has a space between cells. `crate::format` keeps this.
+pub(crate) fn token_rows<'a>(rows: impl IntoIterator<Item = &'a str>) -> bool {
+    rows.into_iter()
+        .any(|row| !is_list_row(row) && !is_quoted_row(row) && row.contains(' '))
+}
+
+pub(crate) fn is_list_row(text: &str) -> bool {
     text.starts_with('[')
 }
 
-fn is_quoted_row(text: &str) -> bool {
+pub(crate) fn is_quoted_row(text: &str) -> bool {
     text.starts_with('"')
 }
 

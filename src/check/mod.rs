@@ -6,7 +6,7 @@
 
 mod budget;
 mod expect;
-mod grid;
+pub(crate) mod grid;
 mod hints;
 mod learner;
 mod names;

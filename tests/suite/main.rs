@@ -14,6 +14,7 @@
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
+//! - `format`: `rlscript fmt` keeps the meaning of every file and is idempotent.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 
 mod cli;
@@ -21,6 +22,7 @@ mod corpus;
 mod diagnostics_json;
 mod docs;
 mod files;
+mod format;
 mod growth;
 mod learners;
 mod limits;
