@@ -10,6 +10,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod fmt;
+#[cfg(feature = "lsp")]
+mod lsp;
 mod output;
 mod run;
 
@@ -163,6 +165,9 @@ pub enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// The language server, over stdin and stdout (for editors; `docs/editors.md`).
+    #[cfg(feature = "lsp")]
+    Lsp,
 }
 
 /// The arguments of `rlscript run`.
@@ -269,6 +274,8 @@ pub fn main(cli: &Cli) -> ExitCode {
             crate::testing::run(&ctx, paths, *update, *format, *partition)
         }
         Command::Fmt { paths, check } => fmt::fmt(&ctx, paths, *check),
+        #[cfg(feature = "lsp")]
+        Command::Lsp => lsp::lsp(),
         #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => with_loaded(&ctx, file, |l| {
             if let Err(code) = plot_prepare(&ctx, out, l, file, None) {

@@ -22,6 +22,8 @@ pub mod files;
 pub mod format;
 pub mod learn;
 pub mod lint;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod model;
 pub mod overrides;
 mod parallel;

@@ -10,7 +10,7 @@ use std::fmt::Write;
 
 use super::terminal::{pad_left, pad_right, visible};
 use crate::scenario::{
-    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, TileKind, Wind,
+    Action, Cell, Dynamics, EntryReward, Reward, Scenario, Slip, Tile, TileKind, Wind,
 };
 
 /// The scenario as text (see the module doc).
@@ -93,38 +93,45 @@ fn legend(out: &mut String, scenario: &Scenario) {
         .max()
         .unwrap_or(1);
     for tile in &scenario.tiles {
-        let entry = match &tile.entry {
-            EntryReward::Step => "entering pays the step reward".to_string(),
-            EntryReward::Instead(r) => {
-                format!("entering pays {} instead of the step reward", reward(r))
-            }
-            EntryReward::PlusStep(r) => {
-                format!("entering pays the step reward plus {}", reward(r))
-            }
-        };
-        let what = match &tile.kind {
-            TileKind::Floor => format!("floor; {entry}"),
-            TileKind::Start => format!("start (floor an episode may start on); {entry}"),
-            TileKind::Wall => {
-                "wall: never entered, a move into it leaves the agent in place".to_string()
-            }
-            TileKind::Goal => format!("goal: ends the episode, a success; {entry}"),
-            TileKind::Hole => format!("hole: ends the episode, a failure; {entry}"),
-            TileKind::Cliff => {
-                format!("cliff: {entry}, then back to a start cell (the episode goes on)")
-            }
-            TileKind::Teleport { to, reward: r } => format!(
-                "teleport: every action pays {} and moves to {}; {entry}",
-                reward(r),
-                cell(*to)
-            ),
-            TileKind::Exit { reward: r, success } => format!(
-                "exit: only `exit` here, paying {} and ending the episode{}; {entry}",
-                reward(r),
-                if *success { ", a success" } else { "" }
-            ),
-        };
+        let what = tile_meaning(tile);
         let _ = writeln!(out, "  {}  {what}", pad_right(&tile.symbol, width));
+    }
+}
+
+/// What a tile is and what entering it pays, in words (the legend of `show`, the language
+/// server's hover).
+#[must_use]
+pub fn tile_meaning(tile: &Tile) -> String {
+    let entry = match &tile.entry {
+        EntryReward::Step => "entering pays the step reward".to_string(),
+        EntryReward::Instead(r) => {
+            format!("entering pays {} instead of the step reward", reward(r))
+        }
+        EntryReward::PlusStep(r) => {
+            format!("entering pays the step reward plus {}", reward(r))
+        }
+    };
+    match &tile.kind {
+        TileKind::Floor => format!("floor; {entry}"),
+        TileKind::Start => format!("start (floor an episode may start on); {entry}"),
+        TileKind::Wall => {
+            "wall: never entered, a move into it leaves the agent in place".to_string()
+        }
+        TileKind::Goal => format!("goal: ends the episode, a success; {entry}"),
+        TileKind::Hole => format!("hole: ends the episode, a failure; {entry}"),
+        TileKind::Cliff => {
+            format!("cliff: {entry}, then back to a start cell (the episode goes on)")
+        }
+        TileKind::Teleport { to, reward: r } => format!(
+            "teleport: every action pays {} and moves to {}; {entry}",
+            reward(r),
+            cell(*to)
+        ),
+        TileKind::Exit { reward: r, success } => format!(
+            "exit: only `exit` here, paying {} and ending the episode{}; {entry}",
+            reward(r),
+            if *success { ", a success" } else { "" }
+        ),
     }
 }
 

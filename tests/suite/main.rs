@@ -15,6 +15,7 @@
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
 //! - `format`: `rlscript fmt` keeps the meaning of every file and is idempotent.
+//! - `lsp`: `rlscript lsp` driven over stdio with JSON-RPC, as an editor drives it.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 
 mod cli;
@@ -26,6 +27,8 @@ mod format;
 mod growth;
 mod learners;
 mod limits;
+#[cfg(feature = "lsp")]
+mod lsp;
 mod many_runs;
 mod model;
 mod numbers;

@@ -1,0 +1,63 @@
+//! Code actions: the quick fixes of diagnostics whose help suggests a word ("did you mean
+//! `floor`?"): the word at the diagnostic's span is replaced by the suggestion.
+
+use lsp_types::{
+    CodeAction, CodeActionKind, CodeActionOrCommand, DocumentChanges, OneOf,
+    OptionalVersionedTextDocumentIdentifier, Range, TextDocumentEdit, TextEdit, WorkspaceEdit,
+};
+
+use super::document::Document;
+
+/// The quick fixes of the diagnostics that touch `range`.
+pub(crate) fn quick_fixes(doc: &Document, range: Range) -> Vec<CodeActionOrCommand> {
+    let start = doc.map.offset(&doc.text, range.start);
+    let end = doc.map.offset(&doc.text, range.end);
+    doc.diagnostics
+        .iter()
+        .filter(|d| d.span.start <= end && start <= d.span.end)
+        .filter_map(|d| {
+            let word = suggestion(d.help.as_deref()?)?;
+            let edit = TextEdit::new(doc.range(d.span), word.to_owned());
+            // `document_changes`, not `changes`: a map keyed by URI, which clippy rightly
+            // calls a mutable key type in lsp-types 0.97.
+            let changes = DocumentChanges::Edits(vec![TextDocumentEdit {
+                text_document: OptionalVersionedTextDocumentIdentifier {
+                    uri: doc.uri.clone(),
+                    version: None,
+                },
+                edits: vec![OneOf::Left(edit)],
+            }]);
+            let diagnostic = doc
+                .lsp_diagnostics()
+                .into_iter()
+                .find(|l| l.range == doc.range(d.span));
+            Some(CodeActionOrCommand::CodeAction(CodeAction {
+                title: format!("replace with `{word}`"),
+                kind: Some(CodeActionKind::QUICKFIX),
+                diagnostics: diagnostic.map(|l| vec![l]),
+                edit: Some(WorkspaceEdit {
+                    document_changes: Some(changes),
+                    ..WorkspaceEdit::default()
+                }),
+                is_preferred: Some(true),
+                ..CodeAction::default()
+            }))
+        })
+        .collect()
+}
+
+/// The word of a help line "did you mean `WORD`?".
+fn suggestion(help: &str) -> Option<&str> {
+    let word = help.strip_prefix("did you mean `")?.strip_suffix("`?")?;
+    (!word.is_empty() && !word.contains('`')).then_some(word)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn only_a_single_suggested_word_is_a_fix() {
+        assert_eq!(super::suggestion("did you mean `floor`?"), Some("floor"));
+        assert_eq!(super::suggestion("did you mean `a` or `b`?"), None);
+        assert_eq!(super::suggestion("use `floor`."), None);
+    }
+}
