@@ -2,7 +2,8 @@
 //! loaded scenario when it is valid, and its diagnostics as LSP diagnostics.
 //!
 //! Every answer of the server comes from these: `crate::syntax::parse` and
-//! `crate::load_str` are the only core entry points called here, so the server reports
+//! `crate::load_bytes` (which also keeps to the input limit) are the core entry points
+//! called here, so the server reports
 //! exactly what `rlscript check` reports (codes, messages, help, related spans).
 
 use lsp_types::{DiagnosticRelatedInformation, DiagnosticSeverity, Location, NumberOrString, Uri};
@@ -22,21 +23,24 @@ pub(crate) struct Document {
     pub loaded: Option<Loaded>,
     /// Every diagnostic of the text, warnings too, in source order.
     pub diagnostics: Vec<Diagnostic>,
+    /// The outcome of the last run of this text's expectations (`rlscript.run`).
+    pub outcomes: Option<super::run::Outcomes>,
 }
 
 impl Document {
     pub fn new(uri: Uri, text: String) -> Document {
         let name = file_name(&uri);
         let (ast, _) = crate::syntax::parse(&text);
-        let (loaded, diagnostics) = match crate::load_str(&text, &name, Limits::default()) {
-            Ok(loaded) => {
-                let items = loaded.warnings.items.clone();
-                (Some(loaded), items)
-            }
-            Err(LoadError::Invalid(d)) => (None, d.items),
-            // `load_str` reads nothing.
-            Err(LoadError::Io { .. }) => (None, Vec::new()),
-        };
+        let (loaded, diagnostics) =
+            match crate::load_bytes(text.as_bytes(), &name, Limits::default()) {
+                Ok(loaded) => {
+                    let items = loaded.warnings.items.clone();
+                    (Some(loaded), items)
+                }
+                Err(LoadError::Invalid(d)) => (None, d.items),
+                // `load_bytes` reads no file.
+                Err(LoadError::Io { .. }) => (None, Vec::new()),
+            };
         Document {
             map: LineMap::new(&text),
             uri,
@@ -44,6 +48,7 @@ impl Document {
             ast,
             loaded,
             diagnostics,
+            outcomes: None,
         }
     }
 

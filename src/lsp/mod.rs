@@ -10,6 +10,7 @@
 //! - `document.rs`: a document and its analysis, diagnostics in the protocol's terms;
 //! - `position.rs`: byte offsets to and from lines and UTF-16 columns;
 //! - `hover.rs`, `complete.rs`, `navigate.rs` (definition, symbols), `actions.rs` (quick fixes);
+//! - `run.rs`: the command `rlscript.run`, its PASS/FAIL code lenses and snapshot fills;
 //! - `vocab.rs`: the words offered and explained, in one table.
 
 use std::collections::BTreeMap;
@@ -21,8 +22,8 @@ use lsp_types::notification::{
     PublishDiagnostics,
 };
 use lsp_types::request::{
-    CodeActionRequest, Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest,
-    Request as _,
+    CodeActionRequest, CodeLensRefresh, CodeLensRequest, Completion, DocumentSymbolRequest,
+    ExecuteCommand, Formatting, GotoDefinition, HoverRequest, Request as _,
 };
 use lsp_types::{
     CompletionOptions, GotoDefinitionResponse, Hover, HoverContents, HoverProviderCapability,
@@ -36,6 +37,7 @@ mod document;
 mod hover;
 mod navigate;
 mod position;
+mod run;
 mod vocab;
 
 use document::Document;
@@ -70,6 +72,13 @@ fn capabilities() -> ServerCapabilities {
         document_symbol_provider: Some(OneOf::Left(true)),
         document_formatting_provider: Some(OneOf::Left(true)),
         code_action_provider: Some(lsp_types::CodeActionProviderCapability::Simple(true)),
+        code_lens_provider: Some(lsp_types::CodeLensOptions {
+            resolve_provider: Some(false),
+        }),
+        execute_command_provider: Some(lsp_types::ExecuteCommandOptions {
+            commands: vec![run::RUN.to_owned()],
+            ..lsp_types::ExecuteCommandOptions::default()
+        }),
         ..ServerCapabilities::default()
     }
 }
@@ -80,6 +89,8 @@ struct Server {
     documents: BTreeMap<String, Document>,
     /// Text received but not analysed yet, and when to analyse it.
     pending: BTreeMap<String, (Instant, Uri, String)>,
+    /// Lens refreshes asked of the client, for their request ids.
+    refreshes: u64,
 }
 
 impl Server {
@@ -239,12 +250,60 @@ impl Server {
                     Some(actions::quick_fixes(doc, p.range))
                 })
             }
+            CodeLensRequest::METHOD => {
+                self.with_doc::<CodeLensRequest>(connection, request, |doc, _| {
+                    Some(run::lenses(doc, doc.outcomes.as_ref()))
+                })
+            }
+            ExecuteCommand::METHOD => self.execute(connection, request),
             _ => Response::new_err(
                 id,
                 lsp_server::ErrorCode::MethodNotFound as i32,
                 format!("unknown method `{}`", request.method),
             ),
         }
+    }
+
+    /// `rlscript.run URI`: train and judge the document's expectations (this blocks the
+    /// server while it trains), then ask the client to redraw its lenses.
+    fn execute(&mut self, connection: &Connection, request: Request) -> Response {
+        let id = request.id.clone();
+        let params =
+            match request.extract::<lsp_types::ExecuteCommandParams>(ExecuteCommand::METHOD) {
+                Ok((_, params)) => params,
+                Err(e) => {
+                    return Response::new_err(
+                        id,
+                        lsp_server::ErrorCode::InvalidParams as i32,
+                        e.to_string(),
+                    );
+                }
+            };
+        let key = params
+            .arguments
+            .first()
+            .and_then(|a| a.as_str())
+            .map(str::to_owned);
+        let (true, Some(key)) = (params.command == run::RUN, key) else {
+            return Response::new_err(
+                id,
+                lsp_server::ErrorCode::InvalidParams as i32,
+                format!("unknown command `{}` or no document", params.command),
+            );
+        };
+        self.analyse(connection, &key);
+        let Some(doc) = self.documents.get_mut(&key) else {
+            return Response::new_ok(id, serde_json::Value::Null);
+        };
+        doc.outcomes = run::run(doc);
+        self.refreshes += 1;
+        let refresh = Request::new(
+            RequestId::from(format!("rlscript-refresh-{}", self.refreshes)),
+            CodeLensRefresh::METHOD.to_owned(),
+            serde_json::Value::Null,
+        );
+        send(connection, refresh.into());
+        Response::new_ok(id, serde_json::Value::Null)
     }
 
     /// Answer a request about one document with `f`: `null` when the document is not open.
@@ -315,6 +374,12 @@ impl HasUri for lsp_types::DocumentSymbolParams {
 }
 
 impl HasUri for lsp_types::DocumentFormattingParams {
+    fn uri(&self) -> &Uri {
+        &self.text_document.uri
+    }
+}
+
+impl HasUri for lsp_types::CodeLensParams {
     fn uri(&self) -> &Uri {
         &self.text_document.uri
     }

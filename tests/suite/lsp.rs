@@ -308,3 +308,56 @@ fn definition_symbols_formatting_and_quick_fix() {
     assert_json_snapshot!("code_action", fixes);
     client.stop();
 }
+
+#[test]
+fn a_run_from_the_editor_shows_pass_and_fail_and_fills_a_snapshot() {
+    let mut client = Client::start();
+    let mut text = fixed();
+    text.push_str("expect q policy snapshot { }\n");
+    client.open(&text);
+    let lenses = |client: &mut Client| -> Vec<Value> {
+        let lenses = client.request(
+            "textDocument/codeLens",
+            json!({ "textDocument": { "uri": URI } }),
+        );
+        lenses
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| json!({ "line": l["range"]["start"]["line"], "title": l["command"]["title"] }))
+            .collect()
+    };
+    let before = lenses(&mut client);
+    assert_eq!(before.len(), 3);
+    assert!(
+        before
+            .iter()
+            .all(|l| l["title"] == "▶ run the expectations"),
+        "{before:?}"
+    );
+    let ran = client.request(
+        "workspace/executeCommand",
+        json!({ "command": "rlscript.run", "arguments": [URI] }),
+    );
+    assert_eq!(ran, Value::Null);
+    let after = lenses(&mut client);
+    assert!(
+        after[2]["title"].as_str().unwrap().starts_with("FAIL"),
+        "{after:?}"
+    );
+    assert_json_snapshot!("code_lens_after_a_run", after);
+    let fill = client.request(
+        "textDocument/codeAction",
+        json!({
+            "textDocument": { "uri": URI },
+            "range": { "start": { "line": 20, "character": 0 }, "end": { "line": 20, "character": 0 } },
+            "context": { "diagnostics": [] }
+        }),
+    );
+    assert_eq!(
+        fill[0]["title"],
+        "fill the snapshot with the learned policy"
+    );
+    assert_json_snapshot!("code_action_fill", fill[0]["edit"]);
+    client.stop();
+}

@@ -1,0 +1,79 @@
+//! Running a file's expectations from the editor: the command `rlscript.run` trains as
+//! `rlscript run` does (`report::run`), then each `expect` gets a code lens saying PASS or
+//! FAIL with what was measured, and each `policy snapshot` that does not hold gets a code
+//! action that fills it with the learned policy (`update::plan`, as `test --update`).
+//!
+//! The results belong to the text they were computed on: an edit makes a new
+//! [`Document`], which has none, so a lens never describes text that changed since.
+
+use lsp_types::{CodeLens, Command};
+
+use super::document::{Document, file_name};
+use crate::ast::{ItemKind, Span};
+
+/// The command the lenses run.
+pub(crate) const RUN: &str = "rlscript.run";
+
+/// The outcome of a run of a document's expectations.
+#[derive(Debug, Clone)]
+pub(crate) struct Outcomes {
+    /// Per expectation: its span, whether it held, what was measured.
+    pub results: Vec<(Span, bool, String)>,
+    /// Per snapshot to fill: its statement's span, the body's bytes and the new body.
+    pub fills: Vec<(Span, Span, String)>,
+}
+
+/// Train the document's learners and judge its expectations; `None` when it does not load.
+pub(crate) fn run(doc: &Document) -> Option<Outcomes> {
+    let loaded = doc.loaded.as_ref()?;
+    let report = crate::report::run(
+        loaded,
+        &file_name(&doc.uri),
+        crate::learn::Parallelism::Auto,
+    );
+    let span_of = |index: usize| loaded.scenario.expectations.get(index).map(|e| e.span);
+    let results = report
+        .expectations
+        .iter()
+        .filter_map(|r| {
+            let actual = crate::render::describe::actual(r);
+            Some((span_of(r.index)?, r.passed, actual))
+        })
+        .collect();
+    let fills = crate::update::plan(&doc.text, loaded, &report, &report.expectations)
+        .into_iter()
+        .filter_map(|r| {
+            let body = Span::new(r.range.start, r.range.end);
+            Some((span_of(r.index)?, body, r.text))
+        })
+        .collect();
+    Some(Outcomes { results, fills })
+}
+
+/// A lens above each `expect`: its outcome after a run, else the command that runs them.
+pub(crate) fn lenses(doc: &Document, outcomes: Option<&Outcomes>) -> Vec<CodeLens> {
+    let command = |title: String| Command {
+        title,
+        command: RUN.to_owned(),
+        arguments: Some(vec![serde_json::Value::String(doc.uri.as_str().to_owned())]),
+    };
+    doc.ast
+        .items
+        .iter()
+        .filter(|item| matches!(item.kind, ItemKind::Expect(_)))
+        .map(|item| {
+            let outcome = outcomes.and_then(|o| o.results.iter().find(|(s, ..)| *s == item.span));
+            let title = match outcome {
+                Some((_, true, actual)) => format!("PASS ({actual})"),
+                Some((_, false, actual)) => format!("FAIL ({actual})"),
+                None if outcomes.is_some() => "not run".to_owned(),
+                None => "▶ run the expectations".to_owned(),
+            };
+            CodeLens {
+                range: doc.range(item.keyword),
+                command: Some(command(title)),
+                data: None,
+            }
+        })
+        .collect()
+}
