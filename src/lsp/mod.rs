@@ -403,3 +403,55 @@ fn publish(connection: &Connection, doc: &Document) {
 fn send(connection: &Connection, message: Message) {
     let _ = connection.sender.send(message);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every question at every offset of every corpus file and scenario, valid or not, is
+    /// answered without a panic, and every range sent lies within the text.
+    #[test]
+    fn every_answer_at_every_offset_of_the_corpus() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut checked = 0;
+        for dir in ["tests/corpus", "scenarios"] {
+            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+                let path = entry.unwrap().path();
+                let Ok(text) = std::fs::read_to_string(&path) else {
+                    continue;
+                };
+                let uri: Uri = "file:///corpus/file.rlgrid".parse().unwrap();
+                let doc = Document::new(uri, text);
+                let end = doc.map.position(&doc.text, doc.text.len());
+                let within = |r: lsp_types::Range| r.start <= r.end && r.end <= end;
+                assert!(doc.lsp_diagnostics().iter().all(|d| within(d.range)));
+                assert!(navigate::symbols(&doc).iter().all(|s| within(s.range)));
+                // Each offset costs a walk of the lines above it: the few long files are left out.
+                if doc.text.len() > 4_000 {
+                    continue;
+                }
+                for at in (0..=doc.text.len()).filter(|&i| doc.text.is_char_boundary(i)) {
+                    if let Some((span, _)) = hover::hover(&doc, at) {
+                        assert!(within(doc.range(span)), "{}: {at}", path.display());
+                    }
+                    let _ = complete::complete(&doc, at);
+                    let _ = navigate::definition(&doc, at);
+                    // Between the `\r` and `\n` of a line end is the same place as before it.
+                    let inside_crlf =
+                        doc.text[..at].ends_with('\r') && doc.text[at..].starts_with('\n');
+                    let position = doc.map.position(&doc.text, at);
+                    if !inside_crlf {
+                        assert_eq!(
+                            doc.map.offset(&doc.text, position),
+                            at,
+                            "{}",
+                            path.display()
+                        );
+                    }
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 150, "{checked}");
+    }
+}
