@@ -275,3 +275,34 @@ fn fmt_of_stdin_writes_stdout() {
         rlscript::format::format(MESSY).unwrap()
     );
 }
+
+#[test]
+fn fmt_of_a_directory_formats_the_valid_files_and_exits_2_for_the_invalid_one() {
+    let (dir, path) = scratch(MESSY);
+    let bad = dir.path().join("bad.rlgrid");
+    std::fs::write(&bad, "gird {\n}\n").unwrap();
+    let output = fmt_command()
+        .current_dir(dir.path())
+        .args(["fmt", "."])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert!(stderr.contains("bad.rlgrid:1:1"), "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        rlscript::format::format(MESSY).unwrap()
+    );
+    assert_eq!(std::fs::read_to_string(&bad).unwrap(), "gird {\n}\n");
+    let empty = tempfile::tempdir().unwrap();
+    let none = fmt_command()
+        .current_dir(empty.path())
+        .args(["fmt", "--check"])
+        .output()
+        .unwrap();
+    assert_eq!(none.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8(none.stderr).unwrap(),
+        "error: no `.rlgrid` file under `.`\n"
+    );
+}
