@@ -13,9 +13,13 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod check;
+mod collect;
 mod context;
 mod error;
 mod export;
+mod fmt;
+#[cfg(feature = "lsp")]
+mod lsp;
 mod output;
 #[cfg(feature = "svg")]
 mod plot;
@@ -166,6 +170,18 @@ pub enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Lay scenario files out canonically, in place (directories are searched for
+    /// `*.rlgrid`; `-` formats stdin to stdout).
+    Fmt {
+        /// Files or directories; the current directory when none is given.
+        paths: Vec<PathBuf>,
+        /// Write nothing: print a unified diff of each file that is not formatted, exit 1.
+        #[arg(long)]
+        check: bool,
+    },
+    /// The language server, over stdin and stdout (for editors; `docs/editors.md`).
+    #[cfg(feature = "lsp")]
+    Lsp,
 }
 
 /// The arguments of `rlscript run`.
@@ -275,6 +291,9 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
             };
             test::test(&ctx, paths, *update, *format, *partition)
         }
+        Command::Fmt { paths, check } => fmt::fmt(ctx, paths, *check),
+        #[cfg(feature = "lsp")]
+        Command::Lsp => lsp::lsp(),
         #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
     }

@@ -21,9 +21,12 @@ pub mod cli;
 pub mod diagnostic;
 pub mod expect;
 pub mod files;
+pub mod format;
 pub mod learn;
 pub mod limits;
 pub mod lint;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod model;
 pub mod overrides;
 mod parallel;

@@ -7,7 +7,7 @@
 mod budget;
 mod error;
 mod expect;
-mod grid;
+pub(crate) mod grid;
 mod hints;
 pub(crate) mod learner;
 mod names;

@@ -1,5 +1,6 @@
 //! The one error type of the subcommands, and the one place that prints it and maps it to
-//! the exit code ([`exit`]): 0 success, 1 an expectation failed, 2 invalid input or usage,
+//! the exit code ([`exit`]): 0 success, 1 an expectation failed (or `fmt --check` found a
+//! file not formatted), 2 invalid input or usage,
 //! or an output that cannot be written (stdout included, [`super::output`]).
 
 use std::process::ExitCode;
@@ -31,6 +32,10 @@ pub enum CliError {
     Invalid,
     /// An expectation failed; the report says which and why.
     Failed,
+    /// `fmt --check` found a file that is not formatted; its diff is printed already.
+    NotFormatted,
+    /// A long-running command (the language server) stopped on an error it describes.
+    Stopped(String),
 }
 
 impl CliError {
@@ -41,11 +46,12 @@ impl CliError {
                 clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion => 0,
                 _ => 2,
             },
-            CliError::Failed => 1,
+            CliError::Failed | CliError::NotFormatted => 1,
             CliError::Load(_)
             | CliError::Overrides(_)
             | CliError::Solve(_)
             | CliError::Write(_)
+            | CliError::Stopped(_)
             | CliError::Invalid => 2,
             #[cfg(feature = "svg")]
             CliError::Plot(_) => 2,
@@ -67,10 +73,11 @@ impl CliError {
                 }
             }
             CliError::Solve(e) => errln(&format!("error: {e}")),
+            CliError::Stopped(why) => errln(&format!("error: {why}")),
             CliError::Write(e) => err(&e.render(style)),
             #[cfg(feature = "svg")]
             CliError::Plot(e) => err(&e.render(style)),
-            CliError::Invalid | CliError::Failed => {}
+            CliError::Invalid | CliError::Failed | CliError::NotFormatted => {}
         }
     }
 }
@@ -144,6 +151,8 @@ mod tests {
             (usage(&["rlscript", "--version"]), 0),
             (usage(&["rlscript", "frobnicate"]), 2),
             (CliError::Failed, 1),
+            (CliError::NotFormatted, 1),
+            (CliError::Stopped("eof".into()), 2),
             (CliError::Invalid, 2),
             (CliError::Load(io), 2),
             (CliError::Overrides(Vec::new()), 2),

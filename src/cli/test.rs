@@ -14,13 +14,12 @@
 
 use std::path::{Path, PathBuf};
 
-mod collect;
 mod failure;
 mod partition;
 
 pub use partition::Partition;
 
-use collect::collect;
+use super::collect::collect;
 use failure::failure;
 
 use super::TestFormat;

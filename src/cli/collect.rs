@@ -1,12 +1,13 @@
-//! The scenario files that `rlscript test PATH...` runs: a file as named, or every
-//! `*.rlgrid` under a directory, sorted, with the entries that could not be read.
+//! The scenario files that `rlscript test PATH...` and `rlscript fmt PATH...` take: a file
+//! as named, or every `*.rlgrid` under a directory, sorted, with the entries that could not
+//! be read.
 
 use std::path::{Path, PathBuf};
 
 /// The scenario files named by `path`: itself, or every `*.rlgrid` below it, sorted; and
 /// the entries that could not be read (a directory that cannot be listed is reported and
 /// the walk goes on with the rest). Links to directories are not followed, so a walk ends.
-pub(super) fn collect(path: &Path) -> (Vec<PathBuf>, Vec<(PathBuf, std::io::Error)>) {
+pub(crate) fn collect(path: &Path) -> (Vec<PathBuf>, Vec<(PathBuf, std::io::Error)>) {
     let mut out = Vec::new();
     let mut unreadable = Vec::new();
     match std::fs::metadata(path) {
