@@ -38,6 +38,7 @@ mod backups;
 mod chain;
 mod end_components;
 mod evaluate;
+mod krylov;
 mod proper;
 mod unbounded;
 

@@ -8,7 +8,11 @@
 //! an ending edge, or 1 per step. The chain's strongly connected components are
 //! solved successors first: a component of one state directly (a self-loop in
 //! closed form), a larger one by Gauss-Seidel sweeps to a relative 1e-13 (at most
-//! [`MAX_COMPONENT_SWEEPS`] sweeps, reported in `converged`).
+//! [`MAX_COMPONENT_SWEEPS`] sweeps, reported in `converged`). A component of
+//! [`krylov::KRYLOV_STATES`] states or more first gets a start from a preconditioned
+//! Krylov solve (`krylov`), so the sweeps that follow only confirm and polish it:
+//! undiscounted quantities on a large slippery grid would otherwise take tens of
+//! thousands of sweeps.
 //!
 //! The work is bounded ([`evaluate_within`]): Gauss-Seidel sweeps and the steps of the
 //! push-forward below each cost one unit per state they visit, and once the budget is
@@ -25,6 +29,7 @@
 //! the states it actually reaches, so the cost is `H` times the reached support.
 
 use super::chain::{Chain, Components, Edge};
+use super::krylov;
 use crate::model::Mdp;
 
 /// Cap on Gauss-Seidel sweeps over one component.
@@ -95,12 +100,27 @@ pub fn evaluate(mdp: &Mdp, discount: f64, policy: Policy<'_>) -> Evaluation {
 /// As [`evaluate`], within `work` state visits (module doc).
 #[must_use]
 pub fn evaluate_within(mdp: &Mdp, discount: f64, policy: Policy<'_>, work: u64) -> Evaluation {
+    evaluate_with(mdp, discount, policy, work, krylov::KRYLOV_STATES)
+}
+
+/// As [`evaluate_within`], with a Krylov start on components of at least
+/// `krylov_states` states (`usize::MAX`: plain Gauss-Seidel, for comparisons).
+pub(super) fn evaluate_with(
+    mdp: &Mdp,
+    discount: f64,
+    policy: Policy<'_>,
+    work: u64,
+    krylov_states: usize,
+) -> Evaluation {
     let chain = Chain::build(mdp, policy);
     let comps = Components::of(&chain);
     let mut work = Work(work);
-    let (values, ok_v) = solve(&chain, &comps, discount, |e| e.reward, &mut work);
-    let (success, ok_s) = solve(&chain, &comps, 1.0, success_cost, &mut work);
-    let (length, ok_l) = solve(&chain, &comps, 1.0, |_| 1.0, &mut work);
+    let mut quantity = |g: f64, cost: &dyn Fn(&Edge) -> f64| {
+        solve(&chain, &comps, g, cost, &mut work, krylov_states)
+    };
+    let (values, ok_v) = quantity(discount, &|e| e.reward);
+    let (success, ok_s) = quantity(1.0, &success_cost);
+    let (length, ok_l) = quantity(1.0, &|_| 1.0);
     let within_limit = mdp
         .episode_limit
         .map(|limit| horizon(mdp, &chain, discount, limit, &mut work));
@@ -116,11 +136,11 @@ pub fn evaluate_within(mdp: &Mdp, discount: f64, policy: Policy<'_>, work: u64) 
 }
 
 /// State visits left in an evaluation's budget.
-struct Work(u64);
+pub(super) struct Work(u64);
 
 impl Work {
     /// Spends `n` visits; false when the budget does not have them.
-    fn spend(&mut self, n: usize) -> bool {
+    pub(super) fn spend(&mut self, n: usize) -> bool {
         let n = n as u64;
         if self.0 < n {
             self.0 = 0;
@@ -141,7 +161,15 @@ pub fn success_in_episode(mdp: &Mdp, policy: &[Option<usize>]) -> f64 {
         return horizon(mdp, &chain, 1.0, limit, &mut work).0.success;
     }
     let comps = Components::of(&chain);
-    from_start(mdp, &solve(&chain, &comps, 1.0, success_cost, &mut work).0).unwrap_or(0.0)
+    let (success, _) = solve(
+        &chain,
+        &comps,
+        1.0,
+        success_cost,
+        &mut work,
+        krylov::KRYLOV_STATES,
+    );
+    from_start(mdp, &success).unwrap_or(0.0)
 }
 
 /// Per-state values only (policy iteration's evaluation step).
@@ -153,7 +181,14 @@ pub(crate) fn state_values(
     let chain = Chain::build(mdp, policy);
     let comps = Components::of(&chain);
     let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
-    solve(&chain, &comps, discount, |e| e.reward, &mut work)
+    solve(
+        &chain,
+        &comps,
+        discount,
+        |e| e.reward,
+        &mut work,
+        krylov::KRYLOV_STATES,
+    )
 }
 
 fn success_cost(e: &Edge) -> f64 {
@@ -174,11 +209,14 @@ fn solve(
     g: f64,
     cost: impl Fn(&Edge) -> f64,
     work: &mut Work,
+    krylov_states: usize,
 ) -> (Vec<Option<f64>>, bool) {
     let n = chain.n_states();
     let mut x = vec![0.0; n];
     let mut undefined = vec![false; n];
     let mut converged = true;
+    // Scratch of `krylov::start`, allocated for the first large component.
+    let mut local: Vec<u32> = Vec::new();
     for comp in comps.iter() {
         let leaks = comp.iter().any(|&s| {
             chain
@@ -196,6 +234,10 @@ fn solve(
         } else if let [s] = comp {
             x[*s as usize] = single(chain, *s as usize, g, &cost, &x);
         } else {
+            if comp.len() >= krylov_states {
+                local.resize(n, u32::MAX);
+                krylov::start(chain, comp, g, &cost, &mut x, &mut local, work);
+            }
             converged &= gauss_seidel(chain, comp, g, &cost, &mut x, work);
         }
     }

@@ -262,3 +262,131 @@ fn v_k_policy_takes_cs188s_exact_argmax() {
     let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(3));
     assert_eq!(sol.policy, cs188_policy(&mdp, &sol.q));
 }
+
+/// A `size` x `size` slippery lake with holes where `(7r + 13c) mod 29 = 0`, as in the
+/// performance benchmark: under its optimal policy most states form one component.
+fn holey_lake(size: usize) -> crate::model::Mdp {
+    let rows: Vec<String> = (0..size)
+        .map(|r| {
+            (0..size)
+                .map(|c| match (r, c) {
+                    (0, 0) => 'S',
+                    _ if r == size - 1 && c == size - 1 => 'G',
+                    _ if (7 * r + 13 * c) % 29 == 0 => 'H',
+                    _ => '.',
+                })
+                .collect()
+        })
+        .collect();
+    let map: Vec<&str> = rows.iter().map(String::as_str).collect();
+    let mut g = Grid::new(&map);
+    g.slip = 2.0 / 3.0;
+    g.step = 0.0;
+    g.goal = 1.0;
+    g.discount = 0.99;
+    g.build()
+}
+
+fn largest_component(mdp: &crate::model::Mdp, policy: &[Option<usize>]) -> usize {
+    let chain = chain::Chain::build(mdp, Policy::Deterministic(policy));
+    let comps = chain::Components::of(&chain);
+    comps.iter().map(<[u32]>::len).max().unwrap_or(0)
+}
+
+#[test]
+fn krylov_start_agrees_with_gauss_seidel_on_a_large_component() {
+    let mdp = holey_lake(40);
+    let vi = value_iteration(&mdp, 0.99, Sweeps::default());
+    assert!(largest_component(&mdp, &vi.policy) >= krylov::KRYLOV_STATES);
+    let policy = Policy::Deterministic(&vi.policy);
+    let budget = DEFAULT_MAX_STATE_SWEEPS;
+    let plain = evaluate::evaluate_with(&mdp, 0.99, policy, budget, usize::MAX);
+    let fast = evaluate::evaluate_with(&mdp, 0.99, policy, budget, krylov::KRYLOV_STATES);
+    assert!(plain.converged && fast.converged);
+    for (a, b) in [
+        (plain.expected_return, fast.expected_return),
+        (plain.expected_length, fast.expected_length),
+        (Some(plain.success), Some(fast.success)),
+    ] {
+        let (a, b) = (a.expect("defined"), b.expect("defined"));
+        assert!(close(a, b, 1e-9 * a.abs().max(1.0)), "{a} vs {b}");
+    }
+    for (a, b) in plain.values.iter().zip(&fast.values) {
+        let (a, b) = (a.expect("defined"), b.expect("defined"));
+        assert!(close(a, b, 1e-9), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn krylov_start_needs_a_fraction_of_the_sweeps() {
+    // Gauss-Seidel needs thousands of sweeps for the undiscounted length and success on
+    // this component; the Krylov start converges within a budget of 300 sweeps.
+    let mdp = holey_lake(40);
+    let vi = value_iteration(&mdp, 0.99, Sweeps::default());
+    let policy = Policy::Deterministic(&vi.policy);
+    let budget = 300 * mdp.n_states as u64;
+    let plain = evaluate::evaluate_with(&mdp, 0.99, policy, budget, usize::MAX);
+    let fast = evaluate::evaluate_with(&mdp, 0.99, policy, budget, krylov::KRYLOV_STATES);
+    assert!(!plain.converged);
+    assert!(fast.converged);
+}
+
+#[test]
+fn krylov_on_every_component_agrees_on_the_small_models() {
+    // With a Krylov start on every component of two states or more, the exact figures
+    // of the hand-built reference models stay those of plain Gauss-Seidel.
+    for (mdp, discount) in [
+        (testkit::small(), 0.9),
+        (testkit::cliff(), 1.0),
+        (testkit::windy(), 1.0),
+        (slippery(), 0.9),
+        (holey_lake(12), 0.99),
+    ] {
+        let vi = value_iteration(&mdp, discount, Sweeps::default());
+        let uniform: Vec<f64> = (0..mdp.n_states * mdp.n_actions)
+            .map(|i| {
+                if mdp.is_allowed(i / mdp.n_actions, i % mdp.n_actions) {
+                    0.25
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        for policy in [
+            Policy::Deterministic(&vi.policy),
+            Policy::Stochastic(&uniform),
+        ] {
+            let budget = DEFAULT_MAX_STATE_SWEEPS;
+            let plain = evaluate::evaluate_with(&mdp, discount, policy, budget, usize::MAX);
+            let fast = evaluate::evaluate_with(&mdp, discount, policy, budget, 2);
+            assert_eq!(plain.converged, fast.converged);
+            assert_eq!(
+                plain.expected_length.is_some(),
+                fast.expected_length.is_some()
+            );
+            for (a, b) in plain.values.iter().zip(&fast.values) {
+                match (a, b) {
+                    // Relative: plain Gauss-Seidel stops on a change of 1e-13 of the
+                    // values, which on a slow chain (the cliff's random walk, -65105)
+                    // leaves an error of a few 1e-10 of them.
+                    (Some(a), Some(b)) => {
+                        assert!(close(*a, *b, 1e-9 * a.abs().max(1.0)), "{a} vs {b}");
+                    }
+                    (a, b) => assert_eq!(a, b),
+                }
+            }
+            assert!(close(plain.success, fast.success, 1e-9));
+        }
+    }
+}
+
+#[test]
+fn krylov_start_out_of_budget_is_not_converged_and_finite() {
+    let mdp = holey_lake(40);
+    let vi = value_iteration(&mdp, 0.99, Sweeps::default());
+    let policy = Policy::Deterministic(&vi.policy);
+    let ev = evaluate_within(&mdp, 0.99, policy, 3 * mdp.n_states as u64);
+    assert!(!ev.converged);
+    assert!(ev.values.iter().flatten().all(|v| v.is_finite()));
+    assert!(ev.success.is_finite());
+}
