@@ -4,8 +4,13 @@
 //! expected reward `R(s, a) = sum_o p_o r_o` and the continuing outcomes as
 //! `(gamma p_o, s'_o)`, so that `Q(s, a) = R(s, a) + sum_o (gamma p_o) V(s'_o)`.
 //! Terminating outcomes, zero probabilities and a zero discount leave no continuing
-//! entry, so a `-inf` value is never multiplied by 0. This is about half the memory
-//! traffic of reading `Outcome`s, which bounds a sweep of a large model.
+//! entry, so a `-inf` value is never multiplied by 0.
+//!
+//! A grid has few distinct weights and expected rewards (`gamma / 3`, `2 gamma / 3`,
+//! ...), so each is stored once in a table and the pairs and outcomes hold a `u32`
+//! index into it: the same `f64`s, hence the same values bit for bit, in 8 bytes an
+//! outcome instead of 12. Memory traffic bounds a sweep of a large model (a third of
+//! that of reading `Outcome`s).
 
 use super::mask_actions;
 use crate::model::Mdp;
@@ -15,11 +20,32 @@ pub(crate) struct Backups {
     state_start: Vec<u32>,
     /// The action of each pair.
     action: Vec<u8>,
-    reward: Vec<f64>,
+    /// The expected reward of each pair, as an index into `values`.
+    reward: Vec<u32>,
     /// Continuing outcomes of pair `p`: `pair_start[p]..pair_start[p + 1]`.
     pair_start: Vec<u32>,
-    weight: Vec<f64>,
+    /// The weight `gamma p_o` of each continuing outcome, as an index into `values`.
+    weight: Vec<u32>,
     next: Vec<u32>,
+    /// The distinct rewards and weights, in first-seen order.
+    values: Vec<f64>,
+}
+
+/// Gives each distinct `f64` (by its bits) one slot of a table.
+struct Interner {
+    slots: std::collections::HashMap<u64, u32>,
+    values: Vec<f64>,
+}
+
+impl Interner {
+    #[allow(clippy::cast_possible_truncation)] // at most one value per outcome, as `offsets`
+    fn slot(&mut self, x: f64) -> u32 {
+        let values = &mut self.values;
+        *self.slots.entry(x.to_bits()).or_insert_with(|| {
+            values.push(x);
+            (values.len() - 1) as u32
+        })
+    }
 }
 
 #[allow(clippy::cast_possible_truncation)] // counts fit u32, as `Mdp::offsets` do; actions < 16
@@ -32,6 +58,11 @@ impl Backups {
             pair_start: vec![0],
             weight: Vec::new(),
             next: Vec::new(),
+            values: Vec::new(),
+        };
+        let mut table = Interner {
+            slots: std::collections::HashMap::new(),
+            values: Vec::new(),
         };
         b.state_start.push(0);
         for s in 0..mdp.n_states {
@@ -44,16 +75,17 @@ impl Backups {
                     reward += o.prob * o.reward;
                     let weight = discount * o.prob;
                     if !o.terminated && weight != 0.0 {
-                        b.weight.push(weight);
+                        b.weight.push(table.slot(weight));
                         b.next.push(o.next);
                     }
                 }
                 b.action.push(a as u8);
-                b.reward.push(reward);
+                b.reward.push(table.slot(reward));
                 b.pair_start.push(b.weight.len() as u32);
             }
             b.state_start.push(b.reward.len() as u32);
         }
+        b.values = table.values;
         b
     }
 
@@ -64,13 +96,13 @@ impl Backups {
         range.map(|p| (p, usize::from(self.action[p])))
     }
 
-    /// `Q` of pair `p` from `v`.
-    #[inline]
+    /// `Q` of pair `p` from `v` (always inlined: it is the inner loop of every sweep).
+    #[inline(always)]
     pub fn q(&self, p: usize, v: &[f64]) -> f64 {
         let range = self.pair_start[p] as usize..self.pair_start[p + 1] as usize;
-        let mut total = self.reward[p];
-        for (w, &next) in self.weight[range.clone()].iter().zip(&self.next[range]) {
-            total += w * v[next as usize];
+        let mut total = self.values[self.reward[p] as usize];
+        for (&w, &next) in self.weight[range.clone()].iter().zip(&self.next[range]) {
+            total += self.values[w as usize] * v[next as usize];
         }
         total
     }
