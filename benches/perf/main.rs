@@ -9,16 +9,22 @@
 //! 4. value iteration to 1e-6 on a 1000 x 1000 grid (noise 0.2, γ 0.99): seconds, peak
 //!    memory and model bytes per state-action pair;
 //! 5. parse + check + compile of that grid;
-//! 6. `rlscript run scenarios/cliff_walking.rlgrid` as a process.
+//! 6. `rlscript run scenarios/cliff_walking.rlgrid` as a process;
+//! 7. `rlscript solve` end to end on the slippery lake of [`sweep`] at 300 x 300, side
+//!    by side with the hand-written value iteration of [`sweep`] doing the same sweeps;
+//! 8. the same solve at 100², 200², 400², 800² and 1000² (time, sweeps, peak memory, time
+//!    per state and sweep), and on the 1000 x 1000 open grid of 4.
 //!
 //! Times are medians of several repetitions. Peak memory is the `VmHWM` line of
 //! `/proc/self/status` read in a child process running just that measurement (Linux
 //! only; elsewhere it is reported as unknown).
 //!
-//! Options (after `cargo bench --bench perf --`): `--quick` (fewer repetitions),
-//! `--no-callgrind`, `--only WORKLOAD` (run one workload once, for profilers).
+//! Options (after `cargo bench --bench perf --`): `--quick` (fewer repetitions, no
+//! benchmark 8), `--no-callgrind`, `--only WORKLOAD` (run one workload once, for
+//! profilers; `--only solve` and `--only solve-scaling` run benchmarks 7 and 8).
 
 mod handwritten;
+mod sweep;
 
 use std::hint::black_box;
 use std::process::{Command, Stdio};
@@ -187,6 +193,10 @@ fn main() {
             .and_then(|i| args.get(i + 1))
             .cloned()
     };
+    if let Some(file) = value_of("--solve") {
+        solve_in_process(&file);
+        return;
+    }
     if let Some(what) = value_of("--child") {
         child(&what);
         return;
@@ -205,6 +215,10 @@ fn main() {
     cliff_runs(&options);
     large_grid();
     end_to_end(&options);
+    solve_side_by_side(&options);
+    if !quick {
+        solve_scaling();
+    }
 }
 
 fn describe_machine() {
@@ -290,8 +304,18 @@ fn steps_per_second(options: &Options) {
     println!();
 }
 
-/// One workload once, for callgrind or perf: `rlscript:NAME` or `hand:NAME`.
+/// One workload once, for callgrind or perf: `rlscript:NAME` or `hand:NAME`, or
+/// benchmark 7 (`solve`) or 8 (`solve-scaling`).
 fn only(spec: &str) {
+    let once = Options {
+        reps: 1,
+        callgrind: false,
+    };
+    match spec {
+        "solve" => return solve_side_by_side(&once),
+        "solve-scaling" => return solve_scaling(),
+        _ => {}
+    }
     let (who, name) = spec.split_once(':').unwrap_or(("rlscript", spec));
     let Some(w) = Workload::ALL.into_iter().find(|w| w.name() == name) else {
         panic!("unknown workload `{name}`");
@@ -425,6 +449,22 @@ fn large_grid() {
     println!();
 }
 
+/// User plus system CPU time of this process so far, all threads (Linux only: the
+/// `utime` and `stime` fields of `/proc/self/stat`, in the usual 100 ticks a second;
+/// NaN elsewhere).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // The fields after the command name, which is in parentheses and may hold spaces.
+    let fields: Vec<&str> = stat
+        .rsplit_once(')')
+        .map_or(Vec::new(), |(_, rest)| rest.split_whitespace().collect());
+    let tick = |i: usize| fields.get(i).and_then(|t| t.parse::<f64>().ok());
+    match (tick(11), tick(12)) {
+        (Some(user), Some(system)) => (user + system) / 100.0,
+        _ => f64::NAN,
+    }
+}
+
 /// `VmHWM` of this process in MiB (Linux only).
 fn peak_mib() -> String {
     std::fs::read_to_string("/proc/self/status")
@@ -520,5 +560,135 @@ fn end_to_end(options: &Options) {
     println!(
         "6. `rlscript run scenarios/cliff_walking.rlgrid` as a process: {:.1} ms",
         median(times) * 1e3
+    );
+}
+
+/// `rlscript solve FILE` through the command line's own entry point, in this process
+/// (the parent times it and reads the sweeps from its report); the peak memory on stderr.
+fn solve_in_process(file: &str) {
+    use clap::Parser;
+    let cli = match rlscript::cli::Cli::try_parse_from(["rlscript", "solve", file]) {
+        Ok(cli) => cli,
+        Err(e) => panic!("bad solve arguments: {e}"),
+    };
+    let code = rlscript::cli::main(&cli);
+    eprintln!("peak: {}", peak_mib());
+    eprintln!("cpu: {}", cpu_seconds());
+    assert!(code == std::process::ExitCode::SUCCESS, "solve failed");
+}
+
+/// One end-to-end solve of `text` in a child process.
+struct Solved {
+    seconds: f64,
+    /// User and system time of the child, all threads.
+    cpu: f64,
+    sweeps: u64,
+    peak: String,
+    report: String,
+}
+
+fn solve_child(text: &str) -> Solved {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let file = dir.path().join("lake.rlgrid");
+    std::fs::write(&file, text).expect("the scenario file is written");
+    let exe = std::env::current_exe().expect("the benchmark's own path");
+    let start = Instant::now();
+    let out = Command::new(exe)
+        .arg("--solve")
+        .arg(&file)
+        .output()
+        .expect("the solve child starts");
+    let seconds = start.elapsed().as_secs_f64();
+    let report = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "solve failed: {stderr}");
+    let sweeps = report
+        .split_once("value iteration: ")
+        .and_then(|(_, rest)| rest.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .expect("the report gives the sweeps");
+    let peak = stderr
+        .lines()
+        .find_map(|l| l.strip_prefix("peak: "))
+        .unwrap_or("unknown")
+        .to_owned();
+    let cpu = stderr
+        .lines()
+        .find_map(|l| l.strip_prefix("cpu: "))
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(f64::NAN);
+    Solved {
+        seconds,
+        cpu,
+        sweeps,
+        peak,
+        report,
+    }
+}
+
+const LAKE: usize = 300;
+
+/// Benchmark 7: `rlscript solve` against the hand-written loop, interleaved.
+fn solve_side_by_side(options: &Options) {
+    let text = sweep::lake_text(LAKE);
+    let lake = sweep::Lake::new(LAKE);
+    let (v_hand, own_sweeps) = sweep::value_iteration(&lake, 0.99, 1e-10, 1_000_000);
+    let reps = options.reps.min(3);
+    let (mut ours, mut hand) = (Vec::new(), Vec::new());
+    let (mut ours_cpu, mut hand_cpu) = (Vec::new(), Vec::new());
+    let mut sweeps = 0;
+    let mut report = String::new();
+    for _ in 0..reps {
+        let solved = solve_child(&text);
+        sweeps = solved.sweeps;
+        report = solved.report;
+        ours.push(solved.seconds);
+        ours_cpu.push(solved.cpu);
+        let (start, cpu) = (Instant::now(), cpu_seconds());
+        black_box(sweep::value_iteration(black_box(&lake), 0.99, 0.0, sweeps));
+        hand.push(start.elapsed().as_secs_f64());
+        hand_cpu.push(cpu_seconds() - cpu);
+    }
+    let (ours, hand) = (median(ours), median(hand));
+    let (ours_cpu, hand_cpu) = (median(ours_cpu), median(hand_cpu));
+    let figures = report
+        .lines()
+        .find(|l| l.contains("success probability"))
+        .unwrap_or("")
+        .trim();
+    println!("7. `rlscript solve` on the {LAKE} x {LAKE} slippery lake, γ 0.99, tolerance 1e-10:");
+    println!(
+        "  rlscript end to end {ours:.2} s ({sweeps} sweeps; {figures}); hand-written Jacobi loop \
+         {hand:.2} s for the same sweeps (alone it stops after {own_sweeps}, V(start) {:.6e}); \
+         ratio {:.2}; CPU time {ours_cpu:.2} s against {hand_cpu:.2} s, ratio {:.2}",
+        v_hand[0],
+        ours / hand,
+        ours_cpu / hand_cpu
+    );
+    println!();
+}
+
+/// Benchmark 8: the solve at growing sizes, and on the open 1000 x 1000 grid.
+fn solve_scaling() {
+    println!("8. `rlscript solve` end to end at scale (one run each):");
+    let mut first = None;
+    for size in [100, 200, 400, 800, 1000] {
+        let solved = solve_child(&sweep::lake_text(size));
+        #[allow(clippy::cast_precision_loss)]
+        let per = solved.seconds * 1e9 / ((size * size) as f64 * solved.sweeps as f64);
+        let base = *first.get_or_insert(per);
+        println!(
+            "  lake {size:>4}²: {:>7.2} s (CPU {:.2} s), {:>5} sweeps, {per:>5.1} ns per state and sweep ({:.2}x the smallest), peak memory {}",
+            solved.seconds,
+            solved.cpu,
+            solved.sweeps,
+            per / base,
+            solved.peak
+        );
+    }
+    let solved = solve_child(&big_grid(GRID));
+    println!(
+        "  open {GRID}², noise 0.2: {:.2} s (CPU {:.2} s), {} sweeps, peak memory {}",
+        solved.seconds, solved.cpu, solved.sweeps, solved.peak
     );
 }
