@@ -42,7 +42,10 @@ mod krylov;
 mod proper;
 mod unbounded;
 
-pub use evaluate::{Evaluation, Horizon, Policy, evaluate, evaluate_within, success_in_episode};
+pub use evaluate::{
+    Evaluation, Horizon, Policy, evaluate, evaluate_within, success_in_episode,
+    success_in_episode_from,
+};
 pub use unbounded::{Unbounded, endless_reward};
 
 use crate::learn::Parallelism;

@@ -263,6 +263,7 @@ fn rule_holds<A: Agent>(
     learner: &Learner,
     agent: &mut A,
     convergence: Option<&mut Convergence>,
+    success: &mut Vec<f64>,
     done: u64,
 ) -> Option<StopReason> {
     match (&learner.stop, convergence) {
@@ -276,7 +277,7 @@ fn rule_holds<A: Agent>(
             .check(mdp, agent, *tolerance, *episodes)
             .then_some(StopReason::Converged { episode: done }),
         (StopRule::GoodEnough { level, every }, _) => (done % (*every).max(1) == 0
-            && plan::success_in_episode(mdp, &greedy_now(mdp, agent)) >= *level)
+            && plan::success_in_episode_from(mdp, &greedy_now(mdp, agent), success) >= *level)
             .then_some(StopReason::GoodEnough { episode: done }),
         _ => None,
     }
@@ -309,6 +310,8 @@ pub(crate) fn drive<A: Agent>(
         }),
         _ => None,
     };
+    // The last `good-enough` check's success probabilities, where the next one starts.
+    let mut success = Vec::new();
     let capacity = usize::try_from(learner.max_episodes.min(1 << 16)).unwrap_or(1 << 16);
     let mut episodes = Vec::with_capacity(capacity);
     let mut steps = 0u64;
@@ -327,8 +330,15 @@ pub(crate) fn drive<A: Agent>(
         }
         episodes.push(ep);
         env.episodes_done.fetch_add(1, Ordering::Relaxed);
-        if let Some(reason) = rule_holds(mdp, learner, &mut agent, convergence.as_mut(), index + 1)
-        {
+        let convergence = convergence.as_mut();
+        if let Some(reason) = rule_holds(
+            mdp,
+            learner,
+            &mut agent,
+            convergence,
+            &mut success,
+            index + 1,
+        ) {
             stop = reason;
             break;
         }

@@ -172,6 +172,36 @@ pub fn success_in_episode(mdp: &Mdp, policy: &[Option<usize>]) -> f64 {
     from_start(mdp, &success).unwrap_or(0.0)
 }
 
+/// As [`success_in_episode`], for a policy checked again and again while it is learned
+/// (`good-enough` stop rules): `last` holds the previous check's per-state success
+/// probabilities (empty at first), and the new solve starts from them instead of from
+/// scratch. Within an episode limit the start distribution is pushed forward as before.
+#[must_use]
+pub fn success_in_episode_from(mdp: &Mdp, policy: &[Option<usize>], last: &mut Vec<f64>) -> f64 {
+    if mdp.episode_limit.is_some() {
+        return success_in_episode(mdp, policy);
+    }
+    let chain = Chain::build(mdp, Policy::Deterministic(policy));
+    let comps = Components::of(&chain);
+    let mut work = Work(super::DEFAULT_MAX_STATE_SWEEPS);
+    let start = if last.len() == mdp.n_states {
+        std::mem::take(last)
+    } else {
+        vec![0.0; mdp.n_states]
+    };
+    let (success, _) = solve_from(
+        &chain,
+        &comps,
+        1.0,
+        success_cost,
+        &mut work,
+        krylov::KRYLOV_STATES,
+        start,
+    );
+    *last = success.iter().map(|x| x.unwrap_or(0.0)).collect();
+    from_start(mdp, &success).unwrap_or(0.0)
+}
+
 /// Per-state values only (policy iteration's evaluation step).
 pub(crate) fn state_values(
     mdp: &Mdp,
@@ -211,8 +241,22 @@ fn solve(
     work: &mut Work,
     krylov_states: usize,
 ) -> (Vec<Option<f64>>, bool) {
+    let start = vec![0.0; chain.n_states()];
+    solve_from(chain, comps, g, cost, work, krylov_states, start)
+}
+
+/// As [`solve`], with the iterations starting from `x` (one value per state): a
+/// previous solution of a policy that changed little needs few sweeps.
+fn solve_from(
+    chain: &Chain,
+    comps: &Components,
+    g: f64,
+    cost: impl Fn(&Edge) -> f64,
+    work: &mut Work,
+    krylov_states: usize,
+    mut x: Vec<f64>,
+) -> (Vec<Option<f64>>, bool) {
     let n = chain.n_states();
-    let mut x = vec![0.0; n];
     let mut undefined = vec![false; n];
     let mut converged = true;
     // Scratch of `krylov::start`, allocated for the first large component.
@@ -230,7 +274,10 @@ fn solve(
                 undefined[s as usize] = true;
             }
         } else if closed {
-            // A zero-cost loop that is never left: the quantity stays 0.
+            // A zero-cost loop that is never left: the quantity is 0.
+            for &s in comp {
+                x[s as usize] = 0.0;
+            }
         } else if let [s] = comp {
             x[*s as usize] = single(chain, *s as usize, g, &cost, &x);
         } else {

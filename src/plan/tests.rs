@@ -390,3 +390,26 @@ fn krylov_start_out_of_budget_is_not_converged_and_finite() {
     assert!(ev.values.iter().flatten().all(|v| v.is_finite()));
     assert!(ev.success.is_finite());
 }
+
+#[test]
+fn success_from_a_previous_check_agrees_with_a_fresh_solve() {
+    // The good-enough stop rule checks a changing policy again and again, each check
+    // starting from the last one's values; each must equal a solve from scratch.
+    let mdp = holey_lake(40);
+    let vi = value_iteration(&mdp, 0.99, Sweeps::default());
+    let mut stuck = vi.policy.clone();
+    // Up everywhere in the top row and the left column: zero-reward loops on the walls.
+    for s in (0..40).chain((0..40).map(|r| r * 40)) {
+        if stuck[s].is_some() {
+            stuck[s] = Some(0);
+        }
+    }
+    let mut last = Vec::new();
+    for policy in [&vi.policy, &stuck, &vi.policy, &stuck] {
+        let fresh = success_in_episode(&mdp, policy);
+        let warm = success_in_episode_from(&mdp, policy, &mut last);
+        assert!(close(fresh, warm, 1e-9), "{fresh} vs {warm}");
+        assert_eq!(last.len(), mdp.n_states);
+    }
+    assert!(success_in_episode(&mdp, &stuck) < success_in_episode(&mdp, &vi.policy));
+}
