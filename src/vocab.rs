@@ -69,14 +69,18 @@ impl TileKindName {
         match self {
             TileKindName::Floor => "a cell the agent moves on",
             TileKindName::Start => "a floor cell an episode may start on",
-            TileKindName::Wall => "never entered: a move into it leaves the agent where it was",
-            TileKindName::Goal => "terminal, counted as success",
-            TileKindName::Hole => "terminal, counted as failure",
-            TileKindName::Cliff => "pays its reward and sends the agent back to a start tile",
-            TileKindName::Teleport => {
-                "every action on it pays its reward and moves the agent to its target"
+            TileKindName::Wall => "never entered: a move into it leaves the agent in place",
+            TileKindName::Goal => "ends the episode, counted as a success",
+            TileKindName::Hole => "ends the episode, counted as a failure",
+            TileKindName::Cliff => {
+                "landing pays its reward and sends the agent back to the start distribution; the episode goes on"
             }
-            TileKindName::Exit => "the only action is `exit`, which pays its reward and ends",
+            TileKindName::Teleport => {
+                "`teleport to (row, col) reward R`: every action on it pays R and moves the agent to (row, col)"
+            }
+            TileKindName::Exit => {
+                "`exit reward R`: the only action on it is `exit`, which pays R and ends the episode (CS188)"
+            }
         }
     }
 
@@ -329,16 +333,20 @@ impl Algorithm {
     pub fn update_rule(&self) -> &'static str {
         match self {
             Algorithm::QLearning => "Q(S, A) ← Q(S, A) + α [R + γ max_a Q(S', a) − Q(S, A)]",
-            Algorithm::Sarsa => "Q(S, A) ← Q(S, A) + α [R + γ Q(S', A') − Q(S, A)]",
+            Algorithm::Sarsa => {
+                "Q(S, A) ← Q(S, A) + α [R + γ Q(S', A') − Q(S, A)], A' the action taken next"
+            }
             Algorithm::ExpectedSarsa => {
                 "Q(S, A) ← Q(S, A) + α [R + γ Σ_a π(a | S') Q(S', a) − Q(S, A)]"
             }
             Algorithm::DoubleQ => {
-                "Q1(S, A) ← Q1(S, A) + α [R + γ Q2(S', argmax_a Q1(S', a)) − Q1(S, A)], Q1 and Q2 at random"
+                "Q1(S, A) ← Q1(S, A) + α [R + γ Q2(S', argmax_a Q1(S', a)) − Q1(S, A)], or the same with Q1 and Q2 exchanged, each with probability 1/2"
             }
-            Algorithm::MonteCarlo { .. } => "Q(S_t, A_t) ← Q(S_t, A_t) + α [G_t − Q(S_t, A_t)]",
+            Algorithm::MonteCarlo { .. } => {
+                "Q(S_t, A_t) ← Q(S_t, A_t) + α [G_t − Q(S_t, A_t)] after each episode"
+            }
             Algorithm::Reinforce { .. } => {
-                "θ(S_t, b) ← θ(S_t, b) + β γ^t (G_t − b(S_t)) (1[b = A_t] − π(b | S_t))"
+                "θ(S_t, b) ← θ(S_t, b) + β γ^t (G_t − b(S_t)) (1[b = A_t] − π(b | S_t)) after each episode, the baseline b(S_t) being v(S_t) `with baseline` and 0 without"
             }
             Algorithm::ActorCritic => {
                 "δ = R + γ v(S') − v(S); v(S) ← v(S) + α δ; θ(S, b) ← θ(S, b) + β I δ (1[b = A] − π(b | S))"
@@ -398,12 +406,14 @@ impl ExplorationName {
     #[must_use]
     pub fn rule(self) -> &'static str {
         match self {
-            ExplorationName::Greedy => "always a greedy action, ties broken at random",
-            ExplorationName::EpsilonGreedy => {
-                "with probability ε a uniformly random action, otherwise a greedy one"
+            ExplorationName::Greedy => {
+                "an action of maximal value; exact ties broken uniformly at random"
             }
-            ExplorationName::Softmax => "action a with probability ∝ exp(Q(S, a) / T)",
-            ExplorationName::Uniform => "a uniformly random action, whatever the values",
+            ExplorationName::EpsilonGreedy => {
+                "with probability ε a uniformly random allowed action, otherwise a greedy one"
+            }
+            ExplorationName::Softmax => "an allowed action a with probability ∝ exp(Q(S, a) / T)",
+            ExplorationName::Uniform => "a uniformly random allowed action, whatever the values",
         }
     }
 }
@@ -488,8 +498,8 @@ impl LearnerSetting {
     pub fn default_value(self) -> &'static str {
         match self {
             LearnerSetting::Algorithm => "from the learner's name",
-            LearnerSetting::Exploration => "epsilon-greedy 0.1",
-            LearnerSetting::StepSize => "0.1 (`monte-carlo`: 1/N)",
+            LearnerSetting::Exploration => "`epsilon-greedy 0.1`",
+            LearnerSetting::StepSize => "0.1 (`monte-carlo`: `1/N`)",
             LearnerSetting::PolicyStepSize => "0.1",
             LearnerSetting::Discount => "the scenario's",
             LearnerSetting::InitialValues => "0",
@@ -532,15 +542,15 @@ impl LearnerSetting {
                 "the behaviour policy of value-based learners while they train"
             }
             LearnerSetting::StepSize => {
-                "α of the value table (the critic or baseline for policy-gradient learners)"
+                "α, the step size of the value table (the critic or baseline for policy-gradient learners)"
             }
             LearnerSetting::PolicyStepSize => {
-                "β of the softmax preferences (REINFORCE, actor-critic)"
+                "β, the step size of the softmax preferences (REINFORCE, actor-critic)"
             }
-            LearnerSetting::Discount => "overrides the scenario's discount for this learner",
+            LearnerSetting::Discount => "γ for this learner: overrides the scenario's `discount`",
             LearnerSetting::InitialValues => "the values every table entry starts from",
             LearnerSetting::Episodes => "the most episodes a run trains, whatever the stop rule",
-            LearnerSetting::Runs => "independent replicates, each with its own seed",
+            LearnerSetting::Runs => "independent replicates, each with its own random stream",
             LearnerSetting::Seed => "the seed of replicate 0; a seed reproduces a run bit for bit",
             LearnerSetting::Until => "a rule that stops training before the last episode",
         }
@@ -590,6 +600,58 @@ mod tests {
         );
     }
 
+    /// Whether `all` holds each variant once, in the order `position` gives them.
+    fn lists_in_order<T>(all: &[T], position: impl Fn(&T) -> usize) -> bool {
+        all.iter().map(position).eq(0..all.len())
+    }
+
+    /// Each `ALL` lists every variant once, in order. The matches are exhaustive, so a new
+    /// variant does not compile until it is given its position here, next to its `ALL`.
+    #[test]
+    fn every_list_holds_every_variant() {
+        use ExplorationName as E;
+        use LearnerSetting as S;
+        use TileKindName as K;
+        assert!(lists_in_order(&K::ALL, |k| match k {
+            K::Floor => 0,
+            K::Start => 1,
+            K::Wall => 2,
+            K::Goal => 3,
+            K::Hole => 4,
+            K::Cliff => 5,
+            K::Teleport => 6,
+            K::Exit => 7,
+        }));
+        assert!(lists_in_order(&Algorithm::ALL, |a| match a {
+            Algorithm::QLearning => 0,
+            Algorithm::Sarsa => 1,
+            Algorithm::ExpectedSarsa => 2,
+            Algorithm::DoubleQ => 3,
+            Algorithm::MonteCarlo { .. } => 4,
+            Algorithm::Reinforce { .. } => 5,
+            Algorithm::ActorCritic => 6,
+        }));
+        assert!(lists_in_order(&E::ALL, |e| match e {
+            E::Greedy => 0,
+            E::EpsilonGreedy => 1,
+            E::Softmax => 2,
+            E::Uniform => 3,
+        }));
+        assert!(lists_in_order(&S::ALL, |s| match s {
+            S::Algorithm => 0,
+            S::Exploration => 1,
+            S::StepSize => 2,
+            S::PolicyStepSize => 3,
+            S::Discount => 4,
+            S::InitialValues => 5,
+            S::Episodes => 6,
+            S::Runs => 7,
+            S::Seed => 8,
+            S::Until => 9,
+        }));
+        assert!(!lists_in_order(&[K::Floor, K::Floor], |&k| k as usize));
+    }
+
     #[test]
     fn written_algorithms_read_back_with_their_options() {
         for written in [
@@ -630,7 +692,7 @@ mod tests {
         );
         assert_eq!(
             d(LearnerSetting::Exploration),
-            format!("epsilon-greedy {}", literal(DEFAULT_EPSILON))
+            format!("`epsilon-greedy {}`", literal(DEFAULT_EPSILON))
         );
         assert_eq!(d(LearnerSetting::Episodes), DEFAULT_EPISODES.to_string());
     }
