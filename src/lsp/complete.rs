@@ -9,10 +9,10 @@
 use lsp_types::{CompletionItem, CompletionItemKind};
 
 use super::document::Document;
-use super::vocab::{
-    self, ALGORITHMS, EXPECTATIONS, EXPLORATIONS, SETTINGS, STATEMENTS, TILE_KINDS,
-};
+use super::vocab::{EXPECTATIONS, STATEMENTS};
 use crate::ast::ItemKind;
+use crate::scenario::Algorithm;
+use crate::vocab::{ExplorationName, LearnerSetting, TileKindName};
 
 /// The kind of block a line stands in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,7 +38,10 @@ pub(crate) fn complete(doc: &Document, at: usize) -> Vec<CompletionItem> {
         words.pop();
     }
     match (context(doc, line), words.as_slice()) {
-        (Context::TopLevel, []) => entries(STATEMENTS, CompletionItemKind::KEYWORD),
+        (Context::TopLevel, []) => described(
+            STATEMENTS.iter().map(|e| (e.name, e.meaning)),
+            CompletionItemKind::KEYWORD,
+        ),
         (Context::TopLevel, ["expect"]) => {
             let mut items = names(learners(doc), CompletionItemKind::VARIABLE, "learner");
             items.extend(names(
@@ -61,23 +64,37 @@ pub(crate) fn complete(doc: &Document, at: usize) -> Vec<CompletionItem> {
             CompletionItemKind::ENUM_MEMBER,
             "built-in legend",
         ),
-        (Context::Learner, []) => entries(SETTINGS, CompletionItemKind::PROPERTY),
-        (Context::Learner, ["algorithm"]) => entries(ALGORITHMS, CompletionItemKind::ENUM_MEMBER),
-        (Context::Learner, ["exploration"]) => {
-            entries(EXPLORATIONS, CompletionItemKind::ENUM_MEMBER)
-        }
-        (Context::Tiles, [_]) => entries(TILE_KINDS, CompletionItemKind::ENUM_MEMBER),
+        (Context::Learner, []) => described(
+            LearnerSetting::ALL.map(|s| (s.name(), s.meaning())),
+            CompletionItemKind::PROPERTY,
+        ),
+        (Context::Learner, ["algorithm"]) => described(
+            Algorithm::ALL.iter().map(|a| (a.name(), a.update_rule())),
+            CompletionItemKind::ENUM_MEMBER,
+        ),
+        (Context::Learner, ["exploration"]) => described(
+            ExplorationName::ALL.map(|e| (e.name(), e.rule())),
+            CompletionItemKind::ENUM_MEMBER,
+        ),
+        (Context::Tiles, [_]) => described(
+            TileKindName::ALL.map(|k| (k.name(), k.meaning())),
+            CompletionItemKind::ENUM_MEMBER,
+        ),
         _ => Vec::new(),
     }
 }
 
-fn entries(table: &[vocab::Entry], kind: CompletionItemKind) -> Vec<CompletionItem> {
-    table
-        .iter()
-        .map(|e| CompletionItem {
-            label: e.name.to_owned(),
+/// Completions of words, each with its one line as the detail.
+fn described(
+    words: impl IntoIterator<Item = (&'static str, &'static str)>,
+    kind: CompletionItemKind,
+) -> Vec<CompletionItem> {
+    words
+        .into_iter()
+        .map(|(label, line)| CompletionItem {
+            label: label.to_owned(),
             kind: Some(kind),
-            detail: Some(e.meaning.to_owned()),
+            detail: Some(line.to_owned()),
             ..CompletionItem::default()
         })
         .collect()

@@ -2,15 +2,17 @@
 //!
 //! A cell of the grid: its tile, what entering it pays and whether it ends the episode
 //! (`render::show::tile_meaning`, the words of `rlscript show`). A cell `(r, c)`: the tile
-//! there. A statement or setting: what it means and its default; an algorithm or an
-//! exploration: its rule (`vocab`). A learner named in an `expect`: its settings as the
-//! report lists them (`render::describe::settings`).
+//! there. A statement: what it means and its default; a setting: also the values it takes;
+//! an algorithm or an exploration: its rule; a tile kind: what it does (`vocab`, which reads
+//! the core's [`crate::vocab`]). A learner named in an `expect`: its settings as the report
+//! lists them (`render::describe::settings`).
 
 use super::document::Document;
-use super::vocab::{self, ALGORITHMS, EXPLORATIONS, SETTINGS, STATEMENTS, TILE_KINDS};
+use super::vocab::{self, STATEMENTS};
 use crate::ast::{ClaimExpr, ItemKind, Rhs, Span};
 use crate::render::show::tile_meaning;
-use crate::vocab::LearnerSetting;
+use crate::scenario::Algorithm;
+use crate::vocab::{ExplorationName, LearnerSetting, TileKindName};
 
 /// The hover text (markdown) at byte `at`, and the span it is about.
 pub(crate) fn hover(doc: &Document, at: usize) -> Option<(Span, String)> {
@@ -107,22 +109,20 @@ fn word(doc: &Document, at: usize) -> Option<(Span, String)> {
         ItemKind::Learner(block) if contains(block.name.span, at) => learner(doc, word)?,
         ItemKind::Learner(block) => {
             let setting = block.settings.iter().find(|s| contains(s.span, at))?;
+            // By the parse forms, so an alias (`boltzmann`, `qlearning`) shows its word.
             if contains(setting.key.span, at) {
-                vocab::describe(
-                    "learner setting",
-                    vocab::find(SETTINGS, setting.key.value.name())?,
-                )
+                vocab::setting(setting.key.value)
             } else if setting.key.value == LearnerSetting::Algorithm {
-                vocab::describe("algorithm", vocab::find(ALGORITHMS, word)?)
+                vocab::algorithm(&Algorithm::from_name(word)?)
             } else if setting.key.value == LearnerSetting::Exploration {
-                vocab::describe("exploration", vocab::find(EXPLORATIONS, word)?)
+                vocab::exploration(ExplorationName::from_name(word)?)
             } else {
                 return None;
             }
         }
         ItemKind::Tiles(entries) => {
             let entry = entries.iter().find(|e| contains(e.kind.span, at))?;
-            vocab::describe("tile kind", vocab::find(TILE_KINDS, &entry.kind.value)?)
+            vocab::tile_kind(TileKindName::from_name(&entry.kind.value)?)
         }
         ItemKind::Expect(stmt) if expect_subjects(stmt).any(|s| contains(s, at)) => {
             learner(doc, word)?
@@ -146,7 +146,7 @@ fn statement(doc: &Document, item: &crate::ast::Item, at: usize) -> Option<(Span
         first.len()
     };
     let span = Span::new(item.keyword.start, item.keyword.start + len);
-    contains(span, at).then(|| (span, vocab::describe("statement", *entry)))
+    contains(span, at).then(|| (span, vocab::statement(entry)))
 }
 
 /// The spans of the learners an expectation names.
@@ -182,4 +182,107 @@ fn learner(doc: &Document, name: &str) -> Option<String> {
         text.push_str(&format!("\n- {setting}: {value}"));
     }
     Some(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every learner setting, some that do not apply to `sarsa`: hover reads the AST.
+    const LEARNER: &str = "scenario \"words\"
+grid {
+  S G
+}
+tiles {
+  S start
+  G goal
+}
+learner l {
+  algorithm ALGORITHM
+  exploration EXPLORATION 0.1
+  step size 0.1
+  policy step size 0.1
+  discount 0.9
+  initial values 0
+  episodes 10
+  runs 1
+  seed 0
+  until 100 steps
+}
+";
+
+    /// The hover text in the middle of the first `word` that follows `before` in `text`.
+    fn hover_on(text: &str, before: &str, word: &str) -> String {
+        let uri = "file:///words.rlgrid".parse().unwrap();
+        let doc = Document::new(uri, text.to_owned());
+        let start = text.find(&format!("{before}{word}")).unwrap() + before.len();
+        let at = start + word.len() / 2;
+        hover(&doc, at).map(|(_, text)| text).unwrap_or_default()
+    }
+
+    fn learner(algorithm: &str, exploration: &str) -> String {
+        LEARNER
+            .replace("ALGORITHM", algorithm)
+            .replace("EXPLORATION", exploration)
+    }
+
+    #[test]
+    fn every_setting_algorithm_and_exploration_shows_the_core_s_words() {
+        let text = learner("sarsa", "softmax");
+        for s in LearnerSetting::ALL {
+            let shown = hover_on(&text, "\n  ", s.name());
+            assert!(shown.starts_with(&format!("**{}** (learner setting)", s.name())));
+            assert!(
+                shown.contains(s.meaning()) && shown.contains(s.range()),
+                "{shown}"
+            );
+            assert!(shown.ends_with(&format!("default: {}", s.default_value())));
+        }
+        for a in Algorithm::ALL {
+            let shown = hover_on(&learner(a.name(), "softmax"), "algorithm ", a.name());
+            assert!(shown.starts_with(&format!("**{}** (algorithm)", a.name())));
+            assert!(shown.contains(a.update_rule()), "{shown}");
+            assert!(shown.ends_with(a.options_help()), "{shown}");
+        }
+        for e in ExplorationName::ALL {
+            let shown = hover_on(&learner("sarsa", e.name()), "exploration ", e.name());
+            assert!(shown.starts_with(&format!("**{}** (exploration)", e.name())));
+            assert!(shown.contains(e.rule()), "{shown}");
+        }
+    }
+
+    #[test]
+    fn an_alias_shows_the_word_it_stands_for() {
+        let shown = hover_on(
+            &learner("qlearning", "boltzmann"),
+            "exploration ",
+            "boltzmann",
+        );
+        let softmax = ExplorationName::Softmax;
+        assert!(shown.starts_with("**softmax** (exploration)"), "{shown}");
+        assert!(shown.contains(softmax.rule()) && shown.ends_with("takes a temperature."));
+        let shown = hover_on(
+            &learner("qlearning", "boltzmann"),
+            "algorithm ",
+            "qlearning",
+        );
+        assert!(shown.starts_with("**q-learning** (algorithm)"), "{shown}");
+    }
+
+    #[test]
+    fn every_tile_kind_shows_its_meaning() {
+        for k in TileKindName::ALL {
+            let data = match k {
+                TileKindName::Teleport => " to (0, 0) reward 1",
+                TileKindName::Exit => " reward 1",
+                _ => "",
+            };
+            let text = LEARNER.replace("  G goal\n", &format!("  G {}{data}\n", k.name()));
+            let shown = hover_on(&text, "  G ", k.name());
+            assert_eq!(
+                shown,
+                format!("**{}** (tile kind)\n\n{}", k.name(), k.meaning())
+            );
+        }
+    }
 }

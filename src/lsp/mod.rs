@@ -11,7 +11,8 @@
 //! - `position.rs`: byte offsets to and from lines and UTF-16 columns;
 //! - `hover.rs`, `complete.rs`, `navigate.rs` (definition, symbols), `actions.rs` (quick fixes);
 //! - `run.rs`: the command `rlscript.run`, its PASS/FAIL code lenses and snapshot fills;
-//! - `vocab.rs`: the words offered and explained, in one table.
+//! - `vocab.rs`: the words offered and explained, the core's (`crate::vocab`) laid out as
+//!   hover text, and the statements and expectation forms the core has no type for.
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};

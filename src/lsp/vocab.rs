@@ -1,11 +1,13 @@
-//! The words the language server offers and explains: statements, learner settings,
-//! algorithms, explorations, tile kinds and expectation forms, each with its one line.
-//!
-//! One table, kept here until the vocabulary lives on its types (each setting with its
-//! meaning and default, each algorithm with its update rule, issue #11); then these entries
-//! become calls to those methods. The texts follow `docs/language.md` and `docs/learners.md`.
+//! The words the language server offers and explains. Learner settings, algorithms,
+//! explorations and tile kinds are the core's ([`crate::vocab`]: each knows its name and its
+//! one line); here they are only laid out as hover text. The top-level statements and the
+//! expectation forms have no vocabulary type in the core (the grammar and the checker spell
+//! them where they read them), so their table is kept here, following `docs/language.md`.
 
-/// A word with what it means and, for a setting, its default.
+use crate::scenario::Algorithm;
+use crate::vocab::{ExplorationName, LearnerSetting, TileKindName};
+
+/// A statement with what it means and, when it may be left out, its default.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Entry {
     /// As written in a file.
@@ -103,147 +105,6 @@ pub(crate) const STATEMENTS: &[Entry] = &[
     ),
 ];
 
-/// The settings of a learner block.
-pub(crate) const SETTINGS: &[Entry] = &[
-    entry(
-        "algorithm",
-        "the learning algorithm",
-        Some("from the learner's name"),
-    ),
-    entry(
-        "exploration",
-        "how actions are chosen while learning (value-based learners)",
-        Some("`epsilon-greedy 0.1`"),
-    ),
-    entry(
-        "step size",
-        "α, the step size of the value table: a value, a schedule or `1/N`",
-        Some("0.1 (`monte-carlo`: `1/N`)"),
-    ),
-    entry(
-        "policy step size",
-        "β, the step size of the softmax preferences (REINFORCE, actor-critic)",
-        Some("0.1"),
-    ),
-    entry(
-        "discount",
-        "γ for this learner, instead of the scenario's",
-        Some("the scenario's"),
-    ),
-    entry(
-        "initial values",
-        "the value table's start: a constant or `uniform LOW HIGH`",
-        Some("0"),
-    ),
-    entry(
-        "episodes",
-        "the most episodes a run trains, whatever the stop rule",
-        Some("500"),
-    ),
-    entry(
-        "runs",
-        "independent replicates, seeded one after the other",
-        Some("1"),
-    ),
-    entry("seed", "the seed of replicate 0", Some("0")),
-    entry(
-        "until",
-        "a stop rule: `converged within TOL for K episodes`, `success probability P`, `N steps`",
-        Some("all episodes"),
-    ),
-];
-
-/// The algorithms, each with its update rule.
-pub(crate) const ALGORITHMS: &[Entry] = &[
-    entry(
-        "q-learning",
-        "Q(S, A) ← Q(S, A) + α [R + γ max_a Q(S', a) − Q(S, A)]",
-        None,
-    ),
-    entry(
-        "sarsa",
-        "Q(S, A) ← Q(S, A) + α [R + γ Q(S', A') − Q(S, A)], A' the action taken next",
-        None,
-    ),
-    entry(
-        "expected-sarsa",
-        "Q(S, A) ← Q(S, A) + α [R + γ Σ_a π(a | S') Q(S', a) − Q(S, A)]",
-        None,
-    ),
-    entry(
-        "double-q",
-        "Q1(S, A) ← Q1(S, A) + α [R + γ Q2(S', argmax_a Q1(S', a)) − Q1(S, A)], or the same with Q1 and Q2 swapped",
-        None,
-    ),
-    entry(
-        "monte-carlo",
-        "Q(S_t, A_t) ← Q(S_t, A_t) + α [G_t − Q(S_t, A_t)] at the end of each episode (`first-visit` or `every-visit`)",
-        None,
-    ),
-    entry(
-        "reinforce",
-        "θ(S_t, b) ← θ(S_t, b) + β γ^t (G_t − b(S_t)) (1[b = A_t] − π(b | S_t)), softmax policy (`with baseline`: b = v)",
-        None,
-    ),
-    entry(
-        "actor-critic",
-        "δ = R + γ v(S') − v(S); v(S) ← v(S) + α δ; θ(S, b) ← θ(S, b) + β I δ (1[b = A] − π(b | S))",
-        None,
-    ),
-];
-
-/// The explorations, each with its rule.
-pub(crate) const EXPLORATIONS: &[Entry] = &[
-    entry(
-        "greedy",
-        "an action of maximal value, exact ties broken uniformly at random",
-        None,
-    ),
-    entry(
-        "epsilon-greedy",
-        "with probability ε a uniformly random allowed action, otherwise greedy",
-        Some("ε 0.1"),
-    ),
-    entry(
-        "softmax",
-        "π(a) ∝ exp((Q(a) − max Q) / T), `softmax temperature T`",
-        None,
-    ),
-    entry(
-        "uniform",
-        "a uniformly random allowed action, whatever the values",
-        None,
-    ),
-];
-
-/// The tile kinds of a legend entry.
-pub(crate) const TILE_KINDS: &[Entry] = &[
-    entry("floor", "an ordinary cell", None),
-    entry("start", "a floor cell an episode may start on", None),
-    entry(
-        "wall",
-        "never entered: a move into it leaves the agent in place",
-        None,
-    ),
-    entry("goal", "ends the episode, a success", None),
-    entry("hole", "ends the episode, a failure", None),
-    entry(
-        "cliff",
-        "entering it sends the agent back to a start cell; the episode goes on",
-        None,
-    ),
-    entry(
-        "teleport",
-        "`teleport to (row, col)`: every action moves the agent there",
-        None,
-    ),
-    entry(
-        "exit",
-        "only the `exit` action, which pays the tile's reward and ends the episode (CS188)",
-        None,
-    ),
-];
-
 /// The claims after `expect SUBJECT`, as inserted.
 pub(crate) const EXPECTATIONS: &[&str] = &[
     "policy is optimal",
@@ -263,16 +124,47 @@ pub(crate) const EXPECTATIONS: &[&str] = &[
     "gap to optimum <= ",
 ];
 
-/// The entry called `name` in `table`.
-pub(crate) fn find(table: &[Entry], name: &str) -> Option<Entry> {
-    table.iter().find(|e| e.name == name).copied()
+/// The hover text of a statement: its words, its line and its default.
+pub(crate) fn statement(e: &Entry) -> String {
+    card(
+        e.name,
+        "statement",
+        e.meaning,
+        e.default.map(|d| format!("default: {d}")),
+    )
 }
 
-/// The hover text of an entry: its name, its line and its default.
-pub(crate) fn describe(what: &str, e: Entry) -> String {
-    let default = e
-        .default
-        .map(|d| format!("\n\ndefault: {d}"))
-        .unwrap_or_default();
-    format!("**{}** ({what})\n\n{}{default}", e.name, e.meaning)
+/// The hover text of a learner setting: what it means, the values it takes, its default.
+pub(crate) fn setting(s: LearnerSetting) -> String {
+    let values = format!("values: {}", s.range());
+    let default = format!("default: {}", s.default_value());
+    card(s.name(), "learner setting", s.meaning(), [values, default])
+}
+
+/// The hover text of an algorithm: its update rule and its options.
+pub(crate) fn algorithm(a: &Algorithm) -> String {
+    let options = a.options_help().to_owned();
+    card(a.name(), "algorithm", a.update_rule(), Some(options))
+}
+
+/// The hover text of an exploration: its rule and the value it takes.
+pub(crate) fn exploration(e: ExplorationName) -> String {
+    let takes = e.value().unwrap_or("no value");
+    let value = format!("`{}` takes {takes}.", e.name());
+    card(e.name(), "exploration", e.rule(), Some(value))
+}
+
+/// The hover text of a tile kind: what it does.
+pub(crate) fn tile_kind(k: TileKindName) -> String {
+    card(k.name(), "tile kind", k.meaning(), None)
+}
+
+/// A word in bold with what it is, its line, then one paragraph for each note.
+fn card(name: &str, what: &str, meaning: &str, notes: impl IntoIterator<Item = String>) -> String {
+    let mut text = format!("**{name}** ({what})\n\n{meaning}");
+    for note in notes {
+        text.push_str("\n\n");
+        text.push_str(&note);
+    }
+    text
 }
