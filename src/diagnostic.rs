@@ -14,22 +14,28 @@ use crate::ast::Span;
 use crate::render::terminal::{shorten, visible};
 
 mod excerpt;
+#[doc(hidden)]
 pub mod json;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+/// Whether a diagnostic stops the file from loading.
 pub enum Severity {
+    /// Reported, but the file still loads and runs.
     Warning,
+    /// The file does not load.
     Error,
 }
 
 /// One message about a file, at a place in it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Diagnostic {
+    /// An error or a warning.
     pub severity: Severity,
     /// Stable, documented in `docs/diagnostics.md`: `rlgrid::check::unknown_tile`.
     pub code: &'static str,
     /// Lower case, names in backticks.
     pub message: String,
+    /// Where in the source it points: byte offsets.
     pub span: Span,
     /// What the label at `span` says.
     pub label: String,
@@ -41,6 +47,7 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     #[must_use]
+    /// An error with its stable `code` (`rlgrid::...`), a lower-case message and its span.
     pub fn error(code: &'static str, message: impl Into<String>, span: Span) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
@@ -54,6 +61,7 @@ impl Diagnostic {
     }
 
     #[must_use]
+    /// A warning with its stable `code`, a lower-case message and its span.
     pub fn warning(code: &'static str, message: impl Into<String>, span: Span) -> Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
@@ -62,24 +70,28 @@ impl Diagnostic {
     }
 
     #[must_use]
+    /// The label written under the span.
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
         self.label = label.into();
         self
     }
 
     #[must_use]
+    /// The help line: a full sentence saying what to do.
     pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
         self.help = Some(help.into());
         self
     }
 
     #[must_use]
+    /// A second span with its own label (e.g. where a name was first declared).
     pub fn with_related(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
         self.related.push((span, label.into()));
         self
     }
 
     #[must_use]
+    /// Whether this is an error (not a warning).
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
@@ -88,13 +100,17 @@ impl Diagnostic {
 /// All the diagnostics of one file, with what is needed to render them.
 #[derive(Debug, Clone)]
 pub struct Diagnostics {
+    /// The file name as given: shown in the rendering, never made absolute.
     pub file_name: String,
+    /// The text the spans point into.
     pub source: String,
+    /// In source order.
     pub items: Vec<Diagnostic>,
 }
 
 impl Diagnostics {
     #[must_use]
+    /// Whether any of the items is an error.
     pub fn has_errors(&self) -> bool {
         self.items.iter().any(Diagnostic::is_error)
     }
@@ -181,6 +197,7 @@ pub struct Renderer<'s> {
 
 impl<'s> Renderer<'s> {
     #[must_use]
+    /// A renderer of diagnostics in `source`, shown as from `file_name`.
     pub fn new(file_name: &'s str, source: &'s str, style: Style) -> Renderer<'s> {
         let theme = match style {
             Style::Plain => GraphicalTheme::unicode_nocolor(),

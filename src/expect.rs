@@ -51,9 +51,11 @@ const UNBOUNDED: &str =
 /// The greedy path from the start.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct GreedyPath {
+    /// The actions taken, in order.
     pub moves: Vec<Action>,
     /// The states entered, in order (a cliff's cell included, then the start again).
     pub cells: Vec<usize>,
+    /// The path ended on a goal.
     pub reached_goal: bool,
     /// The path came back to a state it had left: it never ends.
     pub looped: bool,
@@ -61,32 +63,45 @@ pub struct GreedyPath {
 
 /// What was observed for an expectation.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Observed {
+    /// A figure: a value, a return, a probability, a length or a gap.
     Number(f64),
     /// The quantity has no value (e.g. the expected return of a policy that never ends).
     Undefined(&'static str),
+    /// The greedy path from the start.
     Path(GreedyPath),
+    /// The greedy action at a cell (`None` where there is no choice).
     Action(Option<Action>),
     /// The greedy policy per state (`None` where there is no choice) and the states that differ
     /// from the expected art or the optimum.
     /// `stale`: the snapshot no longer fits the map, so it fails whatever differs.
     Policy {
+        /// Per state, the greedy action.
         actions: Vec<Option<Action>>,
+        /// The states whose action is not the expected one.
         differing: Vec<usize>,
+        /// The snapshot no longer fits the map.
         stale: bool,
     },
     /// `in at least P% of runs`: how many runs held.
     Runs {
+        /// Runs for which the claim holds.
         holding: usize,
+        /// Runs of the learner.
         runs: usize,
+        /// The share of runs that must hold, in percent.
         required: f64,
     },
     /// A policy, path or action claim without `in at least P% of runs` on a learner of
     /// several runs: how many runs held, and what the first run that did not observed
     /// (its 0-based number).
     EveryRun {
+        /// Runs for which the claim holds.
         holding: usize,
+        /// Runs of the learner.
         runs: usize,
+        /// The first run that did not hold, and what it observed.
         failure: Option<(usize, Box<Observed>)>,
     },
 }
@@ -96,7 +111,9 @@ pub enum Observed {
 pub struct ExpectationResult {
     /// Index into `Scenario::expectations`.
     pub index: usize,
+    /// Whether the expectation holds.
     pub passed: bool,
+    /// What was measured.
     pub observed: Observed,
     /// For a comparison with another learner: what the other side measured.
     pub other: Option<Observed>,

@@ -68,7 +68,7 @@ pub struct Unchanged<'a> {
     pub content: &'a [u8],
 }
 
-/// Read a regular file, at most `max + 1` bytes of it ([`crate::read_at_most`]: enough to
+/// Read a regular file, at most `max + 1` bytes of it ([`crate::load::read_at_most`]: enough to
 /// tell a file over the limit); anything else is refused before it is opened.
 ///
 /// # Errors
@@ -84,7 +84,7 @@ pub fn read_regular(path: &Path, max: u64) -> io::Result<Vec<u8>> {
     if !opened.is_file() {
         return Err(not_regular(&opened));
     }
-    crate::read_at_most(file, max)
+    crate::load::read_at_most(file, max)
 }
 
 fn not_regular(meta: &Metadata) -> io::Error {

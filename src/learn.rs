@@ -81,10 +81,14 @@ pub enum StopReason {
     /// `--max-steps` limit) ran out before its own stop rule held; as with
     /// [`StopReason::StepBudget`], the episode it cut short is not recorded.
     WorkBudget,
+    /// The learner's `until converged` stop rule held.
     Converged {
+        /// The episode after which it held (1-based).
         episode: u64,
     },
+    /// The learner's `until return` stop rule held.
     GoodEnough {
+        /// The episode after which it held (1-based).
         episode: u64,
     },
 }
@@ -109,9 +113,11 @@ pub struct RunResult {
     /// Per state, a mask of the allowed actions whose value is within
     /// [`crate::plan::TIE_TOLERANCE`] of the best (bit `a` for action `a`).
     pub best: Vec<u16>,
+    /// The recorded episodes, in order.
     pub episodes: Vec<Episode>,
     /// Environment steps, including those of an episode cut by the step budget.
     pub steps: u64,
+    /// Why the run stopped.
     pub stop: StopReason,
 }
 
@@ -120,10 +126,13 @@ pub struct RunResult {
 pub struct Curves {
     /// How many runs have this episode.
     pub runs: Vec<u32>,
+    /// Mean return of the episode over those runs.
     pub return_mean: Vec<f64>,
     /// Sample standard deviation (divisor `n - 1`); 0 when one run has the episode.
     pub return_sd: Vec<f64>,
+    /// Mean length of the episode in steps.
     pub length_mean: Vec<f64>,
+    /// Sample standard deviation of the length (divisor `n - 1`).
     pub length_sd: Vec<f64>,
     /// Fraction of those runs whose episode reached a goal.
     pub success_rate: Vec<f64>,
@@ -132,6 +141,7 @@ pub struct Curves {
 /// The result of training one learner.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainResult {
+    /// What the reported tables hold.
     pub table: TableKind,
     /// The discount the learner used.
     pub discount: f64,
@@ -145,6 +155,7 @@ pub struct TrainResult {
     pub majority: Majority,
     /// In replicate order.
     pub runs: Vec<RunResult>,
+    /// Per-episode statistics over the runs.
     pub curves: Curves,
     /// Environment steps over all runs.
     pub total_steps: u64,

@@ -1,350 +1,204 @@
 //! rlscript: a small declarative language for reproducible tabular reinforcement learning.
 //!
-//! The phases, each handing the next a new type:
-//! source -> [`syntax`] (the only module that touches pest) -> [`ast`] (byte-offset spans)
-//! -> [`check`] -> [`scenario::Scenario`] (cannot be invalid) -> [`model::Mdp`] (flat arrays)
-//! -> [`learn`] / [`plan`] -> [`report`] -> [`render`] (the only place that formats numbers).
-//! [`plot`] writes the SVG pictures of [`render::svg`] into a directory; [`files`] reads
-//! scenario files and is the one writer of users' files.
+//! A `.rlgrid` file declares a gridworld, its rewards and dynamics, the learners to train and
+//! what should come out of them. The library takes such a file through one pipeline, and
+//! this page is its whole public API:
 //!
-//! Cargo features (all on by default): `cli` ([`cli`], [`render::progress`]),
-//! `svg` ([`render::svg`], [`plot`]) and `parallel` (threads for replicates and large
-//! sweeps; results are bit-identical without it). The rest is the core, which builds
-//! without any of them, also for `wasm32-unknown-unknown` (`docs/architecture.md`).
+//! | step | entry point | gives |
+//! | --- | --- | --- |
+//! | load from text or a file | [`load_str`], [`load_bytes`], [`load_path`] | [`Loaded`] or a [`LoadError`] |
+//! | check | (part of loading; [`Scenario::from_str`] keeps only the scenario) | [`Scenario`], [`Diagnostics`] |
+//! | compile | (part of loading) | [`Mdp`], its [`Outcome`]s of each (s, a) |
+//! | solve | [`Loaded::solve`]; [`evaluate_policy`] for any policy | [`Solved`], [`Evaluation`] |
+//! | train | [`Loaded::train`] with [`TrainOptions`] | [`Training`] |
+//! | evaluate expectations | [`RunReport::new`] (or [`Loaded::run`]: train, then judge) | [`RunReport`] |
+//! | render | [`run_text`], [`run_json`], [`solve_text`], [`solve_json`], [`curves_csv`], [`model_json`], [`show_text`] | `String` |
+//!
+//! Loading never panics on bad input: every mistake of the file is a [`Diagnostic`] at its
+//! span, rendered with [`Diagnostics::render`]. Training prints nothing and is reproducible:
+//! a seed gives the same result bit for bit on any number of threads. Only the render
+//! functions format numbers.
+//!
+//! # Example
+//!
+//! The cliff of Sutton & Barto (Example 6.6), from its text: train Q-learning and SARSA,
+//! judge the file's expectations, render the report as text and as JSON, and solve.
+//!
+//! ```
+//! use rlscript::{Limits, Parallelism, RunReport, SolveOptions, TrainOptions};
+//!
+//! let source = std::fs::read_to_string("scenarios/cliff_walking.rlgrid")?;
+//! let mut loaded = rlscript::load_str(&source, "cliff_walking.rlgrid", Limits::default())?;
+//! // Fewer runs than the file's 50, to keep the example quick; the figures stay exact.
+//! for learner in &mut loaded.scenario.learners {
+//!     learner.runs = 2;
+//! }
+//!
+//! // Train every learner (the optimum first), then judge the expectations.
+//! let training = loaded.train(&TrainOptions::new(Parallelism::Serial));
+//! let report = RunReport::new(&loaded, training);
+//! assert!(report.passed());
+//! let judged = report.expectations.len();
+//!
+//! // Render: the report of `rlscript run` as text and as JSON.
+//! let text = rlscript::run_text(&loaded.scenario, &loaded.mdp, &source, &report);
+//! assert!(text.contains(&format!("{judged} passed, 0 failed")));
+//! let json: serde_json::Value =
+//!     serde_json::from_str(&rlscript::run_json(&loaded.scenario, &loaded.mdp, &source, &report))?;
+//! assert_eq!(json["learners"][0]["name"], "q-learning");
+//!
+//! // Solve: value iteration and the exact evaluation of its greedy policy.
+//! let optimum = loaded.solve(&SolveOptions::default())?;
+//! assert!(optimum.solution.converged);
+//! assert_eq!(optimum.evaluation.return_in_episode(), Some(-13.0));
+//! let text = rlscript::solve_text(
+//!     &loaded.scenario,
+//!     &loaded.mdp,
+//!     "cliff_walking.rlgrid",
+//!     &optimum.solution,
+//!     &optimum.evaluation,
+//! );
+//! assert!(text.contains("optimal"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! A file with mistakes gives every one of them, each at its line and column:
+//!
+//! ```
+//! use rlscript::{Limits, LoadError, Style};
+//!
+//! let source = "grid {\n  S.G\n}\ntiles {\n  S start\n  . flor\n  G goal\n}\n";
+//! let Err(LoadError::Invalid(diagnostics)) = rlscript::load_str(source, "bad.rlgrid", Limits::default())
+//! else {
+//!     panic!("`flor` is not a tile kind");
+//! };
+//! assert_eq!(diagnostics.items[0].code, "rlgrid::check::unknown_tile_kind");
+//! assert!(diagnostics.render(Style::Plain).contains("did you mean `floor`?"));
+//! ```
+//!
+//! # Cargo features
+//!
+//! All on by default: `cli` (the `rlscript` binary), `svg` (the SVG pictures) and
+//! `parallel` (threads for replicates and large sweeps; results are bit-identical without
+//! it). This API needs none of them, and builds for `wasm32-unknown-unknown`.
+//!
+//! Everything else the crate holds sits in a hidden `internal` module for the binary, the
+//! benchmarks, the fuzz targets and the tests: it is not part of the API and may change in
+//! any release. `docs/architecture.md` draws the pipeline and names the module of each
+//! kind of change; `docs/library.md` walks through these entry points.
 
-pub mod art;
-pub mod ast;
-pub mod check;
+#![warn(missing_docs)]
+
+#[doc(hidden)]
+mod art;
+#[doc(hidden)]
+mod ast;
+#[doc(hidden)]
+mod check;
 #[cfg(feature = "cli")]
-pub mod cli;
-pub mod diagnostic;
-pub mod expect;
-pub mod files;
-pub mod learn;
-pub mod limits;
-pub mod lint;
-pub mod model;
-pub mod overrides;
+#[doc(hidden)]
+mod cli;
+mod diagnostic;
+mod expect;
+#[doc(hidden)]
+mod files;
+mod learn;
+mod limits;
+#[doc(hidden)]
+mod lint;
+mod load;
+#[doc(hidden)]
+mod model;
+#[doc(hidden)]
+mod overrides;
 mod parallel;
-pub mod plan;
+#[doc(hidden)]
+mod plan;
 #[cfg(feature = "svg")]
-pub mod plot;
-pub mod render;
-pub mod report;
-pub mod rng;
-pub mod scenario;
-pub mod syntax;
-pub mod update;
-pub mod vocab;
+#[doc(hidden)]
+mod plot;
+mod render;
+mod report;
+#[doc(hidden)]
+mod rng;
+#[doc(hidden)]
+mod scenario;
+#[doc(hidden)]
+mod syntax;
+#[doc(hidden)]
+mod update;
+#[doc(hidden)]
+mod vocab;
 
-use std::collections::BTreeSet;
-use std::io::Read as _;
-use std::path::Path;
+pub(crate) use load::grid_keyword;
 
-pub use diagnostic::{Diagnostic, Diagnostics};
+// Load, check and compile.
+pub use diagnostic::{Diagnostic, Diagnostics, Severity, Style};
 pub use limits::Limits;
+pub use load::{LoadError, Loaded, load_bytes, load_path, load_str};
+pub use model::{Mdp, Outcome};
 pub use scenario::Scenario;
 
-/// Why a file could not be loaded.
-#[derive(Debug)]
-pub enum LoadError {
-    /// The file could not be read (missing, a directory, no permission).
-    Io { path: String, error: std::io::Error },
-    /// The file was read and has errors; the diagnostics say where.
-    Invalid(Diagnostics),
-}
+// Solve and evaluate a policy exactly.
+pub use plan::{Evaluation, Policy, Solution, evaluate as evaluate_policy};
+pub use report::{SolveError, SolveOptions, Solved};
 
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoadError::Io { path, error } => match error.kind() {
-                // The OS's own words carry an error number and vary by platform.
-                std::io::ErrorKind::NotFound => write!(f, "cannot read `{path}`: no such file"),
-                std::io::ErrorKind::PermissionDenied => {
-                    write!(f, "cannot read `{path}`: permission denied")
+// Train, and judge the expectations.
+pub use expect::{ExpectationResult, Observed};
+pub use learn::{Parallelism, TrainResult};
+pub use report::{
+    LearnerReport, Progress, RunEvaluation, RunReport, RunWarning, TrainOptions, Training,
+};
+
+// Render: the only functions that format numbers.
+pub use render::csv::curves_csv;
+pub use render::export::export_json as model_json;
+pub use render::json::{run_json, solve_json};
+pub use render::show::show as show_text;
+pub use render::text::{run_report as run_text, solve_report as solve_text};
+
+/// Unstable: the crate's modules as the `rlscript` binary, the benchmarks, the fuzz targets,
+/// the tests and the front-end bindings use them. Not part of the API; anything here may
+/// change or go in any release. What a front end needs for good belongs in the crate root.
+#[doc(hidden)]
+pub mod internal {
+    #![allow(missing_docs)]
+
+    macro_rules! reexport {
+        ($($(#[$attr:meta])* $module:ident),* $(,)?) => {
+            $(
+                $(#[$attr])*
+                pub mod $module {
+                    pub use crate::$module::*;
                 }
-                _ => write!(f, "cannot read `{path}`: {error}"),
-            },
-            LoadError::Invalid(d) => write!(f, "{d}"),
-        }
+            )*
+        };
     }
-}
 
-impl std::error::Error for LoadError {}
-
-/// A checked scenario, its compiled model, and the warnings found on the way.
-#[derive(Debug, Clone)]
-pub struct Loaded {
-    pub scenario: Scenario,
-    pub mdp: model::Mdp,
-    /// Warnings (never errors): rendered with [`Diagnostics::render`] like errors are.
-    pub warnings: Diagnostics,
-    /// The limits it was loaded under; solving and training keep to them too.
-    pub limits: Limits,
-}
-
-/// Parse, check and compile a scenario from its text. `file_name` is only used in
-/// diagnostics and as the scenario's name when the file gives none.
-///
-/// # Errors
-/// [`LoadError::Invalid`] with every diagnostic of the file when it has any error.
-pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
-    let (file, syntax_errors) = syntax::parse(source);
-    let unparsed = unparsed_statements(source, &syntax_errors);
-    let mut items: Vec<Diagnostic> = syntax_errors.into_iter().map(Diagnostic::from).collect();
-    let stem = Path::new(file_name).file_stem().map_or_else(
-        || file_name.to_owned(),
-        |s| s.to_string_lossy().into_owned(),
+    reexport!(
+        art,
+        ast,
+        check,
+        #[cfg(feature = "cli")]
+        cli,
+        diagnostic,
+        expect,
+        files,
+        learn,
+        limits,
+        lint,
+        load,
+        model,
+        overrides,
+        plan,
+        #[cfg(feature = "svg")]
+        plot,
+        render,
+        report,
+        rng,
+        scenario,
+        syntax,
+        update,
+        vocab,
     );
-    // A file in which no statement parsed has its syntax errors (or `syntax::empty`);
-    // the checker would only add that there is no grid.
-    let (scenario, check_errors) = if file.items.is_empty() {
-        (None, Vec::new())
-    } else {
-        check::check_errors(&file, source, &stem, limits)
-    };
-    // A statement that did not parse is missing from the AST: what the checker says
-    // about its absence (no grid, symbols not in the legend, ...) would only repeat that.
-    items.extend(
-        check_errors
-            .into_iter()
-            .filter(|e| !follows_from(&e.kind, &unparsed))
-            .map(check::CheckError::into_diagnostic),
-    );
-    items.sort_by_key(|d| d.span.start);
-    let diagnostics = |items| Diagnostics {
-        file_name: file_name.to_owned(),
-        source: source.to_owned(),
-        items,
-    };
-    match scenario {
-        Some(scenario) if !items.iter().any(Diagnostic::is_error) => {
-            // Refused before any of it is allocated; compiling within the budget as well
-            // keeps a bound that missed a case from exhausting memory.
-            let budget = outcome_budget(&scenario, limits);
-            let bound = model::outcome_bound(&scenario);
-            let compiled = if bound > budget {
-                Err(bound)
-            } else {
-                model::compile_within(&scenario, budget).map_err(|e| e.outcomes)
-            };
-            let mdp = match compiled {
-                Ok(mdp) => mdp,
-                Err(outcomes) => {
-                    items.push(model_too_large(&scenario, outcomes, limits));
-                    return Err(LoadError::Invalid(diagnostics(items)));
-                }
-            };
-            let too_long = check::check_steps(&scenario.learners, &mdp, limits);
-            if !too_long.is_empty() {
-                items.extend(too_long);
-                return Err(LoadError::Invalid(diagnostics(items)));
-            }
-            items.extend(lint::lint(&scenario, &mdp));
-            Ok(Loaded {
-                scenario,
-                mdp,
-                warnings: diagnostics(items),
-                limits,
-            })
-        }
-        _ => Err(LoadError::Invalid(diagnostics(items))),
-    }
-}
-
-/// How many outcomes the model may have: what the tables leave of `--max-memory`.
-fn outcome_budget(scenario: &Scenario, limits: Limits) -> u64 {
-    let states = (scenario.rows * scenario.cols) as u64;
-    let actions = scenario.actions.len() as u64;
-    let tables = check::kept_bytes(states, actions, &scenario.learners)
-        .saturating_add(check::model_bytes_without_outcomes(states, actions));
-    limits.max_memory.saturating_sub(tables) / std::mem::size_of::<model::Outcome>() as u64
-}
-
-/// The `grid` keyword: where a diagnostic about the whole grid points.
-pub(crate) fn grid_keyword(scenario: &Scenario) -> ast::Span {
-    let start = scenario.spans.grid.start;
-    ast::Span::new(start, start + "grid".len())
-}
-
-/// The model may have `outcomes` outcomes, more than the memory limit leaves room for.
-fn model_too_large(scenario: &Scenario, outcomes: u64, limits: Limits) -> Diagnostic {
-    let bytes = std::mem::size_of::<model::Outcome>() as u64;
-    Diagnostic::error(
-        "rlgrid::check::memory_limit",
-        format!(
-            "the model of {} cells may have {outcomes} outcomes ({} MB), more than the memory limit of {} MB leaves room for",
-            scenario.rows * scenario.cols,
-            outcomes.saturating_mul(bytes).div_ceil(1_000_000),
-            limits.max_memory / 1_000_000
-        ),
-        grid_keyword(scenario),
-    )
-    .with_label("every cell, action, slip and gust of wind makes outcomes")
-    .with_help("use a smaller grid, fewer actions, slips or stochastic winds, or raise the limit with `--max-memory`.")
-}
-
-/// The first words of the top-level statements with a syntax error (a warning is not one).
-/// A bad line inside a block loses only that line: a learner setting that starts with
-/// `start` says nothing about the start tiles.
-fn unparsed_statements<'s>(source: &'s str, errors: &[syntax::SyntaxError]) -> BTreeSet<&'s str> {
-    errors
-        .iter()
-        .filter(|e| !matches!(e.kind, syntax::SyntaxErrorKind::MixedLineEndings { .. }))
-        .filter(|e| e.context == syntax::Context::TopLevel)
-        .filter_map(|e| {
-            let at = e.span.start.min(source.len());
-            let line_start = source[..at].rfind('\n').map_or(0, |i| i + 1);
-            source[line_start..].split_whitespace().next()
-        })
-        .collect()
-}
-
-/// Whether a check diagnostic only says that one of these statements is missing.
-fn follows_from(kind: &check::CheckErrorKind, unparsed: &BTreeSet<&str>) -> bool {
-    use check::{CheckErrorKind as Kind, ExpectError, GridError};
-    let any = |words: &[&str]| words.iter().any(|w| unparsed.contains(w));
-    match kind {
-        Kind::Grid(GridError::NoGrid) => any(&["grid"]),
-        Kind::Grid(GridError::UnknownTile { .. })
-        | Kind::Expect(ExpectError::NoSuchTile { .. }) => any(&["tiles", "legend"]),
-        Kind::Grid(GridError::NoStart) => any(&["start", "tiles", "legend"]),
-        Kind::Expect(ExpectError::UnknownLearner { .. }) => any(&["learner"]),
-        _ => false,
-    }
-}
-
-/// Read, parse, check and compile a scenario file.
-///
-/// # Errors
-/// [`LoadError::Io`] when the file cannot be read (missing, not a regular file),
-/// [`LoadError::Invalid`] when it has errors (including bytes that are not UTF-8).
-pub fn load_path(path: &Path, limits: Limits) -> Result<Loaded, LoadError> {
-    let name = path.display().to_string();
-    let io = |error| LoadError::Io {
-        path: name.clone(),
-        error,
-    };
-    // A directory, FIFO or device is refused before it is opened: reading one fails
-    // differently per platform, blocks, or never ends.
-    let bytes = files::read_regular(path, limits.max_input_bytes).map_err(io)?;
-    load_bytes(&bytes, &name, limits)
-}
-
-/// Read up to `max + 1` bytes: enough to tell a file over the limit, never an unbounded
-/// stream into memory.
-///
-/// # Errors
-/// What reading fails with.
-pub fn read_at_most(reader: impl std::io::Read, max: u64) -> std::io::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    reader.take(max.saturating_add(1)).read_to_end(&mut bytes)?;
-    Ok(bytes)
-}
-
-/// The diagnostic of input longer than `--max-input-bytes`. Its source is only the start
-/// of the first line (printable characters), for the snippet: the rest was not all read.
-fn too_large(bytes: &[u8], file_name: &str, max: u64) -> LoadError {
-    let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
-    let shown = String::from_utf8_lossy(&first_line[..first_line.len().min(80)]);
-    let source: String = shown.chars().filter(|c| !c.is_control()).collect();
-    let end = source.chars().next().map_or(0, char::len_utf8);
-    LoadError::Invalid(Diagnostics {
-        file_name: file_name.to_owned(),
-        items: vec![
-            Diagnostic::error(
-                "rlgrid::syntax::too_large",
-                format!("the file is larger than the limit of {max} bytes"),
-                ast::Span::new(0, end),
-            )
-            .with_label(format!("more than {max} bytes"))
-            .with_help("raise the limit with `--max-input-bytes` if you mean it."),
-        ],
-        source,
-    })
-}
-
-/// Parse, check and compile a scenario from raw bytes, which need not be UTF-8 (the
-/// first invalid byte is reported as `rlgrid::syntax::not_utf8`).
-///
-/// # Errors
-/// As [`load_str`], and [`LoadError::Invalid`] for bytes that are not UTF-8 or more of them
-/// than [`Limits::max_input_bytes`].
-pub fn load_bytes(bytes: &[u8], file_name: &str, limits: Limits) -> Result<Loaded, LoadError> {
-    if u64::try_from(bytes.len()).map_or(true, |n| n > limits.max_input_bytes) {
-        return Err(too_large(bytes, file_name, limits.max_input_bytes));
-    }
-    match std::str::from_utf8(bytes) {
-        Ok(source) => load_str(source, file_name, limits),
-        Err(e) => {
-            let at = e.valid_up_to();
-            // The text up to the bad byte as it is, so the span lands on the right line;
-            // the rest lossily, for the snippet.
-            let mut source = String::from_utf8_lossy(&bytes[..at]).into_owned();
-            let start = source.len();
-            source.push_str(&String::from_utf8_lossy(&bytes[at..]));
-            let end = source[start..]
-                .chars()
-                .next()
-                .map_or(start, |c| start + c.len_utf8());
-            Err(LoadError::Invalid(Diagnostics {
-                file_name: file_name.to_owned(),
-                source,
-                items: vec![
-                    Diagnostic::error(
-                        "rlgrid::syntax::not_utf8",
-                        "the file is not valid UTF-8",
-                        ast::Span::new(start, end),
-                    )
-                    .with_label(format!("invalid byte at offset {at}"))
-                    .with_help("save the file as UTF-8."),
-                ],
-            }))
-        }
-    }
-}
-
-impl Scenario {
-    /// Parse and check a scenario from text.
-    ///
-    /// # Errors
-    /// The diagnostics of the file when it has any error.
-    pub fn from_str(source: &str, file_name: &str) -> Result<Scenario, LoadError> {
-        load_str(source, file_name, Limits::default()).map(|l| l.scenario)
-    }
-
-    /// Read, parse and check a scenario file.
-    ///
-    /// # Errors
-    /// As [`load_path`].
-    pub fn from_path(path: impl AsRef<Path>) -> Result<Scenario, LoadError> {
-        load_path(path.as_ref(), Limits::default()).map(|l| l.scenario)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn codes(source: &str) -> Vec<&'static str> {
-        match load_str(source, "t.rlgrid", Limits::default()) {
-            Err(LoadError::Invalid(d)) => d.items.iter().map(|d| d.code).collect(),
-            other => panic!("expected diagnostics, got {other:?}"),
-        }
-    }
-
-    #[test]
-    fn a_statement_that_did_not_parse_is_not_also_reported_missing() {
-        // `grid` does not parse: its syntax error stands alone, without `no_grid`.
-        let broken_grid = "grid S.G\ntiles {\n  . floor\n}\n";
-        let found = codes(broken_grid);
-        assert!(!found.contains(&"rlgrid::check::no_grid"), "{found:?}");
-        assert!(
-            found.iter().any(|c| c.starts_with("rlgrid::syntax::")),
-            "{found:?}"
-        );
-        // With no `grid` statement at all, the checker says so.
-        let no_grid = "tiles {\n  . floor\n}\n";
-        assert!(codes(no_grid).contains(&"rlgrid::check::no_grid"));
-    }
 }

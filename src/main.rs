@@ -3,5 +3,5 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    rlscript::cli::main(std::env::args_os())
+    rlscript::internal::cli::main(std::env::args_os())
 }

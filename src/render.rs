@@ -15,16 +15,21 @@
 //! - [`warnings`]: the warnings of a run (limits that cut work short) in words.
 
 pub mod csv;
+#[doc(hidden)]
 pub mod describe;
 pub mod export;
 pub mod json;
+#[doc(hidden)]
 pub mod junit;
+#[doc(hidden)]
 pub mod number;
 #[cfg(feature = "cli")]
 pub mod progress;
 pub mod show;
 #[cfg(feature = "svg")]
 pub mod svg;
+#[doc(hidden)]
 pub mod terminal;
 pub mod text;
+#[doc(hidden)]
 pub mod warnings;

@@ -13,8 +13,7 @@
 //! The calls a front end makes, in order (the command line makes the same ones):
 //!
 //! ```
-//! use rlscript::learn::Parallelism;
-//! use rlscript::report::{RunReport, SolveOptions, TrainOptions};
+//! use rlscript::{Parallelism, RunReport, SolveOptions, TrainOptions};
 //!
 //! let source = "grid {\n  S.G\n}\ntiles {\n  S start\n  . floor\n  G goal reward 1\n}\n\
 //!               discount 0.9\nlearner q {\n  algorithm q-learning\n  episodes 20\n}\n\
@@ -27,7 +26,7 @@
 //! let report = RunReport::new(&loaded, training);
 //! assert!(report.passed());
 //! let source = &loaded.warnings.source;
-//! let text = rlscript::render::text::run_report(&loaded.scenario, &loaded.mdp, source, &report);
+//! let text = rlscript::run_text(&loaded.scenario, &loaded.mdp, source, &report);
 //! assert!(text.contains("1 passed, 0 failed"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -53,8 +52,11 @@ pub use train::{TrainOptions, Training};
 /// One learner after training.
 #[derive(Debug, Clone)]
 pub struct LearnerReport {
+    /// The learner's name in the file.
     pub name: String,
+    /// The name of its algorithm (`q-learning`, `sarsa`, ...).
     pub algorithm: &'static str,
+    /// Its training: every run's tables, episodes and steps.
     pub result: TrainResult,
     /// Per run, in run order: the exact evaluation of its greedy policy.
     pub runs: Vec<RunEvaluation>,
@@ -80,33 +82,51 @@ pub struct RunEvaluation {
 /// that never ended. Rendered as warnings ([`crate::render::warnings`]) on stderr and in
 /// the JSON.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum RunWarning {
     /// Value iteration used its `sweeps` before converging; `by_work`: the state-sweep
     /// budget set the cap, not `--max-sweeps`.
-    SweepBudget { sweeps: u64, by_work: bool },
+    SweepBudget {
+        /// The sweeps it used.
+        sweeps: u64,
+        /// The state-sweep budget set the cap.
+        by_work: bool,
+    },
     /// `runs` of the `of` runs of learner `learner` (its index in the report) stopped at
     /// their share of the work budget, `budget` steps for the learner.
     WorkBudget {
+        /// The learner's index in the report.
         learner: usize,
+        /// Runs that stopped at their share.
         runs: u32,
+        /// Runs of the learner.
         of: u32,
+        /// The learner's steps of the budget.
         budget: u64,
     },
     /// `hits` of the `episodes` recorded episodes of learner `learner` hit the step cap.
     StepCap {
+        /// The learner's index in the report.
         learner: usize,
+        /// Episodes that hit the cap.
         hits: u64,
+        /// Recorded episodes of the learner.
         episodes: u64,
     },
     /// The exact evaluation of the optimum's policy (`None`) or of a learner's greedy
     /// policy did not converge within its work budget: its figures are approximate.
-    Evaluation { learner: Option<usize> },
+    Evaluation {
+        /// The learner's index in the report; `None` for the optimum.
+        learner: Option<usize>,
+    },
 }
 
 /// Everything a run of a scenario file found: its training and the expectations judged
 /// against it. Built once, by [`RunReport::new`].
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct RunReport {
+    /// The optimum and every trained learner.
     pub training: Training,
     /// One result per expectation of the scenario, in file order.
     pub expectations: Vec<ExpectationResult>,

@@ -25,8 +25,8 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 use handwritten::{Cliff, FrozenLake, Trained};
-use rlscript::learn::{self, Parallelism, TrainResult};
-use rlscript::plan::{self, Sweeps};
+use rlscript::internal::learn::{self, Parallelism, TrainResult};
+use rlscript::internal::plan::{self, Sweeps};
 use rlscript::{Limits, Loaded};
 
 const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
@@ -449,16 +449,18 @@ fn child(what: &str) {
     let text = big_grid(size);
     if what == "phases" {
         let start = Instant::now();
-        let (file, _) = rlscript::syntax::parse(&text);
+        let (file, _) = rlscript::internal::syntax::parse(&text);
         let parse = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let (scenario, _) = rlscript::check::check(&file, &text, "large", Limits::default());
+        let (scenario, _) =
+            rlscript::internal::check::check(&file, &text, "large", Limits::default());
         let check = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let again = rlscript::model::compile(scenario.as_ref().expect("the large grid checks"));
+        let again =
+            rlscript::internal::model::compile(scenario.as_ref().expect("the large grid checks"));
         let model = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let warnings = rlscript::lint::lint(scenario.as_ref().expect("checked"), &again);
+        let warnings = rlscript::internal::lint::lint(scenario.as_ref().expect("checked"), &again);
         let lint = start.elapsed().as_secs_f64();
         drop((file, again, warnings));
         println!(
@@ -472,7 +474,7 @@ fn child(what: &str) {
     let mdp = &loaded.mdp;
     if what == "compile" {
         let pairs = mdp.n_states * mdp.n_actions;
-        let outcome = std::mem::size_of::<rlscript::model::Outcome>();
+        let outcome = std::mem::size_of::<rlscript::internal::model::Outcome>();
         let bytes = mdp.outcomes.len() * outcome
             + (mdp.offsets.len() + mdp.intended.len()) * 4
             + mdp.n_states * (2 + 1 + 1);

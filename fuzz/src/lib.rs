@@ -8,8 +8,8 @@
 //! diagnostics and `show`, whose output must stay bounded and free of control characters.
 //! Limits are small so that one input takes milliseconds.
 
-use rlscript::diagnostic::Style;
-use rlscript::learn::Parallelism;
+use rlscript::internal::diagnostic::Style;
+use rlscript::internal::learn::Parallelism;
 use rlscript::{LoadError, Loaded, Limits};
 
 /// Small limits: a fuzz input must not allocate a big grid or train for long.
@@ -19,7 +19,7 @@ pub fn limits() -> Limits {
         max_steps: 1_000_000_000,
         max_episodes: 1_000_000,
         max_sweeps: 2_000,
-        max_input_bytes: rlscript::limits::DEFAULT_MAX_INPUT_BYTES,
+        max_input_bytes: rlscript::internal::limits::DEFAULT_MAX_INPUT_BYTES,
         max_state_sweeps: 10_000_000,
         max_memory: 256_000_000,
     }
@@ -30,8 +30,8 @@ pub fn load(data: &[u8]) -> Option<Loaded> {
     match rlscript::load_bytes(data, "fuzz.rlgrid", limits()) {
         Ok(loaded) => {
             let _ = loaded.warnings.render(Style::Plain);
-            let _ = rlscript::render::show::show(&loaded.scenario);
-            let _ = rlscript::render::export::export_json(&loaded.scenario, &loaded.mdp);
+            let _ = rlscript::internal::render::show::show(&loaded.scenario);
+            let _ = rlscript::internal::render::export::export_json(&loaded.scenario, &loaded.mdp);
             Some(loaded)
         }
         Err(LoadError::Invalid(d)) => {
@@ -39,7 +39,7 @@ pub fn load(data: &[u8]) -> Option<Loaded> {
             let _ = d.render(Style::Plain);
             None
         }
-        Err(LoadError::Io { .. }) => unreachable!("no I/O from bytes"),
+        Err(_) => unreachable!("no I/O from bytes"),
     }
 }
 
@@ -53,11 +53,11 @@ pub fn run(data: &[u8]) {
         learner.runs = learner.runs.min(2);
         learner.max_episodes = learner.max_episodes.min(20);
     }
-    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    let report = loaded.run(&rlscript::internal::report::TrainOptions::new(Parallelism::Serial));
     let source = loaded.warnings.source.clone();
-    let _ = rlscript::render::text::run_report(&loaded.scenario, &loaded.mdp, &source, &report);
-    let rewrites = rlscript::update::plan(&source, &loaded, &report, &report.expectations);
-    let _ = rlscript::update::apply(&source, &rewrites);
+    let _ = rlscript::internal::render::text::run_report(&loaded.scenario, &loaded.mdp, &source, &report);
+    let rewrites = rlscript::internal::update::plan(&source, &loaded, &report, &report.expectations);
+    let _ = rlscript::internal::update::apply(&source, &rewrites);
 }
 
 /// The characters a long run may be made of: blanks, a symbol, an escape, a wide one.
@@ -86,7 +86,7 @@ pub fn render(data: &[u8]) {
     let Some(source) = blown_up(data) else { return };
     let shown = match rlscript::load_str(&source, "fuzz.rlgrid", limits()) {
         Ok(loaded) => {
-            let show = rlscript::render::show::show(&loaded.scenario);
+            let show = rlscript::internal::render::show::show(&loaded.scenario);
             assert_no_control(&show);
             let _ = loaded.warnings.render(Style::Color);
             loaded.warnings.render(Style::Plain)
@@ -95,7 +95,7 @@ pub fn render(data: &[u8]) {
             let _ = d.render(Style::Color);
             d.render(Style::Plain)
         }
-        Err(LoadError::Io { .. }) => unreachable!("no I/O from text"),
+        Err(_) => unreachable!("no I/O from text"),
     };
     assert_no_control(&shown);
     assert!(shown.len() < 1 << 20, "{} bytes of diagnostics", shown.len());

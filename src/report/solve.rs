@@ -10,6 +10,7 @@ use super::RunWarning;
 
 /// How to solve: by default the scenario's discount, to the default tolerance.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[non_exhaustive]
 pub struct SolveOptions {
     /// This discount instead of the scenario's.
     pub discount: Option<f64>,
@@ -20,8 +21,11 @@ pub struct SolveOptions {
 /// The optimum of a model: value iteration's solution, the exact evaluation of its policy
 /// from the start distribution, and what they must be read with.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Solved {
+    /// Value iteration's values, Q table and greedy policy.
     pub solution: Solution,
+    /// The exact evaluation of its greedy policy from the start distribution.
     pub evaluation: Evaluation,
     /// A solve to tolerance cut short by the sweep budget, an evaluation that did not
     /// converge; in that order.
@@ -30,15 +34,20 @@ pub struct Solved {
 
 /// Options that cannot be solved with.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum SolveError {
     /// A discount outside [0, 1] (or not a number).
     Discount(f64),
     /// More sweeps than the limits allow on the model's `states`; `by_work`: the
     /// state-sweep budget sets the cap, not `--max-sweeps`.
     Iterations {
+        /// The sweeps asked for.
         iterations: u64,
+        /// The most sweeps the limits allow.
         cap: u64,
+        /// States of the model.
         states: usize,
+        /// The state-sweep budget sets the cap.
         by_work: bool,
     },
 }

@@ -12,7 +12,9 @@ pub struct Spread {
     pub mean: f64,
     /// Sample standard deviation (divisor `n - 1`); 0 for one run.
     pub sd: f64,
+    /// The smallest of the runs' figures.
     pub min: f64,
+    /// The largest of the runs' figures.
     pub max: f64,
 }
 
@@ -47,6 +49,7 @@ impl Spread {
 
 /// A learner's figures over its runs: `None` where the figure is undefined in some run
 /// (a policy that may never end an episode).
+/// The figures of a learner's runs: the mean, spread and extremes of each, over the runs that have it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figures {
     /// Probability of reaching a goal in an episode ([`Evaluation::success_in_episode`]).
@@ -55,6 +58,7 @@ pub struct Figures {
     pub expected_return: Option<Spread>,
     /// The expected length of an episode ([`episode_length`]).
     pub expected_length: Option<Spread>,
+    /// The optimum's expected return minus the run's ([`RunEvaluation::gap`]).
     pub gap: Option<Spread>,
 }
 

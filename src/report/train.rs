@@ -14,6 +14,7 @@ use super::{Figures, LearnerReport, Progress, RunEvaluation, RunWarning};
 
 /// How to train: on which threads, and what to count for a watcher.
 #[derive(Debug, Clone, Copy, Default)]
+#[non_exhaustive]
 pub struct TrainOptions<'a> {
     /// How replicates are spread over threads; the result is the same for all.
     pub parallelism: Parallelism,
@@ -35,13 +36,17 @@ impl TrainOptions<'_> {
 /// What training a scenario found: the optimum and every trained learner. No expectation
 /// has been judged yet ([`super::RunReport::new`] does that).
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Training {
+    /// The scenario's name.
     pub scenario: String,
     /// The file as it was named when loaded (never made absolute).
     pub file: String,
     /// Value iteration on the model with the scenario's discount.
     pub optimal: Solution,
+    /// The exact evaluation of the optimum's greedy policy from the start distribution.
     pub optimal_evaluation: Evaluation,
+    /// Every learner, in file order.
     pub learners: Vec<LearnerReport>,
     /// In order: the solve's, then each learner's.
     pub warnings: Vec<RunWarning>,

@@ -45,9 +45,9 @@ fn a_file_over_the_input_limit_exits_2() {
 #[test]
 fn reading_stops_one_byte_past_the_input_limit() {
     // An endless stream: the read returns, with just enough bytes to tell it is too long.
-    let bytes = rlscript::read_at_most(std::io::repeat(b'#'), 1000).unwrap();
+    let bytes = rlscript::internal::load::read_at_most(std::io::repeat(b'#'), 1000).unwrap();
     assert_eq!(bytes.len(), 1001);
-    let small = rlscript::read_at_most(&b"grid {"[..], 1000).unwrap();
+    let small = rlscript::internal::load::read_at_most(&b"grid {"[..], 1000).unwrap();
     assert_eq!(small, b"grid {");
 }
 

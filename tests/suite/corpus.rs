@@ -14,10 +14,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use rlscript::diagnostic::Style;
-use rlscript::model::Mdp;
-use rlscript::render::terminal::visible;
-use rlscript::scenario::{
+use rlscript::internal::diagnostic::Style;
+use rlscript::internal::model::Mdp;
+use rlscript::internal::render::terminal::visible;
+use rlscript::internal::scenario::{
     Algorithm, EntryReward, Exploration, InitialValues, Reward, Schedule, StepSize, StopRule,
     TileKind, Visit,
 };
@@ -36,7 +36,7 @@ fn load(path: &Path) -> (String, Result<Loaded, LoadError>) {
                 d.file_name.clone_from(&name);
                 LoadError::Invalid(d)
             }
-            io @ LoadError::Io { .. } => io,
+            other => other,
         });
     (name, result)
 }
@@ -298,7 +298,7 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
     let _ = writeln!(
         w,
         "dynamics: {} [{}]",
-        rlscript::render::show::declared(d),
+        rlscript::internal::render::show::declared(d),
         slips.join(", ")
     );
     if d.stay_probability > 0.0 {
@@ -393,8 +393,8 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
 }
 
 /// The optimum of a report: the scenario's discount, to tolerance.
-fn optimum(loaded: &Loaded) -> rlscript::report::Solved {
-    let options = rlscript::report::SolveOptions::default();
+fn optimum(loaded: &Loaded) -> rlscript::internal::report::Solved {
+    let options = rlscript::internal::report::SolveOptions::default();
     loaded.solve(&options).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -440,13 +440,13 @@ fn paying_living_rewards_keep_away_from_the_exits() {
             Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/corpus/{name}.rlgrid"));
         let (file, result) = load(&path);
         let loaded = result.unwrap_or_else(|e| panic!("{e}"));
-        let report = loaded.run(&rlscript::report::TrainOptions::new(
-            rlscript::learn::Parallelism::Auto,
+        let report = loaded.run(&rlscript::internal::report::TrainOptions::new(
+            rlscript::internal::learn::Parallelism::Auto,
         ));
         assert!(report.passed(), "{name}: {:?}", report.expectations);
         let optimum = optimum(&loaded);
         let source = std::fs::read_to_string(&path).unwrap();
-        let text = rlscript::render::text::solve_report(
+        let text = rlscript::internal::render::text::solve_report(
             &loaded.scenario,
             &loaded.mdp,
             &file,
@@ -462,14 +462,14 @@ fn paying_living_rewards_keep_away_from_the_exits() {
              expect q gap to optimum < 1e9\n"
         );
         let loaded = rlscript::load_str(&failing, &file, Limits::default()).unwrap();
-        let report = loaded.run(&rlscript::report::TrainOptions::new(
-            rlscript::learn::Parallelism::Auto,
+        let report = loaded.run(&rlscript::internal::report::TrainOptions::new(
+            rlscript::internal::learn::Parallelism::Auto,
         ));
         let last = &report.expectations[report.expectations.len() - 3..];
         for r in last {
             assert!(!r.passed);
             assert!(
-                matches!(r.observed, rlscript::expect::Observed::Undefined(why) if why.contains("unbounded")),
+                matches!(r.observed, rlscript::internal::expect::Observed::Undefined(why) if why.contains("unbounded")),
                 "{:?}",
                 r.observed
             );

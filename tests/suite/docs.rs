@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use rlscript::diagnostic::Style;
+use rlscript::internal::diagnostic::Style;
 use rlscript::{Limits, LoadError};
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use insta_cmd::get_cargo_bin;
 use rlscript::Limits;
-use rlscript::diagnostic::Style;
+use rlscript::internal::diagnostic::Style;
 
 /// A file of the given number of lines (or entries) of one shape.
 type Make = dyn Fn(usize) -> String;
@@ -168,11 +168,12 @@ fn checking_tile_entries_grows_linearly() {
     let n = 2000;
     let (small, large) = (make(n), make(8 * n));
     let (small_ast, large_ast) = (
-        rlscript::syntax::parse(&small).0,
-        rlscript::syntax::parse(&large).0,
+        rlscript::internal::syntax::parse(&small).0,
+        rlscript::internal::syntax::parse(&large).0,
     );
-    let check = |text: &str, ast: &rlscript::ast::File| {
-        let (scenario, _) = rlscript::check::check(ast, text, "growth", Limits::default());
+    let check = |text: &str, ast: &rlscript::internal::ast::File| {
+        let (scenario, _) =
+            rlscript::internal::check::check(ast, text, "growth", Limits::default());
         assert!(scenario.is_some());
     };
     let times = least_times(|| check(&small, &small_ast), || check(&large, &large_ast));

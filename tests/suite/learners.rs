@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use rlscript::learn::{self, Parallelism, StopReason, TableKind};
-use rlscript::plan::{self, Policy, Sweeps};
-use rlscript::scenario::{Algorithm, Exploration, Schedule, StepSize, StopRule, Visit};
+use rlscript::internal::learn::{self, Parallelism, StopReason, TableKind};
+use rlscript::internal::plan::{self, Policy, Sweeps};
+use rlscript::internal::scenario::{Algorithm, Exploration, Schedule, StepSize, StopRule, Visit};
 use rlscript::{Limits, Loaded};
 
 fn load(name: &str) -> Loaded {
@@ -158,7 +158,11 @@ fn good_enough_stops_on_the_exact_success_probability() {
 
 /// The probability of reaching a goal within `h` steps by backward finite-horizon DP:
 /// `P_h(s) = sum_o p_o (1 if o succeeds, 0 if it ends otherwise, else P_{h-1}(s'))`.
-fn success_by_backward_dp(mdp: &rlscript::model::Mdp, policy: &[Option<usize>], h: u64) -> f64 {
+fn success_by_backward_dp(
+    mdp: &rlscript::internal::model::Mdp,
+    policy: &[Option<usize>],
+    h: u64,
+) -> f64 {
     let mut p = vec![0.0; mdp.n_states];
     for _ in 0..h {
         let next: Vec<f64> = (0..mdp.n_states)

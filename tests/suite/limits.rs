@@ -7,8 +7,8 @@ use std::process::Command;
 use std::sync::atomic::AtomicU64;
 
 use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
-use rlscript::learn::{self, Parallelism, StopReason};
-use rlscript::plan::{self, Policy};
+use rlscript::internal::learn::{self, Parallelism, StopReason};
+use rlscript::internal::plan::{self, Policy};
 use rlscript::{Limits, LoadError, Loaded};
 
 fn rlscript() -> Command {
@@ -112,7 +112,7 @@ fn the_work_budget_gives_the_same_result_on_any_thread_count() {
 fn an_until_budget_smaller_than_the_share_names_the_learners_own_rule() {
     let mut loaded = load("tests/cli/runaway.rlgrid", Limits::default()).unwrap();
     let learner = &mut loaded.scenario.learners[0];
-    learner.stop = rlscript::scenario::StopRule::Steps(1000);
+    learner.stop = rlscript::internal::scenario::StopRule::Steps(1000);
     let result = learn::train_within(
         &loaded.mdp,
         learner,
@@ -137,7 +137,9 @@ fn learners_share_the_step_budget_in_file_order() {
     .unwrap();
     let two = format!("{source}learner again {{\n  algorithm q-learning\n}}\n");
     let loaded = rlscript::load_str(&two, "two.rlgrid", limits).unwrap();
-    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    let report = loaded.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Serial,
+    ));
     assert_eq!(report.training.learners[0].result.total_steps, 2_000_000);
     assert_eq!(report.training.learners[1].result.total_steps, 0);
     assert!(
@@ -187,7 +189,7 @@ fn the_outcome_bound_holds_for_every_shipped_and_corpus_model() {
             let Ok(loaded) = rlscript::load_path(&path, Limits::default()) else {
                 continue;
             };
-            let bound = rlscript::model::outcome_bound(&loaded.scenario);
+            let bound = rlscript::internal::model::outcome_bound(&loaded.scenario);
             let stored = loaded.mdp.outcomes.len() as u64;
             assert!(
                 bound >= stored,
@@ -271,7 +273,9 @@ fn the_corpus_file_of_every_algorithm_trains_little() {
         Limits::default(),
     )
     .unwrap();
-    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    let report = loaded.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Serial,
+    ));
     let steps: u64 = report
         .training
         .learners

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
-use rlscript::learn::Parallelism;
-use rlscript::plan::{self, Policy};
-use rlscript::report::RunReport;
+use rlscript::internal::learn::Parallelism;
+use rlscript::internal::plan::{self, Policy};
+use rlscript::internal::report::RunReport;
 use rlscript::{Limits, Loaded};
 
 const FILE: &str = "tests/corpus/ok_many_runs_majority.rlgrid";
@@ -38,7 +38,9 @@ fn loaded(source: &str) -> Loaded {
 }
 
 fn report(loaded: &Loaded) -> RunReport {
-    loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto))
+    loaded.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Auto,
+    ))
 }
 
 /// A fresh directory of its own for a test that writes files.
@@ -101,7 +103,7 @@ fn a_policy_claim_must_hold_in_every_run() {
     let results = &report.expectations;
     let (every, half) = (&results[results.len() - 2], &results[results.len() - 1]);
     assert!(!every.passed && half.passed, "{every:?} {half:?}");
-    let said = rlscript::render::describe::actual(every);
+    let said = rlscript::internal::render::describe::actual(every);
     assert!(
         said.starts_with("held in 2 of 4 runs, needed all; run 1:"),
         "{said}"
@@ -189,7 +191,7 @@ fn csv_gives_each_run_its_curve_on_request() {
 fn the_value_map_draws_disagreement() {
     let loaded = loaded(&source());
     let report = report(&loaded);
-    let svg = rlscript::render::svg::learner_svg(
+    let svg = rlscript::internal::render::svg::learner_svg(
         &loaded.scenario,
         &loaded.mdp,
         &report.training.learners[0],

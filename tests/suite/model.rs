@@ -2,8 +2,8 @@
 //! from their own source (Gymnasium's `frozen_lake.py` and `cliffwalking.py`, CS188's
 //! `gridworld.py`) and from the books' published values.
 
-use rlscript::model::{Mdp, Outcome, compile};
-use rlscript::scenario::{
+use rlscript::internal::model::{Mdp, Outcome, compile};
+use rlscript::internal::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Scenario, Slip, SourceSpans,
     StartDistribution, Tile, TileKind, Wind,
 };
@@ -1222,7 +1222,7 @@ fn large_grid_compiles() {
 // ---------------------------------------------------------------------------------------
 // export and show
 
-use rlscript::render::{export::export_json, show::show};
+use rlscript::internal::render::{export::export_json, show::show};
 
 /// Tiny scenarios, one per kind of dynamics.
 fn tiny() -> Vec<(&'static str, Scenario)> {

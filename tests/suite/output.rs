@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use insta_cmd::get_cargo_bin;
-use rlscript::diagnostic::Style;
+use rlscript::internal::diagnostic::Style;
 use rlscript::{Limits, LoadError};
 
 fn rlscript() -> Command {
@@ -317,7 +317,7 @@ fn show_pads_a_symbol_wider_than_a_format_width() {
     let mut scenario = rlscript::Scenario::from_str(&open_grid(1, 3), "wide.rlgrid")
         .unwrap_or_else(|e| panic!("{e}"));
     scenario.tiles[0].symbol = "x".repeat(70_000);
-    let shown = rlscript::render::show::show(&scenario);
+    let shown = rlscript::internal::render::show::show(&scenario);
     assert!(shown.lines().any(|l| l.len() > 70_000));
 }
 

@@ -20,9 +20,9 @@ use std::fmt::Write as _;
 
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
-use rlscript::learn::Parallelism;
-use rlscript::model::Mdp;
-use rlscript::plan::{self, Policy, Sweeps};
+use rlscript::internal::learn::Parallelism;
+use rlscript::internal::model::Mdp;
+use rlscript::internal::plan::{self, Policy, Sweeps};
 use rlscript::{Limits, Loaded};
 
 /// A random grid as text: `rows` lines of `.`, `#`, `H`, `G`, with one `S` and one `G`
@@ -233,10 +233,10 @@ proptest! {
         );
         let loaded = load(&source);
         let learner = &loaded.scenario.learners[0];
-        let serial = rlscript::learn::train_with(&loaded.mdp, learner, Parallelism::Serial);
+        let serial = rlscript::internal::learn::train_with(&loaded.mdp, learner, Parallelism::Serial);
         // `Auto` is rayon's global pool, and what a build without `parallel` runs serially.
         for parallelism in [Parallelism::Threads(3), Parallelism::Auto] {
-            let threads = rlscript::learn::train_with(&loaded.mdp, learner, parallelism);
+            let threads = rlscript::internal::learn::train_with(&loaded.mdp, learner, parallelism);
             prop_assert_eq!(serial.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), threads.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
             prop_assert_eq!(&serial.majority, &threads.majority);
             prop_assert_eq!(&serial.runs, &threads.runs);
@@ -249,11 +249,15 @@ proptest! {
 
 /// Metric claims on learner `l` at the extremes of its runs' figures (`>= min`, `<= max`,
 /// `== x` when every run has `x`), and policy, path and action claims.
-fn claims_about_runs(loaded: &Loaded, report: &rlscript::report::RunReport) -> Vec<String> {
+fn claims_about_runs(
+    loaded: &Loaded,
+    report: &rlscript::internal::report::RunReport,
+) -> Vec<String> {
     let lr = &report.training.learners[0];
     let start = loaded.scenario.start.0[0].0;
     let s = loaded.scenario.state_of(start);
-    let window = |run: &rlscript::learn::RunResult, f: fn(&rlscript::learn::Episode) -> f64| {
+    let window = |run: &rlscript::internal::learn::RunResult,
+                  f: fn(&rlscript::internal::learn::Episode) -> f64| {
         let last = &run.episodes[run.episodes.len().saturating_sub(5)..];
         #[allow(clippy::cast_precision_loss)]
         let n = last.len() as f64;
@@ -343,14 +347,14 @@ proptest! {
             "{source}episode limit 30 steps\nlearner l {{\n  algorithm {algorithm}\n  exploration epsilon-greedy 0.2\n  episodes 40\n  runs {runs}\n  seed {seed}\n}}\n"
         );
         let first = load(&source);
-        let report = first.run(&rlscript::report::TrainOptions::new(Parallelism::Auto));
+        let report = first.run(&rlscript::internal::report::TrainOptions::new(Parallelism::Auto));
         let claims = claims_about_runs(&first, &report);
         let mut with = source.clone();
         for claim in &claims {
             let _ = writeln!(with, "expect l {claim} in at least 100% of runs\nexpect l {claim}");
         }
         let loaded = load(&with);
-        let results = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto)).expectations;
+        let results = loaded.run(&rlscript::internal::report::TrainOptions::new(Parallelism::Auto)).expectations;
         prop_assert_eq!(results.len(), 2 * claims.len());
         let mut held = 0;
         for (claim, pair) in claims.iter().zip(results.chunks(2)) {
@@ -440,10 +444,10 @@ proptest! {
     #[test]
     fn update_changes_only_the_snapshot_bodies(source in snapshot_file()) {
         let loaded = load(&source);
-        let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
-        let rewrites = rlscript::update::plan(&source, &loaded, &report, &report.expectations);
+        let report = loaded.run(&rlscript::internal::report::TrainOptions::new(Parallelism::Serial));
+        let rewrites = rlscript::internal::update::plan(&source, &loaded, &report, &report.expectations);
         prop_assert!(!rewrites.is_empty(), "an empty snapshot never holds");
-        let new = rlscript::update::apply(&source, &rewrites);
+        let new = rlscript::internal::update::apply(&source, &rewrites);
         // Every byte outside the rewritten ranges is kept, in order.
         let mut sorted = rewrites.clone();
         sorted.sort_by_key(|r| r.range.start);
@@ -471,8 +475,8 @@ proptest! {
         }
         // The result loads, its snapshots hold, and a second update changes nothing.
         let again = load(&new);
-        let report = again.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+        let report = again.run(&rlscript::internal::report::TrainOptions::new(Parallelism::Serial));
         prop_assert!(report.passed());
-        prop_assert!(rlscript::update::plan(&new, &again, &report, &report.expectations).is_empty());
+        prop_assert!(rlscript::internal::update::plan(&new, &again, &report, &report.expectations).is_empty());
     }
 }

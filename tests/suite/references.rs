@@ -14,8 +14,8 @@
 //! files users get say what the references say (grid, legend, action order, dynamics,
 //! rewards, discount, time limit, start).
 
-use rlscript::model::Mdp;
-use rlscript::scenario::Action;
+use rlscript::internal::model::Mdp;
+use rlscript::internal::scenario::Action;
 use rlscript::{Limits, Loaded};
 
 const TOL: f64 = 1e-12;

@@ -1,8 +1,8 @@
 //! Every shipped scenario, run as `rlscript run` runs it: its expectations must hold, and
 //! its report (policies, values, figures, expectation results) is snapshotted.
 
-use rlscript::learn::Parallelism;
-use rlscript::render::text;
+use rlscript::internal::learn::Parallelism;
+use rlscript::internal::render::text;
 
 #[test]
 fn shipped_scenarios() {
@@ -18,7 +18,9 @@ fn shipped_scenarios() {
             "{name} has warnings:\n{}",
             loaded.warnings
         );
-        let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto));
+        let report = loaded.run(&rlscript::internal::report::TrainOptions::new(
+            Parallelism::Auto,
+        ));
         let rendered = text::run_report(&loaded.scenario, &loaded.mdp, &source, &report);
         assert!(
             report.passed(),
@@ -37,10 +39,12 @@ fn one_thread_and_all_threads_give_the_same_report() {
     ))
     .unwrap();
     let loaded = rlscript::load_str(&source, name, rlscript::Limits::default()).unwrap();
-    let serial = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
-    let parallel = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Threads(
-        4,
-    )));
+    let serial = loaded.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Serial,
+    ));
+    let parallel = loaded.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Threads(4),
+    ));
     let text = |r| text::run_report(&loaded.scenario, &loaded.mdp, &source, r);
     assert_eq!(text(&serial), text(&parallel));
     for (a, b) in serial
@@ -64,7 +68,9 @@ fn cliff_report(width: usize, color: bool) -> String {
     ))
     .unwrap();
     let loaded = rlscript::load_str(&source, name, rlscript::Limits::default()).unwrap();
-    let report = loaded.run(&rlscript::report::TrainOptions::new(Parallelism::Auto));
+    let report = loaded.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Auto,
+    ));
     let options = text::Options {
         width: Some(width),
         color,

@@ -90,6 +90,7 @@ impl TestFile {
 
 impl TestReport {
     #[must_use]
+    /// The report of these files, with the schema version.
     pub fn new(files: Vec<TestFile>) -> TestReport {
         TestReport {
             schema: SCHEMA,

@@ -228,32 +228,35 @@ fn the_writer_refuses_a_file_that_no_longer_holds_what_was_read() {
     let tmp = scratch();
     let path = tmp.path().join("s.rlgrid");
     fs::write(&path, "edited meanwhile\n").unwrap();
-    let unchanged = rlscript::files::Unchanged {
+    let unchanged = rlscript::internal::files::Unchanged {
         stamp: None,
         content: b"as it was read\n",
     };
-    let result = rlscript::files::write_atomically(&path, b"new", Some(unchanged));
+    let result = rlscript::internal::files::write_atomically(&path, b"new", Some(unchanged));
     assert!(
-        matches!(result, Err(rlscript::files::FileError::Changed { .. })),
+        matches!(
+            result,
+            Err(rlscript::internal::files::FileError::Changed { .. })
+        ),
         "{result:?}"
     );
     assert_eq!(fs::read_to_string(&path).unwrap(), "edited meanwhile\n");
     // The same content with another stamp (an earlier length and time) is refused too.
-    let stamp = rlscript::files::Stamp::of(&path).unwrap();
+    let stamp = rlscript::internal::files::Stamp::of(&path).unwrap();
     fs::write(&path, "edited meanwhile, twice\n").unwrap();
-    let unchanged = rlscript::files::Unchanged {
+    let unchanged = rlscript::internal::files::Unchanged {
         stamp: Some(stamp),
         content: b"edited meanwhile, twice\n",
     };
-    let result = rlscript::files::write_atomically(&path, b"new", Some(unchanged));
+    let result = rlscript::internal::files::write_atomically(&path, b"new", Some(unchanged));
     assert!(result.is_err(), "{result:?}");
     // A file that still holds what was read is replaced whole, with no temporary file left.
-    let stamp = rlscript::files::Stamp::of(&path).unwrap();
-    let unchanged = rlscript::files::Unchanged {
+    let stamp = rlscript::internal::files::Stamp::of(&path).unwrap();
+    let unchanged = rlscript::internal::files::Unchanged {
         stamp: Some(stamp),
         content: b"edited meanwhile, twice\n",
     };
-    rlscript::files::write_atomically(&path, b"new", Some(unchanged)).unwrap();
+    rlscript::internal::files::write_atomically(&path, b"new", Some(unchanged)).unwrap();
     assert_eq!(fs::read_to_string(&path).unwrap(), "new");
     assert_eq!(names(tmp.path()), ["s.rlgrid"]);
 }
