@@ -372,7 +372,6 @@ impl Grid {
 
     pub fn contains(&self, row: f64, col: f64) -> Option<Cell> {
         let ok = |v: f64, n: usize| v.fract() == 0.0 && v >= 0.0 && v < n as f64;
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         (ok(row, self.rows) && ok(col, self.cols)).then_some(Cell {
             row: row as usize,
             col: col as usize,
@@ -606,7 +605,6 @@ impl Checker {
             self.report(GridError::NoStart, grid_span);
             return None;
         }
-        #[allow(clippy::cast_precision_loss)]
         let p = 1.0 / cells.len() as f64;
         Some(StartDistribution(
             cells.into_iter().map(|c| (c, p)).collect(),

@@ -190,7 +190,6 @@ impl<'a> Ctx<'a> {
             (Some(required), Subject::Learner(_)) => {
                 let views = self.views(e.subject);
                 let holding = views.iter().filter(|v| self.claim(v, &e.claim).0).count();
-                #[allow(clippy::cast_precision_loss)]
                 let passed =
                     !views.is_empty() && holding as f64 >= required * views.len() as f64 - 1e-12;
                 let observed = Observed::Runs {
@@ -583,7 +582,6 @@ fn window_mean(view: &View<'_>, w: Window, f: impl Fn(&Episode) -> f64) -> Obser
         Window::First(k) => (0, k.min(len)),
         Window::Range { first, last } => ((first - 1).min(len), last.min(len)),
     };
-    #[allow(clippy::cast_possible_truncation)]
     for e in &episodes[from as usize..to as usize] {
         total += f(e);
         n += 1;

@@ -388,7 +388,7 @@ fn add_into(sum: &mut Vec<f64>, table: &[f64]) {
 
 /// `sum / n` entrywise: the mean of `n` tables summed by [`add_into`].
 fn divided(mut sum: Vec<f64>, n: usize) -> Vec<f64> {
-    #[allow(clippy::cast_precision_loss)] // runs are counted in u32
+    // runs are counted in u32
     let n = n.max(1) as f64;
     for s in &mut sum {
         *s /= n;
@@ -427,7 +427,6 @@ fn curves(runs: &[RunResult]) -> Curves {
             successes += u32::from(ep.success);
         }
         let (rm, rsd) = mean_sd(runs, e, n, |ep| ep.ret);
-        #[allow(clippy::cast_precision_loss)]
         let (lm, lsd) = mean_sd(runs, e, n, |ep| ep.length as f64);
         c.runs.push(n);
         c.return_mean.push(rm);

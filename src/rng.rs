@@ -67,7 +67,7 @@ impl Rng {
     /// A uniform `f64` in [0, 1): the top 53 bits of one output, times 2^-53.
     #[inline(always)]
     pub fn uniform(&mut self) -> f64 {
-        #[allow(clippy::cast_precision_loss)] // 53 bits fit an f64 mantissa exactly
+        // 53 bits fit an f64 mantissa exactly
         let top = (self.next_u64() >> 11) as f64;
         top * (1.0 / 9_007_199_254_740_992.0)
     }
@@ -79,22 +79,18 @@ impl Rng {
     pub fn below(&mut self, n: usize) -> usize {
         let n = n as u64;
         let mut m = u128::from(self.next_u64()) * u128::from(n);
-        #[allow(clippy::cast_possible_truncation)] // the low half, on purpose
+        // the low half, on purpose
         let mut low = m as u64;
         if low < n {
             // n > 0 here, since low < n.
             let threshold = n.wrapping_neg() % n;
             while low < threshold {
                 m = u128::from(self.next_u64()) * u128::from(n);
-                #[allow(clippy::cast_possible_truncation)]
-                {
-                    low = m as u64;
-                }
+                low = m as u64;
             }
         }
-        #[allow(clippy::cast_possible_truncation)] // (m >> 64) < n, which came from a usize
-        let value = (m >> 64) as usize;
-        value
+        // (m >> 64) < n, which came from a usize
+        (m >> 64) as usize
     }
 
     /// A normal sample by Box–Muller from exactly two uniforms `u1`, `u2`:
@@ -146,7 +142,6 @@ mod tests {
         let raw = r.next_u64();
         let mut again = Rng::replicate(0, 0);
         assert_eq!(again.next_u64(), raw);
-        #[allow(clippy::cast_precision_loss)]
         let expected = (raw >> 11) as f64 / 9_007_199_254_740_992.0;
         assert_eq!(Rng::replicate(0, 0).uniform().to_bits(), expected.to_bits());
     }

@@ -257,13 +257,11 @@ impl Schedule {
                 if episode >= episodes || episodes == 0 {
                     to
                 } else {
-                    #[allow(clippy::cast_precision_loss)]
                     let t = episode as f64 / episodes as f64;
                     from + (to - from) * t
                 }
             }
             Schedule::Exponential { from, rate, floor } => {
-                #[allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap)]
                 let v = from * rate.powi(episode.min(i32::MAX as u64) as i32);
                 v.max(floor)
             }

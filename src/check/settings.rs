@@ -383,7 +383,6 @@ fn teleport_target(cx: &mut Checker, entry: &ast::TileEntry) -> Option<Cell> {
     };
     let (row, col) = (&to.value.0, &to.value.1);
     match (integer(cx, row, "a row"), integer(cx, col, "a column")) {
-        #[allow(clippy::cast_sign_loss, clippy::cast_possible_truncation)]
         (Some(r), Some(c)) if r >= 0 && c >= 0 => Some(Cell {
             row: r as usize,
             col: c as usize,
@@ -477,7 +476,6 @@ pub(crate) fn probability_named(cx: &mut Checker, n: &Number, what: &'static str
 /// A whole number.
 pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &'static str) -> Option<i64> {
     let v = finite(cx, n, what)?;
-    #[allow(clippy::cast_precision_loss)]
     let in_range = v.abs() <= (1u64 << 53) as f64;
     if !in_range {
         cx.report(NumberError::BeyondExact { what }, n.span);
@@ -487,7 +485,6 @@ pub(crate) fn integer(cx: &mut Checker, n: &Number, what: &'static str) -> Optio
         cx.report(NumberError::NotInteger { what, value: v }, n.span);
         return None;
     }
-    #[allow(clippy::cast_possible_truncation)]
     Some(v as i64)
 }
 
@@ -498,6 +495,5 @@ pub(crate) fn count(cx: &mut Checker, n: &Number, what: &'static str) -> Option<
         cx.report(NumberError::BelowOne { what, value: v }, n.span);
         return None;
     }
-    #[allow(clippy::cast_sign_loss)]
     Some(v as u64)
 }

@@ -22,7 +22,7 @@ use crate::scenario::Schedule;
 pub(crate) const MAX_ACTIONS: usize = 16;
 
 #[inline]
-#[allow(clippy::cast_possible_truncation)] // n <= 16
+// n <= 16
 pub(crate) fn full_mask(n: usize) -> u16 {
     ((1u32 << n) - 1) as u16
 }
@@ -53,7 +53,6 @@ pub(crate) fn row_max(row: &[f64]) -> f64 {
 #[inline]
 fn row_mean(row: &[f64], mask: u16) -> f64 {
     if mask == full_mask(row.len()) {
-        #[allow(clippy::cast_precision_loss)]
         let n = row.len() as f64;
         row.iter().sum::<f64>() / n
     } else {

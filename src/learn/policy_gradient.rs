@@ -153,7 +153,7 @@ impl Agent for Reinforce<'_> {
     }
 
     #[inline]
-    #[allow(clippy::cast_possible_truncation)] // states and actions fit u32
+    // states and actions fit u32
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         self.trajectory.push((s as u32, a as u32, step.reward));
         if next == Next::Continue {

@@ -86,7 +86,7 @@ impl Majority {
             policy.push((n > 0).then_some(a));
             agreeing.push(n);
         }
-        #[allow(clippy::cast_possible_truncation)] // runs are counted in u32
+        // runs are counted in u32
         Majority {
             policy,
             agreeing,

@@ -53,7 +53,7 @@ impl StepSizes {
             self.alpha
         } else {
             self.counts[i] += 1;
-            #[allow(clippy::cast_precision_loss)] // exact below 2^53 updates
+            // exact below 2^53 updates
             let n = self.counts[i] as f64;
             n.recip()
         }
@@ -150,7 +150,7 @@ impl Watch {
         if self.on {
             if !self.marked[s] {
                 self.marked[s] = true;
-                #[allow(clippy::cast_possible_truncation)] // state numbers fit u32
+                // state numbers fit u32
                 self.dirty.push(s as u32);
             }
             self.max_delta = self.max_delta.max(delta.abs());

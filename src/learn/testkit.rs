@@ -45,12 +45,6 @@ impl Grid<'_> {
     fn at(&self, r: usize, c: usize) -> u8 {
         self.map[r].as_bytes()[c]
     }
-
-    #[allow(
-        clippy::cast_possible_wrap,
-        clippy::cast_sign_loss,
-        clippy::cast_possible_truncation
-    )]
     fn land(&self, r: usize, c: usize, action: Action) -> (usize, usize) {
         let rows = self.map.len() as i64;
         let cols = self.map[0].len() as i64;
@@ -65,7 +59,6 @@ impl Grid<'_> {
         }
     }
 
-    #[allow(clippy::cast_possible_truncation)]
     pub fn build(&self) -> Mdp {
         let rows = self.map.len();
         let cols = self.map[0].len();

@@ -22,7 +22,6 @@ fn mean_return(result: &TrainResult, from: usize, to: usize) -> f64 {
         .iter()
         .flat_map(|r| r.episodes[from..to].iter().map(|e| e.ret))
         .collect();
-    #[allow(clippy::cast_precision_loss)]
     let n = xs.len() as f64;
     xs.iter().sum::<f64>() / n
 }
@@ -32,13 +31,8 @@ fn mean_length(result: &TrainResult, from: usize, to: usize) -> f64 {
         .runs
         .iter()
         .flat_map(|r| r.episodes[from..to].iter())
-        .map(|e| {
-            #[allow(clippy::cast_precision_loss)]
-            let l = e.length as f64;
-            l
-        })
+        .map(|e| e.length as f64)
         .collect();
-    #[allow(clippy::cast_precision_loss)]
     let n = xs.len() as f64;
     xs.iter().sum::<f64>() / n
 }
@@ -241,7 +235,6 @@ fn first_and_every_visit_differ_as_they_should() {
         let result = train(&mdp, &l);
         let mut longer = 0;
         for run in &result.runs {
-            #[allow(clippy::cast_precision_loss)]
             let length = run.episodes[0].length as f64;
             let expected = match visit {
                 Visit::First => length,

@@ -22,7 +22,7 @@ pub(crate) struct Backups {
     next: Vec<u32>,
 }
 
-#[allow(clippy::cast_possible_truncation)] // counts fit u32, as `Mdp::offsets` do; actions < 16
+// counts fit u32, as `Mdp::offsets` do; actions < 16
 impl Backups {
     pub fn new(mdp: &Mdp, discount: f64) -> Backups {
         let mut b = Backups {

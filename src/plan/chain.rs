@@ -172,7 +172,7 @@ struct Tarjan {
     counter: u32,
 }
 
-#[allow(clippy::cast_possible_truncation)] // state numbers fit u32, as in `Outcome::next`
+// state numbers fit u32, as in `Outcome::next`
 impl Tarjan {
     fn visit(&mut self, chain: &Chain, v: usize) {
         self.index[v] = self.counter;

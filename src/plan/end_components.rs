@@ -58,7 +58,7 @@ pub(crate) struct Preds {
 }
 
 impl Preds {
-    #[allow(clippy::cast_possible_truncation)] // pair indices fit u32, as `Mdp::offsets` do
+    // pair indices fit u32, as `Mdp::offsets` do
     pub fn new(mdp: &Mdp) -> Preds {
         let n = mdp.n_states;
         let each = |f: &mut dyn FnMut(usize, usize)| {

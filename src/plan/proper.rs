@@ -93,7 +93,7 @@ struct Graph<'a> {
 }
 
 impl<'a> Graph<'a> {
-    #[allow(clippy::cast_possible_truncation)] // pair indices fit u32, as `Mdp::offsets` do
+    // pair indices fit u32, as `Mdp::offsets` do
     fn new(mdp: &'a Mdp, candidate: Candidate<'a>) -> Graph<'a> {
         let n = mdp.n_states;
         let mut g = Graph {

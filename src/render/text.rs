@@ -341,7 +341,6 @@ fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
         .iter()
         .flat_map(|run| run.episodes.iter().rev().take(tail).map(|e| e.ret))
         .collect();
-    #[allow(clippy::cast_precision_loss)]
     let last_mean = if last.is_empty() {
         0.0
     } else {

@@ -27,7 +27,7 @@ impl Spread {
     pub fn of(values: impl IntoIterator<Item = Option<f64>>) -> Option<Spread> {
         let values: Option<Vec<f64>> = values.into_iter().collect();
         let values = values.filter(|v| !v.is_empty())?;
-        #[allow(clippy::cast_precision_loss)] // runs are counted in u32
+        // runs are counted in u32
         let n = values.len() as f64;
         let sum: f64 = values.iter().sum();
         if sum.is_nan() {

@@ -212,12 +212,9 @@ proptest! {
         let samples: Vec<f64> = (0..n)
             .map(|_| sample_return(&mdp, &solution.policy, 0.9, 400, &mut rng))
             .collect();
-        #[allow(clippy::cast_precision_loss)]
         let mean = samples.iter().sum::<f64>() / n as f64;
-        #[allow(clippy::cast_precision_loss)]
         let sd = (samples.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
         // Five standard errors: a false alarm about once in 3.5 million cases.
-        #[allow(clippy::cast_precision_loss)]
         let bound = 5.0 * sd / (n as f64).sqrt() + 1e-9;
         prop_assert!(
             (mean - expected).abs() <= bound,
@@ -259,7 +256,6 @@ fn claims_about_runs(
     let window = |run: &rlscript::internal::learn::RunResult,
                   f: fn(&rlscript::internal::learn::Episode) -> f64| {
         let last = &run.episodes[run.episodes.len().saturating_sub(5)..];
-        #[allow(clippy::cast_precision_loss)]
         let n = last.len() as f64;
         Some(last.iter().map(f).sum::<f64>() / n)
     };
@@ -294,7 +290,6 @@ fn claims_about_runs(
                 .map(|r| window(r, |e| e.ret))
                 .collect(),
         ),
-        #[allow(clippy::cast_precision_loss)]
         (
             String::from("mean length over last 5 episodes"),
             lr.result

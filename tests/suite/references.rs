@@ -154,7 +154,6 @@ fn check_frozen_lake(file: &str, desc: &[&str], limit: u64) {
     let starts: Vec<usize> = (0..nrow * ncol)
         .filter(|&s| desc[s / ncol].as_bytes()[s % ncol] == b'S')
         .collect();
-    #[allow(clippy::cast_precision_loss)]
     let p = 1.0 / starts.len() as f64;
     assert_initial(
         file,

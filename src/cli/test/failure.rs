@@ -149,7 +149,6 @@ fn failure_parts(
     }
 }
 
-#[allow(clippy::cast_precision_loss)]
 fn share(part: usize, whole: usize) -> f64 {
     if whole == 0 {
         0.0

@@ -11,7 +11,7 @@ type Out = (f64, usize, f64, bool);
 
 /// A model with `n` states and two actions (`up`, `right`); `table[s][a]` lists the
 /// outcomes (empty: not allowed). State 0 is the start; `terminal` states have none.
-#[allow(clippy::cast_possible_truncation, clippy::needless_range_loop)] // tiny models
+#[allow(clippy::needless_range_loop)] // tiny models
 fn model(table: &[[&[Out]; 2]], terminal: &[usize]) -> Mdp {
     let n = table.len() + terminal.len();
     let mut offsets = vec![0u32];

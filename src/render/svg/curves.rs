@@ -134,7 +134,6 @@ fn draw_curves(
     data: &CurveData<'_>,
 ) -> Result<(), SvgError> {
     let range = data.range;
-    #[allow(clippy::cast_precision_loss)]
     let x_max = data.episodes.max(2) as f64;
     let mut chart = ChartBuilder::on(area)
         .margin_left(16)
@@ -207,9 +206,7 @@ fn draw_curves(
 
 /// The x coordinate of 0-based episode `e` (episodes are numbered from 1).
 fn episode_x(e: usize) -> f64 {
-    #[allow(clippy::cast_precision_loss)]
-    let x = (e + 1) as f64;
-    x
+    (e + 1) as f64
 }
 
 /// The visible y range and how much of the data lies below it.
@@ -236,11 +233,6 @@ fn y_range(means: &[f64], optimum: Option<f64>) -> YRange {
         };
     };
     let max = optimum.map_or(max, |o| o.max(max));
-    #[allow(
-        clippy::cast_precision_loss,
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss
-    )]
     let q = sorted[((sorted.len() - 1) as f64 * LOW_QUANTILE).floor() as usize];
     let clipped = q - min > (max - q) / 3.0;
     let lo = if clipped { q - (max - q) / 2.0 } else { min };
@@ -334,7 +326,6 @@ fn smoothed_curve(l: &LearnerReport, half: usize) -> (Vec<f64>, Vec<f64>) {
 ///
 /// [`Curves`]: crate::learn::Curves
 fn mean_sd(xs: &[f64]) -> (f64, f64) {
-    #[allow(clippy::cast_precision_loss)]
     let n = xs.len().max(1) as f64;
     let mean = xs.iter().sum::<f64>() / n;
     if xs.len() < 2 {
@@ -358,7 +349,6 @@ fn smooth(xs: &[f64], half: usize) -> Vec<f64> {
         .map(|i| {
             let from = i.saturating_sub(half);
             let to = (i + half + 1).min(xs.len());
-            #[allow(clippy::cast_precision_loss)]
             let n = (to - from) as f64;
             (prefix[to] - prefix[from]) / n
         })

@@ -200,12 +200,9 @@ const VIRIDIS: [(f64, f64, f64); 8] = [
 fn heat(x: f64, lo: f64, hi: f64) -> RGBColor {
     let t = if hi > lo { (x - lo) / (hi - lo) } else { 0.5 };
     let scaled = t.clamp(0.0, 1.0) * 7.0;
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let i = (scaled.floor() as usize).min(6);
-    #[allow(clippy::cast_precision_loss)]
     let f = scaled - i as f64;
     let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let mix = |p: f64, q: f64| (p + (q - p) * f).round().clamp(0.0, 255.0) as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
@@ -374,7 +371,6 @@ fn draw_action(
     let (dr, dc) = action.delta();
     if (dr, dc) == (0, 0) {
         if action == Action::Stay {
-            #[allow(clippy::cast_possible_truncation)]
             let radius = (size * 0.16).round() as i32;
             root.draw(&Circle::new(
                 (round(cx), round(cy)),
@@ -384,7 +380,6 @@ fn draw_action(
         }
         return Ok(());
     }
-    #[allow(clippy::cast_precision_loss)]
     let (dx, dy) = (dc as f64, dr as f64);
     let norm = dx.hypot(dy);
     let (ux, uy) = (dx / norm, dy / norm);
@@ -397,7 +392,6 @@ fn draw_action(
     let tail = (cx - ux * half, cy - uy * half);
     let tip = (cx + ux * half, cy + uy * half);
     let base = (tip.0 - ux * head, tip.1 - uy * head);
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let shaft = if size < 24.0 {
         1
     } else {
@@ -420,9 +414,7 @@ fn draw_action(
 
 fn round(x: f64) -> i32 {
     // Pixel coordinates of a picture at most a few thousand pixels wide.
-    #[allow(clippy::cast_possible_truncation)]
-    let r = x.round() as i32;
-    r
+    x.round() as i32
 }
 
 fn pixel((x, y): (f64, f64)) -> (i32, i32) {

@@ -81,7 +81,6 @@ fn sparkline(values: &[f64], width: usize) -> Sparkline {
     let means: Vec<f64> = values
         .chunks(bucket)
         .map(|c| {
-            #[allow(clippy::cast_precision_loss)]
             let n = c.len() as f64;
             c.iter().sum::<f64>() / n
         })
@@ -106,7 +105,6 @@ fn sparkline(values: &[f64], width: usize) -> Sparkline {
         .iter()
         .map(|&m| {
             let t = ((m - low) / (high - low)).clamp(0.0, 1.0);
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             BARS[((t * 7.0).round() as usize).min(7)]
         })
         .collect();

@@ -230,11 +230,6 @@ fn tint(text: &str, kind: Kind, color: bool) -> String {
 fn shade(text: &str, x: f64, lo: f64, hi: f64) -> String {
     let t = if hi > lo { (x - lo) / (hi - lo) } else { 1.0 };
     let last = SHADES.len() - 1;
-    #[allow(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        clippy::cast_precision_loss
-    )]
     let i = ((t * last as f64).round() as usize).min(last);
     let fg = if i < SHADES.len() / 2 { 255 } else { 16 };
     format!("\x1b[48;5;{};38;5;{fg}m{text}{RESET}", SHADES[i])
