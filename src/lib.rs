@@ -202,3 +202,8 @@ pub mod internal {
         vocab,
     );
 }
+
+/// `docs/library.md`, whose Rust blocks are doctests of this API.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/library.md")]
+struct LibraryGuide;
