@@ -13,12 +13,11 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use rlscript::diagnostic::json::{CheckJson, FileJson};
-use rlscript::diagnostic::{Diagnostics, Style};
-use rlscript::learn::Parallelism;
-use rlscript::overrides::{self, Overrides};
-use rlscript::plan::{self, Policy, Sweeps};
-use rlscript::{Limits, LoadError, Loaded, render, report, sim};
+use rlscript::internal::diagnostic::json::{CheckJson, FileJson};
+use rlscript::internal::overrides::{self, Overrides};
+use rlscript::internal::plan::{self, Policy, Sweeps};
+use rlscript::internal::{render, report, sim};
+use rlscript::{Diagnostics, Limits, LoadError, Loaded, Parallelism, Style};
 
 create_exception!(
     _rlscript,
@@ -64,7 +63,8 @@ fn scenario_error(py: Python<'_>, message: String, files: Vec<FileJson>) -> PyEr
 fn load_error(py: Python<'_>, error: &LoadError, file: &str) -> PyErr {
     match error {
         LoadError::Invalid(d) => invalid(py, std::slice::from_ref(d)),
-        LoadError::Io { .. } => scenario_error(
+        // `Io`, and whatever else a file that is not invalid can fail with.
+        _ => scenario_error(
             py,
             format!("error: {error}"),
             vec![FileJson::unreadable(file, &error.to_string())],
@@ -169,13 +169,13 @@ fn check_json(py: Python<'_>, path: Option<&str>, text: Option<&str>) -> String 
         (Some(path), _) => match rlscript::load_path(Path::new(path), Limits::default()) {
             Ok(loaded) => FileJson::new(&loaded.warnings),
             Err(LoadError::Invalid(d)) => FileJson::new(&d),
-            Err(e @ LoadError::Io { .. }) => FileJson::unreadable(path, &e.to_string()),
+            Err(e) => FileJson::unreadable(path, &e.to_string()),
         },
         (None, text) => {
             match rlscript::load_str(text.unwrap_or(""), TEXT_NAME, Limits::default()) {
                 Ok(loaded) => FileJson::new(&loaded.warnings),
                 Err(LoadError::Invalid(d)) => FileJson::new(&d),
-                Err(e @ LoadError::Io { .. }) => FileJson::unreadable(TEXT_NAME, &e.to_string()),
+                Err(e) => FileJson::unreadable(TEXT_NAME, &e.to_string()),
             }
         }
     });

@@ -107,7 +107,8 @@ fn one_file(ctx: &Ctx, path: &Path, check: bool) -> Outcome {
 
 /// `-`: stdin formatted to stdout; with `check`, the diff when it is not formatted.
 fn stdin(ctx: &Ctx, check: bool) -> Outcome {
-    let bytes = match crate::read_at_most(std::io::stdin().lock(), ctx.limits.max_input_bytes) {
+    let bytes = match crate::load::read_at_most(std::io::stdin().lock(), ctx.limits.max_input_bytes)
+    {
         Ok(bytes) => bytes,
         Err(error) => {
             cannot_read(Path::new("<stdin>"), error);

@@ -48,7 +48,7 @@ impl Interner {
     }
 }
 
-#[allow(clippy::cast_possible_truncation)] // counts fit u32, as `Mdp::offsets` do; actions < 16
+// counts fit u32, as `Mdp::offsets` do; actions < 16
 impl Backups {
     pub fn new(mdp: &Mdp, discount: f64) -> Backups {
         let mut b = Backups {

@@ -15,10 +15,15 @@ use crate::scenario::{Scenario, TileKind};
 
 /// An RGB colour: the tile colours shared with the SVG pictures.
 pub type Rgb = [u8; 3];
+/// A wall.
 pub const WALL: Rgb = [48, 48, 48];
+/// The background of a goal, hole or cliff (its mark is drawn on it).
 pub const TERMINAL: Rgb = [242, 242, 242];
+/// The mark of a goal, or of an exit that is a success.
 pub const GOAL: Rgb = [0, 140, 70];
+/// The mark of a hole, a cliff, or an exit that is a failure.
 pub const HOLE: Rgb = [200, 30, 30];
+/// A cell without a value to colour (the heat map of the SVG pictures).
 pub const NO_VALUE: Rgb = [190, 190, 190];
 const FLOOR: Rgb = [255, 255, 255];
 const TELEPORT: Rgb = [200, 215, 240];
@@ -69,8 +74,11 @@ pub fn ansi(scenario: &Scenario, agent: usize, last_action: Option<usize>) -> St
 /// A raster image, row-major, three bytes (red, green, blue) a pixel.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Image {
+    /// Pixels a row.
     pub width: usize,
+    /// Rows.
     pub height: usize,
+    /// `width * height * 3` bytes, the top row first.
     pub pixels: Vec<u8>,
 }
 

@@ -1,4 +1,4 @@
-//! `rlscript fmt` and `rlscript::format::format`: the meaning of every corpus file and
+//! `rlscript fmt` and `rlscript::internal::format::format`: the meaning of every corpus file and
 //! shipped scenario is the same before and after (the compiled model, the checked scenario
 //! with its learners and expectations, the diagnostics), formatting is idempotent (over the
 //! same files and generated ones), and `fmt --check` / `fmt` as a user runs them.
@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
 use proptest::prelude::*;
-use rlscript::scenario::Scenario;
+use rlscript::internal::scenario::Scenario;
 use rlscript::{Limits, LoadError, Loaded};
 
 fn root() -> &'static Path {
@@ -33,15 +33,15 @@ fn files() -> Vec<PathBuf> {
 /// The checked scenario without where things were written: what the file means.
 fn meaning(scenario: &Scenario) -> Scenario {
     let mut s = scenario.clone();
-    s.spans = rlscript::scenario::SourceSpans::default();
+    s.spans = rlscript::internal::scenario::SourceSpans::default();
     for learner in &mut s.learners {
-        learner.name_span = rlscript::ast::Span::default();
+        learner.name_span = rlscript::internal::ast::Span::default();
     }
     for e in &mut s.expectations {
-        e.span = rlscript::ast::Span::default();
+        e.span = rlscript::internal::ast::Span::default();
         e.text.clear();
-        if let rlscript::scenario::Claim::Policy { body_span, .. } = &mut e.claim {
-            *body_span = rlscript::ast::Span::default();
+        if let rlscript::internal::scenario::Claim::Policy { body_span, .. } = &mut e.claim {
+            *body_span = rlscript::internal::ast::Span::default();
         }
     }
     s
@@ -52,7 +52,7 @@ fn codes(result: &Result<Loaded, LoadError>) -> Vec<&'static str> {
     let items = match result {
         Ok(loaded) => &loaded.warnings.items,
         Err(LoadError::Invalid(d)) => &d.items,
-        Err(LoadError::Io { .. }) => panic!("unreadable"),
+        Err(e) => panic!("{e}"),
     };
     items
         .iter()
@@ -63,11 +63,11 @@ fn codes(result: &Result<Loaded, LoadError>) -> Vec<&'static str> {
 
 /// Formatting `source` keeps its meaning and is idempotent; whether it was formatted.
 fn assert_same_meaning(name: &str, source: &str) -> bool {
-    let Ok(formatted) = rlscript::format::format(source) else {
+    let Ok(formatted) = rlscript::internal::format::format(source) else {
         return false;
     };
     assert_eq!(
-        rlscript::format::format(&formatted).as_deref(),
+        rlscript::internal::format::format(&formatted).as_deref(),
         Ok(formatted.as_str()),
         "{name}: formatting twice changes the text"
     );
@@ -82,8 +82,8 @@ fn assert_same_meaning(name: &str, source: &str) -> bool {
             "{name}: another scenario"
         );
         assert_eq!(
-            rlscript::render::export::export_json(&before.scenario, &before.mdp),
-            rlscript::render::export::export_json(&after.scenario, &after.mdp),
+            rlscript::internal::render::export::export_json(&before.scenario, &before.mdp),
+            rlscript::internal::render::export::export_json(&after.scenario, &after.mdp),
         );
     }
     true
@@ -123,7 +123,7 @@ fn the_shipped_scenarios_are_formatted() {
     {
         let source = std::fs::read_to_string(path).unwrap();
         assert_eq!(
-            rlscript::format::format(&source).as_deref(),
+            rlscript::internal::format::format(&source).as_deref(),
             Ok(source.as_str()),
             "{}: run `rlscript fmt scenarios/`",
             path.display()
@@ -206,7 +206,10 @@ fn fmt_rewrites_the_file_then_check_is_clean() {
         .unwrap();
     assert_eq!(status.code(), Some(0));
     let formatted = std::fs::read_to_string(&path).unwrap();
-    assert_eq!(formatted, rlscript::format::format(MESSY).unwrap());
+    assert_eq!(
+        formatted,
+        rlscript::internal::format::format(MESSY).unwrap()
+    );
     assert_ne!(formatted, MESSY);
     let check = fmt_command()
         .current_dir(dir.path())
@@ -249,7 +252,7 @@ fn fmt_writes_through_a_symlink_to_its_target() {
     );
     assert_eq!(
         std::fs::read_to_string(&path).unwrap(),
-        rlscript::format::format(MESSY).unwrap()
+        rlscript::internal::format::format(MESSY).unwrap()
     );
 }
 
@@ -272,7 +275,7 @@ fn fmt_of_stdin_writes_stdout() {
     assert_eq!(output.status.code(), Some(0));
     assert_eq!(
         String::from_utf8(output.stdout).unwrap(),
-        rlscript::format::format(MESSY).unwrap()
+        rlscript::internal::format::format(MESSY).unwrap()
     );
 }
 
@@ -291,7 +294,7 @@ fn fmt_of_a_directory_formats_the_valid_files_and_exits_2_for_the_invalid_one() 
     assert!(stderr.contains("bad.rlgrid:1:1"), "{stderr}");
     assert_eq!(
         std::fs::read_to_string(&path).unwrap(),
-        rlscript::format::format(MESSY).unwrap()
+        rlscript::internal::format::format(MESSY).unwrap()
     );
     assert_eq!(std::fs::read_to_string(&bad).unwrap(), "gird {\n}\n");
     let empty = tempfile::tempdir().unwrap();

@@ -14,12 +14,10 @@
 use std::cell::{Cell, RefCell};
 use std::fmt::Write as _;
 
-use rlscript::diagnostic::json::{CheckJson, FileJson};
-use rlscript::diagnostic::{Diagnostics, Style};
-use rlscript::learn::Parallelism;
-use rlscript::overrides::{self, Overrides};
-use rlscript::render;
-use rlscript::{Limits, LoadError, Loaded};
+use rlscript::internal::diagnostic::json::{CheckJson, FileJson};
+use rlscript::internal::overrides::{self, Overrides};
+use rlscript::internal::render;
+use rlscript::{Diagnostics, Limits, LoadError, Loaded, Parallelism, Style};
 use serde::Deserialize;
 
 thread_local! {
@@ -195,13 +193,13 @@ fn load(request: &Request) -> Result<Loaded, Diagnostics> {
         Ok(loaded) => Ok(loaded),
         Err(LoadError::Invalid(diagnostics)) => Err(diagnostics),
         // Only a path can fail to be read; text in memory always is.
-        Err(LoadError::Io { path, error }) => Err(Diagnostics {
-            file_name: path,
+        Err(e) => Err(Diagnostics {
+            file_name: request.file.clone(),
             source: String::new(),
             items: vec![rlscript::Diagnostic::error(
                 "rlgrid::io::unreadable",
-                error.to_string(),
-                rlscript::ast::Span::new(0, 0),
+                e.to_string(),
+                rlscript::internal::ast::Span::new(0, 0),
             )],
         }),
     }
@@ -254,9 +252,11 @@ fn run(request: &Request) -> String {
         Err(diagnostics) => return invalid(&diagnostics),
     };
     let l = &applied.loaded;
-    TOTAL_EPISODES.with(|t| t.set(rlscript::report::Progress::total_episodes(l)));
-    rlscript::learn::EPISODE_OBSERVER.get_or_init(|| observe);
-    let report = l.run(&rlscript::report::TrainOptions::new(Parallelism::Serial));
+    TOTAL_EPISODES.with(|t| t.set(rlscript::internal::report::Progress::total_episodes(l)));
+    rlscript::internal::learn::EPISODE_OBSERVER.get_or_init(|| observe);
+    let report = l.run(&rlscript::internal::report::TrainOptions::new(
+        Parallelism::Serial,
+    ));
     let source = &l.warnings.source;
     let run_warnings = render::warnings::diagnostics(l, &report.training.warnings);
     let warnings = [&l.warnings, &run_warnings];
@@ -293,7 +293,7 @@ fn run(request: &Request) -> String {
 /// The tiles the map is drawn with: `{"kinds": [kind per cell], "symbols": [symbol per
 /// cell], "starts": [cells]}`, cells row-major as states are.
 fn map(l: &Loaded) -> String {
-    use rlscript::scenario::TileKind;
+    use rlscript::internal::scenario::TileKind;
     let scenario = &l.scenario;
     let tiles: Vec<_> = scenario.cells.iter().map(|&t| &scenario.tiles[t]).collect();
     let kinds: Vec<&str> = tiles
@@ -323,15 +323,15 @@ fn map(l: &Loaded) -> String {
 /// What `rlscript test --update` would write for each failing (or empty) `policy
 /// snapshot`: `[{"line": its line, "text": the whole file with only that body
 /// rewritten}]`.
-fn snapshots(l: &Loaded, report: &rlscript::report::RunReport) -> String {
+fn snapshots(l: &Loaded, report: &rlscript::internal::report::RunReport) -> String {
     let source = &l.warnings.source;
-    let rewrites = rlscript::update::plan(source, l, report, &report.expectations);
+    let rewrites = rlscript::internal::update::plan(source, l, report, &report.expectations);
     let accepted: Vec<_> = rewrites
         .iter()
         .filter_map(|rw| {
             let e = l.scenario.expectations.get(rw.index)?;
             let line = source.get(..e.span.start)?.matches('\n').count() + 1;
-            let text = rlscript::update::apply(source, std::slice::from_ref(rw));
+            let text = rlscript::internal::update::apply(source, std::slice::from_ref(rw));
             Some(serde_json::json!({ "line": line, "text": text }))
         })
         .collect();
@@ -341,9 +341,9 @@ fn snapshots(l: &Loaded, report: &rlscript::report::RunReport) -> String {
 /// The greedy path from the start, as `path` expectations read it: of the optimum's
 /// policy and of each learner's majority policy, `{"cells": [states], "moves": [names],
 /// "reached_goal": b, "looped": b}`.
-fn paths(l: &Loaded, report: &rlscript::report::RunReport) -> String {
+fn paths(l: &Loaded, report: &rlscript::internal::report::RunReport) -> String {
     let path = |policy: &[Option<usize>]| {
-        let p = rlscript::expect::greedy_path(&l.scenario, &l.mdp, policy);
+        let p = rlscript::internal::expect::greedy_path(&l.scenario, &l.mdp, policy);
         serde_json::json!({
             "cells": p.cells,
             "moves": p.moves.iter().map(|m| m.name()).collect::<Vec<_>>(),
@@ -367,7 +367,7 @@ fn solve(request: &Request) -> String {
     match load(request) {
         Ok(l) => {
             // The default options cannot be refused: the scenario's discount was checked.
-            let solution = match l.solve(&rlscript::report::SolveOptions::default()) {
+            let solution = match l.solve(&rlscript::internal::report::SolveOptions::default()) {
                 Ok(solved) => solved.solution,
                 Err(e) => {
                     return format!("{{\"ok\":false,\"error\":{}}}", json_string(&e.to_string()));
@@ -389,26 +389,27 @@ fn cells(request: &Request) -> String {
     let Ok(loaded) = load(request) else {
         return String::from("null");
     };
-    let (file, _) = rlscript::syntax::parse(&request.text);
+    let (file, _) = rlscript::internal::syntax::parse(&request.text);
     let grid = file.items.iter().find_map(|item| match &item.kind {
-        rlscript::ast::ItemKind::Grid(block) => Some(block),
+        rlscript::internal::ast::ItemKind::Grid(block) => Some(block),
         _ => None,
     });
     let Some(grid) = grid else {
         return String::from("null");
     };
-    let rows: Vec<Vec<serde_json::Value>> = rlscript::check::cut_rows(&grid.lines, &mut Vec::new())
-        .iter()
-        .map(|row| {
-            row.iter()
-                .map(|cell| {
-                    serde_json::json!({
-                        "text": cell.value, "start": cell.span.start, "end": cell.span.end
+    let rows: Vec<Vec<serde_json::Value>> =
+        rlscript::internal::check::cut_rows(&grid.lines, &mut Vec::new())
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|cell| {
+                        serde_json::json!({
+                            "text": cell.value, "start": cell.span.start, "end": cell.span.end
+                        })
                     })
-                })
-                .collect()
-        })
-        .collect();
+                    .collect()
+            })
+            .collect();
     let symbols: Vec<&str> = loaded
         .scenario
         .tiles
