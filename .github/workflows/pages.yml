@@ -1,5 +1,5 @@
-# Deploys the playground's static build to GitHub Pages once `web/` exists; until then the
-# steps are skipped (`hashFiles` is not allowed in a job's `if`).
+# Deploys the playground (`web/`, `docs/playground.md`) to GitHub Pages: the one build
+# command compiles the interpreter for wasm32 and bundles the page into `web/dist`.
 name: pages
 
 on:
@@ -24,26 +24,18 @@ jobs:
       url: ${{ steps.deployment.outputs.page_url }}
     steps:
       - uses: actions/checkout@v5
-      - id: web
-        run: test -f web/package.json && echo "exists=true" >> "$GITHUB_OUTPUT" || true
-      - if: steps.web.outputs.exists == 'true'
-        uses: dtolnay/rust-toolchain@stable
+      - uses: dtolnay/rust-toolchain@stable
         with:
           targets: wasm32-unknown-unknown
-      - if: steps.web.outputs.exists == 'true'
-        uses: actions/setup-node@v5
+      - uses: actions/setup-node@v5
         with:
           node-version: 20
-      - if: steps.web.outputs.exists == 'true'
-        name: build the playground
-        working-directory: web
+      - name: build the playground
         run: |
-          npm ci
-          npm run build
-      - if: steps.web.outputs.exists == 'true'
-        uses: actions/upload-pages-artifact@v4
+          npm --prefix web ci --no-audit --no-fund
+          npm --prefix web run build
+      - uses: actions/upload-pages-artifact@v4
         with:
           path: web/dist
-      - if: steps.web.outputs.exists == 'true'
-        id: deployment
+      - id: deployment
         uses: actions/deploy-pages@v5

@@ -1,5 +1,6 @@
-# On a version tag: binaries for Linux, macOS and Windows, the Python wheels once `python/`
-# exists, and a GitHub release whose notes are the tag's section of CHANGELOG.md.
+# On a version tag: binaries for Linux, macOS and Windows, the Python package's wheels and
+# sdist (`python/`, built with maturin), the VS Code extension (`editors/vscode/`), and a
+# GitHub release with all of them attached, whose notes are the tag's section of CHANGELOG.md.
 name: release
 
 on:
@@ -45,30 +46,69 @@ jobs:
           name: binary-${{ matrix.target }}
           path: rlscript-*.*z*
 
-  # Every step is skipped while `python/` does not exist (`hashFiles` is not allowed in a
-  # job's `if`).
+  # One abi3 wheel a platform serves every CPython from 3.9 on (`python/Cargo.toml`). Linux
+  # builds in maturin's manylinux container, natively on each architecture.
   wheels:
     strategy:
       fail-fast: false
       matrix:
-        os: [ubuntu-latest, macos-14, windows-latest]
+        include:
+          - { target: x86_64-unknown-linux-gnu, os: ubuntu-latest }
+          - { target: aarch64-unknown-linux-gnu, os: ubuntu-24.04-arm }
+          - { target: x86_64-apple-darwin, os: macos-15-intel }
+          - { target: aarch64-apple-darwin, os: macos-14 }
+          - { target: x86_64-pc-windows-msvc, os: windows-latest }
     runs-on: ${{ matrix.os }}
     steps:
       - uses: actions/checkout@v5
-      - if: hashFiles('python/pyproject.toml') != ''
-        uses: PyO3/maturin-action@v1
+      - uses: actions/setup-python@v6
         with:
-          command: build
+          python-version: "3.x"
+      - uses: PyO3/maturin-action@v1
+        with:
+          target: ${{ matrix.target }}
+          rust-toolchain: stable
+          manylinux: auto
           args: --release --locked --out dist --manifest-path python/Cargo.toml
-      - if: hashFiles('python/pyproject.toml') != ''
-        uses: actions/upload-artifact@v6
+      - uses: actions/upload-artifact@v6
         with:
-          name: wheels-${{ matrix.os }}
+          name: wheels-${{ matrix.target }}
           path: dist/*.whl
 
+  # The sdist carries the root crate as `cargo package` lists it (Cargo.toml's `include`).
+  sdist:
+    runs-on: ubuntu-latest
+    steps:
+      - uses: actions/checkout@v5
+      - uses: PyO3/maturin-action@v1
+        with:
+          command: sdist
+          args: --out dist --manifest-path python/Cargo.toml
+      - uses: actions/upload-artifact@v6
+        with:
+          name: sdist
+          path: dist/*.tar.gz
+
+  vsix:
+    runs-on: ubuntu-latest
+    steps:
+      - uses: actions/checkout@v5
+      - uses: actions/setup-node@v5
+        with:
+          node-version: 20
+      - name: package the extension
+        working-directory: editors/vscode
+        run: |
+          npm ci --no-audit --no-fund
+          npm run package
+          mv rlscript.vsix "rlscript-${GITHUB_REF_NAME}.vsix"
+      - uses: actions/upload-artifact@v6
+        with:
+          name: vsix
+          path: editors/vscode/rlscript-*.vsix
+
   publish:
-    needs: [binaries, wheels]
-    if: ${{ !cancelled() && needs.binaries.result == 'success' }}
+    needs: [binaries, wheels, sdist, vsix]
     runs-on: ubuntu-latest
     steps:
       - uses: actions/checkout@v5
