@@ -11,9 +11,10 @@
 //!   at discount 1 has `V = +inf` where the optimal return is unbounded, and `Q = +inf`
 //!   for the actions there whose return is unbounded too.
 //! - A transition flagged `terminated` does not bootstrap: its value is its reward.
-//! - Greedy extraction: over allowed actions only; values within [`TIE_TOLERANCE`]
-//!   (absolute) of the maximum are ties, and the first of them in declared action
-//!   order wins. Terminal and wall states get `None`.
+//! - Greedy extraction: over allowed actions only; values within [`tie_margin`] of the
+//!   maximum are ties ([`TIE_TOLERANCE`] absolute for a maximum of magnitude 1 or more,
+//!   relative below, so values of 1e-12 are still told apart), and the first of them in
+//!   declared action order wins. Terminal and wall states get `None`.
 //! - The planners' policy with discount 1 refines that rule: where the first tied
 //!   action would let the policy loop forever (a zero-reward loop is worth as much as
 //!   reaching the goal when nothing is discounted), a tied action that ends episodes
@@ -55,7 +56,8 @@ use crate::parallel::Runner;
 use crate::scenario::Action;
 use backups::Backups;
 
-/// Two values closer than this (absolute) are a tie for greedy extraction.
+/// Two values closer than this (absolute, relative below magnitude 1: see
+/// [`tie_margin`]) are a tie for greedy extraction.
 pub const TIE_TOLERANCE: f64 = 1e-9;
 /// Default stopping tolerance of value iteration on the largest change of a sweep.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
@@ -227,6 +229,24 @@ fn q_of(mdp: &Mdp, backups: &Backups, v: &[f64]) -> Vec<f64> {
     q
 }
 
+/// How far below `best` a value still ties with it: [`TIE_TOLERANCE`] times the
+/// magnitude of `best`, at most 1. Absolute for values of 1 or more (the rule CS188's
+/// and Gymnasium's references are read with), relative below: on a large grid the
+/// optimal values far from the goal are `gamma^k` for long paths, 1e-20 and less, and
+/// an absolute margin would make every action there a tie. Equal values always tie.
+#[inline]
+#[must_use]
+pub fn tie_margin(best: f64) -> f64 {
+    TIE_TOLERANCE * best.abs().min(1.0)
+}
+
+/// `value` ties with (or beats) `best` by the rule of [`tie_margin`].
+#[inline]
+#[must_use]
+pub fn ties(value: f64, best: f64) -> bool {
+    value >= best - tie_margin(best)
+}
+
 /// The greedy action of one Q row over the actions in `mask` (tie rule in the
 /// module docs); `None` when `mask` is empty. NaN entries are never chosen.
 #[inline]
@@ -237,7 +257,7 @@ pub fn greedy_action(q_row: &[f64], mask: u16) -> Option<usize> {
         .filter(|x| !x.is_nan())
         .fold(f64::NEG_INFINITY, f64::max);
     mask_actions(mask)
-        .find(|&a| q_row[a] >= best - TIE_TOLERANCE)
+        .find(|&a| ties(q_row[a], best))
         .or_else(|| mask_actions(mask).next())
 }
 
@@ -294,7 +314,7 @@ fn finish(
         cs188_policy(mdp, &q)
     } else if discount >= 1.0 {
         let n_actions = mdp.n_actions;
-        let tied = |s: usize, a: usize| q[s * n_actions + a] >= backed_up[s] - TIE_TOLERANCE;
+        let tied = |s: usize, a: usize| ties(q[s * n_actions + a], backed_up[s]);
         proper::proper_policy(mdp, &tied, Some(&greedy_policy(mdp, &q)))
     } else {
         greedy_policy(mdp, &q)
@@ -353,7 +373,7 @@ pub fn cs188_policy(mdp: &Mdp, q: &[f64]) -> Vec<Option<usize>> {
 /// improper start can leave every action looking equally infinite).
 ///
 /// An action is replaced only by one strictly better by more than
-/// [`TIE_TOLERANCE`], so ties cannot make it cycle. With discount 1, a state whose
+/// [`tie_margin`], so ties cannot make it cycle. With discount 1, a state whose
 /// policy may loop forever is valued `-inf` while improving (assuming, as in
 /// stochastic shortest-path problems, that looping forever is worst); the result is
 /// `converged` only when the policy is stable and every such value is finite.
@@ -382,7 +402,7 @@ pub fn policy_iteration(mdp: &Mdp, discount: f64, max_improvements: u64) -> Solu
             let Some(current) = *slot else { continue };
             let row = &q[s * n_actions..(s + 1) * n_actions];
             if let Some(best) = greedy_action(row, mdp.allowed[s]) {
-                if row[best] > row[current] + TIE_TOLERANCE {
+                if !ties(row[current], row[best]) {
                     *slot = Some(best);
                     changed = true;
                 }

@@ -672,8 +672,13 @@ fn solve_scaling() {
         #[allow(clippy::cast_precision_loss)]
         let per = solved.seconds * 1e9 / ((size * size) as f64 * solved.sweeps as f64);
         let base = *first.get_or_insert(per);
+        let success = solved
+            .report
+            .split_once("success probability ")
+            .and_then(|(_, rest)| rest.split(',').next())
+            .unwrap_or("unknown");
         println!(
-            "  lake {size:>4}²: {:>7.2} s (CPU {:.2} s), {:>5} sweeps, {per:>5.1} ns per state and sweep ({:.2}x the smallest), peak memory {}",
+            "  lake {size:>4}²: {:>7.2} s (CPU {:.2} s), {:>5} sweeps, {per:>5.1} ns per state and sweep ({:.2}x the smallest), peak memory {}, success probability {success}",
             solved.seconds,
             solved.cpu,
             solved.sweeps,

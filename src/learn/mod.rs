@@ -107,8 +107,8 @@ pub struct RunResult {
     pub v: Vec<f64>,
     /// The greedy policy of the run's final table; `None` on terminal and wall states.
     pub policy: Vec<Option<usize>>,
-    /// Per state, a mask of the allowed actions whose value is within
-    /// [`crate::plan::TIE_TOLERANCE`] of the best (bit `a` for action `a`).
+    /// Per state, a mask of the allowed actions whose value ties with the best
+    /// ([`crate::plan::ties`]; bit `a` for action `a`).
     pub best: Vec<u16>,
     pub episodes: Vec<Episode>,
     /// Environment steps, including those of an episode cut by the step budget.

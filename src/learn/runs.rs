@@ -36,7 +36,7 @@ impl RunResult {
     }
 }
 
-/// The actions of `mask` whose value is within [`plan::TIE_TOLERANCE`] of the best, as
+/// The actions of `mask` whose value ties with the best ([`plan::ties`]), as
 /// a mask (the actions an expectation accepts as greedy).
 #[must_use]
 pub(crate) fn best_actions(q_row: &[f64], mask: u16) -> u16 {
@@ -45,7 +45,7 @@ pub(crate) fn best_actions(q_row: &[f64], mask: u16) -> u16 {
         .filter(|x| !x.is_nan())
         .fold(f64::NEG_INFINITY, f64::max);
     plan::mask_actions(mask)
-        .filter(|&a| q_row[a] >= best - plan::TIE_TOLERANCE)
+        .filter(|&a| plan::ties(q_row[a], best))
         .fold(0, |m, a| m | (1 << a))
 }
 

@@ -204,6 +204,51 @@ fn greedy_ties_take_the_first_declared_action() {
 }
 
 #[test]
+fn ties_are_relative_below_magnitude_one() {
+    // Absolute at 1 and above: CS188's and Gymnasium's references are read this way.
+    assert!(ties(2.0 - 1e-10, 2.0) && !ties(2.0 - 2e-9, 2.0));
+    // Relative below: 1e-12 and 0.9e-12 are far apart, equal values still tie.
+    assert_eq!(greedy_action(&[0.9e-12, 1e-12], 0b11), Some(1));
+    assert_eq!(greedy_action(&[1e-12, 1e-12], 0b11), Some(0));
+    assert_eq!(greedy_action(&[0.0, 0.0, -0.0], 0b111), Some(0));
+    assert!(ties(f64::INFINITY, f64::INFINITY));
+}
+
+#[test]
+fn optimal_policy_reaches_a_far_goal_of_tiny_value() {
+    // A 41-cell corridor, reward 1 only at the goal, discount 0.5: the start is worth
+    // 0.5^39 (2e-12), its actions differ by about 1e-12. The old absolute 1e-9 rule
+    // called them all ties and took `up` (declared first), which bumps into the edge
+    // forever: success probability 0. (The tolerance is tight so the sweeps reach the
+    // start: with 1e-10 they stop before and leave it at 0.)
+    let corridor = format!("S{}G", ".".repeat(39));
+    let map = [corridor.as_str()];
+    let mdp = Grid {
+        step: 0.0,
+        goal: 1.0,
+        discount: 0.5,
+        ..Grid::new(&map)
+    }
+    .build();
+    let sweeps = Sweeps {
+        tolerance: 1e-30,
+        max_sweeps: 1000,
+    };
+    let sol = value_iteration(&mdp, 0.5, sweeps);
+    assert!(sol.converged);
+    assert!(close(sol.v[0], 0.5f64.powi(39), 1e-20), "{}", sol.v[0]);
+    assert!(sol.q[0] < sol.q[1] && sol.q[1] - sol.q[0] < 1e-9);
+    assert!(
+        sol.policy[..40].iter().all(|&a| a == Some(1)),
+        "{:?}",
+        sol.policy
+    );
+    assert_eq!(success_in_episode(&mdp, &sol.policy), 1.0);
+    let pi = policy_iteration(&mdp, 0.5, 100);
+    assert_eq!(pi.policy, sol.policy);
+}
+
+#[test]
 fn falling_values_stop_at_the_cap() {
     // Discount 1 and a region with no way out: V falls by 1 a sweep, forever.
     let mdp = Grid::new(&["S#G"]).build();
