@@ -21,14 +21,17 @@ const FAILED: u8 = 2;
 
 /// Write `text` (already made [`visible`] where it is the user's) to stdout and flush it, so that an error shows here and not at exit.
 pub fn out(text: &str) {
+    out_with(|stdout| stdout.write_all(text.as_bytes()));
+}
+
+/// Let `write` write to stdout (buffered) and flush it, with [`out`]'s handling of a
+/// closed pipe or a failed write: for output too large to build as one string first.
+pub fn out_with(write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) {
     if STDOUT.load(Ordering::Relaxed) != OPEN {
         return;
     }
-    let mut stdout = std::io::stdout().lock();
-    if let Err(e) = stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
+    let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    if let Err(e) = write(&mut stdout).and_then(|()| stdout.flush()) {
         if e.kind() == ErrorKind::BrokenPipe {
             STDOUT.store(CLOSED, Ordering::Relaxed);
         } else {

@@ -6,7 +6,7 @@ use std::path::Path;
 use super::Format;
 use super::context::Ctx;
 use super::error::CliError;
-use super::output::{out, out_json};
+use super::output::{out, out_with};
 use crate::render::{json, text};
 use crate::report::SolveOptions;
 
@@ -27,7 +27,10 @@ pub(crate) fn solve(
             &solved.solution,
             &solved.evaluation,
         )),
-        Format::Json => out_json(json::solve_json(&l.mdp, &solved.solution)),
+        Format::Json => out_with(|stdout| {
+            json::write_solve_json(&mut *stdout, &l.mdp, &solved.solution)?;
+            stdout.write_all(b"\n")
+        }),
     }
     Ok(())
 }

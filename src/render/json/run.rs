@@ -18,7 +18,7 @@ use crate::scenario::{Learner, Scenario, Subject};
 struct RunJson<'a> {
     schema: u32,
     scenario: ScenarioJson<'a>,
-    optimal: OptimalJson,
+    optimal: OptimalJson<'a>,
     learners: Vec<LearnerJson<'a>>,
     /// Expectations the command line's overrides left out, in file order.
     skipped: Vec<SkippedJson>,
@@ -54,9 +54,9 @@ struct ScenarioJson<'a> {
 }
 
 #[derive(Debug, Serialize)]
-struct OptimalJson {
+struct OptimalJson<'a> {
     #[serde(flatten)]
-    solved: Solved,
+    solved: Solved<'a>,
     evaluation: EvaluationJson,
     expectations: Vec<ExpectationJson>,
 }
@@ -186,7 +186,7 @@ pub fn run_json(scenario: &Scenario, mdp: &Mdp, source: &str, report: &RunReport
 
 fn build<'a>(
     scenario: &'a Scenario,
-    mdp: &Mdp,
+    mdp: &'a Mdp,
     source: &str,
     report: &'a RunReport,
 ) -> RunJson<'a> {
