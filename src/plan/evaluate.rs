@@ -171,21 +171,13 @@ impl Work {
 /// (within the episode limit when there is one): what `good-enough` stop rules test.
 #[must_use]
 pub fn success_in_episode(mdp: &Mdp, policy: &[Option<usize>]) -> f64 {
-    let chain = Chain::build(mdp, Policy::Deterministic(policy));
-    let mut work = Work(crate::limits::DEFAULT_MAX_STATE_SWEEPS);
     if let Some(limit) = mdp.episode_limit {
+        let chain = Chain::build(mdp, Policy::Deterministic(policy));
+        let mut work = Work(crate::limits::DEFAULT_MAX_STATE_SWEEPS);
         return horizon(mdp, &chain, 1.0, limit, &mut work).0.success;
     }
-    let comps = Components::of(&chain);
-    let (success, _) = solve(
-        &chain,
-        &comps,
-        1.0,
-        success_cost,
-        &mut work,
-        krylov::KRYLOV_STATES,
-    );
-    from_start(mdp, &success).unwrap_or(0.0)
+    // Without a limit: the warm solve, started from nothing.
+    success_in_episode_from(mdp, policy, &mut Vec::new())
 }
 
 /// As [`success_in_episode`], for a policy checked again and again while it is learned
