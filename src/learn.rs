@@ -32,6 +32,7 @@
 mod explore;
 mod monte_carlo;
 mod policy_gradient;
+mod record;
 mod run;
 mod runs;
 mod table;
@@ -44,6 +45,7 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
+pub use record::{Recording, TableSnapshot};
 pub use run::EPISODE_OBSERVER;
 pub use runs::Majority;
 pub(crate) use runs::best_actions;
@@ -217,10 +219,27 @@ pub fn train_within(
     episodes_done: &AtomicU64,
     max_steps: u64,
 ) -> TrainResult {
+    train_recording(mdp, learner, parallelism, episodes_done, max_steps, None)
+}
+
+/// As [`train_within`], recording replicate 0's tables into `record` when given
+/// ([`Recording`]); the result is bit-identical to [`train_within`]'s.
+#[must_use]
+pub fn train_recording(
+    mdp: &Mdp,
+    learner: &Learner,
+    parallelism: Parallelism,
+    episodes_done: &AtomicU64,
+    max_steps: u64,
+    record: Option<&Recording>,
+) -> TrainResult {
     let started = Stopwatch::start();
     let n = learner.runs.max(1);
     let share = max_steps / u64::from(n);
-    let one = |i: u32| run_replicate(mdp, learner, i, episodes_done, share);
+    let one = |i: u32| {
+        let record = record.filter(|_| i == 0);
+        run_replicate(mdp, learner, i, episodes_done, share, record)
+    };
     let runner = Runner::new(parallelism);
     // Replicate indices are `u32`, so each index of the range fits back into one.
     let chunk = |from: u32, to: u32| -> Vec<(RunResult, Vec<f64>)> {
@@ -333,9 +352,10 @@ fn run_replicate(
     replicate: u32,
     episodes_done: &AtomicU64,
     max_steps: u64,
+    record: Option<&Recording>,
 ) -> (RunResult, Vec<f64>) {
     let mut rng = Rng::replicate(learner.seed, replicate);
-    let env = Env::new(mdp, episodes_done);
+    let env = Env::new(mdp, episodes_done).recording(record);
     let setup = Setup {
         mdp,
         learner,

@@ -11,6 +11,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::record::Recording;
 use super::table::Watch;
 use super::{Episode, RunResult, StopReason};
 use crate::limits::SAFETY_CAP;
@@ -35,6 +36,8 @@ pub(crate) struct Env<'a> {
     /// Some state that is neither terminal nor a wall allows no action (so a step
     /// must check where it lands).
     dead_ends: bool,
+    /// Where this replicate's tables are recorded (`rlscript watch`); it only reads them.
+    record: Option<&'a Recording>,
 }
 
 /// What one step did.
@@ -79,7 +82,13 @@ impl<'a> Env<'a> {
             limit: mdp.episode_limit.unwrap_or(SAFETY_CAP),
             dead_ends: (0..mdp.n_states)
                 .any(|s| mdp.allowed[s] == 0 && !mdp.terminal[s] && !mdp.wall[s]),
+            record: None,
         }
+    }
+
+    /// The same environment, recording the replicate's tables into `record`.
+    pub fn recording(self, record: Option<&'a Recording>) -> Env<'a> {
+        Env { record, ..self }
     }
 
     pub fn start(&self, rng: &mut Rng) -> usize {
@@ -320,6 +329,9 @@ pub(crate) fn drive<A: Agent>(
     let mut episodes = Vec::with_capacity(capacity);
     let mut steps = 0u64;
     let mut stop = StopReason::Episodes;
+    if let Some(record) = env.record {
+        record.episode_done(mdp, &agent, 0);
+    }
     for index in 0..learner.max_episodes {
         if steps >= budget {
             stop = out_of_steps;
@@ -337,6 +349,9 @@ pub(crate) fn drive<A: Agent>(
         if let Some(observe) = EPISODE_OBSERVER.get() {
             observe(done);
         }
+        if let Some(record) = env.record {
+            record.episode_done(mdp, &agent, episodes.len() as u64);
+        }
         let convergence = convergence.as_mut();
         if let Some(reason) = rule_holds(
             mdp,
@@ -351,6 +366,9 @@ pub(crate) fn drive<A: Agent>(
         }
     }
     let (q, v) = agent.finish();
+    if let Some(record) = env.record {
+        record.finished(episodes.len() as u64, &q);
+    }
     let run = RunResult::from_table(mdp, &q, v, episodes, steps, stop);
     (run, q)
 }
