@@ -1,7 +1,10 @@
 //! The averaged learning curves as CSV (`rlscript run --curve-csv FILE`, documented in
-//! `docs/json.md`): `episode,<learner>_return_mean,<learner>_return_sd,...`, one row per
-//! training episode, numbers in full precision, an empty cell where a learner has no such
-//! episode or the value is not finite. With `--per-run` each learner's columns are
+//! `docs/json.md`): `episode,<learner>_return_mean,<learner>_return_sd,
+//! <learner>_success_rate,<learner>_episode_length,...`, one row per training episode
+//! (the mean and sample sd of its return, the share of runs whose episode reached a goal,
+//! and its mean length in steps, over the runs that have it: [`crate::learn::Curves`]),
+//! numbers in full precision, an empty cell where a learner has no such episode or the
+//! value is not finite. With `--per-run` each learner's columns are
 //! followed by one per run, `<learner>_run<k>_return` (`k` from 1): that run's return.
 
 use std::fmt::Write;
@@ -20,7 +23,11 @@ pub fn curves_csv(report: &RunReport) -> String {
 pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
     let mut out = String::from("episode");
     for l in &report.training.learners {
-        let _ = write!(out, ",{0}_return_mean,{0}_return_sd", l.name);
+        let _ = write!(
+            out,
+            ",{0}_return_mean,{0}_return_sd,{0}_success_rate,{0}_episode_length",
+            l.name
+        );
         if per_run {
             for k in 1..=l.result.runs.len() {
                 let _ = write!(out, ",{}_run{k}_return", l.name);
@@ -46,9 +53,11 @@ pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
             let c = &l.result.curves;
             let _ = write!(
                 out,
-                ",{},{}",
+                ",{},{},{},{}",
                 cell(&c.return_mean, e),
-                cell(&c.return_sd, e)
+                cell(&c.return_sd, e),
+                cell(&c.success_rate, e),
+                cell(&c.length_mean, e)
             );
             if per_run {
                 for run in &l.result.runs {

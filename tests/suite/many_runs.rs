@@ -168,7 +168,7 @@ fn csv_gives_each_run_its_curve_on_request() {
     assert_eq!(
         lines.next(),
         Some(
-            "episode,q_return_mean,q_return_sd,q_run1_return,q_run2_return,q_run3_return,q_run4_return"
+            "episode,q_return_mean,q_return_sd,q_success_rate,q_episode_length,q_run1_return,q_run2_return,q_run3_return,q_run4_return"
         )
     );
     let report = report(&loaded(&source()));
@@ -178,13 +178,22 @@ fn csv_gives_each_run_its_curve_on_request() {
             .split(',')
             .map(|c| c.parse().expect("a number"))
             .collect();
-        let returns: Vec<f64> = runs.iter().map(|r| r.episodes[e].ret).collect();
-        assert_eq!(cells[3..], returns[..], "episode {}", e + 1);
+        let episodes: Vec<_> = runs.iter().map(|r| r.episodes[e]).collect();
+        let returns: Vec<f64> = episodes.iter().map(|ep| ep.ret).collect();
+        assert_eq!(cells[5..], returns[..], "episode {}", e + 1);
+        // The share of the runs that reached a goal, and their mean length.
+        let n = episodes.len() as f64;
+        let successes = episodes.iter().filter(|ep| ep.success).count() as f64;
+        let length = episodes.iter().map(|ep| ep.length as f64).sum::<f64>() / n;
+        assert_eq!(cells[3], successes / n, "episode {}", e + 1);
+        assert!((cells[4] - length).abs() < 1e-12, "episode {}", e + 1);
     }
     let plain = run(rlscript().args(["run", FILE, "--curve-csv"]).arg(&csv));
     assert_eq!(plain.status.code(), Some(0));
     let header = std::fs::read_to_string(&csv).expect("read");
-    assert!(header.starts_with("episode,q_return_mean,q_return_sd\n"));
+    assert!(
+        header.starts_with("episode,q_return_mean,q_return_sd,q_success_rate,q_episode_length\n")
+    );
 }
 
 #[test]
