@@ -27,6 +27,8 @@ mod run;
 mod show;
 mod solve;
 mod test;
+#[cfg(feature = "tui")]
+mod watch;
 
 pub use error::CliError;
 pub use test::Partition;
@@ -182,6 +184,10 @@ pub enum Command {
     /// The language server, over stdin and stdout (for editors; `docs/editors.md`).
     #[cfg(feature = "lsp")]
     Lsp,
+    /// Watch a learner learn: its values, greedy arrows and return curve every K
+    /// episodes, and the agent walking its greedy path (`docs/teaching.md`).
+    #[cfg(feature = "tui")]
+    Watch(watch::WatchArgs),
 }
 
 /// The arguments of `rlscript run`.
@@ -296,5 +302,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
         Command::Lsp => lsp::lsp(),
         #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
+        #[cfg(feature = "tui")]
+        Command::Watch(args) => watch::watch(ctx, args),
     }
 }

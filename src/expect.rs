@@ -521,7 +521,17 @@ fn uses_optimum(e: &Expectation) -> bool {
 /// cell, as `path` expectations read it (also for front ends that draw it).
 #[must_use]
 pub fn greedy_path(scenario: &Scenario, mdp: &Mdp, policy: &[Option<usize>]) -> GreedyPath {
-    let start = most_likely_start(mdp);
+    greedy_path_from(scenario, mdp, policy, most_likely_start(mdp))
+}
+
+/// As [`greedy_path`], from the state `start` (the value maps draw one from each start).
+#[must_use]
+pub fn greedy_path_from(
+    scenario: &Scenario,
+    mdp: &Mdp,
+    policy: &[Option<usize>],
+    start: usize,
+) -> GreedyPath {
     let mut path = GreedyPath {
         moves: Vec::new(),
         cells: vec![start],

@@ -136,6 +136,12 @@ mod syntax;
 mod update;
 #[doc(hidden)]
 mod vocab;
+// `rlscript watch` (#13): its frames, and the terminal views.
+#[cfg(feature = "tui")]
+#[doc(hidden)]
+mod tui;
+#[doc(hidden)]
+mod watch;
 
 pub(crate) use load::grid_keyword;
 
@@ -211,6 +217,10 @@ pub mod internal {
         syntax,
         update,
         vocab,
+        // `rlscript watch` (#13).
+        #[cfg(feature = "tui")]
+        tui,
+        watch,
     );
 }
 

@@ -181,3 +181,49 @@ pub fn write(dir: &Path, loaded: &Loaded, report: &RunReport) -> Result<Vec<Path
     }
     Ok(written)
 }
+
+/// The pictures of `rlscript watch --plot DIR` for `learner`: the animated greedy path
+/// over training, and the value map of the run's final table with its greedy path.
+fn watch_file_names(learner: &str) -> [String; 2] {
+    [format!("{learner}-training.svg"), file_name(learner)]
+}
+
+/// As [`prepare`], for the pictures of `rlscript watch --plot DIR`.
+///
+/// # Errors
+/// As [`prepare`].
+pub fn prepare_watch(dir: &Path, learner: &str, scenario: &Path) -> Result<(), PlotError> {
+    make_dir(dir)?;
+    for file in watch_file_names(learner) {
+        files::prepare(&dir.join(file), Some(scenario))?;
+    }
+    Ok(())
+}
+
+/// Draw the pictures of a watched run and write them into `dir` (call [`prepare_watch`]
+/// before training); the paths written, in order.
+///
+/// # Errors
+/// As [`write`].
+pub fn write_watch(
+    dir: &Path,
+    loaded: &Loaded,
+    watched: &crate::watch::Watched,
+) -> Result<Vec<PathBuf>, PlotError> {
+    make_dir(dir)?;
+    let (scenario, mdp) = (&loaded.scenario, &loaded.mdp);
+    let [animated, map] = watch_file_names(&watched.learner);
+    let mut pictures = vec![(animated, svg::animation_svg(scenario, mdp, watched))];
+    if let Some(last) = watched.frames.last() {
+        let subject = format!("{} after {} episodes", watched.learner, last.episode);
+        let picture = svg::grid_svg(scenario, mdp, &subject, &last.policy, &last.v, None)?;
+        pictures.push((map, picture));
+    }
+    let mut written = Vec::new();
+    for (name, text) in pictures {
+        let path = dir.join(&name);
+        files::write_atomically(&path, text.as_bytes(), None)?;
+        written.push(path);
+    }
+    Ok(written)
+}

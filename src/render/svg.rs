@@ -11,16 +11,21 @@
 //! learners in declaration order, so the same report always gives the same bytes.
 //!
 //! - `curves.rs`: [`curves_svg`], the chart of the learning curves;
-//! - `grid.rs`: [`grid_svg`] and its two uses, [`learner_svg`] and [`optimal_svg`].
+//! - `grid.rs`: [`grid_svg`] and its two uses, [`learner_svg`] and [`optimal_svg`];
+//! - `path.rs`: greedy paths as lines, drawn on the value maps and in
+//! - `animation.rs`: [`animation_svg`], `rlscript watch`'s greedy path over training.
 
+mod animation;
 mod curves;
 mod grid;
+mod path;
 #[cfg(test)]
 mod tests;
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub use animation::animation_svg;
 pub use curves::curves_svg;
 pub use grid::{grid_svg, learner_svg, optimal_svg};
 

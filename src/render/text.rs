@@ -14,6 +14,12 @@
 mod curve;
 mod grid;
 
+// For the terminal views (`tui`): the same curve and heat map as the report.
+#[cfg(feature = "tui")]
+pub(crate) use curve::sparkline;
+#[cfg(feature = "tui")]
+pub(crate) use grid::shade_of;
+
 use std::fmt::Write;
 
 use crate::expect::ExpectationResult;

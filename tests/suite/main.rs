@@ -17,6 +17,7 @@
 //! - `format`: `rlscript fmt` keeps the meaning of every file and is idempotent.
 //! - `lsp`: `rlscript lsp` driven over stdio with JSON-RPC, as an editor drives it.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
+//! - `watch`: `rlscript watch`'s run, its terminal view on a `TestBackend`, its pictures.
 
 mod cli;
 mod corpus;
@@ -39,3 +40,5 @@ mod scenarios;
 mod stale_snapshot;
 mod test_command;
 mod test_formats;
+#[cfg(feature = "tui")]
+mod watch;

@@ -2,12 +2,15 @@
 //! arrow in every cell that has a choice, the tiles marked, and a colour bar. A learner
 //! of several runs is drawn as its majority policy over the mean of the runs' V: where
 //! runs disagree the arrow is faint and the cell prints the share of runs that agree.
+//! The greedy path from each start is drawn over the arrows (`path.rs`).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
+use super::path::segments;
 use super::{SvgError, text_style};
+use crate::expect::greedy_path_from;
 use crate::learn::Majority;
 use crate::model::Mdp;
 use crate::render::frame;
@@ -156,6 +159,7 @@ pub fn grid_svg(
             let drawn = Drawn { policy, v, share };
             draw_cell(&root, &layout, scenario, mdp, s, &drawn, (lo, hi))?;
         }
+        draw_paths(&root, &layout, scenario, mdp, policy)?;
         draw_colour_bar(&root, &layout, scenario, lo, hi)?;
         let key_y = i32::try_from(layout.height).unwrap_or(0) - GridLayout::BOTTOM / 2;
         root.draw(&Text::new(
@@ -339,6 +343,43 @@ fn draw_cell(
     Ok(())
 }
 
+/// The greedy path of `policy` from each start (from the most likely one only when the
+/// starts are too many to mark), as a line through the cells' centres with a dot where
+/// it ends.
+fn draw_paths(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    layout: &GridLayout,
+    scenario: &Scenario,
+    mdp: &Mdp,
+    policy: &[Option<usize>],
+) -> Result<(), SvgError> {
+    let mut starts: Vec<usize> = mdp.initial.iter().map(|&(s, _)| s).collect();
+    if !marks_starts(scenario) {
+        starts = vec![crate::expect::greedy_path(scenario, mdp, policy).cells[0]];
+    }
+    let width = u32::try_from(layout.cell / 18).unwrap_or(1).max(2);
+    let style = PATH.mix(0.7).stroke_width(width);
+    let centre = |c: crate::scenario::Cell| {
+        let (x, y) = layout.corner(c.row, c.col);
+        (x + layout.cell / 2, y + layout.cell / 2)
+    };
+    for start in starts {
+        let path = greedy_path_from(scenario, mdp, policy, start);
+        for run in segments(scenario, &path) {
+            let points: Vec<(i32, i32)> = run.iter().map(|&c| centre(c)).collect();
+            root.draw(&PathElement::new(points.clone(), style))?;
+            if let Some(&end) = points.last() {
+                let radius = i32::try_from(width).unwrap_or(2) * 2;
+                root.draw(&Circle::new(end, radius, PATH.mix(0.7).filled()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The colour of the greedy paths: a magenta that stands out on every viridis shade.
+const PATH: RGBColor = RGBColor(230, 40, 140);
+
 /// Start cells get an `S` unless there are so many (a start anywhere) that the marks
 /// would only clutter the picture; the key says so then.
 fn marks_starts(scenario: &Scenario) -> bool {
@@ -484,7 +525,12 @@ fn key(scenario: &Scenario, majority: bool) -> String {
     } else {
         "arrows: greedy action"
     };
-    let mut parts = vec![String::from(arrows), start];
+    let path = if marks_starts(scenario) {
+        "line: greedy path from each start"
+    } else {
+        "line: greedy path from the likeliest start"
+    };
+    let mut parts = vec![String::from(arrows), String::from(path), start];
     if has(|k| matches!(k, TileKind::Goal)) {
         parts.push(String::from("G: goal"));
     }

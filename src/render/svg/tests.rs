@@ -94,9 +94,11 @@ fn the_grid_picture_has_a_mark_for_every_cell() {
     // The background, a fill and an outline per cell, the goal's frame, the colour
     // bar's 64 steps and its outline.
     assert_eq!(count(&svg, "rect"), 1 + 2 * 6 + 1 + 64 + 1);
-    // Three floor cells with an arrow each: a shaft and a head; the hole's cross.
+    // Three floor cells with an arrow each: a shaft and a head; the hole's cross; the
+    // greedy path from the one start, with a dot where it ends.
     assert_eq!(count(&svg, "polygon"), 3);
-    assert_eq!(count(&svg, "polyline"), 3 + 2);
+    assert_eq!(count(&svg, "polyline"), 3 + 2 + 1);
+    assert_eq!(count(&svg, "circle"), 1);
     assert_texts(
         &svg,
         &[
@@ -131,4 +133,39 @@ fn the_curves_chart_has_a_line_a_band_and_a_legend_entry_per_learner() {
     // One band per learner (the legend's box is a rect).
     assert_eq!(count(&svg, "polygon"), 2);
     assert!(count(&svg, "polyline") >= 2 + 2);
+}
+
+#[test]
+fn the_value_map_draws_the_greedy_path_from_each_start() {
+    // Two starts, and a cliff that sends the agent back: the optimum walks from each
+    // start along the top row to the goal.
+    let source = "grid {\n  ...G\n  SccS\n}\ntiles {\n  . floor\n  S start\n  G goal\n  \
+                  c cliff reward -100 then back to start\n}\nstep reward -1\n\
+                  actions up right down left\ndiscount 1\n";
+    let loaded = crate::load_str(source, "two.rlgrid", Limits::default()).unwrap();
+    let report = loaded.run(&crate::report::TrainOptions::new(Parallelism::Serial));
+    let svg = optimal_svg(&loaded.scenario, &loaded.mdp, &report).unwrap();
+    // One line with its end dot per start, in the paths' colour (and nothing else in it).
+    let colour = "#E6288C";
+    assert_eq!(svg.matches(colour).count(), 4, "{svg}");
+    let lines: Vec<&str> = svg
+        .split("<polyline ")
+        .skip(1)
+        .filter(|p| p.split("/>").next().is_some_and(|p| p.contains(colour)))
+        .collect();
+    assert_eq!(lines.len(), 2);
+    // The left start's path: up, then right along the top row to the goal's cell, four
+    // cell centres from (1, 0) to (0, 3).
+    let points = |line: &str| {
+        let attr = line
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        attr.split_whitespace().count()
+    };
+    assert_eq!(points(lines[0]), 5);
+    assert_eq!(points(lines[1]), 2);
 }

@@ -40,8 +40,8 @@ pub(super) fn lines(curve: &[f64], width: Option<usize>) -> Vec<String> {
 }
 
 /// A learning curve in one line of bars.
-struct Sparkline {
-    bars: String,
+pub(crate) struct Sparkline {
+    pub(crate) bars: String,
     /// Episodes per bar.
     bucket: usize,
     /// The values of the lowest bar `▁` and of the highest `█`; equal for a flat curve,
@@ -52,7 +52,7 @@ struct Sparkline {
 
 impl Sparkline {
     /// The range the bars span, and what a bar is.
-    fn range(&self) -> String {
+    pub(crate) fn range(&self) -> String {
         let what = if self.bucket == 1 {
             String::from("one episode a bar")
         } else {
@@ -75,7 +75,7 @@ const FLAT: f64 = 0.01;
 
 /// One bar per bucket of episodes, scaled from the lowest bucket mean (`▁`) to the highest
 /// (`█`); a flat curve (see [`FLAT`]) is one bar, `▄`, throughout.
-fn sparkline(values: &[f64], width: usize) -> Sparkline {
+pub(crate) fn sparkline(values: &[f64], width: usize) -> Sparkline {
     const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
     let bucket = values.len().div_ceil(width.max(1)).max(1);
     let means: Vec<f64> = values

@@ -228,11 +228,18 @@ fn tint(text: &str, kind: Kind, color: bool) -> String {
 
 /// `text` on the shade of `x` between `lo` and `hi`.
 fn shade(text: &str, x: f64, lo: f64, hi: f64) -> String {
+    let (bg, fg) = shade_of(x, lo, hi);
+    format!("\x1b[48;5;{bg};38;5;{fg}m{text}{RESET}")
+}
+
+/// The 256-colour background of `x` between `lo` and `hi`, and the text colour on it
+/// (also the terminal views' heat map).
+pub(crate) fn shade_of(x: f64, lo: f64, hi: f64) -> (u8, u8) {
     let t = if hi > lo { (x - lo) / (hi - lo) } else { 1.0 };
     let last = SHADES.len() - 1;
     let i = ((t * last as f64).round() as usize).min(last);
     let fg = if i < SHADES.len() / 2 { 255 } else { 16 };
-    format!("\x1b[48;5;{};38;5;{fg}m{text}{RESET}", SHADES[i])
+    (SHADES[i], fg)
 }
 
 fn pad(s: &str, width: usize) -> String {
