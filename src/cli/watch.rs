@@ -7,7 +7,7 @@
 //! written and nothing is drawn. Both are checked before training, as is `--every`.
 
 use std::io::IsTerminal as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
@@ -49,7 +49,7 @@ pub(crate) fn watch(ctx: &Ctx, args: &WatchArgs) -> Result<(), CliError> {
     let loaded = ctx.load(&args.file)?;
     let first = loaded.scenario.learners.first().map(|l| l.name.clone());
     let Some(name) = args.learner.clone().or(first) else {
-        return Err(CliError::Overrides(vec![no_learner(&args.file)]));
+        return Err(CliError::Overrides(vec![no_learner(&loaded)]));
     };
     let wanted = Overrides {
         seed: args.seed,
@@ -113,17 +113,20 @@ fn check_frames(l: &Loaded, episodes: u64, every: u64, max_memory: u64) -> Resul
     }]))
 }
 
-fn no_learner(file: &Path) -> Diagnostics {
-    let shown = crate::files::shown(file);
+/// Shown at the end of the file, where a `learner` block could go.
+fn no_learner(loaded: &Loaded) -> Diagnostics {
+    let source = loaded.warnings.source.clone();
+    let end = source.trim_end().len();
     let d = Diagnostic::error(
         "rlgrid::check::unknown_learner",
-        format!("`{shown}` declares no learner to watch"),
-        Span::new(0, 0),
+        "the file declares no learner to watch",
+        Span::new(end, end),
     )
+    .with_label("no `learner` block up to here")
     .with_help("add a `learner` block to the file.");
     Diagnostics {
-        file_name: shown,
-        source: String::new(),
+        file_name: loaded.warnings.file_name.clone(),
+        source,
         items: vec![d],
     }
 }

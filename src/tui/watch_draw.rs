@@ -31,7 +31,13 @@ pub fn draw(frame: &mut Frame<'_>, loaded: &Loaded, view: &View<'_>) {
     ])
     .areas(frame.area());
     frame.render_widget(Paragraph::new(title_line(scenario, view)), title);
-    let grid = grid_lines(loaded, view);
+    // Only the cells that can show: a cell takes at least three columns, after the
+    // margin and the gap before the key.
+    let fits = (
+        usize::from(body.height),
+        usize::from(body.width.saturating_sub(4)) / 3,
+    );
+    let grid = grid_lines(loaded, view, fits);
     let grid_width = grid.first().map_or(0, Line::width);
     let [left, _, right] = Layout::horizontal([
         Constraint::Length(u16::try_from(grid_width + 2).unwrap_or(u16::MAX)),
@@ -72,8 +78,13 @@ fn title_line(scenario: &Scenario, view: &View<'_>) -> Line<'static> {
     ])
 }
 
-/// One line per grid row: each cell its arrow or tile, on its value's shade.
-fn grid_lines(loaded: &Loaded, view: &View<'_>) -> Vec<Line<'static>> {
+/// One line per grid row: each cell its arrow or tile, on its value's shade; at most
+/// `rows` rows of `cols` cells (the top left of a grid larger than the window).
+fn grid_lines(
+    loaded: &Loaded,
+    view: &View<'_>,
+    (rows, cols): (usize, usize),
+) -> Vec<Line<'static>> {
     let (scenario, mdp) = (&loaded.scenario, &loaded.mdp);
     let frame = view.frame;
     let token = |s: usize| {
@@ -83,12 +94,13 @@ fn grid_lines(loaded: &Loaded, view: &View<'_>) -> Vec<Line<'static>> {
             cell_token(scenario, s, frame.policy[s].map(|a| mdp.actions[a]))
         }
     };
-    let n = scenario.rows * scenario.cols;
-    let width = (0..n).map(|s| token(s).chars().count()).max().unwrap_or(1);
+    let (rows, cols) = (rows.min(scenario.rows), cols.min(scenario.cols));
+    let shown = || (0..rows).flat_map(|row| (0..cols).map(move |col| row * scenario.cols + col));
+    let width = shown().map(|s| token(s).chars().count()).max().unwrap_or(1);
     let (lo, hi) = value_range(scenario, &frame.v);
-    (0..scenario.rows)
+    (0..rows)
         .map(|row| {
-            let spans: Vec<Span<'static>> = (0..scenario.cols)
+            let spans: Vec<Span<'static>> = (0..cols)
                 .map(|col| {
                     let s = row * scenario.cols + col;
                     let text = format!(" {:^width$} ", token(s));

@@ -93,7 +93,11 @@ fn screen(loaded: &Loaded, model: &Model<'_>) -> String {
 }
 
 fn screen_of(loaded: &Loaded, model: &Model<'_>, rows: u16) -> String {
-    let mut terminal = Terminal::new(TestBackend::new(100, rows)).expect("a test terminal");
+    screen_sized(loaded, model, 100, rows)
+}
+
+fn screen_sized(loaded: &Loaded, model: &Model<'_>, cols: u16, rows: u16) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(cols, rows)).expect("a test terminal");
     terminal
         .draw(|frame| draw(frame, loaded, &model.view()))
         .expect("draws");
@@ -179,6 +183,26 @@ fn ticks_walk_the_path_then_move_to_the_next_frame() {
 }
 
 #[test]
+fn any_window_draws_the_top_left_of_the_grid() {
+    let (loaded, watched) = watched();
+    let model = Model::new(&watched);
+    for (cols, rows) in [(12, 2), (20, 5), (1, 1)] {
+        let screen = screen_sized(&loaded, &model, cols, rows);
+        assert!(screen.lines().count() <= usize::from(rows), "{screen}");
+        let widest = screen.lines().map(|l| l.chars().count()).max();
+        assert!(widest <= Some(usize::from(cols)), "{screen}");
+    }
+    // Twelve rows of 20 columns: five cells of each grid row, cut at the right.
+    let small = screen_sized(&loaded, &model, 20, 12);
+    let grid = |row: usize| -> String {
+        let line = small.lines().nth(2 + row).unwrap_or_default();
+        line.chars().take(17).collect()
+    };
+    assert_eq!(grid(0), "   ^  ^  ^  ^  ^ ", "{small}");
+    assert_eq!(grid(3), "   @  c  c  c  c", "{small}");
+}
+
+#[test]
 fn without_a_terminal_watch_refuses_unless_only_pictures_are_asked_for() {
     // The test's stdout is a pipe.
     assert_cmd_snapshot!(rlscript().args(["watch", CLIFF]));
@@ -187,6 +211,11 @@ fn without_a_terminal_watch_refuses_unless_only_pictures_are_asked_for() {
 #[test]
 fn too_many_frames_are_refused_before_training() {
     assert_cmd_snapshot!(rlscript().args(["watch", CLIFF, "--every", "1", "--episodes", "100000"]));
+}
+
+#[test]
+fn a_file_without_a_learner_is_refused_at_its_end() {
+    assert_cmd_snapshot!(rlscript().args(["watch", "tests/corpus/ok_minimal.rlgrid"]));
 }
 
 #[test]
