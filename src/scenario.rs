@@ -567,6 +567,23 @@ pub enum Claim {
     Optimal,
 }
 
+impl Claim {
+    /// The span of the claim's `{ }` body, from `{` to `}`: policy art and snapshots.
+    #[must_use]
+    pub fn body_span(&self) -> Option<Span> {
+        match self {
+            Claim::Policy { body_span, .. } => Some(*body_span),
+            _ => None,
+        }
+    }
+
+    /// Whether `rlscript test --update` may rewrite the claim's body.
+    #[must_use]
+    pub fn is_snapshot(&self) -> bool {
+        matches!(self, Claim::Policy { snapshot: true, .. })
+    }
+}
+
 /// An `expect` statement that a run does not evaluate, and why: `--episodes` below its
 /// window, or a learner it is about not picked with `--learner`.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,9 +13,14 @@
 //! fewer than all runs take the majority action, so those cells never fail the snapshot;
 //! the opening line then gets the comment [`DISAGREE_NOTE`] unless it has one.
 //! The file is written by [`crate::files::write_atomically`], only while it still holds what
-//! was read.
+//! was read. [`snapshot_diffs`] gives the same rewrites as data for a review: the old body,
+//! the new body and the cells that change.
 
 use std::ops::Range;
+
+mod diff;
+
+pub use diff::{SnapshotDiff, SnapshotKind, snapshot_diffs};
 
 use crate::Loaded;
 use crate::expect::ExpectationResult;

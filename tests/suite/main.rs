@@ -10,6 +10,7 @@
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
 //! - `stale_snapshot`: a map change fails a pinned policy snapshot, `--update` rewrites it.
+//! - `snapshot_kinds`: values, path and metrics snapshots, and the diffs a review shows.
 //! - `test_formats`: `test --format junit` parsed back, `test --partition K/N` shares.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
@@ -36,6 +37,7 @@ mod output;
 mod properties;
 mod references;
 mod scenarios;
+mod snapshot_kinds;
 mod stale_snapshot;
 mod test_command;
 mod test_formats;
