@@ -114,6 +114,28 @@ pub fn art_rows(scenario: &Scenario, actions: &[Option<Action>]) -> Vec<Vec<Stri
         .collect()
 }
 
+/// The rows of a greedy path drawn on the map, as a `path snapshot` body: the glyph of
+/// the action taken on each cell the path acts in (`drawn`, per state), the tile's symbol
+/// everywhere else ([`ANY`] where the symbol would not read back).
+#[must_use]
+pub fn path_rows(scenario: &Scenario, drawn: &[Option<Action>]) -> Vec<Vec<String>> {
+    (0..scenario.rows)
+        .map(|r| {
+            (0..scenario.cols)
+                .map(|c| {
+                    let s = r * scenario.cols + c;
+                    let symbol = &scenario.tiles[scenario.cells[s]].symbol;
+                    match drawn.get(s).copied().flatten() {
+                        Some(a) => a.glyph().to_string(),
+                        None if symbol_reads_back(symbol, scenario.cols) => symbol.clone(),
+                        None => String::from(ANY),
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -251,6 +251,11 @@ pub enum ClaimExpr {
     },
     /// `policy is optimal`.
     Optimal(Span),
+    /// `values snapshot { }`, `path snapshot { }` or `metrics snapshot { }`.
+    Snapshot {
+        kind: SnapshotOf,
+        body: Block,
+    },
     /// `action at (r, c) is up`.
     ActionAt {
         cell: Spanned<(Number, Number)>,
@@ -267,6 +272,17 @@ pub enum ClaimExpr {
         cmp: Spanned<Comparison>,
         rhs: Rhs,
     },
+}
+
+/// What a `values`, `path` or `metrics` snapshot draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SnapshotOf {
+    /// The learned value of each cell, at the precision written.
+    Values,
+    /// The greedy path drawn on the map.
+    Path,
+    /// The exact evaluation of the greedy policy, one figure a line.
+    Metrics,
 }
 
 #[derive(Debug, Clone, PartialEq)]

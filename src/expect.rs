@@ -17,7 +17,8 @@
 //!   seen twice ends it as a loop. A looping path fails every path claim, `avoids`
 //!   included: a path that never ends has avoided nothing yet.
 //! - A `policy snapshot` body that no longer fits the map (`scenario::Misfit`) fails,
-//!   its stale cells counted as differing.
+//!   its stale cells counted as differing; so do `values`, `path` and `metrics`
+//!   snapshots, judged in [`snapshots`].
 //! - Ties: an expected action holds when its value is within 1e-9 of the best.
 //! - `==` and `!=` use the tolerance after `within` (1e-9 when none); `<=`/`>=`/`<`/`>`
 //!   allow the tolerance as slack in the claim's favour.
@@ -27,14 +28,18 @@
 //!   value (the claim fails, saying so) and an action is optimal when it keeps collecting
 //!   (`plan::Unbounded`).
 
+mod snapshots;
+
+pub use snapshots::drawn_path;
+
 use crate::Loaded;
 use crate::learn::{Episode, StopReason, best_actions};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Unbounded};
 use crate::report::{Spread, Training};
 use crate::scenario::{
-    Action, ArtCell, Claim, Comparison, Expectation, PathCheck, Quantity, Scenario, Subject,
-    TileKind, Window,
+    Action, ArtCell, Claim, Comparison, Expectation, Metric, PathCheck, Quantity, Scenario,
+    Subject, TileKind, Window,
 };
 
 /// Values within this of the best action's value are ties (the runs' best-action masks
@@ -83,6 +88,38 @@ pub enum Observed {
         differing: Vec<usize>,
         /// The snapshot no longer fits the map.
         stale: bool,
+    },
+    /// A `values snapshot`: V per state (for a learner of several runs without `in at
+    /// least P% of runs`, the mean of the runs' V) and the states beyond the written
+    /// precision (or stale). `stale`: the body no longer fits the map.
+    Values {
+        /// Per state, V.
+        values: Vec<f64>,
+        /// The states beyond their written precision, or stale.
+        differing: Vec<usize>,
+        /// The body no longer fits the map.
+        stale: bool,
+    },
+    /// A `path snapshot`: the greedy path, the action it takes per state (`None` off the
+    /// path and where there is no choice), the states drawn otherwise in the body (or
+    /// stale). `stale`: the body no longer fits the map.
+    PathDrawn {
+        /// The greedy path from the start.
+        path: GreedyPath,
+        /// Per state, the action the path takes there.
+        drawn: Vec<Option<Action>>,
+        /// The states drawn otherwise in the body, or stale.
+        differing: Vec<usize>,
+        /// The body no longer fits the map.
+        stale: bool,
+    },
+    /// A `metrics snapshot`: each figure in [`Metric::ALL`] order (`None`: no value; for
+    /// several runs, the mean of the runs'), and the metrics of the body that differ.
+    Metrics {
+        /// Each metric's figure, in [`Metric::ALL`] order.
+        figures: Vec<Option<f64>>,
+        /// The metrics of the body beyond their tolerance.
+        differing: Vec<Metric>,
     },
     /// `in at least P% of runs`: how many runs held.
     Runs {
@@ -238,6 +275,12 @@ impl<'a> Ctx<'a> {
                 *other,
                 other_quantity,
             ),
+            Claim::Values { art, .. } => self.values_claim(&views, art.as_ref()),
+            Claim::Metrics { lines, .. } => self.metrics_claim(&views, lines.as_deref()),
+            // An empty body fails alike in every run: shown once, as a learner of one run.
+            Claim::PathSnapshot { art: None, .. } if !views.is_empty() => {
+                self.claim(&views[0], claim)
+            }
             _ => {
                 let mut holding = 0;
                 let mut failure = None;
@@ -295,9 +338,14 @@ impl<'a> Ctx<'a> {
 
     /// The mean over `views` of a quantity; undefined when it is undefined in one.
     fn mean_quantity(&self, views: &[View<'_>], q: &Quantity) -> Observed {
+        self.mean_of(views, |view| self.quantity(view, q))
+    }
+
+    /// The mean over `views` of a figure; undefined when it is undefined in one.
+    fn mean_of(&self, views: &[View<'_>], figure: impl Fn(&View<'_>) -> Observed) -> Observed {
         let mut values = Vec::with_capacity(views.len());
         for view in views {
-            match self.quantity(view, q) {
+            match figure(view) {
                 Observed::Number(x) => values.push(Some(x)),
                 undefined => return undefined,
             }
@@ -394,6 +442,13 @@ impl<'a> Ctx<'a> {
                 other,
                 other_quantity,
             } => self.versus(self.quantity(view, quantity), *cmp, *other, other_quantity),
+            Claim::Values { art, .. } => {
+                self.values_claim(std::slice::from_ref(view), art.as_ref())
+            }
+            Claim::PathSnapshot { art, .. } => self.path_snapshot_claim(view, art.as_ref()),
+            Claim::Metrics { lines, .. } => {
+                self.metrics_claim(std::slice::from_ref(view), lines.as_deref())
+            }
             Claim::Optimal => {
                 let actions = self.actions(view);
                 let optimal = &self.views(Subject::Optimal)[0];
@@ -513,7 +568,15 @@ fn uses_optimum(e: &Expectation) -> bool {
                 other_quantity,
                 ..
             } => gap(quantity) || gap(other_quantity) || *other == Subject::Optimal,
-            Claim::Policy { .. } | Claim::ActionAt { .. } | Claim::Path(_) => false,
+            // An empty body is filled with every metric, the gap among them.
+            Claim::Metrics { lines, .. } => lines
+                .as_ref()
+                .is_none_or(|lines| lines.iter().any(|l| l.metric == Metric::GapToOptimum)),
+            Claim::Policy { .. }
+            | Claim::ActionAt { .. }
+            | Claim::Path(_)
+            | Claim::Values { .. }
+            | Claim::PathSnapshot { .. } => false,
         }
 }
 

@@ -565,6 +565,118 @@ pub enum Claim {
     },
     /// The greedy policy equals the value-iteration policy (ties allowed).
     Optimal,
+    /// `values snapshot { }`: the learned values match the grid of numbers, each within
+    /// its written precision. `None`: the body is empty.
+    Values {
+        art: Option<ValuesArt>,
+        body_span: Span,
+    },
+    /// `path snapshot { }`: the greedy path is the one drawn on the map.
+    PathSnapshot {
+        art: Option<PolicyArt>,
+        body_span: Span,
+    },
+    /// `metrics snapshot { }`: each figure of the greedy policy's exact evaluation within
+    /// its tolerance. `None`: the body is empty.
+    Metrics {
+        lines: Option<Vec<MetricLine>>,
+        body_span: Span,
+    },
+}
+
+/// One cell of a `values snapshot` body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ValueCell {
+    /// `?`: any value.
+    Any,
+    /// A cell without a choice (wall, goal, hole, exit, cliff) drawn as its tile.
+    Tile,
+    /// A number and the decimals it was written with: it holds within `10^-decimals`.
+    Value { value: f64, decimals: u32 },
+}
+
+impl ValueCell {
+    /// Whether `v` is within the written precision (always for `?` and tiles).
+    #[must_use]
+    pub fn holds(self, v: f64) -> bool {
+        match self {
+            ValueCell::Any | ValueCell::Tile => true,
+            ValueCell::Value { value, decimals } => {
+                // A little slack for a number that sits on the edge in binary.
+                (v - value).abs() <= precision(decimals) * (1.0 + 1e-9)
+            }
+        }
+    }
+}
+
+/// One unit in the last of `decimals` decimals: `0.0001` for 4.
+#[must_use]
+pub fn precision(decimals: u32) -> f64 {
+    10f64.powi(-i32::try_from(decimals.min(300)).unwrap_or(300))
+}
+
+/// The numbers of a `values snapshot` body: one cell per grid cell, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValuesArt {
+    /// Empty when the body no longer fits the map's size.
+    pub cells: Vec<ValueCell>,
+    /// Set when the body no longer fits the map: the expectation fails.
+    pub misfit: Option<Misfit>,
+}
+
+/// A figure of the exact evaluation of a greedy policy, named as the report names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    SuccessProbability,
+    ExpectedReturn,
+    ExpectedLength,
+    GapToOptimum,
+}
+
+impl Metric {
+    /// Every metric, in the order the report and `--update` write them.
+    pub const ALL: [Metric; 4] = [
+        Metric::SuccessProbability,
+        Metric::ExpectedReturn,
+        Metric::ExpectedLength,
+        Metric::GapToOptimum,
+    ];
+
+    /// The name in a `metrics snapshot` body and in the report's table.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::SuccessProbability => "success probability",
+            Metric::ExpectedReturn => "expected return",
+            Metric::ExpectedLength => "expected length",
+            Metric::GapToOptimum => "gap to optimum",
+        }
+    }
+}
+
+/// One line of a `metrics snapshot` body: `expected return -13.0000 ± 0.0001`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MetricLine {
+    pub metric: Metric,
+    /// `None`: written `undefined` (it holds when the figure has no value).
+    pub value: Option<f64>,
+    /// The decimals the value was written with.
+    pub decimals: u32,
+    pub tolerance: f64,
+    /// The tolerance as written, kept by `--update`.
+    pub tolerance_text: String,
+}
+
+impl MetricLine {
+    /// Whether the figure (`None`: no value) is the written one within the tolerance.
+    #[must_use]
+    pub fn holds(&self, figure: Option<f64>) -> bool {
+        match (self.value, figure) {
+            (None, None) => true,
+            (Some(v), Some(x)) => (x - v).abs() <= self.tolerance,
+            _ => false,
+        }
+    }
 }
 
 impl Claim {
@@ -572,7 +684,10 @@ impl Claim {
     #[must_use]
     pub fn body_span(&self) -> Option<Span> {
         match self {
-            Claim::Policy { body_span, .. } => Some(*body_span),
+            Claim::Policy { body_span, .. }
+            | Claim::Values { body_span, .. }
+            | Claim::PathSnapshot { body_span, .. }
+            | Claim::Metrics { body_span, .. } => Some(*body_span),
             _ => None,
         }
     }
@@ -580,7 +695,13 @@ impl Claim {
     /// Whether `rlscript test --update` may rewrite the claim's body.
     #[must_use]
     pub fn is_snapshot(&self) -> bool {
-        matches!(self, Claim::Policy { snapshot: true, .. })
+        matches!(
+            self,
+            Claim::Policy { snapshot: true, .. }
+                | Claim::Values { .. }
+                | Claim::PathSnapshot { .. }
+                | Claim::Metrics { .. }
+        )
     }
 }
 

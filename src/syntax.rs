@@ -19,7 +19,8 @@ use pest_derive::Parser;
 use crate::ast::{
     Block, ClaimExpr, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
     QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr, Setting,
-    SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
+    SettingValue, SnapshotOf, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr,
+    WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, backticked, suggest};
 use crate::render::describe::LineIndex;
@@ -803,6 +804,17 @@ impl Builder<'_> {
                 ClaimExpr::Policy {
                     snapshot,
                     art: self.build_raw_block(block),
+                }
+            }
+            Rule::snapshot_claim => {
+                let kind = match need(inner.next()).as_str() {
+                    "values" => SnapshotOf::Values,
+                    "path" => SnapshotOf::Path,
+                    _ => SnapshotOf::Metrics,
+                };
+                ClaimExpr::Snapshot {
+                    kind,
+                    body: self.build_raw_block(need(inner.next())),
                 }
             }
             Rule::action_at => ClaimExpr::ActionAt {

@@ -1,4 +1,5 @@
-//! `rlscript test --update`: rewriting `policy snapshot { ... }` bodies in place.
+//! `rlscript test --update`: rewriting `policy snapshot { ... }` bodies in place, and the
+//! bodies of `values`, `path` and `metrics` snapshots (written in [`bodies`]).
 //!
 //! Takes the source of a scenario file, its [`Loaded`] form and the [`RunReport`] of a run;
 //! gives a list of [`Rewrite`]s (byte ranges and their new text) and the new source with them
@@ -18,14 +19,17 @@
 
 use std::ops::Range;
 
+mod bodies;
 mod diff;
 
+pub use bodies::{snapshot_values, value_rows, written_decimals};
+pub use diff::body_rows as body_cells;
 pub use diff::{SnapshotDiff, SnapshotKind, snapshot_diffs};
 
 use crate::Loaded;
 use crate::expect::ExpectationResult;
 use crate::report::RunReport;
-use crate::scenario::{Action, Claim, Expectation, Subject};
+use crate::scenario::{Action, Expectation, Subject};
 
 /// The new text of one snapshot body.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -99,14 +103,10 @@ fn rewrite_for(
     report: &RunReport,
     e: &Expectation,
 ) -> Option<Rewrite> {
-    let Claim::Policy {
-        snapshot: true,
-        body_span,
-        ..
-    } = &e.claim
-    else {
+    if !e.claim.is_snapshot() {
         return None;
-    };
+    }
+    let body_span = e.claim.body_span()?;
     let body = source.get(body_span.start..body_span.end)?;
     if !body.starts_with('{') || !body.ends_with('}') {
         return None;
@@ -137,18 +137,25 @@ fn rewrite_for(
         }
     };
     let indent = indentation(source, e.span.start);
-    let actions = greedy_actions(loaded, report, e.subject);
     let mut text = String::new();
-    let opening_line = &source[body_span.start..head_end];
-    if disagree(loaded, report, e.subject) && !opening_line.contains('#') {
-        text.push_str("  ");
-        text.push_str(DISAGREE_NOTE);
-    }
-    for row in art_rows(&loaded.scenario, &actions) {
+    let lines = match bodies::lines(loaded, report, e.subject, &e.claim, &diff::body_rows(body)) {
+        Some(lines) => lines,
+        None => {
+            let opening_line = &source[body_span.start..head_end];
+            if disagree(loaded, report, e.subject) && !opening_line.contains('#') {
+                text.push_str("  ");
+                text.push_str(DISAGREE_NOTE);
+            }
+            let actions = greedy_actions(loaded, report, e.subject);
+            let rows = art_rows(&loaded.scenario, &actions);
+            rows.iter().map(|row| row.join(" ")).collect()
+        }
+    };
+    for line in lines {
         text.push_str(line_end);
         text.push_str(indent);
         text.push_str("  ");
-        text.push_str(&row.join(" "));
+        text.push_str(&line);
     }
     text.push_str(line_end);
     text.push_str(indent);

@@ -8,7 +8,7 @@ use super::settings::{count, finite, integer};
 use super::{Checker, ExpectError, Grid};
 use crate::art;
 use crate::ast::{
-    self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, Spanned, WindowExpr,
+    self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, SnapshotOf, Spanned, WindowExpr,
 };
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
@@ -138,6 +138,7 @@ fn claim(
             }
         }
         ClaimExpr::Optimal(_) => Claim::Optimal,
+        ClaimExpr::Snapshot { kind, body } => snapshot_claim(cx, ctx, *kind, body)?,
         ClaimExpr::ActionAt { cell, action } => {
             let a = action_name(cx, ctx, action);
             let grid = ctx.grid?;
@@ -178,6 +179,43 @@ fn claim(
         ClaimExpr::Number { quantity, cmp, rhs } => {
             number_claim(cx, ctx, subject, quantity, cmp.value, rhs)?
         }
+    })
+}
+
+/// A `values`, `path` or `metrics` snapshot; an empty body never holds until `--update`.
+fn snapshot_claim(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    kind: SnapshotOf,
+    body: &ast::Block,
+) -> Option<Claim> {
+    let empty = body.lines.is_empty();
+    let body_span = body.span;
+    Some(match kind {
+        SnapshotOf::Values => Claim::Values {
+            art: if empty {
+                None
+            } else {
+                Some(super::bodies::values(cx, ctx.grid?, body)?)
+            },
+            body_span,
+        },
+        SnapshotOf::Path => Claim::PathSnapshot {
+            art: if empty {
+                None
+            } else {
+                Some(super::bodies::path(cx, ctx.grid?, ctx.actions, body)?)
+            },
+            body_span,
+        },
+        SnapshotOf::Metrics => Claim::Metrics {
+            lines: if empty {
+                None
+            } else {
+                Some(super::bodies::metrics(cx, body)?)
+            },
+            body_span,
+        },
     })
 }
 

@@ -15,7 +15,7 @@ use crate::art;
 use crate::scenario::{Action, Misfit, Tile};
 
 /// How one drawn cell of a snapshot relates to the map.
-enum Fit {
+pub(super) enum Fit {
     Fits,
     /// It does not fit: the reason, for the failure's help line.
     Stale(String),
@@ -80,11 +80,11 @@ pub(super) fn misfit(
 }
 
 /// Whether a token is policy art at all, whatever cell it is drawn on.
-fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
+pub(super) fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
     art::is_any(token) || Action::from_glyph(token).is_some() || symbols.contains(token)
 }
 
-fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
+pub(super) fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
     if rows.len() != grid.rows {
         return Some(format!(
             "the snapshot has {} rows, the grid {}",
@@ -103,7 +103,7 @@ fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
     ))
 }
 
-fn fit(tile: &Tile, actions: &[Action], token: &str) -> Fit {
+pub(super) fn fit(tile: &Tile, actions: &[Action], token: &str) -> Fit {
     if art::is_any(token) {
         return Fit::Fits;
     }

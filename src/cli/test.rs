@@ -35,7 +35,7 @@ use crate::render::describe::{LineIndex, statement};
 use crate::render::json::{TestFile, TestReport};
 use crate::render::junit::{self, Case, Outcome, Suite};
 use crate::report::RunReport;
-use crate::scenario::{Claim, Expectation};
+use crate::scenario::Expectation;
 use crate::update;
 use crate::{LoadError, Loaded};
 
@@ -376,8 +376,8 @@ fn bless(
 
 /// The statement up to its policy body: `expect q policy snapshot`.
 fn header(source: &str, e: &Expectation) -> String {
-    match &e.claim {
-        Claim::Policy { body_span, .. } if body_span.start >= e.span.start => source
+    match e.claim.body_span() {
+        Some(body_span) if body_span.start >= e.span.start => source
             .get(e.span.start..body_span.start)
             .unwrap_or_default()
             .split_whitespace()

@@ -10,6 +10,8 @@
 //! - the rows of a grid or of policy art written as tokens are aligned in columns (rows of
 //!   characters, quoted and list rows are kept as written), as are the symbols and kinds of
 //!   a legend and the cells of a `start` block;
+//! - the lines of a `values snapshot` or `metrics snapshot` are trimmed and indented,
+//!   their inner spacing kept (`--update` right-aligns their numbers);
 //! - runs of blank lines become one, none at the start or end of the file, which ends with
 //!   one line end; line ends are the file's first.
 //!
@@ -53,6 +55,10 @@ pub fn format(source: &str) -> Result<String, Vec<Diagnostic>> {
             rest = after;
             out.extend(match kind {
                 Block::Raw => raw_rows(body),
+                Block::Written => body
+                    .iter()
+                    .map(|l| indented(l.trim_matches([' ', '\t', '\r'])))
+                    .collect(),
                 Block::Legend => legend(body),
                 Block::Start => start_entries(body),
                 Block::Settings => body
@@ -108,6 +114,9 @@ enum Block {
     Start,
     /// `learner NAME {`.
     Settings,
+    /// A `values snapshot` or `metrics snapshot` body: each line trimmed and indented,
+    /// its inner spacing kept, since `--update` aligns numbers on their right.
+    Written,
 }
 
 /// The block a statement line opens: when its last token before a comment is `{`.
@@ -118,6 +127,16 @@ fn opens_block(tokens: &[Token<'_>]) -> Option<Block> {
         .collect();
     if code.last() != Some(&&Token::Punct('{')) {
         return None;
+    }
+    let words: Vec<&str> = code
+        .iter()
+        .filter_map(|t| match t {
+            Token::Word(w) => Some(*w),
+            _ => None,
+        })
+        .collect();
+    if let [.., "values" | "metrics", "snapshot"] = words.as_slice() {
+        return Some(Block::Written);
     }
     Some(match code.first() {
         Some(Token::Word("tiles")) => Block::Legend,

@@ -109,6 +109,9 @@ pub(crate) const STATEMENTS: &[Entry] = &[
 pub(crate) const EXPECTATIONS: &[&str] = &[
     "policy is optimal",
     "policy snapshot { }",
+    "values snapshot { }",
+    "path snapshot { }",
+    "metrics snapshot { }",
     "path reaches goal",
     "path length <= ",
     "path avoids ",

@@ -65,10 +65,8 @@ impl LineIndex {
 #[must_use]
 pub fn statement(source: &str, e: &Expectation) -> String {
     let text = source.get(e.span.start..e.span.end).unwrap_or(&e.text);
-    let one_line = match &e.claim {
-        Claim::Policy { body_span, .. }
-            if body_span.start >= e.span.start && body_span.end <= e.span.end =>
-        {
+    let one_line = match e.claim.body_span() {
+        Some(body_span) if body_span.start >= e.span.start && body_span.end <= e.span.end => {
             let before = source.get(e.span.start..body_span.start).unwrap_or("");
             let after = source.get(body_span.end..e.span.end).unwrap_or("");
             format!("{before}{{ … }}{after}")
@@ -206,6 +204,12 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             }
         },
         Claim::Optimal => String::from("the optimal policy"),
+        Claim::Values { art: None, .. } => String::from("a values snapshot (empty)"),
+        Claim::Values { .. } => String::from("the values drawn in the file"),
+        Claim::PathSnapshot { art: None, .. } => String::from("a path snapshot (empty)"),
+        Claim::PathSnapshot { .. } => String::from("the greedy path drawn in the file"),
+        Claim::Metrics { lines: None, .. } => String::from("a metrics snapshot (empty)"),
+        Claim::Metrics { .. } => String::from("the metrics written in the file"),
     };
     match e.in_runs {
         Some(p) => format!("{claim} in at least {}% of runs", percent(p)),
@@ -244,6 +248,19 @@ pub fn observed(o: &Observed) -> String {
         Observed::Policy { differing, .. } => match differing.len() {
             1 => String::from("1 cell differs"),
             n => format!("{n} cells differ"),
+        },
+        Observed::Values { stale: true, .. } | Observed::PathDrawn { stale: true, .. } => {
+            String::from("the snapshot no longer fits the map")
+        }
+        Observed::Values { differing, .. } | Observed::PathDrawn { differing, .. } => {
+            match differing.len() {
+                1 => String::from("1 cell differs"),
+                n => format!("{n} cells differ"),
+            }
+        }
+        Observed::Metrics { differing, .. } => match differing.len() {
+            1 => String::from("1 metric differs"),
+            n => format!("{n} metrics differ"),
         },
         Observed::Runs {
             holding,

@@ -23,6 +23,12 @@ use super::{Rewrite, plan};
 pub enum SnapshotKind {
     /// `policy snapshot { }`: the greedy action per cell.
     Policy,
+    /// `values snapshot { }`: a value per cell.
+    Values,
+    /// `path snapshot { }`: the greedy path on the map.
+    Path,
+    /// `metrics snapshot { }`: one figure a line, its cells the line's words.
+    Metrics,
 }
 
 /// A failing snapshot and the rewrite that `rlscript test --update` would make.
@@ -73,12 +79,16 @@ pub fn snapshot_diffs(
 fn kind(claim: &Claim) -> Option<SnapshotKind> {
     match claim {
         Claim::Policy { snapshot: true, .. } => Some(SnapshotKind::Policy),
+        Claim::Values { .. } => Some(SnapshotKind::Values),
+        Claim::PathSnapshot { .. } => Some(SnapshotKind::Path),
+        Claim::Metrics { .. } => Some(SnapshotKind::Metrics),
         _ => None,
     }
 }
 
 /// The cells of a `{ ... }` body: the lines after the opening one, up to the closing `}`.
-fn body_rows(body: &str) -> Vec<Vec<String>> {
+#[must_use]
+pub fn body_rows(body: &str) -> Vec<Vec<String>> {
     let inner = body.strip_suffix('}').unwrap_or(body);
     let lines: Vec<Spanned<String>> = inner
         .lines()

@@ -40,7 +40,12 @@ fn meaning(scenario: &Scenario) -> Scenario {
     for e in &mut s.expectations {
         e.span = rlscript::internal::ast::Span::default();
         e.text.clear();
-        if let rlscript::internal::scenario::Claim::Policy { body_span, .. } = &mut e.claim {
+        use rlscript::internal::scenario::Claim;
+        if let Claim::Policy { body_span, .. }
+        | Claim::Values { body_span, .. }
+        | Claim::PathSnapshot { body_span, .. }
+        | Claim::Metrics { body_span, .. } = &mut e.claim
+        {
             *body_span = rlscript::internal::ast::Span::default();
         }
     }
@@ -308,4 +313,26 @@ fn fmt_of_a_directory_formats_the_valid_files_and_exits_2_for_the_invalid_one() 
         String::from_utf8(none.stderr).unwrap(),
         "error: no `.rlgrid` file under `.`\n"
     );
+}
+
+#[test]
+fn values_and_metrics_bodies_keep_their_inner_spacing_and_path_bodies_are_aligned() {
+    let source = "grid {\n  S.G\n}\ntiles {\n  S start\n  . floor\n  G goal\n}\n\
+                  expect optimal values snapshot {\n      0.81  1.0000 G\n}\n\
+                  expect optimal metrics snapshot {\n success probability   1.0 ± 0.1\n}\n\
+                  expect optimal path snapshot {\n  >    > G\n}\n";
+    let formatted = rlscript::internal::format::format(source).expect("formats");
+    assert!(
+        formatted.contains("values snapshot {\n  0.81  1.0000 G\n}"),
+        "{formatted}"
+    );
+    assert!(
+        formatted.contains("metrics snapshot {\n  success probability   1.0 ± 0.1\n}"),
+        "{formatted}"
+    );
+    assert!(
+        formatted.contains("path snapshot {\n  > > G\n}"),
+        "{formatted}"
+    );
+    assert_same_meaning("snapshots.rlgrid", source);
 }

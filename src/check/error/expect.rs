@@ -73,6 +73,28 @@ pub enum ExpectError {
     NoConvergenceRule {
         learner: String,
     },
+    /// A cell of a `values snapshot` that is neither a number, `?` nor a tile symbol.
+    BadValueCell {
+        token: String,
+    },
+    /// A cell of a `path snapshot` that is neither an arrow, `?` nor a tile symbol.
+    BadPathCell {
+        token: String,
+    },
+    /// A line of a `metrics snapshot` that names no metric; `known` are the names.
+    UnknownMetric {
+        name: String,
+        known: Vec<String>,
+    },
+    /// A line of a `metrics snapshot` that is not `NAME VALUE ± TOLERANCE` after its name:
+    /// what was expected at the span.
+    BadMetricLine {
+        expected: &'static str,
+    },
+    /// A metric written twice in one `metrics snapshot`.
+    DuplicateMetric {
+        name: String,
+    },
 }
 
 impl Render for ExpectError {
@@ -98,6 +120,12 @@ impl Render for ExpectError {
             ExpectError::BadPolicyCell { .. } | ExpectError::UnreadableSnapshotCell { .. } => {
                 "rlgrid::check::bad_policy_cell"
             }
+            ExpectError::BadValueCell { .. } => "rlgrid::check::bad_value_cell",
+            ExpectError::BadPathCell { .. } => "rlgrid::check::bad_path_cell",
+            ExpectError::UnknownMetric { .. } => "rlgrid::check::unknown_metric",
+            ExpectError::BadMetricLine { .. } | ExpectError::DuplicateMetric { .. } => {
+                "rlgrid::check::bad_metric_line"
+            }
         }
     }
 
@@ -118,6 +146,11 @@ impl Render for ExpectError {
                 format!("`{word}` is not an action of this scenario")
             }
             ExpectError::BadPath { word } => format!("`{word}` is not a move of this scenario"),
+            ExpectError::BadValueCell { token } => format!("`{token}` is not a value"),
+            ExpectError::BadPathCell { token } => format!("`{token}` is not a cell of a path"),
+            ExpectError::UnknownMetric { name, .. } => format!("`{name}` is not a metric"),
+            ExpectError::BadMetricLine { expected } => format!("expected {expected}"),
+            ExpectError::DuplicateMetric { name } => format!("`{name}` is written twice"),
             ExpectError::PolicyShape {
                 rows,
                 cols,
@@ -206,6 +239,20 @@ impl Render for ExpectError {
             ExpectError::UnreadableSnapshotCell { .. } => String::from(
                 "draw an arrow, `?` for any action, or the tile's symbol where there is no choice; or empty the snapshot and run `rlscript test --update`.",
             ),
+            ExpectError::BadValueCell { .. } => String::from(
+                "write a number with the decimals it must hold to (`0.8100`), `?` for any value, or the tile's symbol where there is no choice; or empty the snapshot and run `rlscript test --update`.",
+            ),
+            ExpectError::BadPathCell { .. } => String::from(
+                "draw an arrow where the path takes that action, the tile's symbol elsewhere; or empty the snapshot and run `rlscript test --update`.",
+            ),
+            ExpectError::UnknownMetric { name, known } => {
+                let known: Vec<&str> = known.iter().map(String::as_str).collect();
+                did_you_mean_or_list(name, &known, "the metrics are")
+            }
+            ExpectError::BadMetricLine { .. } => String::from(
+                "write one metric a line, as `expected return -13.0000 ± 0.0001` (`+-` for `±`, `undefined` for a figure without a value).",
+            ),
+            ExpectError::DuplicateMetric { .. } => String::from("keep one line for each metric."),
             ExpectError::OptimumHasNoEpisodes => String::from("measure episodes of a learner."),
             ExpectError::EmptyWindow { .. } => {
                 String::from("write the first episode first; episodes count from 1.")

@@ -1,6 +1,8 @@
 //! Explaining a failed expectation: the diagnostic at the statement (expected against
 //! actual, 4 decimals) and the text after it, such as a policy beside the expected art.
 
+mod kinds;
+
 use crate::Loaded;
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
@@ -141,6 +143,24 @@ fn failure_parts(
                 (o, _) => undefined(&expected, o),
             }
         }
+        (
+            Observed::Values {
+                values, differing, ..
+            },
+            Claim::Values { art, body_span },
+        ) => kinds::values(loaded, *body_span, art.as_ref(), values, differing),
+        (
+            Observed::PathDrawn {
+                path,
+                drawn,
+                differing,
+                ..
+            },
+            Claim::PathSnapshot { art, body_span },
+        ) => kinds::path(loaded, *body_span, art.as_ref(), (path, drawn), differing),
+        (Observed::Metrics { figures, differing }, Claim::Metrics { lines, .. }) => {
+            kinds::metrics(lines.as_deref(), figures, differing)
+        }
         (other, _) => (
             String::from("does not hold"),
             format!("observed {}.", describe(other)),
@@ -177,6 +197,9 @@ fn describe(observed: &Observed) -> String {
         Observed::Runs { holding, runs, .. } | Observed::EveryRun { holding, runs, .. } => {
             format!("{holding} of {runs} runs")
         }
+        other @ (Observed::Values { .. }
+        | Observed::PathDrawn { .. }
+        | Observed::Metrics { .. }) => describe::observed(other),
     }
 }
 
