@@ -85,9 +85,10 @@ pub fn value_rows(
         if tile.kind.has_no_choice() {
             return cell_token(scenario, s, None);
         }
+        let value = v.get(s).copied().unwrap_or(f64::NAN);
         match (cells.get(s), old.get(s)) {
-            (Some(c @ ValueCell::Value { .. }), Some(text)) if c.holds(v[s]) => (*text).clone(),
-            _ if v[s].is_finite() => fixed(v[s], decimals as usize),
+            (Some(c @ ValueCell::Value { .. }), Some(text)) if c.holds(value) => (*text).clone(),
+            _ if value.is_finite() => fixed(value, decimals as usize),
             _ => String::from(crate::art::ANY),
         }
     };

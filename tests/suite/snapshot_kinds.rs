@@ -286,3 +286,77 @@ fn the_diffs_of_values_and_metrics_change_only_beyond_the_precision() {
     // 1.0000 still holds, so it is kept and unchanged.
     assert_eq!(diff.changed, vec![(0, 0), (0, 1), (1, 0), (1, 2)]);
 }
+
+/// The report of `source`, trained serially.
+fn report_of(source: &str) -> (rlscript::Loaded, RunReport) {
+    let loaded = rlscript::load_str(source, "kinds.rlgrid", Limits::default()).expect("loads");
+    let training = loaded.train(&TrainOptions::new(Parallelism::Serial));
+    let report = RunReport::new(&loaded, training);
+    (loaded, report)
+}
+
+#[test]
+fn with_in_at_least_p_percent_of_runs_each_runs_values_are_compared() {
+    // After 12 episodes the runs' V at (1, 0) still differ: pin their mean at 4 decimals.
+    let source = |expect: &str| small("0.9", "1", expect).replace("episodes 200", "episodes 12");
+    let (_, report) = report_of(&source(""));
+    let runs = &report.training.learners[0].result.runs;
+    let mean = runs.iter().map(|r| r.v[4]).sum::<f64>() / runs.len() as f64;
+    let written = format!("{mean:.4}");
+    let body = format!("{{\n  ? ? ? G\n  {written} # ? H\n}}");
+    let pinned: f64 = written.parse().expect("a number");
+    let each = runs
+        .iter()
+        .filter(|r| (r.v[4] - pinned).abs() <= 0.0001 * (1.0 + 1e-9))
+        .count();
+    assert!(each < runs.len(), "the runs should differ: {each} hold");
+    for percent in [100, 50, 1, 0] {
+        let claim = format!("expect q values snapshot {body} in at least {percent}% of runs");
+        let (_, report) = report_of(&source(&claim));
+        let result = &report.expectations[0];
+        let needed = (percent * runs.len()).div_ceil(100);
+        assert_eq!(
+            result.passed,
+            each >= needed,
+            "{percent}%: {each} runs hold"
+        );
+    }
+    // Without the suffix the mean is compared, and it is within the written precision.
+    let (_, report) = report_of(&source(&format!("expect q values snapshot {body}")));
+    assert!(
+        report.expectations[0].passed,
+        "{:?}",
+        report.expectations[0]
+    );
+}
+
+#[test]
+fn a_path_snapshot_of_several_runs_must_hold_in_every_run() {
+    let dir = scratch("path-runs");
+    let file = dir.join("kinds.rlgrid");
+    // After 3 episodes the runs have not all found the same path.
+    let source =
+        small("0.9", "1", "expect q path snapshot {\n}").replace("episodes 200", "episodes 3");
+    std::fs::write(&file, &source).expect("write");
+    let (code, stdout, stderr) = test_in(&dir, &["--update"], false);
+    assert!(stdout.contains("updated kinds.rlgrid:"), "{stdout}{stderr}");
+    // It holds after the update exactly when every run takes the path written.
+    let (loaded, report) = report_of(&source);
+    let paths: Vec<_> = report.training.learners[0]
+        .result
+        .runs
+        .iter()
+        .map(|r| rlscript::internal::expect::drawn_path(&loaded.scenario, &loaded.mdp, &r.policy).1)
+        .collect();
+    assert!(
+        paths.iter().any(|p| *p != paths[0]),
+        "the runs should disagree"
+    );
+    // A rewritten snapshot counts as passed in the run that writes it; the next run finds
+    // that the run taking another path than the most common one fails it.
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    let (code, _, stderr) = test_in(&dir, &[], false);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("must hold in every run"), "{stderr}");
+    assert!(stderr.contains("held in 2 of 3 runs"), "{stderr}");
+}
