@@ -36,8 +36,16 @@ enum Read<T> {
 pub(super) fn values(cx: &mut Checker, grid: &Grid, body: &Block) -> Option<ValuesArt> {
     let symbols: BTreeSet<&str> = grid.tiles.iter().map(|t| t.symbol.as_str()).collect();
     let read = |tile: &Tile, token: &str| value_cell(&symbols, tile, token);
+    let readable =
+        |token: &str| art::is_any(token) || decimal(token).is_some() || symbols.contains(token);
     let unreadable = |token| ExpectError::BadValueCell { token };
-    let (cells, misfit) = read_body(cx, grid, body, (read, ValueCell::Any), unreadable)?;
+    let (cells, misfit) = read_body(
+        cx,
+        grid,
+        body,
+        (read, ValueCell::Any),
+        (readable, unreadable),
+    )?;
     Some(ValuesArt { cells, misfit })
 }
 
@@ -50,30 +58,27 @@ pub(super) fn path(
 ) -> Option<PolicyArt> {
     let symbols: BTreeSet<&str> = grid.tiles.iter().map(|t| t.symbol.as_str()).collect();
     let read = |tile: &Tile, token: &str| path_cell(&symbols, actions, tile, token);
+    let readable = |token: &str| readable(&symbols, token);
     let unreadable = |token| ExpectError::BadPathCell { token };
-    let (cells, misfit) = read_body(cx, grid, body, (read, ArtCell::Any), unreadable)?;
+    let (cells, misfit) = read_body(cx, grid, body, (read, ArtCell::Any), (readable, unreadable))?;
     Some(PolicyArt { cells, misfit })
 }
 
 /// Cut a body into cells, each read on its tile. A body of the wrong size, or with stale
 /// cells, comes with its [`Misfit`] (and no cells when the size is wrong); a stale cell is
-/// `any`, since it fails through the misfit.
+/// `any`, since it fails through the misfit. A token that is not `readable` on any tile is
+/// reported as `unreadable`, whatever the size.
 fn read_body<T: Copy>(
     cx: &mut Checker,
     grid: &Grid,
     body: &Block,
     (read, any): (impl Fn(&Tile, &str) -> Read<T>, T),
-    unreadable: impl Fn(String) -> ExpectError,
+    (readable, unreadable): (impl Fn(&str) -> bool, impl Fn(String) -> ExpectError),
 ) -> Option<(Vec<T>, Option<Misfit>)> {
     let rows = cut_rows(&body.lines, &mut cx.errors);
-    // Every tile is tried, so that an unreadable cell is reported whatever the size.
     let mut bad: Vec<&str> = Vec::new();
     for token in rows.iter().flatten() {
-        let nowhere = grid
-            .tiles
-            .iter()
-            .all(|t| matches!(read(t, &token.value), Read::Unreadable));
-        if nowhere && !bad.contains(&token.value.as_str()) {
+        if !readable(&token.value) && !bad.contains(&token.value.as_str()) {
             bad.push(&token.value);
             cx.report(unreadable(token.value.clone()), token.span);
         }
@@ -103,7 +108,7 @@ fn read_body<T: Copy>(
                 stale.push(s);
                 cells.push(any);
             }
-            // Readable on another tile, so `read` said why it is stale; kept failing.
+            // Not reached for a readable token; kept failing all the same.
             Read::Unreadable => {
                 stale.push(s);
                 cells.push(any);
@@ -226,11 +231,14 @@ fn metric_line(line: &Spanned<String>) -> Result<(MetricLine, Span), LineError> 
         words.len() >= name.len() && words.iter().zip(&name).all(|(w, n)| w.value == *n)
     });
     let Some(metric) = found else {
-        // The name is the words before the first figure.
-        let name: Vec<&Spanned<&str>> = words
+        // The name is the words before the first figure (or the first word, if a figure).
+        let mut name: Vec<&Spanned<&str>> = words
             .iter()
             .take_while(|w| decimal(w.value).is_none() && !is_plus_minus(w.value))
             .collect();
+        if name.is_empty() {
+            name.extend(words.first());
+        }
         let span = match (name.first(), name.last()) {
             (Some(a), Some(b)) => Span::new(a.span.start, b.span.end),
             _ => line.span,
@@ -307,5 +315,9 @@ mod tests {
         let (e, span) = metric_line(&bad).expect_err("no tolerance");
         assert!(matches!(e, ExpectError::BadMetricLine { .. }));
         assert_eq!(span, Span::new(20, 21));
+        let nameless = Spanned::new(String::from("0.5 ± 0.1"), Span::new(0, 10));
+        let (e, span) = metric_line(&nameless).expect_err("no name");
+        assert!(matches!(e, ExpectError::UnknownMetric { name, .. } if name == "0.5"));
+        assert_eq!(span, Span::new(0, 3));
     }
 }

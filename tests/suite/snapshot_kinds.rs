@@ -360,3 +360,30 @@ fn a_path_snapshot_of_several_runs_must_hold_in_every_run() {
     assert!(stderr.contains("must hold in every run"), "{stderr}");
     assert!(stderr.contains("held in 2 of 3 runs"), "{stderr}");
 }
+
+#[test]
+fn a_number_on_what_is_now_a_wall_is_a_stale_body_not_an_error() {
+    let dir = scratch("values-wall");
+    let file = dir.join("kinds.rlgrid");
+    let stale =
+        "expect optimal values snapshot {\n  0.8100 0.9000 1.0000 G\n  0.7290 0.5 0.9000 H\n}";
+    std::fs::write(&file, small("0.9", "1", stale)).expect("write");
+    let check = run(rlscript().current_dir(&dir).args(["check", "kinds.rlgrid"]));
+    assert_eq!(check.status.code(), Some(0), "{}", text(&check.stderr));
+    let (code, _, stderr) = test_in(&dir, &[], false);
+    assert_eq!(code, Some(1), "{stderr}");
+    let words = stderr.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        words.contains("`0.5` at (1, 1) is a value, but the cell is now a wall"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("0.7290  0.5   * 0.9000  H       | 0.7290  #     *"),
+        "{stderr}"
+    );
+    assert_eq!(test_in(&dir, &["--update"], false).0, Some(0));
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("read"),
+        small("0.9", "1", VALUES_09)
+    );
+}
