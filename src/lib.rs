@@ -132,6 +132,9 @@ mod scenario;
 mod sim;
 #[doc(hidden)]
 mod syntax;
+#[cfg(feature = "tui")]
+#[doc(hidden)]
+mod tui;
 #[doc(hidden)]
 mod update;
 #[doc(hidden)]
@@ -209,6 +212,8 @@ pub mod internal {
         scenario,
         sim,
         syntax,
+        #[cfg(feature = "tui")]
+        tui,
         update,
         vocab,
     );
