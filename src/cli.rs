@@ -21,6 +21,8 @@ mod fmt;
 #[cfg(feature = "lsp")]
 mod lsp;
 mod output;
+#[cfg(feature = "tui")]
+mod play;
 #[cfg(feature = "svg")]
 mod plot;
 mod run;
@@ -182,6 +184,9 @@ pub enum Command {
     /// The language server, over stdin and stdout (for editors; `docs/editors.md`).
     #[cfg(feature = "lsp")]
     Lsp,
+    /// Play the scenario yourself in the terminal: you are the agent (`docs/teaching.md`).
+    #[cfg(feature = "tui")]
+    Play(play::PlayArgs),
 }
 
 /// The arguments of `rlscript run`.
@@ -296,5 +301,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
         Command::Lsp => lsp::lsp(),
         #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
+        #[cfg(feature = "tui")]
+        Command::Play(args) => play::play(ctx, args),
     }
 }

@@ -162,7 +162,7 @@ fn one(flag: &str, arg: &str, d: Diagnostic) -> Diagnostics {
     }
 }
 
-fn unknown_learner(flag: &str, arg: &str, span: Span, names: &[&str]) -> Diagnostics {
+pub(crate) fn unknown_learner(flag: &str, arg: &str, span: Span, names: &[&str]) -> Diagnostics {
     let name = &arg[span.start..span.end];
     let d = Diagnostic::error(
         "rlgrid::check::unknown_learner",

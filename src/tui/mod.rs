@@ -4,4 +4,6 @@
 //! command line only reads events and hands them on. [`terminal`] sets the terminal up
 //! and restores it, for every view.
 
+pub mod play;
+pub mod play_view;
 pub mod terminal;

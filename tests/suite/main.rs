@@ -17,6 +17,7 @@
 //! - `format`: `rlscript fmt` keeps the meaning of every file and is idempotent.
 //! - `lsp`: `rlscript lsp` driven over stdio with JSON-RPC, as an editor drives it.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
+//! - `play`: `rlscript play` through its model on a test terminal, and in a pseudo-terminal.
 
 mod cli;
 mod corpus;
@@ -33,6 +34,8 @@ mod many_runs;
 mod model;
 mod numbers;
 mod output;
+#[cfg(feature = "tui")]
+mod play;
 mod properties;
 mod references;
 mod scenarios;
