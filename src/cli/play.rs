@@ -57,7 +57,8 @@ pub(crate) fn play(ctx: &Ctx, args: &PlayArgs) -> Result<(), CliError> {
     play_loop(&mut screen, &mut game).map_err(|e| terminal_failed(&e))
 }
 
-/// Draw, read a key, hand it on, until the game quits.
+/// Draw, read a key, hand it on, until the game quits. While the terminal is too small
+/// for the grid only quitting is passed on: a move would not be seen.
 fn play_loop(screen: &mut Screen, game: &mut PlayState) -> std::io::Result<()> {
     loop {
         screen
@@ -66,9 +67,13 @@ fn play_loop(screen: &mut Screen, game: &mut PlayState) -> std::io::Result<()> {
         if game.quit {
             return Ok(());
         }
+        let size = screen.terminal().size()?;
+        let (width, height) = play_view::needed(game);
+        let fits = size.width >= width && size.height >= height;
         if let Event::Key(key) = event::read()? {
-            if let Some(key) = key_of(key) {
-                game.press(key);
+            match key_of(key) {
+                Some(key) if fits || key == Key::Char('q') => game.press(key),
+                _ => {}
             }
         }
     }

@@ -251,87 +251,137 @@ fn mystery_keys_are_shuffled_by_the_seed() {
     assert_eq!((game.steps, game.state), (0, 0));
 }
 
-/// Wait until `output` holds `text`, at most 60 s (a slow machine builds while it tests).
-fn wait_for(output: &std::sync::Mutex<Vec<u8>>, text: &str) -> bool {
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    while std::time::Instant::now() < deadline {
-        let seen = output
-            .lock()
-            .map(|o| String::from_utf8_lossy(&o).contains(text));
-        if seen.unwrap_or(false) {
-            return true;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    false
+/// `rlscript play` running in a pseudo-terminal, its screen's bytes collected as drawn.
+struct Played {
+    master: Box<dyn portable_pty::MasterPty + Send>,
+    child: Box<dyn portable_pty::Child + Send + Sync>,
+    keys: Box<dyn std::io::Write + Send>,
+    output: std::sync::Arc<std::sync::Mutex<Vec<u8>>>,
+    reader: std::thread::JoinHandle<()>,
 }
+
+fn pty_size(cols: u16, rows: u16) -> portable_pty::PtySize {
+    portable_pty::PtySize {
+        rows,
+        cols,
+        pixel_width: 0,
+        pixel_height: 0,
+    }
+}
+
+impl Played {
+    fn start(file: &str, cols: u16, rows: u16) -> Played {
+        use std::io::Read as _;
+        let pair = portable_pty::native_pty_system()
+            .openpty(pty_size(cols, rows))
+            .expect("a pseudo-terminal");
+        let mut command = portable_pty::CommandBuilder::new(env!("CARGO_BIN_EXE_rlscript"));
+        command.args(["play", file]);
+        command.cwd(env!("CARGO_MANIFEST_DIR"));
+        let child = pair.slave.spawn_command(command).expect("started");
+        drop(pair.slave);
+        let mut reader = pair.master.try_clone_reader().expect("a reader");
+        let keys = pair.master.take_writer().expect("a writer");
+        let output = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let sink = std::sync::Arc::clone(&output);
+        // The screen must be read as it is drawn, or the program blocks writing it.
+        let reader = std::thread::spawn(move || {
+            let mut chunk = [0u8; 4096];
+            while let Ok(n) = reader.read(&mut chunk) {
+                if n == 0 {
+                    break;
+                }
+                if let Ok(mut o) = sink.lock() {
+                    o.extend_from_slice(&chunk[..n]);
+                }
+            }
+        });
+        Played {
+            master: pair.master,
+            child,
+            keys,
+            output,
+            reader,
+        }
+    }
+
+    fn shown(&self) -> String {
+        String::from_utf8_lossy(&self.output.lock().expect("not poisoned")).into_owned()
+    }
+
+    /// Wait until the screen's bytes since `from` hold `text`, at most 60 s (a slow
+    /// machine builds while it tests). ratatui moves the cursor between the words it
+    /// draws: `text` is one word.
+    fn wait_for(&self, text: &str, from: usize) {
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        while !self.shown().get(from..).unwrap_or("").contains(text) {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "no `{text}`: {}",
+                self.shown()
+            );
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+    }
+
+    fn press(&mut self, keys: &[u8]) {
+        self.keys.write_all(keys).expect("keys");
+        self.keys.flush().expect("sent");
+    }
+
+    /// Quit with `q`, wait for the exit and for the last of the screen, at most 60 s
+    /// each: the exit status and everything drawn.
+    fn quit(mut self) -> (portable_pty::ExitStatus, String) {
+        self.press(b"q");
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        let status = loop {
+            if let Some(status) = self.child.try_wait().expect("a status") {
+                break status;
+            }
+            assert!(
+                std::time::Instant::now() < deadline,
+                "play did not quit on `q`"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        };
+        // The reader ends when the terminal's other side is closed with the program.
+        drop(self.master);
+        while !self.reader.is_finished() && std::time::Instant::now() < deadline {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        let shown =
+            String::from_utf8_lossy(&self.output.lock().expect("not poisoned")).into_owned();
+        (status, shown)
+    }
+}
+
+const RIGHT: &[u8] = b"\x1b[C";
 
 #[test]
 fn the_binary_is_played_in_a_pseudo_terminal_to_the_win_screen() {
-    use portable_pty::{CommandBuilder, PtySize, native_pty_system};
-    use std::io::{Read as _, Write as _};
-    use std::sync::{Arc, Mutex};
+    let mut played = Played::start("tests/cli/corridor.rlgrid", 80, 24);
+    played.wait_for("quit", 0);
+    played.press(&[RIGHT, RIGHT].concat());
+    played.wait_for(":)", 0);
+    let (status, shown) = played.quit();
+    assert!(shown.contains("You") && shown.contains("win"), "{shown}");
+    assert!(status.success(), "exit {status:?}: {shown}");
+}
 
-    let size = PtySize {
-        rows: 24,
-        cols: 80,
-        pixel_width: 0,
-        pixel_height: 0,
-    };
-    let pair = native_pty_system()
-        .openpty(size)
-        .expect("a pseudo-terminal");
-    let mut command = CommandBuilder::new(env!("CARGO_BIN_EXE_rlscript"));
-    command.args(["play", "tests/cli/corridor.rlgrid"]);
-    command.cwd(env!("CARGO_MANIFEST_DIR"));
-    let mut child = pair.slave.spawn_command(command).expect("started");
-    drop(pair.slave);
-    let mut reader = pair.master.try_clone_reader().expect("a reader");
-    let mut keys = pair.master.take_writer().expect("a writer");
-    let output = Arc::new(Mutex::new(Vec::new()));
-    let sink = Arc::clone(&output);
-    // The screen must be read as it is drawn, or the program blocks writing it.
-    std::thread::spawn(move || {
-        let mut chunk = [0u8; 4096];
-        while let Ok(n) = reader.read(&mut chunk) {
-            if n == 0 {
-                break;
-            }
-            if let Ok(mut o) = sink.lock() {
-                o.extend_from_slice(&chunk[..n]);
-            }
-        }
-    });
-    let shown = |o: &Mutex<Vec<u8>>| String::from_utf8_lossy(&o.lock().unwrap()).into_owned();
-    // ratatui moves the cursor between the words it draws: they are looked for one by one.
-    assert!(
-        wait_for(&output, "quit"),
-        "no help line: {}",
-        shown(&output)
-    );
-    // Right arrow twice: the goal.
-    keys.write_all(b"\x1b[C\x1b[C").expect("keys");
-    keys.flush().expect("sent");
-    assert!(
-        wait_for(&output, "win"),
-        "no win screen: {}",
-        shown(&output)
-    );
-    assert!(shown(&output).contains("You"), "{}", shown(&output));
-    keys.write_all(b"q").expect("a key");
-    keys.flush().expect("sent");
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("a status") {
-            break status;
-        }
-        assert!(
-            std::time::Instant::now() < deadline,
-            "play did not quit on `q`"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
-    assert!(status.success(), "exit {status:?}: {}", shown(&output));
+#[test]
+fn a_key_pressed_while_the_terminal_is_too_small_does_not_move() {
+    let mut played = Played::start("tests/cli/corridor.rlgrid", 40, 24);
+    played.wait_for("larger", 0);
+    played.press(RIGHT);
+    let before = played.shown().len();
+    played.master.resize(pty_size(80, 24)).expect("resized");
+    played.wait_for("quit", before);
+    played.press(RIGHT);
+    let (status, shown) = played.quit();
+    assert!(status.success(), "exit {status:?}: {shown}");
+    // One move counted of the two: had the first, the second would have won.
+    assert!(shown.contains("(right)"), "{shown}");
+    assert!(!shown.contains(":)"), "{shown}");
 }
 
 /// `rlscript play ARGS` with stdout and stderr captured (so stdout is not a terminal).
