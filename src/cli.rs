@@ -21,6 +21,8 @@ mod fmt;
 #[cfg(feature = "lsp")]
 mod lsp;
 mod output;
+#[cfg(feature = "tui")]
+mod play;
 #[cfg(feature = "svg")]
 mod plot;
 mod run;
@@ -188,6 +190,9 @@ pub enum Command {
     /// episodes, and the agent walking its greedy path (`docs/teaching.md`).
     #[cfg(feature = "tui")]
     Watch(watch::WatchArgs),
+    /// Play the scenario yourself in the terminal: you are the agent (`docs/teaching.md`).
+    #[cfg(feature = "tui")]
+    Play(play::PlayArgs),
 }
 
 /// The arguments of `rlscript run`.
@@ -304,5 +309,6 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
         Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
         #[cfg(feature = "tui")]
         Command::Watch(args) => watch::watch(ctx, args),
+        Command::Play(args) => play::play(ctx, args),
     }
 }

@@ -132,14 +132,14 @@ mod scenario;
 mod sim;
 #[doc(hidden)]
 mod syntax;
+#[cfg(feature = "tui")]
+#[doc(hidden)]
+mod tui;
 #[doc(hidden)]
 mod update;
 #[doc(hidden)]
 mod vocab;
-// `rlscript watch` (#13): its frames, and the terminal views.
-#[cfg(feature = "tui")]
-#[doc(hidden)]
-mod tui;
+// `rlscript watch` (#13): its frames.
 #[doc(hidden)]
 mod watch;
 
@@ -215,11 +215,11 @@ pub mod internal {
         scenario,
         sim,
         syntax,
+        #[cfg(feature = "tui")]
+        tui,
         update,
         vocab,
         // `rlscript watch` (#13).
-        #[cfg(feature = "tui")]
-        tui,
         watch,
     );
 }

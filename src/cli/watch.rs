@@ -18,9 +18,9 @@ use crate::Loaded;
 use crate::ast::Span;
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::overrides::{self, Overrides};
+use crate::tui::terminal::Screen;
 use crate::tui::watch::{Key, Model};
 use crate::tui::watch_draw::draw;
-use crate::tui::watch_terminal::Screen;
 use crate::watch::{self, MAX_FRAMES, Watched};
 
 /// The arguments of `rlscript watch`.
@@ -149,7 +149,7 @@ fn not_a_terminal() -> Diagnostics {
 
 /// The playback loop: draw, wait for a key until the next tick, tick.
 fn play(l: &Loaded, watched: &Watched) -> std::io::Result<()> {
-    let mut screen = Screen::open()?;
+    let mut screen = Screen::open().map_err(std::io::Error::other)?;
     let mut model = Model::new(watched);
     let mut next_tick = Instant::now() + model.interval();
     while !model.quit() {

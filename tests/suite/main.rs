@@ -19,6 +19,7 @@
 //! - `lsp`: `rlscript lsp` driven over stdio with JSON-RPC, as an editor drives it.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 //! - `watch`: `rlscript watch`'s run, its terminal view on a `TestBackend`, its pictures.
+//! - `play`: `rlscript play` through its model on a test terminal, and in a pseudo-terminal.
 
 mod cli;
 mod corpus;
@@ -35,6 +36,8 @@ mod many_runs;
 mod model;
 mod numbers;
 mod output;
+#[cfg(feature = "tui")]
+mod play;
 mod properties;
 mod references;
 mod scenarios;
