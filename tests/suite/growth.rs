@@ -6,7 +6,9 @@
 //! 8 x 4 = 32: a linear algorithm gives about 8, a quadratic one 64 and more. Sizes are small
 //! enough for the debug build, and large enough that the quadratic paths fixed with this
 //! test (parser recovery on unclosed blocks, duplicate lookups in the checker, line numbers
-//! and snippets of `run` and `test`) gave ratios of 40 to 70 before the fix.
+//! and snippets of `run` and `test`) gave ratios of 40 to 70 before the fix. A shape fails
+//! only when it is over the limit on each of a few attempts, so that one stall of a loaded
+//! machine does not fail it and a superlinear path still does.
 
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -43,19 +45,39 @@ fn least_times(small: impl Fn(), large: impl Fn()) -> (Duration, Duration) {
     best
 }
 
-/// The ratio of the two times, which must show linear growth.
-fn assert_ratio(what: &str, n: usize, (small, large): (Duration, Duration)) {
+/// How many times a shape is measured before a ratio over the limit fails the test. A
+/// loaded machine (other builds on both cores) can stall one measurement by tens of
+/// milliseconds; a superlinear path is over the limit on every attempt.
+const ATTEMPTS: usize = 3;
+
+/// The ratio of the two times, or an error that says what was measured.
+fn ratio(what: &str, n: usize, (small, large): (Duration, Duration)) -> Result<f64, String> {
     // Below a millisecond the clock and the allocator are all there is to measure.
     let ratio = large.as_secs_f64() / small.as_secs_f64().max(1e-3);
-    assert!(
-        ratio < MAX_RATIO,
-        "{what}: {n} took {small:?}, {} took {large:?}: {ratio:.1} times as long",
-        8 * n
-    );
+    if ratio < MAX_RATIO {
+        Ok(ratio)
+    } else {
+        Err(format!(
+            "{what}: {n} took {small:?}, {} took {large:?}: {ratio:.1} times as long",
+            8 * n
+        ))
+    }
+}
+
+/// Linear growth on at least one of [`ATTEMPTS`] measurements.
+fn assert_linear_within_attempts(measure: impl Fn() -> Result<f64, String>) {
+    let mut failures = Vec::new();
+    for _ in 0..ATTEMPTS {
+        match measure() {
+            Ok(_) => return,
+            Err(message) => failures.push(message),
+        }
+    }
+    panic!("over the limit on every attempt:\n{}", failures.join("\n"));
 }
 
 fn assert_linear(shape: &str, make: &Make, n: usize, work: &dyn Fn(&str)) {
-    assert_ratio(shape, n, times(make, n, work));
+    assert_linear_within_attempts(|| ratio(shape, n, times(make, n, work)));
 }
 
 /// What `rlscript check` does with a file: load it, and render its diagnostics.
@@ -176,8 +198,10 @@ fn checking_tile_entries_grows_linearly() {
             rlscript::internal::check::check(ast, text, "growth", Limits::default());
         assert!(scenario.is_some());
     };
-    let times = least_times(|| check(&small, &small_ast), || check(&large, &large_ast));
-    assert_ratio("checking tile entries", n, times);
+    assert_linear_within_attempts(|| {
+        let times = least_times(|| check(&small, &small_ast), || check(&large, &large_ast));
+        ratio("checking tile entries", n, times)
+    });
 }
 
 /// `rlscript COMMAND` on a file of failing expectations: the path with the most output.
