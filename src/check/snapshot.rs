@@ -12,6 +12,7 @@ use std::collections::BTreeSet;
 use super::grid::CellToken;
 use super::{Checker, ExpectError, Grid};
 use crate::art;
+use crate::render::describe::plural;
 use crate::scenario::{Action, Misfit, Tile};
 
 /// How one drawn cell of a snapshot relates to the map.
@@ -87,8 +88,8 @@ pub(super) fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
 pub(super) fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
     if rows.len() != grid.rows {
         return Some(format!(
-            "the snapshot has {} rows, the grid {}",
-            rows.len(),
+            "the snapshot has {}, the grid {}",
+            plural(rows.len(), "row"),
             grid.rows
         ));
     }
@@ -97,9 +98,9 @@ pub(super) fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String>
         .enumerate()
         .find(|(_, row)| row.len() != grid.cols)?;
     Some(format!(
-        "row {r} of the snapshot has {} cells, the grid {} columns",
-        row.len(),
-        grid.cols
+        "row {r} of the snapshot has {}, the grid {}",
+        plural(row.len(), "cell"),
+        plural(grid.cols, "column")
     ))
 }
 

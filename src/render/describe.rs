@@ -76,7 +76,6 @@ pub fn statement(source: &str, e: &Expectation) -> String {
     one_line.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// The name of a subject: a learner's name or `optimal`.
 /// A count and its noun, the noun in the plural unless the count is 1: `1 run`, `50 runs`.
 #[must_use]
 pub fn plural(n: usize, noun: &str) -> String {

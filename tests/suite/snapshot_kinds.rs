@@ -177,7 +177,7 @@ fn a_values_body_of_another_size_fails_and_update_rewrites_it() {
     let (code, _, stderr) = test_in(&dir, &[], false);
     assert_eq!(code, Some(1), "{stderr}");
     assert!(
-        stderr.contains("the snapshot has 1 rows, the grid 2"),
+        stderr.contains("the snapshot has 1 row, the grid 2"),
         "{stderr}"
     );
     assert_eq!(test_in(&dir, &["--update"], false).0, Some(0));
