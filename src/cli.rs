@@ -159,6 +159,15 @@ pub enum Command {
         /// Rewrite failing `policy snapshot { }` bodies with the learned policy (refused when `CI` is set).
         #[arg(long)]
         update: bool,
+        /// Show each failing or empty snapshot, old beside new, and ask: `a` accept, `r`
+        /// reject, `s` skip, `A`/`R` all left, `q` quit; then write the accepted ones
+        /// (needs a terminal; refused when `CI` is set).
+        #[arg(long, conflicts_with = "update")]
+        review: bool,
+        /// Run, then re-run the files each save changes, printing only what changed.
+        #[cfg(feature = "test-watch")]
+        #[arg(long, conflicts_with_all = ["update", "review", "format", "partition"])]
+        watch: bool,
         /// `text` (a line per expectation), `json` (per file, per expectation; `docs/json.md`)
         /// or `junit` (JUnit XML for CI services).
         #[arg(long, value_enum, default_value_t = TestFormat::Text)]
@@ -281,6 +290,9 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
         Command::Test {
             paths,
             update,
+            review,
+            #[cfg(feature = "test-watch")]
+            watch,
             format,
             partition,
             quiet,
@@ -289,7 +301,16 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
                 bar: show_bar(*quiet),
                 ..*ctx
             };
-            test::test(&ctx, paths, *update, *format, *partition)
+            #[cfg(feature = "test-watch")]
+            if *watch {
+                return test::watch(&ctx, paths);
+            }
+            let snapshots = match (*update, *review) {
+                (true, _) => test::Snapshots::Update,
+                (false, true) => test::Snapshots::Review,
+                (false, false) => test::Snapshots::Check,
+            };
+            test::test(&ctx, paths, snapshots, *format, *partition)
         }
         Command::Fmt { paths, check } => fmt::fmt(ctx, paths, *check),
         #[cfg(feature = "lsp")]

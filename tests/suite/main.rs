@@ -10,6 +10,8 @@
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
 //! - `cli`, `test_command`: the binary as a user runs it; `numbers`: the figures it reports.
 //! - `stale_snapshot`: a map change fails a pinned policy snapshot, `--update` rewrites it.
+//! - `review`: `test --review` in a pseudo-terminal, keys typed; `test_watch`: `test --watch`
+//!   as a child process, a file edited under it.
 //! - `test_formats`: `test --format junit` parsed back, `test --partition K/N` shares.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
@@ -35,7 +37,10 @@ mod numbers;
 mod output;
 mod properties;
 mod references;
+mod review;
 mod scenarios;
 mod stale_snapshot;
 mod test_command;
 mod test_formats;
+#[cfg(feature = "test-watch")]
+mod test_watch;

@@ -328,7 +328,7 @@ fn stale_failure(
 }
 
 /// Two grids side by side, `expected | learned`, differing cells marked `*` on both sides.
-fn side_by_side(
+pub(super) fn side_by_side(
     expected: Option<&[Vec<String>]>,
     learned: &[Vec<String>],
     differing: &[usize],
