@@ -32,7 +32,7 @@ mod error;
 mod platform;
 
 pub use error::FileError;
-use error::reason;
+pub(crate) use error::reason;
 pub(crate) use error::shown;
 use platform::{Stdio, hard_links, identity, is_device_or_fifo, keep_owner, stdio_of, sync_dir};
 

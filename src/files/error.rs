@@ -113,7 +113,7 @@ impl FileError {
 }
 
 /// The OS's words for an error, without the error number that varies by platform.
-pub(super) fn reason(error: &io::Error) -> String {
+pub(crate) fn reason(error: &io::Error) -> String {
     let text = error.to_string();
     let text = text.split(" (os error").next().unwrap_or_default();
     let mut chars = text.chars();

@@ -190,6 +190,19 @@ fn quitting_writes_nothing_that_was_not_accepted() {
 }
 
 #[test]
+fn ctrl_c_stops_the_review_and_writes_nothing_even_if_accepted() {
+    let dir = scenario_in("review-ctrl-c");
+    let mut term = Terminal::start(&dir, REVIEW, None);
+    term.wait_for("q quit");
+    term.type_key('a');
+    term.wait_for("snapshot 2 of 2");
+    term.type_key('\u{3}');
+    assert_ne!(term.exit_code(), 0);
+    let after = std::fs::read_to_string(dir.join("corridor.rlgrid")).expect("read");
+    assert_eq!(after, SCENARIO);
+}
+
+#[test]
 fn an_edit_made_during_the_review_is_never_overwritten() {
     let dir = scenario_in("review-edited");
     let mut term = Terminal::start(&dir, REVIEW, None);

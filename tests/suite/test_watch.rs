@@ -40,7 +40,8 @@ impl Drop for Watching {
 }
 
 impl Watching {
-    /// The lines up to and including the first that `done` accepts.
+    /// The lines up to and including the first that `done` accepts. stdout and stderr are
+    /// read apart, so the order of lines of the two is not the child's.
     fn until(&self, done: impl Fn(&str) -> bool) -> Vec<String> {
         let deadline = Instant::now() + PATIENCE;
         let mut seen = Vec::new();
@@ -100,16 +101,22 @@ fn a_save_reruns_the_file_and_prints_only_what_changed() {
     let dir = scratch("watch");
     save(&dir, SCENARIO);
     let watching = start(&dir);
-    let first = watching.until(|l| l == "err: watching for changes (Ctrl-C to stop)");
+    let mut first = watching.until(|l| l == "out: 2 passed, 0 failed");
+    // Only once it watches may the file change.
+    let watching_line = "err: watching for changes (Ctrl-C to stop)";
+    if !first.iter().any(|l| l == watching_line) {
+        first.extend(watching.until(|l| l == watching_line));
+    }
+    let stdout: Vec<&String> = first.iter().filter(|l| l.starts_with("out: ")).collect();
     assert_eq!(
-        first,
+        stdout,
         [
             "out: PASS corridor.rlgrid:12: expect optimal path length == 3",
             "out: PASS corridor.rlgrid:13: expect optimal success probability == 1",
             "out: 2 passed, 0 failed",
-            "err: watching for changes (Ctrl-C to stop)",
         ]
     );
+    assert_eq!(first.len(), 4, "nothing else is printed: {first:#?}");
     // The teacher breaks one claim and adds a line above both: only the broken one is news.
     let edited = SCENARIO.replace(
         "expect optimal path length == 3\n",
@@ -149,5 +156,20 @@ fn a_save_reruns_the_file_and_prints_only_what_changed() {
             "out: PASS corridor.rlgrid:12: expect optimal path length == 3",
             "out: 2 passed, 0 failed",
         ]
+    );
+}
+
+#[test]
+fn a_path_that_does_not_exist_cannot_be_watched() {
+    let dir = scratch("watch-missing");
+    let out = crate::test_command::run(rlscript().current_dir(&dir).args([
+        "test",
+        "--watch",
+        "no_such.rlgrid",
+    ]));
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        crate::test_command::text(&out.stderr),
+        "error: cannot watch `no_such.rlgrid`: no such file or directory\n"
     );
 }

@@ -22,6 +22,7 @@ use crate::cli::TestFormat;
 use crate::cli::context::Ctx;
 use crate::cli::error::CliError;
 use crate::cli::output::{err, errln, outln};
+use crate::files::{reason, shown};
 use crate::render::text::closing_line;
 
 /// How long the file system must stay quiet before the changed files run.
@@ -46,8 +47,9 @@ pub(crate) fn watch(ctx: &Ctx, paths: &[PathBuf]) -> Result<(), CliError> {
     let mut watcher = notify::recommended_watcher(send).map_err(stopped)?;
     let mut roots = Vec::new();
     for named in paths {
-        let real = std::fs::canonicalize(named)
-            .map_err(|e| CliError::Stopped(format!("cannot watch `{}`: {e}", named.display())))?;
+        let real = std::fs::canonicalize(named).map_err(|e| {
+            CliError::Stopped(format!("cannot watch `{}`: {}", shown(named), reason(&e)))
+        })?;
         let dir = real.is_dir();
         // A file is watched through its directory: an editor that saves by renaming a new
         // file over it would otherwise leave the watch on the old one.
@@ -111,7 +113,11 @@ pub(crate) fn watch(ctx: &Ctx, paths: &[PathBuf]) -> Result<(), CliError> {
 }
 
 fn stopped(e: notify::Error) -> CliError {
-    CliError::Stopped(format!("cannot watch the files: {e}"))
+    let why = match &e.kind {
+        notify::ErrorKind::Io(io) => reason(io),
+        _ => e.to_string(),
+    };
+    CliError::Stopped(format!("cannot watch the files: {why}"))
 }
 
 /// Wait for a change, gather the burst it starts, and give the changed scenario files
