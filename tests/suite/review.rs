@@ -243,3 +243,18 @@ fn review_is_refused_in_ci_even_on_a_terminal() {
     let after = std::fs::read_to_string(dir.join("corridor.rlgrid")).expect("read");
     assert_eq!(after, SCENARIO);
 }
+
+#[test]
+fn review_with_nothing_to_review_says_so_and_passes() {
+    let dir = scratch("review-nothing");
+    let fixed = SCENARIO
+        .replace("expect optimal policy snapshot {\n  > < > G\n}", FIXED)
+        .replace("expect optimal policy snapshot {\n}\n", "");
+    std::fs::write(dir.join("corridor.rlgrid"), &fixed).expect("written");
+    let mut term = Terminal::start(&dir, REVIEW, None);
+    term.wait_for("review: no snapshot to review");
+    term.wait_for("2 passed, 0 failed");
+    assert_eq!(term.exit_code(), 0);
+    let after = std::fs::read_to_string(dir.join("corridor.rlgrid")).expect("read");
+    assert_eq!(after, fixed);
+}
