@@ -12,7 +12,7 @@ fn cell(size: usize, r: usize, c: usize) -> u8 {
     match (r, c) {
         (0, 0) => b'S',
         _ if r == size - 1 && c == size - 1 => b'G',
-        _ if (7 * r + 13 * c) % 29 == 0 => b'H',
+        _ if (7 * r + 13 * c).is_multiple_of(29) => b'H',
         _ => b'F',
     }
 }

@@ -50,7 +50,7 @@ impl Recording {
     /// Called after `done` recorded episodes (0 before the first); takes a snapshot when
     /// `done` is a multiple of `every`.
     pub(crate) fn episode_done<A: Agent>(&self, mdp: &Mdp, agent: &A, done: u64) {
-        if done % self.every == 0 {
+        if done.is_multiple_of(self.every) {
             self.push(done, table_of(mdp, agent));
         }
     }

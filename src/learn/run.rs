@@ -289,7 +289,7 @@ fn rule_holds<A: Agent>(
         ) => c
             .check(mdp, agent, *tolerance, *episodes)
             .then_some(StopReason::Converged { episode: done }),
-        (StopRule::GoodEnough { level, every }, _) => (done % (*every).max(1) == 0
+        (StopRule::GoodEnough { level, every }, _) => (done.is_multiple_of((*every).max(1))
             && plan::success_in_episode_from(mdp, &greedy_now(mdp, agent), success) >= *level)
             .then_some(StopReason::GoodEnough { episode: done }),
         _ => None,
