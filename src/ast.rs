@@ -97,6 +97,8 @@ pub enum ItemKind {
     EpisodeLimit(Number),
     Learner(LearnerBlock),
     Expect(ExpectStmt),
+    /// `Q((r, c), action) = v` for every learner.
+    QEntry(QEntryExpr),
 }
 
 /// The raw lines of a `grid { ... }` or policy-art block, cut into cells later.
@@ -179,6 +181,29 @@ pub struct WindExpr {
 pub struct LearnerBlock {
     pub name: Spanned<String>,
     pub settings: Vec<Setting>,
+    /// `Q((r, c), action) = v` lines, in order.
+    pub entries: Vec<QEntryExpr>,
+    /// `experience ...` lines, in order.
+    pub experiences: Vec<ExperienceExpr>,
+}
+
+/// `Q((2, 2), north) = 0.79`: a declared entry of the initial Q table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QEntryExpr {
+    pub span: Span,
+    pub cell: Spanned<(Number, Number)>,
+    pub action: Spanned<String>,
+    pub value: Number,
+}
+
+/// `experience (2, 2) north reward 0 to (2, 2)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperienceExpr {
+    pub span: Span,
+    pub state: Spanned<(Number, Number)>,
+    pub action: Spanned<String>,
+    pub reward: Number,
+    pub next: Spanned<(Number, Number)>,
 }
 
 /// One line of a learner block.

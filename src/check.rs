@@ -13,6 +13,7 @@ pub(crate) mod learner;
 mod names;
 mod settings;
 mod snapshot;
+mod tables;
 
 pub use budget::{
     check_steps, fewest_steps, kept_bytes, model_bytes_without_outcomes, most_episodes,
@@ -137,6 +138,7 @@ impl Checker {
                 }
                 ItemKind::Learner(block) => st.learners.push(block),
                 ItemKind::Expect(stmt) => st.expects.push(stmt),
+                ItemKind::QEntry(e) => st.q_entries.push(e),
                 other => self.check_setting(&mut st.top, other, *keyword, *span),
             }
         }
@@ -154,7 +156,8 @@ impl Checker {
         let (grid_block, legend, top) = (st.grid_block, st.legend, &st.top);
         let (tiles, failed) = self.check_tiles(st.tile_entries, legend);
         let discount = top.discount.as_ref().map_or(1.0, |d| d.value);
-        let (learners, invalid_learners) = learner::check_learners(self, &st.learners, discount);
+        let (mut learners, invalid_learners) =
+            learner::check_learners(self, &st.learners, discount);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
         if grid_block.is_none() {
@@ -174,6 +177,15 @@ impl Checker {
                     .map_or_else(|| Action::ALL.to_vec(), |(actions, _)| actions.clone()),
             ),
         };
+        let tables = (grid.as_ref(), actions.as_deref());
+        tables::check_tables(
+            self,
+            &st.q_entries,
+            &st.learners,
+            tables.0,
+            tables.1,
+            &mut learners,
+        );
         let size = grid.as_ref().zip(actions.as_ref()).zip(grid_block);
         let size = size.map(|((g, a), b)| ((g.rows * g.cols) as u64, a.len() as u64, b.span));
         budget::check_work(self, &learners, size, limits);
@@ -301,6 +313,8 @@ struct Statements<'f> {
     learners: Vec<&'f ast::LearnerBlock>,
     expects: Vec<&'f ast::ExpectStmt>,
     top: settings::TopSettings,
+    /// `Q((r, c), action) = v` statements, for every learner.
+    q_entries: Vec<&'f ast::QEntryExpr>,
 }
 
 /// Every goal and success exit with the span of its cell, in state order.

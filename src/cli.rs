@@ -27,6 +27,7 @@ mod run;
 mod show;
 mod solve;
 mod test;
+mod trace;
 
 pub use error::CliError;
 pub use test::Partition;
@@ -182,6 +183,33 @@ pub enum Command {
     /// The language server, over stdin and stdout (for editors; `docs/editors.md`).
     #[cfg(feature = "lsp")]
     Lsp,
+    /// Print every step of one run of each learner with its update written out, as the
+    /// lecture writes it (`docs/teaching.md`).
+    Trace(TraceArgs),
+}
+
+/// The arguments of `rlscript trace`.
+#[derive(Debug, clap::Args)]
+pub struct TraceArgs {
+    pub file: PathBuf,
+    /// Trace only this learner. Repeatable.
+    #[arg(long = "learner", value_name = "NAME")]
+    pub learners: Vec<String>,
+    /// The run (replicate) to trace, from 0.
+    #[arg(long, default_value_t = 0)]
+    pub run: u32,
+    /// Train this many episodes (default: the first; a learner fed experiences, all of them).
+    #[arg(long)]
+    pub episodes: Option<u64>,
+    /// Show at most this many steps of each learner (default 1000, at most 100000).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Use this seed for every learner (or the `--learner` ones).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// `text` (a line per step) or `json` (the same trace as data; `docs/json.md`).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
 }
 
 /// The arguments of `rlscript run`.
@@ -292,6 +320,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
             test::test(&ctx, paths, *update, *format, *partition)
         }
         Command::Fmt { paths, check } => fmt::fmt(ctx, paths, *check),
+        Command::Trace(args) => trace::trace(ctx, args),
         #[cfg(feature = "lsp")]
         Command::Lsp => lsp::lsp(),
         #[cfg(feature = "svg")]

@@ -36,6 +36,7 @@ mod run;
 mod runs;
 mod table;
 mod td;
+mod trace;
 
 #[cfg(test)]
 mod speed;
@@ -47,6 +48,7 @@ mod tests;
 pub use run::EPISODE_OBSERVER;
 pub use runs::Majority;
 pub(crate) use runs::best_actions;
+pub use trace::{Choice, Entry, Policy, StepEnd, Target, TraceLine, TraceLog, TraceStep, Update};
 
 use crate::limits::CHUNK;
 use crate::model::Mdp;
@@ -325,6 +327,43 @@ macro_rules! with_width {
     };
 }
 
+// Uses the macros above.
+mod feed;
+pub use feed::can_be_fed;
+
+/// A traced replicate: what it recorded, and the run as `train` would keep it with its
+/// final table (bit-identical to the same replicate of [`train`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    /// The steps and updates recorded.
+    pub log: TraceLog,
+    /// The run, as [`TrainResult::runs`] keeps it.
+    pub run: RunResult,
+    /// The final table, flat `s * n_actions + a` (`-inf` where not allowed).
+    pub q: Vec<f64>,
+}
+
+/// Trains replicate `replicate` of `learner` (within `max_steps` environment steps),
+/// recording its first `record` steps. `None` when the algorithm has no trace form.
+#[must_use]
+pub fn trace(
+    mdp: &Mdp,
+    learner: &Learner,
+    replicate: u32,
+    record: u64,
+    max_steps: u64,
+) -> Option<Trace> {
+    let done = AtomicU64::new(0);
+    let env = Env::new(mdp, &done);
+    let recorder = trace::Recorder::new(record);
+    let (run, q) = feed::replicate(&env, learner, replicate, &recorder, max_steps)?;
+    Some(Trace {
+        log: trace::tidy(recorder.finish()),
+        run,
+        q,
+    })
+}
+
 /// One replicate: the algorithm and exploration are chosen here, once, so each
 /// combination gets its own monomorphised episode loop.
 fn run_replicate(
@@ -334,8 +373,13 @@ fn run_replicate(
     episodes_done: &AtomicU64,
     max_steps: u64,
 ) -> (RunResult, Vec<f64>) {
-    let mut rng = Rng::replicate(learner.seed, replicate);
     let env = Env::new(mdp, episodes_done);
+    if !learner.experiences.is_empty() {
+        if let Some(fed) = feed::replicate(&env, learner, replicate, trace::NoTrace, max_steps) {
+            return fed;
+        }
+    }
+    let mut rng = Rng::replicate(learner.seed, replicate);
     let setup = Setup {
         mdp,
         learner,

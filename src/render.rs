@@ -12,6 +12,7 @@
 //! - [`show`]: a checked scenario as plain text (grid, legend, dynamics in words).
 //! - [`svg`]: pictures of a run: learning curves and value heat maps with policy arrows
 //!   (feature `svg`).
+//! - [`trace`]: `rlscript trace`'s steps and updates, as the lecture writes them.
 //! - [`number`]: every way a number is written, each a named function.
 //! - [`terminal`]: control characters escaped and columns padded for every text output.
 //! - [`warnings`]: the warnings of a run (limits that cut work short) in words.
@@ -34,5 +35,7 @@ pub mod svg;
 #[doc(hidden)]
 pub mod terminal;
 pub mod text;
+#[doc(hidden)]
+pub mod trace;
 #[doc(hidden)]
 pub mod warnings;

@@ -352,6 +352,28 @@ pub struct Learner {
     pub stop: StopRule,
     pub runs: u32,
     pub seed: u64,
+    /// Declared entries `Q((r, c), action) = v` (the file's, then the learner's, a later
+    /// one winning), set on top of `initial`.
+    pub initial_entries: Vec<QEntry>,
+    /// A fixed list of experiences the learner is fed instead of acting; empty when it acts.
+    pub experiences: Vec<Experience>,
+}
+
+/// A declared entry of a learner's initial Q table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QEntry {
+    pub state: usize,
+    pub action: usize,
+    pub value: f64,
+}
+
+/// One experience `(state, action, reward, next state)` of a fixed list.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Experience {
+    pub state: usize,
+    pub action: usize,
+    pub reward: f64,
+    pub next: usize,
 }
 
 /// The whole checked scenario.

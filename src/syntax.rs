@@ -17,9 +17,9 @@ use pest::{error::ErrorVariant, error::InputLocation};
 use pest_derive::Parser;
 
 use crate::ast::{
-    Block, ClaimExpr, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
-    QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr, Setting,
-    SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
+    Block, ClaimExpr, DynamicsExpr, ExpectStmt, ExperienceExpr, File, Item, ItemKind, LearnerBlock,
+    Number, QEntryExpr, QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr,
+    Setting, SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, backticked, suggest};
 use crate::render::describe::LineIndex;
@@ -433,6 +433,7 @@ impl Builder<'_> {
             Rule::limit_stmt => ItemKind::EpisodeLimit(self.build_number(&need(next()))),
             Rule::learner_block => ItemKind::Learner(self.build_learner(inner)),
             Rule::expect_stmt => ItemKind::Expect(self.build_expect(span, inner)),
+            Rule::q_entry => ItemKind::QEntry(self.build_q_entry(span, inner)),
             other => unreachable_rule(other),
         };
         Item {
@@ -651,7 +652,12 @@ impl Builder<'_> {
 
     fn build_learner(&mut self, mut inner: pest::iterators::Pairs<'_, Rule>) -> LearnerBlock {
         let name = self.build_word(&need(inner.next()));
-        let mut settings = Vec::new();
+        let mut block = LearnerBlock {
+            name,
+            settings: Vec::new(),
+            entries: Vec::new(),
+            experiences: Vec::new(),
+        };
         for pair in inner {
             match pair.as_rule() {
                 Rule::bad_inner_line => {
@@ -660,11 +666,45 @@ impl Builder<'_> {
                 }
                 // Reported with the whole block (`Builder::unclosed`).
                 Rule::unclosed => continue,
+                Rule::q_entry => {
+                    let span = self.span(&pair);
+                    block
+                        .entries
+                        .push(self.build_q_entry(span, pair.into_inner()));
+                    continue;
+                }
+                Rule::experience => {
+                    block.experiences.push(self.build_experience(pair));
+                    continue;
+                }
                 _ => {}
             }
-            settings.push(self.build_setting(pair));
+            block.settings.push(self.build_setting(pair));
         }
-        LearnerBlock { name, settings }
+        block
+    }
+
+    /// `Q((r, c), action) = v`.
+    fn build_q_entry(&self, span: Span, mut inner: pest::iterators::Pairs<'_, Rule>) -> QEntryExpr {
+        QEntryExpr {
+            span,
+            cell: self.build_cell(need(inner.next())),
+            action: self.build_word(&need(inner.next())),
+            value: self.build_number(&need(inner.next())),
+        }
+    }
+
+    /// `experience (r, c) action reward R to (r, c)`.
+    fn build_experience(&self, pair: Pair<'_, Rule>) -> ExperienceExpr {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        ExperienceExpr {
+            span,
+            state: self.build_cell(need(inner.next())),
+            action: self.build_word(&need(inner.next())),
+            reward: self.build_number(&need(inner.next())),
+            next: self.build_cell(need(inner.next())),
+        }
     }
 
     fn build_setting(&self, pair: Pair<'_, Rule>) -> Setting {

@@ -111,6 +111,8 @@ fn check_learner(
         stop: stop?,
         runs: runs?,
         seed: seed?,
+        initial_entries: Vec::new(),
+        experiences: Vec::new(),
     })
 }
 

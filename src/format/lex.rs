@@ -105,6 +105,8 @@ fn spaced(before: Token<'_>, after: Token<'_>) -> bool {
         (_, Token::Punct(')' | ',')) | (Token::Punct('('), _) => false,
         // `normal(-0.1, 1)`, `choice(10 with 0.5, ...)`, but `at (3, 0)`.
         (Token::Word("normal" | "choice"), Token::Punct('(')) => false,
+        // `Q((2, 2), north) = 0.79`, a declared Q entry.
+        (Token::Word("Q"), Token::Punct('(')) => false,
         (Token::Word(w), _) if w.ends_with("..") => false,
         (_, Token::Word(w)) if w.starts_with("..") => false,
         _ => true,
@@ -128,6 +130,10 @@ mod tests {
         assert_eq!(
             canonical("step reward normal ( -0.1,1 )   # noisy", false),
             "step reward normal(-0.1, 1) # noisy"
+        );
+        assert_eq!(
+            canonical("Q ( ( 2,2 ),north )  =  0.79", false),
+            "Q((2, 2), north) = 0.79"
         );
         assert_eq!(
             canonical("expect a mean return over episodes 401 .. 500 > 1", false),

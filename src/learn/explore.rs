@@ -15,6 +15,7 @@
 //!   temperature that is not positive acts greedily;
 //! - uniform: a uniformly random allowed action, whatever the values.
 
+use super::trace::Policy;
 use crate::rng::Rng;
 use crate::scenario::Schedule;
 
@@ -160,6 +161,10 @@ pub(crate) trait Explore {
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize;
     /// `sum_a pi(a) row[a]` under this policy (ties share the greedy probability).
     fn expected(&self, row: &[f64], mask: u16) -> f64;
+    /// The policy and its parameter in force, for the trace.
+    fn in_force(&self) -> Policy {
+        Policy::Other
+    }
 }
 
 pub(crate) struct Greedy;
@@ -175,6 +180,10 @@ impl Explore for Greedy {
     #[inline]
     fn expected(&self, row: &[f64], _: u16) -> f64 {
         row_max(row)
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::Greedy
     }
 }
 
@@ -209,6 +218,10 @@ impl Explore for EpsilonGreedy {
     #[inline]
     fn expected(&self, row: &[f64], mask: u16) -> f64 {
         (1.0 - self.epsilon) * row_max(row) + self.epsilon * row_mean(row, mask)
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::EpsilonGreedy(self.epsilon)
     }
 }
 
@@ -253,6 +266,10 @@ impl Explore for Softmax {
             .sum::<f64>()
             / sum
     }
+
+    fn in_force(&self) -> Policy {
+        Policy::Softmax(self.temperature)
+    }
 }
 
 pub(crate) struct Uniform;
@@ -268,5 +285,9 @@ impl Explore for Uniform {
     #[inline]
     fn expected(&self, row: &[f64], mask: u16) -> f64 {
         row_mean(row, mask)
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::Uniform
     }
 }

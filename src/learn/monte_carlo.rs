@@ -13,12 +13,13 @@
 use super::Setup;
 use super::explore::Explore;
 use super::run::{Agent, Next, Step};
-use super::table::{StepSizes, Watch, initial_q};
+use super::table::{StepSizes, Watch, initial_table};
+use super::trace::{Choice, Entry, NoTrace, Target, Tracer, Update, is_best};
 use crate::model::Mdp;
 use crate::rng::Rng;
 use crate::scenario::Visit;
 
-pub(crate) struct MonteCarlo<'a, E> {
+pub(crate) struct MonteCarlo<'a, E, T = NoTrace> {
     mdp: &'a Mdp,
     q: Vec<f64>,
     n_actions: usize,
@@ -34,15 +35,22 @@ pub(crate) struct MonteCarlo<'a, E> {
     seen: Vec<u64>,
     first: Vec<bool>,
     episodes: u64,
+    trace: T,
 }
 
 impl<'a, E: Explore> MonteCarlo<'a, E> {
     pub fn new(setup: &Setup<'a>, explore: E, visit: Visit, rng: &mut Rng) -> Self {
+        Self::traced(setup, explore, visit, rng, NoTrace)
+    }
+}
+
+impl<'a, E: Explore, T: Tracer> MonteCarlo<'a, E, T> {
+    pub fn traced(setup: &Setup<'a>, explore: E, visit: Visit, rng: &mut Rng, trace: T) -> Self {
         let mdp = setup.mdp;
         let len = mdp.n_states * mdp.n_actions;
         MonteCarlo {
             mdp,
-            q: initial_q(mdp, &setup.learner.initial, rng),
+            q: initial_table(mdp, setup.learner, rng),
             n_actions: mdp.n_actions,
             alpha: StepSizes::new(&setup.learner.step_size, len),
             gamma: setup.learner.discount,
@@ -57,14 +65,22 @@ impl<'a, E: Explore> MonteCarlo<'a, E> {
             },
             first: Vec::new(),
             episodes: 0,
+            trace,
         }
     }
 
     #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         let n = self.n_actions;
-        self.explore
-            .act(&self.q[s * n..(s + 1) * n], self.mdp.allowed[s], rng)
+        let row = &self.q[s * n..(s + 1) * n];
+        let a = self.explore.act(row, self.mdp.allowed[s], rng);
+        if T::ON {
+            self.trace.choice(Choice {
+                greedy: is_best(row, self.mdp.allowed[s], a),
+                policy: self.explore.in_force(),
+            });
+        }
+        a
     }
 
     fn mark_first_visits(&mut self) {
@@ -91,14 +107,27 @@ impl<'a, E: Explore> MonteCarlo<'a, E> {
             }
             let s = s as usize;
             let i = s * self.n_actions + a as usize;
-            let delta = self.alpha.next(i) * (g - self.q[i]);
+            let (old, alpha) = (self.q[i], self.alpha.next(i));
+            let delta = alpha * (g - old);
             self.q[i] += delta;
             self.watch.touch(s, delta);
+            if T::ON {
+                self.trace.update(Update::Value {
+                    entry: Entry::Q {
+                        state: s,
+                        action: a as usize,
+                    },
+                    old,
+                    alpha,
+                    target: Target::Return { t: t as u64 + 1, g },
+                    new: self.q[i],
+                });
+            }
         }
     }
 }
 
-impl<E: Explore> Agent for MonteCarlo<'_, E> {
+impl<E: Explore, T: Tracer> Agent for MonteCarlo<'_, E, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.alpha.begin_episode(episode);
         self.explore.begin_episode(episode);

@@ -23,11 +23,12 @@ use super::Setup;
 use super::explore::{MAX_ACTIONS, sample_weights, softmax_weights};
 use super::run::{Agent, Next, Step};
 use super::table::{Scheduled, StepSizes, Watch, initial_preferences, initial_v};
+use super::trace::{Choice, Entry, NoTrace, Policy, Target, Tracer, Update, is_best};
 use crate::model::Mdp;
 use crate::rng::Rng;
 
 /// The softmax actor and the state-value table both learners share.
-struct Actor<'a> {
+struct Actor<'a, T> {
     mdp: &'a Mdp,
     theta: Vec<f64>,
     v: Vec<f64>,
@@ -36,10 +37,11 @@ struct Actor<'a> {
     beta: Scheduled,
     gamma: f64,
     watch: Watch,
+    trace: T,
 }
 
-impl<'a> Actor<'a> {
-    fn new(setup: &Setup<'a>, rng: &mut Rng) -> Actor<'a> {
+impl<'a, T: Tracer> Actor<'a, T> {
+    fn new(setup: &Setup<'a>, rng: &mut Rng, trace: T) -> Actor<'a, T> {
         let mdp = setup.mdp;
         Actor {
             mdp,
@@ -50,6 +52,7 @@ impl<'a> Actor<'a> {
             beta: Scheduled::new(&setup.learner.policy_step_size),
             gamma: setup.learner.discount,
             watch: Watch::new(setup.watch, mdp.n_states),
+            trace,
         }
     }
 
@@ -76,22 +79,43 @@ impl<'a> Actor<'a> {
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         let mut w = [0.0; MAX_ACTIONS];
         let sum = softmax_weights(self.row(s), self.mdp.allowed[s], 1.0, &mut w);
-        sample_weights(&w, sum, self.mdp.allowed[s], rng)
+        let a = sample_weights(&w, sum, self.mdp.allowed[s], rng);
+        if T::ON {
+            self.trace.choice(Choice {
+                greedy: is_best(self.row(s), self.mdp.allowed[s], a),
+                policy: Policy::Preferences(w[a] / sum),
+            });
+        }
+        a
     }
 
-    /// `v(s) += α (target - v(s))`; returns `target - v(s)` before the update.
+    /// `v(s) += α (target - v(s))`; returns `target - v(s)` before the update. `shown`
+    /// is the target as the trace writes it.
     #[inline]
-    fn learn_value(&mut self, s: usize, target: f64) -> f64 {
-        let delta = target - self.v[s];
-        self.v[s] += self.alpha.next(s) * delta;
+    fn learn_value(&mut self, s: usize, target: f64, shown: Target) -> f64 {
+        let old = self.v[s];
+        let delta = target - old;
+        let alpha = self.alpha.next(s);
+        self.v[s] += alpha * delta;
+        if T::ON {
+            self.trace.update(Update::Value {
+                entry: Entry::V { state: s },
+                old,
+                alpha,
+                target: shown,
+                new: self.v[s],
+            });
+        }
         delta
     }
 
-    /// `θ(s, ·) += scale ∇ ln π(a | s)`.
+    /// `θ(s, ·) += β weight signal ∇ ln π(a | s)`.
     #[inline]
-    fn push_policy(&mut self, s: usize, a: usize, scale: f64) {
+    fn push_policy(&mut self, s: usize, a: usize, beta: f64, weight: f64, signal: f64) {
+        let scale = beta * weight * signal;
         let mut probs = [0.0; MAX_ACTIONS];
         self.policy(s, &mut probs);
+        let old = self.theta[s * self.n_actions + a];
         let mut largest: f64 = 0.0;
         for b in crate::plan::mask_actions(self.mdp.allowed[s]) {
             let grad = if b == a { 1.0 - probs[b] } else { -probs[b] };
@@ -100,11 +124,23 @@ impl<'a> Actor<'a> {
             largest = largest.max(delta.abs());
         }
         self.watch.touch(s, largest);
+        if T::ON {
+            self.trace.update(Update::Preference {
+                state: s,
+                action: a,
+                old,
+                beta,
+                weight,
+                signal,
+                prob: probs[a],
+                new: self.theta[s * self.n_actions + a],
+            });
+        }
     }
 }
 
-pub(crate) struct Reinforce<'a> {
-    actor: Actor<'a>,
+pub(crate) struct Reinforce<'a, T = NoTrace> {
+    actor: Actor<'a, T>,
     baseline: bool,
     trajectory: Vec<(u32, u32, f64)>,
     returns: Vec<f64>,
@@ -112,8 +148,14 @@ pub(crate) struct Reinforce<'a> {
 
 impl<'a> Reinforce<'a> {
     pub fn new(setup: &Setup<'a>, baseline: bool, rng: &mut Rng) -> Self {
+        Self::traced(setup, baseline, rng, NoTrace)
+    }
+}
+
+impl<'a, T: Tracer> Reinforce<'a, T> {
+    pub fn traced(setup: &Setup<'a>, baseline: bool, rng: &mut Rng, trace: T) -> Self {
         Reinforce {
-            actor: Actor::new(setup, rng),
+            actor: Actor::new(setup, rng, trace),
             baseline,
             trajectory: Vec::new(),
             returns: Vec::new(),
@@ -133,16 +175,17 @@ impl<'a> Reinforce<'a> {
         let mut discount = 1.0;
         for (t, &(s, a, _)) in self.trajectory.iter().enumerate() {
             let (s, g) = (s as usize, self.returns[t]);
-            let delta = self.actor.learn_value(s, g);
+            let shown = Target::Return { t: t as u64 + 1, g };
+            let delta = self.actor.learn_value(s, g, shown);
             let advantage = if self.baseline { delta } else { g };
             self.actor
-                .push_policy(s, a as usize, beta * discount * advantage);
+                .push_policy(s, a as usize, beta, discount, advantage);
             discount *= gamma;
         }
     }
 }
 
-impl Agent for Reinforce<'_> {
+impl<T: Tracer> Agent for Reinforce<'_, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.actor.begin_episode(episode);
         self.trajectory.clear();
@@ -183,22 +226,28 @@ impl Agent for Reinforce<'_> {
     }
 }
 
-pub(crate) struct ActorCritic<'a> {
-    actor: Actor<'a>,
+pub(crate) struct ActorCritic<'a, T = NoTrace> {
+    actor: Actor<'a, T>,
     /// `I = γ^t`.
     weight: f64,
 }
 
 impl<'a> ActorCritic<'a> {
     pub fn new(setup: &Setup<'a>, rng: &mut Rng) -> Self {
+        Self::traced(setup, rng, NoTrace)
+    }
+}
+
+impl<'a, T: Tracer> ActorCritic<'a, T> {
+    pub fn traced(setup: &Setup<'a>, rng: &mut Rng, trace: T) -> Self {
         ActorCritic {
-            actor: Actor::new(setup, rng),
+            actor: Actor::new(setup, rng, trace),
             weight: 1.0,
         }
     }
 }
 
-impl Agent for ActorCritic<'_> {
+impl<T: Tracer> Agent for ActorCritic<'_, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.actor.begin_episode(episode);
         self.weight = 1.0;
@@ -211,14 +260,26 @@ impl Agent for ActorCritic<'_> {
     #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let gamma = self.actor.gamma;
-        let future = if next == Next::Ended {
-            0.0
+        let (future, shown) = if next == Next::Ended {
+            (
+                0.0,
+                Target::Reward {
+                    reward: step.reward,
+                },
+            )
         } else {
-            gamma * self.actor.v[step.next]
+            let value = self.actor.v[step.next];
+            let shown = Target::Bootstrap {
+                reward: step.reward,
+                gamma,
+                next: step.next,
+                value,
+            };
+            (gamma * value, shown)
         };
-        let delta = self.actor.learn_value(s, step.reward + future);
-        let scale = self.actor.beta.value * self.weight * delta;
-        self.actor.push_policy(s, a, scale);
+        let delta = self.actor.learn_value(s, step.reward + future, shown);
+        let beta = self.actor.beta.value;
+        self.actor.push_policy(s, a, beta, self.weight, delta);
         self.weight *= gamma;
         if next == Next::Continue {
             self.actor.act(step.next, rng)

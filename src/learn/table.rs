@@ -12,7 +12,7 @@
 
 use crate::model::Mdp;
 use crate::rng::Rng;
-use crate::scenario::{InitialValues, Schedule, StepSize};
+use crate::scenario::{InitialValues, Learner, Schedule, StepSize};
 
 pub(crate) struct StepSizes {
     schedule: Option<Schedule>,
@@ -92,6 +92,22 @@ pub(crate) fn initial_q(mdp: &Mdp, init: &InitialValues, rng: &mut Rng) -> Vec<f
     for s in 0..mdp.n_states {
         for a in crate::plan::mask_actions(mdp.allowed[s]) {
             q[s * mdp.n_actions + a] = draw(init, rng);
+        }
+    }
+    q
+}
+
+/// A learner's fresh action-value table: [`initial_q`], then its declared entries
+/// (after every draw, so they leave the draws of the other entries unchanged).
+pub(crate) fn initial_table(mdp: &Mdp, learner: &Learner, rng: &mut Rng) -> Vec<f64> {
+    let mut q = initial_q(mdp, &learner.initial, rng);
+    for e in &learner.initial_entries {
+        // An action that is not allowed there (an exit cell's moves) keeps its -inf.
+        if let Some(x) = q
+            .get_mut(e.state * mdp.n_actions + e.action)
+            .filter(|x| x.is_finite())
+        {
+            *x = e.value;
         }
     }
     q

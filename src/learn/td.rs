@@ -18,11 +18,13 @@
 //!   values (drawn independently, Q1 first).
 //!
 //! Q-learning, Expected SARSA and Double Q choose the next action after the update.
+//! Each describes its update to its tracer (`trace`), which costs nothing in training.
 
 use super::Setup;
 use super::explore::{Explore, MAX_ACTIONS, greedy, row_max};
 use super::run::{Agent, Next, Step};
-use super::table::{StepSizes, Watch, initial_q};
+use super::table::{StepSizes, Watch, initial_table};
+use super::trace::{Choice, Entry, NoTrace, Target, Tracer, Update, argmax, is_best};
 use crate::model::Mdp;
 use crate::rng::Rng;
 
@@ -53,8 +55,9 @@ impl Width for AnyWidth {
     }
 }
 
-/// The part all four share: one table, its step sizes and the behaviour policy.
-struct Core<'a, E, W> {
+/// The part all four share: one table, its step sizes, the behaviour policy and the
+/// tracer (`trace`; [`NoTrace`] in training).
+struct Core<'a, E, W, T> {
     mdp: &'a Mdp,
     q: Vec<f64>,
     width: W,
@@ -62,21 +65,31 @@ struct Core<'a, E, W> {
     gamma: f64,
     watch: Watch,
     explore: E,
+    trace: T,
 }
 
-impl<'a, E: Explore, W: Width> Core<'a, E, W> {
-    fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Core<'a, E, W> {
+/// What [`Core::update`] did, for the trace.
+#[derive(Clone, Copy)]
+struct Change {
+    old: f64,
+    alpha: f64,
+    new: f64,
+}
+
+impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
+    fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
         let mdp = setup.mdp;
         debug_assert_eq!(width.get(), mdp.n_actions);
         let len = mdp.n_states * mdp.n_actions;
         Core {
             mdp,
-            q: initial_q(mdp, &setup.learner.initial, rng),
+            q: initial_table(mdp, setup.learner, rng),
             width,
             alpha: StepSizes::new(&setup.learner.step_size, len),
             gamma: setup.learner.discount,
             watch: Watch::new(setup.watch, mdp.n_states),
             explore,
+            trace,
         }
     }
 
@@ -88,15 +101,44 @@ impl<'a, E: Explore, W: Width> Core<'a, E, W> {
 
     #[inline(always)]
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
-        self.explore.act(self.row(s), self.mdp.allowed[s], rng)
+        let a = self.explore.act(self.row(s), self.mdp.allowed[s], rng);
+        if T::ON {
+            self.trace.choice(Choice {
+                greedy: is_best(self.row(s), self.mdp.allowed[s], a),
+                policy: self.explore.in_force(),
+            });
+        }
+        a
     }
 
     #[inline(always)]
-    fn update(&mut self, s: usize, a: usize, target: f64) {
+    fn update(&mut self, s: usize, a: usize, target: f64) -> Change {
         let i = s * self.width.get() + a;
-        let delta = self.alpha.next(i) * (target - self.q[i]);
+        let old = self.q[i];
+        let alpha = self.alpha.next(i);
+        let delta = alpha * (target - old);
         self.q[i] += delta;
         self.watch.touch(s, delta);
+        Change {
+            old,
+            alpha,
+            new: self.q[i],
+        }
+    }
+
+    /// Tells the tracer of the update `change` of `Q(s, a)` towards `target`.
+    #[inline(always)]
+    fn record(&self, s: usize, a: usize, change: Change, target: Target) {
+        self.trace.update(Update::Value {
+            entry: Entry::Q {
+                state: s,
+                action: a,
+            },
+            old: change.old,
+            alpha: change.alpha,
+            target,
+            new: change.new,
+        });
     }
 
     fn begin_episode(&mut self, episode: u64) {
@@ -132,26 +174,52 @@ macro_rules! core_agent {
     };
 }
 
-pub(crate) struct QLearning<'a, E, W>(Core<'a, E, W>);
+pub(crate) struct QLearning<'a, E, W, T = NoTrace>(Core<'a, E, W, T>);
 
 impl<'a, E: Explore, W: Width> QLearning<'a, E, W> {
     pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
-        QLearning(Core::new(setup, explore, width, rng))
+        Self::traced(setup, explore, width, rng, NoTrace)
     }
 }
 
-impl<E: Explore, W: Width> Agent for QLearning<'_, E, W> {
+impl<'a, E: Explore, W: Width, T: Tracer> QLearning<'a, E, W, T> {
+    pub fn traced(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
+        QLearning(Core::new(setup, explore, width, rng, trace))
+    }
+}
+
+impl<E: Explore, W: Width, T: Tracer> Agent for QLearning<'_, E, W, T> {
     core_agent!();
 
     #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
-        let target = if next == Next::Ended {
-            step.reward
+        let (target, shown) = if next == Next::Ended {
+            (
+                step.reward,
+                Target::Reward {
+                    reward: step.reward,
+                },
+            )
         } else {
-            step.reward + c.gamma * row_max(c.row(step.next))
+            let value = row_max(c.row(step.next));
+            let shown = if T::ON {
+                Target::Max {
+                    reward: step.reward,
+                    gamma: c.gamma,
+                    next: step.next,
+                    action: argmax(c.row(step.next), c.mdp.allowed[step.next]),
+                    value,
+                }
+            } else {
+                Target::Reward { reward: 0.0 }
+            };
+            (step.reward + c.gamma * value, shown)
         };
-        c.update(s, a, target);
+        let change = c.update(s, a, target);
+        if T::ON {
+            c.record(s, a, change, shown);
+        }
         if next == Next::Continue {
             c.act(step.next, rng)
         } else {
@@ -160,52 +228,100 @@ impl<E: Explore, W: Width> Agent for QLearning<'_, E, W> {
     }
 }
 
-pub(crate) struct Sarsa<'a, E, W>(Core<'a, E, W>);
+pub(crate) struct Sarsa<'a, E, W, T = NoTrace>(Core<'a, E, W, T>);
 
 impl<'a, E: Explore, W: Width> Sarsa<'a, E, W> {
     pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
-        Sarsa(Core::new(setup, explore, width, rng))
+        Self::traced(setup, explore, width, rng, NoTrace)
     }
 }
 
-impl<E: Explore, W: Width> Agent for Sarsa<'_, E, W> {
+impl<'a, E: Explore, W: Width, T: Tracer> Sarsa<'a, E, W, T> {
+    pub fn traced(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
+        Sarsa(Core::new(setup, explore, width, rng, trace))
+    }
+}
+
+impl<E: Explore, W: Width, T: Tracer> Agent for Sarsa<'_, E, W, T> {
     core_agent!();
 
     #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
         if next == Next::Ended {
-            c.update(s, a, step.reward);
+            let change = c.update(s, a, step.reward);
+            if T::ON {
+                c.record(
+                    s,
+                    a,
+                    change,
+                    Target::Reward {
+                        reward: step.reward,
+                    },
+                );
+            }
             return 0;
         }
         let chosen = c.act(step.next, rng);
-        let target = step.reward + c.gamma * c.q[step.next * c.width.get() + chosen];
-        c.update(s, a, target);
+        let value = c.q[step.next * c.width.get() + chosen];
+        let target = step.reward + c.gamma * value;
+        let change = c.update(s, a, target);
+        if T::ON {
+            let shown = Target::Next {
+                reward: step.reward,
+                gamma: c.gamma,
+                next: step.next,
+                action: chosen,
+                value,
+            };
+            c.record(s, a, change, shown);
+        }
         chosen
     }
 }
 
-pub(crate) struct ExpectedSarsa<'a, E, W>(Core<'a, E, W>);
+pub(crate) struct ExpectedSarsa<'a, E, W, T = NoTrace>(Core<'a, E, W, T>);
 
 impl<'a, E: Explore, W: Width> ExpectedSarsa<'a, E, W> {
     pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
-        ExpectedSarsa(Core::new(setup, explore, width, rng))
+        Self::traced(setup, explore, width, rng, NoTrace)
     }
 }
 
-impl<E: Explore, W: Width> Agent for ExpectedSarsa<'_, E, W> {
+impl<'a, E: Explore, W: Width, T: Tracer> ExpectedSarsa<'a, E, W, T> {
+    pub fn traced(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
+        ExpectedSarsa(Core::new(setup, explore, width, rng, trace))
+    }
+}
+
+impl<E: Explore, W: Width, T: Tracer> Agent for ExpectedSarsa<'_, E, W, T> {
     core_agent!();
 
     #[inline(always)]
     fn step(&mut self, s: usize, a: usize, step: &Step, next: Next, rng: &mut Rng) -> usize {
         let c = &mut self.0;
-        let target = if next == Next::Ended {
-            step.reward
+        let (target, shown) = if next == Next::Ended {
+            (
+                step.reward,
+                Target::Reward {
+                    reward: step.reward,
+                },
+            )
         } else {
             let mask = c.mdp.allowed[step.next];
-            step.reward + c.gamma * c.explore.expected(c.row(step.next), mask)
+            let value = c.explore.expected(c.row(step.next), mask);
+            let shown = Target::Expected {
+                reward: step.reward,
+                gamma: c.gamma,
+                next: step.next,
+                value,
+            };
+            (step.reward + c.gamma * value, shown)
         };
-        c.update(s, a, target);
+        let change = c.update(s, a, target);
+        if T::ON {
+            c.record(s, a, change, shown);
+        }
         if next == Next::Continue {
             c.act(step.next, rng)
         } else {
@@ -215,16 +331,22 @@ impl<E: Explore, W: Width> Agent for ExpectedSarsa<'_, E, W> {
 }
 
 /// Double Q: `Core::q` is Q1; `q2` the second table with its own step-size counts.
-pub(crate) struct DoubleQ<'a, E, W> {
-    core: Core<'a, E, W>,
+pub(crate) struct DoubleQ<'a, E, W, T = NoTrace> {
+    core: Core<'a, E, W, T>,
     q2: Vec<f64>,
     alpha2: StepSizes,
 }
 
 impl<'a, E: Explore, W: Width> DoubleQ<'a, E, W> {
     pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Self {
-        let core = Core::new(setup, explore, width, rng);
-        let q2 = initial_q(setup.mdp, &setup.learner.initial, rng);
+        Self::traced(setup, explore, width, rng, NoTrace)
+    }
+}
+
+impl<'a, E: Explore, W: Width, T: Tracer> DoubleQ<'a, E, W, T> {
+    pub fn traced(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
+        let core = Core::new(setup, explore, width, rng, trace);
+        let q2 = initial_table(setup.mdp, setup.learner, rng);
         let alpha2 = StepSizes::new(&setup.learner.step_size, q2.len());
         DoubleQ { core, q2, alpha2 }
     }
@@ -247,13 +369,19 @@ impl<'a, E: Explore, W: Width> DoubleQ<'a, E, W> {
     fn act(&self, s: usize, rng: &mut Rng) -> usize {
         let mut row = [0.0; MAX_ACTIONS];
         let n = self.sum_row(s, &mut row);
-        self.core
-            .explore
-            .act(&row[..n], self.core.mdp.allowed[s], rng)
+        let mask = self.core.mdp.allowed[s];
+        let a = self.core.explore.act(&row[..n], mask, rng);
+        if T::ON {
+            self.core.trace.choice(Choice {
+                greedy: is_best(&row[..n], mask, a),
+                policy: self.core.explore.in_force(),
+            });
+        }
+        a
     }
 }
 
-impl<E: Explore, W: Width> Agent for DoubleQ<'_, E, W> {
+impl<E: Explore, W: Width, T: Tracer> Agent for DoubleQ<'_, E, W, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.core.begin_episode(episode);
         self.alpha2.begin_episode(episode);
@@ -272,8 +400,14 @@ impl<E: Explore, W: Width> Agent for DoubleQ<'_, E, W> {
         } else {
             (&mut self.q2, &self.core.q, &mut self.alpha2)
         };
-        let target = if next == Next::Ended {
-            step.reward
+        let (table, other) = if first { (1, 2) } else { (2, 1) };
+        let (target, shown) = if next == Next::Ended {
+            (
+                step.reward,
+                Target::Reward {
+                    reward: step.reward,
+                },
+            )
         } else {
             let from = step.next * n;
             let best = greedy(
@@ -281,12 +415,36 @@ impl<E: Explore, W: Width> Agent for DoubleQ<'_, E, W> {
                 self.core.mdp.allowed[step.next],
                 rng,
             );
-            step.reward + self.core.gamma * judge[from + best]
+            let value = judge[from + best];
+            let shown = Target::Double {
+                reward: step.reward,
+                gamma: self.core.gamma,
+                next: step.next,
+                table: other,
+                action: best,
+                value,
+            };
+            (step.reward + self.core.gamma * value, shown)
         };
         let i = s * n + a;
-        let delta = alpha.next(i) * (target - learn[i]);
+        let (old, step_size) = (learn[i], alpha.next(i));
+        let delta = step_size * (target - old);
         learn[i] += delta;
+        let new = learn[i];
         self.core.watch.touch(s, delta / 2.0);
+        if T::ON {
+            self.core.trace.update(Update::Value {
+                entry: Entry::Double {
+                    table,
+                    state: s,
+                    action: a,
+                },
+                old,
+                alpha: step_size,
+                target: shown,
+                new,
+            });
+        }
         if next == Next::Continue {
             self.act(step.next, rng)
         } else {

@@ -274,5 +274,7 @@ pub(crate) fn learner(
         stop: StopRule::Episodes,
         runs: 1,
         seed: 0,
+        initial_entries: Vec::new(),
+        experiences: Vec::new(),
     }
 }

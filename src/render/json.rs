@@ -34,7 +34,7 @@ impl Serialize for Num {
     }
 }
 
-fn nums(xs: &[f64]) -> Vec<Num> {
+pub(crate) fn nums(xs: &[f64]) -> Vec<Num> {
     xs.iter().copied().map(Num).collect()
 }
 

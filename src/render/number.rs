@@ -119,6 +119,20 @@ pub fn literal(x: f64) -> String {
     }
 }
 
+/// A table value in a worked update, as the lecture writes it: rounded to 4 decimals,
+/// with at least 2 (`0.90`, `0.792`, `0.7828`, `-1.00`).
+#[must_use]
+pub fn worked(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let text = fixed(x, 4);
+    let (whole, decimals) = text.split_once('.').unwrap_or((&text, ""));
+    let kept = decimals.trim_end_matches('0');
+    let kept = if kept.len() < 2 { &decimals[..2] } else { kept };
+    format!("{whole}.{kept}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

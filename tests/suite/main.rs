@@ -17,6 +17,7 @@
 //! - `format`: `rlscript fmt` keeps the meaning of every file and is idempotent.
 //! - `lsp`: `rlscript lsp` driven over stdio with JSON-RPC, as an editor drives it.
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
+//! - `trace`: `rlscript trace`, the lecture's worked updates, the same run as `run`.
 
 mod cli;
 mod corpus;
@@ -39,3 +40,4 @@ mod scenarios;
 mod stale_snapshot;
 mod test_command;
 mod test_formats;
+mod trace;

@@ -1,0 +1,121 @@
+//! Checking what reproduces a worked example (`rlscript trace`): declared entries of the
+//! initial Q table (`Q((r, c), action) = v`, at the top level for every learner or in a
+//! learner) and a learner's fixed experiences (`experience (r, c) action reward R to
+//! (r, c)`), resolved against the checked grid and actions.
+//!
+//! A learner's table takes the file's entries, then its own, a later entry of the same
+//! pair winning. An entry must name a cell the agent acts in and one of the actions;
+//! experiences go only to learners that act through an exploration policy (policy-gradient
+//! learners choose through their own softmax).
+
+use super::ExpectError;
+use super::Grid;
+use super::{Checker, settings};
+use crate::ast::{ExperienceExpr, LearnerBlock, Number, QEntryExpr, Spanned};
+use crate::diagnostic::Diagnostic;
+use crate::scenario::{Action, Experience, Learner, QEntry};
+
+/// Fills in `initial_entries` and `experiences` of the valid `learners` from their
+/// `blocks` and the file's `top` entries. Without a grid or actions only the numbers
+/// are checked.
+pub(super) fn check_tables(
+    cx: &mut Checker,
+    top: &[&QEntryExpr],
+    blocks: &[&LearnerBlock],
+    grid: Option<&Grid>,
+    actions: Option<&[Action]>,
+    learners: &mut [Learner],
+) {
+    let ctx = grid.zip(actions);
+    let shared: Vec<QEntry> = top.iter().filter_map(|e| entry(cx, ctx, e)).collect();
+    for block in blocks {
+        let own: Vec<QEntry> = block
+            .entries
+            .iter()
+            .filter_map(|e| entry(cx, ctx, e))
+            .collect();
+        let fed: Vec<Experience> = block
+            .experiences
+            .iter()
+            .filter_map(|e| experience(cx, ctx, e))
+            .collect();
+        let Some(learner) = learners.iter_mut().find(|l| l.name == block.name.value) else {
+            continue;
+        };
+        if let Some(first) = block.experiences.first() {
+            if !crate::learn::can_be_fed(&learner.algorithm) {
+                cx.error(
+                    Diagnostic::error(
+                        "rlgrid::check::cannot_be_fed",
+                        format!("`{}` chooses through its own softmax policy", learner.algorithm.name()),
+                        first.span,
+                    )
+                    .with_help(
+                        "experiences feed `q-learning`, `sarsa`, `expected-sarsa`, `double-q` and `monte-carlo`.",
+                    ),
+                );
+            }
+        }
+        learner.initial_entries = shared.iter().chain(&own).copied().collect();
+        learner.experiences = fed;
+    }
+}
+
+type Ctx<'c> = Option<(&'c Grid, &'c [Action])>;
+
+fn entry(cx: &mut Checker, ctx: Ctx<'_>, e: &QEntryExpr) -> Option<QEntry> {
+    let value = finite(cx, &e.value);
+    let (grid, actions) = ctx?;
+    let state = state(cx, grid, &e.cell);
+    let action = action(cx, actions, &e.action);
+    Some(QEntry {
+        state: state?,
+        action: action?,
+        value: value?,
+    })
+}
+
+fn experience(cx: &mut Checker, ctx: Ctx<'_>, e: &ExperienceExpr) -> Option<Experience> {
+    let reward = finite(cx, &e.reward);
+    let (grid, actions) = ctx?;
+    let from = state(cx, grid, &e.state);
+    let action = action(cx, actions, &e.action);
+    let next = grid.cell(cx, &e.next).map(|c| c.row * grid.cols + c.col);
+    Some(Experience {
+        state: from?,
+        action: action?,
+        reward: reward?,
+        next: next?,
+    })
+}
+
+fn finite(cx: &mut Checker, n: &Number) -> Option<f64> {
+    settings::bounded(cx, n, "a value")
+}
+
+/// The state of a cell the agent acts in.
+fn state(cx: &mut Checker, grid: &Grid, cell: &Spanned<(Number, Number)>) -> Option<usize> {
+    let c = grid.cell(cx, cell)?;
+    let tile = grid.tile(c);
+    if !tile.kind.is_state() {
+        let symbol = tile.symbol.clone();
+        cx.report(ExpectError::NoActionOn { symbol }, cell.span);
+        return None;
+    }
+    Some(c.row * grid.cols + c.col)
+}
+
+fn action(cx: &mut Checker, actions: &[Action], word: &Spanned<String>) -> Option<usize> {
+    let found = Action::from_name(&word.value).or_else(|| Action::from_alias(&word.value));
+    match found.and_then(|a| actions.iter().position(|&b| b == a)) {
+        Some(i) => Some(i),
+        None => {
+            let not_one = ExpectError::NotAnAction {
+                word: word.value.clone(),
+                actions: actions.iter().map(|a| a.name().to_owned()).collect(),
+            };
+            cx.report(not_one, word.span);
+            None
+        }
+    }
+}
