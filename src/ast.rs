@@ -99,6 +99,8 @@ pub enum ItemKind {
     Expect(ExpectStmt),
     /// `Q((r, c), action) = v` for every learner.
     QEntry(QEntryExpr),
+    /// `cells (x, y) from bottom left`: the four words, in order.
+    Cells(Vec<Spanned<String>>),
 }
 
 /// The raw lines of a `grid { ... }` or policy-art block, cut into cells later.

@@ -30,7 +30,8 @@ use crate::ast::{self, File, Item, ItemKind, Span, Spanned};
 use crate::diagnostic::Diagnostic;
 use crate::limits::Limits;
 use crate::scenario::{
-    Action, Cell, EntryReward, Reward, Scenario, SourceSpans, StartDistribution, Tile, TileKind,
+    Action, Cell, Coords, EntryReward, Reward, Scenario, SourceSpans, StartDistribution, Tile,
+    TileKind,
 };
 
 /// Check a parsed file. `default_name` names the scenario when the file does not.
@@ -139,6 +140,11 @@ impl Checker {
                 ItemKind::Learner(block) => st.learners.push(block),
                 ItemKind::Expect(stmt) => st.expects.push(stmt),
                 ItemKind::QEntry(e) => st.q_entries.push(e),
+                ItemKind::Cells(words) => {
+                    if self.first("cells", *keyword) {
+                        st.xy = tables::check_cells(self, words, *span);
+                    }
+                }
                 other => self.check_setting(&mut st.top, other, *keyword, *span),
             }
         }
@@ -166,7 +172,8 @@ impl Checker {
         // Without a valid grid, everything that does not need it is still checked, so a
         // bad grid does not hide the file's other mistakes.
         let grid = grid_block.and_then(|block| {
-            self.check_grid(block, tiles, &failed, legend == Some(Legend::Cs188), limits)
+            let exits = legend == Some(Legend::Cs188);
+            self.check_grid(block, tiles, &failed, (exits, st.xy), limits)
         });
         let actions = match &grid {
             Some(grid) => self.check_actions(top, grid),
@@ -223,6 +230,7 @@ impl Checker {
                 discount: top.discount.as_ref().map(|d| d.span),
                 goal_cells,
             },
+            coords: grid.coords,
         })
     }
 
@@ -315,6 +323,8 @@ struct Statements<'f> {
     top: settings::TopSettings,
     /// `Q((r, c), action) = v` statements, for every learner.
     q_entries: Vec<&'f ast::QEntryExpr>,
+    /// `cells (x, y) from bottom left` was declared.
+    xy: bool,
 }
 
 /// Every goal and success exit with the span of its cell, in state order.
@@ -378,6 +388,8 @@ pub(crate) struct Grid {
     pub cells: Vec<usize>,
     /// The span of every cell as written, row-major.
     pub spans: Vec<Span>,
+    /// How the file names cells: [`Grid::cell`] reads them so.
+    pub coords: Coords,
 }
 
 impl Grid {
@@ -399,14 +411,16 @@ impl Grid {
         cx: &mut Checker,
         cell: &Spanned<(ast::Number, ast::Number)>,
     ) -> Option<Cell> {
-        let (row, col) = &cell.value;
-        let found = self.contains(row.value, col.value);
+        let (a, b) = &cell.value;
+        let (row, col) = self.coords.read(a.value, b.value);
+        let found = self.contains(row, col);
         if found.is_none() {
             let outside = GridError::CellOutside {
-                row: row.value,
-                col: col.value,
+                row: a.value,
+                col: b.value,
                 rows: self.rows,
                 cols: self.cols,
+                coords: self.coords,
             };
             cx.report(outside, cell.span);
         }
@@ -420,7 +434,7 @@ impl Checker {
         block: &ast::Block,
         tiles: Vec<(Tile, Option<Span>)>,
         failed: &BTreeSet<String>,
-        numbered_exits: bool,
+        (numbered_exits, xy): (bool, bool),
         limits: Limits,
     ) -> Option<Grid> {
         let rows = grid::cut_rows(&block.lines, &mut self.errors);
@@ -442,18 +456,25 @@ impl Checker {
         if ragged {
             return None;
         }
+        let coords = if xy {
+            Coords::XyFromBottom { rows: rows.len() }
+        } else {
+            Coords::RowCol
+        };
         let tile_list: Vec<Tile> = tiles.iter().map(|(t, _)| t.clone()).collect();
         let (cells, extra) = self.resolve_cells(&rows, &tile_list, failed, numbered_exits)?;
         let mut all = tile_list;
         all.extend(extra);
-        let grid = Grid {
+        let mut grid = Grid {
             rows: rows.len(),
             cols,
             tiles: all,
             cells,
             spans: rows.iter().flatten().map(|t| t.span).collect(),
+            coords,
         };
         self.check_teleports(&grid, &tiles);
+        tables::teleports_to_rows(&mut grid.tiles, coords);
         Some(grid)
     }
 
@@ -533,18 +554,20 @@ impl Checker {
     fn check_teleports(&mut self, grid: &Grid, tiles: &[(Tile, Option<Span>)]) {
         for (tile, span) in tiles {
             if let TileKind::Teleport { to, .. } = &tile.kind {
-                if to.row >= grid.rows || to.col >= grid.cols {
+                let (row, col) = grid.coords.read(to.row as f64, to.col as f64);
+                let Some(to) = grid.contains(row, col) else {
                     let outside = GridError::TeleportOutside {
                         symbol: tile.symbol.clone(),
                         row: to.row,
                         col: to.col,
                         rows: grid.rows,
                         cols: grid.cols,
+                        coords: grid.coords,
                     };
                     self.report(outside, span.unwrap_or_default());
                     continue;
-                }
-                let target = grid.tile(*to);
+                };
+                let target = grid.tile(to);
                 if matches!(
                     target.kind,
                     TileKind::Wall

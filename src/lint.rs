@@ -51,9 +51,8 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
                 Diagnostic::warning(
                     "rlgrid::lint::unbounded_return",
                     format!(
-                        "discount 1 and a loop that pays forever from ({}, {}): returns grow without bound",
-                        s / scenario.cols,
-                        s % scenario.cols
+                        "discount 1 and a loop that pays forever from {}: returns grow without bound",
+                        crate::render::describe::cell(scenario.coords, scenario.cell_of(s))
                     ),
                     scenario.spans.discount.unwrap_or(scenario.spans.grid),
                 )

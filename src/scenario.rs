@@ -16,6 +16,40 @@ pub struct Cell {
     pub col: usize,
 }
 
+/// How a file names its cells (`cells (x, y) from bottom left`); every cell the file
+/// writes is read, and every cell a report, trace or diagnostic writes is named, this
+/// way. Inside, cells are always `(row, col)` from the top left ([`Cell`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coords {
+    /// `(row, col)`, row 0 at the top: the default.
+    #[default]
+    RowCol,
+    /// `(x, y)`, x the column and y counted up from the bottom row (CS188, AIMA), in a
+    /// grid of `rows` rows.
+    XyFromBottom { rows: usize },
+}
+
+impl Coords {
+    /// The cell a file writes as `(a, b)`, as `(row, col)` numbers (not yet checked to
+    /// be inside the grid; a `y` above the top row gives a negative row).
+    #[must_use]
+    pub fn read(self, a: f64, b: f64) -> (f64, f64) {
+        match self {
+            Coords::RowCol => (a, b),
+            Coords::XyFromBottom { rows } => (rows as f64 - 1.0 - b, a),
+        }
+    }
+
+    /// The numbers a file writes for `c`.
+    #[must_use]
+    pub fn written(self, c: Cell) -> (usize, usize) {
+        match self {
+            Coords::RowCol => (c.row, c.col),
+            Coords::XyFromBottom { rows } => (c.col, rows.saturating_sub(1 + c.row)),
+        }
+    }
+}
+
 /// One of the moves an agent can take. The scenario declares which ones exist and
 /// in which order; that order is the action index everywhere (Q tables, JSON, art).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -403,6 +437,8 @@ pub struct Scenario {
     pub skipped: Vec<Skipped>,
     /// Where things were written, for diagnostics of later phases.
     pub spans: SourceSpans,
+    /// How cells are named (`cells (x, y) from bottom left`).
+    pub coords: Coords,
 }
 
 /// Places in the source that later phases report against.

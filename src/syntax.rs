@@ -434,6 +434,7 @@ impl Builder<'_> {
             Rule::learner_block => ItemKind::Learner(self.build_learner(inner)),
             Rule::expect_stmt => ItemKind::Expect(self.build_expect(span, inner)),
             Rule::q_entry => ItemKind::QEntry(self.build_q_entry(span, inner)),
+            Rule::cells_stmt => ItemKind::Cells(inner.map(|p| self.build_word(&p)).collect()),
             other => unreachable_rule(other),
         };
         Item {

@@ -1,4 +1,5 @@
-//! Checking what reproduces a worked example (`rlscript trace`): declared entries of the
+//! Checking what reproduces a worked example (`rlscript trace`): the file's cell
+//! convention (`cells (x, y) from bottom left`), declared entries of the
 //! initial Q table (`Q((r, c), action) = v`, at the top level for every learner or in a
 //! learner) and a learner's fixed experiences (`experience (r, c) action reward R to
 //! (r, c)`), resolved against the checked grid and actions.
@@ -11,9 +12,9 @@
 use super::ExpectError;
 use super::Grid;
 use super::{Checker, settings};
-use crate::ast::{ExperienceExpr, LearnerBlock, Number, QEntryExpr, Spanned};
+use crate::ast::{ExperienceExpr, LearnerBlock, Number, QEntryExpr, Span, Spanned};
 use crate::diagnostic::Diagnostic;
-use crate::scenario::{Action, Experience, Learner, QEntry};
+use crate::scenario::{Action, Cell, Coords, Experience, Learner, QEntry, Tile, TileKind};
 
 /// Fills in `initial_entries` and `experiences` of the valid `learners` from their
 /// `blocks` and the file's `top` entries. Without a grid or actions only the numbers
@@ -58,6 +59,45 @@ pub(super) fn check_tables(
         }
         learner.initial_entries = shared.iter().chain(&own).copied().collect();
         learner.experiences = fed;
+    }
+}
+
+/// `cells (x, y) from bottom left` (true) or `cells (row, col) from top left` (false).
+pub(super) fn check_cells(cx: &mut Checker, words: &[Spanned<String>], span: Span) -> bool {
+    // The grammar gives exactly four words.
+    let text: Vec<&str> = words.iter().map(|w| w.value.as_str()).collect();
+    match text.as_slice() {
+        ["x", "y", "bottom", "left"] => true,
+        ["row", "col", "top", "left"] => false,
+        _ => {
+            cx.error(
+                Diagnostic::error(
+                    "rlgrid::check::unknown_convention",
+                    format!("unknown cell convention `({}, {}) from {} {}`", text[0], text[1], text[2], text[3]),
+                    span,
+                )
+                .with_help(
+                    "write `cells (x, y) from bottom left` (CS188, AIMA) or `cells (row, col) from top left` (the default).",
+                ),
+            );
+            false
+        }
+    }
+}
+
+/// Teleport targets, written `(x, y)` under that convention, as `(row, col)` (those
+/// outside the grid are reported by the grid's check and left as they are).
+pub(super) fn teleports_to_rows(tiles: &mut [Tile], coords: Coords) {
+    for tile in tiles {
+        if let TileKind::Teleport { to, .. } = &mut tile.kind {
+            let (row, col) = coords.read(to.row as f64, to.col as f64);
+            if row >= 0.0 && col >= 0.0 {
+                *to = Cell {
+                    row: row as usize,
+                    col: col as usize,
+                };
+            }
+        }
     }
 }
 

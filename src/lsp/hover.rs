@@ -11,7 +11,7 @@ use super::document::Document;
 use super::vocab::{self, STATEMENTS};
 use crate::ast::{ClaimExpr, ItemKind, Rhs, Span};
 use crate::render::show::tile_meaning;
-use crate::scenario::Algorithm;
+use crate::scenario::{Algorithm, Cell};
 use crate::vocab::{ExplorationName, LearnerSetting, TileKindName};
 
 /// The hover text (markdown) at byte `at`, and the span it is about.
@@ -54,10 +54,11 @@ fn tile_at(doc: &Document, r: usize, c: usize, symbol: &str) -> String {
             } else {
                 "not terminal"
             };
+            let at = crate::render::describe::cell(s.coords, Cell { row: r, col: c });
             return format!(
-                "`{}` at ({r}, {c}): {}\n\n{ends}",
+                "`{}` at {at}: {}\n\n{ends}",
                 tile.symbol,
-                tile_meaning(tile)
+                tile_meaning(s.coords, tile)
             );
         }
     }

@@ -5,8 +5,8 @@
 use crate::expect::{ExpectationResult, Observed};
 use crate::render::number::{claim, literal, percent};
 use crate::scenario::{
-    Cell, Claim, Comparison, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity,
-    Scenario, Schedule, StepSize, StopRule, Subject, Window,
+    Cell, Claim, Comparison, Coords, Expectation, Exploration, InitialValues, Learner, PathCheck,
+    Quantity, Scenario, Schedule, StepSize, StopRule, Subject, Window,
 };
 use crate::vocab::LearnerSetting;
 
@@ -89,10 +89,12 @@ pub fn plural(n: usize, noun: &str) -> String {
     }
 }
 
-/// A cell as every text output writes it: `(row, col)`, row 0 at the top.
+/// A cell as every text output writes it: `(row, col)`, row 0 at the top, or as the
+/// file's `cells` statement says (`(x, y)` from the bottom left).
 #[must_use]
-pub fn cell(c: Cell) -> String {
-    format!("({}, {})", c.row, c.col)
+pub fn cell(coords: Coords, c: Cell) -> String {
+    let (a, b) = coords.written(c);
+    format!("({a}, {b})")
 }
 
 #[must_use]
@@ -113,14 +115,14 @@ pub fn window_name(w: Window) -> String {
 }
 
 #[must_use]
-pub fn quantity_name(q: &Quantity) -> String {
+pub fn quantity_name(coords: Coords, q: &Quantity) -> String {
     match q {
         Quantity::MeanReturn(w) => format!("mean return over {}", window_name(*w)),
         Quantity::MeanLength(w) => format!("mean length over {}", window_name(*w)),
         Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
         Quantity::SuccessProbability => String::from("success probability"),
         Quantity::ExpectedReturn => String::from("expected return"),
-        Quantity::Value(c) => format!("value at {}", cell(*c)),
+        Quantity::Value(c) => format!("value at {}", cell(coords, *c)),
         Quantity::EpisodesToConverge => String::from("episodes to converge"),
         Quantity::GapToOptimum => String::from("gap to optimum"),
     }
@@ -129,7 +131,13 @@ pub fn quantity_name(q: &Quantity) -> String {
 /// A number claim in words: `expected return >= -13.0000 within 0.0100` (the tolerance
 /// only when it is wider than a tie).
 #[must_use]
-pub fn number_claim(quantity: &Quantity, cmp: Comparison, value: f64, tolerance: f64) -> String {
+pub fn number_claim(
+    coords: Coords,
+    quantity: &Quantity,
+    cmp: Comparison,
+    value: f64,
+    tolerance: f64,
+) -> String {
     let within = if tolerance > crate::expect::TIE_TOLERANCE {
         format!(" within {}", claim(tolerance))
     } else {
@@ -137,7 +145,7 @@ pub fn number_claim(quantity: &Quantity, cmp: Comparison, value: f64, tolerance:
     };
     format!(
         "{} {} {}{within}",
-        quantity_name(quantity),
+        quantity_name(coords, quantity),
         cmp.symbol(),
         claim(value)
     )
@@ -155,10 +163,10 @@ pub fn versus_claim(
 ) -> String {
     format!(
         "{} {} {} {}",
-        quantity_name(quantity),
+        quantity_name(scenario.coords, quantity),
         cmp.symbol(),
         subject_name(scenario, other),
-        quantity_name(other_quantity)
+        quantity_name(scenario.coords, other_quantity)
     )
 }
 
@@ -171,7 +179,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             cmp,
             value,
             tolerance,
-        } => number_claim(quantity, *cmp, *value, *tolerance),
+        } => number_claim(scenario.coords, quantity, *cmp, *value, *tolerance),
         Claim::Versus {
             quantity,
             cmp,
@@ -192,7 +200,11 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         ),
         Claim::Policy { .. } => String::from("the greedy policy drawn in the file"),
         Claim::ActionAt { cell, action } => {
-            format!("`{}` at {}", action.name(), self::cell(*cell))
+            format!(
+                "`{}` at {}",
+                action.name(),
+                self::cell(scenario.coords, *cell)
+            )
         }
         Claim::Path(check) => match check {
             PathCheck::ReachesGoal => String::from("path reaches a goal"),
@@ -366,13 +378,17 @@ fn exploration(e: &Exploration) -> String {
 #[cfg(test)]
 mod tests {
     use super::{cell, plural};
-    use crate::scenario::Cell;
+    use crate::scenario::{Cell, Coords};
 
     #[test]
     fn counts_and_cells_in_words() {
         assert_eq!(plural(1, "run"), "1 run");
         assert_eq!(plural(0, "run"), "0 runs");
         assert_eq!(plural(50, "cell"), "50 cells");
-        assert_eq!(cell(Cell { row: 3, col: 11 }), "(3, 11)");
+        assert_eq!(cell(Coords::RowCol, Cell { row: 3, col: 11 }), "(3, 11)");
+        let xy = Coords::XyFromBottom { rows: 3 };
+        assert_eq!(cell(xy, Cell { row: 0, col: 2 }), "(2, 2)");
+        assert_eq!(cell(xy, Cell { row: 2, col: 0 }), "(0, 0)");
+        assert_eq!(xy.read(2.0, 2.0), (0.0, 2.0));
     }
 }

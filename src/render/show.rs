@@ -12,7 +12,7 @@ use super::describe::{cell, plural};
 use super::number::compact;
 use super::terminal::{pad_left, pad_right, visible};
 use crate::scenario::{
-    Action, Dynamics, EntryReward, Reward, Scenario, Slip, Tile, TileKind, Wind,
+    Action, Coords, Dynamics, EntryReward, Reward, Scenario, Slip, Tile, TileKind, Wind,
 };
 
 /// The scenario as text (see the module doc).
@@ -25,9 +25,13 @@ pub fn show(scenario: &Scenario) -> String {
             let _ = writeln!(out, "  {}", visible(line));
         }
     }
+    let convention = match scenario.coords {
+        Coords::RowCol => "cells are (row, col), row 0 at the top",
+        Coords::XyFromBottom { .. } => "cells are (x, y), y 0 at the bottom",
+    };
     let _ = writeln!(
         out,
-        "\ngrid: {} x {}, cells are (row, col), row 0 at the top",
+        "\ngrid: {} x {}, {convention}",
         plural(scenario.rows, "row"),
         plural(scenario.cols, "column")
     );
@@ -95,7 +99,7 @@ fn legend(out: &mut String, scenario: &Scenario) {
         .max()
         .unwrap_or(1);
     for tile in &scenario.tiles {
-        let what = tile_meaning(tile);
+        let what = tile_meaning(scenario.coords, tile);
         let _ = writeln!(out, "  {}  {what}", pad_right(&tile.symbol, width));
     }
 }
@@ -103,7 +107,7 @@ fn legend(out: &mut String, scenario: &Scenario) {
 /// What a tile is and what entering it pays, in words (the legend of `show`, the language
 /// server's hover).
 #[must_use]
-pub fn tile_meaning(tile: &Tile) -> String {
+pub fn tile_meaning(coords: Coords, tile: &Tile) -> String {
     let entry = match &tile.entry {
         EntryReward::Step => "entering pays the step reward".to_string(),
         EntryReward::Instead(r) => {
@@ -127,7 +131,7 @@ pub fn tile_meaning(tile: &Tile) -> String {
         TileKind::Teleport { to, reward: r } => format!(
             "teleport: every action pays {} and moves to {}; {entry}",
             reward(r),
-            cell(*to)
+            cell(coords, *to)
         ),
         TileKind::Exit { reward: r, success } => format!(
             "exit: only `exit` here, paying {} and ending the episode{}; {entry}",
@@ -210,15 +214,18 @@ fn start(scenario: &Scenario) -> String {
     let cells = &scenario.start.0;
     match cells.as_slice() {
         [] => "none".to_string(),
-        [(c, _)] => cell(*c),
+        [(c, _)] => cell(scenario.coords, *c),
         [(_, p0), ..] if cells.iter().all(|(_, p)| (p - p0).abs() < 1e-12) => {
-            let list: Vec<String> = cells.iter().map(|(c, _)| cell(*c)).collect();
+            let list: Vec<String> = cells
+                .iter()
+                .map(|(c, _)| cell(scenario.coords, *c))
+                .collect();
             format!("uniform over {} cells: {}", cells.len(), list.join(" "))
         }
         _ => {
             let list: Vec<String> = cells
                 .iter()
-                .map(|(c, p)| format!("{} {}", cell(*c), compact(*p)))
+                .map(|(c, p)| format!("{} {}", cell(scenario.coords, *c), compact(*p)))
                 .collect();
             list.join(", ")
         }

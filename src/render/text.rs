@@ -296,7 +296,7 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         let Some(a) = m.policy[s] else { continue };
         let item = format!(
             " {} {} {} of {}",
-            cell(scenario.cell_of(s)),
+            cell(scenario.coords, scenario.cell_of(s)),
             mdp.actions[a].glyph(),
             m.agreeing[s],
             m.runs

@@ -65,7 +65,7 @@ struct Words<'a> {
 
 impl Words<'_> {
     fn state(&self, s: usize) -> String {
-        cell(self.scenario.cell_of(s))
+        cell(self.scenario.coords, self.scenario.cell_of(s))
     }
 
     fn action(&self, a: usize) -> &'static str {

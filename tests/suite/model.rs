@@ -130,6 +130,7 @@ impl Build {
                 expectations: Vec::new(),
                 skipped: Vec::new(),
                 spans: SourceSpans::default(),
+                coords: Default::default(),
             },
         }
     }

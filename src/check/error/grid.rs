@@ -4,6 +4,7 @@
 use super::Render;
 use crate::ast::Span;
 use crate::diagnostic::suggest;
+use crate::scenario::Coords;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum GridError {
@@ -28,11 +29,13 @@ pub enum GridError {
         legend: Vec<String>,
     },
     /// A cell `(row, col)` as written, outside a grid of `rows` x `cols`.
+    /// `row` and `col` as written (`(x, y)` under `cells (x, y) from bottom left`).
     CellOutside {
         row: f64,
         col: f64,
         rows: usize,
         cols: usize,
+        coords: Coords,
     },
     TeleportOutside {
         symbol: String,
@@ -40,6 +43,7 @@ pub enum GridError {
         col: usize,
         rows: usize,
         cols: usize,
+        coords: Coords,
     },
     /// A teleport leading to a tile it cannot lead to.
     BadTeleport {
@@ -58,7 +62,14 @@ pub enum GridError {
 }
 
 /// The help line of a cell outside a grid of `rows` x `cols`.
-fn cells_help(rows: usize, cols: usize) -> String {
+fn cells_help(rows: usize, cols: usize, coords: Coords) -> String {
+    if let Coords::XyFromBottom { .. } = coords {
+        return format!(
+            "cells are (x, y) counted from 0 at the bottom left (`cells (x, y) from bottom left`); this grid has x 0 to {} and y 0 to {}.",
+            cols.saturating_sub(1),
+            rows.saturating_sub(1)
+        );
+    }
     format!(
         "cells are (row, col) counted from 0 at the top left; this grid has rows 0 to {} and columns 0 to {}.",
         rows.saturating_sub(1),
@@ -156,8 +167,12 @@ impl Render for GridError {
                 String::from("raise the limit with `--max-cells` if you mean it.")
             }
             GridError::UnknownTile { symbol, legend } => unknown_tile_help(symbol, legend),
-            GridError::CellOutside { rows, cols, .. }
-            | GridError::TeleportOutside { rows, cols, .. } => cells_help(*rows, *cols),
+            GridError::CellOutside {
+                rows, cols, coords, ..
+            }
+            | GridError::TeleportOutside {
+                rows, cols, coords, ..
+            } => cells_help(*rows, *cols, *coords),
             GridError::BadTeleport { .. } => {
                 String::from("a teleport must lead to a floor, start, goal or hole tile.")
             }

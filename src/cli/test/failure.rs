@@ -88,7 +88,7 @@ fn failure_parts(
                 format!(
                     "expected `{}` at {}, the greedy action there is {got}.",
                     action.name(),
-                    describe::cell(*cell)
+                    describe::cell(loaded.scenario.coords, *cell)
                 ),
                 String::new(),
             )
@@ -102,7 +102,7 @@ fn failure_parts(
                 tolerance,
             },
         ) => {
-            let expected = number_claim(quantity, *cmp, *value, *tolerance);
+            let expected = number_claim(loaded.scenario.coords, quantity, *cmp, *value, *tolerance);
             match observed {
                 Observed::Number(x) => (
                     format!("actual {}", claim(*x)),
@@ -193,7 +193,8 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
     } else {
         let end = path.cells.last().copied().unwrap_or(0);
         let c = loaded.scenario.cell_of(end);
-        format!("it ends at {} without reaching a goal", describe::cell(c))
+        let at = describe::cell(loaded.scenario.coords, c);
+        format!("it ends at {at} without reaching a goal")
     };
     let label = format!("the greedy path is `{}` ({n} moves)", moves(path));
     let help = match check {
@@ -213,7 +214,7 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
             match at {
                 Some(c) => format!(
                     "expected the path to avoid `{name}`, it enters {}.",
-                    describe::cell(c)
+                    describe::cell(loaded.scenario.coords, c)
                 ),
                 None => format!("expected the path to avoid `{name}`; {ending}."),
             }
