@@ -115,6 +115,9 @@ impl Context {
                 "episode",
                 "learner",
                 "expect",
+                // trace (issue #13)
+                "Q",
+                "cells",
             ],
             // A setting's first word starts its line (`step` of `step size`).
             Context::Learner => {
@@ -125,6 +128,7 @@ impl Context {
                         words.push(first);
                     }
                 }
+                words.extend(["Q", "experience"]);
                 words
             }
             Context::Tiles | Context::Start => Vec::new(),
@@ -187,10 +191,10 @@ impl From<SyntaxError> for Diagnostic {
                     None if context == Context::TopLevel => d.with_help(
                         "a statement starts with one of `scenario`, `grid`, `tiles`, `legend`, \
                          `start`, `step reward`, `bump reward`, `actions`, `dynamics`, `stay probability`, \
-                         `wind`, `discount`, `episode limit`, `learner`, `expect`.",
+                         `wind`, `discount`, `episode limit`, `learner`, `expect`, `Q(...) =`, `cells`.",
                     ),
                     None if context == Context::Learner => d.with_help(format!(
-                        "a learner setting is one of {}.",
+                        "a learner setting is one of {}, or a `Q(...) =` entry or an `experience`.",
                         backticked(LearnerSetting::ALL.map(LearnerSetting::name))
                     )),
                     None => d,
@@ -930,7 +934,9 @@ impl Builder<'_> {
             .unwrap_or(text.len());
         let word = &text[..word_len];
         let keywords = context.keywords();
-        let known = keywords.contains(&word) || keywords.is_empty();
+        // `Q((0, 0), up) = 1` has no blank after its keyword.
+        let head = word.split('(').next().unwrap_or(word);
+        let known = keywords.contains(&word) || keywords.contains(&head) || keywords.is_empty();
         if !known {
             let suggestion =
                 alias(word, context).or_else(|| suggest(word, keywords.iter().copied()));

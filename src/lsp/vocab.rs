@@ -103,6 +103,12 @@ pub(crate) const STATEMENTS: &[Entry] = &[
         "`expect SUBJECT CLAIM`: what a learner (or `optimal`) must achieve",
         None,
     ),
+    // trace (issue #13)
+    entry(
+        "cells",
+        "`cells (x, y) from bottom left`: how the file names its cells",
+        Some("`(row, col)` from the top left"),
+    ),
 ];
 
 /// The claims after `expect SUBJECT`, as inserted.

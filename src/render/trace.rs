@@ -89,8 +89,8 @@ impl Words<'_> {
             compact(step.reward),
             self.state(step.next),
         );
-        for u in &step.updates {
-            line.push_str(": ");
+        for (i, u) in step.updates.iter().enumerate() {
+            line.push_str(if i == 0 { ": " } else { "; " });
             line.push_str(&self.update(u));
         }
         line.push('\n');
