@@ -184,6 +184,10 @@ impl Checker {
                     .map_or_else(|| Action::ALL.to_vec(), |(actions, _)| actions.clone()),
             ),
         };
+        let size = grid.as_ref().zip(actions.as_ref()).zip(grid_block);
+        let size = size.map(|((g, a), b)| ((g.rows * g.cols) as u64, a.len() as u64, b.span));
+        budget::check_work(self, &learners, size, limits);
+        // After the budget: each learner's entries are bounded by the table it keeps.
         let tables = (grid.as_ref(), actions.as_deref());
         tables::check_tables(
             self,
@@ -193,9 +197,6 @@ impl Checker {
             tables.1,
             &mut learners,
         );
-        let size = grid.as_ref().zip(actions.as_ref()).zip(grid_block);
-        let size = size.map(|((g, a), b)| ((g.rows * g.cols) as u64, a.len() as u64, b.span));
-        budget::check_work(self, &learners, size, limits);
         let dynamics = self.check_dynamics(top, grid.as_ref());
         let start = self.start_of(st.starts, grid.as_ref().zip(grid_block), source);
         let expectations = expect::check_expectations(

@@ -386,8 +386,8 @@ pub struct Learner {
     pub stop: StopRule,
     pub runs: u32,
     pub seed: u64,
-    /// Declared entries `Q((r, c), action) = v` (the file's, then the learner's, a later
-    /// one winning), set on top of `initial`.
+    /// Declared entries `Q((r, c), action) = v`, one per pair in pair order (the file's,
+    /// then the learner's, a later one winning), set on top of `initial`.
     pub initial_entries: Vec<QEntry>,
     /// A fixed list of experiences the learner is fed instead of acting; empty when it acts.
     pub experiences: Vec<Experience>,

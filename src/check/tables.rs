@@ -9,6 +9,8 @@
 //! experiences go only to learners that act through an exploration policy (policy-gradient
 //! learners choose through their own softmax).
 
+use std::collections::BTreeMap;
+
 use super::ExpectError;
 use super::Grid;
 use super::{Checker, settings};
@@ -29,6 +31,13 @@ pub(super) fn check_tables(
 ) {
     let ctx = grid.zip(actions);
     let shared: Vec<QEntry> = top.iter().filter_map(|e| entry(cx, ctx, e)).collect();
+    // Each valid learner by where its block names it: a lookup per block keeps this
+    // n log n, and a second block of the same name (reported) finds no learner.
+    let by_block: BTreeMap<usize, usize> = learners
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name_span.start, i))
+        .collect();
     for block in blocks {
         let own: Vec<QEntry> = block
             .entries
@@ -40,9 +49,10 @@ pub(super) fn check_tables(
             .iter()
             .filter_map(|e| experience(cx, ctx, e))
             .collect();
-        let Some(learner) = learners.iter_mut().find(|l| l.name == block.name.value) else {
+        let Some(&i) = by_block.get(&block.name.span.start) else {
             continue;
         };
+        let learner = &mut learners[i];
         if let Some(first) = block.experiences.first() {
             if !crate::learn::can_be_fed(&learner.algorithm) {
                 cx.error(
@@ -57,8 +67,11 @@ pub(super) fn check_tables(
                 );
             }
         }
-        learner.initial_entries = shared.iter().chain(&own).copied().collect();
-        learner.experiences = fed;
+        // Only a file without errors gets a scenario; one with (the budget's) copies nothing.
+        if cx.errors.is_empty() {
+            learner.initial_entries = merged(&shared, &own);
+            learner.experiences = fed;
+        }
     }
 }
 
@@ -99,6 +112,23 @@ pub(super) fn teleports_to_rows(tiles: &mut [Tile], coords: Coords) {
             }
         }
     }
+}
+
+/// The file's entries then the learner's, one per pair (a later one wins), in pair order:
+/// at most one per entry of the learner's table.
+fn merged(shared: &[QEntry], own: &[QEntry]) -> Vec<QEntry> {
+    let mut by_pair: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    for e in shared.iter().chain(own) {
+        by_pair.insert((e.state, e.action), e.value);
+    }
+    by_pair
+        .into_iter()
+        .map(|((state, action), value)| QEntry {
+            state,
+            action,
+            value,
+        })
+        .collect()
 }
 
 type Ctx<'c> = Option<(&'c Grid, &'c [Action])>;

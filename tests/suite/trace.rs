@@ -165,3 +165,16 @@ fn a_traced_run_is_the_trained_run_for_every_algorithm() {
         assert!(traced.log.cut, "{algorithm:?}");
     }
 }
+
+#[test]
+fn trace_refuses_a_run_the_learner_does_not_have() {
+    // cliff_walking's learners have 50 runs: 0 to 49.
+    let out = rlscript()
+        .args(["trace", "scenarios/cliff_walking.rlgrid", "--run", "50"])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).expect("utf-8");
+    assert!(err.contains("`--run` is 0 to 49"), "{err}");
+    assert!(out.stdout.is_empty());
+}
