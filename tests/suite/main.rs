@@ -22,6 +22,7 @@
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 //! - `watch`: `rlscript watch`'s run, its terminal view on a `TestBackend`, its pictures.
 //! - `play`: `rlscript play` through its model on a test terminal, and in a pseudo-terminal.
+//! - `trace`: `rlscript trace`, the lecture's worked updates, the same run as `run`.
 
 mod cli;
 mod corpus;
@@ -52,3 +53,4 @@ mod test_formats;
 mod test_watch;
 #[cfg(feature = "tui")]
 mod watch;
+mod trace;
