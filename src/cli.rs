@@ -29,9 +29,9 @@ mod run;
 mod show;
 mod solve;
 mod test;
+mod trace;
 #[cfg(feature = "tui")]
 mod watch;
-mod trace;
 
 pub use error::CliError;
 pub use test::Partition;

@@ -51,6 +51,6 @@ mod test_command;
 mod test_formats;
 #[cfg(feature = "test-watch")]
 mod test_watch;
+mod trace;
 #[cfg(feature = "tui")]
 mod watch;
-mod trace;

@@ -86,13 +86,18 @@ pub(super) fn values(
             let ValueCell::Value { decimals, .. } = art.cells.get(s)? else {
                 return None;
             };
-            let (r, c) = (s / scenario.cols, s % scenario.cols);
+            let at = crate::scenario::Cell {
+                row: s / scenario.cols,
+                col: s % scenario.cols,
+            };
             let new = if values[s].is_finite() {
                 fixed(values[s], *decimals as usize)
             } else {
                 String::from("no value")
             };
-            Some(format!("  ({r}, {c})  {} → {new}", old_cells.get(s)?))
+            // The cell as the file names cells (`cells (x, y) from bottom left`, or the default).
+            let at = crate::render::describe::cell(scenario.coords, at);
+            Some(format!("  {at}  {} → {new}", old_cells.get(s)?))
         })
         .collect();
     let mut list: String = changes
