@@ -89,6 +89,17 @@ fn parse_bytes(text: &str) -> Result<u64, String> {
         .ok_or_else(|| format!("`{text}` is not a byte count such as `4000000000` or `4G`"))
 }
 
+/// A planning method by its name ([`crate::plan::Method::name`]).
+fn parse_method(text: &str) -> Result<crate::plan::Method, String> {
+    crate::plan::Method::from_name(text).ok_or_else(|| {
+        let names: Vec<String> = crate::plan::Method::ALL
+            .iter()
+            .map(|m| format!("`{}`", m.name()))
+            .collect();
+        format!("`{text}` is not a method; use {}", names.join(", "))
+    })
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ColorChoice {
     Auto,
@@ -132,11 +143,23 @@ pub enum Command {
         /// Use this discount instead of the scenario's.
         #[arg(long)]
         discount: Option<f64>,
-        /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance.
+        /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to
+        /// tolerance; with `in-place` or `prioritized`, single-state updates (CS188's count).
         #[arg(long)]
         iterations: Option<u64>,
+        /// The order of the updates: `synchronous` (CS188's V_k), `in-place` (CS188 q4's
+        /// cyclic updates) or `prioritized` (CS188 q5's prioritized sweeping).
+        #[arg(long, value_parser = parse_method, default_value = "synchronous")]
+        method: crate::plan::Method,
+        /// Stop once no value changes by this much times its magnitude, at most 1
+        /// (default 1e-10); with `--iterations`, prioritized sweeping's θ (default 1e-5).
+        #[arg(long)]
+        tolerance: Option<f64>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Train every learner, report, and check the expectations (exit 1 if one fails).
     Run(RunArgs),
@@ -269,13 +292,22 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
             file,
             discount,
             iterations,
+            method,
+            tolerance,
             format,
+            quiet,
         } => {
             let options = SolveOptions {
                 discount: *discount,
                 iterations: *iterations,
+                method: *method,
+                tolerance: *tolerance,
             };
-            solve::solve(ctx, file, &options, *format)
+            let ctx = Ctx {
+                bar: show_bar(*quiet),
+                ..*ctx
+            };
+            solve::solve(&ctx, file, &options, *format)
         }
         Command::Run(args) => run::run(ctx, cli.color, args),
         Command::Test {

@@ -22,10 +22,22 @@
 //!
 //! Value iteration makes synchronous sweeps from `V_0 = 0`,
 //! `V_{k+1}(s) = max_a sum_o p_o (r_o + gamma V_k(s'_o))` (no bootstrap when `o`
-//! terminates), so [`Sweeps::exactly`]`(k)` gives CS188's `V_k`. It stops when the
-//! largest change of a sweep is below the tolerance, or after `max_sweeps`
-//! ([`DEFAULT_MAX_SWEEPS`]); running out is reported in [`Solution::converged`],
-//! never a panic or a hang.
+//! terminates), so [`Sweeps::exactly`]`(k)` gives CS188's `V_k`. [`Method`] picks
+//! CS188's in-place (cyclic) or prioritized updates instead (`asynchronous`).
+//!
+//! The stopping rule is relative below magnitude 1, as the tie rule is: a sweep
+//! settles when no value changed by [`Sweeps::tolerance`] times its magnitude, at
+//! most 1 (so absolute for values of 1 and more: the reference maps read the same).
+//! An absolute rule stops too early where values are tiny: on a large lake the start
+//! is worth 1e-20, and a sweep that changes it from 0 to 1e-300 changes nothing by
+//! 1e-10. A value that moves off 0 has changed by all of itself, so a sweep settles
+//! only once no value is still moving off 0. Values that underflow (a reward reachable
+//! but worth less than `f64::MIN_POSITIVE` there) cannot settle that way: they are
+//! stuck at 0 or subnormal, their greedy action is undetermined, and the solution is
+//! reported not converged with [`Solution::underflow`] set.
+//!
+//! It stops once settled, or after `max_sweeps` ([`DEFAULT_MAX_SWEEPS`]); running out
+//! is reported in [`Solution::converged`], never a panic or a hang.
 //!
 //! With discount 1, the states whose optimal return is unbounded are found before
 //! sweeping, from the model's structure ([`Unbounded`]): they are valued `+inf` and
@@ -35,6 +47,7 @@
 //! CS188 does, `V_k` stays finite, `diverged` still says that the values grow without
 //! bound, and the greedy policy is CS188's exact argmax (see [`cs188_policy`]).
 
+mod asynchronous;
 mod backups;
 mod chain;
 mod end_components;
@@ -48,6 +61,10 @@ pub use evaluate::{
     success_in_episode_from,
 };
 pub use unbounded::{Unbounded, endless_reward};
+
+pub use asynchronous::CS188_THETA;
+
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::learn::Parallelism;
 use crate::limits::DEFAULT_MAX_SWEEPS;
@@ -64,13 +81,66 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 /// Default cap on policy-iteration improvement steps.
 pub const DEFAULT_MAX_IMPROVEMENTS: u64 = 100_000;
 
+/// How value iteration orders its Bellman updates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Every state from the previous sweep's values (Jacobi): CS188's `V_k`.
+    #[default]
+    Synchronous,
+    /// One state at a time from the current values, cycling in CS188's state order
+    /// (CS188 project 3, q4).
+    InPlace,
+    /// The state with the largest Bellman error first, then its predecessors (CS188
+    /// project 3, q5).
+    Prioritized,
+}
+
+impl Method {
+    /// Every method, in the order the docs list them.
+    pub const ALL: [Method; 3] = [Method::Synchronous, Method::InPlace, Method::Prioritized];
+
+    /// The name on the command line and in files.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Synchronous => "synchronous",
+            Method::InPlace => "in-place",
+            Method::Prioritized => "prioritized",
+        }
+    }
+
+    /// The method of this name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether [`Solution::iterations`] counts single-state updates rather than sweeps:
+    /// prioritized always, in-place with [`Sweeps::exactly`] (as CS188 counts them).
+    #[must_use]
+    pub fn counts_updates(self, exactly: bool) -> bool {
+        match self {
+            Method::Synchronous => false,
+            Method::InPlace => exactly,
+            Method::Prioritized => true,
+        }
+    }
+}
+
 /// When value iteration stops.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sweeps {
-    /// Stop once the largest change of a sweep is strictly below this.
+    /// Stop once no value of a sweep changed by this much times its magnitude, at most
+    /// 1 (module docs); the prioritized method queues a state only when its Bellman
+    /// error is above it.
     pub tolerance: f64,
-    /// Stop after this many sweeps in any case.
+    /// Stop after this many sweeps in any case (in-place with [`Sweeps::exactly`] and
+    /// prioritized: single-state updates).
     pub max_sweeps: u64,
+    /// The order of the updates.
+    pub method: Method,
+    /// The prioritized method's θ with [`Sweeps::exactly`] (absolute, as CS188's).
+    pub theta: f64,
 }
 
 impl Default for Sweeps {
@@ -78,18 +148,54 @@ impl Default for Sweeps {
         Sweeps {
             tolerance: DEFAULT_TOLERANCE,
             max_sweeps: DEFAULT_MAX_SWEEPS,
+            method: Method::Synchronous,
+            theta: CS188_THETA,
         }
     }
 }
 
 impl Sweeps {
-    /// Exactly `k` sweeps, whatever the changes: CS188's `V_k`.
+    /// Exactly `k` sweeps, whatever the changes: CS188's `V_k` (in-place and
+    /// prioritized: `k` single-state updates, as CS188 counts them).
     #[must_use]
     pub fn exactly(k: u64) -> Sweeps {
         Sweeps {
             tolerance: 0.0,
             max_sweeps: k,
+            ..Sweeps::default()
         }
+    }
+
+    /// The same stopping rule with another method.
+    #[must_use]
+    pub fn with_method(self, method: Method) -> Sweeps {
+        Sweeps { method, ..self }
+    }
+}
+
+/// What a running value iteration has done, for a progress bar: written after every
+/// sweep (or cycle of updates), read from another thread. Planning prints nothing.
+#[derive(Debug, Default)]
+pub struct SweepProgress {
+    /// Sweeps (or single-state updates) done so far.
+    pub done: AtomicU64,
+    /// The largest relative change of the last sweep (the stopping rule's measure),
+    /// as `f64` bits.
+    pub change: AtomicU64,
+}
+
+impl SweepProgress {
+    fn record(progress: Option<&SweepProgress>, done: u64, change: f64) {
+        if let Some(p) = progress {
+            p.done.store(done, Ordering::Relaxed);
+            p.change.store(change.to_bits(), Ordering::Relaxed);
+        }
+    }
+
+    /// The last recorded change.
+    #[must_use]
+    pub fn last_change(&self) -> f64 {
+        f64::from_bits(self.change.load(Ordering::Relaxed))
     }
 }
 
@@ -109,8 +215,17 @@ pub struct Solution {
     pub iterations: u64,
     /// The Bellman residual of the returned `V`: `max_s |max_a Q(s, a) - V(s)|`.
     pub residual: f64,
-    /// The finite values met the tolerance (with [`Sweeps::exactly`]: `V_k` is a fixpoint).
+    /// The finite values met the tolerance (with [`Sweeps::exactly`]: `V_k` is a fixpoint)
+    /// and none underflowed.
     pub converged: bool,
+    /// Some state's value underflowed: a reward is reachable from it, but worth less
+    /// than `f64::MIN_POSITIVE` (module docs); `converged` is then false.
+    pub underflow: bool,
+    /// The order of the updates.
+    pub method: Method,
+    /// [`Solution::iterations`] counts single-state updates, not sweeps
+    /// ([`Method::counts_updates`]).
+    pub updates: bool,
     /// Discount 1 and some state's optimal return is unbounded: values grow without bound.
     pub diverged: bool,
     /// Where the optimal return is unbounded (`v` is `+inf` there), and the optimal
@@ -137,19 +252,47 @@ pub(crate) fn mask_actions(mut mask: u16) -> impl Iterator<Item = usize> {
 /// result is bit-identical to a serial sweep.
 const PARALLEL_STATES: usize = 1 << 15;
 
-/// Sweeps states `first..first + new.len()` into `new`; returns the largest change.
+/// The change from `old` to `new` as the stopping rule measures it: relative to the
+/// larger magnitude of the two, at most 1 (module docs), so a value that moves off 0 or
+/// to 0 has changed by 1. NaN for `inf - inf` (a pinned state, which `f64::max` then
+/// ignores).
+#[inline]
+pub(crate) fn scaled_change(new: f64, old: f64) -> f64 {
+    let change = (new - old).abs();
+    if change == 0.0 {
+        0.0
+    } else {
+        change / new.abs().max(old.abs()).min(1.0)
+    }
+}
+
+/// Sweeps states `first..first + new.len()` into `new`; returns the largest scaled change.
 fn sweep_range(backups: &Backups, old: &[f64], first: usize, new: &mut [f64]) -> f64 {
     let mut delta: f64 = 0.0;
     for (i, slot) in new.iter_mut().enumerate() {
         let s = first + i;
         let value = backups.backup(s, old);
-        delta = delta.max((value - old[s]).abs());
+        delta = delta.max(scaled_change(value, old[s]));
         *slot = value;
     }
     delta
 }
 
-/// One synchronous sweep `new = T(old)`; returns the largest change.
+/// Some state's value underflowed: it is 0 or subnormal, and one of its backups
+/// multiplies a non-zero value into less than `f64::MIN_POSITIVE`. (A value that is 0
+/// because no reward is reachable, or because rewards cancel, has no such term.)
+pub(crate) fn underflowed(backups: &Backups, v: &[f64]) -> bool {
+    v.iter().enumerate().any(|(s, &x)| {
+        x.abs() < f64::MIN_POSITIVE
+            && backups.pairs(s).any(|(p, _)| {
+                backups
+                    .terms(p)
+                    .any(|(w, next)| v[next] != 0.0 && (w * v[next]).abs() < f64::MIN_POSITIVE)
+            })
+    })
+}
+
+/// One synchronous sweep `new = T(old)`; returns the largest scaled change.
 fn sweep(backups: &Backups, old: &[f64], new: &mut [f64]) -> f64 {
     const CHUNK: usize = 1 << 12;
     if new.len() < PARALLEL_STATES {
@@ -160,9 +303,20 @@ fn sweep(backups: &Backups, old: &[f64], new: &mut [f64]) -> f64 {
     })
 }
 
-/// Value iteration from `V_0 = 0` with synchronous sweeps.
+/// Value iteration from `V_0 = 0` by `sweeps.method`.
 #[must_use]
 pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
+    value_iteration_with(mdp, discount, sweeps, None)
+}
+
+/// As [`value_iteration`], recording what it has done in `progress` as it goes.
+#[must_use]
+pub fn value_iteration_with(
+    mdp: &Mdp,
+    discount: f64,
+    sweeps: Sweeps,
+    progress: Option<&SweepProgress>,
+) -> Solution {
     let backups = Backups::new(mdp, discount);
     let unbounded = if discount >= 1.0 {
         unbounded::analyse(mdp)
@@ -182,22 +336,17 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
             *x = f64::INFINITY;
         }
     }
-    let mut next = v.clone();
-    let mut iterations = 0;
-    let mut settled = false;
-    while iterations < sweeps.max_sweeps {
-        let delta = sweep(&backups, &v, &mut next);
-        std::mem::swap(&mut v, &mut next);
-        iterations += 1;
-        if delta < sweeps.tolerance {
-            settled = true;
-            break;
-        }
-        if !delta.is_finite() {
-            break;
-        }
-    }
+    let (iterations, settled) = match sweeps.method {
+        Method::Synchronous => synchronous(&backups, &mut v, sweeps, progress),
+        Method::InPlace => asynchronous::in_place(mdp, &backups, &mut v, sweeps, progress),
+        Method::Prioritized => asynchronous::prioritized(mdp, &backups, &mut v, sweeps, progress),
+    };
+    let underflow = !v_k && underflowed(&backups, &v);
     let mut solution = finish(mdp, &backups, discount, v, iterations, settled, v_k);
+    solution.method = sweeps.method;
+    solution.updates = sweeps.method.counts_updates(v_k);
+    solution.underflow = underflow;
+    solution.converged &= !underflow;
     solution.diverged = diverged;
     if let Some(u) = pinned {
         for (slot, a) in solution.policy.iter_mut().zip(&u.policy) {
@@ -208,6 +357,31 @@ pub fn value_iteration(mdp: &Mdp, discount: f64, sweeps: Sweeps) -> Solution {
         solution.unbounded = Some(u);
     }
     solution
+}
+
+/// Synchronous sweeps of `v` until settled or `max_sweeps`; returns the sweeps made and
+/// whether they settled.
+fn synchronous(
+    backups: &Backups,
+    v: &mut Vec<f64>,
+    sweeps: Sweeps,
+    progress: Option<&SweepProgress>,
+) -> (u64, bool) {
+    let mut next = v.clone();
+    let mut iterations = 0;
+    while iterations < sweeps.max_sweeps {
+        let delta = sweep(backups, v, &mut next);
+        std::mem::swap(v, &mut next);
+        iterations += 1;
+        SweepProgress::record(progress, iterations, delta);
+        if delta < sweeps.tolerance {
+            return (iterations, true);
+        }
+        if !delta.is_finite() {
+            break;
+        }
+    }
+    (iterations, false)
 }
 
 /// The Q table of `v` (one step of lookahead,
@@ -326,6 +500,9 @@ fn finish(
         iterations,
         converged: settled || residual == 0.0,
         residual,
+        underflow: false,
+        method: Method::Synchronous,
+        updates: false,
         diverged: false,
         unbounded: None,
     }

@@ -5,6 +5,7 @@
 //! - [`junit`]: the JUnit XML of `test --format junit`.
 //! - [`csv`]: the averaged learning curves as CSV.
 //! - [`progress`]: the progress bar on stderr while training (feature `cli`).
+//! - [`solve_bar`]: the progress bar on stderr while `solve` runs (feature `cli`).
 //! - [`describe`]: expectations and learner settings in words, shared by all of them.
 //! - [`export`]: the compiled model as JSON in Gymnasium's `P` layout.
 //! - [`frame`]: the map with the agent on it, as text or an RGB raster (the Gymnasium
@@ -29,6 +30,8 @@ pub mod number;
 #[cfg(feature = "cli")]
 pub mod progress;
 pub mod show;
+#[cfg(feature = "cli")]
+pub mod solve_bar;
 #[cfg(feature = "svg")]
 pub mod svg;
 #[doc(hidden)]

@@ -113,6 +113,10 @@ pub enum RunWarning {
         /// Recorded episodes of the learner.
         episodes: u64,
     },
+    /// Value iteration's values underflowed (`plan::Solution::underflow`): a reward is
+    /// reachable from some state but worth less than the smallest `f64` there, so its
+    /// value is 0 or subnormal and its optimal action undetermined.
+    Underflow,
     /// The exact evaluation of the optimum's policy (`None`) or of a learner's greedy
     /// policy did not converge within its work budget: its figures are approximate.
     Evaluation {

@@ -1,5 +1,7 @@
 //! `rlscript solve FILE`: value iteration ([`crate::Loaded::solve`]) with the scenario's
-//! discount or `--discount`, to tolerance or `--iterations` sweeps, as text or JSON.
+//! discount or `--discount`, by `--method`, to `--tolerance` or `--iterations`, as text or
+//! JSON; with a progress bar on a terminal when it lasts over a second
+//! ([`crate::render::solve_bar`]).
 
 use std::path::Path;
 
@@ -7,7 +9,7 @@ use super::Format;
 use super::context::Ctx;
 use super::error::CliError;
 use super::output::{out, out_with};
-use crate::render::{json, text};
+use crate::render::{json, solve_bar, text};
 use crate::report::SolveOptions;
 
 pub(crate) fn solve(
@@ -17,7 +19,7 @@ pub(crate) fn solve(
     format: Format,
 ) -> Result<(), CliError> {
     let l = ctx.load(file)?;
-    let solved = l.solve(options)?;
+    let solved = solve_bar::solve(ctx.bar, &l, options)?;
     ctx.print_run_warnings(&l, &solved.warnings);
     match format {
         Format::Text => out(&text::solve_report(

@@ -96,6 +96,21 @@ impl Backups {
         range.map(|p| (p, usize::from(self.action[p])))
     }
 
+    /// The continuing outcomes of pair `p` as `(gamma p_o, s'_o)`.
+    pub fn terms(&self, p: usize) -> impl Iterator<Item = (f64, usize)> + '_ {
+        let range = self.pair_start[p] as usize..self.pair_start[p + 1] as usize;
+        let weights = self.weight[range.clone()].iter();
+        weights
+            .zip(&self.next[range])
+            .map(|(&w, &next)| (self.values[w as usize], next as usize))
+    }
+
+    /// Whether state `s` has an allowed action (terminal and wall states have none).
+    #[inline]
+    pub fn has_pairs(&self, s: usize) -> bool {
+        self.state_start[s] < self.state_start[s + 1]
+    }
+
     /// `Q` of pair `p` from `v` (always inlined: it is the inner loop of every sweep).
     #[inline(always)]
     pub fn q(&self, p: usize, v: &[f64]) -> f64 {

@@ -219,22 +219,10 @@ fn optimal_policy_reaches_a_far_goal_of_tiny_value() {
     // A 41-cell corridor, reward 1 only at the goal, discount 0.5: the start is worth
     // 0.5^39 (2e-12), its actions differ by about 1e-12. The old absolute 1e-9 rule
     // called them all ties and took `up` (declared first), which bumps into the edge
-    // forever: success probability 0. (The tolerance is tight so the sweeps reach the
-    // start: with 1e-10 they stop before and leave it at 0.)
-    let corridor = format!("S{}G", ".".repeat(39));
-    let map = [corridor.as_str()];
-    let mdp = Grid {
-        step: 0.0,
-        goal: 1.0,
-        discount: 0.5,
-        ..Grid::new(&map)
-    }
-    .build();
-    let sweeps = Sweeps {
-        tolerance: 1e-30,
-        max_sweeps: 1000,
-    };
-    let sol = value_iteration(&mdp, 0.5, sweeps);
+    // forever: success probability 0. The default stopping rule is relative, so the
+    // sweeps reach the start (see the next test).
+    let mdp = far_corridor(39, 0.5);
+    let sol = value_iteration(&mdp, 0.5, Sweeps::default());
     assert!(sol.converged);
     assert!(close(sol.v[0], 0.5f64.powi(39), 1e-20), "{}", sol.v[0]);
     assert!(sol.q[0] < sol.q[1] && sol.q[1] - sol.q[0] < 1e-9);
@@ -248,6 +236,117 @@ fn optimal_policy_reaches_a_far_goal_of_tiny_value() {
     assert_eq!(pi.policy, sol.policy);
 }
 
+/// `S`, `floor` cells, `G`: reward 1 only on reaching the goal.
+fn far_corridor(floor: usize, discount: f64) -> crate::model::Mdp {
+    let corridor = format!("S{}G", ".".repeat(floor));
+    let map = [corridor.as_str()];
+    Grid {
+        step: 0.0,
+        goal: 1.0,
+        discount,
+        ..Grid::new(&map)
+    }
+    .build()
+}
+
+#[test]
+fn the_stopping_rule_is_relative_so_tiny_values_converge() {
+    // The old absolute rule (no change of 1e-10 or more) stopped this corridor after
+    // 35 sweeps: the goal's news, worth 0.5^34 < 1e-10 by then, had not reached the
+    // start, which was left at exactly 0 with every action tied.
+    let mdp = far_corridor(39, 0.5);
+    let sol = value_iteration(&mdp, 0.5, Sweeps::default());
+    assert!(sol.converged && !sol.underflow);
+    assert!(sol.iterations > 40, "{}", sol.iterations);
+    for (s, &v) in sol.v[..40].iter().enumerate() {
+        let want = 0.5f64.powi(39 - i32::try_from(s).unwrap());
+        assert!(
+            ((v - want) / want).abs() < 1e-12,
+            "V({s}) = {v:e}, not {want:e}"
+        );
+    }
+    // Values of 1 and more are held to the same absolute rule as before.
+    let sol = value_iteration(&testkit::cliff(), 1.0, Sweeps::default());
+    assert_eq!(sol.v[36], -13.0);
+}
+
+#[test]
+fn values_that_underflow_are_not_converged() {
+    // 1100 cells at discount 0.5: the start is worth 0.5^1100, below the smallest
+    // subnormal `f64`, so it stays 0 however many sweeps are made. Claiming
+    // convergence would report a policy that never leaves the start.
+    let mdp = far_corridor(1100, 0.5);
+    let sol = value_iteration(&mdp, 0.5, Sweeps::default());
+    assert!(sol.underflow && !sol.converged);
+    assert_eq!(sol.v[0], 0.0);
+    assert!(sol.iterations < 2000, "{}", sol.iterations);
+    // A state worth 0 because no reward is reachable is no underflow.
+    let lone = Grid {
+        step: 0.0,
+        goal: 0.0,
+        discount: 0.5,
+        ..Grid::new(&["S..G"])
+    }
+    .build();
+    let sol = value_iteration(&lone, 0.5, Sweeps::default());
+    assert!(sol.converged && !sol.underflow);
+}
+
+#[test]
+fn in_place_and_prioritized_reach_the_same_optimum() {
+    for (mdp, discount) in [
+        (testkit::small(), 0.9),
+        (testkit::cliff(), 1.0),
+        (testkit::windy(), 1.0),
+        (slippery(), 0.9),
+        (slippery(), 1.0),
+        (holey_lake(12), 0.99),
+    ] {
+        // Each stops on its own measure of a small change: tight, so all are exact.
+        let tight = Sweeps {
+            tolerance: 1e-13,
+            ..Sweeps::default()
+        };
+        let sync = value_iteration(&mdp, discount, tight);
+        for method in [Method::InPlace, Method::Prioritized] {
+            let sol = value_iteration(&mdp, discount, tight.with_method(method));
+            assert!(sol.converged, "{method:?}");
+            assert_eq!(sol.method, method);
+            assert_eq!(sol.policy, sync.policy, "{method:?}");
+            for (a, b) in sol.v.iter().zip(&sync.v) {
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                    "{method:?}: {a} {b}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn in_place_counts_single_updates_in_cs188s_cycle() {
+    // `S..G` in CS188's order: the idle slot, then the cells left to right (one row).
+    // Update 4 (the cell next to the goal) is the first to see the goal's reward.
+    let mdp = Grid {
+        step: 0.0,
+        goal: 1.0,
+        ..Grid::new(&["S..G"])
+    }
+    .build();
+    let in_place = Sweeps::exactly(3).with_method(Method::InPlace);
+    let sol = value_iteration(&mdp, 0.9, in_place);
+    assert_eq!((sol.iterations, sol.updates), (3, true));
+    assert_eq!(sol.v, [0.0; 4]);
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(4).with_method(Method::InPlace));
+    assert_eq!(sol.v, [0.0, 0.0, 1.0, 0.0]);
+    // Updates 5 (the goal) and 6 (the idle slot) change nothing, 7 (the start) sees
+    // a 0 to its right still, 8 gives the cell next to it 0.9.
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(7).with_method(Method::InPlace));
+    assert_eq!(sol.v, [0.0, 0.0, 1.0, 0.0]);
+    let sol = value_iteration(&mdp, 0.9, Sweeps::exactly(8).with_method(Method::InPlace));
+    assert_eq!(sol.v, [0.0, 0.9, 1.0, 0.0]);
+}
+
 #[test]
 fn falling_values_stop_at_the_cap() {
     // Discount 1 and a region with no way out: V falls by 1 a sweep, forever.
@@ -258,6 +357,7 @@ fn falling_values_stop_at_the_cap() {
         Sweeps {
             tolerance: 1e-10,
             max_sweeps: 500,
+            ..Sweeps::default()
         },
     );
     assert!(!sol.converged);

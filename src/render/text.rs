@@ -19,7 +19,7 @@ use std::fmt::Write;
 use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
-use crate::plan::{Evaluation, Solution};
+use crate::plan::{Evaluation, Method, Solution};
 use crate::render::describe::{LineIndex, cell, observed, plural};
 use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
@@ -191,8 +191,14 @@ fn optimum(
     let Options { width, color } = *options;
     let _ = writeln!(
         out,
-        "optimal (value iteration: {} sweeps, residual {}{})",
+        "optimal ({}: {} {}, residual {}{})",
+        match optimal.method {
+            Method::Synchronous => "value iteration",
+            Method::InPlace => "in-place value iteration",
+            Method::Prioritized => "prioritized sweeping",
+        },
         optimal.iterations,
+        if optimal.updates { "updates" } else { "sweeps" },
         scientific(optimal.residual, 1),
         if optimal.unbounded.is_some() {
             ", returns unbounded: discount 1 and a loop that pays forever"

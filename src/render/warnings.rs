@@ -30,6 +30,12 @@ pub fn words(warning: &RunWarning, names: &[&str]) -> Words {
             },
             learner: None,
         },
+        RunWarning::Underflow => Words {
+            code: "rlgrid::run::underflow",
+            message: "value iteration's values underflow: some states reach a reward worth less than the smallest `f64` (2.2e-308)".to_owned(),
+            help: "their values are 0 or subnormal and their optimal actions undetermined; a discount closer to 1 or a smaller grid keeps the values in range.".to_owned(),
+            learner: None,
+        },
         RunWarning::WorkBudget {
             learner,
             runs,
@@ -86,7 +92,9 @@ pub fn diagnostics(loaded: &Loaded, warnings: &[RunWarning]) -> Diagnostics {
         .map(|w| {
             let words = words(w, &names);
             let learner = match *w {
-                RunWarning::SweepBudget { .. } | RunWarning::Evaluation { learner: None } => None,
+                RunWarning::SweepBudget { .. }
+                | RunWarning::Underflow
+                | RunWarning::Evaluation { learner: None } => None,
                 RunWarning::WorkBudget { learner, .. }
                 | RunWarning::StepCap { learner, .. }
                 | RunWarning::Evaluation {

@@ -1,10 +1,10 @@
 //! The one solve path: value iteration on a [`Loaded`] model and the exact evaluation of
 //! its greedy policy, within the loaded limits. Training solves through it for the
 //! optimum of a report ([`Loaded::train`]), and so does `rlscript solve` with its
-//! `--discount` and `--iterations`.
+//! `--discount`, `--iterations`, `--method` and `--tolerance`.
 
 use crate::Loaded;
-use crate::plan::{self, Evaluation, Policy, Solution, Sweeps};
+use crate::plan::{self, Evaluation, Method, Policy, Solution, SweepProgress, Sweeps};
 
 use super::RunWarning;
 
@@ -14,8 +14,14 @@ use super::RunWarning;
 pub struct SolveOptions {
     /// This discount instead of the scenario's.
     pub discount: Option<f64>,
-    /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance.
+    /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance
+    /// (in-place and prioritized: single-state updates, as CS188 counts them).
     pub iterations: Option<u64>,
+    /// The order of the Bellman updates.
+    pub method: Method,
+    /// This stopping tolerance instead of [`plan::DEFAULT_TOLERANCE`]; with `iterations`,
+    /// the prioritized method's θ instead of [`plan::CS188_THETA`].
+    pub tolerance: Option<f64>,
 }
 
 /// The optimum of a model: value iteration's solution, the exact evaluation of its policy
@@ -27,8 +33,8 @@ pub struct Solved {
     pub solution: Solution,
     /// The exact evaluation of its greedy policy from the start distribution.
     pub evaluation: Evaluation,
-    /// A solve to tolerance cut short by the sweep budget, an evaluation that did not
-    /// converge; in that order.
+    /// A solve to tolerance cut short by the sweep budget, values that underflowed, an
+    /// evaluation that did not converge; in that order.
     pub warnings: Vec<RunWarning>,
 }
 
@@ -38,6 +44,8 @@ pub struct Solved {
 pub enum SolveError {
     /// A discount outside [0, 1] (or not a number).
     Discount(f64),
+    /// A tolerance that is not a positive finite number.
+    Tolerance(f64),
     /// More sweeps than the limits allow on the model's `states`; `by_work`: the
     /// state-sweep budget sets the cap, not `--max-sweeps`.
     Iterations {
@@ -49,6 +57,8 @@ pub enum SolveError {
         states: usize,
         /// The state-sweep budget sets the cap.
         by_work: bool,
+        /// The iterations count single-state updates (in-place, prioritized).
+        updates: bool,
     },
 }
 
@@ -58,14 +68,22 @@ impl std::fmt::Display for SolveError {
             SolveError::Discount(discount) => {
                 write!(f, "`--discount` must be between 0 and 1, not {discount}")
             }
+            SolveError::Tolerance(tolerance) => {
+                write!(
+                    f,
+                    "`--tolerance` must be a positive number, not {tolerance}"
+                )
+            }
             SolveError::Iterations {
                 iterations,
                 cap,
                 states,
                 by_work,
+                updates,
             } => write!(
                 f,
-                "`--iterations {iterations}` is more than the limit of {cap} sweeps on {states} states; raise it with `{}`",
+                "`--iterations {iterations}` is more than the limit of {cap} {} on {states} states; raise it with `{}`",
+                if updates { "updates" } else { "sweeps" },
                 sweep_flag(by_work)
             ),
         }
@@ -91,53 +109,104 @@ impl Loaded {
     /// [`SolveError`] when the discount is not in [0, 1] or the iterations are more than
     /// the sweep cap ([`crate::Limits::sweep_cap`]).
     pub fn solve(&self, options: &SolveOptions) -> Result<Solved, SolveError> {
-        let n_states = self.mdp.n_states;
+        self.solve_observed(options, None)
+    }
+
+    /// As [`Loaded::solve`], recording the sweeps done in `progress` as they are made
+    /// (for a progress bar drawn by another thread).
+    ///
+    /// # Errors
+    /// As [`Loaded::solve`].
+    #[doc(hidden)]
+    pub fn solve_observed(
+        &self,
+        options: &SolveOptions,
+        progress: Option<&SweepProgress>,
+    ) -> Result<Solved, SolveError> {
         let discount = options.discount.unwrap_or(self.mdp.discount);
         if !(0.0..=1.0).contains(&discount) {
             return Err(SolveError::Discount(discount));
         }
-        let cap = self.limits.sweep_cap(n_states);
-        if let Some(k) = options.iterations.filter(|&k| k > cap) {
-            return Err(SolveError::Iterations {
-                iterations: k,
-                cap,
-                states: n_states,
-                by_work: self.limits.sweeps_capped_by_work(n_states),
-            });
+        if let Some(t) = options.tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(SolveError::Tolerance(t));
         }
-        Ok(self.solve_within_limits(discount, options.iterations))
+        let sweeps = self.sweeps(options)?;
+        Ok(self.solve_within_limits(discount, sweeps, progress))
+    }
+
+    /// The stopping rule of `options` within the limits: the sweep cap (in updates for a
+    /// method that counts them, the cap times the states and CS188's idle slot).
+    fn sweeps(&self, options: &SolveOptions) -> Result<Sweeps, SolveError> {
+        let n_states = self.mdp.n_states;
+        let updates = options.method.counts_updates(options.iterations.is_some());
+        let mut cap = self.limits.sweep_cap(n_states);
+        if updates {
+            cap = cap.saturating_mul(n_states as u64 + 1);
+        }
+        let sweeps = match options.iterations {
+            Some(k) if k > cap => {
+                return Err(SolveError::Iterations {
+                    iterations: k,
+                    cap,
+                    states: n_states,
+                    by_work: self.limits.sweeps_capped_by_work(n_states),
+                    updates,
+                });
+            }
+            Some(k) => Sweeps {
+                theta: options.tolerance.unwrap_or(plan::CS188_THETA),
+                ..Sweeps::exactly(k)
+            },
+            None => Sweeps {
+                max_sweeps: self.limits.sweep_cap(n_states),
+                tolerance: options.tolerance.unwrap_or(plan::DEFAULT_TOLERANCE),
+                ..Sweeps::default()
+            },
+        };
+        Ok(sweeps.with_method(options.method))
     }
 
     /// The optimum of a report: the scenario's discount (checked when it loaded), to
     /// tolerance.
     pub(super) fn optimum(&self) -> Solved {
-        self.solve_within_limits(self.mdp.discount, None)
+        let sweeps = Sweeps {
+            max_sweeps: self.limits.sweep_cap(self.mdp.n_states),
+            ..Sweeps::default()
+        };
+        self.solve_within_limits(self.mdp.discount, sweeps, None)
     }
 
-    /// Value iteration with `discount`, `iterations` sweeps (at most the cap) or to
-    /// tolerance, and the evaluation of its policy.
-    fn solve_within_limits(&self, discount: f64, iterations: Option<u64>) -> Solved {
+    /// Value iteration with `discount` and `sweeps`, and the evaluation of its policy.
+    fn solve_within_limits(
+        &self,
+        discount: f64,
+        sweeps: Sweeps,
+        progress: Option<&SweepProgress>,
+    ) -> Solved {
         let mdp = &self.mdp;
         let cap = self.limits.sweep_cap(mdp.n_states);
-        let sweeps = iterations.map_or_else(
-            || Sweeps {
-                max_sweeps: cap,
-                ..Sweeps::default()
-            },
-            |k| Sweeps::exactly(k.min(cap)),
-        );
-        let solution = plan::value_iteration(mdp, discount, sweeps);
+        let exactly = sweeps.tolerance <= 0.0;
+        let solution = plan::value_iteration_with(mdp, discount, sweeps, progress);
         let policy = Policy::Deterministic(&solution.policy);
         let evaluation = plan::evaluate_within(mdp, discount, policy, self.limits.max_state_sweeps);
         let mut warnings = Vec::new();
         // Only a solve to tolerance can run out of sweeps; one that diverged would not
         // converge with more of them.
-        let cut_short = !solution.converged && !solution.diverged && solution.iterations >= cap;
-        if iterations.is_none() && cut_short {
+        // Prioritized sweeping's cap is in updates, `cap` sweeps' worth of them.
+        let sweeps_made = if solution.updates {
+            solution.iterations / mdp.n_states.max(1) as u64
+        } else {
+            solution.iterations
+        };
+        let cut_short = !solution.converged && !solution.diverged && sweeps_made >= cap;
+        if !exactly && cut_short {
             warnings.push(RunWarning::SweepBudget {
-                sweeps: solution.iterations,
+                sweeps: sweeps_made,
                 by_work: self.limits.sweeps_capped_by_work(mdp.n_states),
             });
+        }
+        if !exactly && solution.underflow {
+            warnings.push(RunWarning::Underflow);
         }
         if !evaluation.converged {
             warnings.push(RunWarning::Evaluation { learner: None });
@@ -188,6 +257,7 @@ mod tests {
         let options = SolveOptions {
             discount: Some(0.5),
             iterations: Some(1),
+            ..SolveOptions::default()
         };
         let solved = loaded.solve(&options).unwrap();
         assert_eq!(solved.solution.iterations, 1);
@@ -196,6 +266,7 @@ mod tests {
         let options = SolveOptions {
             discount: Some(0.5),
             iterations: None,
+            ..SolveOptions::default()
         };
         let v = loaded.solve(&options).unwrap().solution.v;
         assert!((v[0] - 0.25).abs() < 1e-9, "{v:?}");
@@ -208,6 +279,7 @@ mod tests {
             let options = SolveOptions {
                 discount: Some(discount),
                 iterations: None,
+                ..SolveOptions::default()
             };
             let e = loaded.solve(&options).unwrap_err();
             assert!(matches!(e, SolveError::Discount(d) if d.to_bits() == discount.to_bits()));
@@ -219,6 +291,7 @@ mod tests {
         let options = SolveOptions {
             discount: None,
             iterations: Some(11),
+            ..SolveOptions::default()
         };
         assert_eq!(
             loaded.solve(&options).unwrap_err().to_string(),

@@ -569,3 +569,37 @@ fn version_prints_the_crate_version() {
     let stdout = String::from_utf8(out.stdout).expect("utf-8");
     assert_eq!(stdout, format!("rlscript {}\n", env!("CARGO_PKG_VERSION")));
 }
+
+#[test]
+fn solve_without_a_terminal_shows_no_progress_bar_even_when_slow() {
+    // On a terminal the bar appears once a solve has lasted a second; through a pipe it
+    // never does. Double the single-state updates until a solve lasts over a second.
+    let file = "scenarios/bridge_grid.rlgrid";
+    let mut updates: u64 = 1 << 20;
+    loop {
+        let start = std::time::Instant::now();
+        let k = updates.to_string();
+        let (stdout, stderr) = outcome(
+            &[
+                "--max-sweeps",
+                "1000000000000",
+                "--max-state-sweeps",
+                "100000000000000",
+                "solve",
+                file,
+                "--method",
+                "in-place",
+                "--iterations",
+                &k,
+            ],
+            0,
+        );
+        assert!(stderr.is_empty(), "{stderr}");
+        assert!(stdout.contains(&format!("{k} updates")), "{stdout}");
+        if start.elapsed() > std::time::Duration::from_millis(1500) {
+            break;
+        }
+        updates *= 2;
+        assert!(updates < 1 << 36, "the solves never lasted a second");
+    }
+}

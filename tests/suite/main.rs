@@ -5,6 +5,7 @@
 //! - `docs`: every ```rlgrid block in `docs/` loads (or fails, for `rlgrid,err`), and the
 //!   marked output excerpts of README.md and `docs/` match the binary.
 //! - `model`, `references`: compiled models against the reference environments.
+//! - `cs188_async`: `solve --method in-place|prioritized` against CS188's q4 and q5 cases.
 //! - `learners`, `properties`: learning and planning claims, and property tests.
 //! - `many_runs`: learners of several runs reported and judged by their runs' own policies.
 //! - `scenarios`: every shipped scenario runs and its expectations hold.
@@ -20,6 +21,7 @@
 
 mod cli;
 mod corpus;
+mod cs188_async;
 mod diagnostics_json;
 mod docs;
 mod files;

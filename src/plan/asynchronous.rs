@@ -1,0 +1,247 @@
+//! CS188's asynchronous planners (project 3, q4 and q5) on an [`Mdp`]'s backups: in-place
+//! (cyclic) value iteration and prioritized sweeping. Each takes `V` (all zeros, or the
+//! pinned `+inf` of unbounded states) and updates it in place; the caller finishes the
+//! [`super::Solution`].
+//!
+//! Both follow CS188's state order: `mdp.getStates()` lists the absorbing
+//! `TERMINAL_STATE` first (rlscript has no such state: that slot is an idle update),
+//! then every non-wall cell column by column from the left, bottom to top.
+//!
+//! - **In-place** with [`Sweeps::exactly`]`(k)`: `k` single-state updates, update `i`
+//!   on slot `i mod (cells + 1)` of that cycle, `V(s) = max_a Q(s, a)` from the current
+//!   `V`; an update of the idle slot or a terminal cell changes nothing but counts.
+//!   To tolerance, whole passes of the cycle alternate forward and backward (symmetric
+//!   Gauss-Seidel, so that a value crosses the grid in both directions every two
+//!   passes) until a pass settles by the stopping rule of [`super`].
+//! - **Prioritized**: every state with an action is queued with priority its Bellman
+//!   error `|max_a Q(s, a) - V(s)|`, in CS188's order; then each update pops the state
+//!   of the largest error (the earliest queued among equal ones, as CS188's heap of
+//!   `(priority, count)`), updates it, and queues each predecessor (a state with a
+//!   non-zero probability of moving into it) whose error is above θ, or raises its
+//!   priority if it is queued lower. With [`Sweeps::exactly`]`(k)` it stops after `k`
+//!   updates with CS188's absolute θ ([`Sweeps::theta`]); to tolerance, θ is the
+//!   tolerance, the error is measured as the stopping rule measures a change, and it
+//!   settles when the queue is empty.
+
+use std::collections::BTreeSet;
+
+use super::backups::Backups;
+use super::{SweepProgress, Sweeps, scaled_change};
+use crate::model::Mdp;
+
+/// CS188's default θ of prioritized sweeping.
+pub const CS188_THETA: f64 = 1e-5;
+
+/// CS188's state order: `None` for its `TERMINAL_STATE`, then the non-wall cells column
+/// by column from the left, bottom to top.
+fn cs188_cycle(mdp: &Mdp) -> Vec<Option<usize>> {
+    let mut cycle = Vec::with_capacity(mdp.n_states + 1);
+    cycle.push(None);
+    for x in 0..mdp.cols {
+        for y in 0..mdp.rows {
+            let s = (mdp.rows - 1 - y) * mdp.cols + x;
+            if !mdp.wall[s] {
+                cycle.push(Some(s));
+            }
+        }
+    }
+    cycle
+}
+
+/// In-place value iteration (module docs); returns the iterations made (updates with
+/// [`Sweeps::exactly`], passes otherwise) and whether it settled.
+pub(super) fn in_place(
+    mdp: &Mdp,
+    backups: &Backups,
+    v: &mut [f64],
+    sweeps: Sweeps,
+    progress: Option<&SweepProgress>,
+) -> (u64, bool) {
+    let cycle = cs188_cycle(mdp);
+    let update = |v: &mut [f64], slot: Option<usize>| -> f64 {
+        match slot {
+            Some(s) if backups.has_pairs(s) => {
+                let value = backups.backup(s, v);
+                let change = scaled_change(value, v[s]);
+                v[s] = value;
+                change
+            }
+            _ => 0.0,
+        }
+    };
+    if sweeps.tolerance <= 0.0 {
+        let len = cycle.len() as u64;
+        for i in 0..sweeps.max_sweeps {
+            // `i % len` < `len`, a `usize` length.
+            #[allow(clippy::cast_possible_truncation)]
+            let change = update(v, cycle[(i % len) as usize]);
+            if (i + 1) % len == 0 {
+                SweepProgress::record(progress, i + 1, change);
+            }
+        }
+        return (sweeps.max_sweeps, false);
+    }
+    for pass in 0..sweeps.max_sweeps {
+        let mut delta: f64 = 0.0;
+        if pass % 2 == 0 {
+            for &slot in &cycle {
+                delta = delta.max(update(v, slot));
+            }
+        } else {
+            for &slot in cycle.iter().rev() {
+                delta = delta.max(update(v, slot));
+            }
+        }
+        SweepProgress::record(progress, pass + 1, delta);
+        if delta < sweeps.tolerance {
+            return (pass + 1, true);
+        }
+        if !delta.is_finite() {
+            return (pass + 1, false);
+        }
+    }
+    (sweeps.max_sweeps, false)
+}
+
+/// Each state's predecessors, in state order, as compressed rows.
+struct Predecessors {
+    start: Vec<usize>,
+    states: Vec<u32>,
+}
+
+impl Predecessors {
+    fn of(backups: &Backups, n_states: usize) -> Predecessors {
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        for s in 0..n_states {
+            for (p, _) in backups.pairs(s) {
+                // State indices fit u32, as the backups' own do.
+                #[allow(clippy::cast_possible_truncation)]
+                edges.extend(backups.terms(p).map(|(_, next)| (next as u32, s as u32)));
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let mut start = vec![0; n_states + 1];
+        for &(next, _) in &edges {
+            start[next as usize + 1] += 1;
+        }
+        for s in 0..n_states {
+            start[s + 1] += start[s];
+        }
+        let states = edges.into_iter().map(|(_, s)| s).collect();
+        Predecessors { start, states }
+    }
+
+    fn of_state(&self, s: usize) -> impl Iterator<Item = usize> + '_ {
+        self.states[self.start[s]..self.start[s + 1]]
+            .iter()
+            .map(|&p| p as usize)
+    }
+}
+
+/// A priority as a key that sorts the largest error first (a total order on `f64`).
+fn key(error: f64) -> u64 {
+    let bits = (-error).to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    }
+}
+
+/// CS188's `util.PriorityQueue` of states: `(priority, count)` keys, `update` lowers
+/// a queued state's key only when the new one sorts first and keeps its count.
+struct Queue {
+    heap: BTreeSet<(u64, u64, usize)>,
+    queued: Vec<Option<(u64, u64)>>,
+    count: u64,
+}
+
+impl Queue {
+    fn update(&mut self, s: usize, error: f64) {
+        let k = key(error);
+        match self.queued[s] {
+            Some((old, _)) if old <= k => {}
+            Some((old, count)) => {
+                self.heap.remove(&(old, count, s));
+                self.heap.insert((k, count, s));
+                self.queued[s] = Some((k, count));
+            }
+            None => {
+                self.heap.insert((k, self.count, s));
+                self.queued[s] = Some((k, self.count));
+                self.count += 1;
+            }
+        }
+    }
+
+    fn pop(&mut self) -> Option<usize> {
+        let (_, _, s) = self.heap.pop_first()?;
+        self.queued[s] = None;
+        Some(s)
+    }
+}
+
+/// Prioritized sweeping (module docs); returns the updates made and whether the queue
+/// emptied.
+pub(super) fn prioritized(
+    mdp: &Mdp,
+    backups: &Backups,
+    v: &mut [f64],
+    sweeps: Sweeps,
+    progress: Option<&SweepProgress>,
+) -> (u64, bool) {
+    let exactly = sweeps.tolerance <= 0.0;
+    let (theta, max_updates) = if exactly {
+        (sweeps.theta, sweeps.max_sweeps)
+    } else {
+        let n = mdp.n_states.max(1) as u64;
+        (sweeps.tolerance, sweeps.max_sweeps.saturating_mul(n))
+    };
+    // CS188 compares absolute errors; to tolerance, errors are measured as changes are.
+    let error = |v: &[f64], s: usize| {
+        let best = backups.backup(s, v);
+        if exactly {
+            (v[s] - best).abs()
+        } else {
+            scaled_change(best, v[s])
+        }
+    };
+    // A pinned `+inf` state (unbounded return) is never queued: its error is NaN.
+    let plannable = |v: &[f64], s: usize| backups.has_pairs(s) && v[s].is_finite();
+    let predecessors = Predecessors::of(backups, mdp.n_states);
+    let mut queue = Queue {
+        heap: BTreeSet::new(),
+        queued: vec![None; mdp.n_states],
+        count: 0,
+    };
+    for s in cs188_cycle(mdp).into_iter().flatten() {
+        if plannable(v, s) {
+            queue.update(s, error(v, s));
+        }
+    }
+    let every = mdp.n_states.max(1) as u64;
+    let mut updates = 0;
+    while updates < max_updates {
+        let Some(s) = queue.pop() else {
+            // With `exactly`, only a fixpoint counts as converged (`finish` checks it).
+            return (updates, !exactly);
+        };
+        let value = backups.backup(s, v);
+        let change = scaled_change(value, v[s]);
+        v[s] = value;
+        updates += 1;
+        if updates % every == 0 {
+            SweepProgress::record(progress, updates, change);
+        }
+        for p in predecessors.of_state(s) {
+            if plannable(v, p) {
+                let e = error(v, p);
+                if e > theta {
+                    queue.update(p, e);
+                }
+            }
+        }
+    }
+    (updates, !exactly && queue.heap.is_empty())
+}
