@@ -194,7 +194,8 @@ fn main() {
             .cloned()
     };
     if let Some(file) = value_of("--solve") {
-        solve_in_process(&file);
+        let method = value_of("--method").unwrap_or_else(|| "synchronous".to_owned());
+        solve_in_process(&file, &method);
         return;
     }
     if let Some(what) = value_of("--child") {
@@ -567,8 +568,8 @@ fn end_to_end(options: &Options) {
 
 /// `rlscript solve FILE` through the command line's own entry point, in this process
 /// (the parent times it and reads the sweeps from its report); the peak memory on stderr.
-fn solve_in_process(file: &str) {
-    let code = rlscript::internal::cli::main(["rlscript", "solve", file]);
+fn solve_in_process(file: &str, method: &str) {
+    let code = rlscript::internal::cli::main(["rlscript", "solve", file, "--method", method]);
     eprintln!("peak: {}", peak_mib());
     eprintln!("cpu: {}", cpu_seconds());
     assert!(code == std::process::ExitCode::SUCCESS, "solve failed");
@@ -585,6 +586,11 @@ struct Solved {
 }
 
 fn solve_child(text: &str) -> Solved {
+    solve_child_by(text, "synchronous")
+}
+
+/// As [`solve_child`], with `solve --method METHOD`.
+fn solve_child_by(text: &str, method: &str) -> Solved {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let file = dir.path().join("lake.rlgrid");
     std::fs::write(&file, text).expect("the scenario file is written");
@@ -593,6 +599,7 @@ fn solve_child(text: &str) -> Solved {
     let out = Command::new(exe)
         .arg("--solve")
         .arg(&file)
+        .args(["--method", method])
         .output()
         .expect("the solve child starts");
     let seconds = start.elapsed().as_secs_f64();
@@ -688,9 +695,16 @@ fn solve_scaling() {
             solved.peak
         );
     }
-    let solved = solve_child(&big_grid(GRID));
+    for method in ["synchronous", "in-place"] {
+        let solved = solve_child_by(&big_grid(GRID), method);
+        println!(
+            "  open {GRID}², noise 0.2, {method}: {:.2} s (CPU {:.2} s), {} sweeps, peak memory {}",
+            solved.seconds, solved.cpu, solved.sweeps, solved.peak
+        );
+    }
+    let solved = solve_child_by(&sweep::lake_text(1000), "in-place");
     println!(
-        "  open {GRID}², noise 0.2: {:.2} s (CPU {:.2} s), {} sweeps, peak memory {}",
+        "  lake 1000², in-place: {:.2} s (CPU {:.2} s), {} sweeps, peak memory {}",
         solved.seconds, solved.cpu, solved.sweeps, solved.peak
     );
 }

@@ -221,7 +221,7 @@ impl Loaded {
 
 #[cfg(test)]
 mod tests {
-    use super::{SolveError, SolveOptions};
+    use super::{Method, SolveError, SolveOptions};
     use crate::learn::Parallelism;
     use crate::report::TrainOptions;
     use crate::{Limits, Loaded};
@@ -284,6 +284,14 @@ mod tests {
             let e = loaded.solve(&options).unwrap_err();
             assert!(matches!(e, SolveError::Discount(d) if d.to_bits() == discount.to_bits()));
         }
+        for tolerance in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+            let options = SolveOptions {
+                tolerance: Some(tolerance),
+                ..SolveOptions::default()
+            };
+            let e = loaded.solve(&options).unwrap_err();
+            assert!(matches!(e, SolveError::Tolerance(t) if t.to_bits() == tolerance.to_bits()));
+        }
         let loaded = corridor(Limits {
             max_sweeps: 10,
             ..Limits::default()
@@ -296,6 +304,17 @@ mod tests {
         assert_eq!(
             loaded.solve(&options).unwrap_err().to_string(),
             "`--iterations 11` is more than the limit of 10 sweeps on 4 states; raise it with `--max-sweeps`"
+        );
+        // In-place counts single updates: the cap is 10 sweeps of 4 states and the idle slot.
+        let in_place = |k| SolveOptions {
+            iterations: Some(k),
+            method: Method::InPlace,
+            ..SolveOptions::default()
+        };
+        assert_eq!(loaded.solve(&in_place(50)).unwrap().solution.iterations, 50);
+        assert_eq!(
+            loaded.solve(&in_place(51)).unwrap_err().to_string(),
+            "`--iterations 51` is more than the limit of 50 updates on 4 states; raise it with `--max-sweeps`"
         );
     }
 }
