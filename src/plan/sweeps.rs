@@ -2,7 +2,7 @@
 //! (the order of the Bellman updates), [`Sweeps`] (when to stop) and [`SweepProgress`]
 //! (what a progress bar reads from another thread).
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use super::{CS188_THETA, DEFAULT_TOLERANCE};
 use crate::limits::DEFAULT_MAX_SWEEPS;
@@ -108,6 +108,8 @@ pub struct SweepProgress {
     /// The largest relative change of the last sweep (the stopping rule's measure),
     /// as `f64` bits.
     pub change: AtomicU64,
+    /// Value iteration is over (what follows is the exact evaluation of its policy).
+    pub swept: AtomicBool,
 }
 
 impl SweepProgress {

@@ -1,5 +1,5 @@
 //! The progress bar of `rlscript solve` on stderr: sweeps (or updates) done and the
-//! stopping rule's current change, drawn by a watcher thread from a
+//! stopping rule's current change, then that the policy is being evaluated, drawn by a watcher thread from a
 //! [`SweepProgress`] that value iteration writes (planning itself prints nothing). As
 //! training's bar ([`super::progress`]) it appears only once the solve has lasted
 //! [`super::progress::DELAY`], and only where the caller allows it (a terminal).
@@ -55,11 +55,15 @@ fn watch(unit: &str, progress: &SweepProgress, finished: &AtomicBool) {
                 .with_style(style)
                 .with_elapsed(started.elapsed())
         });
-        bar.set_message(line(
+        let mut message = line(
             unit,
             progress.done.load(Ordering::Relaxed),
             progress.last_change(),
-        ));
+        );
+        if progress.swept.load(Ordering::Relaxed) {
+            message.push_str(", evaluating the policy");
+        }
+        bar.set_message(message);
         bar.tick();
     }
     if let Some(bar) = bar {

@@ -187,6 +187,9 @@ impl Loaded {
         let cap = self.limits.sweep_cap(mdp.n_states);
         let exactly = sweeps.tolerance <= 0.0;
         let solution = plan::value_iteration_with(mdp, discount, sweeps, progress);
+        if let Some(p) = progress {
+            p.swept.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
         let policy = Policy::Deterministic(&solution.policy);
         let evaluation = plan::evaluate_within(mdp, discount, policy, self.limits.max_state_sweeps);
         let mut warnings = Vec::new();
