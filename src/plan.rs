@@ -219,7 +219,9 @@ pub fn value_iteration_with(
     }
     let (iterations, settled) = match sweeps.method {
         Method::Synchronous => synchronous(&backups, &mut v, sweeps, progress),
-        Method::InPlace => asynchronous::in_place(mdp, &backups, &mut v, sweeps, progress),
+        Method::InPlace => {
+            asynchronous::in_place(mdp, &backups, &mut v, discount, sweeps, progress)
+        }
         Method::Prioritized => asynchronous::prioritized(mdp, &backups, &mut v, sweeps, progress),
     };
     let underflow = !v_k && underflowed(&backups, &v);

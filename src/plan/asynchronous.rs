@@ -12,7 +12,8 @@
 //!   `V`; an update of the idle slot or a terminal cell changes nothing but counts.
 //!   To tolerance, whole passes of the cycle alternate forward and backward (symmetric
 //!   Gauss-Seidel, so that a value crosses the grid in both directions every two
-//!   passes) until a pass settles by the stopping rule of [`super`].
+//!   passes) from a lower bound of `V*` (below 1 discount; see `start_from_below`)
+//!   until a pass settles by the stopping rule of [`super`].
 //! - **Prioritized**: every state with an action is queued with priority its Bellman
 //!   error `|max_a Q(s, a) - V(s)|`, in CS188's order; then each update pops the state
 //!   of the largest error (the earliest queued among equal ones, as CS188's heap of
@@ -54,6 +55,7 @@ pub(super) fn in_place(
     mdp: &Mdp,
     backups: &Backups,
     v: &mut [f64],
+    discount: f64,
     sweeps: Sweeps,
     progress: Option<&SweepProgress>,
 ) -> (u64, bool) {
@@ -81,6 +83,7 @@ pub(super) fn in_place(
         }
         return (sweeps.max_sweeps, false);
     }
+    start_from_below(backups, v, discount);
     for pass in 0..sweeps.max_sweeps {
         let mut delta: f64 = 0.0;
         if pass % 2 == 0 {
@@ -101,6 +104,25 @@ pub(super) fn in_place(
         }
     }
     (sweeps.max_sweeps, false)
+}
+
+/// To tolerance with discount below 1, in-place passes start every state with an
+/// action from `L = min(0, min R(s, a)) / (1 - gamma)`, a lower bound of `V*`
+/// (`T(V) >= min R + gamma L >= L` when `V >= L`), instead of 0: the values then rise
+/// to `V*` and a pass carries the goal's news as far as its order allows. From 0, with
+/// negative rewards, two states that point at each other look better than the goal
+/// and fall only by a factor gamma a pass, so passes did no better than sweeps (746
+/// against 841 on a 300 x 300 grid with reward -1 a step). The fixpoint is the same.
+fn start_from_below(backups: &Backups, v: &mut [f64], discount: f64) {
+    if discount >= 1.0 {
+        return;
+    }
+    let low = backups.min_reward() / (1.0 - discount);
+    for (s, x) in v.iter_mut().enumerate() {
+        if backups.has_pairs(s) {
+            *x = low;
+        }
+    }
 }
 
 /// Each state's predecessors, in state order, as compressed rows.

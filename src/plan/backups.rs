@@ -105,6 +105,14 @@ impl Backups {
             .map(|(&w, &next)| (self.values[w as usize], next as usize))
     }
 
+    /// The smallest expected reward of any pair (0 when there is none).
+    pub fn min_reward(&self) -> f64 {
+        self.reward
+            .iter()
+            .map(|&r| self.values[r as usize])
+            .fold(0.0, f64::min)
+    }
+
     /// Whether state `s` has an allowed action (terminal and wall states have none).
     #[inline]
     pub fn has_pairs(&self, s: usize) -> bool {

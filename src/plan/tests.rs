@@ -324,6 +324,37 @@ fn in_place_and_prioritized_reach_the_same_optimum() {
 }
 
 #[test]
+fn in_place_to_tolerance_starts_below_and_needs_fewer_passes() {
+    // An open 30 x 30 grid, -1 a step, noise 0.2, discount 0.99. From 0, neighbours
+    // that point at each other look better than the goal and fall by a factor 0.99 a
+    // pass; from the lower bound -100 the passes carry the goal's news across.
+    let row = ".".repeat(30);
+    let mut map = vec![row.clone(); 30];
+    map[0].replace_range(0..1, "S");
+    map[29].replace_range(29..30, "G");
+    let map: Vec<&str> = map.iter().map(String::as_str).collect();
+    let mdp = Grid {
+        slip: 0.2,
+        discount: 0.99,
+        ..Grid::new(&map)
+    }
+    .build();
+    let sync = value_iteration(&mdp, 0.99, Sweeps::default());
+    let in_place = value_iteration(&mdp, 0.99, Sweeps::default().with_method(Method::InPlace));
+    assert!(sync.converged && in_place.converged);
+    assert!(
+        in_place.iterations * 2 < sync.iterations,
+        "{} passes, {} sweeps",
+        in_place.iterations,
+        sync.iterations
+    );
+    assert_eq!(in_place.policy, sync.policy);
+    for (a, b) in in_place.v.iter().zip(&sync.v) {
+        assert!((a - b).abs() < 1e-7, "{a} {b}");
+    }
+}
+
+#[test]
 fn in_place_counts_single_updates_in_cs188s_cycle() {
     // `S..G` in CS188's order: the idle slot, then the cells left to right (one row).
     // Update 4 (the cell next to the goal) is the first to see the goal's reward.
