@@ -241,6 +241,11 @@ pub enum SettingValue {
     },
     /// `until 100000 steps`.
     StepBudget(Number),
+    /// `predict optimal epsilon-soft 0.1`: the policy a predicting learner evaluates.
+    Predict {
+        policy: Spanned<String>,
+        epsilon_soft: Option<Number>,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -342,6 +347,8 @@ pub enum QuantityKind {
     Value(Spanned<(Number, Number)>),
     EpisodesToConverge,
     GapToOptimum,
+    /// `rms error over WINDOW` (a predicting learner).
+    RmsError(Spanned<WindowExpr>),
 }
 
 #[derive(Debug, Clone, PartialEq)]

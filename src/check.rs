@@ -12,6 +12,7 @@ pub(crate) mod grid;
 mod hints;
 pub(crate) mod learner;
 mod names;
+mod predict;
 mod settings;
 mod snapshot;
 mod tables;

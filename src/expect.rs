@@ -169,6 +169,8 @@ struct View<'a> {
     gap: Option<f64>,
     /// The optimum's unbounded states (`None` for a learner).
     unbounded: Option<&'a Unbounded>,
+    /// A predicting run's RMS error after each episode; empty otherwise.
+    errors: &'a [f64],
 }
 
 struct Ctx<'a> {
@@ -314,14 +316,17 @@ impl<'a> Ctx<'a> {
                 evaluation: &self.training.optimal_evaluation,
                 gap: self.optimal_gap,
                 unbounded: self.training.optimal.unbounded.as_ref(),
+                errors: &[],
             }],
             Subject::Learner(i) => {
                 let l = &self.training.learners[i];
+                let errors = l.result.prediction.as_ref().map(|p| &p.run_errors);
                 l.result
                     .runs
                     .iter()
                     .zip(&l.runs)
-                    .map(|(r, e)| View {
+                    .enumerate()
+                    .map(|(k, (r, e))| View {
                         best: &r.best,
                         v: &r.v,
                         policy: &r.policy,
@@ -330,6 +335,7 @@ impl<'a> Ctx<'a> {
                         evaluation: &e.evaluation,
                         gap: e.gap,
                         unbounded: None,
+                        errors: errors.and_then(|x| x.get(k)).map_or(&[], Vec::as_slice),
                     })
                     .collect()
             }
@@ -522,6 +528,7 @@ impl<'a> Ctx<'a> {
                 Some(_) => Observed::Undefined("a run did not meet its convergence rule"),
                 None => Observed::Undefined("nothing was trained"),
             },
+            Quantity::RmsError(w) => window_mean_of(view.errors, *w, |&x| x),
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),
                 None if self.starts_unbounded(self.training.optimal.unbounded.as_ref()) => {
@@ -652,9 +659,13 @@ fn most_likely_start(mdp: &Mdp) -> usize {
 
 /// The mean over the run's episodes in the window.
 fn window_mean(view: &View<'_>, w: Window, f: impl Fn(&Episode) -> f64) -> Observed {
+    window_mean_of(view.episodes, w, f)
+}
+
+/// The mean of `f` over the items of `episodes` (one per episode) in the window.
+fn window_mean_of<T>(episodes: &[T], w: Window, f: impl Fn(&T) -> f64) -> Observed {
     let mut total = 0.0;
     let mut n = 0usize;
-    let episodes = view.episodes;
     let len = episodes.len() as u64;
     let (from, to) = match w {
         Window::Last(k) => (len.saturating_sub(k), len),

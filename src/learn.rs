@@ -32,6 +32,7 @@
 mod explore;
 mod monte_carlo;
 mod policy_gradient;
+pub mod predict;
 mod record;
 mod run;
 mod runs;
@@ -105,6 +106,8 @@ pub enum TableKind {
     ActionValues,
     /// Softmax preferences θ(s, a) of a policy-gradient learner.
     Preferences,
+    /// The probabilities π(a | s) of a predicting learner's target policy.
+    TargetPolicy,
 }
 
 /// One replicate, as it is kept after training (its table is folded into
@@ -164,6 +167,9 @@ pub struct TrainResult {
     pub curves: Curves,
     /// Environment steps over all runs.
     pub total_steps: u64,
+    /// Set for a predicting learner: its target policy, the policy's exact values and the
+    /// error curve ([`predict::PredictionResult`]).
+    pub prediction: Option<predict::PredictionResult>,
     /// Wall-clock seconds of training; varies from run to run, never snapshot it. Always 0
     /// on `wasm32-unknown-unknown`, which has no clock.
     pub wall_time: f64,
@@ -238,6 +244,11 @@ pub fn train_recording(
     let started = Stopwatch::start();
     let n = learner.runs.max(1);
     let share = max_steps / u64::from(n);
+    if let Some(p) = &learner.prediction {
+        let runner = Runner::new(parallelism);
+        let (runs, prediction) = predict::train(mdp, learner, p, &runner, episodes_done, share);
+        return result_of(learner, runs, Vec::new(), Some(prediction), started);
+    }
     let one = |i: u32| {
         let record = record.filter(|_| i == 0);
         run_replicate(mdp, learner, i, episodes_done, share, record)
@@ -257,23 +268,41 @@ pub fn train_recording(
             runs.push(run);
         }
     }
-    let table = match learner.algorithm {
-        Algorithm::Reinforce { .. } | Algorithm::ActorCritic => TableKind::Preferences,
+    result_of(learner, runs, q_sum, None, started)
+}
+
+/// The training result of these runs (`q_sum`: their tables summed in run order).
+fn result_of(
+    learner: &Learner,
+    runs: Vec<RunResult>,
+    q_sum: Vec<f64>,
+    prediction: Option<predict::PredictionResult>,
+    started: Stopwatch,
+) -> TrainResult {
+    let table = match (&learner.algorithm, &prediction) {
+        (_, Some(_)) => TableKind::TargetPolicy,
+        (Algorithm::Reinforce { .. } | Algorithm::ActorCritic, None) => TableKind::Preferences,
         _ => TableKind::ActionValues,
     };
     let mut mean_v = Vec::new();
     for r in &runs {
         add_into(&mut mean_v, &r.v);
     }
+    // A predicting learner's table is its target policy, the same in every run.
+    let mean_q = match &prediction {
+        Some(p) => p.policy.clone(),
+        None => divided(q_sum, runs.len()),
+    };
     TrainResult {
         table,
         discount: learner.discount,
-        mean_q: divided(q_sum, runs.len()),
+        mean_q,
         mean_v: divided(mean_v, runs.len()),
         majority: Majority::of(&runs),
         curves: curves(&runs),
         total_steps: runs.iter().map(|r| r.steps).sum(),
         runs,
+        prediction,
         wall_time: started.seconds(),
     }
 }
@@ -436,6 +465,9 @@ fn run_replicate(
             let agent = policy_gradient::ActorCritic::new(&setup, rng);
             drive(&env, learner, agent, rng, max_steps)
         }
+        // Invariant: the checker gives every `td` learner a `predict` policy, and
+        // `train_recording` hands those to `predict` before any replicate runs here.
+        Algorithm::Td => unreachable!("a td learner without a prediction"),
     }
 }
 

@@ -332,9 +332,15 @@ pub enum Algorithm {
     Sarsa,
     ExpectedSarsa,
     DoubleQ,
-    MonteCarlo { visit: Visit },
-    Reinforce { baseline: bool },
+    MonteCarlo {
+        visit: Visit,
+    },
+    Reinforce {
+        baseline: bool,
+    },
     ActorCritic,
+    /// Temporal-difference prediction of a fixed policy's state values (with `predict`).
+    Td,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -391,6 +397,37 @@ pub struct Learner {
     pub initial_entries: Vec<QEntry>,
     /// A fixed list of experiences the learner is fed instead of acting; empty when it acts.
     pub experiences: Vec<Experience>,
+    /// Set when the learner predicts a given policy's values instead of learning control.
+    pub prediction: Option<Prediction>,
+}
+
+/// What a predicting learner estimates, and how (`docs/learners.md`, "Prediction").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    pub method: PredictMethod,
+    pub target: TargetPolicy,
+    /// The probability of a uniformly random allowed action instead of the target's (ε-soft).
+    pub epsilon_soft: f64,
+}
+
+/// A prediction algorithm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PredictMethod {
+    /// n-step TD; `steps: 1` is TD(0).
+    Td { steps: u32 },
+    /// TD(λ) with accumulating traces.
+    TdLambda { lambda: f64 },
+    /// Monte Carlo prediction from whole episodes' returns.
+    MonteCarlo { visit: Visit },
+}
+
+/// The policy a predicting learner follows and evaluates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetPolicy {
+    /// Every allowed action alike.
+    Random,
+    /// The value-iteration optimum's greedy policy.
+    Optimal,
 }
 
 /// A declared entry of a learner's initial Q table.
@@ -549,6 +586,8 @@ pub enum Quantity {
     EpisodesToConverge,
     /// V*(start) - V^greedy(start), from the start distribution.
     GapToOptimum,
+    /// Mean over runs and over the window of a predicting learner's RMS error per episode.
+    RmsError(Window),
 }
 
 /// A predicate over the greedy path from the start (most likely start cell, argmax moves).

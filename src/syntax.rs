@@ -727,6 +727,9 @@ impl Builder<'_> {
             Rule::runs_set => LearnerSetting::Runs,
             Rule::seed_set => LearnerSetting::Seed,
             Rule::until_set => LearnerSetting::Until,
+            Rule::predict_set => LearnerSetting::Predict,
+            Rule::steps_set => LearnerSetting::Steps,
+            Rule::trace_decay_set => LearnerSetting::TraceDecay,
             other => unreachable_rule(other),
         };
         let words = key.name().split(' ').count();
@@ -770,6 +773,13 @@ impl Builder<'_> {
                 }
             }
             Rule::until_set => self.build_until(need(inner.next())),
+            Rule::predict_set => SettingValue::Predict {
+                policy: self.build_word(&need(inner.next())),
+                epsilon_soft: inner
+                    .next()
+                    .and_then(|p| p.into_inner().next())
+                    .map(|n| self.build_number(&n)),
+            },
             _ => SettingValue::Schedule(ScheduleExpr::Constant(
                 self.build_number(&need(inner.next())),
             )),
@@ -918,6 +928,7 @@ impl Builder<'_> {
             Rule::q_value => QuantityKind::Value(self.build_cell(need(parts.next()))),
             Rule::q_episodes_to_converge => QuantityKind::EpisodesToConverge,
             Rule::q_gap => QuantityKind::GapToOptimum,
+            Rule::q_rms_error => QuantityKind::RmsError(self.build_window(need(parts.next()))),
             other => unreachable_rule(other),
         };
         QuantityExpr { span, kind }

@@ -206,7 +206,7 @@ pub enum AlgorithmFamily {
 
 impl Algorithm {
     /// Every algorithm, its options at their defaults, in the order the docs list them.
-    pub const ALL: [Algorithm; 7] = [
+    pub const ALL: [Algorithm; 8] = [
         Algorithm::QLearning,
         Algorithm::Sarsa,
         Algorithm::ExpectedSarsa,
@@ -216,6 +216,7 @@ impl Algorithm {
         },
         Algorithm::Reinforce { baseline: false },
         Algorithm::ActorCritic,
+        Algorithm::Td,
     ];
 
     /// The name used in files and JSON.
@@ -229,12 +230,13 @@ impl Algorithm {
             Algorithm::MonteCarlo { .. } => "monte-carlo",
             Algorithm::Reinforce { .. } => "reinforce",
             Algorithm::ActorCritic => "actor-critic",
+            Algorithm::Td => "td",
         }
     }
 
     /// Every algorithm's name, as [`Algorithm::ALL`] orders them.
     #[must_use]
-    pub fn names() -> [&'static str; 7] {
+    pub fn names() -> [&'static str; 8] {
         Algorithm::ALL.map(|a| a.name())
     }
 
@@ -315,7 +317,7 @@ impl Algorithm {
             Algorithm::QLearning | Algorithm::Sarsa | Algorithm::ExpectedSarsa => {
                 AlgorithmFamily::TemporalDifference
             }
-            Algorithm::DoubleQ => AlgorithmFamily::TemporalDifference,
+            Algorithm::DoubleQ | Algorithm::Td => AlgorithmFamily::TemporalDifference,
             Algorithm::MonteCarlo { .. } => AlgorithmFamily::MonteCarlo,
             Algorithm::Reinforce { .. } | Algorithm::ActorCritic => AlgorithmFamily::PolicyGradient,
         }
@@ -350,6 +352,9 @@ impl Algorithm {
             }
             Algorithm::ActorCritic => {
                 "δ = R + γ v(S') − v(S); v(S) ← v(S) + α δ; θ(S, b) ← θ(S, b) + β I δ (1[b = A] − π(b | S))"
+            }
+            Algorithm::Td => {
+                "V(S_τ) ← V(S_τ) + α [G − V(S_τ)], G the n-step return (TD(0): R + γ V(S')), or TD(λ) with traces"
             }
         }
     }
@@ -449,11 +454,17 @@ pub enum LearnerSetting {
     Runs,
     Seed,
     Until,
+    /// `predict POLICY`: the learner estimates that policy's values (`docs/learners.md`).
+    Predict,
+    /// `steps N`: n of n-step TD.
+    Steps,
+    /// `trace decay λ`: λ of TD(λ).
+    TraceDecay,
 }
 
 impl LearnerSetting {
     /// Every setting, in the order the docs and diagnostics list them.
-    pub const ALL: [LearnerSetting; 10] = [
+    pub const ALL: [LearnerSetting; 13] = [
         LearnerSetting::Algorithm,
         LearnerSetting::Exploration,
         LearnerSetting::StepSize,
@@ -464,6 +475,9 @@ impl LearnerSetting {
         LearnerSetting::Runs,
         LearnerSetting::Seed,
         LearnerSetting::Until,
+        LearnerSetting::Predict,
+        LearnerSetting::Steps,
+        LearnerSetting::TraceDecay,
     ];
 
     /// The key as written, words joined by one space (`step size`).
@@ -480,6 +494,9 @@ impl LearnerSetting {
             LearnerSetting::Runs => "runs",
             LearnerSetting::Seed => "seed",
             LearnerSetting::Until => "until",
+            LearnerSetting::Predict => "predict",
+            LearnerSetting::Steps => "steps",
+            LearnerSetting::TraceDecay => "trace decay",
         }
     }
 
@@ -507,6 +524,9 @@ impl LearnerSetting {
             LearnerSetting::Runs => "1",
             LearnerSetting::Seed => "0",
             LearnerSetting::Until => "all episodes",
+            LearnerSetting::Predict => "control: the learner improves its own policy",
+            LearnerSetting::Steps => "1 (TD(0))",
+            LearnerSetting::TraceDecay => "none (TD(0))",
         }
     }
 
@@ -530,6 +550,11 @@ impl LearnerSetting {
             LearnerSetting::Until => {
                 "`N steps`, `converged within TOL for N episodes` or `success probability P [every N episodes]`"
             }
+            LearnerSetting::Predict => {
+                "`random` or `optimal`, optionally followed by `epsilon-soft E` (E in [0, 1])"
+            }
+            LearnerSetting::Steps => "a whole number of at least 1",
+            LearnerSetting::TraceDecay => "a number from 0 to 1",
         }
     }
 
@@ -553,6 +578,11 @@ impl LearnerSetting {
             LearnerSetting::Runs => "independent replicates, each with its own random stream",
             LearnerSetting::Seed => "the seed of replicate 0; a seed reproduces a run bit for bit",
             LearnerSetting::Until => "a rule that stops training before the last episode",
+            LearnerSetting::Predict => {
+                "the fixed policy whose state values a `td` or `monte-carlo` learner estimates"
+            }
+            LearnerSetting::Steps => "n of n-step TD: the target sums n rewards, then bootstraps",
+            LearnerSetting::TraceDecay => "λ of TD(λ) with accumulating eligibility traces",
         }
     }
 
@@ -630,6 +660,7 @@ mod tests {
             Algorithm::MonteCarlo { .. } => 4,
             Algorithm::Reinforce { .. } => 5,
             Algorithm::ActorCritic => 6,
+            Algorithm::Td => 7,
         }));
         assert!(lists_in_order(&E::ALL, |e| match e {
             E::Greedy => 0,
@@ -648,6 +679,9 @@ mod tests {
             S::Runs => 7,
             S::Seed => 8,
             S::Until => 9,
+            S::Predict => 10,
+            S::Steps => 11,
+            S::TraceDecay => 12,
         }));
         assert!(!lists_in_order(&[K::Floor, K::Floor], |&k| k as usize));
     }

@@ -9,12 +9,14 @@
 mod expect;
 mod grid;
 mod learner;
+mod predict;
 mod settings;
 mod tiles;
 
 pub use expect::ExpectError;
 pub use grid::GridError;
 pub use learner::LearnerError;
+pub use predict::PredictError;
 pub use settings::{NumberError, SettingError, Sum};
 pub use tiles::TileError;
 
@@ -35,6 +37,7 @@ pub enum CheckErrorKind {
     Expect(ExpectError),
     Grid(GridError),
     Learner(LearnerError),
+    Predict(PredictError),
     Number(NumberError),
     Setting(SettingError),
     Tile(TileError),
@@ -63,6 +66,7 @@ impl CheckErrorKind {
             CheckErrorKind::Expect(e) => e,
             CheckErrorKind::Grid(e) => e,
             CheckErrorKind::Learner(e) => e,
+            CheckErrorKind::Predict(e) => e,
             CheckErrorKind::Number(e) => e,
             CheckErrorKind::Setting(e) => e,
             CheckErrorKind::Tile(e) => e,
@@ -134,6 +138,12 @@ impl From<Diagnostic> for CheckError {
 impl From<LearnerError> for CheckErrorKind {
     fn from(e: LearnerError) -> CheckErrorKind {
         CheckErrorKind::Learner(e)
+    }
+}
+
+impl From<PredictError> for CheckErrorKind {
+    fn from(e: PredictError) -> CheckErrorKind {
+        CheckErrorKind::Predict(e)
     }
 }
 

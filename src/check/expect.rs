@@ -452,6 +452,10 @@ fn quantity(
             Quantity::EpisodesToConverge
         }
         QuantityKind::GapToOptimum => Quantity::GapToOptimum,
+        QuantityKind::RmsError(w) => {
+            super::predict::check_rms_subject(cx, ctx.learners, subject, q.span)?;
+            Quantity::RmsError(window(cx, ctx, subject, w)?)
+        }
     })
 }
 

@@ -94,6 +94,7 @@ fn check_learner(
         Some(s) => check_until(cx, s),
         None => Some(StopRule::Episodes),
     };
+    let prediction = super::predict::prediction_of(cx, block, &algorithm);
     if cx.errors.len() > errors_before {
         return None;
     }
@@ -113,11 +114,12 @@ fn check_learner(
         seed: seed?,
         initial_entries: Vec::new(),
         experiences: Vec::new(),
+        prediction: prediction?,
     })
 }
 
 /// The block's setting `key`, reporting every repeat of it.
-fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Setting> {
+pub(super) fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Setting> {
     let found: Vec<&Setting> = block
         .settings
         .iter()

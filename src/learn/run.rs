@@ -29,7 +29,7 @@ pub static EPISODE_OBSERVER: std::sync::OnceLock<fn(u64)> = std::sync::OnceLock:
 pub(crate) struct Env<'a> {
     pub mdp: &'a Mdp,
     /// Incremented after each recorded episode, for progress display only.
-    episodes_done: &'a AtomicU64,
+    pub episodes_done: &'a AtomicU64,
     /// Cumulative start probabilities, parallel to `mdp.initial`.
     start_cum: Vec<f64>,
     pub limit: u64,

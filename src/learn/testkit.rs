@@ -276,5 +276,6 @@ pub(crate) fn learner(
         seed: 0,
         initial_entries: Vec::new(),
         experiences: Vec::new(),
+        prediction: None,
     }
 }

@@ -209,6 +209,9 @@ learner l {
   runs 1
   seed 0
   until 100 steps
+  predict random
+  steps 2
+  trace decay 0.5
 }
 ";
 

@@ -6,6 +6,8 @@
 //! numbers in full precision, an empty cell where a learner has no such episode or the
 //! value is not finite. With `--per-run` each learner's columns are
 //! followed by one per run, `<learner>_run<k>_return` (`k` from 1): that run's return.
+//! A predicting learner has one more column after its length, `<learner>_rms_error`: the
+//! mean over runs of the RMS error of its values against the policy's exact values.
 
 use std::fmt::Write;
 
@@ -28,6 +30,9 @@ pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
             ",{0}_return_mean,{0}_return_sd,{0}_success_rate,{0}_episode_length",
             l.name
         );
+        if l.result.prediction.is_some() {
+            let _ = write!(out, ",{}_rms_error", l.name);
+        }
         if per_run {
             for k in 1..=l.result.runs.len() {
                 let _ = write!(out, ",{}_run{k}_return", l.name);
@@ -59,6 +64,9 @@ pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
                 cell(&c.success_rate, e),
                 cell(&c.length_mean, e)
             );
+            if let Some(p) = &l.result.prediction {
+                let _ = write!(out, ",{}", cell(&p.rms_error, e));
+            }
             if per_run {
                 for run in &l.result.runs {
                     let ret = run.episodes.get(e).map(|ep| ep.ret);

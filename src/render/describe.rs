@@ -122,6 +122,7 @@ pub fn quantity_name(coords: Coords, q: &Quantity) -> String {
         Quantity::Value(c) => format!("value at {}", cell(coords, *c)),
         Quantity::EpisodesToConverge => String::from("episodes to converge"),
         Quantity::GapToOptimum => String::from("gap to optimum"),
+        Quantity::RmsError(w) => format!("rms error over {}", window_name(*w)),
     }
 }
 
@@ -322,7 +323,9 @@ pub fn schedule(s: &Schedule) -> String {
 pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
     use LearnerSetting as Key;
     let mut out = vec![(Key::Algorithm, algorithm(learner))];
-    if Key::Exploration.applies_to(&learner.algorithm) {
+    if let Some(p) = &learner.prediction {
+        out.extend(prediction_settings(p));
+    } else if Key::Exploration.applies_to(&learner.algorithm) {
         out.push((Key::Exploration, exploration(&learner.exploration)));
     } else {
         out.push((Key::PolicyStepSize, schedule(&learner.policy_step_size)));
@@ -355,6 +358,31 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
     out.into_iter()
         .map(|(key, value)| (key.name(), value))
         .collect()
+}
+
+/// A predicting learner's `predict` line and its method's own setting, as written.
+fn prediction_settings(p: &crate::scenario::Prediction) -> Vec<(LearnerSetting, String)> {
+    use crate::scenario::{PredictMethod, TargetPolicy};
+    let policy = match p.target {
+        TargetPolicy::Random => "random",
+        TargetPolicy::Optimal => "optimal",
+    };
+    let predict = if p.epsilon_soft > 0.0 {
+        format!("{policy} epsilon-soft {}", literal(p.epsilon_soft))
+    } else {
+        policy.to_owned()
+    };
+    let mut out = vec![(LearnerSetting::Predict, predict)];
+    match p.method {
+        PredictMethod::Td { steps } if steps > 1 => {
+            out.push((LearnerSetting::Steps, steps.to_string()));
+        }
+        PredictMethod::TdLambda { lambda } => {
+            out.push((LearnerSetting::TraceDecay, literal(lambda)));
+        }
+        _ => {}
+    }
+    out
 }
 
 /// The stop rule as `until` writes it; `None` for all episodes.

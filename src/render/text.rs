@@ -13,6 +13,7 @@
 
 mod curve;
 mod grid;
+pub(crate) mod predict;
 
 // For the terminal views (`tui`): the same curve and heat map as the report.
 #[cfg(feature = "tui")]
@@ -240,6 +241,9 @@ fn learner_section(
 ) -> Vec<String> {
     let Options { width, color } = *options;
     let r = &lr.result;
+    if let (Some(p), Some(result)) = (&learner.prediction, &r.prediction) {
+        return predict::section(scenario, mdp, (learner, p), lr, result, options);
+    }
     // Policy-gradient learners explore through their softmax policy: they have a policy
     // step size instead of an exploration.
     let explores = if learner.algorithm.is_policy_gradient() {

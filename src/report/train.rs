@@ -142,7 +142,8 @@ fn step_cap_hits(mdp: &crate::model::Mdp, result: &TrainResult) -> u64 {
     hits.filter(|e| e.truncated).count() as u64
 }
 
-/// The evaluation of every run's greedy policy: each distinct policy is evaluated once.
+/// The evaluation of every run's greedy policy (a predicting learner's: its target
+/// policy): each distinct policy is evaluated once.
 fn evaluate_runs(
     loaded: &Loaded,
     result: &TrainResult,
@@ -160,7 +161,11 @@ fn evaluate_runs(
     let mdp = &loaded.mdp;
     let work = loaded.limits.max_state_sweeps;
     let one = |&run: &usize| {
-        let policy = Policy::Deterministic(&result.runs[run].policy);
+        // A predicting learner follows its target policy, whatever its values say.
+        let policy = match &result.prediction {
+            Some(p) => Policy::Stochastic(&p.policy),
+            None => Policy::Deterministic(&result.runs[run].policy),
+        };
         let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
         let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
             (Some(best), Some(got)) => Some(best - got),

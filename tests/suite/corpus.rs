@@ -18,8 +18,8 @@ use rlscript::internal::diagnostic::Style;
 use rlscript::internal::model::Mdp;
 use rlscript::internal::render::terminal::visible;
 use rlscript::internal::scenario::{
-    Algorithm, EntryReward, Exploration, InitialValues, Reward, Schedule, StepSize, StopRule,
-    TileKind, Visit,
+    Algorithm, EntryReward, Exploration, InitialValues, PredictMethod, Reward, Schedule, StepSize,
+    StopRule, TargetPolicy, TileKind, Visit,
 };
 use rlscript::{Limits, LoadError, Loaded, Scenario};
 
@@ -328,7 +328,24 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
             Exploration::EpsilonGreedy(s) => format!("epsilon-greedy {}", schedule(s)),
             Exploration::Softmax(s) => format!("softmax temperature {}", schedule(s)),
         };
-        let _ = writeln!(w, "  exploration: {exploration}");
+        match &l.prediction {
+            Some(p) => {
+                let method = match p.method {
+                    PredictMethod::Td { steps } => format!("{steps}-step td"),
+                    PredictMethod::TdLambda { lambda } => format!("td(λ {})", num(lambda)),
+                    PredictMethod::MonteCarlo { visit } => format!("monte-carlo {visit:?}"),
+                };
+                let target = match p.target {
+                    TargetPolicy::Random => "random",
+                    TargetPolicy::Optimal => "optimal",
+                };
+                let soft = num(p.epsilon_soft);
+                let _ = writeln!(w, "  predicts: {target}, epsilon-soft {soft}, by {method}");
+            }
+            None => {
+                let _ = writeln!(w, "  exploration: {exploration}");
+            }
+        }
         let step = match &l.step_size {
             StepSize::SampleAverage => "1/N".to_owned(),
             StepSize::Schedule(s) => schedule(s),

@@ -23,6 +23,7 @@
 //! - `output`: write errors, closed pipes, caps on diagnostics, control characters.
 //! - `watch`: `rlscript watch`'s run, its terminal view on a `TestBackend`, its pictures.
 //! - `play`: `rlscript play` through its model on a test terminal, and in a pseudo-terminal.
+//! - `prediction`: predicting learners: the random walk's exact values, threads, the binary.
 //! - `trace`: `rlscript trace`, the lecture's worked updates, the same run as `run`.
 
 mod cli;
@@ -43,6 +44,7 @@ mod numbers;
 mod output;
 #[cfg(feature = "tui")]
 mod play;
+mod prediction;
 mod properties;
 mod references;
 mod review;

@@ -79,7 +79,25 @@ struct LearnerJson<'a> {
     distinct_policies: usize,
     curve: CurveJson,
     evaluation: FiguresJson,
+    /// A predicting learner's policy, exact values and error; left out for control.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    prediction: Option<PredictionJson>,
     expectations: Vec<ExpectationJson>,
+}
+
+/// What a predicting learner estimated, and how well.
+#[derive(Debug, Serialize)]
+struct PredictionJson {
+    /// `td(0)`, `4-step td`, `td(λ 0.80)`, `monte-carlo every-visit`.
+    method: String,
+    /// `π(a | s)`, one row per state in declared action order.
+    policy: Vec<Vec<Num>>,
+    /// `v_π` per state; `null` where undefined.
+    true_values: Vec<Num>,
+    /// Per episode, the mean over runs of the RMS error over states.
+    rms_error: Vec<Num>,
+    /// Per run, its RMS error after its last episode.
+    final_rms_error: Vec<Num>,
 }
 
 /// `key -> value` as the learner block writes them, in a fixed order.
@@ -314,6 +332,25 @@ fn learner_json<'a>(
             expected_length: SpreadJson::of(lr.figures.expected_length),
             gap_to_optimum: SpreadJson::of(lr.figures.gap),
         },
+        prediction: learner
+            .prediction
+            .as_ref()
+            .zip(r.prediction.as_ref())
+            .map(|(p, result)| PredictionJson {
+                method: crate::render::text::predict::method(p.method),
+                policy: q_rows(mdp, &result.policy),
+                true_values: result
+                    .truth
+                    .iter()
+                    .map(|t| Num(t.unwrap_or(f64::NAN)))
+                    .collect(),
+                rms_error: nums(&result.rms_error),
+                final_rms_error: result
+                    .run_errors
+                    .iter()
+                    .map(|e| Num(e.last().copied().unwrap_or(f64::NAN)))
+                    .collect(),
+            }),
         expectations,
     }
 }

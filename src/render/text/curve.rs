@@ -7,7 +7,12 @@ use crate::render::number::fixed;
 /// The learning curve as a sparkline with the range its bars span: one line, or two when
 /// the range would not fit after bars of a useful length within `width`.
 pub(super) fn lines(curve: &[f64], width: Option<usize>) -> Vec<String> {
-    const LEAD: &str = "  return per episode  ";
+    labelled("  return per episode  ", curve, width)
+}
+
+/// As [`lines`], led by `LEAD` instead of `return per episode`.
+#[allow(non_snake_case)]
+pub(super) fn labelled(LEAD: &str, curve: &[f64], width: Option<usize>) -> Vec<String> {
     /// Bars when the width allows; fewer make a curve hard to read.
     const MOST: usize = 48;
     const FEWEST: usize = 16;

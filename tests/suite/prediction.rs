@@ -1,0 +1,117 @@
+//! Prediction (`predict`): the random walk's exact values, reproducibility across threads,
+//! and the binary's report, JSON and curves of a predicting learner.
+
+use std::process::Command;
+
+use insta_cmd::get_cargo_bin;
+use rlscript::internal::learn::{Parallelism, train_with};
+use rlscript::{Limits, Loaded};
+
+fn random_walk() -> Loaded {
+    let path = format!(
+        "{}/scenarios/random_walk.rlgrid",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let source = std::fs::read_to_string(&path).unwrap();
+    rlscript::load_str(&source, "random_walk.rlgrid", Limits::default()).unwrap()
+}
+
+#[test]
+fn the_random_walk_s_exact_values_are_the_book_s() {
+    let loaded = random_walk();
+    for learner in &loaded.scenario.learners {
+        let result = train_with(&loaded.mdp, learner, Parallelism::Serial);
+        let p = result.prediction.expect("a predicting learner");
+        // Cells L A B C D E R: the terminals are 0, A to E are 1/6 to 5/6.
+        let want = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 0.0].map(|k| k / 6.0);
+        for (s, (got, want)) in p.truth.iter().zip(want).enumerate() {
+            let got = got.expect("a defined value");
+            assert!(
+                (got - want).abs() < 1e-12,
+                "state {s}: {got} against {want}"
+            );
+        }
+        // The random policy: left and right with 1/2 each in A to E.
+        assert_eq!(&p.policy[2..12], &[0.5; 10]);
+    }
+}
+
+#[test]
+fn a_seed_reproduces_a_predicting_run_at_any_thread_count() {
+    let loaded = random_walk();
+    for learner in &loaded.scenario.learners {
+        let one = train_with(&loaded.mdp, learner, Parallelism::Serial);
+        let four = train_with(&loaded.mdp, learner, Parallelism::Threads(4));
+        assert_eq!(one.prediction, four.prediction);
+        assert_eq!(one.runs, four.runs);
+        assert_eq!(one.mean_v, four.mean_v);
+    }
+}
+
+fn rlscript() -> Command {
+    let mut cmd = Command::new(get_cargo_bin("rlscript"));
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
+    cmd
+}
+
+#[test]
+fn run_reports_the_error_curve_in_text_json_and_csv() {
+    let json = rlscript()
+        .args(["run", "scenarios/random_walk.rlgrid", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(json.status.code(), Some(0), "{json:?}");
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let td = &value["learners"][0];
+    assert_eq!(td["algorithm"], "td");
+    assert_eq!(td["settings"]["predict"], "random");
+    let p = &td["prediction"];
+    assert_eq!(p["method"], "td(0)");
+    assert_eq!(p["rms_error"].as_array().unwrap().len(), 100);
+    assert_eq!(p["final_rms_error"].as_array().unwrap().len(), 100);
+    let truth: Vec<f64> = p["true_values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!((truth[3] - 0.5).abs() < 1e-12);
+    // The expectations about the error hold, and say what they measured.
+    let expectations = td["expectations"].as_array().unwrap();
+    assert!(expectations.iter().all(|e| e["passed"] == true));
+    assert!(
+        expectations[0]["expected"]
+            .as_str()
+            .unwrap()
+            .starts_with("rms error over last 10 episodes")
+    );
+
+    let csv = rlscript()
+        .args([
+            "run",
+            "scenarios/random_walk.rlgrid",
+            "--curve-csv",
+            "/dev/stdout",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(csv.status.code(), Some(0), "{csv:?}");
+    let text = String::from_utf8(csv.stdout).unwrap();
+    assert!(text.contains("rms error per episode"));
+    let header = text.lines().find(|l| l.starts_with("episode,")).unwrap();
+    assert!(header.contains(",td_episode_length,td_rms_error,mc_return_mean,"));
+}
+
+#[test]
+fn a_predicting_mistake_is_one_diagnostic_and_exit_2() {
+    let out = rlscript()
+        .args(["check", "tests/corpus/err_prediction_mistakes.rlgrid"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    // Eight learners and expectations with one mistake each: eight diagnostics.
+    assert_eq!(stderr.matches("rlgrid::check::").count(), 8, "{stderr}");
+    assert!(stderr.contains("rlgrid::check::missing_policy"));
+    assert!(stderr.contains("rlgrid::check::no_prediction"));
+}
