@@ -64,6 +64,9 @@ pub(crate) fn watch(ctx: &Ctx, args: &WatchArgs) -> Result<(), CliError> {
     let every = args
         .every
         .unwrap_or_else(|| watch::default_every(learner.max_episodes));
+    if learner.prediction.is_some() {
+        return Err(CliError::Overrides(vec![predicting(l, learner)]));
+    }
     check_frames(l, learner.max_episodes, every, ctx.limits.max_memory)?;
     let terminal = std::io::stdout().is_terminal();
     if !terminal && args.plot.is_none() {
@@ -111,6 +114,26 @@ fn check_frames(l: &Loaded, episodes: u64, every: u64, max_memory: u64) -> Resul
         source: arg,
         items: vec![d],
     }]))
+}
+
+/// A predicting learner follows a fixed policy: there is no greedy policy being learned
+/// to animate.
+fn predicting(loaded: &Loaded, learner: &crate::scenario::Learner) -> Diagnostics {
+    let d = Diagnostic::error(
+        "rlgrid::cli::predicting_learner",
+        format!(
+            "`{}` predicts a fixed policy's values; `watch` animates control learners",
+            learner.name
+        ),
+        learner.name_span,
+    )
+    .with_label("a predicting learner")
+    .with_help("use `rlscript run` for its values and error curve, or watch another learner.");
+    Diagnostics {
+        file_name: loaded.warnings.file_name.clone(),
+        source: loaded.warnings.source.clone(),
+        items: vec![d],
+    }
 }
 
 /// Shown at the end of the file, where a `learner` block could go.
