@@ -150,12 +150,25 @@ fn cell_text(game: &PlayState, s: usize) -> String {
 
 /// A reward in at most [`MYSTERY_CELL`] characters.
 fn short_number(x: f64) -> String {
+    let fits = |text: &String| text.chars().count() <= MYSTERY_CELL;
     let text = compact(x);
-    if text.chars().count() <= MYSTERY_CELL {
-        text
-    } else {
-        crate::render::number::abbreviated(x)
+    if fits(&text) {
+        return text;
     }
+    // A decimal below 1 without its leading zero: the lecture's step reward -0.04 is `-.04`.
+    let short = match text.strip_prefix('-') {
+        Some(rest) => rest.strip_prefix("0.").map(|d| format!("-.{d}")),
+        None => text.strip_prefix("0.").map(|d| format!(".{d}")),
+    };
+    if let Some(short) = short.filter(fits) {
+        return short;
+    }
+    let rounded = crate::render::number::abbreviated(x);
+    // Rounding a small cost to `0.0` would hide that it costs: keep its sign.
+    if x < 0.0 && !rounded.starts_with('-') {
+        return format!("-{}", &rounded[..rounded.len().min(MYSTERY_CELL - 1)]);
+    }
+    rounded
 }
 
 fn panel_lines(game: &PlayState) -> Vec<Line<'static>> {
@@ -345,4 +358,26 @@ fn help_line(game: &PlayState) -> String {
     keys.push("r restart".to_string());
     keys.push("q quit".to_string());
     keys.join(" · ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_number;
+
+    #[test]
+    fn a_mystery_cell_keeps_a_small_cost_visible_in_four_characters() {
+        // The lecture's step reward: `0.0` would say entering the cell was free.
+        assert_eq!(short_number(-0.04), "-.04");
+        assert_eq!(short_number(0.125), ".125");
+        assert_eq!(short_number(-0.004), "-0.0");
+        assert_eq!(short_number(-100.0), "-100");
+        assert_eq!(short_number(1.0), "1");
+        assert_eq!(short_number(12345.0), "12k");
+        for x in [-0.04, 0.125, -0.004, -100.0, 12345.0, -0.5, 2.75] {
+            assert!(
+                short_number(x).chars().count() <= super::MYSTERY_CELL,
+                "{x}"
+            );
+        }
+    }
 }

@@ -8,7 +8,7 @@ use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::Paragraph;
+use ratatui::widgets::{Paragraph, Wrap};
 
 use super::watch::View;
 use crate::Loaded;
@@ -20,35 +20,97 @@ use crate::scenario::{Scenario, TileKind};
 /// Draw `view` of `loaded`'s scenario over the whole frame.
 pub fn draw(frame: &mut Frame<'_>, loaded: &Loaded, view: &View<'_>) {
     let scenario = &loaded.scenario;
-    let grid_height = u16::try_from(scenario.rows).unwrap_or(u16::MAX);
-    let [title, _, body, _, curve, keys] = Layout::vertical([
-        Constraint::Length(1),
-        Constraint::Length(1),
-        Constraint::Length(grid_height.max(4)),
-        Constraint::Length(1),
-        Constraint::Length(2),
-        Constraint::Length(1),
-    ])
-    .areas(frame.area());
-    frame.render_widget(Paragraph::new(title_line(scenario, view)), title);
-    // Only the cells that can show: a cell takes at least three columns, after the
-    // margin and the gap before the key.
-    let fits = (
-        usize::from(body.height),
-        usize::from(body.width.saturating_sub(4)) / 3,
-    );
-    let grid = grid_lines(loaded, view, fits);
-    let grid_width = grid.first().map_or(0, Line::width);
-    let [left, _, right] = Layout::horizontal([
-        Constraint::Length(u16::try_from(grid_width + 2).unwrap_or(u16::MAX)),
-        Constraint::Length(2),
-        Constraint::Min(0),
-    ])
-    .areas(body);
+    let grid_height = u16::try_from(scenario.rows).unwrap_or(u16::MAX).max(4);
+    let mut areas = Areas::new(frame.area(), grid_height);
+    let mut grid = grid_lines(loaded, view, areas.fits());
+    // The key beside the grid wraps in a narrow window, and is left out where even
+    // its words would not fit.
+    let room = areas.right(&grid).width;
+    let key = if room >= KEY_MIN_WIDTH {
+        key_lines(scenario, view)
+    } else {
+        Vec::new()
+    };
+    let wrapped = wrapped_height(&key, room);
+    if wrapped > grid_height {
+        areas = Areas::new(frame.area(), wrapped);
+        grid = grid_lines(loaded, view, areas.fits());
+    }
+    let title = title_line(scenario, view, areas.title.width);
+    frame.render_widget(Paragraph::new(title), areas.title);
+    let right = areas.right(&grid);
+    let [left, _, _] = areas.columns(&grid);
     frame.render_widget(Paragraph::new(grid), inset(left));
-    frame.render_widget(Paragraph::new(key_lines(scenario, view)), right);
+    frame.render_widget(Paragraph::new(key).wrap(Wrap { trim: true }), right);
+    let curve = areas.curve;
     frame.render_widget(Paragraph::new(curve_lines(view, curve.width)), curve);
-    frame.render_widget(Paragraph::new(status_line(view)), keys);
+    frame.render_widget(Paragraph::new(status_line(view)), areas.keys);
+}
+
+/// The narrowest column the key beside the grid wraps into.
+const KEY_MIN_WIDTH: u16 = 24;
+
+/// Where the title, the grid with its key, the curve and the keys go.
+struct Areas {
+    title: Rect,
+    body: Rect,
+    curve: Rect,
+    keys: Rect,
+}
+
+impl Areas {
+    fn new(area: Rect, body_height: u16) -> Areas {
+        let [title, _, body, _, curve, keys] = Layout::vertical([
+            Constraint::Length(1),
+            Constraint::Length(1),
+            Constraint::Length(body_height),
+            Constraint::Length(1),
+            Constraint::Length(2),
+            Constraint::Length(1),
+        ])
+        .areas(area);
+        Areas {
+            title,
+            body,
+            curve,
+            keys,
+        }
+    }
+
+    /// The rows and columns of cells that can show: a cell takes at least three
+    /// columns, after the margin and the gap before the key.
+    fn fits(&self) -> (usize, usize) {
+        let cols = usize::from(self.body.width.saturating_sub(4)) / 3;
+        (usize::from(self.body.height), cols)
+    }
+
+    fn columns(&self, grid: &[Line<'_>]) -> [Rect; 3] {
+        let grid_width = grid.first().map_or(0, Line::width);
+        Layout::horizontal([
+            Constraint::Length(u16::try_from(grid_width + 2).unwrap_or(u16::MAX)),
+            Constraint::Length(2),
+            Constraint::Min(0),
+        ])
+        .areas(self.body)
+    }
+
+    fn right(&self, grid: &[Line<'_>]) -> Rect {
+        self.columns(grid)[2]
+    }
+}
+
+/// The rows `lines` take word-wrapped at `width` columns: a line of `w` columns takes
+/// `w / width` rows rounded up, and one more where words pushed down leave gaps.
+fn wrapped_height(lines: &[Line<'_>], width: u16) -> u16 {
+    let width = usize::from(width.max(1));
+    let rows: usize = lines
+        .iter()
+        .map(|l| match l.width().div_ceil(width) {
+            0 | 1 => 1,
+            n => n + 1,
+        })
+        .sum();
+    u16::try_from(rows).unwrap_or(u16::MAX)
 }
 
 /// Two columns of margin on the left.
@@ -60,22 +122,28 @@ fn inset(area: Rect) -> Rect {
     }
 }
 
-fn title_line(scenario: &Scenario, view: &View<'_>) -> Line<'static> {
+/// The name, the learner and how far training is; in a window too narrow for the whole
+/// sentence (80 columns and a long name), the short form `after 100/500 episodes, frame 5/21`.
+fn title_line(scenario: &Scenario, view: &View<'_>, width: u16) -> Line<'static> {
     let w = view.watched;
-    Line::from(vec![
-        Span::styled(
-            format!("{} — {}", scenario.name, w.learner),
-            Style::new().add_modifier(Modifier::BOLD),
-        ),
-        Span::raw(format!(
-            ": after {} of {} episodes (frame {} of {}, one every {})",
-            view.frame.episode,
-            w.planned,
-            view.frame_index + 1,
-            view.frames,
-            w.every
-        )),
-    ])
+    let name = Span::styled(
+        format!("{} — {}", scenario.name, w.learner),
+        Style::new().add_modifier(Modifier::BOLD),
+    );
+    let (episode, frame) = (view.frame.episode, view.frame_index + 1);
+    let long = format!(
+        ": after {episode} of {} episodes (frame {frame} of {}, one every {})",
+        w.planned, view.frames, w.every
+    );
+    let tail = if name.width() + long.chars().count() <= usize::from(width) {
+        long
+    } else {
+        format!(
+            ": after {episode}/{} episodes, frame {frame}/{}",
+            w.planned, view.frames
+        )
+    };
+    Line::from(vec![name, Span::raw(tail)])
 }
 
 /// One line per grid row: each cell its arrow or tile, on its value's shade; at most

@@ -196,10 +196,20 @@ fn any_window_draws_the_top_left_of_the_grid() {
     let small = screen_sized(&loaded, &model, 20, 12);
     let grid = |row: usize| -> String {
         let line = small.lines().nth(2 + row).unwrap_or_default();
-        line.chars().take(17).collect()
+        let cut: String = line.chars().take(17).collect();
+        cut.trim_end().to_string()
     };
-    assert_eq!(grid(0), "   ^  ^  ^  ^  ^ ", "{small}");
+    assert_eq!(grid(0), "   ^  ^  ^  ^  ^", "{small}");
     assert_eq!(grid(3), "   @  c  c  c  c", "{small}");
+    // Beside a grid cut that narrow, the key would wrap a word a line: it is left out.
+    assert!(!small.contains("values"), "{small}");
+    // At 80 columns the key wraps beside the cliff instead of being cut.
+    let wide = screen_sized(&loaded, &model, 80, 24);
+    assert!(
+        wide.contains("reaches the goal") || wide.contains("loop") || wide.contains("without"),
+        "{wide}"
+    );
+    assert!(wide.lines().all(|l| l.chars().count() <= 80), "{wide}");
 }
 
 #[test]
