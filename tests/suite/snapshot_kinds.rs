@@ -233,7 +233,7 @@ fn a_path_snapshot_is_filled_fails_when_the_path_changes_and_is_updated() {
     let (code, _, stderr) = test_in(&dir, &[], false);
     assert_eq!(code, Some(1), "{stderr}");
     assert!(stderr.contains("from the snapshot's path"), "{stderr}");
-    assert!(stderr.contains("snapshot | learned"), "{stderr}");
+    assert!(stderr.contains("snapshot | optimal"), "{stderr}");
     assert!(stderr.contains('*'), "{stderr}");
     assert_eq!(test_in(&dir, &["--update"], false).0, Some(0));
     assert_ne!(read(), small("0.9", "-1", pinned));
@@ -265,7 +265,7 @@ fn a_metrics_snapshot_is_filled_fails_beyond_its_tolerance_and_is_updated() {
         "{stderr}"
     );
     assert!(
-        stderr.contains("expected return    * 0.8100 → 0.6400  (± 0.1)"),
+        stderr.contains("* expected return      0.8100 → 0.6400  (± 0.1)"),
         "{stderr}"
     );
     assert_eq!(test_in(&dir, &["--update"], false).0, Some(0));

@@ -1,5 +1,5 @@
 //! The map-change workflow of `rlscript test`: pin a policy snapshot, change the map,
-//! see the snapshot fail beside the learned policy, `--update`, and pass again.
+//! see the snapshot fail beside the optimal policy, `--update`, and pass again.
 
 use std::path::Path;
 
@@ -51,7 +51,7 @@ fn a_map_change_fails_the_snapshot_and_update_rewrites_it() {
         stderr.contains("`v` at (2, 1) is not an action on a hole"),
         "{stderr}"
     );
-    assert!(stderr.contains("snapshot | learned"), "{stderr}");
+    assert!(stderr.contains("snapshot | optimal"), "{stderr}");
     // Update rewrites the body with the new optimum, which then passes.
     let (code, stdout, stderr) = test(&dir, true);
     assert_eq!(code, Some(0), "{stdout}{stderr}");

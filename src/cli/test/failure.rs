@@ -30,6 +30,15 @@ pub(super) fn failure(
     (base.with_label(label).with_help(help), extra)
 }
 
+/// What the result beside a snapshot is called: `learned` for a learner's, `optimal` for
+/// the exact optimum's (`expect optimal policy snapshot { }`).
+fn found(e: &Expectation) -> &'static str {
+    match e.subject {
+        crate::scenario::Subject::Learner(_) => "learned",
+        crate::scenario::Subject::Optimal => "optimal",
+    }
+}
+
 /// The label, help and text after the diagnostic of a failed expectation.
 fn failure_parts(
     loaded: &Loaded,
@@ -81,7 +90,7 @@ fn failure_parts(
                 actions, differing, ..
             },
             claim,
-        ) => policy_failure(loaded, report, claim, actions, differing),
+        ) => policy_failure(loaded, report, claim, actions, differing, found(e)),
         (Observed::Path(path), Claim::Path(check)) => path_failure(loaded, path, check),
         (Observed::Action(got), Claim::ActionAt { cell, action }) => {
             let got = got.map_or_else(|| String::from("no action"), |a| format!("`{}`", a.name()));
@@ -148,7 +157,14 @@ fn failure_parts(
                 values, differing, ..
             },
             Claim::Values { art, body_span },
-        ) => kinds::values(loaded, *body_span, art.as_ref(), values, differing),
+        ) => kinds::values(
+            loaded,
+            *body_span,
+            art.as_ref(),
+            values,
+            differing,
+            found(e),
+        ),
         (
             Observed::PathDrawn {
                 path,
@@ -157,9 +173,16 @@ fn failure_parts(
                 ..
             },
             Claim::PathSnapshot { art, body_span },
-        ) => kinds::path(loaded, *body_span, art.as_ref(), (path, drawn), differing),
+        ) => kinds::path(
+            loaded,
+            *body_span,
+            art.as_ref(),
+            (path, drawn),
+            differing,
+            found(e),
+        ),
         (Observed::Metrics { figures, differing }, Claim::Metrics { lines, .. }) => {
-            kinds::metrics(lines.as_deref(), figures, differing)
+            kinds::metrics(lines.as_deref(), figures, differing, found(e))
         }
         (other, _) => (
             String::from("does not hold"),
@@ -258,6 +281,7 @@ fn policy_failure(
     claim: &Claim,
     actions: &[Option<crate::scenario::Action>],
     differing: &[usize],
+    found: &str,
 ) -> (String, String, String) {
     let scenario = &loaded.scenario;
     let learned = art_rows(scenario, actions);
@@ -269,7 +293,7 @@ fn policy_failure(
                     ..
                 }),
             ..
-        } => return stale_failure(misfit, &learned, differing),
+        } => return stale_failure(misfit, &learned, differing, found),
         Claim::Policy { art: Some(art), .. } => (
             Some(
                 (0..scenario.rows)
@@ -301,11 +325,11 @@ fn policy_failure(
     let Some(expected) = expected else {
         return (
             String::from("the snapshot is empty"),
-            String::from(
-                "run `rlscript test --update` to fill the snapshot in with the learned policy, then review and commit it.",
+            format!(
+                "run `rlscript test --update` to fill the snapshot in with the {found} policy, then review and commit it.",
             ),
             format!(
-                "  learned policy:\n{}\n\n",
+                "  {found} policy:\n{}\n\n",
                 side_by_side(None, &learned, &[])
             ),
         );
@@ -318,25 +342,26 @@ fn policy_failure(
     };
     let help = match claim {
         Claim::Policy { snapshot: true, .. } => format!(
-            "{what} | learned: cells marked `*` differ. If the new policy is right, run `rlscript test --update`."
+            "{what} | {found}: cells marked `*` differ. If the new policy is right, run `rlscript test --update`."
         ),
-        _ => format!("{what} | learned: cells marked `*` differ."),
+        _ => format!("{what} | {found}: cells marked `*` differ."),
     };
     (
         format!("{n} {cells} from the {what} policy"),
         help,
         format!(
-            "  {what} | learned\n{}\n\n",
+            "  {what} | {found}\n{}\n\n",
             side_by_side(Some(&expected), &learned, differing)
         ),
     )
 }
 
-/// A snapshot body that no longer fits the map, beside the learned policy.
+/// A snapshot body that no longer fits the map, beside the policy found now.
 fn stale_failure(
     misfit: &Misfit,
     learned: &[Vec<String>],
     differing: &[usize],
+    found: &str,
 ) -> (String, String, String) {
     (
         String::from("the snapshot no longer fits the map"),
@@ -345,7 +370,7 @@ fn stale_failure(
             misfit.reason
         ),
         format!(
-            "  snapshot | learned\n{}\n\n",
+            "  snapshot | {found}\n{}\n\n",
             side_by_side(Some(&misfit.drawn), learned, differing)
         ),
     )

@@ -1,5 +1,5 @@
 //! The failure views of `values`, `path` and `metrics` snapshots: the body as written
-//! beside what was learned, drawn as `--update` would write it, each differing cell marked
+//! beside the result (`learned`, or `optimal` for the optimum), drawn as `--update` would write it, each differing cell marked
 //! `*`; for values, `old → new` for every cell beyond its precision; for metrics, `→ new`
 //! after each line that differs.
 
@@ -25,14 +25,14 @@ fn written(loaded: &Loaded, body: crate::ast::Span) -> Vec<Vec<String>> {
     body_cells(source.get(body.start..body.end).unwrap_or_default())
 }
 
-fn empty(what: &str, learned: &[Vec<String>]) -> Parts {
+fn empty(what: &str, found: &str, learned: &[Vec<String>]) -> Parts {
     (
         String::from("the snapshot is empty"),
         format!(
-            "run `rlscript test --update` to fill the snapshot in with the learned {what}, then review and commit it."
+            "run `rlscript test --update` to fill the snapshot in with the {found} {what}, then review and commit it."
         ),
         format!(
-            "  learned {what}:\n{}\n\n",
+            "  {found} {what}:\n{}\n\n",
             side_by_side(None, learned, &[])
         ),
     )
@@ -43,12 +43,13 @@ fn stale(
     drawn: &[Vec<String>],
     learned: &[Vec<String>],
     differing: &[usize],
+    found: &str,
 ) -> Parts {
     (
         String::from("the snapshot no longer fits the map"),
         format!("{reason}: the map changed since the snapshot was taken. {ACCEPT}"),
         format!(
-            "  snapshot | learned\n{}\n\n",
+            "  snapshot | {found}\n{}\n\n",
             side_by_side(Some(drawn), learned, differing)
         ),
     )
@@ -68,15 +69,16 @@ pub(super) fn values(
     art: Option<&ValuesArt>,
     values: &[f64],
     differing: &[usize],
+    found: &str,
 ) -> Parts {
     let scenario = &loaded.scenario;
     let old = written(loaded, body);
     let Some(art) = art else {
-        return empty("values", &value_rows(scenario, values, None, &[]));
+        return empty("values", found, &value_rows(scenario, values, None, &[]));
     };
     let learned = value_rows(scenario, values, Some(art), &old);
     if let Some(misfit) = &art.misfit {
-        return stale(&misfit.reason, &misfit.drawn, &learned, differing);
+        return stale(&misfit.reason, &misfit.drawn, &learned, differing, found);
     }
     let decimals = written_decimals(Some(art)) as usize;
     let old_cells: Vec<&String> = old.iter().flatten().collect();
@@ -112,14 +114,14 @@ pub(super) fn values(
     (
         format!("{n} {} beyond the snapshot's precision", cells(n)),
         format!(
-            "snapshot | learned: cells marked `*` differ by more than one unit in their last written decimal ({} at {decimals} decimals). {ACCEPT}",
+            "snapshot | {found}: cells marked `*` differ by more than one unit in their last written decimal ({} at {decimals} decimals). {ACCEPT}",
             fixed(
                 crate::scenario::precision(u32::try_from(decimals).unwrap_or(0)),
                 decimals
             )
         ),
         format!(
-            "  snapshot | learned\n{}\n\n{list}\n",
+            "  snapshot | {found}\n{}\n\n{list}\n",
             side_by_side(Some(&old), &learned, differing)
         ),
     )
@@ -131,13 +133,14 @@ pub(super) fn path(
     art: Option<&PolicyArt>,
     (path, drawn): (&GreedyPath, &[Option<Action>]),
     differing: &[usize],
+    found: &str,
 ) -> Parts {
     let learned = crate::art::path_rows(&loaded.scenario, drawn);
     let Some(art) = art else {
-        return empty("path", &learned);
+        return empty("path", found, &learned);
     };
     if let Some(misfit) = &art.misfit {
-        return stale(&misfit.reason, &misfit.drawn, &learned, differing);
+        return stale(&misfit.reason, &misfit.drawn, &learned, differing, found);
     }
     let n = differing.len();
     let end = if path.looped {
@@ -150,12 +153,12 @@ pub(super) fn path(
     (
         format!("{n} {} from the snapshot's path", cells(n)),
         format!(
-            "snapshot | learned: cells marked `*` differ; the greedy path is `{}` ({} moves), {end}. {ACCEPT}",
+            "snapshot | {found}: cells marked `*` differ; the greedy path is `{}` ({} moves), {end}. {ACCEPT}",
             moves(path),
             path.moves.len()
         ),
         format!(
-            "  snapshot | learned\n{}\n\n",
+            "  snapshot | {found}\n{}\n\n",
             side_by_side(Some(&written(loaded, body)), &learned, differing)
         ),
     )
@@ -165,6 +168,7 @@ pub(super) fn metrics(
     lines: Option<&[MetricLine]>,
     figures: &[Option<f64>],
     differing: &[Metric],
+    found: &str,
 ) -> Parts {
     let figure = |m: Metric| {
         let at = Metric::ALL.iter().position(|&x| x == m).unwrap_or(0);
@@ -183,10 +187,10 @@ pub(super) fn metrics(
             .collect();
         return (
             String::from("the snapshot is empty"),
-            String::from(
-                "run `rlscript test --update` to fill the snapshot in with the learned metrics, then review and commit it.",
+            format!(
+                "run `rlscript test --update` to fill the snapshot in with the {found} metrics, then review and commit it.",
             ),
-            format!("  learned metrics:\n{learned}\n"),
+            format!("  {found} metrics:\n{learned}\n"),
         );
     };
     let width = lines
@@ -202,7 +206,7 @@ pub(super) fn metrics(
             if differing.contains(&l.metric) {
                 let new = text(figure(l.metric), l.decimals);
                 format!(
-                    "  {name:<width$}* {old} → {new}  (± {})\n",
+                    "* {name:<width$}  {old} → {new}  (± {})\n",
                     l.tolerance_text
                 )
             } else {
@@ -230,6 +234,6 @@ pub(super) fn metrics(
             names.join(", "),
             if n == 1 { "s" } else { "" }
         ),
-        format!("  snapshot → learned\n{view}\n"),
+        format!("  snapshot → {found}\n{view}\n"),
     )
 }
