@@ -24,7 +24,7 @@ mod diff;
 
 pub use bodies::{snapshot_values, value_rows, written_decimals};
 pub use diff::body_rows as body_cells;
-pub use diff::{SnapshotDiff, SnapshotKind, snapshot_diffs};
+pub use diff::{SnapshotDiff, SnapshotKind, kind as snapshot_kind, snapshot_diffs};
 
 use crate::Loaded;
 use crate::expect::ExpectationResult;

@@ -493,6 +493,8 @@ fn to_review(
                 &file,
                 line,
                 header(source, e),
+                // Every rewrite is of a snapshot; drawn as a grid if ever not.
+                update::snapshot_kind(&e.claim).unwrap_or(update::SnapshotKind::Policy),
                 source,
                 rw,
             ))

@@ -1,7 +1,7 @@
 //! Code actions: the quick fixes of diagnostics whose help suggests a word ("did you mean
 //! `floor`?"): the word at the diagnostic's span is replaced by the suggestion; and after a
-//! run from the editor (`run.rs`), filling each `policy snapshot` that does not hold with the
-//! learned policy, as `rlscript test --update` would.
+//! run from the editor (`run.rs`), filling each snapshot that does not hold with the learned
+//! or optimal result, as `rlscript test --update` would.
 
 use lsp_types::{
     CodeAction, CodeActionKind, CodeActionOrCommand, DocumentChanges, OneOf,
@@ -16,12 +16,12 @@ pub(crate) fn quick_fixes(doc: &Document, range: Range) -> Vec<CodeActionOrComma
     let end = doc.map.offset(&doc.text, range.end);
     let mut actions = suggestions(doc, start, end);
     let fills = doc.outcomes.iter().flat_map(|o| &o.fills);
-    for (statement, body, text) in fills {
-        if statement.start <= end && start <= statement.end {
+    for fill in fills {
+        if fill.statement.start <= end && start <= fill.statement.end {
             actions.push(action(
                 doc,
-                "fill the snapshot with the learned policy".to_owned(),
-                TextEdit::new(doc.range(*body), text.clone()),
+                fill.title.clone(),
+                TextEdit::new(doc.range(fill.body), fill.text.clone()),
                 None,
             ));
         }

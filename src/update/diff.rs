@@ -76,7 +76,9 @@ pub fn snapshot_diffs(
         .collect()
 }
 
-fn kind(claim: &Claim) -> Option<SnapshotKind> {
+/// The kind of snapshot `claim` is, if it is one.
+#[must_use]
+pub fn kind(claim: &Claim) -> Option<SnapshotKind> {
     match claim {
         Claim::Policy { snapshot: true, .. } => Some(SnapshotKind::Policy),
         Claim::Values { .. } => Some(SnapshotKind::Values),

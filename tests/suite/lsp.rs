@@ -361,3 +361,36 @@ fn a_run_from_the_editor_shows_pass_and_fail_and_fills_a_snapshot() {
     assert_json_snapshot!("code_action_fill", fill[0]["edit"]);
     client.stop();
 }
+
+#[test]
+fn each_snapshot_kind_is_filled_under_its_own_title() {
+    let mut client = Client::start();
+    let mut text = fixed();
+    text.push_str("expect optimal values snapshot { }\nexpect q metrics snapshot { }\n");
+    client.open(&text);
+    let ran = client.request(
+        "workspace/executeCommand",
+        json!({ "command": "rlscript.run", "arguments": [URI] }),
+    );
+    assert_eq!(ran, Value::Null);
+    let title_at = |client: &mut Client, line: usize| {
+        let actions = client.request(
+            "textDocument/codeAction",
+            json!({
+                "textDocument": { "uri": URI },
+                "range": { "start": { "line": line, "character": 0 }, "end": { "line": line, "character": 0 } },
+                "context": { "diagnostics": [] }
+            }),
+        );
+        actions[0]["title"].clone()
+    };
+    assert_eq!(
+        title_at(&mut client, 20),
+        "fill the snapshot with the optimal values"
+    );
+    assert_eq!(
+        title_at(&mut client, 21),
+        "fill the snapshot with the learned metrics"
+    );
+    client.stop();
+}

@@ -9,7 +9,8 @@ const KEYWORDS = new Set(
   ('scenario description grid tiles legend start step reward bump actions dynamics stay probability wind ' +
     'discount episode limit learner expect algorithm exploration size initial values episodes runs seed ' +
     'until temperature decay policy snapshot optimal path length value at mean return over last in of ' +
-    'least reaches avoids success gap optimum then back to plus with every per runs converged converge within').split(' '),
+    'least reaches avoids success gap optimum then back to plus with every per runs converged converge within ' +
+    'metrics expected cells from bottom top left experience Q').split(' '),
 );
 
 /** A stream highlighter: comments, strings, numbers, keywords; grid and policy-art rows as cells. */
@@ -30,9 +31,10 @@ const rlgrid = StreamLanguage.define({
     if (stream.match(/^"(?:[^"\\]|\\.)*"?/)) return 'string';
     if (stream.match(/^[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?%?/i)) return 'number';
     if (stream.match(/^\{\s*$/)) {
-      // A block whose lines are taken as they are: `grid {` and `policy ... {`.
+      // A block whose lines are taken as they are: `grid {`, `policy ... {` and the
+      // `path snapshot {` art; values and metrics bodies keep their numbers coloured.
       const line = stream.string;
-      if (/^\s*grid\b/.test(line) || /\bpolicy\b/.test(line)) state.raw = true;
+      if (/^\s*grid\b/.test(line) || /\b(policy|path)\b/.test(line)) state.raw = true;
       return 'brace';
     }
     if (stream.match(/^[{}()]/)) return 'brace';

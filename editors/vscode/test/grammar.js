@@ -23,6 +23,14 @@ for (const snap of fs.readdirSync(copies).filter((n) => n.endsWith(".snap"))) {
     throw new Error(`${snap}: its scenario is gone; delete the snapshot`);
   }
 }
+// The snapshot tool writes a missing snapshot and passes: in CI that would be a snapshot
+// nobody reviewed, so a shipped scenario without one fails there.
+if (process.env.CI) {
+  const missing = names.filter((n) => !fs.existsSync(path.join(copies, `${n}.snap`)));
+  if (missing.length > 0) {
+    throw new Error(`no reviewed grammar snapshot for ${missing.join(", ")}: run \`node test/grammar.js\` and review it`);
+  }
+}
 const grammar = path.join(here, "..", "syntaxes", "rlgrid.tmLanguage.json");
 const bin = (tool) => path.join(here, "..", "node_modules", ".bin", tool);
 const run = (tool, args) =>

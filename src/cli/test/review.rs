@@ -14,7 +14,7 @@
 use std::io;
 
 use super::failure::side_by_side;
-use crate::update::Rewrite;
+use crate::update::{Rewrite, SnapshotKind};
 
 /// A snapshot that `--update` would rewrite, as the review shows it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -25,6 +25,10 @@ pub(crate) struct PendingSnapshot {
     pub line: usize,
     /// The statement up to its body: `expect q policy snapshot`.
     pub statement: String,
+    /// A metrics body is a list of lines, shown `-` old `+` new; the others are grids.
+    pub kind: SnapshotKind,
+    /// The body's lines as written and as `--update` writes them, for a list.
+    pub lines: (Vec<String>, Vec<String>),
     /// The body's cells as written, row by row; `None` for an empty body.
     pub old: Option<Vec<Vec<String>>>,
     /// The cells `--update` would write.
@@ -41,13 +45,13 @@ impl PendingSnapshot {
         file: &str,
         line: usize,
         statement: String,
+        kind: SnapshotKind,
         source: &str,
         rewrite: Rewrite,
     ) -> PendingSnapshot {
-        let old = source
-            .get(rewrite.range.clone())
-            .map(body_rows)
-            .filter(|rows| !rows.is_empty());
+        let old_text = source.get(rewrite.range.clone()).unwrap_or_default();
+        let lines = (body_lines(old_text), body_lines(&rewrite.text));
+        let old = Some(body_rows(old_text)).filter(|rows| !rows.is_empty());
         let new = body_rows(&rewrite.text);
         let changed_cells = old
             .as_deref()
@@ -56,6 +60,8 @@ impl PendingSnapshot {
             file: file.to_owned(),
             line,
             statement,
+            kind,
+            lines,
             old,
             new,
             changed_cells,
@@ -73,6 +79,7 @@ impl PendingSnapshot {
             self.statement
         );
         match &self.old {
+            Some(_) if self.kind == SnapshotKind::Metrics => text.push_str(&self.line_diff()),
             Some(old) => {
                 let n = self.changed_cells.len();
                 let cells = if n == 1 { "cell" } else { "cells" };
@@ -89,6 +96,49 @@ impl PendingSnapshot {
         text.push_str(KEYS_HELP);
         text
     }
+}
+
+impl PendingSnapshot {
+    /// A list body, line by line as insta shows it: `-` the line as written, `+` as it
+    /// would be written, unchanged lines as they are.
+    fn line_diff(&self) -> String {
+        let (old, new) = &self.lines;
+        let n = (0..old.len().max(new.len()))
+            .filter(|&i| old.get(i) != new.get(i))
+            .count();
+        let what = if n == 1 {
+            "line changes"
+        } else {
+            "lines change"
+        };
+        let mut text = format!("  -old +new: {n} {what}\n");
+        for i in 0..old.len().max(new.len()) {
+            match (old.get(i), new.get(i)) {
+                (Some(a), Some(b)) if a == b => text.push_str(&format!("    {a}\n")),
+                (a, b) => {
+                    for (sign, line) in [('-', a), ('+', b)] {
+                        if let Some(line) = line {
+                            text.push_str(&format!("  {sign} {line}\n"));
+                        }
+                    }
+                }
+            }
+        }
+        text
+    }
+}
+
+/// The lines of a body's text from the end of its opening `{` line to its `}`, trimmed.
+fn body_lines(text: &str) -> Vec<String> {
+    let mut lines: Vec<&str> = text.split('\n').skip(1).map(str::trim).collect();
+    if lines.last() == Some(&"}") {
+        lines.pop();
+    }
+    lines
+        .into_iter()
+        .filter(|l| !l.is_empty())
+        .map(str::to_owned)
+        .collect()
 }
 
 /// The prompt under every snapshot.
@@ -290,7 +340,14 @@ mod tests {
                     text: String::from("\n  v v\n  > G\n}"),
                 };
                 let statement = String::from("expect q policy snapshot");
-                PendingSnapshot::new("a.rlgrid", 4, statement, source, rewrite)
+                PendingSnapshot::new(
+                    "a.rlgrid",
+                    4,
+                    statement,
+                    SnapshotKind::Policy,
+                    source,
+                    rewrite,
+                )
             })
             .collect()
     }
@@ -391,6 +448,7 @@ mod tests {
             "a.rlgrid",
             1,
             String::new(),
+            SnapshotKind::Policy,
             "x {\n}\n",
             Rewrite {
                 index: 0,
@@ -403,6 +461,34 @@ mod tests {
         assert!(
             p.view(0, 1)
                 .contains("the snapshot is empty; new:\n  >  G\n")
+        );
+    }
+
+    #[test]
+    fn a_metrics_body_is_shown_line_by_line() {
+        let source =
+            "m {\n  success probability 0.7402 ± 0.0001\n  gap to optimum 0.0000 ± 0.0001\n}\n";
+        let rewrite = Rewrite {
+            index: 0,
+            range: 3..source.len() - 2,
+            text: String::from(
+                "\n  success probability 0.3329 ± 0.0001\n  gap to optimum 0.0000 ± 0.0001\n}",
+            ),
+        };
+        let p = PendingSnapshot::new(
+            "a.rlgrid",
+            1,
+            String::new(),
+            SnapshotKind::Metrics,
+            source,
+            rewrite,
+        );
+        let view = p.view(0, 1);
+        assert!(
+            view.contains(
+                "  -old +new: 1 line changes\n  - success probability 0.7402 ± 0.0001\n  + success probability 0.3329 ± 0.0001\n    gap to optimum 0.0000 ± 0.0001\n"
+            ),
+            "{view}"
         );
     }
 }
