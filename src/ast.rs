@@ -214,6 +214,10 @@ pub enum SettingValue {
     },
     /// `until 100000 steps`.
     StepBudget(Number),
+    /// `step size A/(B + N)`: the whole form, A and B.
+    CountStep(Span, Number, Number),
+    /// `step size 1/N^W`: the whole form and ω.
+    PowerStep(Span, Number),
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -4,6 +4,7 @@
 //! contributes what it can, so a file with three mistakes gets three diagnostics. A
 //! `Scenario` is only built when there are no errors, which is what makes it valid.
 
+mod algorithm_params;
 mod budget;
 mod error;
 mod expect;

@@ -2,7 +2,9 @@
 //! [`TrainResult`], plain data (training formats and prints nothing).
 //!
 //! One file per family: `td` (Q-learning, SARSA, Expected SARSA, Double Q),
-//! `monte_carlo`, `policy_gradient` (REINFORCE, actor-critic). They share one
+//! `monte_carlo`, `policy_gradient` (REINFORCE, actor-critic), `nstep` (n-step SARSA and
+//! Expected SARSA), `traces` (SARSA(λ), Watkins's Q(λ)), `dyna` (Dyna-Q, Dyna-Q+) and
+//! `sweeping` (prioritized sweeping). They share one
 //! episode loop and the stop rules (`run`), one exploration type (`explore`) and
 //! their tables' step sizes and initial values (`table`). `docs/learners.md` writes
 //! every rule out.
@@ -29,14 +31,20 @@
 //! The discount is `learner.discount`, which the checker resolved (the learner's own or
 //! the scenario's).
 
+mod dyna;
 mod explore;
 mod monte_carlo;
+mod nstep;
 mod policy_gradient;
 mod run;
 mod runs;
+mod sweeping;
 mod table;
 mod td;
+mod traces;
 
+#[cfg(test)]
+mod hand_tests;
 #[cfg(test)]
 mod speed;
 #[cfg(test)]
@@ -372,6 +380,32 @@ fn run_replicate(
             let agent = policy_gradient::ActorCritic::new(&setup, rng);
             drive(&env, learner, agent, rng, max_steps)
         }
+        Algorithm::NStepSarsa { steps } | Algorithm::NStepExpectedSarsa { steps } => {
+            let expected = matches!(learner.algorithm, Algorithm::NStepExpectedSarsa { .. });
+            with_explorer!(exploration, e => {
+                let agent = nstep::NStep::new(&setup, e, *steps, expected, rng);
+                drive(&env, learner, agent, rng, max_steps)
+            })
+        }
+        Algorithm::SarsaLambda { lambda, traces } | Algorithm::WatkinsQ { lambda, traces } => {
+            let watkins = matches!(learner.algorithm, Algorithm::WatkinsQ { .. });
+            with_explorer!(exploration, e => {
+                let agent = traces::Eligibility::new(&setup, e, (*lambda, *traces), watkins, rng);
+                drive(&env, learner, agent, rng, max_steps)
+            })
+        }
+        Algorithm::DynaQ { planning } => with_explorer!(exploration, e => {
+            let agent = dyna::Dyna::new(&setup, e, *planning, None, rng);
+            drive(&env, learner, agent, rng, max_steps)
+        }),
+        Algorithm::DynaQPlus { planning, kappa } => with_explorer!(exploration, e => {
+            let agent = dyna::Dyna::new(&setup, e, *planning, Some(*kappa), rng);
+            drive(&env, learner, agent, rng, max_steps)
+        }),
+        Algorithm::PrioritizedSweeping { planning, theta } => with_explorer!(exploration, e => {
+            let agent = sweeping::PrioritizedSweeping::new(&setup, e, *planning, *theta, rng);
+            drive(&env, learner, agent, rng, max_steps)
+        }),
     }
 }
 

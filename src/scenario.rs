@@ -284,6 +284,13 @@ pub enum StepSize {
     Schedule(Schedule),
     /// 1 / N(s, a): the sample average.
     SampleAverage,
+    /// `a / (b + N(s, a))`, such as aima-python's `60/(59 + N)`.
+    Count {
+        a: f64,
+        b: f64,
+    },
+    /// `1 / N(s, a)^ω`.
+    Power(f64),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -301,6 +308,24 @@ pub enum Algorithm {
     MonteCarlo { visit: Visit },
     Reinforce { baseline: bool },
     ActorCritic,
+    // Multi-step and planning control (S&B chapters 7, 8 and 12): their parameters are
+    // learner settings, kept here so that a learner is still one `Algorithm`.
+    NStepSarsa { steps: u32 },
+    NStepExpectedSarsa { steps: u32 },
+    SarsaLambda { lambda: f64, traces: Traces },
+    WatkinsQ { lambda: f64, traces: Traces },
+    DynaQ { planning: u32 },
+    DynaQPlus { planning: u32, kappa: f64 },
+    PrioritizedSweeping { planning: u32, theta: f64 },
+}
+
+/// How an eligibility trace grows when its state-action is visited.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Traces {
+    /// `z(S, A) ← z(S, A) + 1`.
+    Accumulating,
+    /// `z(S, A) ← 1`.
+    Replacing,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -681,6 +681,12 @@ impl Builder<'_> {
             Rule::runs_set => LearnerSetting::Runs,
             Rule::seed_set => LearnerSetting::Seed,
             Rule::until_set => LearnerSetting::Until,
+            Rule::steps_set => LearnerSetting::Steps,
+            Rule::lambda_set => LearnerSetting::Lambda,
+            Rule::traces_set => LearnerSetting::Traces,
+            Rule::planning_set => LearnerSetting::PlanningSteps,
+            Rule::kappa_set => LearnerSetting::Kappa,
+            Rule::theta_set => LearnerSetting::Theta,
             other => unreachable_rule(other),
         };
         let words = key.name().split(' ').count();
@@ -694,7 +700,7 @@ impl Builder<'_> {
         let key = Spanned::new(key, Span::new(span.start, span.start + key_len));
         let mut inner = pair.into_inner();
         let value = match rule {
-            Rule::algorithm_set => {
+            Rule::algorithm_set | Rule::traces_set => {
                 SettingValue::Words(inner.map(|p| self.build_word(&p)).collect())
             }
             Rule::exploration_set => {
@@ -706,10 +712,10 @@ impl Builder<'_> {
             }
             Rule::step_size_set => {
                 let value = need(inner.next());
-                if value.as_rule() == Rule::sample_average {
-                    SettingValue::SampleAverage(self.span(&value))
-                } else {
-                    SettingValue::Schedule(self.build_schedule(value))
+                match value.as_rule() {
+                    Rule::sample_average => SettingValue::SampleAverage(self.span(&value)),
+                    Rule::count_step | Rule::power_step => self.build_count_step(value),
+                    _ => SettingValue::Schedule(self.build_schedule(value)),
                 }
             }
             Rule::initial_set => {
@@ -729,6 +735,19 @@ impl Builder<'_> {
             )),
         };
         Setting { key, span, value }
+    }
+
+    /// `A/(B + N)` or `1/N^W`.
+    fn build_count_step(&self, pair: Pair<'_, Rule>) -> SettingValue {
+        let span = self.span(&pair);
+        let power = pair.as_rule() == Rule::power_step;
+        let mut numbers = pair.into_inner().map(|p| self.build_number(&p));
+        let first = need(numbers.next());
+        if power {
+            SettingValue::PowerStep(span, first)
+        } else {
+            SettingValue::CountStep(span, first, need(numbers.next()))
+        }
     }
 
     fn build_until(&self, pair: Pair<'_, Rule>) -> SettingValue {

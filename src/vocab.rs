@@ -8,7 +8,10 @@
 //! glyphs of policy art are in [`crate::art`], the one module that reads and writes it.
 //! Nothing here formats a number.
 
-use crate::scenario::{Action, Algorithm, Exploration, TileKind, Visit};
+use crate::check::learner::{
+    DEFAULT_KAPPA, DEFAULT_LAMBDA, DEFAULT_PLANNING_STEPS, DEFAULT_STEPS, DEFAULT_THETA,
+};
+use crate::scenario::{Action, Algorithm, Exploration, TileKind, Traces, Visit};
 
 /// A tile kind as the legend names it, without the data some kinds carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -202,11 +205,17 @@ pub enum AlgorithmFamily {
     MonteCarlo,
     /// A softmax policy of its own: it explores through it and has a policy step size.
     PolicyGradient,
+    /// n-step SARSA and n-step Expected SARSA: the rewards of `steps` steps, then a bootstrap.
+    MultiStep,
+    /// SARSA(λ) and Watkins's Q(λ): eligibility traces over the visited state-actions.
+    EligibilityTraces,
+    /// Dyna-Q, Dyna-Q+ and prioritized sweeping: a learned model replayed between steps.
+    Planning,
 }
 
 impl Algorithm {
     /// Every algorithm, its options at their defaults, in the order the docs list them.
-    pub const ALL: [Algorithm; 7] = [
+    pub const ALL: [Algorithm; 14] = [
         Algorithm::QLearning,
         Algorithm::Sarsa,
         Algorithm::ExpectedSarsa,
@@ -216,6 +225,31 @@ impl Algorithm {
         },
         Algorithm::Reinforce { baseline: false },
         Algorithm::ActorCritic,
+        Algorithm::NStepSarsa {
+            steps: DEFAULT_STEPS,
+        },
+        Algorithm::NStepExpectedSarsa {
+            steps: DEFAULT_STEPS,
+        },
+        Algorithm::SarsaLambda {
+            lambda: DEFAULT_LAMBDA,
+            traces: Traces::Accumulating,
+        },
+        Algorithm::WatkinsQ {
+            lambda: DEFAULT_LAMBDA,
+            traces: Traces::Accumulating,
+        },
+        Algorithm::DynaQ {
+            planning: DEFAULT_PLANNING_STEPS,
+        },
+        Algorithm::DynaQPlus {
+            planning: DEFAULT_PLANNING_STEPS,
+            kappa: DEFAULT_KAPPA,
+        },
+        Algorithm::PrioritizedSweeping {
+            planning: DEFAULT_PLANNING_STEPS,
+            theta: DEFAULT_THETA,
+        },
     ];
 
     /// The name used in files and JSON.
@@ -229,12 +263,19 @@ impl Algorithm {
             Algorithm::MonteCarlo { .. } => "monte-carlo",
             Algorithm::Reinforce { .. } => "reinforce",
             Algorithm::ActorCritic => "actor-critic",
+            Algorithm::NStepSarsa { .. } => "n-step-sarsa",
+            Algorithm::NStepExpectedSarsa { .. } => "n-step-expected-sarsa",
+            Algorithm::SarsaLambda { .. } => "sarsa-lambda",
+            Algorithm::WatkinsQ { .. } => "q-lambda",
+            Algorithm::DynaQ { .. } => "dyna-q",
+            Algorithm::DynaQPlus { .. } => "dyna-q-plus",
+            Algorithm::PrioritizedSweeping { .. } => "prioritized-sweeping",
         }
     }
 
     /// Every algorithm's name, as [`Algorithm::ALL`] orders them.
     #[must_use]
-    pub fn names() -> [&'static str; 7] {
+    pub fn names() -> [&'static str; 14] {
         Algorithm::ALL.map(|a| a.name())
     }
 
@@ -262,6 +303,15 @@ impl Algorithm {
             "ac" | "a2c" | "actorcritic" => "actor-critic",
             "doubleq" => "double-q",
             "expectedsarsa" => "expected-sarsa",
+            "nstep-sarsa" | "n-step" => "n-step-sarsa",
+            "nstep-expected-sarsa" => "n-step-expected-sarsa",
+            "sarsa-λ" | "sarsa(λ)" | "sarsa(lambda)" | "sarsalambda" => "sarsa-lambda",
+            "watkins-q" | "watkins" | "q(λ)" | "q(lambda)" | "watkins-q-lambda" | "q-λ" => {
+                "q-lambda"
+            }
+            "dyna" | "dynaq" => "dyna-q",
+            "dyna-q+" | "dynaq-plus" | "dynaqplus" => "dyna-q-plus",
+            "prioritised-sweeping" | "ps" => "prioritized-sweeping",
             _ => return None,
         })
     }
@@ -318,6 +368,15 @@ impl Algorithm {
             Algorithm::DoubleQ => AlgorithmFamily::TemporalDifference,
             Algorithm::MonteCarlo { .. } => AlgorithmFamily::MonteCarlo,
             Algorithm::Reinforce { .. } | Algorithm::ActorCritic => AlgorithmFamily::PolicyGradient,
+            Algorithm::NStepSarsa { .. } | Algorithm::NStepExpectedSarsa { .. } => {
+                AlgorithmFamily::MultiStep
+            }
+            Algorithm::SarsaLambda { .. } | Algorithm::WatkinsQ { .. } => {
+                AlgorithmFamily::EligibilityTraces
+            }
+            Algorithm::DynaQ { .. }
+            | Algorithm::DynaQPlus { .. }
+            | Algorithm::PrioritizedSweeping { .. } => AlgorithmFamily::Planning,
         }
     }
 
@@ -350,6 +409,27 @@ impl Algorithm {
             }
             Algorithm::ActorCritic => {
                 "δ = R + γ v(S') − v(S); v(S) ← v(S) + α δ; θ(S, b) ← θ(S, b) + β I δ (1[b = A] − π(b | S))"
+            }
+            Algorithm::NStepSarsa { .. } => {
+                "Q(S_τ, A_τ) ← Q(S_τ, A_τ) + α [G − Q(S_τ, A_τ)], G = Σ_{i=τ+1}^{min(τ+n, T)} γ^{i−τ−1} R_i + γ^n Q(S_{τ+n}, A_{τ+n}) (the last term only when τ + n < T)"
+            }
+            Algorithm::NStepExpectedSarsa { .. } => {
+                "as n-step SARSA, with the bootstrap γ^n Σ_a π(a | S_{τ+n}) Q(S_{τ+n}, a)"
+            }
+            Algorithm::SarsaLambda { .. } => {
+                "δ = R + γ Q(S', A') − Q(S, A); z(S, A) ← z(S, A) + 1 (replacing: 1); for all s, a: Q(s, a) ← Q(s, a) + α δ z(s, a), z(s, a) ← γ λ z(s, a)"
+            }
+            Algorithm::WatkinsQ { .. } => {
+                "δ = R + γ max_a Q(S', a) − Q(S, A); z(S, A) ← z(S, A) + 1 (replacing: 1); for all s, a: Q(s, a) ← Q(s, a) + α δ z(s, a), z(s, a) ← γ λ z(s, a) if A' is greedy, else 0"
+            }
+            Algorithm::DynaQ { .. } => {
+                "Q-learning's update on each real step, Model(S, A) ← R, S', then n times on a remembered S, A: Q(S, A) ← Q(S, A) + α [R + γ max_a Q(S', a) − Q(S, A)] with R, S' ← Model(S, A)"
+            }
+            Algorithm::DynaQPlus { .. } => {
+                "as Dyna-Q, planning with the reward R + κ √τ, τ the steps since S, A was last tried"
+            }
+            Algorithm::PrioritizedSweeping { .. } => {
+                "P = |R + γ max_a Q(S', a) − Q(S, A)| queues S, A when P > θ; then up to n times: the first pair of the queue is updated from the model and its predecessors are queued by the same rule"
             }
         }
     }
@@ -449,11 +529,18 @@ pub enum LearnerSetting {
     Runs,
     Seed,
     Until,
+    // The settings of the multi-step and planning learners.
+    Steps,
+    Lambda,
+    Traces,
+    PlanningSteps,
+    Kappa,
+    Theta,
 }
 
 impl LearnerSetting {
     /// Every setting, in the order the docs and diagnostics list them.
-    pub const ALL: [LearnerSetting; 10] = [
+    pub const ALL: [LearnerSetting; 16] = [
         LearnerSetting::Algorithm,
         LearnerSetting::Exploration,
         LearnerSetting::StepSize,
@@ -464,6 +551,12 @@ impl LearnerSetting {
         LearnerSetting::Runs,
         LearnerSetting::Seed,
         LearnerSetting::Until,
+        LearnerSetting::Steps,
+        LearnerSetting::Lambda,
+        LearnerSetting::Traces,
+        LearnerSetting::PlanningSteps,
+        LearnerSetting::Kappa,
+        LearnerSetting::Theta,
     ];
 
     /// The key as written, words joined by one space (`step size`).
@@ -480,6 +573,12 @@ impl LearnerSetting {
             LearnerSetting::Runs => "runs",
             LearnerSetting::Seed => "seed",
             LearnerSetting::Until => "until",
+            LearnerSetting::Steps => "steps",
+            LearnerSetting::Lambda => "lambda",
+            LearnerSetting::Traces => "traces",
+            LearnerSetting::PlanningSteps => "planning steps",
+            LearnerSetting::Kappa => "kappa",
+            LearnerSetting::Theta => "theta",
         }
     }
 
@@ -507,6 +606,12 @@ impl LearnerSetting {
             LearnerSetting::Runs => "1",
             LearnerSetting::Seed => "0",
             LearnerSetting::Until => "all episodes",
+            LearnerSetting::Steps => "4",
+            LearnerSetting::Lambda => "0.9",
+            LearnerSetting::Traces => "`accumulating`",
+            LearnerSetting::PlanningSteps => "5",
+            LearnerSetting::Kappa => "0.001",
+            LearnerSetting::Theta => "0.0001",
         }
     }
 
@@ -530,6 +635,13 @@ impl LearnerSetting {
             LearnerSetting::Until => {
                 "`N steps`, `converged within TOL for N episodes` or `success probability P [every N episodes]`"
             }
+            LearnerSetting::Steps => "a whole number from 1 to 1000",
+            LearnerSetting::Lambda => "a number from 0 to 1",
+            LearnerSetting::Traces => "`accumulating` or `replacing`",
+            LearnerSetting::PlanningSteps => {
+                "a whole number from 0 to 10000 (from 1 for `prioritized-sweeping`)"
+            }
+            LearnerSetting::Kappa | LearnerSetting::Theta => "a number from 0 up",
         }
     }
 
@@ -553,6 +665,20 @@ impl LearnerSetting {
             LearnerSetting::Runs => "independent replicates, each with its own random stream",
             LearnerSetting::Seed => "the seed of replicate 0; a seed reproduces a run bit for bit",
             LearnerSetting::Until => "a rule that stops training before the last episode",
+            LearnerSetting::Steps => {
+                "n, the steps of reward an n-step learner sums before it bootstraps"
+            }
+            LearnerSetting::Lambda => "λ, the decay of the eligibility traces (with γ)",
+            LearnerSetting::Traces => {
+                "how a visit grows its trace: `accumulating` adds 1, `replacing` sets 1"
+            }
+            LearnerSetting::PlanningSteps => {
+                "n, the updates from the learned model after each real step (Dyna, prioritized sweeping)"
+            }
+            LearnerSetting::Kappa => "κ, Dyna-Q+'s exploration bonus κ √τ on simulated rewards",
+            LearnerSetting::Theta => {
+                "θ, the priority a pair must exceed to enter prioritized sweeping's queue"
+            }
         }
     }
 
@@ -563,7 +689,29 @@ impl LearnerSetting {
         match self {
             LearnerSetting::Exploration => !algorithm.is_policy_gradient(),
             LearnerSetting::PolicyStepSize => algorithm.is_policy_gradient(),
+            LearnerSetting::Steps => algorithm.family() == AlgorithmFamily::MultiStep,
+            LearnerSetting::Lambda | LearnerSetting::Traces => {
+                algorithm.family() == AlgorithmFamily::EligibilityTraces
+            }
+            LearnerSetting::PlanningSteps => algorithm.family() == AlgorithmFamily::Planning,
+            LearnerSetting::Kappa => matches!(algorithm, Algorithm::DynaQPlus { .. }),
+            LearnerSetting::Theta => matches!(algorithm, Algorithm::PrioritizedSweeping { .. }),
             _ => true,
+        }
+    }
+
+    /// The algorithms that read this setting, in words, for a diagnostic's help.
+    #[must_use]
+    pub fn read_by(self) -> &'static str {
+        match self {
+            LearnerSetting::Exploration => "the value-based learners",
+            LearnerSetting::PolicyStepSize => "`reinforce` and `actor-critic`",
+            LearnerSetting::Steps => "`n-step-sarsa` and `n-step-expected-sarsa`",
+            LearnerSetting::Lambda | LearnerSetting::Traces => "`sarsa-lambda` and `q-lambda`",
+            LearnerSetting::PlanningSteps => "`dyna-q`, `dyna-q-plus` and `prioritized-sweeping`",
+            LearnerSetting::Kappa => "`dyna-q-plus`",
+            LearnerSetting::Theta => "`prioritized-sweeping`",
+            _ => "every learner",
         }
     }
 }
@@ -630,6 +778,13 @@ mod tests {
             Algorithm::MonteCarlo { .. } => 4,
             Algorithm::Reinforce { .. } => 5,
             Algorithm::ActorCritic => 6,
+            Algorithm::NStepSarsa { .. } => 7,
+            Algorithm::NStepExpectedSarsa { .. } => 8,
+            Algorithm::SarsaLambda { .. } => 9,
+            Algorithm::WatkinsQ { .. } => 10,
+            Algorithm::DynaQ { .. } => 11,
+            Algorithm::DynaQPlus { .. } => 12,
+            Algorithm::PrioritizedSweeping { .. } => 13,
         }));
         assert!(lists_in_order(&E::ALL, |e| match e {
             E::Greedy => 0,
@@ -648,6 +803,12 @@ mod tests {
             S::Runs => 7,
             S::Seed => 8,
             S::Until => 9,
+            S::Steps => 10,
+            S::Lambda => 11,
+            S::Traces => 12,
+            S::PlanningSteps => 13,
+            S::Kappa => 14,
+            S::Theta => 15,
         }));
         assert!(!lists_in_order(&[K::Floor, K::Floor], |&k| k as usize));
     }
@@ -695,6 +856,14 @@ mod tests {
             format!("`epsilon-greedy {}`", literal(DEFAULT_EPSILON))
         );
         assert_eq!(d(LearnerSetting::Episodes), DEFAULT_EPISODES.to_string());
+        assert_eq!(d(LearnerSetting::Steps), DEFAULT_STEPS.to_string());
+        assert_eq!(d(LearnerSetting::Lambda), literal(DEFAULT_LAMBDA));
+        assert_eq!(
+            d(LearnerSetting::PlanningSteps),
+            DEFAULT_PLANNING_STEPS.to_string()
+        );
+        assert_eq!(d(LearnerSetting::Kappa), literal(DEFAULT_KAPPA));
+        assert_eq!(d(LearnerSetting::Theta), literal(DEFAULT_THETA));
     }
 
     #[test]

@@ -19,6 +19,9 @@ pub const DEFAULT_EPISODES: u64 = 500;
 /// Replicates are capped so that a typo cannot ask for hours of work.
 pub const MAX_RUNS: u64 = 100_000;
 pub const DEFAULT_GOOD_ENOUGH_EVERY: u64 = 10;
+pub use super::algorithm_params::{
+    DEFAULT_KAPPA, DEFAULT_LAMBDA, DEFAULT_PLANNING_STEPS, DEFAULT_STEPS, DEFAULT_THETA,
+};
 
 /// The valid learners, and the names of those with a mistake in their block: they still
 /// exist for the expectations, which must not add "no learner is called" to that mistake.
@@ -70,6 +73,7 @@ fn check_learner(
         Some(s) => check_algorithm(cx, s)?,
         None => default_algorithm(cx, block)?,
     };
+    let algorithm = super::algorithm_params::with_params(cx, block, algorithm);
     let exploration = exploration_of(cx, block, &algorithm);
     let step_size = step_size_of(cx, block, &algorithm);
     let policy_step_size = policy_step_size_of(cx, block, &algorithm);
@@ -115,7 +119,7 @@ fn check_learner(
 }
 
 /// The block's setting `key`, reporting every repeat of it.
-fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Setting> {
+pub(super) fn one<'b>(cx: &mut Checker, block: &'b LearnerBlock, key: Key) -> Option<&'b Setting> {
     let found: Vec<&Setting> = block
         .settings
         .iter()
@@ -168,6 +172,13 @@ fn step_size_of(cx: &mut Checker, block: &LearnerBlock, algorithm: &Algorithm) -
     match setting {
         Some(s) => match &s.value {
             SettingValue::SampleAverage(_) => Some(StepSize::SampleAverage),
+            SettingValue::CountStep(span, a, b) => {
+                super::algorithm_params::count_step(cx, *span, a, b)
+            }
+            SettingValue::PowerStep(_, omega) => {
+                in_range(cx, omega, "the power of `1/N^W`", Range::UnitOpenLeft)
+                    .map(StepSize::Power)
+            }
             SettingValue::Schedule(e) => {
                 schedule(cx, e, "a step size", Range::UnitOpenLeft).map(StepSize::Schedule)
             }
@@ -221,7 +232,7 @@ fn check_seed(cx: &mut Checker, s: &Setting) -> Option<u64> {
     u64::try_from(v).ok()
 }
 
-fn constant(s: &Setting) -> Option<&crate::ast::Number> {
+pub(super) fn constant(s: &Setting) -> Option<&crate::ast::Number> {
     match &s.value {
         SettingValue::Schedule(ScheduleExpr::Constant(n)) => Some(n),
         _ => None,
@@ -337,21 +348,29 @@ fn check_until(cx: &mut Checker, s: &Setting) -> Option<StopRule> {
 }
 
 #[derive(Clone, Copy)]
-enum Range {
+pub(super) enum Range {
     /// [0, 1]
     Unit,
     /// (0, 1]
     UnitOpenLeft,
     /// (0, inf)
     Positive,
+    /// [0, inf)
+    NonNegative,
 }
 
-fn in_range(cx: &mut Checker, n: &Spanned<f64>, what: &'static str, range: Range) -> Option<f64> {
+pub(super) fn in_range(
+    cx: &mut Checker,
+    n: &Spanned<f64>,
+    what: &'static str,
+    range: Range,
+) -> Option<f64> {
     let v = bounded(cx, n, what)?;
     let (ok, words) = match range {
         Range::Unit => ((0.0..=1.0).contains(&v), "between 0 and 1"),
         Range::UnitOpenLeft => (v > 0.0 && v <= 1.0, "above 0 and at most 1"),
         Range::Positive => (v > 0.0, "above 0"),
+        Range::NonNegative => (v >= 0.0, "at least 0"),
     };
     if !ok {
         let value = v;

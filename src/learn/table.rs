@@ -3,7 +3,8 @@
 //!
 //! - Step size α: the learner's [`Schedule`] at the episode number, or with
 //!   [`StepSize::SampleAverage`] `1 / N` where `N` counts the updates of that entry
-//!   including the current one (so the first update copies the target).
+//!   including the current one (so the first update copies the target); with
+//!   [`StepSize::Count`] `a / (b + N)` and with [`StepSize::Power`] `1 / N^ω`, the same `N`.
 //! - Initial values: a constant, or `low + (high - low) u` with one uniform draw per
 //!   entry from the run's PRNG, drawn in state order and, within a state, in
 //!   declared action order, allowed entries only. Entries of actions that are not
@@ -17,8 +18,18 @@ use crate::scenario::{InitialValues, Schedule, StepSize};
 pub(crate) struct StepSizes {
     schedule: Option<Schedule>,
     alpha: f64,
+    /// Counted per entry: `1/N` and the forms below.
     sample_average: bool,
+    counted: Counted,
     counts: Vec<u64>,
+}
+
+/// The step size of the `N`-th update of an entry.
+#[derive(Clone, Copy)]
+enum Counted {
+    SampleAverage,
+    Count { a: f64, b: f64 },
+    Power(f64),
 }
 
 impl StepSizes {
@@ -29,14 +40,22 @@ impl StepSizes {
                 schedule: Some(s.clone()),
                 alpha: s.at(0),
                 sample_average: false,
+                counted: Counted::SampleAverage,
                 counts: Vec::new(),
             },
-            StepSize::SampleAverage => StepSizes {
-                schedule: None,
-                alpha: 0.0,
-                sample_average: true,
-                counts: vec![0; len],
-            },
+            StepSize::SampleAverage => StepSizes::counted(Counted::SampleAverage, len),
+            StepSize::Count { a, b } => StepSizes::counted(Counted::Count { a: *a, b: *b }, len),
+            StepSize::Power(omega) => StepSizes::counted(Counted::Power(*omega), len),
+        }
+    }
+
+    fn counted(counted: Counted, len: usize) -> StepSizes {
+        StepSizes {
+            schedule: None,
+            alpha: 0.0,
+            sample_average: true,
+            counted,
+            counts: vec![0; len],
         }
     }
 
@@ -55,7 +74,11 @@ impl StepSizes {
             self.counts[i] += 1;
             // exact below 2^53 updates
             let n = self.counts[i] as f64;
-            n.recip()
+            match self.counted {
+                Counted::SampleAverage => n.recip(),
+                Counted::Count { a, b } => a / (b + n),
+                Counted::Power(omega) => n.powf(omega).recip(),
+            }
         }
     }
 }

@@ -53,19 +53,20 @@ impl Width for AnyWidth {
     }
 }
 
-/// The part all four share: one table, its step sizes and the behaviour policy.
-struct Core<'a, E, W> {
-    mdp: &'a Mdp,
-    q: Vec<f64>,
-    width: W,
-    alpha: StepSizes,
-    gamma: f64,
-    watch: Watch,
-    explore: E,
+/// The part all four share (and the multi-step and planning learners): one table, its
+/// step sizes and the behaviour policy.
+pub(super) struct Core<'a, E, W> {
+    pub mdp: &'a Mdp,
+    pub q: Vec<f64>,
+    pub width: W,
+    pub alpha: StepSizes,
+    pub gamma: f64,
+    pub watch: Watch,
+    pub explore: E,
 }
 
 impl<'a, E: Explore, W: Width> Core<'a, E, W> {
-    fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Core<'a, E, W> {
+    pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng) -> Core<'a, E, W> {
         let mdp = setup.mdp;
         debug_assert_eq!(width.get(), mdp.n_actions);
         let len = mdp.n_states * mdp.n_actions;
@@ -81,25 +82,25 @@ impl<'a, E: Explore, W: Width> Core<'a, E, W> {
     }
 
     #[inline(always)]
-    fn row(&self, s: usize) -> &[f64] {
+    pub fn row(&self, s: usize) -> &[f64] {
         let n = self.width.get();
         &self.q[s * n..][..n]
     }
 
     #[inline(always)]
-    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+    pub fn act(&self, s: usize, rng: &mut Rng) -> usize {
         self.explore.act(self.row(s), self.mdp.allowed[s], rng)
     }
 
     #[inline(always)]
-    fn update(&mut self, s: usize, a: usize, target: f64) {
+    pub fn update(&mut self, s: usize, a: usize, target: f64) {
         let i = s * self.width.get() + a;
         let delta = self.alpha.next(i) * (target - self.q[i]);
         self.q[i] += delta;
         self.watch.touch(s, delta);
     }
 
-    fn begin_episode(&mut self, episode: u64) {
+    pub fn begin_episode(&mut self, episode: u64) {
         self.alpha.begin_episode(episode);
         self.explore.begin_episode(episode);
     }

@@ -208,6 +208,12 @@ learner l {
   runs 1
   seed 0
   until 100 steps
+  steps 4
+  lambda 0.9
+  traces accumulating
+  planning steps 5
+  kappa 0.001
+  theta 0.0001
 }
 ";
 

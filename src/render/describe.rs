@@ -5,8 +5,8 @@
 use crate::expect::{ExpectationResult, Observed};
 use crate::render::number::{claim, literal, percent};
 use crate::scenario::{
-    Cell, Claim, Comparison, Expectation, Exploration, InitialValues, Learner, PathCheck, Quantity,
-    Scenario, Schedule, StepSize, StopRule, Subject, Window,
+    Algorithm, Cell, Claim, Comparison, Expectation, Exploration, InitialValues, Learner,
+    PathCheck, Quantity, Scenario, Schedule, StepSize, StopRule, Subject, Traces, Window,
 };
 use crate::vocab::LearnerSetting;
 
@@ -294,6 +294,7 @@ pub fn schedule(s: &Schedule) -> String {
 pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
     use LearnerSetting as Key;
     let mut out = vec![(Key::Algorithm, algorithm(learner))];
+    out.extend(parameters(&learner.algorithm));
     if Key::Exploration.applies_to(&learner.algorithm) {
         out.push((Key::Exploration, exploration(&learner.exploration)));
     } else {
@@ -303,6 +304,8 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
         Key::StepSize,
         match &learner.step_size {
             StepSize::SampleAverage => String::from("1/N"),
+            StepSize::Count { a, b } => format!("{}/({} + N)", literal(*a), literal(*b)),
+            StepSize::Power(omega) => format!("1/N^{}", literal(*omega)),
             StepSize::Schedule(s) => schedule(s),
         },
     ));
@@ -345,6 +348,36 @@ fn stop_rule(stop: &StopRule) -> Option<String> {
             "success probability {} every {every} episodes",
             literal(*level)
         )),
+    }
+}
+
+/// The settings that parameterize a multi-step or planning algorithm, as a block writes
+/// them (`planning steps`, `50`); none for the other algorithms.
+#[must_use]
+pub fn parameters(algorithm: &Algorithm) -> Vec<(LearnerSetting, String)> {
+    use LearnerSetting as Key;
+    let traces = |t: &Traces| match t {
+        Traces::Accumulating => String::from("accumulating"),
+        Traces::Replacing => String::from("replacing"),
+    };
+    match algorithm {
+        Algorithm::NStepSarsa { steps } | Algorithm::NStepExpectedSarsa { steps } => {
+            vec![(Key::Steps, steps.to_string())]
+        }
+        Algorithm::SarsaLambda { lambda, traces: t }
+        | Algorithm::WatkinsQ { lambda, traces: t } => {
+            vec![(Key::Lambda, literal(*lambda)), (Key::Traces, traces(t))]
+        }
+        Algorithm::DynaQ { planning } => vec![(Key::PlanningSteps, planning.to_string())],
+        Algorithm::DynaQPlus { planning, kappa } => vec![
+            (Key::PlanningSteps, planning.to_string()),
+            (Key::Kappa, literal(*kappa)),
+        ],
+        Algorithm::PrioritizedSweeping { planning, theta } => vec![
+            (Key::PlanningSteps, planning.to_string()),
+            (Key::Theta, literal(*theta)),
+        ],
+        _ => Vec::new(),
     }
 }
 

@@ -235,10 +235,13 @@ fn learner_section(
     } else {
         exploration(&learner.exploration)
     };
+    let mut algorithm = super::describe::algorithm(learner);
+    for (key, value) in super::describe::parameters(&learner.algorithm) {
+        algorithm.push_str(&format!(", {} {value}", key.name()));
+    }
     let mut lines = vec![format!(
-        "{} ({}, {explores}, {}, {})",
+        "{} ({algorithm}, {explores}, {}, {})",
         lr.name,
-        super::describe::algorithm(learner),
         step_size(&learner.step_size),
         plural(r.runs.len(), "run")
     )];
@@ -595,6 +598,12 @@ fn exploration(e: &Exploration) -> String {
 fn step_size(s: &StepSize) -> String {
     match s {
         StepSize::SampleAverage => String::from("α 1/N"),
+        StepSize::Count { a, b } => format!(
+            "α {}/({} + N)",
+            crate::render::number::compact(*a),
+            crate::render::number::compact(*b)
+        ),
+        StepSize::Power(omega) => format!("α 1/N^{}", crate::render::number::compact(*omega)),
         StepSize::Schedule(s) => format!("α {}", schedule(s)),
     }
 }

@@ -248,6 +248,23 @@ fn algorithm(a: &Algorithm) -> String {
             visit: Visit::Every,
         } => "monte-carlo every-visit".into(),
         Algorithm::Reinforce { baseline: true } => "reinforce with baseline".into(),
+        Algorithm::NStepSarsa { steps } | Algorithm::NStepExpectedSarsa { steps } => {
+            format!("{}, steps {steps}", a.name())
+        }
+        Algorithm::SarsaLambda { lambda, traces } | Algorithm::WatkinsQ { lambda, traces } => {
+            format!("{}, lambda {}, traces {traces:?}", a.name(), num(*lambda))
+        }
+        Algorithm::DynaQ { planning } => format!("dyna-q, planning steps {planning}"),
+        Algorithm::DynaQPlus { planning, kappa } => {
+            format!(
+                "dyna-q-plus, planning steps {planning}, kappa {}",
+                num(*kappa)
+            )
+        }
+        Algorithm::PrioritizedSweeping { planning, theta } => format!(
+            "prioritized-sweeping, planning steps {planning}, theta {}",
+            num(*theta)
+        ),
         other => other.name().into(),
     }
 }
@@ -331,6 +348,8 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         let _ = writeln!(w, "  exploration: {exploration}");
         let step = match &l.step_size {
             StepSize::SampleAverage => "1/N".to_owned(),
+            StepSize::Count { a, b } => format!("{}/({} + N)", num(*a), num(*b)),
+            StepSize::Power(omega) => format!("1/N^{}", num(*omega)),
             StepSize::Schedule(s) => schedule(s),
         };
         let _ = writeln!(w, "  step size: {step}");

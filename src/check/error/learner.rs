@@ -61,6 +61,21 @@ pub enum LearnerError {
         high: f64,
     },
     TolerancePositive,
+    /// `traces` with a word other than `accumulating` or `replacing`.
+    UnknownTraces {
+        name: String,
+    },
+    /// A whole-number setting outside its range (`steps 0`).
+    WholeOutOfRange {
+        what: &'static str,
+        low: i64,
+        high: i64,
+    },
+    /// `A/(B + N)` whose first step size `A/(B + 1)` is above 1.
+    CountStepAboveOne {
+        a: f64,
+        b: f64,
+    },
     /// A schedule's value outside its range (`between 0 and 1`).
     OutOfRange {
         what: &'static str,
@@ -78,7 +93,9 @@ impl Render for LearnerError {
             }
             LearnerError::MissingAlgorithm { .. } => "rlgrid::check::missing_algorithm",
             LearnerError::UnknownAlgorithm { .. } => "rlgrid::check::unknown_algorithm",
-            LearnerError::UnknownOption { .. } => "rlgrid::check::unknown_option",
+            LearnerError::UnknownOption { .. } | LearnerError::UnknownTraces { .. } => {
+                "rlgrid::check::unknown_option"
+            }
             LearnerError::NotForAlgorithm { .. } | LearnerError::TakesNoValue { .. } => {
                 "rlgrid::check::misplaced"
             }
@@ -88,7 +105,9 @@ impl Render for LearnerError {
             LearnerError::NegativeSeed
             | LearnerError::EmptyRange { .. }
             | LearnerError::TolerancePositive
-            | LearnerError::OutOfRange { .. } => "rlgrid::check::out_of_range",
+            | LearnerError::OutOfRange { .. }
+            | LearnerError::WholeOutOfRange { .. }
+            | LearnerError::CountStepAboveOne { .. } => "rlgrid::check::out_of_range",
         }
     }
 
@@ -114,7 +133,8 @@ impl Render for LearnerError {
                 LearnerSetting::Exploration => {
                     format!("`{algorithm}` explores through its own softmax policy")
                 }
-                _ => format!("`{algorithm}` has no policy parameters"),
+                LearnerSetting::PolicyStepSize => format!("`{algorithm}` has no policy parameters"),
+                _ => format!("`{algorithm}` does not read `{}`", key.name()),
             },
             LearnerError::UnknownExploration { name } => format!("unknown exploration `{name}`"),
             LearnerError::MissingValue { name, what } => format!("`{name}` needs {what}"),
@@ -130,6 +150,15 @@ impl Render for LearnerError {
             LearnerError::OutOfRange { what, words, value } => {
                 format!("{what} must be {words}, not {}", literal(*value))
             }
+            LearnerError::UnknownTraces { name } => format!("unknown traces `{name}`"),
+            LearnerError::WholeOutOfRange {
+                what, low, high, ..
+            } => format!("{what} must be a whole number from {low} to {high}"),
+            LearnerError::CountStepAboveOne { a, b } => format!(
+                "the step size `{}/({} + N)` is above 1 at the first visit",
+                literal(*a),
+                literal(*b)
+            ),
         }
     }
 
@@ -137,7 +166,10 @@ impl Render for LearnerError {
         let label = match self {
             LearnerError::UnknownAlgorithm { .. } => "not an algorithm",
             LearnerError::UnknownExploration { .. } => "not an exploration policy",
-            LearnerError::OutOfRange { .. } => "out of range",
+            LearnerError::OutOfRange { .. }
+            | LearnerError::WholeOutOfRange { .. }
+            | LearnerError::CountStepAboveOne { .. } => "out of range",
+            LearnerError::UnknownTraces { .. } => "not a kind of trace",
             _ => return None,
         };
         Some(label.to_owned())
@@ -163,7 +195,10 @@ impl Render for LearnerError {
                 LearnerSetting::Exploration => {
                     "remove `exploration`; tune `policy step size` instead."
                 }
-                _ => "`policy step size` is for `reinforce` and `actor-critic`.",
+                LearnerSetting::PolicyStepSize => {
+                    "`policy step size` is for `reinforce` and `actor-critic`."
+                }
+                _ => return Some(format!("`{}` is read by {}.", key.name(), key.read_by())),
             }),
             LearnerError::UnknownExploration { name } => {
                 match suggest(name, ExplorationName::ALL.map(ExplorationName::name)) {
@@ -186,6 +221,17 @@ impl Render for LearnerError {
             }
             LearnerError::TolerancePositive => String::from("write e.g. `1e-6`."),
             LearnerError::OutOfRange { what, words, .. } => format!("{what} is a number {words}."),
+            LearnerError::UnknownTraces { .. } => {
+                String::from("write `traces accumulating` or `traces replacing`.")
+            }
+            LearnerError::WholeOutOfRange { low, high, .. } => {
+                format!("write a whole number from {low} to {high}.")
+            }
+            LearnerError::CountStepAboveOne { b, .. } => format!(
+                "make A at most B + 1, e.g. `{}/({} + N)`, so that the first step size is at most 1.",
+                literal(b + 1.0),
+                literal(*b)
+            ),
         })
     }
 
