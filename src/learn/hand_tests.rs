@@ -152,6 +152,22 @@ fn watkins_q_lambda_cuts_its_traces_after_an_exploratory_action() {
     close(&run(1)[..4], &[0.45, 0.0, 1.0, 0.2025]);
 }
 
+#[test]
+fn sarsa_lambda_with_lambda_0_is_sarsa_bit_for_bit() {
+    let mdp = testkit::cliff();
+    let mut l = learner(&mdp, Algorithm::Sarsa);
+    l.max_episodes = 30;
+    let sarsa = train_with(&mdp, &l, Parallelism::Serial);
+    l.algorithm = Algorithm::SarsaLambda {
+        lambda: 0.0,
+        traces: Traces::Accumulating,
+    };
+    let lambda = train_with(&mdp, &l, Parallelism::Serial);
+    let bits = |r: &TrainResult| r.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&sarsa), bits(&lambda));
+    assert_eq!(sarsa.runs, lambda.runs);
+}
+
 /// The table of a trace learner (α 0.5) after `steps` feeds it.
 fn traces_after(
     mdp: &Mdp,
