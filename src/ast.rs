@@ -214,6 +214,8 @@ pub enum SettingValue {
     },
     /// `until 100000 steps`.
     StepBudget(Number),
+    /// `exploration optimistic R until N tries`: the name, R and N.
+    NamedTries(Spanned<String>, Number, Number),
     /// `step size A/(B + N)`: the whole form, A and B.
     CountStep(Span, Number, Number),
     /// `step size 1/N^W`: the whole form and ω.

@@ -316,6 +316,14 @@ macro_rules! with_explorer {
                 let $e = explore::Uniform;
                 $body
             }
+            Exploration::Ucb(s) => {
+                let $e = explore::Ucb::new(s);
+                $body
+            }
+            Exploration::Optimistic { reward, tries } => {
+                let $e = explore::Optimistic::new(*reward, *tries);
+                $body
+            }
         }
     };
 }

@@ -277,6 +277,14 @@ pub enum Exploration {
     Softmax(Schedule),
     /// Uniformly random behaviour, whatever the values.
     Uniform,
+    /// UCB1 with this constant c (≥ 0), per state.
+    Ucb(Schedule),
+    /// AIMA's exploration function: `reward` (R⁺) until an action was tried `tries` (Nₑ)
+    /// times in the state.
+    Optimistic {
+        reward: f64,
+        tries: u64,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -705,7 +705,16 @@ impl Builder<'_> {
             }
             Rule::exploration_set => {
                 let name = self.build_word(&need(inner.next()));
-                SettingValue::NamedSchedule(name, inner.next().map(|p| self.build_schedule(p)))
+                match inner.next() {
+                    Some(p) if p.as_rule() == Rule::explore_tries => {
+                        let mut numbers = p.into_inner().map(|n| self.build_number(&n));
+                        let reward = need(numbers.next());
+                        SettingValue::NamedTries(name, reward, need(numbers.next()))
+                    }
+                    value => {
+                        SettingValue::NamedSchedule(name, value.map(|p| self.build_schedule(p)))
+                    }
+                }
             }
             Rule::policy_step_set => {
                 SettingValue::Schedule(self.build_schedule(need(inner.next())))

@@ -442,14 +442,18 @@ pub enum ExplorationName {
     EpsilonGreedy,
     Softmax,
     Uniform,
+    Ucb,
+    Optimistic,
 }
 
 impl ExplorationName {
-    pub const ALL: [ExplorationName; 4] = [
+    pub const ALL: [ExplorationName; 6] = [
         ExplorationName::Greedy,
         ExplorationName::EpsilonGreedy,
         ExplorationName::Softmax,
         ExplorationName::Uniform,
+        ExplorationName::Ucb,
+        ExplorationName::Optimistic,
     ];
 
     #[must_use]
@@ -459,6 +463,8 @@ impl ExplorationName {
             ExplorationName::EpsilonGreedy => "epsilon-greedy",
             ExplorationName::Softmax => "softmax",
             ExplorationName::Uniform => "uniform",
+            ExplorationName::Ucb => "ucb",
+            ExplorationName::Optimistic => "optimistic",
         }
     }
 
@@ -468,6 +474,8 @@ impl ExplorationName {
         match name {
             "random" => Some(ExplorationName::Uniform),
             "boltzmann" => Some(ExplorationName::Softmax),
+            "ucb1" => Some(ExplorationName::Ucb),
+            "exploration-function" => Some(ExplorationName::Optimistic),
             _ => ExplorationName::ALL.into_iter().find(|e| e.name() == name),
         }
     }
@@ -478,6 +486,10 @@ impl ExplorationName {
         match self {
             ExplorationName::EpsilonGreedy => Some("an epsilon"),
             ExplorationName::Softmax => Some("a temperature"),
+            ExplorationName::Ucb => Some("a constant c"),
+            ExplorationName::Optimistic => {
+                Some("an optimistic value and a number of tries (`R until N tries`)")
+            }
             ExplorationName::Greedy | ExplorationName::Uniform => None,
         }
     }
@@ -494,6 +506,12 @@ impl ExplorationName {
             }
             ExplorationName::Softmax => "an allowed action a with probability ∝ exp(Q(S, a) / T)",
             ExplorationName::Uniform => "a uniformly random allowed action, whatever the values",
+            ExplorationName::Ucb => {
+                "UCB1 per state: an action not chosen there yet, else one maximizing Q(S, a) + c √(ln t / N(S, a)), t the choices made in S"
+            }
+            ExplorationName::Optimistic => {
+                "AIMA's exploration function: greedy on f(Q(S, a), N(S, a)), which is R⁺ while a was chosen fewer than Nₑ times in S and Q(S, a) after"
+            }
         }
     }
 }
@@ -506,6 +524,8 @@ impl Exploration {
             Exploration::EpsilonGreedy(_) => ExplorationName::EpsilonGreedy,
             Exploration::Softmax(_) => ExplorationName::Softmax,
             Exploration::Uniform => ExplorationName::Uniform,
+            Exploration::Ucb(_) => ExplorationName::Ucb,
+            Exploration::Optimistic { .. } => ExplorationName::Optimistic,
         }
     }
 
@@ -621,7 +641,7 @@ impl LearnerSetting {
         match self {
             LearnerSetting::Algorithm => "one of the algorithms, with its options",
             LearnerSetting::Exploration => {
-                "`greedy`, `epsilon-greedy E` (E in [0, 1]), `softmax T` (T > 0) or `uniform`"
+                "`greedy`, `epsilon-greedy E` (E in [0, 1]), `softmax T` (T > 0), `uniform`, `ucb C` (C ≥ 0) or `optimistic R until N tries`"
             }
             LearnerSetting::StepSize => "a schedule in (0, 1], or `1/N`",
             LearnerSetting::PolicyStepSize => "a schedule above 0",
@@ -791,6 +811,8 @@ mod tests {
             E::EpsilonGreedy => 1,
             E::Softmax => 2,
             E::Uniform => 3,
+            E::Ucb => 4,
+            E::Optimistic => 5,
         }));
         assert!(lists_in_order(&S::ALL, |s| match s {
             S::Algorithm => 0,

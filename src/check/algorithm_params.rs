@@ -8,9 +8,10 @@
 use super::Checker;
 use super::LearnerError;
 use super::learner::{Range, constant, in_range, one};
-use super::settings::integer;
-use crate::ast::{LearnerBlock, Number, Setting, SettingValue, Span};
-use crate::scenario::{Algorithm, StepSize, Traces};
+use super::settings::{bounded, count, integer};
+use crate::ast::{LearnerBlock, Number, Setting, SettingValue, Span, Spanned};
+use crate::scenario::{Algorithm, Exploration, StepSize, Traces};
+use crate::vocab::ExplorationName;
 use crate::vocab::LearnerSetting as Key;
 
 pub const DEFAULT_STEPS: u32 = 4;
@@ -168,4 +169,35 @@ pub(super) fn count_step(cx: &mut Checker, span: Span, a: &Number, b: &Number) -
         return None;
     }
     Some(StepSize::Count { a: a_v, b: b_v })
+}
+
+/// `exploration optimistic R until N tries`: R any number within the magnitude limit, N at
+/// least 1; only `optimistic` takes `until N tries`.
+pub(super) fn optimistic(
+    cx: &mut Checker,
+    name: &Spanned<String>,
+    reward: &Number,
+    tries: &Number,
+) -> Option<Exploration> {
+    if ExplorationName::from_name(&name.value) != Some(ExplorationName::Optimistic) {
+        if ExplorationName::from_name(&name.value).is_none() {
+            let unknown = LearnerError::UnknownExploration {
+                name: name.value.clone(),
+            };
+            cx.report(unknown, name.span);
+        } else {
+            let name = name.value.clone();
+            cx.report(
+                LearnerError::NotTries { name },
+                reward.span.join(tries.span),
+            );
+        }
+        return None;
+    }
+    let reward = bounded(cx, reward, "an optimistic value");
+    let tries = count(cx, tries, "the number of tries");
+    Some(Exploration::Optimistic {
+        reward: reward?,
+        tries: tries?,
+    })
 }

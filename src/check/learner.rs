@@ -266,6 +266,9 @@ fn check_algorithm(cx: &mut Checker, s: &Setting) -> Option<Algorithm> {
 }
 
 fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
+    if let SettingValue::NamedTries(name, reward, tries) = &s.value {
+        return super::algorithm_params::optimistic(cx, name, reward, tries);
+    }
     let SettingValue::NamedSchedule(name, value) = &s.value else {
         return None;
     };
@@ -290,7 +293,21 @@ fn check_exploration(cx: &mut Checker, s: &Setting) -> Option<Exploration> {
         (ExplorationName::Softmax, Some(v)) => {
             schedule(cx, v, "a temperature", Range::Positive).map(Exploration::Softmax)
         }
-        (ExplorationName::EpsilonGreedy | ExplorationName::Softmax, None) => {
+        (ExplorationName::Ucb, Some(v)) => {
+            schedule(cx, v, "the constant c of `ucb`", Range::NonNegative).map(Exploration::Ucb)
+        }
+        (ExplorationName::Optimistic, Some(v)) => {
+            let name = name.value.clone();
+            cx.report(LearnerError::MissingTries { name }, schedule_span(v));
+            None
+        }
+        (
+            ExplorationName::EpsilonGreedy
+            | ExplorationName::Softmax
+            | ExplorationName::Ucb
+            | ExplorationName::Optimistic,
+            None,
+        ) => {
             let needs = LearnerError::MissingValue {
                 name: name.value.clone(),
                 // `value()` names what these two take.

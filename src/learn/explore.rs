@@ -13,7 +13,17 @@
 //!   (which may be the greedy one), else greedy as above. ε is clamped to [0, 1];
 //! - softmax: `pi(a) ∝ exp((Q(a) - max Q) / T)`, sampled with one uniform draw; a
 //!   temperature that is not positive acts greedily;
-//! - uniform: a uniformly random allowed action, whatever the values.
+//! - uniform: a uniformly random allowed action, whatever the values;
+//! - UCB1 (Sutton & Barto §2.7, per state): with `t` the choices made in the state so far,
+//!   this one included, and `N(a)` the times `a` was chosen there, an allowed action not
+//!   chosen yet (uniformly among them), else one maximizing `Q(a) + c √(ln t / N(a))`
+//!   (ties broken as greedy's);
+//! - AIMA's exploration function `f(u, n)`: greedy on `f(Q(a), N(a))`, which is `R⁺` while
+//!   `N(a) < Nₑ` and `Q(a)` after, `N(a)` the times `a` was chosen in the state.
+//!
+//! The last two count their choices per state-action (in tables that grow with the
+//! states met), so they act through [`Explore::choose`]; their expectation (Expected
+//! SARSA's target) is that of the choice they would make next, tied actions sharing it.
 
 use crate::rng::Rng;
 use crate::scenario::Schedule;
@@ -160,6 +170,17 @@ pub(crate) trait Explore {
     fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize;
     /// `sum_a pi(a) row[a]` under this policy (ties share the greedy probability).
     fn expected(&self, row: &[f64], mask: u16) -> f64;
+    /// The action taken in state `s`: [`Explore::act`], except for the policies that
+    /// count their choices per state.
+    #[inline(always)]
+    fn choose(&mut self, _s: usize, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        self.act(row, mask, rng)
+    }
+    /// [`Explore::expected`] in state `s`.
+    #[inline(always)]
+    fn expected_in(&self, _s: usize, row: &[f64], mask: u16) -> f64 {
+        self.expected(row, mask)
+    }
 }
 
 pub(crate) struct Greedy;
@@ -268,5 +289,200 @@ impl Explore for Uniform {
     #[inline]
     fn expected(&self, row: &[f64], mask: u16) -> f64 {
         row_mean(row, mask)
+    }
+}
+
+/// How many times each action was chosen in each state, and each state chosen in; grown
+/// to the states met.
+#[derive(Default)]
+struct Tries {
+    per_action: Vec<u64>,
+    per_state: Vec<u64>,
+}
+
+impl Tries {
+    fn of(&mut self, s: usize, n: usize) -> (&mut u64, &mut [u64]) {
+        if self.per_state.len() <= s {
+            self.per_state.resize(s + 1, 0);
+            self.per_action.resize((s + 1) * n, 0);
+        }
+        (
+            &mut self.per_state[s],
+            &mut self.per_action[s * n..(s + 1) * n],
+        )
+    }
+
+    /// The counts of state `s` without growing (zeros for a state not met).
+    fn get(&self, s: usize, a: usize, n: usize) -> (u64, u64) {
+        let state = self.per_state.get(s).copied().unwrap_or(0);
+        let action = self.per_action.get(s * n + a).copied().unwrap_or(0);
+        (state, action)
+    }
+}
+
+/// The mean of `row` over the actions `best` marks (at least one of them allowed).
+fn mean_over(row: &[f64], best: u16) -> f64 {
+    let sum: f64 = crate::plan::mask_actions(best).map(|a| row[a]).sum();
+    sum / f64::from(best.count_ones().max(1))
+}
+
+/// The allowed actions of maximal `score`, as a mask.
+fn best_of(score: &[f64], mask: u16) -> u16 {
+    let top = crate::plan::mask_actions(mask)
+        .map(|a| score[a])
+        .fold(f64::NEG_INFINITY, f64::max);
+    crate::plan::mask_actions(mask)
+        .filter(|&a| score[a] == top)
+        .fold(0, |m, a| m | (1 << a))
+}
+
+pub(crate) struct Ucb {
+    schedule: Schedule,
+    c: f64,
+    tries: Tries,
+}
+
+impl Ucb {
+    pub fn new(schedule: &Schedule) -> Ucb {
+        Ucb {
+            schedule: schedule.clone(),
+            c: schedule.at(0),
+            tries: Tries::default(),
+        }
+    }
+}
+
+/// The actions UCB1 picks among at the `t`-th choice in a state whose actions were chosen
+/// `counts` times: those never chosen, or else those of maximal upper bound `Q(a) +
+/// c √(ln t / N(a))`; `scores` receives the bounds.
+fn ucb_candidates(
+    c: f64,
+    counts: &[u64],
+    t: u64,
+    row: &[f64],
+    mask: u16,
+    scores: &mut [f64],
+) -> u16 {
+    let untried = crate::plan::mask_actions(mask)
+        .filter(|&a| counts[a] == 0)
+        .fold(0u16, |m, a| m | (1 << a));
+    if untried != 0 {
+        return untried;
+    }
+    // exact below 2^53 choices
+    let log_t = (t as f64).ln();
+    for a in crate::plan::mask_actions(mask) {
+        scores[a] = row[a] + c * (log_t / counts[a] as f64).sqrt();
+    }
+    best_of(scores, mask)
+}
+
+/// One of the actions of `pick`: a draw only when there are several.
+fn one_of(n: usize, pick: u16, rng: &mut Rng) -> usize {
+    if pick.count_ones() == 1 {
+        pick.trailing_zeros() as usize
+    } else {
+        random_allowed(n, pick, rng)
+    }
+}
+
+impl Explore for Ucb {
+    fn begin_episode(&mut self, episode: u64) {
+        self.c = self.schedule.at(episode);
+    }
+
+    /// Without the state there are no counts: greedy (never called by the learners).
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        greedy(row, mask, rng)
+    }
+
+    fn expected(&self, row: &[f64], _: u16) -> f64 {
+        row_max(row)
+    }
+
+    fn choose(&mut self, s: usize, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        let n = row.len();
+        let mut scores = [f64::NEG_INFINITY; MAX_ACTIONS];
+        let c = self.c;
+        let (visits, counts) = self.tries.of(s, n);
+        *visits += 1;
+        let pick = ucb_candidates(c, counts, *visits, row, mask, &mut scores[..n]);
+        let a = one_of(n, pick, rng);
+        counts[a] += 1;
+        a
+    }
+
+    fn expected_in(&self, s: usize, row: &[f64], mask: u16) -> f64 {
+        let n = row.len();
+        let mut counts = [0u64; MAX_ACTIONS];
+        for (a, c) in counts.iter_mut().enumerate().take(n) {
+            *c = self.tries.get(s, a, n).1;
+        }
+        let t = self.tries.get(s, 0, n).0 + 1;
+        let mut scores = [f64::NEG_INFINITY; MAX_ACTIONS];
+        let pick = ucb_candidates(self.c, &counts[..n], t, row, mask, &mut scores[..n]);
+        mean_over(row, pick)
+    }
+}
+
+/// AIMA's `f(u, n)`: `R⁺` while an action was chosen fewer than `Nₑ` times in the state.
+pub(crate) struct Optimistic {
+    reward: f64,
+    tries: u64,
+    counts: Tries,
+}
+
+impl Optimistic {
+    pub fn new(reward: f64, tries: u64) -> Optimistic {
+        Optimistic {
+            reward,
+            tries,
+            counts: Tries::default(),
+        }
+    }
+
+    /// `f(Q(s, a), N(s, a))` for every action of `s` into `out`.
+    fn f_row(&self, s: usize, row: &[f64], out: &mut [f64]) {
+        let n = row.len();
+        for (a, (o, &u)) in out.iter_mut().zip(row).enumerate() {
+            let tried = self.counts.get(s, a, n).1;
+            *o = if u.is_finite() && tried < self.tries {
+                self.reward
+            } else {
+                u
+            };
+        }
+    }
+}
+
+impl Explore for Optimistic {
+    fn begin_episode(&mut self, _: u64) {}
+
+    /// Without the state there are no counts: greedy (never called by the learners).
+    fn act(&self, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        greedy(row, mask, rng)
+    }
+
+    fn expected(&self, row: &[f64], _: u16) -> f64 {
+        row_max(row)
+    }
+
+    fn choose(&mut self, s: usize, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        let n = row.len();
+        let mut f = [f64::NEG_INFINITY; MAX_ACTIONS];
+        self.counts.of(s, n);
+        self.f_row(s, row, &mut f[..n]);
+        let a = greedy(&f[..n], mask, rng);
+        let (visits, counts) = self.counts.of(s, n);
+        *visits += 1;
+        counts[a] += 1;
+        a
+    }
+
+    fn expected_in(&self, s: usize, row: &[f64], mask: u16) -> f64 {
+        let n = row.len();
+        let mut f = [f64::NEG_INFINITY; MAX_ACTIONS];
+        self.f_row(s, row, &mut f[..n]);
+        mean_over(row, best_of(&f[..n], mask))
     }
 }

@@ -3,6 +3,7 @@
 //! style of the lecture's worked example; then against the tiny grid every learner
 //! solves, and for bit-for-bit reproducibility.
 
+use super::explore::Explore;
 use super::run::{Agent, Next, Step};
 use super::testkit::{self, Grid, greedy_path, learner};
 use super::*;
@@ -320,5 +321,75 @@ fn new_algorithms_are_identical_across_threads() {
         assert_eq!(bits(&a), bits(&b), "{algorithm:?}");
         assert_eq!(a.runs, b.runs, "{algorithm:?}");
         assert_ne!(a.runs[0].episodes, a.runs[1].episodes, "{algorithm:?}");
+    }
+}
+
+#[test]
+fn ucb1_tries_every_action_then_weighs_value_against_tries() {
+    // Q = (0.5, 0), c = 2. Choices 1 and 2: the two untried actions, in a drawn order.
+    // Choice 3, t = 3, N = (1, 1): 0.5 + 2 √(ln 3) = 2.596 against 2 √(ln 3) = 2.096: action 0.
+    // Choice 4, t = 4, N = (2, 1): 0.5 + 2 √(ln 4 / 2) = 2.165 against 2 √(ln 4) = 2.355: 1.
+    let row = [0.5, 0.0];
+    let mut rng = Rng::new(5);
+    let mut ucb = explore::Ucb::new(&Schedule::Constant(2.0));
+    let first = ucb.choose(0, &row, 0b11, &mut rng);
+    let second = ucb.choose(0, &row, 0b11, &mut rng);
+    assert_eq!(first + second, 1, "each action once");
+    assert_eq!(ucb.expected_in(0, &row, 0b11), 0.5);
+    assert_eq!(ucb.choose(0, &row, 0b11, &mut rng), 0);
+    assert_eq!(ucb.expected_in(0, &row, 0b11), 0.0);
+    assert_eq!(ucb.choose(0, &row, 0b11, &mut rng), 1);
+    // Another state has counts of its own: its first choice is an untried action again,
+    // whatever its values.
+    let mut other = [0; 2];
+    for _ in 0..2 {
+        other[ucb.choose(7, &[9.0, 0.0], 0b11, &mut rng)] += 1;
+    }
+    assert_eq!(other, [1, 1]);
+}
+
+#[test]
+fn aima_s_exploration_function_is_optimistic_until_n_tries() {
+    // R⁺ = 2, Nₑ = 2, Q = (0.5, 1): f is 2 for an action tried fewer than twice, so the
+    // first four choices take each action twice; then f = Q and the choice is action 1.
+    let row = [0.5, 1.0];
+    let mut rng = Rng::new(1);
+    let mut f = explore::Optimistic::new(2.0, 2);
+    let mut counts = [0; 2];
+    for _ in 0..4 {
+        counts[f.choose(0, &row, 0b11, &mut rng)] += 1;
+    }
+    assert_eq!(counts, [2, 2]);
+    assert_eq!(f.expected_in(0, &row, 0b11), 1.0);
+    assert_eq!(f.choose(0, &row, 0b11, &mut rng), 1);
+}
+
+#[test]
+fn ucb1_and_the_exploration_function_drive_q_learning_to_the_goal() {
+    let mut g = Grid::new(&["S..", "#.G"]);
+    g.step = 0.0;
+    g.goal = 1.0;
+    g.discount = 0.9;
+    let mdp = g.build();
+    for exploration in [
+        Exploration::Ucb(Schedule::Constant(0.5)),
+        Exploration::Optimistic {
+            reward: 1.0,
+            tries: 5,
+        },
+    ] {
+        for algorithm in [Algorithm::QLearning, Algorithm::ExpectedSarsa] {
+            let mut l = learner(&mdp, algorithm);
+            l.exploration = exploration.clone();
+            l.runs = 10;
+            l.max_episodes = 200;
+            let result = train(&mdp, &l);
+            let optimal = result
+                .runs
+                .iter()
+                .filter(|r| greedy_path(&mdp, &r.policy, 20).len() == 4)
+                .count();
+            assert_eq!(optimal, 10, "{exploration:?}");
+        }
     }
 }

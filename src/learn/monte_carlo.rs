@@ -61,10 +61,10 @@ impl<'a, E: Explore> MonteCarlo<'a, E> {
     }
 
     #[inline(always)]
-    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+    fn act(&mut self, s: usize, rng: &mut Rng) -> usize {
         let n = self.n_actions;
         self.explore
-            .act(&self.q[s * n..(s + 1) * n], self.mdp.allowed[s], rng)
+            .choose(s, &self.q[s * n..(s + 1) * n], self.mdp.allowed[s], rng)
     }
 
     fn mark_first_visits(&mut self) {

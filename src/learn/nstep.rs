@@ -65,7 +65,7 @@ impl<'a, E: Explore> NStep<'a, E> {
         let s = self.states[self.slot(end)];
         if self.expected {
             let mask = self.core.mdp.allowed[s];
-            self.core.explore.expected(self.core.row(s), mask)
+            self.core.explore.expected_in(s, self.core.row(s), mask)
         } else {
             self.core.row(s)[self.actions[self.slot(end)]]
         }

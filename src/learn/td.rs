@@ -88,8 +88,10 @@ impl<'a, E: Explore, W: Width> Core<'a, E, W> {
     }
 
     #[inline(always)]
-    pub fn act(&self, s: usize, rng: &mut Rng) -> usize {
-        self.explore.act(self.row(s), self.mdp.allowed[s], rng)
+    pub fn act(&mut self, s: usize, rng: &mut Rng) -> usize {
+        let n = self.width.get();
+        let row = &self.q[s * n..][..n];
+        self.explore.choose(s, row, self.mdp.allowed[s], rng)
     }
 
     #[inline(always)]
@@ -204,7 +206,7 @@ impl<E: Explore, W: Width> Agent for ExpectedSarsa<'_, E, W> {
             step.reward
         } else {
             let mask = c.mdp.allowed[step.next];
-            step.reward + c.gamma * c.explore.expected(c.row(step.next), mask)
+            step.reward + c.gamma * c.explore.expected_in(step.next, c.row(step.next), mask)
         };
         c.update(s, a, target);
         if next == Next::Continue {
@@ -245,12 +247,11 @@ impl<'a, E: Explore, W: Width> DoubleQ<'a, E, W> {
     }
 
     #[inline(always)]
-    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+    fn act(&mut self, s: usize, rng: &mut Rng) -> usize {
         let mut row = [0.0; MAX_ACTIONS];
         let n = self.sum_row(s, &mut row);
-        self.core
-            .explore
-            .act(&row[..n], self.core.mdp.allowed[s], rng)
+        let mask = self.core.mdp.allowed[s];
+        self.core.explore.choose(s, &row[..n], mask, rng)
     }
 }
 

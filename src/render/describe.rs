@@ -390,8 +390,11 @@ pub fn algorithm(learner: &Learner) -> String {
 fn exploration(e: &Exploration) -> String {
     match e {
         Exploration::Greedy | Exploration::Uniform => e.name().to_owned(),
-        Exploration::EpsilonGreedy(s) | Exploration::Softmax(s) => {
+        Exploration::EpsilonGreedy(s) | Exploration::Softmax(s) | Exploration::Ucb(s) => {
             format!("{} {}", e.name(), schedule(s))
+        }
+        Exploration::Optimistic { reward, tries } => {
+            format!("optimistic {} until {tries} tries", literal(*reward))
         }
     }
 }

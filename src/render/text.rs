@@ -592,6 +592,11 @@ fn exploration(e: &Exploration) -> String {
         Exploration::Uniform => String::from("uniform random"),
         Exploration::EpsilonGreedy(s) => format!("ε-greedy {}", schedule(s)),
         Exploration::Softmax(s) => format!("softmax temperature {}", schedule(s)),
+        Exploration::Ucb(s) => format!("UCB1 c {}", schedule(s)),
+        Exploration::Optimistic { reward, tries } => format!(
+            "optimistic {} until {tries} tries",
+            crate::render::number::compact(*reward)
+        ),
     }
 }
 

@@ -344,6 +344,10 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
             Exploration::Uniform => "uniform".to_owned(),
             Exploration::EpsilonGreedy(s) => format!("epsilon-greedy {}", schedule(s)),
             Exploration::Softmax(s) => format!("softmax temperature {}", schedule(s)),
+            Exploration::Ucb(s) => format!("ucb {}", schedule(s)),
+            Exploration::Optimistic { reward, tries } => {
+                format!("optimistic {} until {tries} tries", num(*reward))
+            }
         };
         let _ = writeln!(w, "  exploration: {exploration}");
         let step = match &l.step_size {

@@ -61,6 +61,14 @@ pub enum LearnerError {
         high: f64,
     },
     TolerancePositive,
+    /// `exploration optimistic R` without `until N tries`.
+    MissingTries {
+        name: String,
+    },
+    /// `until N tries` after an exploration other than `optimistic`.
+    NotTries {
+        name: String,
+    },
     /// `traces` with a word other than `accumulating` or `replacing`.
     UnknownTraces {
         name: String,
@@ -100,7 +108,10 @@ impl Render for LearnerError {
                 "rlgrid::check::misplaced"
             }
             LearnerError::UnknownExploration { .. } => "rlgrid::check::unknown_exploration",
-            LearnerError::MissingValue { .. } => "rlgrid::check::missing_value",
+            LearnerError::MissingValue { .. } | LearnerError::MissingTries { .. } => {
+                "rlgrid::check::missing_value"
+            }
+            LearnerError::NotTries { .. } => "rlgrid::check::misplaced",
             LearnerError::TooManyRuns { .. } => "rlgrid::check::limit",
             LearnerError::NegativeSeed
             | LearnerError::EmptyRange { .. }
@@ -151,6 +162,10 @@ impl Render for LearnerError {
                 format!("{what} must be {words}, not {}", literal(*value))
             }
             LearnerError::UnknownTraces { name } => format!("unknown traces `{name}`"),
+            LearnerError::MissingTries { name } => {
+                format!("`{name}` needs a number of tries after its value")
+            }
+            LearnerError::NotTries { name } => format!("`{name}` takes no `until N tries`"),
             LearnerError::WholeOutOfRange {
                 what, low, high, ..
             } => format!("{what} must be a whole number from {low} to {high}"),
@@ -204,12 +219,16 @@ impl Render for LearnerError {
                 match suggest(name, ExplorationName::ALL.map(ExplorationName::name)) {
                     Some(s) => format!("did you mean `{s}`?"),
                     None => String::from(
-                        "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
+                        "exploration is `greedy`, `epsilon-greedy E`, `softmax T`, `uniform`, `ucb C` or `optimistic R until N tries`.",
                     ),
                 }
             }
             LearnerError::MissingValue { name, .. } => {
-                format!("write e.g. `exploration {name} 0.1`.")
+                if ExplorationName::from_name(name) == Some(ExplorationName::Optimistic) {
+                    String::from("write e.g. `exploration optimistic 1 until 5 tries`.")
+                } else {
+                    format!("write e.g. `exploration {name} 0.1`.")
+                }
             }
             LearnerError::TakesNoValue { .. } => String::from("remove the value."),
             LearnerError::TooManyRuns { .. } => String::from(
@@ -224,6 +243,12 @@ impl Render for LearnerError {
             LearnerError::UnknownTraces { .. } => {
                 String::from("write `traces accumulating` or `traces replacing`.")
             }
+            LearnerError::MissingTries { .. } => {
+                String::from("write e.g. `exploration optimistic 1 until 5 tries`.")
+            }
+            LearnerError::NotTries { .. } => String::from(
+                "`until N tries` is for `exploration optimistic R until N tries` (AIMA's exploration function).",
+            ),
             LearnerError::WholeOutOfRange { low, high, .. } => {
                 format!("write a whole number from {low} to {high}.")
             }
