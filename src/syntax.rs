@@ -1086,6 +1086,8 @@ fn alias(word: &str, context: Context) -> Option<&'static str> {
         (Context::TopLevel, "living" | "reward") => Some("step reward"),
         (Context::Learner, "alpha" | "learning" | "lr") => Some(LearnerSetting::StepSize.name()),
         (Context::Learner, "epsilon" | "temperature") => Some(LearnerSetting::Exploration.name()),
+        (Context::Learner, "n" | "nsteps" | "n-steps") => Some(LearnerSetting::Steps.name()),
+        (Context::Learner, "trace" | "eligibility") => Some(LearnerSetting::Traces.name()),
         _ => None,
     }
 }

@@ -343,6 +343,21 @@ impl Algorithm {
                 "`monte-carlo` takes `first-visit` (the default) or `every-visit`."
             }
             Algorithm::Reinforce { .. } => "`reinforce` takes `with baseline`.",
+            Algorithm::NStepSarsa { .. } | Algorithm::NStepExpectedSarsa { .. } => {
+                "its n is the setting `steps N`, on a line of its own."
+            }
+            Algorithm::SarsaLambda { .. } | Algorithm::WatkinsQ { .. } => {
+                "its parameters are the settings `lambda L` and `traces accumulating|replacing`, each on a line of its own."
+            }
+            Algorithm::DynaQ { .. } => {
+                "its n is the setting `planning steps N`, on a line of its own."
+            }
+            Algorithm::DynaQPlus { .. } => {
+                "its parameters are the settings `planning steps N` and `kappa K`, each on a line of its own."
+            }
+            Algorithm::PrioritizedSweeping { .. } => {
+                "its parameters are the settings `planning steps N` and `theta T`, each on a line of its own."
+            }
             _ => "this algorithm takes no options.",
         }
     }
