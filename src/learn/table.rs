@@ -16,19 +16,22 @@ use crate::rng::Rng;
 use crate::scenario::{InitialValues, Schedule, StepSize};
 
 pub(crate) struct StepSizes {
-    schedule: Option<Schedule>,
+    source: Source,
     alpha: f64,
-    /// Counted per entry: `1/N` and the forms below.
     sample_average: bool,
-    counted: Counted,
     counts: Vec<u64>,
 }
 
-/// The step size of the `N`-th update of an entry.
-#[derive(Clone, Copy)]
-enum Counted {
+/// Where the step size comes from: a schedule by episode, or the count of an entry's
+/// updates: one field, no larger than the `Option<Schedule>` it replaced, so that the
+/// struct the hot loop reads keeps its size.
+enum Source {
+    Schedule(Schedule),
+    /// `1/N` (with `sample_average`).
     SampleAverage,
-    Count { a: f64, b: f64 },
+    /// `a / (b + N)`.
+    Count(f64, f64),
+    /// `1 / N^ω`.
     Power(f64),
 }
 
@@ -37,30 +40,28 @@ impl StepSizes {
     pub fn new(step: &StepSize, len: usize) -> StepSizes {
         match step {
             StepSize::Schedule(s) => StepSizes {
-                schedule: Some(s.clone()),
+                source: Source::Schedule(s.clone()),
                 alpha: s.at(0),
                 sample_average: false,
-                counted: Counted::SampleAverage,
                 counts: Vec::new(),
             },
-            StepSize::SampleAverage => StepSizes::counted(Counted::SampleAverage, len),
-            StepSize::Count { a, b } => StepSizes::counted(Counted::Count { a: *a, b: *b }, len),
-            StepSize::Power(omega) => StepSizes::counted(Counted::Power(*omega), len),
+            StepSize::SampleAverage => StepSizes::counted(Source::SampleAverage, len),
+            StepSize::Count { a, b } => StepSizes::counted(Source::Count(*a, *b), len),
+            StepSize::Power(omega) => StepSizes::counted(Source::Power(*omega), len),
         }
     }
 
-    fn counted(counted: Counted, len: usize) -> StepSizes {
+    fn counted(source: Source, len: usize) -> StepSizes {
         StepSizes {
-            schedule: None,
+            source,
             alpha: 0.0,
             sample_average: true,
-            counted,
             counts: vec![0; len],
         }
     }
 
     pub fn begin_episode(&mut self, episode: u64) {
-        if let Some(s) = &self.schedule {
+        if let Source::Schedule(s) = &self.source {
             self.alpha = s.at(episode);
         }
     }
@@ -74,10 +75,10 @@ impl StepSizes {
             self.counts[i] += 1;
             // exact below 2^53 updates
             let n = self.counts[i] as f64;
-            match self.counted {
-                Counted::SampleAverage => n.recip(),
-                Counted::Count { a, b } => a / (b + n),
-                Counted::Power(omega) => n.powf(omega).recip(),
+            match self.source {
+                Source::Count(a, b) => a / (b + n),
+                Source::Power(omega) => n.powf(omega).recip(),
+                Source::SampleAverage | Source::Schedule(_) => n.recip(),
             }
         }
     }
@@ -187,5 +188,18 @@ impl Watch {
         }
         self.dirty.clear();
         self.max_delta = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod size {
+    /// The source of a step size takes no more room than the `Option<Schedule>` it
+    /// replaced (see `Source`).
+    #[test]
+    fn a_source_is_no_larger_than_an_optional_schedule() {
+        assert!(
+            std::mem::size_of::<super::Source>()
+                <= std::mem::size_of::<Option<crate::scenario::Schedule>>()
+        );
     }
 }
