@@ -35,6 +35,20 @@ enum Source {
     Power(f64),
 }
 
+impl Source {
+    /// The step size of an entry's `n`-th update, for the counted forms other than `1/N`
+    /// (out of line: the loops of the other step sizes do not carry it).
+    #[cold]
+    #[inline(never)]
+    fn counted(&self, n: f64) -> f64 {
+        match *self {
+            Source::Count(a, b) => a / (b + n),
+            Source::Power(omega) => n.powf(omega).recip(),
+            Source::SampleAverage | Source::Schedule(_) => n.recip(),
+        }
+    }
+}
+
 impl StepSizes {
     /// Step sizes for a table of `len` entries.
     pub fn new(step: &StepSize, len: usize) -> StepSizes {
@@ -75,10 +89,10 @@ impl StepSizes {
             self.counts[i] += 1;
             // exact below 2^53 updates
             let n = self.counts[i] as f64;
-            match self.source {
-                Source::Count(a, b) => a / (b + n),
-                Source::Power(omega) => n.powf(omega).recip(),
-                Source::SampleAverage | Source::Schedule(_) => n.recip(),
+            if let Source::SampleAverage = self.source {
+                n.recip()
+            } else {
+                self.source.counted(n)
             }
         }
     }
