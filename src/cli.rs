@@ -21,12 +21,17 @@ mod fmt;
 #[cfg(feature = "lsp")]
 mod lsp;
 mod output;
+#[cfg(feature = "tui")]
+mod play;
 #[cfg(feature = "svg")]
 mod plot;
 mod run;
 mod show;
 mod solve;
 mod test;
+mod trace;
+#[cfg(feature = "tui")]
+mod watch;
 
 pub use error::CliError;
 pub use test::Partition;
@@ -89,6 +94,17 @@ fn parse_bytes(text: &str) -> Result<u64, String> {
         .ok_or_else(|| format!("`{text}` is not a byte count such as `4000000000` or `4G`"))
 }
 
+/// A planning method by its name ([`crate::plan::Method::name`]).
+fn parse_method(text: &str) -> Result<crate::plan::Method, String> {
+    crate::plan::Method::from_name(text).ok_or_else(|| {
+        let names: Vec<String> = crate::plan::Method::ALL
+            .iter()
+            .map(|m| format!("`{}`", m.name()))
+            .collect();
+        format!("`{text}` is not a method; use {}", names.join(", "))
+    })
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ColorChoice {
     Auto,
@@ -132,11 +148,23 @@ pub enum Command {
         /// Use this discount instead of the scenario's.
         #[arg(long)]
         discount: Option<f64>,
-        /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to tolerance.
+        /// Exactly this many sweeps from V_0 = 0 (CS188's V_k) instead of solving to
+        /// tolerance; with `in-place` or `prioritized`, single-state updates (CS188's count).
         #[arg(long)]
         iterations: Option<u64>,
+        /// The order of the updates: `synchronous` (CS188's V_k), `in-place` (CS188 q4's
+        /// cyclic updates) or `prioritized` (CS188 q5's prioritized sweeping).
+        #[arg(long, value_parser = parse_method, default_value = "synchronous")]
+        method: crate::plan::Method,
+        /// Stop once no value changes by this much times its magnitude, at most 1
+        /// (default 1e-10); with `--iterations`, prioritized sweeping's θ (default 1e-5).
+        #[arg(long)]
+        tolerance: Option<f64>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Train every learner, report, and check the expectations (exit 1 if one fails).
     Run(RunArgs),
@@ -159,6 +187,15 @@ pub enum Command {
         /// Rewrite failing `policy snapshot { }` bodies with the learned policy (refused when `CI` is set).
         #[arg(long)]
         update: bool,
+        /// Show each failing or empty snapshot, old beside new, and ask: `a` accept, `r`
+        /// reject, `s` skip, `A`/`R` all left, `q` quit; then write the accepted ones
+        /// (needs a terminal; refused when `CI` is set).
+        #[arg(long, conflicts_with = "update")]
+        review: bool,
+        /// Run, then re-run the files each save changes, printing only what changed.
+        #[cfg(feature = "test-watch")]
+        #[arg(long, conflicts_with_all = ["update", "review", "format", "partition"])]
+        watch: bool,
         /// `text` (a line per expectation), `json` (per file, per expectation; `docs/json.md`)
         /// or `junit` (JUnit XML for CI services).
         #[arg(long, value_enum, default_value_t = TestFormat::Text)]
@@ -182,6 +219,40 @@ pub enum Command {
     /// The language server, over stdin and stdout (for editors; `docs/editors.md`).
     #[cfg(feature = "lsp")]
     Lsp,
+    /// Watch a learner learn: its values, greedy arrows and return curve every K
+    /// episodes, and the agent walking its greedy path (`docs/teaching.md`).
+    #[cfg(feature = "tui")]
+    Watch(watch::WatchArgs),
+    /// Play the scenario yourself in the terminal: you are the agent (`docs/teaching.md`).
+    #[cfg(feature = "tui")]
+    Play(play::PlayArgs),
+    /// Print every step of one run of each learner with its update written out, as the
+    /// lecture writes it (`docs/teaching.md`).
+    Trace(TraceArgs),
+}
+
+/// The arguments of `rlscript trace`.
+#[derive(Debug, clap::Args)]
+pub struct TraceArgs {
+    pub file: PathBuf,
+    /// Trace only this learner. Repeatable.
+    #[arg(long = "learner", value_name = "NAME")]
+    pub learners: Vec<String>,
+    /// The run (replicate) to trace, from 0.
+    #[arg(long, default_value_t = 0)]
+    pub run: u32,
+    /// Train this many episodes (default: the first; a learner fed experiences, all of them).
+    #[arg(long)]
+    pub episodes: Option<u64>,
+    /// Show at most this many steps of each learner (default 1000, at most 100000).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Use this seed for every learner (or the `--learner` ones).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// `text` (a line per step) or `json` (the same trace as data; `docs/json.md`).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
 }
 
 /// The arguments of `rlscript run`.
@@ -269,18 +340,30 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
             file,
             discount,
             iterations,
+            method,
+            tolerance,
             format,
+            quiet,
         } => {
             let options = SolveOptions {
                 discount: *discount,
                 iterations: *iterations,
+                method: *method,
+                tolerance: *tolerance,
             };
-            solve::solve(ctx, file, &options, *format)
+            let ctx = Ctx {
+                bar: show_bar(*quiet),
+                ..*ctx
+            };
+            solve::solve(&ctx, file, &options, *format)
         }
         Command::Run(args) => run::run(ctx, cli.color, args),
         Command::Test {
             paths,
             update,
+            review,
+            #[cfg(feature = "test-watch")]
+            watch,
             format,
             partition,
             quiet,
@@ -289,12 +372,25 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
                 bar: show_bar(*quiet),
                 ..*ctx
             };
-            test::test(&ctx, paths, *update, *format, *partition)
+            #[cfg(feature = "test-watch")]
+            if *watch {
+                return test::watch(&ctx, paths);
+            }
+            let snapshots = match (*update, *review) {
+                (true, _) => test::Snapshots::Update,
+                (false, true) => test::Snapshots::Review,
+                (false, false) => test::Snapshots::Check,
+            };
+            test::test(&ctx, paths, snapshots, *format, *partition)
         }
         Command::Fmt { paths, check } => fmt::fmt(ctx, paths, *check),
+        Command::Trace(args) => trace::trace(ctx, args),
         #[cfg(feature = "lsp")]
         Command::Lsp => lsp::lsp(),
         #[cfg(feature = "svg")]
         Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
+        #[cfg(feature = "tui")]
+        Command::Watch(args) => watch::watch(ctx, args),
+        Command::Play(args) => play::play(ctx, args),
     }
 }

@@ -36,11 +36,13 @@ mod explore;
 mod monte_carlo;
 mod nstep;
 mod policy_gradient;
+mod record;
 mod run;
 mod runs;
 mod sweeping;
 mod table;
 mod td;
+mod trace;
 mod traces;
 
 #[cfg(test)]
@@ -52,9 +54,13 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
+pub use record::{Recording, TableSnapshot};
 pub use run::EPISODE_OBSERVER;
 pub use runs::Majority;
 pub(crate) use runs::best_actions;
+pub use trace::{
+    Choice, Entry, Policy, StepEnd, Tail, Target, TraceLine, TraceLog, TraceStep, Update,
+};
 
 use crate::limits::CHUNK;
 use crate::model::Mdp;
@@ -225,10 +231,27 @@ pub fn train_within(
     episodes_done: &AtomicU64,
     max_steps: u64,
 ) -> TrainResult {
+    train_recording(mdp, learner, parallelism, episodes_done, max_steps, None)
+}
+
+/// As [`train_within`], recording replicate 0's tables into `record` when given
+/// ([`Recording`]); the result is bit-identical to [`train_within`]'s.
+#[must_use]
+pub fn train_recording(
+    mdp: &Mdp,
+    learner: &Learner,
+    parallelism: Parallelism,
+    episodes_done: &AtomicU64,
+    max_steps: u64,
+    record: Option<&Recording>,
+) -> TrainResult {
     let started = Stopwatch::start();
     let n = learner.runs.max(1);
     let share = max_steps / u64::from(n);
-    let one = |i: u32| run_replicate(mdp, learner, i, episodes_done, share);
+    let one = |i: u32| {
+        let record = record.filter(|_| i == 0);
+        run_replicate(mdp, learner, i, episodes_done, share, record)
+    };
     let runner = Runner::new(parallelism);
     // Replicate indices are `u32`, so each index of the range fits back into one.
     let chunk = |from: u32, to: u32| -> Vec<(RunResult, Vec<f64>)> {
@@ -341,6 +364,43 @@ macro_rules! with_width {
     };
 }
 
+// Uses the macros above.
+mod feed;
+pub use feed::can_be_fed;
+
+/// A traced replicate: what it recorded, and the run as `train` would keep it with its
+/// final table (bit-identical to the same replicate of [`train`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    /// The steps and updates recorded.
+    pub log: TraceLog,
+    /// The run, as [`TrainResult::runs`] keeps it.
+    pub run: RunResult,
+    /// The final table, flat `s * n_actions + a` (`-inf` where not allowed).
+    pub q: Vec<f64>,
+}
+
+/// Trains replicate `replicate` of `learner` (within `max_steps` environment steps),
+/// recording its first `record` steps. `None` when the algorithm has no trace form.
+#[must_use]
+pub fn trace(
+    mdp: &Mdp,
+    learner: &Learner,
+    replicate: u32,
+    record: u64,
+    max_steps: u64,
+) -> Option<Trace> {
+    let done = AtomicU64::new(0);
+    let env = Env::new(mdp, &done);
+    let recorder = trace::Recorder::new(record);
+    let (run, q) = feed::replicate(&env, learner, replicate, &recorder, max_steps)?;
+    Some(Trace {
+        log: trace::tidy(recorder.finish()),
+        run,
+        q,
+    })
+}
+
 /// One replicate: the algorithm and exploration are chosen here, once, so each
 /// combination gets its own monomorphised episode loop.
 fn run_replicate(
@@ -349,9 +409,15 @@ fn run_replicate(
     replicate: u32,
     episodes_done: &AtomicU64,
     max_steps: u64,
+    record: Option<&Recording>,
 ) -> (RunResult, Vec<f64>) {
+    let env = Env::new(mdp, episodes_done).recording(record);
+    if !learner.experiences.is_empty() {
+        if let Some(fed) = feed::replicate(&env, learner, replicate, trace::NoTrace, max_steps) {
+            return fed;
+        }
+    }
     let mut rng = Rng::replicate(learner.seed, replicate);
-    let env = Env::new(mdp, episodes_done);
     let setup = Setup {
         mdp,
         learner,

@@ -132,10 +132,16 @@ mod scenario;
 mod sim;
 #[doc(hidden)]
 mod syntax;
+#[cfg(feature = "tui")]
+#[doc(hidden)]
+mod tui;
 #[doc(hidden)]
 mod update;
 #[doc(hidden)]
 mod vocab;
+// `rlscript watch` (#13): its frames.
+#[doc(hidden)]
+mod watch;
 
 pub(crate) use load::grid_keyword;
 
@@ -209,8 +215,12 @@ pub mod internal {
         scenario,
         sim,
         syntax,
+        #[cfg(feature = "tui")]
+        tui,
         update,
         vocab,
+        // `rlscript watch` (#13).
+        watch,
     );
 }
 

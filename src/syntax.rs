@@ -17,9 +17,10 @@ use pest::{error::ErrorVariant, error::InputLocation};
 use pest_derive::Parser;
 
 use crate::ast::{
-    Block, ClaimExpr, DynamicsExpr, ExpectStmt, File, Item, ItemKind, LearnerBlock, Number,
-    QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr, Setting,
-    SettingValue, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr, WindowExpr,
+    Block, ClaimExpr, DynamicsExpr, ExpectStmt, ExperienceExpr, File, Item, ItemKind, LearnerBlock,
+    Number, QEntryExpr, QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr,
+    Setting, SettingValue, SnapshotOf, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr,
+    WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, backticked, suggest};
 use crate::render::describe::LineIndex;
@@ -115,6 +116,9 @@ impl Context {
                 "episode",
                 "learner",
                 "expect",
+                // trace (issue #13)
+                "Q",
+                "cells",
             ],
             // A setting's first word starts its line (`step` of `step size`).
             Context::Learner => {
@@ -125,6 +129,7 @@ impl Context {
                         words.push(first);
                     }
                 }
+                words.extend(["Q", "experience"]);
                 words
             }
             Context::Tiles | Context::Start => Vec::new(),
@@ -187,10 +192,10 @@ impl From<SyntaxError> for Diagnostic {
                     None if context == Context::TopLevel => d.with_help(
                         "a statement starts with one of `scenario`, `grid`, `tiles`, `legend`, \
                          `start`, `step reward`, `bump reward`, `actions`, `dynamics`, `stay probability`, \
-                         `wind`, `discount`, `episode limit`, `learner`, `expect`.",
+                         `wind`, `discount`, `episode limit`, `learner`, `expect`, `Q(...) =`, `cells`.",
                     ),
                     None if context == Context::Learner => d.with_help(format!(
-                        "a learner setting is one of {}.",
+                        "a learner setting is one of {}, or a `Q(...) =` entry or an `experience`.",
                         backticked(LearnerSetting::ALL.map(LearnerSetting::name))
                     )),
                     None => d,
@@ -433,6 +438,8 @@ impl Builder<'_> {
             Rule::limit_stmt => ItemKind::EpisodeLimit(self.build_number(&need(next()))),
             Rule::learner_block => ItemKind::Learner(self.build_learner(inner)),
             Rule::expect_stmt => ItemKind::Expect(self.build_expect(span, inner)),
+            Rule::q_entry => ItemKind::QEntry(self.build_q_entry(span, inner)),
+            Rule::cells_stmt => ItemKind::Cells(inner.map(|p| self.build_word(&p)).collect()),
             other => unreachable_rule(other),
         };
         Item {
@@ -651,7 +658,12 @@ impl Builder<'_> {
 
     fn build_learner(&mut self, mut inner: pest::iterators::Pairs<'_, Rule>) -> LearnerBlock {
         let name = self.build_word(&need(inner.next()));
-        let mut settings = Vec::new();
+        let mut block = LearnerBlock {
+            name,
+            settings: Vec::new(),
+            entries: Vec::new(),
+            experiences: Vec::new(),
+        };
         for pair in inner {
             match pair.as_rule() {
                 Rule::bad_inner_line => {
@@ -660,11 +672,45 @@ impl Builder<'_> {
                 }
                 // Reported with the whole block (`Builder::unclosed`).
                 Rule::unclosed => continue,
+                Rule::q_entry => {
+                    let span = self.span(&pair);
+                    block
+                        .entries
+                        .push(self.build_q_entry(span, pair.into_inner()));
+                    continue;
+                }
+                Rule::experience => {
+                    block.experiences.push(self.build_experience(pair));
+                    continue;
+                }
                 _ => {}
             }
-            settings.push(self.build_setting(pair));
+            block.settings.push(self.build_setting(pair));
         }
-        LearnerBlock { name, settings }
+        block
+    }
+
+    /// `Q((r, c), action) = v`.
+    fn build_q_entry(&self, span: Span, mut inner: pest::iterators::Pairs<'_, Rule>) -> QEntryExpr {
+        QEntryExpr {
+            span,
+            cell: self.build_cell(need(inner.next())),
+            action: self.build_word(&need(inner.next())),
+            value: self.build_number(&need(inner.next())),
+        }
+    }
+
+    /// `experience (r, c) action reward R to (r, c)`.
+    fn build_experience(&self, pair: Pair<'_, Rule>) -> ExperienceExpr {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        ExperienceExpr {
+            span,
+            state: self.build_cell(need(inner.next())),
+            action: self.build_word(&need(inner.next())),
+            reward: self.build_number(&need(inner.next())),
+            next: self.build_cell(need(inner.next())),
+        }
     }
 
     fn build_setting(&self, pair: Pair<'_, Rule>) -> Setting {
@@ -833,6 +879,17 @@ impl Builder<'_> {
                     art: self.build_raw_block(block),
                 }
             }
+            Rule::snapshot_claim => {
+                let kind = match need(inner.next()).as_str() {
+                    "values" => SnapshotOf::Values,
+                    "path" => SnapshotOf::Path,
+                    _ => SnapshotOf::Metrics,
+                };
+                ClaimExpr::Snapshot {
+                    kind,
+                    body: self.build_raw_block(need(inner.next())),
+                }
+            }
             Rule::action_at => ClaimExpr::ActionAt {
                 cell: self.build_cell(need(inner.next())),
                 action: self.build_word(&need(inner.next())),
@@ -917,7 +974,9 @@ impl Builder<'_> {
             .unwrap_or(text.len());
         let word = &text[..word_len];
         let keywords = context.keywords();
-        let known = keywords.contains(&word) || keywords.is_empty();
+        // `Q((0, 0), up) = 1` has no blank after its keyword.
+        let head = word.split('(').next().unwrap_or(word);
+        let known = keywords.contains(&word) || keywords.contains(&head) || keywords.is_empty();
         if !known {
             let suggestion =
                 alias(word, context).or_else(|| suggest(word, keywords.iter().copied()));

@@ -12,10 +12,11 @@ use std::collections::BTreeSet;
 use super::grid::CellToken;
 use super::{Checker, ExpectError, Grid};
 use crate::art;
+use crate::render::describe::plural;
 use crate::scenario::{Action, Misfit, Tile};
 
 /// How one drawn cell of a snapshot relates to the map.
-enum Fit {
+pub(super) enum Fit {
     Fits,
     /// It does not fit: the reason, for the failure's help line.
     Stale(String),
@@ -80,15 +81,15 @@ pub(super) fn misfit(
 }
 
 /// Whether a token is policy art at all, whatever cell it is drawn on.
-fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
+pub(super) fn readable(symbols: &BTreeSet<&str>, token: &str) -> bool {
     art::is_any(token) || Action::from_glyph(token).is_some() || symbols.contains(token)
 }
 
-fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
+pub(super) fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
     if rows.len() != grid.rows {
         return Some(format!(
-            "the snapshot has {} rows, the grid {}",
-            rows.len(),
+            "the snapshot has {}, the grid {}",
+            plural(rows.len(), "row"),
             grid.rows
         ));
     }
@@ -97,13 +98,13 @@ fn wrong_size(grid: &Grid, rows: &[Vec<CellToken>]) -> Option<String> {
         .enumerate()
         .find(|(_, row)| row.len() != grid.cols)?;
     Some(format!(
-        "row {r} of the snapshot has {} cells, the grid {} columns",
-        row.len(),
-        grid.cols
+        "row {r} of the snapshot has {}, the grid {}",
+        plural(row.len(), "cell"),
+        plural(grid.cols, "column")
     ))
 }
 
-fn fit(tile: &Tile, actions: &[Action], token: &str) -> Fit {
+pub(super) fn fit(tile: &Tile, actions: &[Action], token: &str) -> Fit {
     if art::is_any(token) {
         return Fit::Fits;
     }

@@ -16,12 +16,16 @@
 //! Each draw is `Rng::below` on the run's own stream: the state, then the action. The
 //! model is held in `Vec`s indexed by state-action, and the visited states and tried
 //! actions in the order they were first met, so a seed replays a run exactly.
+//!
+//! The tracer is told the real update (as Q-learning's), then each planning update
+//! (`trace::Update::Planned`, with Dyna-Q+'s bonus).
 
 use super::Setup;
 use super::explore::{Explore, row_max};
 use super::run::{Agent, Next, Step};
 use super::table::Watch;
 use super::td::{AnyWidth, Core};
+use super::trace::{Entry, NoTrace, Target, Tracer, Update, argmax};
 use crate::rng::Rng;
 
 /// The last outcome of each state-action, and what has been visited.
@@ -112,8 +116,8 @@ impl Model {
 }
 
 /// The one-step target of a model entry: `R + γ max_a Q(S', a)`, or `R` when it ended.
-pub(super) fn model_target<E: Explore>(
-    core: &Core<'_, E, AnyWidth>,
+pub(super) fn model_target<E: Explore, T: Tracer>(
+    core: &Core<'_, E, AnyWidth, T>,
     model: &Model,
     i: usize,
     bonus: f64,
@@ -126,8 +130,49 @@ pub(super) fn model_target<E: Explore>(
     }
 }
 
-pub(crate) struct Dyna<'a, E> {
-    core: Core<'a, E, AnyWidth>,
+/// [`model_target`] without the bonus, as the trace shows it.
+pub(super) fn model_shown<E: Explore, T: Tracer>(
+    core: &Core<'_, E, AnyWidth, T>,
+    model: &Model,
+    i: usize,
+) -> Target {
+    let reward = model.reward[i];
+    if model.ended[i] {
+        return Target::Reward { reward };
+    }
+    let next = model.next[i] as usize;
+    Target::Max {
+        reward,
+        gamma: core.gamma,
+        next,
+        action: argmax(core.row(next), core.mdp.allowed[next]),
+        value: row_max(core.row(next)),
+    }
+}
+
+/// The update `change` of entry `i` from the model, for the tracer.
+pub(super) fn planned(
+    i: usize,
+    n: usize,
+    change: super::td::Change,
+    target: Target,
+    bonus: f64,
+) -> Update {
+    Update::Planned {
+        entry: Entry::Q {
+            state: i / n,
+            action: i % n,
+        },
+        old: change.old,
+        alpha: change.alpha,
+        target,
+        bonus,
+        new: change.new,
+    }
+}
+
+pub(crate) struct Dyna<'a, E, T = NoTrace> {
+    core: Core<'a, E, AnyWidth, T>,
     model: Model,
     planning: u32,
     /// Dyna-Q+'s κ; `None` for Dyna-Q.
@@ -142,9 +187,23 @@ impl<'a, E: Explore> Dyna<'a, E> {
         kappa: Option<f64>,
         rng: &mut Rng,
     ) -> Self {
+        Self::traced(setup, explore, planning, kappa, rng, NoTrace)
+    }
+}
+
+impl<'a, E: Explore, T: Tracer> Dyna<'a, E, T> {
+    /// [`Dyna::new`], telling `trace` of every update.
+    pub fn traced(
+        setup: &Setup<'a>,
+        explore: E,
+        planning: u32,
+        kappa: Option<f64>,
+        rng: &mut Rng,
+        trace: T,
+    ) -> Self {
         let mdp = setup.mdp;
         Dyna {
-            core: Core::new(setup, explore, AnyWidth(mdp.n_actions), rng),
+            core: Core::new(setup, explore, AnyWidth(mdp.n_actions), rng, trace),
             model: Model::new(mdp.n_states, mdp.n_actions),
             planning,
             kappa,
@@ -157,21 +216,37 @@ impl<'a, E: Explore> Dyna<'a, E> {
         let i = s * n + a;
         let untried = self.kappa.map(|_| self.core.mdp.allowed[s]);
         self.model.record(i, step, ended, untried);
+        let shown = if T::ON {
+            model_shown(&self.core, &self.model, i)
+        } else {
+            Target::Reward { reward: 0.0 }
+        };
         let target = model_target(&self.core, &self.model, i, 0.0);
-        self.core.update(s, a, target);
+        let change = self.core.update(s, a, target);
+        if T::ON {
+            self.core.record(s, a, change, shown);
+        }
         for _ in 0..self.planning {
             let j = self.model.draw(rng);
             // exact below 2^53 steps
             let bonus = self
                 .kappa
                 .map_or(0.0, |k| k * (self.model.since(j) as f64).sqrt());
+            let shown = if T::ON {
+                model_shown(&self.core, &self.model, j)
+            } else {
+                Target::Reward { reward: 0.0 }
+            };
             let target = model_target(&self.core, &self.model, j, bonus);
-            self.core.update(j / n, j % n, target);
+            let change = self.core.update(j / n, j % n, target);
+            if T::ON {
+                self.core.trace.update(planned(j, n, change, shown, bonus));
+            }
         }
     }
 }
 
-impl<E: Explore> Agent for Dyna<'_, E> {
+impl<E: Explore, T: Tracer> Agent for Dyna<'_, E, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.core.begin_episode(episode);
     }

@@ -25,6 +25,7 @@
 //! states met), so they act through [`Explore::choose`]; their expectation (Expected
 //! SARSA's target) is that of the choice they would make next, tied actions sharing it.
 
+use super::trace::Policy;
 use crate::rng::Rng;
 use crate::scenario::Schedule;
 
@@ -181,6 +182,10 @@ pub(crate) trait Explore {
     fn expected_in(&self, _s: usize, row: &[f64], mask: u16) -> f64 {
         self.expected(row, mask)
     }
+    /// The policy and its parameter in force, for the trace.
+    fn in_force(&self) -> Policy {
+        Policy::Other
+    }
 }
 
 pub(crate) struct Greedy;
@@ -196,6 +201,10 @@ impl Explore for Greedy {
     #[inline]
     fn expected(&self, row: &[f64], _: u16) -> f64 {
         row_max(row)
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::Greedy
     }
 }
 
@@ -230,6 +239,10 @@ impl Explore for EpsilonGreedy {
     #[inline]
     fn expected(&self, row: &[f64], mask: u16) -> f64 {
         (1.0 - self.epsilon) * row_max(row) + self.epsilon * row_mean(row, mask)
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::EpsilonGreedy(self.epsilon)
     }
 }
 
@@ -274,6 +287,10 @@ impl Explore for Softmax {
             .sum::<f64>()
             / sum
     }
+
+    fn in_force(&self) -> Policy {
+        Policy::Softmax(self.temperature)
+    }
 }
 
 pub(crate) struct Uniform;
@@ -289,6 +306,10 @@ impl Explore for Uniform {
     #[inline]
     fn expected(&self, row: &[f64], mask: u16) -> f64 {
         row_mean(row, mask)
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::Uniform
     }
 }
 
@@ -412,6 +433,10 @@ impl Explore for Ucb {
         a
     }
 
+    fn in_force(&self) -> Policy {
+        Policy::Ucb(self.c)
+    }
+
     fn expected_in(&self, s: usize, row: &[f64], mask: u16) -> f64 {
         let n = row.len();
         let mut counts = [0u64; MAX_ACTIONS];
@@ -477,6 +502,13 @@ impl Explore for Optimistic {
         *visits += 1;
         counts[a] += 1;
         a
+    }
+
+    fn in_force(&self) -> Policy {
+        Policy::Optimistic {
+            reward: self.reward,
+            tries: self.tries,
+        }
     }
 
     fn expected_in(&self, s: usize, row: &[f64], mask: u16) -> f64 {

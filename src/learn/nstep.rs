@@ -12,17 +12,19 @@
 //! bootstrapping from `S_{t+1}` as one-step SARSA does (SARSA draws `A_{t+1}` for it).
 //!
 //! The last `n + 1` states, actions and rewards are kept in a ring, so memory does not
-//! grow with the episode.
+//! grow with the episode. Each update is told to the tracer with its n-step return
+//! (`trace::Target::NStep`).
 
 use super::Setup;
 use super::explore::Explore;
 use super::run::{Agent, Next, Step};
 use super::table::Watch;
 use super::td::{AnyWidth, Core};
+use super::trace::{NoTrace, Tail, Target, Tracer};
 use crate::rng::Rng;
 
-pub(crate) struct NStep<'a, E> {
-    core: Core<'a, E, AnyWidth>,
+pub(crate) struct NStep<'a, E, T = NoTrace> {
+    core: Core<'a, E, AnyWidth, T>,
     /// n, at least 1.
     n: usize,
     expected: bool,
@@ -37,7 +39,21 @@ pub(crate) struct NStep<'a, E> {
 impl<'a, E: Explore> NStep<'a, E> {
     /// n-step SARSA, or with `expected` n-step Expected SARSA, summing `steps` rewards.
     pub fn new(setup: &Setup<'a>, explore: E, steps: u32, expected: bool, rng: &mut Rng) -> Self {
-        let core = Core::new(setup, explore, AnyWidth(setup.mdp.n_actions), rng);
+        Self::traced(setup, explore, steps, expected, rng, NoTrace)
+    }
+}
+
+impl<'a, E: Explore, T: Tracer> NStep<'a, E, T> {
+    /// [`NStep::new`], telling `trace` of every update.
+    pub fn traced(
+        setup: &Setup<'a>,
+        explore: E,
+        steps: u32,
+        expected: bool,
+        rng: &mut Rng,
+        trace: T,
+    ) -> Self {
+        let core = Core::new(setup, explore, AnyWidth(setup.mdp.n_actions), rng, trace);
         let n = (steps as usize).max(1);
         NStep {
             core,
@@ -81,15 +97,36 @@ impl<'a, E: Explore> NStep<'a, E> {
             g += discount * self.rewards[self.slot(i)];
             discount *= gamma;
         }
+        let sum = g;
         if let Some(b) = bootstrap {
             g += discount * b;
         }
         let (s, a) = (self.states[self.slot(tau)], self.actions[self.slot(tau)]);
-        self.core.update(s, a, g);
+        let change = self.core.update(s, a, g);
+        if T::ON {
+            let tail = bootstrap.map(|value| {
+                let next = self.states[self.slot(end)];
+                let action = (!self.expected).then(|| self.actions[self.slot(end)]);
+                Tail {
+                    next,
+                    action,
+                    value,
+                }
+            });
+            let target = Target::NStep {
+                t: tau as u64 + 1,
+                // at most n rewards, and n came from a u32
+                rewards: (end - tau) as u32,
+                sum,
+                discount,
+                tail,
+            };
+            self.core.record(s, a, change, target);
+        }
     }
 }
 
-impl<E: Explore> Agent for NStep<'_, E> {
+impl<E: Explore, T: Tracer> Agent for NStep<'_, E, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.core.begin_episode(episode);
         self.t = 0;

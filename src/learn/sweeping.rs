@@ -14,16 +14,20 @@
 //! the higher of its two priorities; equal priorities leave in the order they entered.
 //! The predecessors of a state are listed in the order the model first predicted them
 //! (and checked against the model when read), so no hash-map order reaches the result.
+//!
+//! The tracer is told of each pair queued (`trace::Update::Queued`) and each update
+//! from the model (`Planned`).
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::Setup;
-use super::dyna::{Model, model_target};
+use super::dyna::{Model, model_shown, model_target, planned};
 use super::explore::Explore;
 use super::run::{Agent, Next, Step};
 use super::table::Watch;
 use super::td::{AnyWidth, Core};
+use super::trace::{Entry, NoTrace, Target, Tracer, Update};
 use crate::rng::Rng;
 
 /// A queued pair: the highest priority first, then the earliest.
@@ -55,8 +59,8 @@ impl Ord for Queued {
     }
 }
 
-pub(crate) struct PrioritizedSweeping<'a, E> {
-    core: Core<'a, E, AnyWidth>,
+pub(crate) struct PrioritizedSweeping<'a, E, T = NoTrace> {
+    core: Core<'a, E, AnyWidth, T>,
     model: Model,
     planning: u32,
     theta: f64,
@@ -71,8 +75,22 @@ pub(crate) struct PrioritizedSweeping<'a, E> {
 
 impl<'a, E: Explore> PrioritizedSweeping<'a, E> {
     pub fn new(setup: &Setup<'a>, explore: E, planning: u32, theta: f64, rng: &mut Rng) -> Self {
+        Self::traced(setup, explore, (planning, theta), rng, NoTrace)
+    }
+}
+
+impl<'a, E: Explore, T: Tracer> PrioritizedSweeping<'a, E, T> {
+    /// [`PrioritizedSweeping::new`] with its `(planning steps, θ)`, telling `trace` of
+    /// every update.
+    pub fn traced(
+        setup: &Setup<'a>,
+        explore: E,
+        (planning, theta): (u32, f64),
+        rng: &mut Rng,
+        trace: T,
+    ) -> Self {
         let mdp = setup.mdp;
-        let core = Core::new(setup, explore, AnyWidth(mdp.n_actions), rng);
+        let core = Core::new(setup, explore, AnyWidth(mdp.n_actions), rng, trace);
         let len = core.q.len();
         PrioritizedSweeping {
             core,
@@ -97,6 +115,16 @@ impl<'a, E: Explore> PrioritizedSweeping<'a, E> {
                 entry: i,
             });
             self.order += 1;
+            if T::ON {
+                let n = self.core.mdp.n_actions;
+                self.core.trace.update(Update::Queued {
+                    entry: Entry::Q {
+                        state: i / n,
+                        action: i % n,
+                    },
+                    priority: p,
+                });
+            }
             if self.queue.len() > 2 * self.queued.len() + 64 {
                 self.compact();
             }
@@ -139,9 +167,17 @@ impl<'a, E: Explore> PrioritizedSweeping<'a, E> {
         self.consider(i);
         for _ in 0..self.planning {
             let Some(j) = self.pop() else { break };
+            let shown = if T::ON {
+                model_shown(&self.core, &self.model, j)
+            } else {
+                Target::Reward { reward: 0.0 }
+            };
             let target = model_target(&self.core, &self.model, j, 0.0);
             let state = j / n;
-            self.core.update(state, j % n, target);
+            let change = self.core.update(state, j % n, target);
+            if T::ON {
+                self.core.trace.update(planned(j, n, change, shown, 0.0));
+            }
             for k in 0..self.predecessors[state].len() {
                 let p = self.predecessors[state][k] as usize;
                 if !self.model.ended[p] && self.model.next[p] as usize == state {
@@ -152,7 +188,7 @@ impl<'a, E: Explore> PrioritizedSweeping<'a, E> {
     }
 }
 
-impl<E: Explore> Agent for PrioritizedSweeping<'_, E> {
+impl<E: Explore, T: Tracer> Agent for PrioritizedSweeping<'_, E, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.core.begin_episode(episode);
     }

@@ -16,17 +16,21 @@
 //! Only the pairs with a trace are visited: they are listed in the order they were first
 //! visited, and a trace that decays to exactly 0 leaves the list, so a step costs the
 //! number of pairs with a trace, not the size of the table.
+//!
+//! The tracer is told the TD error with the trace of `(S, A)` (`trace::Update::TdError`),
+//! each pair it moves (`Eligible`), then how the traces decayed or were cut (`Traces`).
 
 use super::Setup;
 use super::explore::{Explore, row_max};
 use super::run::{Agent, Next, Step};
 use super::table::Watch;
 use super::td::{AnyWidth, Core};
+use super::trace::{Entry, NoTrace, Target, Tracer, Update, argmax};
 use crate::rng::Rng;
 use crate::scenario::Traces;
 
-pub(crate) struct Eligibility<'a, E> {
-    core: Core<'a, E, AnyWidth>,
+pub(crate) struct Eligibility<'a, E, T = NoTrace> {
+    core: Core<'a, E, AnyWidth, T>,
     lambda: f64,
     traces: Traces,
     /// Watkins's Q(λ); SARSA(λ) when false.
@@ -41,11 +45,25 @@ impl<'a, E: Explore> Eligibility<'a, E> {
     pub fn new(
         setup: &Setup<'a>,
         explore: E,
-        (lambda, traces): (f64, Traces),
+        params: (f64, Traces),
         watkins: bool,
         rng: &mut Rng,
     ) -> Self {
-        let core = Core::new(setup, explore, AnyWidth(setup.mdp.n_actions), rng);
+        Self::traced(setup, explore, params, watkins, rng, NoTrace)
+    }
+}
+
+impl<'a, E: Explore, T: Tracer> Eligibility<'a, E, T> {
+    /// [`Eligibility::new`], telling `trace` of every update.
+    pub fn traced(
+        setup: &Setup<'a>,
+        explore: E,
+        (lambda, traces): (f64, Traces),
+        watkins: bool,
+        rng: &mut Rng,
+        trace: T,
+    ) -> Self {
+        let core = Core::new(setup, explore, AnyWidth(setup.mdp.n_actions), rng, trace);
         let len = core.q.len();
         Eligibility {
             core,
@@ -70,32 +88,83 @@ impl<'a, E: Explore> Eligibility<'a, E> {
             Traces::Replacing => 1.0,
         };
         let gamma = self.core.gamma;
-        let (target, greedy) = match next {
-            None => (r, true),
+        let (target, greedy, shown) = match next {
+            None => (r, true, Target::Reward { reward: r }),
             Some((s2, a2)) => {
                 let row = self.core.row(s2);
                 let best = row_max(row);
                 if self.watkins {
-                    (r + gamma * best, row[a2] >= best)
+                    let shown = Target::Max {
+                        reward: r,
+                        gamma,
+                        next: s2,
+                        action: if T::ON {
+                            argmax(row, self.core.mdp.allowed[s2])
+                        } else {
+                            0
+                        },
+                        value: best,
+                    };
+                    (r + gamma * best, row[a2] >= best, shown)
                 } else {
-                    (r + gamma * row[a2], true)
+                    let shown = Target::Next {
+                        reward: r,
+                        gamma,
+                        next: s2,
+                        action: a2,
+                        value: row[a2],
+                    };
+                    (r + gamma * row[a2], true, shown)
                 }
             }
         };
-        let step = self.core.alpha.next(i) * (target - self.core.q[i]);
-        for &j in &self.active {
-            let delta = step * self.z[j];
-            self.core.q[j] += delta;
-            self.core.watch.touch(j / n, delta);
+        let alpha = self.core.alpha.next(i);
+        let delta = target - self.core.q[i];
+        let step = alpha * delta;
+        let trace = self.core.trace;
+        if T::ON {
+            trace.update(Update::TdError {
+                entry: entry(i, n),
+                old: self.core.q[i],
+                target: shown,
+                delta,
+                alpha,
+                trace: self.z[i],
+            });
         }
-        if next.is_none() || !greedy {
+        for &j in &self.active {
+            let old = self.core.q[j];
+            let change = step * self.z[j];
+            self.core.q[j] += change;
+            self.core.watch.touch(j / n, change);
+            if T::ON {
+                trace.update(Update::Eligible {
+                    entry: entry(j, n),
+                    old,
+                    alpha,
+                    delta,
+                    trace: self.z[j],
+                    new: self.core.q[j],
+                });
+            }
+        }
+        let decay = gamma * self.lambda;
+        let cut = next.is_none() || !greedy;
+        if cut {
             self.clear();
         } else {
-            let decay = gamma * self.lambda;
             let z = &mut self.z;
             self.active.retain(|&j| {
                 z[j] *= decay;
                 z[j] != 0.0
+            });
+        }
+        if T::ON {
+            trace.update(Update::Traces {
+                decay,
+                cut,
+                // pairs with a trace are at most the table's entries, which fit u32
+                pairs: self.active.len() as u32,
             });
         }
     }
@@ -114,7 +183,15 @@ impl<'a, E: Explore> Eligibility<'a, E> {
     }
 }
 
-impl<E: Explore> Agent for Eligibility<'_, E> {
+/// The table entry of index `i` of rows of `n` actions.
+fn entry(i: usize, n: usize) -> Entry {
+    Entry::Q {
+        state: i / n,
+        action: i % n,
+    }
+}
+
+impl<E: Explore, T: Tracer> Agent for Eligibility<'_, E, T> {
     fn begin_episode(&mut self, episode: u64) {
         self.core.begin_episode(episode);
         self.clear();

@@ -14,12 +14,18 @@
 mod curve;
 mod grid;
 
+// For the terminal views (`tui`): the same curve and heat map as the report.
+#[cfg(feature = "tui")]
+pub(crate) use curve::sparkline;
+#[cfg(feature = "tui")]
+pub(crate) use grid::shade_of;
+
 use std::fmt::Write;
 
 use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
-use crate::plan::{Evaluation, Solution};
+use crate::plan::{Evaluation, Method, Solution};
 use crate::render::describe::{LineIndex, cell, observed, plural};
 use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
@@ -191,8 +197,14 @@ fn optimum(
     let Options { width, color } = *options;
     let _ = writeln!(
         out,
-        "optimal (value iteration: {} sweeps, residual {}{})",
+        "optimal ({}: {} {}, residual {}{})",
+        match optimal.method {
+            Method::Synchronous => "value iteration",
+            Method::InPlace => "in-place value iteration",
+            Method::Prioritized => "prioritized sweeping",
+        },
         optimal.iterations,
+        if optimal.updates { "updates" } else { "sweeps" },
         scientific(optimal.residual, 1),
         if optimal.unbounded.is_some() {
             ", returns unbounded: discount 1 and a loop that pays forever"
@@ -299,7 +311,7 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
         let Some(a) = m.policy[s] else { continue };
         let item = format!(
             " {} {} {} of {}",
-            cell(scenario.cell_of(s)),
+            cell(scenario.coords, scenario.cell_of(s)),
             mdp.actions[a].glyph(),
             m.agreeing[s],
             m.runs

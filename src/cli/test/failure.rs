@@ -1,6 +1,8 @@
 //! Explaining a failed expectation: the diagnostic at the statement (expected against
 //! actual, 4 decimals) and the text after it, such as a policy beside the expected art.
 
+mod kinds;
+
 use crate::Loaded;
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
@@ -88,7 +90,7 @@ fn failure_parts(
                 format!(
                     "expected `{}` at {}, the greedy action there is {got}.",
                     action.name(),
-                    describe::cell(*cell)
+                    describe::cell(loaded.scenario.coords, *cell)
                 ),
                 String::new(),
             )
@@ -102,7 +104,7 @@ fn failure_parts(
                 tolerance,
             },
         ) => {
-            let expected = number_claim(quantity, *cmp, *value, *tolerance);
+            let expected = number_claim(loaded.scenario.coords, quantity, *cmp, *value, *tolerance);
             match observed {
                 Observed::Number(x) => (
                     format!("actual {}", claim(*x)),
@@ -141,6 +143,24 @@ fn failure_parts(
                 (o, _) => undefined(&expected, o),
             }
         }
+        (
+            Observed::Values {
+                values, differing, ..
+            },
+            Claim::Values { art, body_span },
+        ) => kinds::values(loaded, *body_span, art.as_ref(), values, differing),
+        (
+            Observed::PathDrawn {
+                path,
+                drawn,
+                differing,
+                ..
+            },
+            Claim::PathSnapshot { art, body_span },
+        ) => kinds::path(loaded, *body_span, art.as_ref(), (path, drawn), differing),
+        (Observed::Metrics { figures, differing }, Claim::Metrics { lines, .. }) => {
+            kinds::metrics(lines.as_deref(), figures, differing)
+        }
         (other, _) => (
             String::from("does not hold"),
             format!("observed {}.", describe(other)),
@@ -177,6 +197,9 @@ fn describe(observed: &Observed) -> String {
         Observed::Runs { holding, runs, .. } | Observed::EveryRun { holding, runs, .. } => {
             format!("{holding} of {runs} runs")
         }
+        other @ (Observed::Values { .. }
+        | Observed::PathDrawn { .. }
+        | Observed::Metrics { .. }) => describe::observed(other),
     }
 }
 
@@ -193,7 +216,8 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
     } else {
         let end = path.cells.last().copied().unwrap_or(0);
         let c = loaded.scenario.cell_of(end);
-        format!("it ends at {} without reaching a goal", describe::cell(c))
+        let at = describe::cell(loaded.scenario.coords, c);
+        format!("it ends at {at} without reaching a goal")
     };
     let label = format!("the greedy path is `{}` ({n} moves)", moves(path));
     let help = match check {
@@ -213,7 +237,7 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
             match at {
                 Some(c) => format!(
                     "expected the path to avoid `{name}`, it enters {}.",
-                    describe::cell(c)
+                    describe::cell(loaded.scenario.coords, c)
                 ),
                 None => format!("expected the path to avoid `{name}`; {ending}."),
             }
@@ -328,7 +352,7 @@ fn stale_failure(
 }
 
 /// Two grids side by side, `expected | learned`, differing cells marked `*` on both sides.
-fn side_by_side(
+pub(super) fn side_by_side(
     expected: Option<&[Vec<String>]>,
     learned: &[Vec<String>],
     differing: &[usize],
