@@ -381,7 +381,8 @@ pub struct Trace {
 }
 
 /// Trains replicate `replicate` of `learner` (within `max_steps` environment steps),
-/// recording its first `record` steps. `None` when the algorithm has no trace form.
+/// recording its first `record` steps. `None` when it has experiences its algorithm
+/// cannot be fed (which the checker refuses).
 #[must_use]
 pub fn trace(
     mdp: &Mdp,

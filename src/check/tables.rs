@@ -62,7 +62,7 @@ pub(super) fn check_tables(
                         first.span,
                     )
                     .with_help(
-                        "experiences feed `q-learning`, `sarsa`, `expected-sarsa`, `double-q` and `monte-carlo`.",
+                        "experiences feed the learners that act through an exploration policy: every algorithm but `reinforce` and `actor-critic`.",
                     ),
                 );
             }

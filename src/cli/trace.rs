@@ -55,7 +55,8 @@ pub(crate) fn trace(ctx: &Ctx, args: &TraceArgs) -> Result<(), CliError> {
         let Some(trace) = crate::learn::trace(&l.mdp, learner, args.run, steps, l.limits.max_steps)
         else {
             return Err(CliError::Stopped(format!(
-                "`{}` has no trace form yet",
+                "learner `{}` cannot be traced: `{}` cannot be fed experiences",
+                learner.name,
                 learner.algorithm.name()
             )));
         };

@@ -170,7 +170,7 @@ macro_rules! width {
 }
 
 /// One replicate told to `tracer`: fed its list when it has one, else acting as in
-/// training. `None` for an algorithm with no trace form (or that cannot be fed).
+/// training. `None` when it has experiences and its algorithm cannot be fed.
 pub(crate) fn replicate<T: Tracer>(
     env: &Env<'_>,
     learner: &Learner,

@@ -322,7 +322,7 @@ impl Words<'_> {
                 match tail {
                     None => (
                         worked(sum),
-                        format!("  (the {counted} from step {t} to the end)"),
+                        format!("  ({counted} from step {t} to the end)"),
                     ),
                     Some(tail) => {
                         let read = match tail.action {
@@ -336,7 +336,7 @@ impl Words<'_> {
                                 compact(discount),
                                 worked(tail.value)
                             ),
-                            format!("  (the {counted} from step {t}, then {read})"),
+                            format!("  ({counted} from step {t}, then {read})"),
                         )
                     }
                 }
