@@ -5,8 +5,10 @@ use std::path::Path;
 use std::process::Command;
 
 use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
-use rlscript::internal::learn::{self, Parallelism, TraceLine, Update};
-use rlscript::internal::scenario::{Algorithm, Visit};
+use rlscript::internal::learn::{
+    self, Entry, Parallelism, Tail, Target, TraceLine, TraceStep, Update,
+};
+use rlscript::internal::scenario::{Algorithm, Exploration, Schedule, Traces, Visit};
 use rlscript::{Limits, Loaded};
 
 fn rlscript() -> Command {
@@ -149,10 +151,49 @@ fn a_traced_run_is_the_trained_run_for_every_algorithm() {
         },
         Algorithm::Reinforce { baseline: true },
         Algorithm::ActorCritic,
+        Algorithm::NStepSarsa { steps: 3 },
+        Algorithm::NStepExpectedSarsa { steps: 2 },
+        Algorithm::SarsaLambda {
+            lambda: 0.9,
+            traces: Traces::Accumulating,
+        },
+        Algorithm::WatkinsQ {
+            lambda: 0.8,
+            traces: Traces::Replacing,
+        },
+        Algorithm::DynaQ { planning: 5 },
+        Algorithm::DynaQPlus {
+            planning: 5,
+            kappa: 0.001,
+        },
+        Algorithm::PrioritizedSweeping {
+            planning: 5,
+            theta: 0.0001,
+        },
     ];
-    for algorithm in algorithms {
+    let explorations = [
+        None,
+        Some(Exploration::Ucb(Schedule::Constant(2.0))),
+        Some(Exploration::Optimistic {
+            reward: 1.0,
+            tries: 3,
+        }),
+    ];
+    // The explorations that count their choices, with a one-step and a multi-step learner.
+    let counting =
+        |a: &Algorithm| matches!(a, Algorithm::QLearning | Algorithm::SarsaLambda { .. });
+    let cases = algorithms.iter().flat_map(|a| {
+        explorations
+            .iter()
+            .filter(move |e| e.is_none() || counting(a))
+            .map(move |e| (a.clone(), e.clone()))
+    });
+    for (algorithm, exploration) in cases {
         let mut learner = l.scenario.learners[0].clone();
         learner.algorithm = algorithm.clone();
+        if let Some(e) = exploration {
+            learner.exploration = e;
+        }
         learner.max_episodes = 20;
         learner.runs = 1;
         learner.seed = 11;
@@ -177,4 +218,223 @@ fn trace_refuses_a_run_the_learner_does_not_have() {
     let err = String::from_utf8(out.stderr).expect("utf-8");
     assert!(err.contains("`--run` is 0 to 49"), "{err}");
     assert!(out.stdout.is_empty());
+}
+
+/// A learner of `tests/trace/fed_learners.rlgrid`, fed one episode along a corridor.
+fn fed(name: &str) -> Vec<TraceStep> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/trace/fed_learners.rlgrid");
+    let l = rlscript::load_path(&path, Limits::default()).expect("loads");
+    let learner = l
+        .scenario
+        .learners
+        .iter()
+        .find(|x| x.name == name)
+        .expect("declared");
+    let trace = learn::trace(&l.mdp, learner, 0, 1000, u64::MAX).expect("traceable");
+    trace
+        .log
+        .lines
+        .into_iter()
+        .filter_map(|line| match line {
+            TraceLine::Step(step) => Some(step),
+            TraceLine::EpisodeEnd { .. } => None,
+        })
+        .collect()
+}
+
+fn close(got: f64, want: f64) {
+    assert!((got - want).abs() < 1e-12, "{got} is not {want}");
+}
+
+/// The new value and target of a `Value` update.
+fn value_update(u: &Update) -> (Entry, Target, f64) {
+    match *u {
+        Update::Value {
+            entry, target, new, ..
+        } => (entry, target, new),
+        ref other => panic!("not a value update: {other:?}"),
+    }
+}
+
+#[test]
+fn n_step_sarsa_traces_its_n_step_returns() {
+    // steps 2, α 0.5, γ 0.9, fed -1, -1, then +10 onto the goal.
+    let steps = fed("n-step");
+    assert_eq!(steps.len(), 3);
+    assert!(steps[0].updates.is_empty(), "no pair has 2 rewards yet");
+    // G = -1 + 0.9·(-1) + 0.81·Q((0, 2), right) = -1.9; Q ← 0.5·(-1.9).
+    let [first] = &steps[1].updates[..] else {
+        panic!("one update at step 2: {:?}", steps[1].updates)
+    };
+    let (entry, target, new) = value_update(first);
+    assert_eq!(
+        entry,
+        Entry::Q {
+            state: steps[0].state,
+            action: steps[0].action
+        }
+    );
+    let Target::NStep {
+        t,
+        rewards,
+        sum,
+        discount,
+        tail:
+            Some(Tail {
+                next,
+                action,
+                value,
+                ..
+            }),
+    } = target
+    else {
+        panic!("not a bootstrapped n-step return: {target:?}")
+    };
+    assert_eq!(
+        (t, rewards, next, action),
+        (1, 2, steps[1].next, Some(steps[2].action))
+    );
+    close(sum, -1.9);
+    close(discount, 0.81);
+    close(value, 0.0);
+    close(new, -0.95);
+    // At the end, the two pairs left, with no bootstrap: -1 + 0.9·10 and 10.
+    let ends: Vec<(Target, f64)> = steps[2]
+        .updates
+        .iter()
+        .map(|u| {
+            let (_, target, new) = value_update(u);
+            (target, new)
+        })
+        .collect();
+    assert!(matches!(
+        ends[0].0,
+        Target::NStep {
+            t: 2,
+            rewards: 2,
+            tail: None,
+            ..
+        }
+    ));
+    assert!(matches!(
+        ends[1].0,
+        Target::NStep {
+            t: 3,
+            rewards: 1,
+            tail: None,
+            ..
+        }
+    ));
+    close(ends[0].1, 4.0);
+    close(ends[1].1, 5.0);
+}
+
+#[test]
+fn sarsa_lambda_traces_its_td_errors_and_traces() {
+    // λ 0.5, accumulating, α 0.5, γ 0.9: the traces decay by γλ = 0.45.
+    let steps = fed("lambda");
+    let moved = |step: &TraceStep| -> Vec<f64> {
+        step.updates
+            .iter()
+            .filter_map(|u| match *u {
+                Update::Eligible { new, .. } => Some(new),
+                _ => None,
+            })
+            .collect()
+    };
+    let delta = |step: &TraceStep| match step.updates.first() {
+        Some(Update::TdError { delta, trace, .. }) => (*delta, *trace),
+        other => panic!("the TD error first: {other:?}"),
+    };
+    let last = |step: &TraceStep| *step.updates.last().expect("updates");
+    assert_eq!(delta(&steps[0]), (-1.0, 1.0));
+    assert_eq!(moved(&steps[0]), vec![-0.5]);
+    assert!(matches!(
+        last(&steps[0]),
+        Update::Traces {
+            cut: false,
+            pairs: 1,
+            ..
+        }
+    ));
+    // δ = -1 again; Q((0, 0), right) moves by 0.5·(-1)·0.45.
+    assert_eq!(delta(&steps[1]), (-1.0, 1.0));
+    let m = moved(&steps[1]);
+    close(m[0], -0.725);
+    close(m[1], -0.5);
+    // δ = 10 at the goal; traces 0.2025, 0.45 and 1; then all cut.
+    assert_eq!(delta(&steps[2]), (10.0, 1.0));
+    let m = moved(&steps[2]);
+    assert_eq!(m.len(), 3);
+    close(m[0], 0.2875);
+    close(m[1], 1.75);
+    close(m[2], 5.0);
+    assert!(matches!(
+        last(&steps[2]),
+        Update::Traces {
+            cut: true,
+            pairs: 0,
+            ..
+        }
+    ));
+}
+
+#[test]
+fn dyna_q_traces_the_real_update_then_plans_from_the_experiences_fed() {
+    // planning steps 3, α 0.5, γ 0.9. After the first experience the model knows only
+    // `(0, 0) right → -1, (0, 1)`: the three planning updates replay it.
+    let steps = fed("dyna");
+    let planned = |step: &TraceStep| -> Vec<(Entry, f64, f64)> {
+        step.updates[1..]
+            .iter()
+            .map(|u| match *u {
+                Update::Planned {
+                    entry, target, new, ..
+                } => {
+                    let reward = match target {
+                        Target::Max { reward, .. } | Target::Reward { reward } => reward,
+                        other => panic!("a one-step target: {other:?}"),
+                    };
+                    (entry, reward, new)
+                }
+                ref other => panic!("a planning update: {other:?}"),
+            })
+            .collect()
+    };
+    let first = Entry::Q {
+        state: steps[0].state,
+        action: steps[0].action,
+    };
+    let (entry, _, new) = value_update(&steps[0].updates[0]);
+    assert_eq!(entry, first);
+    close(new, -0.5);
+    let plan = planned(&steps[0]);
+    assert_eq!(plan.len(), 3);
+    for ((entry, reward, new), want) in plan.into_iter().zip([-0.75, -0.875, -0.9375]) {
+        assert_eq!((entry, reward), (first, -1.0));
+        close(new, want);
+    }
+    // Later, every planning update is of a pair fed so far, with the reward fed.
+    for (k, step) in steps.iter().enumerate() {
+        let fed_so_far: Vec<(Entry, f64)> = steps[..=k]
+            .iter()
+            .map(|s| {
+                let entry = Entry::Q {
+                    state: s.state,
+                    action: s.action,
+                };
+                (entry, s.reward)
+            })
+            .collect();
+        let plan = planned(step);
+        assert_eq!(plan.len(), 3);
+        for (entry, reward, _) in plan {
+            assert!(fed_so_far.contains(&(entry, reward)), "{entry:?} {reward}");
+        }
+    }
+}
+
+#[test]
+fn trace_prints_the_multi_step_and_planning_updates() {
+    assert_cmd_snapshot!(rlscript().args(["trace", "tests/trace/fed_learners.rlgrid"]));
 }

@@ -70,6 +70,48 @@ fn watching_trains_the_first_run_of_run_bit_for_bit() {
     }
 }
 
+/// The multi-step and planning learners are recorded as the others are: the watched
+/// run is their replicate 0, bit for bit, with a frame every `every` episodes.
+#[test]
+fn watching_records_the_multi_step_and_planning_learners() {
+    use rlscript::internal::scenario::{Algorithm, Traces};
+    let loaded = cliff(1, 20);
+    let algorithms = [
+        Algorithm::NStepSarsa { steps: 3 },
+        Algorithm::SarsaLambda {
+            lambda: 0.9,
+            traces: Traces::Replacing,
+        },
+        Algorithm::WatkinsQ {
+            lambda: 0.9,
+            traces: Traces::Accumulating,
+        },
+        Algorithm::DynaQ { planning: 5 },
+        Algorithm::PrioritizedSweeping {
+            planning: 5,
+            theta: 0.0001,
+        },
+    ];
+    for algorithm in algorithms {
+        let mut learner = loaded.scenario.learners[0].clone();
+        learner.algorithm = algorithm.clone();
+        let watched = watch::watch(&loaded, &learner, 5);
+        let trained =
+            rlscript::internal::learn::train_with(&loaded.mdp, &learner, Parallelism::Serial);
+        assert_eq!(watched.result.runs[0], trained.runs[0], "{algorithm:?}");
+        let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&watched.result.mean_q),
+            bits(&trained.mean_q),
+            "{algorithm:?}"
+        );
+        let episodes: Vec<u64> = watched.frames.iter().map(|f| f.episode).collect();
+        assert_eq!(episodes, vec![0, 5, 10, 15, 20], "{algorithm:?}");
+        let last = watched.frames.last().expect("a last frame");
+        assert_eq!(last.policy, trained.runs[0].policy, "{algorithm:?}");
+    }
+}
+
 fn learner_of<'a>(
     scenario: &'a rlscript::Scenario,
     name: &str,
