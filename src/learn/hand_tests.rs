@@ -169,6 +169,19 @@ fn sarsa_lambda_with_lambda_0_is_sarsa_bit_for_bit() {
     assert_eq!(sarsa.runs, lambda.runs);
 }
 
+#[test]
+fn n_step_sarsa_with_n_1_is_sarsa_bit_for_bit() {
+    let mdp = testkit::cliff();
+    let mut l = learner(&mdp, Algorithm::Sarsa);
+    l.max_episodes = 30;
+    let sarsa = train_with(&mdp, &l, Parallelism::Serial);
+    l.algorithm = Algorithm::NStepSarsa { steps: 1 };
+    let n_step = train_with(&mdp, &l, Parallelism::Serial);
+    let bits = |r: &TrainResult| r.mean_q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&sarsa), bits(&n_step));
+    assert_eq!(sarsa.runs, n_step.runs);
+}
+
 /// The table of a trace learner (α 0.5) after `steps` feeds it.
 fn traces_after(
     mdp: &Mdp,
