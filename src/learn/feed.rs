@@ -14,7 +14,10 @@ use std::cell::Cell;
 use super::explore::{self, Explore};
 use super::run::{Agent, Env, Next, Step, drive};
 use super::trace::{Policy, Traced, Tracer};
-use super::{Episode, RunResult, Setup, StopReason, monte_carlo, policy_gradient, td};
+use super::{
+    Episode, RunResult, Setup, StopReason, dyna, monte_carlo, nstep, policy_gradient, sweeping, td,
+    traces,
+};
 use crate::model::Mdp;
 use crate::rng::Rng;
 use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
@@ -34,6 +37,10 @@ impl<'s> Script<'s> {
             Exploration::EpsilonGreedy(s) => Box::new(explore::EpsilonGreedy::new(s)),
             Exploration::Softmax(s) => Box::new(explore::Softmax::new(s)),
             Exploration::Uniform => Box::new(explore::Uniform),
+            Exploration::Ucb(s) => Box::new(explore::Ucb::new(s)),
+            Exploration::Optimistic { reward, tries } => {
+                Box::new(explore::Optimistic::new(*reward, *tries))
+            }
         };
         Script {
             inner,
@@ -56,6 +63,18 @@ impl Explore for Script<'_> {
 
     fn expected(&self, row: &[f64], mask: u16) -> f64 {
         self.inner.expected(row, mask)
+    }
+
+    /// A given action is taken, not chosen: the policies that count their choices
+    /// (UCB1, the exploration function) do not count it.
+    fn choose(&mut self, s: usize, row: &[f64], mask: u16, rng: &mut Rng) -> usize {
+        let given = self.given.take();
+        self.was_given.set(given.is_some());
+        given.unwrap_or_else(|| self.inner.choose(s, row, mask, rng))
+    }
+
+    fn expected_in(&self, s: usize, row: &[f64], mask: u16) -> f64 {
+        self.inner.expected_in(s, row, mask)
     }
 
     fn in_force(&self) -> Policy {
@@ -126,16 +145,14 @@ fn feed<A: Agent>(
     (run, q)
 }
 
-/// The algorithms that can be fed a list: those acting through an [`Explore`].
+/// The algorithms that can be fed a list: those acting through an [`Explore`] (every
+/// one but the policy-gradient learners, which act on preferences). Dyna's and
+/// prioritized sweeping's model learns from the experiences fed, as from real steps.
 #[must_use]
 pub fn can_be_fed(algorithm: &Algorithm) -> bool {
-    matches!(
+    !matches!(
         algorithm,
-        Algorithm::QLearning
-            | Algorithm::Sarsa
-            | Algorithm::ExpectedSarsa
-            | Algorithm::DoubleQ
-            | Algorithm::MonteCarlo { .. }
+        Algorithm::Reinforce { .. } | Algorithm::ActorCritic
     )
 }
 
@@ -153,7 +170,7 @@ macro_rules! width {
 }
 
 /// One replicate told to `tracer`: fed its list when it has one, else acting as in
-/// training. `None` for an algorithm with no trace form (or that cannot be fed).
+/// training. `None` when it has experiences and its algorithm cannot be fed.
 pub(crate) fn replicate<T: Tracer>(
     env: &Env<'_>,
     learner: &Learner,
@@ -202,6 +219,25 @@ pub(crate) fn replicate<T: Tracer>(
         Algorithm::MonteCarlo { visit } => {
             go!(|e| monte_carlo::MonteCarlo::traced(&setup, e, *visit, rng, tracer))
         }
+        Algorithm::NStepSarsa { steps } | Algorithm::NStepExpectedSarsa { steps } => {
+            let expected = matches!(learner.algorithm, Algorithm::NStepExpectedSarsa { .. });
+            go!(|e| nstep::NStep::traced(&setup, e, *steps, expected, rng, tracer))
+        }
+        Algorithm::SarsaLambda { lambda, traces } | Algorithm::WatkinsQ { lambda, traces } => {
+            let watkins = matches!(learner.algorithm, Algorithm::WatkinsQ { .. });
+            let params = (*lambda, *traces);
+            go!(|e| traces::Eligibility::traced(&setup, e, params, watkins, rng, tracer))
+        }
+        Algorithm::DynaQ { planning } => {
+            go!(|e| dyna::Dyna::traced(&setup, e, *planning, None, rng, tracer))
+        }
+        Algorithm::DynaQPlus { planning, kappa } => {
+            go!(|e| dyna::Dyna::traced(&setup, e, *planning, Some(*kappa), rng, tracer))
+        }
+        Algorithm::PrioritizedSweeping { planning, theta } => {
+            let params = (*planning, *theta);
+            go!(|e| sweeping::PrioritizedSweeping::traced(&setup, e, params, rng, tracer))
+        }
         Algorithm::Reinforce { baseline } => {
             let agent = policy_gradient::Reinforce::traced(&setup, *baseline, rng, tracer);
             Some(drive(
@@ -222,7 +258,5 @@ pub(crate) fn replicate<T: Tracer>(
                 max_steps,
             ))
         }
-        #[allow(unreachable_patterns)]
-        _ => None,
     }
 }

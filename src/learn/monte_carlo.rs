@@ -70,11 +70,13 @@ impl<'a, E: Explore, T: Tracer> MonteCarlo<'a, E, T> {
     }
 
     #[inline(always)]
-    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+    fn act(&mut self, s: usize, rng: &mut Rng) -> usize {
         let n = self.n_actions;
-        let row = &self.q[s * n..(s + 1) * n];
-        let a = self.explore.act(row, self.mdp.allowed[s], rng);
+        let a = self
+            .explore
+            .choose(s, &self.q[s * n..(s + 1) * n], self.mdp.allowed[s], rng);
         if T::ON {
+            let row = &self.q[s * n..(s + 1) * n];
             self.trace.choice(Choice {
                 greedy: is_best(row, self.mdp.allowed[s], a),
                 policy: self.explore.in_force(),

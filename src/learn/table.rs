@@ -3,7 +3,8 @@
 //!
 //! - Step size α: the learner's [`Schedule`] at the episode number, or with
 //!   [`StepSize::SampleAverage`] `1 / N` where `N` counts the updates of that entry
-//!   including the current one (so the first update copies the target).
+//!   including the current one (so the first update copies the target); with
+//!   [`StepSize::Count`] `a / (b + N)` and with [`StepSize::Power`] `1 / N^ω`, the same `N`.
 //! - Initial values: a constant, or `low + (high - low) u` with one uniform draw per
 //!   entry from the run's PRNG, drawn in state order and, within a state, in
 //!   declared action order, allowed entries only. Entries of actions that are not
@@ -15,10 +16,37 @@ use crate::rng::Rng;
 use crate::scenario::{InitialValues, Learner, Schedule, StepSize};
 
 pub(crate) struct StepSizes {
-    schedule: Option<Schedule>,
+    source: Source,
     alpha: f64,
     sample_average: bool,
     counts: Vec<u64>,
+}
+
+/// Where the step size comes from: a schedule by episode, or the count of an entry's
+/// updates: one field, no larger than the `Option<Schedule>` it replaced, so that the
+/// struct the hot loop reads keeps its size.
+enum Source {
+    Schedule(Schedule),
+    /// `1/N` (with `sample_average`).
+    SampleAverage,
+    /// `a / (b + N)`.
+    Count(f64, f64),
+    /// `1 / N^ω`.
+    Power(f64),
+}
+
+impl Source {
+    /// The step size of an entry's `n`-th update, for the counted forms other than `1/N`
+    /// (out of line: the loops of the other step sizes do not carry it).
+    #[cold]
+    #[inline(never)]
+    fn counted(&self, n: f64) -> f64 {
+        match *self {
+            Source::Count(a, b) => a / (b + n),
+            Source::Power(omega) => n.powf(omega).recip(),
+            Source::SampleAverage | Source::Schedule(_) => n.recip(),
+        }
+    }
 }
 
 impl StepSizes {
@@ -26,22 +54,28 @@ impl StepSizes {
     pub fn new(step: &StepSize, len: usize) -> StepSizes {
         match step {
             StepSize::Schedule(s) => StepSizes {
-                schedule: Some(s.clone()),
+                source: Source::Schedule(s.clone()),
                 alpha: s.at(0),
                 sample_average: false,
                 counts: Vec::new(),
             },
-            StepSize::SampleAverage => StepSizes {
-                schedule: None,
-                alpha: 0.0,
-                sample_average: true,
-                counts: vec![0; len],
-            },
+            StepSize::SampleAverage => StepSizes::counted(Source::SampleAverage, len),
+            StepSize::Count { a, b } => StepSizes::counted(Source::Count(*a, *b), len),
+            StepSize::Power(omega) => StepSizes::counted(Source::Power(*omega), len),
+        }
+    }
+
+    fn counted(source: Source, len: usize) -> StepSizes {
+        StepSizes {
+            source,
+            alpha: 0.0,
+            sample_average: true,
+            counts: vec![0; len],
         }
     }
 
     pub fn begin_episode(&mut self, episode: u64) {
-        if let Some(s) = &self.schedule {
+        if let Source::Schedule(s) = &self.source {
             self.alpha = s.at(episode);
         }
     }
@@ -55,7 +89,11 @@ impl StepSizes {
             self.counts[i] += 1;
             // exact below 2^53 updates
             let n = self.counts[i] as f64;
-            n.recip()
+            if let Source::SampleAverage = self.source {
+                n.recip()
+            } else {
+                self.source.counted(n)
+            }
         }
     }
 }
@@ -180,5 +218,18 @@ impl Watch {
         }
         self.dirty.clear();
         self.max_delta = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod size {
+    /// The source of a step size takes no more room than the `Option<Schedule>` it
+    /// replaced (see `Source`).
+    #[test]
+    fn a_source_is_no_larger_than_an_optional_schedule() {
+        assert!(
+            std::mem::size_of::<super::Source>()
+                <= std::mem::size_of::<Option<crate::scenario::Schedule>>()
+        );
     }
 }

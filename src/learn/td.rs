@@ -55,29 +55,29 @@ impl Width for AnyWidth {
     }
 }
 
-/// The part all four share: one table, its step sizes, the behaviour policy and the
-/// tracer (`trace`; [`NoTrace`] in training).
-struct Core<'a, E, W, T> {
-    mdp: &'a Mdp,
-    q: Vec<f64>,
-    width: W,
-    alpha: StepSizes,
-    gamma: f64,
-    watch: Watch,
-    explore: E,
-    trace: T,
+/// The part all four share (and the multi-step and planning learners): one table, its
+/// step sizes, the behaviour policy and the tracer (`trace`; [`NoTrace`] in training).
+pub(super) struct Core<'a, E, W, T> {
+    pub mdp: &'a Mdp,
+    pub q: Vec<f64>,
+    pub width: W,
+    pub alpha: StepSizes,
+    pub gamma: f64,
+    pub watch: Watch,
+    pub explore: E,
+    pub trace: T,
 }
 
 /// What [`Core::update`] did, for the trace.
 #[derive(Clone, Copy)]
-struct Change {
-    old: f64,
-    alpha: f64,
-    new: f64,
+pub(super) struct Change {
+    pub old: f64,
+    pub alpha: f64,
+    pub new: f64,
 }
 
 impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
-    fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
+    pub fn new(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
         let mdp = setup.mdp;
         debug_assert_eq!(width.get(), mdp.n_actions);
         let len = mdp.n_states * mdp.n_actions;
@@ -94,14 +94,16 @@ impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
     }
 
     #[inline(always)]
-    fn row(&self, s: usize) -> &[f64] {
+    pub fn row(&self, s: usize) -> &[f64] {
         let n = self.width.get();
         &self.q[s * n..][..n]
     }
 
     #[inline(always)]
-    fn act(&self, s: usize, rng: &mut Rng) -> usize {
-        let a = self.explore.act(self.row(s), self.mdp.allowed[s], rng);
+    pub fn act(&mut self, s: usize, rng: &mut Rng) -> usize {
+        let n = self.width.get();
+        let row = &self.q[s * n..][..n];
+        let a = self.explore.choose(s, row, self.mdp.allowed[s], rng);
         if T::ON {
             self.trace.choice(Choice {
                 greedy: is_best(self.row(s), self.mdp.allowed[s], a),
@@ -112,7 +114,7 @@ impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
     }
 
     #[inline(always)]
-    fn update(&mut self, s: usize, a: usize, target: f64) -> Change {
+    pub fn update(&mut self, s: usize, a: usize, target: f64) -> Change {
         let i = s * self.width.get() + a;
         let old = self.q[i];
         let alpha = self.alpha.next(i);
@@ -128,7 +130,7 @@ impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
 
     /// Tells the tracer of the update `change` of `Q(s, a)` towards `target`.
     #[inline(always)]
-    fn record(&self, s: usize, a: usize, change: Change, target: Target) {
+    pub fn record(&self, s: usize, a: usize, change: Change, target: Target) {
         self.trace.update(Update::Value {
             entry: Entry::Q {
                 state: s,
@@ -141,7 +143,7 @@ impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
         });
     }
 
-    fn begin_episode(&mut self, episode: u64) {
+    pub fn begin_episode(&mut self, episode: u64) {
         self.alpha.begin_episode(episode);
         self.explore.begin_episode(episode);
     }
@@ -309,7 +311,7 @@ impl<E: Explore, W: Width, T: Tracer> Agent for ExpectedSarsa<'_, E, W, T> {
             )
         } else {
             let mask = c.mdp.allowed[step.next];
-            let value = c.explore.expected(c.row(step.next), mask);
+            let value = c.explore.expected_in(step.next, c.row(step.next), mask);
             let shown = Target::Expected {
                 reward: step.reward,
                 gamma: c.gamma,
@@ -366,11 +368,11 @@ impl<'a, E: Explore, W: Width, T: Tracer> DoubleQ<'a, E, W, T> {
     }
 
     #[inline(always)]
-    fn act(&self, s: usize, rng: &mut Rng) -> usize {
+    fn act(&mut self, s: usize, rng: &mut Rng) -> usize {
         let mut row = [0.0; MAX_ACTIONS];
         let n = self.sum_row(s, &mut row);
         let mask = self.core.mdp.allowed[s];
-        let a = self.core.explore.act(&row[..n], mask, rng);
+        let a = self.core.explore.choose(s, &row[..n], mask, rng);
         if T::ON {
             self.core.trace.choice(Choice {
                 greedy: is_best(&row[..n], mask, a),

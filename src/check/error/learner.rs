@@ -61,6 +61,29 @@ pub enum LearnerError {
         high: f64,
     },
     TolerancePositive,
+    /// `exploration optimistic R` without `until N tries`.
+    MissingTries {
+        name: String,
+    },
+    /// `until N tries` after an exploration other than `optimistic`.
+    NotTries {
+        name: String,
+    },
+    /// `traces` with a word other than `accumulating` or `replacing`.
+    UnknownTraces {
+        name: String,
+    },
+    /// A whole-number setting outside its range (`steps 0`).
+    WholeOutOfRange {
+        what: &'static str,
+        low: i64,
+        high: i64,
+    },
+    /// `A/(B + N)` whose first step size `A/(B + 1)` is above 1.
+    CountStepAboveOne {
+        a: f64,
+        b: f64,
+    },
     /// A schedule's value outside its range (`between 0 and 1`).
     OutOfRange {
         what: &'static str,
@@ -78,17 +101,24 @@ impl Render for LearnerError {
             }
             LearnerError::MissingAlgorithm { .. } => "rlgrid::check::missing_algorithm",
             LearnerError::UnknownAlgorithm { .. } => "rlgrid::check::unknown_algorithm",
-            LearnerError::UnknownOption { .. } => "rlgrid::check::unknown_option",
+            LearnerError::UnknownOption { .. } | LearnerError::UnknownTraces { .. } => {
+                "rlgrid::check::unknown_option"
+            }
             LearnerError::NotForAlgorithm { .. } | LearnerError::TakesNoValue { .. } => {
                 "rlgrid::check::misplaced"
             }
             LearnerError::UnknownExploration { .. } => "rlgrid::check::unknown_exploration",
-            LearnerError::MissingValue { .. } => "rlgrid::check::missing_value",
+            LearnerError::MissingValue { .. } | LearnerError::MissingTries { .. } => {
+                "rlgrid::check::missing_value"
+            }
+            LearnerError::NotTries { .. } => "rlgrid::check::misplaced",
             LearnerError::TooManyRuns { .. } => "rlgrid::check::limit",
             LearnerError::NegativeSeed
             | LearnerError::EmptyRange { .. }
             | LearnerError::TolerancePositive
-            | LearnerError::OutOfRange { .. } => "rlgrid::check::out_of_range",
+            | LearnerError::OutOfRange { .. }
+            | LearnerError::WholeOutOfRange { .. }
+            | LearnerError::CountStepAboveOne { .. } => "rlgrid::check::out_of_range",
         }
     }
 
@@ -114,7 +144,8 @@ impl Render for LearnerError {
                 LearnerSetting::Exploration => {
                     format!("`{algorithm}` explores through its own softmax policy")
                 }
-                _ => format!("`{algorithm}` has no policy parameters"),
+                LearnerSetting::PolicyStepSize => format!("`{algorithm}` has no policy parameters"),
+                _ => format!("`{algorithm}` does not read `{}`", key.name()),
             },
             LearnerError::UnknownExploration { name } => format!("unknown exploration `{name}`"),
             LearnerError::MissingValue { name, what } => format!("`{name}` needs {what}"),
@@ -130,6 +161,19 @@ impl Render for LearnerError {
             LearnerError::OutOfRange { what, words, value } => {
                 format!("{what} must be {words}, not {}", literal(*value))
             }
+            LearnerError::UnknownTraces { name } => format!("unknown traces `{name}`"),
+            LearnerError::MissingTries { name } => {
+                format!("`{name}` needs a number of tries after its value")
+            }
+            LearnerError::NotTries { name } => format!("`{name}` takes no `until N tries`"),
+            LearnerError::WholeOutOfRange {
+                what, low, high, ..
+            } => format!("{what} must be a whole number from {low} to {high}"),
+            LearnerError::CountStepAboveOne { a, b } => format!(
+                "the step size `{}/({} + N)` is above 1 at the first visit",
+                literal(*a),
+                literal(*b)
+            ),
         }
     }
 
@@ -137,7 +181,10 @@ impl Render for LearnerError {
         let label = match self {
             LearnerError::UnknownAlgorithm { .. } => "not an algorithm",
             LearnerError::UnknownExploration { .. } => "not an exploration policy",
-            LearnerError::OutOfRange { .. } => "out of range",
+            LearnerError::OutOfRange { .. }
+            | LearnerError::WholeOutOfRange { .. }
+            | LearnerError::CountStepAboveOne { .. } => "out of range",
+            LearnerError::UnknownTraces { .. } => "not a kind of trace",
             _ => return None,
         };
         Some(label.to_owned())
@@ -163,18 +210,25 @@ impl Render for LearnerError {
                 LearnerSetting::Exploration => {
                     "remove `exploration`; tune `policy step size` instead."
                 }
-                _ => "`policy step size` is for `reinforce` and `actor-critic`.",
+                LearnerSetting::PolicyStepSize => {
+                    "`policy step size` is for `reinforce` and `actor-critic`."
+                }
+                _ => return Some(format!("`{}` is read by {}.", key.name(), key.read_by())),
             }),
             LearnerError::UnknownExploration { name } => {
                 match suggest(name, ExplorationName::ALL.map(ExplorationName::name)) {
                     Some(s) => format!("did you mean `{s}`?"),
                     None => String::from(
-                        "exploration is `greedy`, `epsilon-greedy E`, `softmax T` or `uniform`.",
+                        "exploration is `greedy`, `epsilon-greedy E`, `softmax T`, `uniform`, `ucb C` or `optimistic R until N tries`.",
                     ),
                 }
             }
             LearnerError::MissingValue { name, .. } => {
-                format!("write e.g. `exploration {name} 0.1`.")
+                if ExplorationName::from_name(name) == Some(ExplorationName::Optimistic) {
+                    String::from("write e.g. `exploration optimistic 1 until 5 tries`.")
+                } else {
+                    format!("write e.g. `exploration {name} 0.1`.")
+                }
             }
             LearnerError::TakesNoValue { .. } => String::from("remove the value."),
             LearnerError::TooManyRuns { .. } => String::from(
@@ -186,6 +240,23 @@ impl Render for LearnerError {
             }
             LearnerError::TolerancePositive => String::from("write e.g. `1e-6`."),
             LearnerError::OutOfRange { what, words, .. } => format!("{what} is a number {words}."),
+            LearnerError::UnknownTraces { .. } => {
+                String::from("write `traces accumulating` or `traces replacing`.")
+            }
+            LearnerError::MissingTries { .. } => {
+                String::from("write e.g. `exploration optimistic 1 until 5 tries`.")
+            }
+            LearnerError::NotTries { .. } => String::from(
+                "`until N tries` is for `exploration optimistic R until N tries` (AIMA's exploration function).",
+            ),
+            LearnerError::WholeOutOfRange { low, high, .. } => {
+                format!("write a whole number from {low} to {high}.")
+            }
+            LearnerError::CountStepAboveOne { b, .. } => format!(
+                "make A at most B + 1, e.g. `{}/({} + N)`, so that the first step size is at most 1.",
+                literal(b + 1.0),
+                literal(*b)
+            ),
         })
     }
 
