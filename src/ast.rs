@@ -246,6 +246,12 @@ pub enum SettingValue {
         policy: Spanned<String>,
         epsilon_soft: Option<Number>,
     },
+    /// `exploration optimistic R until N tries`: the name, R and N.
+    NamedTries(Spanned<String>, Number, Number),
+    /// `step size A/(B + N)`: the whole form, A and B.
+    CountStep(Span, Number, Number),
+    /// `step size 1/N^W`: the whole form and ω.
+    PowerStep(Span, Number),
 }
 
 #[derive(Debug, Clone, PartialEq)]

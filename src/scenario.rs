@@ -311,6 +311,14 @@ pub enum Exploration {
     Softmax(Schedule),
     /// Uniformly random behaviour, whatever the values.
     Uniform,
+    /// UCB1 with this constant c (≥ 0), per state.
+    Ucb(Schedule),
+    /// AIMA's exploration function: `reward` (R⁺) until an action was tried `tries` (Nₑ)
+    /// times in the state.
+    Optimistic {
+        reward: f64,
+        tries: u64,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -318,6 +326,13 @@ pub enum StepSize {
     Schedule(Schedule),
     /// 1 / N(s, a): the sample average.
     SampleAverage,
+    /// `a / (b + N(s, a))`, such as aima-python's `60/(59 + N)`.
+    Count {
+        a: f64,
+        b: f64,
+    },
+    /// `1 / N(s, a)^ω`.
+    Power(f64),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -341,6 +356,42 @@ pub enum Algorithm {
     ActorCritic,
     /// Temporal-difference prediction of a fixed policy's state values (with `predict`).
     Td,
+    // Multi-step and planning control (S&B chapters 7, 8 and 12): their parameters are
+    // learner settings, kept here so that a learner is still one `Algorithm`.
+    NStepSarsa {
+        steps: u32,
+    },
+    NStepExpectedSarsa {
+        steps: u32,
+    },
+    SarsaLambda {
+        lambda: f64,
+        traces: Traces,
+    },
+    WatkinsQ {
+        lambda: f64,
+        traces: Traces,
+    },
+    DynaQ {
+        planning: u32,
+    },
+    DynaQPlus {
+        planning: u32,
+        kappa: f64,
+    },
+    PrioritizedSweeping {
+        planning: u32,
+        theta: f64,
+    },
+}
+
+/// How an eligibility trace grows when its state-action is visited.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Traces {
+    /// `z(S, A) ← z(S, A) + 1`.
+    Accumulating,
+    /// `z(S, A) ← 1`.
+    Replacing,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -415,8 +466,8 @@ pub struct Prediction {
 pub enum PredictMethod {
     /// n-step TD; `steps: 1` is TD(0).
     Td { steps: u32 },
-    /// TD(λ) with accumulating traces.
-    TdLambda { lambda: f64 },
+    /// TD(λ) with accumulating or replacing traces.
+    TdLambda { lambda: f64, traces: Traces },
     /// Monte Carlo prediction from whole episodes' returns.
     MonteCarlo { visit: Visit },
 }

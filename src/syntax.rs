@@ -727,9 +727,13 @@ impl Builder<'_> {
             Rule::runs_set => LearnerSetting::Runs,
             Rule::seed_set => LearnerSetting::Seed,
             Rule::until_set => LearnerSetting::Until,
-            Rule::predict_set => LearnerSetting::Predict,
             Rule::steps_set => LearnerSetting::Steps,
-            Rule::trace_decay_set => LearnerSetting::TraceDecay,
+            Rule::lambda_set => LearnerSetting::Lambda,
+            Rule::traces_set => LearnerSetting::Traces,
+            Rule::planning_set => LearnerSetting::PlanningSteps,
+            Rule::kappa_set => LearnerSetting::Kappa,
+            Rule::theta_set => LearnerSetting::Theta,
+            Rule::predict_set => LearnerSetting::Predict,
             other => unreachable_rule(other),
         };
         let words = key.name().split(' ').count();
@@ -743,22 +747,31 @@ impl Builder<'_> {
         let key = Spanned::new(key, Span::new(span.start, span.start + key_len));
         let mut inner = pair.into_inner();
         let value = match rule {
-            Rule::algorithm_set => {
+            Rule::algorithm_set | Rule::traces_set => {
                 SettingValue::Words(inner.map(|p| self.build_word(&p)).collect())
             }
             Rule::exploration_set => {
                 let name = self.build_word(&need(inner.next()));
-                SettingValue::NamedSchedule(name, inner.next().map(|p| self.build_schedule(p)))
+                match inner.next() {
+                    Some(p) if p.as_rule() == Rule::explore_tries => {
+                        let mut numbers = p.into_inner().map(|n| self.build_number(&n));
+                        let reward = need(numbers.next());
+                        SettingValue::NamedTries(name, reward, need(numbers.next()))
+                    }
+                    value => {
+                        SettingValue::NamedSchedule(name, value.map(|p| self.build_schedule(p)))
+                    }
+                }
             }
             Rule::policy_step_set => {
                 SettingValue::Schedule(self.build_schedule(need(inner.next())))
             }
             Rule::step_size_set => {
                 let value = need(inner.next());
-                if value.as_rule() == Rule::sample_average {
-                    SettingValue::SampleAverage(self.span(&value))
-                } else {
-                    SettingValue::Schedule(self.build_schedule(value))
+                match value.as_rule() {
+                    Rule::sample_average => SettingValue::SampleAverage(self.span(&value)),
+                    Rule::count_step | Rule::power_step => self.build_count_step(value),
+                    _ => SettingValue::Schedule(self.build_schedule(value)),
                 }
             }
             Rule::initial_set => {
@@ -785,6 +798,19 @@ impl Builder<'_> {
             )),
         };
         Setting { key, span, value }
+    }
+
+    /// `A/(B + N)` or `1/N^W`.
+    fn build_count_step(&self, pair: Pair<'_, Rule>) -> SettingValue {
+        let span = self.span(&pair);
+        let power = pair.as_rule() == Rule::power_step;
+        let mut numbers = pair.into_inner().map(|p| self.build_number(&p));
+        let first = need(numbers.next());
+        if power {
+            SettingValue::PowerStep(span, first)
+        } else {
+            SettingValue::CountStep(span, first, need(numbers.next()))
+        }
     }
 
     fn build_until(&self, pair: Pair<'_, Rule>) -> SettingValue {
@@ -962,7 +988,7 @@ impl Builder<'_> {
         let known = keywords.contains(&word) || keywords.contains(&head) || keywords.is_empty();
         if !known {
             let suggestion =
-                alias(word, context).or_else(|| suggest(word, keywords.iter().copied()));
+                alias(text, word, context).or_else(|| suggest(word, keywords.iter().copied()));
             self.errors.push(SyntaxError {
                 span: Span::new(span.start, span.start + word_len.max(1)),
                 kind: SyntaxErrorKind::UnknownStatement {
@@ -1117,8 +1143,13 @@ fn mixed_line_endings(source: &str) -> Option<SyntaxError> {
 }
 
 /// Words from other tools (CS188, Gymnasium, textbooks) that mean one of ours, as ours
-/// are written.
-fn alias(word: &str, context: Context) -> Option<&'static str> {
+/// are written; `line` is the whole line from `word`.
+fn alias(line: &str, word: &str, context: Context) -> Option<&'static str> {
+    // `trace decay λ` is λ of TD(λ), which is `lambda`, not `traces`.
+    let second = line.split_whitespace().nth(1);
+    if context == Context::Learner && word == "trace" && second == Some("decay") {
+        return Some(LearnerSetting::Lambda.name());
+    }
     match (context, word) {
         (Context::TopLevel, "gamma") | (Context::Learner, "gamma") => Some("discount"),
         (Context::TopLevel, "map" | "layout") => Some("grid"),
@@ -1128,6 +1159,8 @@ fn alias(word: &str, context: Context) -> Option<&'static str> {
         (Context::TopLevel, "living" | "reward") => Some("step reward"),
         (Context::Learner, "alpha" | "learning" | "lr") => Some(LearnerSetting::StepSize.name()),
         (Context::Learner, "epsilon" | "temperature") => Some(LearnerSetting::Exploration.name()),
+        (Context::Learner, "n" | "nsteps" | "n-steps") => Some(LearnerSetting::Steps.name()),
+        (Context::Learner, "trace" | "eligibility") => Some(LearnerSetting::Traces.name()),
         _ => None,
     }
 }

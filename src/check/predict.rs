@@ -1,13 +1,16 @@
-//! Checking a predicting learner (`predict`, `steps`, `trace decay`): which policy it
-//! evaluates and with which prediction method. A `td` learner must predict; a predicting
-//! learner is `td` or `monte-carlo`, explores only as its policy does and stops only after
-//! its episodes.
+//! Checking a predicting learner (`predict`, and for `td` the settings `steps`, `lambda`
+//! and `traces` that the control learners share): which policy it evaluates and with which
+//! prediction method. A `td` learner must predict; a predicting learner is `td` or
+//! `monte-carlo`, explores only as its policy does and stops only after its episodes.
+//! Whether `steps`, `lambda` and `traces` apply to the algorithm at all, and their repeats,
+//! are checked once for every learner (`check::algorithm_params`).
 
 use super::Checker;
+use super::algorithm_params::{MAX_STEPS, traces, whole};
 use super::error::PredictError;
-use super::learner::one;
-use super::settings::{count, probability_named};
-use crate::ast::{LearnerBlock, ScheduleExpr, SettingValue};
+use super::learner::{Range, constant, in_range, one};
+use super::settings::probability_named;
+use crate::ast::{LearnerBlock, Setting, SettingValue};
 use crate::scenario::{Algorithm, PredictMethod, Prediction, TargetPolicy};
 use crate::vocab::LearnerSetting as Key;
 
@@ -19,15 +22,9 @@ pub(super) fn prediction_of(
     algorithm: &Algorithm,
 ) -> Option<Option<Prediction>> {
     let predict = one(cx, block, Key::Predict);
-    let steps = one(cx, block, Key::Steps);
-    let decay = one(cx, block, Key::TraceDecay);
     let Some(predict) = predict else {
         if *algorithm == Algorithm::Td {
             cx.report(PredictError::MissingPolicy, block.name.span);
-            return None;
-        }
-        if let Some(s) = steps.or(decay) {
-            cx.report(PredictError::OnlyForTd { key: s.key.value }, s.key.span);
             return None;
         }
         return Some(None);
@@ -48,34 +45,8 @@ pub(super) fn prediction_of(
         ok = false;
     }
     let method = match algorithm {
-        Algorithm::MonteCarlo { visit } => {
-            if let Some(s) = steps.or(decay) {
-                cx.report(PredictError::OnlyForTd { key: s.key.value }, s.key.span);
-                return None;
-            }
-            PredictMethod::MonteCarlo { visit: *visit }
-        }
-        Algorithm::Td => match (steps, decay) {
-            (Some(_), Some(d)) => {
-                cx.report(PredictError::StepsAndDecay, d.key.span);
-                return None;
-            }
-            (Some(s), None) => {
-                let n = number(s)?;
-                let n = count(cx, n, "the number of steps")?;
-                let steps = u32::try_from(n).ok().filter(|&n| n <= MAX_STEPS);
-                let Some(steps) = steps else {
-                    cx.report(PredictError::TooManySteps, s.span);
-                    return None;
-                };
-                PredictMethod::Td { steps }
-            }
-            (None, Some(d)) => {
-                let lambda = probability_named(cx, number(d)?, "the trace decay")?;
-                PredictMethod::TdLambda { lambda }
-            }
-            (None, None) => PredictMethod::Td { steps: 1 },
-        },
+        Algorithm::MonteCarlo { visit } => PredictMethod::MonteCarlo { visit: *visit },
+        Algorithm::Td => td_method(cx, block)?,
         other => {
             let not = PredictError::NotAPredictor {
                 algorithm: other.name(),
@@ -134,13 +105,42 @@ pub(super) fn check_rms_subject(
     }
 }
 
-/// The most steps n-step TD may look ahead: the episode is kept whole anyway, so this
-/// only keeps a typo from meaning Monte Carlo.
-pub const MAX_STEPS: u32 = 1_000_000;
-
-fn number(s: &crate::ast::Setting) -> Option<&crate::ast::Number> {
-    match &s.value {
-        SettingValue::Schedule(ScheduleExpr::Constant(n)) => Some(n),
-        _ => None,
+/// n-step TD (`steps N`, TD(0) without it) or TD(λ) (`lambda L`, with `traces`), from
+/// the same settings and ranges as n-step SARSA and SARSA(λ).
+fn td_method(cx: &mut Checker, block: &LearnerBlock) -> Option<PredictMethod> {
+    let steps = first(block, Key::Steps);
+    let lambda = first(block, Key::Lambda);
+    let kind = first(block, Key::Traces);
+    match (steps, lambda) {
+        (Some(_), Some(l)) => {
+            cx.report(PredictError::StepsAndLambda, l.key.span);
+            None
+        }
+        (Some(s), None) => {
+            if let Some(t) = kind {
+                cx.report(PredictError::TracesWithoutLambda, t.key.span);
+                return None;
+            }
+            let n = whole(cx, constant(s)?, "`steps`", 1, MAX_STEPS)?;
+            Some(PredictMethod::Td { steps: n })
+        }
+        (None, Some(l)) => {
+            let lambda = in_range(cx, constant(l)?, "`lambda`", Range::Unit)?;
+            let errors = cx.errors.len();
+            let traces = traces(cx, kind);
+            (cx.errors.len() == errors).then_some(PredictMethod::TdLambda { lambda, traces })
+        }
+        (None, None) => {
+            if let Some(t) = kind {
+                cx.report(PredictError::TracesWithoutLambda, t.key.span);
+                return None;
+            }
+            Some(PredictMethod::Td { steps: 1 })
+        }
     }
+}
+
+/// The block's first `key`, its repeats being reported by `check::algorithm_params`.
+fn first(block: &LearnerBlock, key: Key) -> Option<&Setting> {
+    block.settings.iter().find(|s| s.key.value == key)
 }

@@ -12,8 +12,9 @@
 //!   `G = R_{τ+1} + γ R_{τ+2} + … + γ^{n−1} R_{τ+n} + γ^n V(S_{τ+n})`, cut at the episode's end
 //!   `T` (bootstrapping from `S_T` when the episode was truncated, not terminated), then
 //!   `V(S_τ) ← V(S_τ) + α [G − V(S_τ)]`;
-//! - TD(λ) with accumulating traces (S&B §12.2): `δ = R + γ V(S') − V(S)`, `e ← γλ e`,
-//!   `e(S) ← e(S) + 1`, then `V ← V + α δ e` for every state with a trace;
+//! - TD(λ) (`lambda λ`, S&B §12.2): `δ = R + γ V(S') − V(S)`, `e ← γλ e`, then
+//!   `e(S) ← e(S) + 1` (accumulating traces) or `e(S) ← 1` (`traces replacing`), then
+//!   `V ← V + α δ e` for every state with a trace;
 //! - Monte Carlo (S&B §5.1): after the episode, backwards from `G_T = 0`,
 //!   `G_t = R_{t+1} + γ G_{t+1}` and `V(S_t) ← V(S_t) + α [G_t − V(S_t)]`, for every visit
 //!   or only for the first visit of `S_t` in the episode.
@@ -30,7 +31,7 @@ use super::{Episode, RunResult, StopReason};
 use crate::model::Mdp;
 use crate::plan::{self, Policy, Sweeps};
 use crate::rng::Rng;
-use crate::scenario::{Learner, PredictMethod, Prediction, TargetPolicy, Visit};
+use crate::scenario::{Learner, PredictMethod, Prediction, TargetPolicy, Traces, Visit};
 
 /// What a predicting learner's training adds to its [`super::TrainResult`].
 #[derive(Debug, Clone, PartialEq)]
@@ -289,16 +290,25 @@ fn episode(
                     n_step_update(v, &tr, tau, n, gamma, alpha);
                 }
             }
-            PredictMethod::TdLambda { lambda } => {
+            PredictMethod::TdLambda {
+                lambda,
+                traces: kind,
+            } => {
                 let next = if step.ends { 0.0 } else { v[step.next] };
                 let delta = step.reward + gamma * next - v[s];
                 for &x in &traced {
                     traces[x] *= gamma * lambda;
                 }
+                // A trace that decayed to exactly 0 (λ = 0, or underflow) leaves the list,
+                // so that a state is never in it twice and updated twice.
+                traced.retain(|&x| traces[x] != 0.0);
                 if traces[s] == 0.0 {
                     traced.push(s);
                 }
-                traces[s] += 1.0;
+                traces[s] = match kind {
+                    Traces::Accumulating => traces[s] + 1.0,
+                    Traces::Replacing => 1.0,
+                };
                 let alpha = alphas.next(s);
                 for &x in &traced {
                     v[x] += alpha * delta * traces[x];

@@ -44,6 +44,14 @@ pub enum Policy {
     /// Softmax over the action values with this temperature.
     Softmax(f64),
     Uniform,
+    /// UCB1 with this `c`.
+    Ucb(f64),
+    /// AIMA's exploration function: `reward` (`R⁺`) until an action was tried `tries`
+    /// times in the state.
+    Optimistic {
+        reward: f64,
+        tries: u64,
+    },
     /// Softmax over the preferences θ (policy-gradient learners): the chosen action's
     /// probability.
     Preferences(f64),
@@ -116,6 +124,25 @@ pub enum Target {
     },
     /// Monte Carlo and REINFORCE: the return `G_t` of step `t` (1-based).
     Return { t: u64, g: f64 },
+    /// n-step SARSA and Expected SARSA: the return of the pair of step `t` (1-based),
+    /// `sum` = `Σ_{i<rewards} γ^i R_{t+i}`, then `discount` (`γ^rewards`) times the
+    /// `tail` when the episode did not end within the `rewards`.
+    NStep {
+        t: u64,
+        rewards: u32,
+        sum: f64,
+        discount: f64,
+        tail: Option<Tail>,
+    },
+}
+
+/// What an n-step return bootstraps from: `Q(next, action)` (SARSA), or with no action
+/// `Σ_a π(a|next) Q(next, a)` (Expected SARSA).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Tail {
+    pub next: usize,
+    pub action: Option<usize>,
+    pub value: f64,
 }
 
 /// One update, written out the way the lecture writes it.
@@ -144,6 +171,42 @@ pub enum Update {
         prob: f64,
         new: f64,
     },
+    /// SARSA(λ) and Q(λ): the step's TD error `δ = target − old` for its pair `entry`,
+    /// whose trace is now `trace`; `alpha` is that pair's step size.
+    TdError {
+        entry: Entry,
+        old: f64,
+        target: Target,
+        delta: f64,
+        alpha: f64,
+        trace: f64,
+    },
+    /// SARSA(λ) and Q(λ): a pair moved by the TD error in proportion to its trace,
+    /// `entry ← old + α·δ·trace = new`.
+    Eligible {
+        entry: Entry,
+        old: f64,
+        alpha: f64,
+        delta: f64,
+        trace: f64,
+        new: f64,
+    },
+    /// SARSA(λ) and Q(λ): the traces after the step, decayed by `decay` (`γλ`) with
+    /// `pairs` still not 0, or all cut to 0 (`cut`: the episode ended, or Watkins's
+    /// Q(λ) took an exploratory action).
+    Traces { decay: f64, cut: bool, pairs: u32 },
+    /// Dyna and prioritized sweeping: an update from the model, `entry ← old +
+    /// α·[target + bonus − old] = new` (`bonus` is Dyna-Q+'s `κ√τ`, else 0).
+    Planned {
+        entry: Entry,
+        old: f64,
+        alpha: f64,
+        target: Target,
+        bonus: f64,
+        new: f64,
+    },
+    /// Prioritized sweeping: `entry` queued with priority `priority`.
+    Queued { entry: Entry, priority: f64 },
 }
 
 /// One step of the episode loop.

@@ -89,11 +89,28 @@ impl Words<'_> {
             compact(step.reward),
             self.state(step.next),
         );
-        for (i, u) in step.updates.iter().enumerate() {
+        // Dyna's and prioritized sweeping's updates from the model are summed up on the
+        // step's line and listed below it, those that changed nothing left out.
+        let (planning, direct): (Vec<&Update>, Vec<&Update>) = step
+            .updates
+            .iter()
+            .partition(|u| matches!(u, Update::Planned { .. } | Update::Queued { .. }));
+        for (i, u) in direct.iter().enumerate() {
             line.push_str(if i == 0 { ": " } else { "; " });
             line.push_str(&self.update(u));
         }
+        if !planning.is_empty() {
+            line.push_str(if direct.is_empty() { ": " } else { "; " });
+            line.push_str(&planning_summary(&planning));
+        }
         line.push('\n');
+        for u in planning {
+            let unchanged =
+                matches!(*u, Update::Planned { old, new, .. } if old.to_bits() == new.to_bits());
+            if !unchanged {
+                line.push_str(&format!("      {}\n", self.update(u)));
+            }
+        }
         line
     }
 
@@ -155,6 +172,75 @@ impl Words<'_> {
                 worked(prob),
                 worked(new)
             ),
+            Update::TdError {
+                entry,
+                old,
+                target,
+                delta,
+                alpha: _,
+                trace,
+            } => {
+                let (target, note) = self.target(target);
+                let z = self.entry(entry).replacen('Q', "z", 1);
+                format!(
+                    "δ = {target} − {} = {}{note}, {z} = {}",
+                    factor(old),
+                    worked(delta),
+                    worked(trace)
+                )
+            }
+            Update::Eligible {
+                entry,
+                old,
+                alpha,
+                delta,
+                trace,
+                new,
+            } => format!(
+                "{} ← {} + {}·{}·{} = {}",
+                self.entry(entry),
+                worked(old),
+                compact(alpha),
+                factor(delta),
+                worked(trace),
+                worked(new)
+            ),
+            Update::Traces { cut: true, .. } => String::from("traces cut to 0"),
+            Update::Traces { decay, pairs, .. } => format!(
+                "traces ×{} ({pairs} pair{} left)",
+                compact(decay),
+                if pairs == 1 { "" } else { "s" }
+            ),
+            Update::Planned {
+                entry,
+                old,
+                alpha,
+                target,
+                bonus,
+                new,
+            } => {
+                let (target, note) = self.target(target);
+                let bonus = if bonus == 0.0 {
+                    String::new()
+                } else {
+                    format!(" + {} (bonus κ√τ)", worked(bonus))
+                };
+                format!(
+                    "plan: {} ← {} + {}·[{target}{bonus} − {}] = {}{note}",
+                    self.entry(entry),
+                    worked(old),
+                    compact(alpha),
+                    factor(old),
+                    worked(new)
+                )
+            }
+            Update::Queued { entry, priority } => {
+                format!(
+                    "queue: {}, priority {}",
+                    self.entry(entry),
+                    worked(priority)
+                )
+            }
         }
     }
 
@@ -225,8 +311,75 @@ impl Words<'_> {
                 format!("  (V({}))", self.state(next)),
             ),
             Target::Return { t, g } => (worked(g), format!("  (G_{t})")),
+            Target::NStep {
+                t,
+                rewards,
+                sum,
+                discount,
+                tail,
+            } => {
+                let counted = format!("{rewards} reward{}", if rewards == 1 { "" } else { "s" });
+                match tail {
+                    None => (
+                        worked(sum),
+                        format!("  ({counted} from step {t} to the end)"),
+                    ),
+                    Some(tail) => {
+                        let read = match tail.action {
+                            Some(a) => format!("Q({}, {})", self.state(tail.next), self.action(a)),
+                            None => format!("Σ_a π(a|{0}) Q({0}, a)", self.state(tail.next)),
+                        };
+                        (
+                            format!(
+                                "{} + {}·{}",
+                                worked(sum),
+                                compact(discount),
+                                worked(tail.value)
+                            ),
+                            format!("  ({counted} from step {t}, then {read})"),
+                        )
+                    }
+                }
+            }
         }
     }
+}
+
+/// A value after `−` or `·`: `(-0.50)`, not `-0.50`.
+fn factor(x: f64) -> String {
+    if x < 0.0 {
+        format!("({})", worked(x))
+    } else {
+        worked(x)
+    }
+}
+
+/// What the updates from the model did, in a few words.
+fn planning_summary(planning: &[&Update]) -> String {
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    let mut updates = 0;
+    let mut changed = 0;
+    let mut queued = 0;
+    for u in planning {
+        match **u {
+            Update::Planned { old, new, .. } => {
+                updates += 1;
+                if old.to_bits() != new.to_bits() {
+                    changed += 1;
+                }
+            }
+            Update::Queued { .. } => queued += 1,
+            _ => {}
+        }
+    }
+    let mut out = format!(
+        "planning: {}, {changed} changing a value",
+        plural(updates, "update")
+    );
+    if queued > 0 {
+        out.push_str(&format!(", {} queued", plural(queued, "pair")));
+    }
+    out
 }
 
 fn choice(c: Choice) -> String {
@@ -237,6 +390,10 @@ fn choice(c: Choice) -> String {
         Policy::EpsilonGreedy(e) => format!("{how}, ε {}", compact(e)),
         Policy::Softmax(t) => format!("{how}, temperature {}", compact(t)),
         Policy::Uniform => format!("{how}, uniform"),
+        Policy::Ucb(c) => format!("{how}, ucb {}", compact(c)),
+        Policy::Optimistic { reward, tries } => {
+            format!("{how}, optimistic {} until {tries} tries", compact(reward))
+        }
         Policy::Preferences(p) => format!("{how}, π {}", worked(p)),
         Policy::Other => how.to_owned(),
     }

@@ -248,6 +248,23 @@ fn algorithm(a: &Algorithm) -> String {
             visit: Visit::Every,
         } => "monte-carlo every-visit".into(),
         Algorithm::Reinforce { baseline: true } => "reinforce with baseline".into(),
+        Algorithm::NStepSarsa { steps } | Algorithm::NStepExpectedSarsa { steps } => {
+            format!("{}, steps {steps}", a.name())
+        }
+        Algorithm::SarsaLambda { lambda, traces } | Algorithm::WatkinsQ { lambda, traces } => {
+            format!("{}, lambda {}, traces {traces:?}", a.name(), num(*lambda))
+        }
+        Algorithm::DynaQ { planning } => format!("dyna-q, planning steps {planning}"),
+        Algorithm::DynaQPlus { planning, kappa } => {
+            format!(
+                "dyna-q-plus, planning steps {planning}, kappa {}",
+                num(*kappa)
+            )
+        }
+        Algorithm::PrioritizedSweeping { planning, theta } => format!(
+            "prioritized-sweeping, planning steps {planning}, theta {}",
+            num(*theta)
+        ),
         other => other.name().into(),
     }
 }
@@ -327,12 +344,18 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
             Exploration::Uniform => "uniform".to_owned(),
             Exploration::EpsilonGreedy(s) => format!("epsilon-greedy {}", schedule(s)),
             Exploration::Softmax(s) => format!("softmax temperature {}", schedule(s)),
+            Exploration::Ucb(s) => format!("ucb {}", schedule(s)),
+            Exploration::Optimistic { reward, tries } => {
+                format!("optimistic {} until {tries} tries", num(*reward))
+            }
         };
         match &l.prediction {
             Some(p) => {
                 let method = match p.method {
                     PredictMethod::Td { steps } => format!("{steps}-step td"),
-                    PredictMethod::TdLambda { lambda } => format!("td(λ {})", num(lambda)),
+                    PredictMethod::TdLambda { lambda, traces } => {
+                        format!("td(λ {}, {traces:?} traces)", num(lambda))
+                    }
                     PredictMethod::MonteCarlo { visit } => format!("monte-carlo {visit:?}"),
                 };
                 let target = match p.target {
@@ -348,6 +371,8 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
         }
         let step = match &l.step_size {
             StepSize::SampleAverage => "1/N".to_owned(),
+            StepSize::Count { a, b } => format!("{}/({} + N)", num(*a), num(*b)),
+            StepSize::Power(omega) => format!("1/N^{}", num(*omega)),
             StepSize::Schedule(s) => schedule(s),
         };
         let _ = writeln!(w, "  step size: {step}");

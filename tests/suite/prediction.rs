@@ -110,8 +110,11 @@ fn a_predicting_mistake_is_one_diagnostic_and_exit_2() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8(out.stderr).unwrap();
-    // Eight learners and expectations with one mistake each: eight diagnostics.
-    assert_eq!(stderr.matches("rlgrid::check::").count(), 8, "{stderr}");
+    // Twelve learners and expectations with one mistake each: twelve diagnostics, the old
+    // spelling `trace decay` the parser's (it suggests `lambda`), the others the checker's.
+    assert_eq!(stderr.matches("rlgrid::check::").count(), 11, "{stderr}");
+    assert_eq!(stderr.matches("rlgrid::syntax::").count(), 1, "{stderr}");
+    assert!(stderr.contains("did you mean `lambda`?"));
     assert!(stderr.contains("rlgrid::check::missing_policy"));
     assert!(stderr.contains("rlgrid::check::no_prediction"));
 }

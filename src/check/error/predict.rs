@@ -8,30 +8,19 @@ pub enum PredictError {
     /// A `td` learner without `predict`.
     MissingPolicy,
     /// `predict` on a control algorithm.
-    NotAPredictor {
-        algorithm: &'static str,
-    },
+    NotAPredictor { algorithm: &'static str },
     /// `predict` followed by something other than `random` or `optimal`.
-    UnknownPolicy {
-        name: String,
-    },
-    /// `steps` or `trace decay` on a learner that is not a predicting `td`.
-    OnlyForTd {
-        key: LearnerSetting,
-    },
-    /// Both `steps` and `trace decay`.
-    StepsAndDecay,
+    UnknownPolicy { name: String },
+    /// Both `steps` and `lambda` on a `td` learner.
+    StepsAndLambda,
+    /// `traces` on a `td` learner without `lambda`: n-step TD has no traces.
+    TracesWithoutLambda,
     /// `exploration` or `until` on a predicting learner.
-    NotWhenPredicting {
-        key: LearnerSetting,
-    },
+    NotWhenPredicting { key: LearnerSetting },
     /// Declared Q entries or experiences on a predicting learner.
     EntriesWhenPredicting,
-    TooManySteps,
     /// `rms error` about a subject that predicts nothing.
-    NoPrediction {
-        learner: String,
-    },
+    NoPrediction { learner: String },
 }
 
 impl Render for PredictError {
@@ -39,7 +28,6 @@ impl Render for PredictError {
         match self {
             PredictError::MissingPolicy => "rlgrid::check::missing_policy",
             PredictError::UnknownPolicy { .. } => "rlgrid::check::unknown_policy",
-            PredictError::TooManySteps => "rlgrid::check::out_of_range",
             PredictError::NoPrediction { .. } => "rlgrid::check::no_prediction",
             _ => "rlgrid::check::misplaced",
         }
@@ -54,11 +42,11 @@ impl Render for PredictError {
                 format!("`{algorithm}` learns control; it cannot predict a given policy")
             }
             PredictError::UnknownPolicy { name } => format!("unknown policy `{name}`"),
-            PredictError::OnlyForTd { key } => {
-                format!("`{}` is for a predicting `td` learner", key.name())
+            PredictError::StepsAndLambda => {
+                String::from("`steps` and `lambda` are two different algorithms for `td`")
             }
-            PredictError::StepsAndDecay => {
-                String::from("`steps` and `trace decay` are two different algorithms")
+            PredictError::TracesWithoutLambda => {
+                String::from("`traces` is read by TD(λ), and this `td` learner has no `lambda`")
             }
             PredictError::NotWhenPredicting { key } => format!(
                 "a predicting learner follows its `predict` policy; `{}` does not apply",
@@ -70,10 +58,6 @@ impl Render for PredictError {
             PredictError::NoPrediction { learner } => {
                 format!("`{learner}` predicts no policy's values, so it has no rms error")
             }
-            PredictError::TooManySteps => format!(
-                "n-step TD looks at most {} steps ahead",
-                super::super::predict::MAX_STEPS
-            ),
         }
     }
 
@@ -94,23 +78,18 @@ impl Render for PredictError {
                 "add a line `predict random` or `predict optimal` (optionally `epsilon-soft E`)."
             }
             PredictError::NotAPredictor { .. } => {
-                "prediction is `algorithm td` (with `steps N` or `trace decay L`) or `algorithm monte-carlo`."
+                "prediction is `algorithm td` (with `steps N` or `lambda L`) or `algorithm monte-carlo`."
             }
             PredictError::UnknownPolicy { .. } => {
                 "the policy is `random` or `optimal`, e.g. `predict optimal epsilon-soft 0.1`."
             }
-            PredictError::OnlyForTd { .. } => {
-                "add `algorithm td` and a `predict` line, or remove the setting."
-            }
-            PredictError::StepsAndDecay => {
-                "keep `steps N` for n-step TD or `trace decay L` for TD(λ)."
+            PredictError::StepsAndLambda => "keep `steps N` for n-step TD or `lambda L` for TD(λ).",
+            PredictError::TracesWithoutLambda => {
+                "add `lambda L` for TD(λ), or remove the `traces` line."
             }
             PredictError::NotWhenPredicting { .. } => "remove the line.",
             PredictError::EntriesWhenPredicting => {
                 "remove the `Q(...)` and `experience` lines, or the `predict` line."
-            }
-            PredictError::TooManySteps => {
-                "use fewer steps; Monte Carlo is `algorithm monte-carlo`."
             }
             PredictError::NoPrediction { .. } => {
                 "`rms error` is about a learner with a `predict` line; compare its values with `value at (r, c)` instead."

@@ -55,14 +55,14 @@ fn every_visit_monte_carlo_moves_towards_the_returns() {
 
 #[test]
 fn td_lambda_zero_is_td0_and_one_is_monte_carlo_here() {
-    let (_, zero) = corridor("  trace decay 0\n", "td");
+    let (_, zero) = corridor("  lambda 0\n", "td");
     let (_, td0) = corridor("", "td");
     assert_eq!(zero.runs[0].v, td0.runs[0].v);
     // λ = 1 with accumulating traces: in episode 1, δ at A is 1 and S's trace is γ = 0.9,
     // so V(S) ← 0.5 · 1 · 0.9 = 0.45 and V(A) ← 0.5; in episode 2, δ at S is
     // 0 + 0.9 · 0.5 − 0.45 = 0 and δ at A is 0.5, so V(S) ← 0.45 + 0.5 · 0.5 · 0.9 = 0.675
     // and V(A) ← 0.75: Monte Carlo's values.
-    let (_, one) = corridor("  trace decay 1\n", "td");
+    let (_, one) = corridor("  lambda 1\n", "td");
     let (_, mc) = corridor("", "monte-carlo every-visit");
     for (x, y) in one.runs[0].v.iter().zip(&mc.runs[0].v) {
         assert!((x - y).abs() < 1e-15, "{x} against {y}");
@@ -74,4 +74,33 @@ fn td_lambda_zero_is_td0_and_one_is_monte_carlo_here() {
 fn rms_is_over_the_scored_states() {
     assert_eq!(rms(&[1.0, 3.0], &[(0, 0.0), (1, 0.0)]), 5.0f64.sqrt());
     assert_eq!(rms(&[1.0], &[]), 0.0);
+}
+
+/// The random walk `L A B C D E R` under the random policy: states are revisited, so a
+/// trace decays and the state is visited again within an episode.
+fn walk(settings: &str) -> TrainResult {
+    let source = format!(
+        "grid {{\n  LABCDER\n}}\ntiles {{\n  L hole\n  A floor\n  B floor\n  C start\n  D floor\n  E floor\n  R goal reward 1\n}}\n\
+         actions left right\ndynamics deterministic\ndiscount 1\n\
+         learner p {{\n  algorithm td\n  predict random\n  step size 0.1\n  initial values 0.5\n  episodes 20\n  seed 3\n{settings}}}\n"
+    );
+    let loaded = load_str(&source, "walk.rlgrid", Limits::default()).expect("a valid file");
+    train_with(
+        &loaded.mdp,
+        &loaded.scenario.learners[0],
+        Parallelism::Serial,
+    )
+}
+
+#[test]
+fn td_lambda_zero_is_td0_where_states_repeat_with_either_traces() {
+    let td0 = walk("");
+    for traces in ["accumulating", "replacing"] {
+        let zero = walk(&format!("  lambda 0\n  traces {traces}\n"));
+        assert_eq!(zero.runs[0].v, td0.runs[0].v, "traces {traces}");
+    }
+    // With λ > 0 a revisited state's trace is above 1 only when accumulating.
+    let acc = walk("  lambda 0.9\n");
+    let rep = walk("  lambda 0.9\n  traces replacing\n");
+    assert_ne!(acc.runs[0].v, rep.runs[0].v);
 }

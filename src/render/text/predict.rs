@@ -7,7 +7,7 @@ use crate::model::Mdp;
 use crate::render::describe::plural;
 use crate::render::number::fixed;
 use crate::report::LearnerReport;
-use crate::scenario::{Learner, PredictMethod, Prediction, Scenario, TargetPolicy, Visit};
+use crate::scenario::{Learner, PredictMethod, Prediction, Scenario, TargetPolicy, Traces, Visit};
 
 /// The prediction method as the report names it: `td(0)`, `4-step td`, `td(λ 0.8)`.
 #[must_use]
@@ -15,7 +15,14 @@ pub fn method(m: PredictMethod) -> String {
     match m {
         PredictMethod::Td { steps: 1 } => String::from("td(0)"),
         PredictMethod::Td { steps } => format!("{steps}-step td"),
-        PredictMethod::TdLambda { lambda } => format!("td(λ {})", fixed(lambda, 2)),
+        PredictMethod::TdLambda {
+            lambda,
+            traces: Traces::Accumulating,
+        } => format!("td(λ {})", fixed(lambda, 2)),
+        PredictMethod::TdLambda {
+            lambda,
+            traces: Traces::Replacing,
+        } => format!("td(λ {}, replacing traces)", fixed(lambda, 2)),
         PredictMethod::MonteCarlo {
             visit: Visit::First,
         } => String::from("monte-carlo first-visit"),
