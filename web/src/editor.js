@@ -10,7 +10,8 @@ const KEYWORDS = new Set(
     'discount episode limit learner expect algorithm exploration size initial values episodes runs seed ' +
     'until temperature decay policy snapshot optimal path length value at mean return over last in of ' +
     'least reaches avoids success gap optimum then back to plus with every per runs converged converge within ' +
-    'metrics expected cells from bottom top left experience Q planning lambda traces kappa theta ucb optimistic tries').split(' '),
+    'metrics expected cells from bottom top left experience Q planning lambda traces kappa theta ucb optimistic tries ' +
+    'predict td rms error').split(' '),
 );
 
 /** A stream highlighter: comments, strings, numbers, keywords; grid and policy-art rows as cells. */
