@@ -391,6 +391,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
         Command::Plot { file, out, quiet } => plot::plot(ctx, file, out, *quiet),
         #[cfg(feature = "tui")]
         Command::Watch(args) => watch::watch(ctx, args),
+        #[cfg(feature = "tui")]
         Command::Play(args) => play::play(ctx, args),
     }
 }
