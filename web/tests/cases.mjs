@@ -47,9 +47,15 @@ export function cases() {
   return out;
 }
 
+/** The page's one limit that differs from the CLI's default (`limits` in web/wasm/src/lib.rs):
+ * the memory of the model and tables, 1.5 GB, below what 32-bit WebAssembly can hold. The
+ * CLI runs under the same limits, so a file over them gets the same diagnostic from both. */
+const PAGE_MAX_MEMORY = '1500000000';
+
 /** What the CLI prints for a case, parsed (`check --format json`, `run --format json`, ...). */
 export function cli(bin, c) {
-  const result = spawnSync(bin, [c.op, c.file, '--format', 'json', ...c.args], {
+  const args = ['--max-memory', PAGE_MAX_MEMORY, c.op, c.file, '--format', 'json', ...c.args];
+  const result = spawnSync(bin, args, {
     cwd: c.dir,
     encoding: 'utf8',
     env: { ...process.env, NO_COLOR: '1' },
