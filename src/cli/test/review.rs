@@ -148,11 +148,7 @@ const KEYS_HELP: &str =
 /// The rows of a body's text from the end of its opening `{` line to its `}`, each cut into
 /// cells: at blanks when any row has one, else a cell per character (as policy art is read).
 fn body_rows(text: &str) -> Vec<Vec<String>> {
-    let mut lines: Vec<&str> = text.split('\n').skip(1).map(str::trim).collect();
-    if lines.last() == Some(&"}") {
-        lines.pop();
-    }
-    let rows: Vec<&str> = lines.into_iter().filter(|l| !l.is_empty()).collect();
+    let rows = body_lines(text);
     let tokens = rows.iter().any(|r| r.contains([' ', '\t']));
     rows.iter()
         .map(|r| {
