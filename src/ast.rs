@@ -80,6 +80,8 @@ pub enum ItemKind {
     Scenario(Spanned<String>),
     Description(Spanned<String>),
     Grid(Block),
+    /// `policy NAME { arrows }`: a policy for learners to `predict`.
+    Policy(PolicyBlock),
     Tiles(Vec<TileEntry>),
     /// `legend frozen-lake` / `legend cs188`.
     Legend(Spanned<String>),
@@ -101,6 +103,13 @@ pub enum ItemKind {
     QEntry(QEntryExpr),
     /// `cells (x, y) from bottom left`: the four words, in order.
     Cells(Vec<Spanned<String>>),
+}
+
+/// `policy NAME { ... }`: a named policy drawn as policy art.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolicyBlock {
+    pub name: Spanned<String>,
+    pub art: Block,
 }
 
 /// The raw lines of a `grid { ... }` or policy-art block, cut into cells later.

@@ -13,6 +13,7 @@ pub(crate) mod grid;
 mod hints;
 pub(crate) mod learner;
 mod names;
+mod policies;
 mod predict;
 mod settings;
 mod snapshot;
@@ -63,6 +64,7 @@ pub fn check_errors(
     let mut cx = Checker {
         errors: Vec::new(),
         seen: Vec::new(),
+        policy_names: Vec::new(),
     };
     let scenario = cx.check_file(file, source, default_name, limits);
     hints::refine(&mut cx.errors, file, source);
@@ -76,6 +78,8 @@ pub(crate) struct Checker {
     pub(crate) errors: Vec<CheckError>,
     /// Statements seen so far, to report one given twice.
     seen: Vec<(&'static str, Span)>,
+    /// The names of the file's `policy NAME { }` blocks, for `predict NAME`.
+    pub(crate) policy_names: Vec<String>,
 }
 
 impl Checker {
@@ -140,6 +144,7 @@ impl Checker {
                         st.starts = Some((entries.as_slice(), *span));
                     }
                 }
+                ItemKind::Policy(block) => st.policies.push(block),
                 ItemKind::Learner(block) => st.learners.push(block),
                 ItemKind::Expect(stmt) => st.expects.push(stmt),
                 ItemKind::QEntry(e) => st.q_entries.push(e),
@@ -165,6 +170,7 @@ impl Checker {
         let (grid_block, legend, top) = (st.grid_block, st.legend, &st.top);
         let (tiles, failed) = self.check_tiles(st.tile_entries, legend);
         let discount = top.discount.as_ref().map_or(1.0, |d| d.value);
+        self.policy_names = policies::declared_names(self, &st.policies);
         let (mut learners, invalid_learners) =
             learner::check_learners(self, &st.learners, discount);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
@@ -198,6 +204,13 @@ impl Checker {
             &st.learners,
             tables.0,
             tables.1,
+            &mut learners,
+        );
+        policies::resolve(
+            self,
+            &st.policies,
+            grid.as_ref(),
+            actions.as_deref(),
             &mut learners,
         );
         let dynamics = self.check_dynamics(top, grid.as_ref());
@@ -323,6 +336,8 @@ struct Statements<'f> {
     legend: Option<Legend>,
     starts: Option<(&'f [ast::StartEntry], Span)>,
     learners: Vec<&'f ast::LearnerBlock>,
+    /// `policy NAME { }` blocks, for predicting learners.
+    policies: Vec<&'f ast::PolicyBlock>,
     expects: Vec<&'f ast::ExpectStmt>,
     top: settings::TopSettings,
     /// `Q((r, c), action) = v` statements, for every learner.

@@ -473,12 +473,19 @@ pub enum PredictMethod {
 }
 
 /// The policy a predicting learner follows and evaluates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum TargetPolicy {
     /// Every allowed action alike.
     Random,
     /// The value-iteration optimum's greedy policy.
     Optimal,
+    /// A `policy NAME { }` block: per state the index (into `Scenario::actions`) of its
+    /// action, `None` where the art says any action (`?`, every allowed action alike) or
+    /// the cell has no choice.
+    Declared {
+        name: String,
+        actions: Vec<Option<usize>>,
+    },
 }
 
 /// A declared entry of a learner's initial Q table.

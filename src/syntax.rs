@@ -103,6 +103,7 @@ impl Context {
                 "scenario",
                 "description",
                 "grid",
+                "policy",
                 "tiles",
                 "legend",
                 "start",
@@ -424,6 +425,11 @@ impl Builder<'_> {
                 let mut block = self.build_raw_block(need(next()));
                 block.span = span;
                 ItemKind::Grid(block)
+            }
+            Rule::policy_block => {
+                let name = self.build_word(&need(next()));
+                let art = self.build_raw_block(need(next()));
+                ItemKind::Policy(crate::ast::PolicyBlock { name, art })
             }
             Rule::tiles_block => ItemKind::Tiles(self.build_tiles(inner)),
             Rule::legend_stmt => ItemKind::Legend(self.build_word(&need(next()))),

@@ -335,6 +335,22 @@ fn policy_art(
             });
         }
     }
+    let cells = drawn_cells(cx, grid, ctx.actions, &rows, art.span)?;
+    Some(PolicyArt {
+        cells,
+        misfit: None,
+    })
+}
+
+/// The cells of hand-drawn policy art (an expectation's, or a `policy NAME { }` block's),
+/// which must fit the grid; every bad cell is reported once per distinct token.
+pub(super) fn drawn_cells(
+    cx: &mut Checker,
+    grid: &Grid,
+    actions: &[Action],
+    rows: &[Vec<super::grid::CellToken>],
+    span: crate::ast::Span,
+) -> Option<Vec<ArtCell>> {
     if rows.len() != grid.rows || rows.iter().any(|r| r.len() != grid.cols) {
         let shape = rows.iter().map(Vec::len).max().unwrap_or(0);
         let shape = ExpectError::PolicyShape {
@@ -343,7 +359,7 @@ fn policy_art(
             grid_rows: grid.rows,
             grid_cols: grid.cols,
         };
-        cx.report(shape, art.span);
+        cx.report(shape, span);
         return None;
     }
     let mut cells = Vec::with_capacity(grid.rows * grid.cols);
@@ -351,7 +367,7 @@ fn policy_art(
     for (s, token) in rows.iter().flatten().enumerate() {
         let tile = &grid.tiles[grid.cells[s]];
         let no_choice = tile.kind.has_no_choice();
-        match art::read_cell(&token.value, tile, ctx.actions) {
+        match art::read_cell(&token.value, tile, actions) {
             Some(c) => cells.push(c),
             None if bad.contains(&token.value.as_str()) => {}
             None => {
@@ -359,16 +375,13 @@ fn policy_art(
                 let bad_cell = ExpectError::BadPolicyCell {
                     token: token.value.clone(),
                     tile: no_choice.then(|| tile.symbol.clone()),
-                    glyphs: ctx.actions.iter().map(|a| a.glyph()).collect(),
+                    glyphs: actions.iter().map(|a| a.glyph()).collect(),
                 };
                 cx.report(bad_cell, token.span);
             }
         }
     }
-    bad.is_empty().then_some(PolicyArt {
-        cells,
-        misfit: None,
-    })
+    bad.is_empty().then_some(cells)
 }
 
 fn window(

@@ -65,9 +65,14 @@ pub(super) fn prediction_of(
     let target = match policy.value.as_str() {
         "random" => TargetPolicy::Random,
         "optimal" => TargetPolicy::Optimal,
+        name if cx.policy_names.iter().any(|n| n == name) => TargetPolicy::Declared {
+            name: name.to_owned(),
+            actions: Vec::new(),
+        },
         _ => {
             let unknown = PredictError::UnknownPolicy {
                 name: policy.value.clone(),
+                declared: cx.policy_names.clone(),
             };
             cx.report(unknown, policy.span);
             return None;

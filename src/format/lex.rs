@@ -108,6 +108,9 @@ fn spaced(before: Token<'_>, after: Token<'_>) -> bool {
         // `Q((2, 2), north) = 0.79`, a declared Q entry.
         (Token::Word("Q"), Token::Punct('(')) => false,
         (Token::Word(w), _) if w.ends_with("..") => false,
+        // A counted step size, `60/(59 + N)`: tight around its `/`.
+        (Token::Word(w), _) if w.ends_with('/') => false,
+        (_, Token::Word(w)) if w.starts_with('/') => false,
         (_, Token::Word(w)) if w.starts_with("..") => false,
         _ => true,
     }
@@ -134,6 +137,14 @@ mod tests {
         assert_eq!(
             canonical("Q ( ( 2,2 ),north )  =  0.79", false),
             "Q((2, 2), north) = 0.79"
+        );
+        assert_eq!(
+            canonical("step size 60 / ( 59 + N )", false),
+            "step size 60/(59 + N)"
+        );
+        assert_eq!(
+            canonical("step size 60/(59 + N)", false),
+            "step size 60/(59 + N)"
         );
         assert_eq!(
             canonical("expect a mean return over episodes 401 .. 500 > 1", false),

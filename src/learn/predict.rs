@@ -51,11 +51,12 @@ pub struct PredictionResult {
 #[must_use]
 pub fn target_probabilities(mdp: &Mdp, prediction: &Prediction) -> Vec<f64> {
     let n = mdp.n_actions;
-    let greedy = match prediction.target {
+    let greedy = match &prediction.target {
         TargetPolicy::Random => None,
         TargetPolicy::Optimal => {
             Some(plan::value_iteration(mdp, mdp.discount, Sweeps::default()).policy)
         }
+        TargetPolicy::Declared { actions, .. } => Some(actions.clone()),
     };
     let eps = prediction.epsilon_soft;
     let mut probs = vec![0.0; mdp.n_states * n];
@@ -66,7 +67,12 @@ pub fn target_probabilities(mdp: &Mdp, prediction: &Prediction) -> Vec<f64> {
         }
         // counts of actions fit f64 exactly
         let share = 1.0 / allowed.len() as f64;
-        let chosen = greedy.as_ref().and_then(|g| g[s]);
+        // A drawn action that is not allowed here (an arrow on a cell the checker let
+        // through) leaves the state uniform, as `?` does.
+        let chosen = greedy
+            .as_ref()
+            .and_then(|g| g.get(s).copied().flatten())
+            .filter(|a| allowed.contains(a));
         for &a in &allowed {
             probs[s * n + a] = match chosen {
                 None => share,

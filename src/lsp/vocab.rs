@@ -43,6 +43,11 @@ pub(crate) const STATEMENTS: &[Entry] = &[
         None,
     ),
     entry(
+        "policy",
+        "a named policy drawn as arrows, one per cell, for `predict NAME`",
+        None,
+    ),
+    entry(
         "tiles",
         "the legend: one `SYMBOL KIND [reward R]` per line",
         None,

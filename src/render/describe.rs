@@ -366,9 +366,10 @@ pub fn settings(learner: &Learner) -> Vec<(&'static str, String)> {
 /// A predicting learner's `predict` line and its method's own setting, as written.
 fn prediction_settings(p: &crate::scenario::Prediction) -> Vec<(LearnerSetting, String)> {
     use crate::scenario::{PredictMethod, TargetPolicy};
-    let policy = match p.target {
+    let policy = match &p.target {
         TargetPolicy::Random => "random",
         TargetPolicy::Optimal => "optimal",
+        TargetPolicy::Declared { name, .. } => name.as_str(),
     };
     let predict = if p.epsilon_soft > 0.0 {
         format!("{policy} epsilon-soft {}", literal(p.epsilon_soft))

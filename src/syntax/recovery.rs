@@ -94,7 +94,7 @@ fn opens_block(line: &str) -> Option<Option<Context>> {
         "tiles" => Some(Some(Context::Tiles)),
         "start" => Some(Some(Context::Start)),
         "learner" => Some(Some(Context::Learner)),
-        "grid" | "expect" => Some(None),
+        "grid" | "policy" | "expect" => Some(None),
         _ => None,
     }
 }

@@ -358,9 +358,17 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
                     }
                     PredictMethod::MonteCarlo { visit } => format!("monte-carlo {visit:?}"),
                 };
-                let target = match p.target {
-                    TargetPolicy::Random => "random",
-                    TargetPolicy::Optimal => "optimal",
+                let target = match &p.target {
+                    TargetPolicy::Random => "random".to_owned(),
+                    TargetPolicy::Optimal => "optimal".to_owned(),
+                    // Per state, the index of its drawn action (`-` for any or no choice).
+                    TargetPolicy::Declared { name, actions } => {
+                        let cells: Vec<String> = actions
+                            .iter()
+                            .map(|a| a.map_or_else(|| "-".to_owned(), |a| a.to_string()))
+                            .collect();
+                        format!("`{name}` [{}]", cells.join(" "))
+                    }
                 };
                 let soft = num(p.epsilon_soft);
                 let _ = writeln!(w, "  predicts: {target}, epsilon-soft {soft}, by {method}");

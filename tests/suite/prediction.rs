@@ -118,3 +118,27 @@ fn a_predicting_mistake_is_one_diagnostic_and_exit_2() {
     assert!(stderr.contains("rlgrid::check::missing_policy"));
     assert!(stderr.contains("rlgrid::check::no_prediction"));
 }
+
+#[test]
+fn a_drawn_policy_is_followed_where_drawn_and_uniform_at_its_question_marks() {
+    let source = "grid {\n  S . G\n}\ntiles {\n  S start\n  . floor\n  G goal reward 1\n}\n\
+                  actions left right\nstep reward -1\npolicy p {\n  > ? G\n}\n\
+                  learner td {\n  algorithm td\n  predict p\n  episodes 5\n}\n";
+    let loaded = rlscript::load_str(source, "drawn.rlgrid", Limits::default()).unwrap();
+    let result = train_with(
+        &loaded.mdp,
+        &loaded.scenario.learners[0],
+        Parallelism::Serial,
+    );
+    let p = result.prediction.expect("a predicting learner");
+    // Actions left, right: the start goes right; the middle is 1/2 each; the goal none.
+    assert_eq!(p.policy, vec![0.0, 1.0, 0.5, 0.5, 0.0, 0.0]);
+    // By hand, undiscounted: a step pays -1, the step onto the goal pays its 1 instead.
+    // v(m) = (-1 + v(s))/2 + 1/2 (left back to S, right onto G) and v(s) = -1 + v(m), so
+    // v(m) = -1 and v(s) = -2.
+    let want = [-2.0, -1.0, 0.0];
+    for (got, want) in p.truth.iter().zip(want) {
+        let got = got.expect("a defined value");
+        assert!((got - want).abs() < 1e-9, "{got} against {want}");
+    }
+}

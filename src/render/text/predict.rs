@@ -35,14 +35,15 @@ pub fn method(m: PredictMethod) -> String {
 /// The policy predicted: `the random policy`, `the optimal policy, ε-soft 0.10`.
 #[must_use]
 pub fn target(p: &Prediction) -> String {
-    let name = match p.target {
-        TargetPolicy::Random => "the random policy",
-        TargetPolicy::Optimal => "the optimal policy",
+    let name = match &p.target {
+        TargetPolicy::Random => String::from("the random policy"),
+        TargetPolicy::Optimal => String::from("the optimal policy"),
+        TargetPolicy::Declared { name, .. } => format!("the policy `{name}`"),
     };
     if p.epsilon_soft > 0.0 {
         format!("{name}, ε-soft {}", fixed(p.epsilon_soft, 2))
     } else {
-        name.to_owned()
+        name
     }
 }
 
@@ -63,10 +64,11 @@ pub(super) fn section(
         step_size(&learner.step_size),
         plural(r.runs.len(), "run")
     )];
-    // Arrows only where the policy is one action (the optimum, ε-soft or not).
-    let arrows: Vec<Option<usize>> = match p.target {
+    // Arrows where the policy is one action (the optimum or a drawn policy, ε-soft or not).
+    let arrows: Vec<Option<usize>> = match &p.target {
         TargetPolicy::Optimal => r.majority.policy.clone(),
         TargetPolicy::Random => vec![None; mdp.n_states],
+        TargetPolicy::Declared { actions, .. } => actions.clone(),
     };
     let none = vec![None; mdp.n_states];
     let truth: Vec<f64> = result.truth.iter().map(|t| t.unwrap_or(0.0)).collect();
