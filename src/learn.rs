@@ -411,8 +411,7 @@ pub struct Trace {
 
 /// Trains replicate `replicate` of `learner` (within `max_steps` environment steps),
 /// recording its first `record` steps. `None` when it has experiences its algorithm
-/// cannot be fed (which the checker refuses), or when it predicts a fixed policy's values
-/// (prediction has no trace form yet).
+/// cannot be fed (which the checker refuses).
 #[must_use]
 pub fn trace(
     mdp: &Mdp,
@@ -421,12 +420,17 @@ pub fn trace(
     record: u64,
     max_steps: u64,
 ) -> Option<Trace> {
-    if learner.prediction.is_some() {
-        return None;
+    let recorder = trace::Recorder::new(record);
+    if let Some(p) = &learner.prediction {
+        let (run, q) = predict::traced(mdp, learner, p, replicate, &recorder, max_steps);
+        return Some(Trace {
+            log: trace::tidy(recorder.finish()),
+            run,
+            q,
+        });
     }
     let done = AtomicU64::new(0);
     let env = Env::new(mdp, &done);
-    let recorder = trace::Recorder::new(record);
     let (run, q) = feed::replicate(&env, learner, replicate, &recorder, max_steps)?;
     Some(Trace {
         log: trace::tidy(recorder.finish()),

@@ -52,12 +52,6 @@ pub(crate) fn trace(ctx: &Ctx, args: &TraceArgs) -> Result<(), CliError> {
                 learner.runs - 1
             )));
         }
-        if learner.prediction.is_some() {
-            return Err(CliError::Stopped(format!(
-                "learner `{}` predicts a fixed policy's values, which `trace` does not show; use `rlscript run` for its values and error curve",
-                learner.name
-            )));
-        }
         let Some(trace) = crate::learn::trace(&l.mdp, learner, args.run, steps, l.limits.max_steps)
         else {
             return Err(CliError::Stopped(format!(

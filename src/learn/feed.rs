@@ -258,7 +258,7 @@ pub(crate) fn replicate<T: Tracer>(
                 max_steps,
             ))
         }
-        // A predicting learner updates V, not Q, and has no trace form (`trace` refuses it).
+        // A predicting learner updates V, not Q, and is traced by `predict::traced`.
         Algorithm::Td => None,
     }
 }

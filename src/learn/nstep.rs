@@ -111,6 +111,7 @@ impl<'a, E: Explore, T: Tracer> NStep<'a, E, T> {
                     next,
                     action,
                     value,
+                    state_value: false,
                 }
             });
             let target = Target::NStep {

@@ -25,8 +25,9 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::run::Env;
+use super::run::{Env, Next};
 use super::table::{StepSizes, initial_v};
+use super::trace::{Entry, NoTrace, Tail, Target, Tracer, Update};
 use super::{Episode, RunResult, StopReason};
 use crate::model::Mdp;
 use crate::plan::{self, Policy, Sweeps};
@@ -100,7 +101,16 @@ pub(crate) fn train(
         // replicate indices come from a u32 count of runs
         let i = i as u32;
         let env = Env::new(mdp, episodes_done);
-        replicate(&env, learner, prediction.method, &policy, &truth, i, share)
+        let (run, errors, _) = replicate(
+            &env,
+            learner,
+            (prediction.method, &policy),
+            &truth,
+            i,
+            share,
+            NoTrace,
+        );
+        (run, errors)
     });
     let longest = done.iter().map(|(_, e)| e.len()).max().unwrap_or(0);
     let rms_error = (0..longest)
@@ -118,6 +128,34 @@ pub(crate) fn train(
         run_errors,
     };
     (runs, result)
+}
+
+/// Replicate `replicate` of a predicting learner within `max_steps` steps, told to
+/// `tracer` (`rlscript trace`): the same run as [`train`]'s replicate, bit for bit, and
+/// its reported table.
+pub(crate) fn traced<T: Tracer>(
+    mdp: &Mdp,
+    learner: &Learner,
+    prediction: &Prediction,
+    replicate_index: u32,
+    tracer: T,
+    max_steps: u64,
+) -> (RunResult, Vec<f64>) {
+    let policy = target_probabilities(mdp, prediction);
+    let truth = plan::evaluate(mdp, learner.discount, Policy::Stochastic(&policy)).values;
+    let done = AtomicU64::new(0);
+    let env = Env::new(mdp, &done);
+    let method = (prediction.method, policy.as_slice());
+    let (run, _, q) = replicate(
+        &env,
+        learner,
+        method,
+        &truth,
+        replicate_index,
+        max_steps,
+        tracer,
+    );
+    (run, q)
 }
 
 /// The states the error is measured on: those with an action and a defined true value.
@@ -169,8 +207,14 @@ struct Trajectory {
     ended: bool,
 }
 
-/// The n-step TD update of `V(S_τ)` (module doc).
-fn n_step_update(v: &mut [f64], tr: &Trajectory, tau: usize, n: usize, gamma: f64, alpha: f64) {
+/// The n-step TD update of `V(S_τ)` (module doc), described to `tracer`.
+fn n_step_update<T: Tracer>(
+    v: &mut [f64],
+    tr: &Trajectory,
+    (tau, n): (usize, usize),
+    (gamma, alpha): (f64, f64),
+    tracer: T,
+) {
     let big_t = tr.rewards.len();
     let end = (tau + n).min(big_t);
     let mut g = 0.0;
@@ -179,23 +223,61 @@ fn n_step_update(v: &mut [f64], tr: &Trajectory, tau: usize, n: usize, gamma: f6
         g += discount * r;
         discount *= gamma;
     }
-    if end < big_t || !tr.ended {
-        g += discount * v[tr.states[end]];
+    let sum = g;
+    let bootstrap = (end < big_t || !tr.ended).then(|| v[tr.states[end]]);
+    if let Some(b) = bootstrap {
+        g += discount * b;
     }
     let s = tr.states[tau];
+    let old = v[s];
     v[s] += alpha * (g - v[s]);
+    if T::ON {
+        let next = tr.states[end];
+        let target = match (n, bootstrap) {
+            (1, None) => Target::Reward { reward: sum },
+            (1, Some(value)) => Target::Bootstrap {
+                reward: sum,
+                gamma,
+                next,
+                value,
+            },
+            (_, tail) => Target::NStep {
+                t: tau as u64 + 1,
+                // at most n rewards, and n came from a u32
+                rewards: (end - tau) as u32,
+                sum,
+                discount,
+                tail: tail.map(|value| Tail {
+                    next,
+                    action: None,
+                    value,
+                    state_value: true,
+                }),
+            },
+        };
+        let entry = Entry::V { state: s };
+        let new = v[s];
+        tracer.update(Update::Value {
+            entry,
+            old,
+            alpha,
+            target,
+            new,
+        });
+    }
 }
 
-/// One replicate: its run and its error after each recorded episode.
-fn replicate(
+/// One replicate: its run, its error after each recorded episode and its reported table
+/// (the target policy).
+fn replicate<T: Tracer>(
     env: &Env<'_>,
     learner: &Learner,
-    method: PredictMethod,
-    policy: &[f64],
+    (method, policy): (PredictMethod, &[f64]),
     truth: &[Option<f64>],
     replicate: u32,
     share: u64,
-) -> (RunResult, Vec<f64>) {
+    tracer: T,
+) -> (RunResult, Vec<f64>, Vec<f64>) {
     let mdp = env.mdp;
     let mut rng = Rng::replicate(learner.seed, replicate);
     let rng = &mut rng;
@@ -214,9 +296,18 @@ fn replicate(
             break;
         }
         alphas.begin_episode(index);
+        tracer.begin_episode(index);
         let budget = share - steps;
         let tables = (&mut v, &mut traces);
-        let (ep, cut) = episode(env, method, policy, tables, &mut alphas, gamma, rng, budget);
+        let (ep, cut) = episode(
+            env,
+            (method, policy),
+            tables,
+            (&mut alphas, gamma),
+            rng,
+            budget,
+            tracer,
+        );
         steps += ep.length;
         if cut {
             stop = StopReason::WorkBudget;
@@ -239,21 +330,19 @@ fn replicate(
         })
         .collect();
     let run = RunResult::from_table(mdp, &q, Some(v), episodes, steps, stop);
-    (run, errors)
+    (run, errors, q)
 }
 
 /// Runs one episode of at most `budget` steps and learns from it; the bool is true when
 /// the budget (not the episode) cut it.
-#[allow(clippy::too_many_arguments)]
-fn episode(
+fn episode<T: Tracer>(
     env: &Env<'_>,
-    method: PredictMethod,
-    policy: &[f64],
+    (method, policy): (PredictMethod, &[f64]),
     (v, traces): (&mut Vec<f64>, &mut Vec<f64>),
-    alphas: &mut StepSizes,
-    gamma: f64,
+    (alphas, gamma): (&mut StepSizes, f64),
     rng: &mut Rng,
     budget: u64,
+    tracer: T,
 ) -> (Episode, bool) {
     let mdp = env.mdp;
     let mut s = env.start(rng);
@@ -287,13 +376,19 @@ fn episode(
         tr.rewards.push(step.reward);
         tr.ended = step.ends;
         let over = step.ends || ep.length >= stop_at;
+        let next = match (step.ends, over) {
+            (true, _) => Next::Ended,
+            (false, true) => Next::Truncated,
+            (false, false) => Next::Continue,
+        };
+        tracer.step(s, a, &step, next);
         match method {
             PredictMethod::Td { .. } => {
                 // τ = t + 1 − n, with t the index of this step
                 if tr.rewards.len() >= n {
                     let tau = tr.rewards.len() - n;
                     let alpha = alphas.next(tr.states[tau]);
-                    n_step_update(v, &tr, tau, n, gamma, alpha);
+                    n_step_update(v, &tr, (tau, n), (gamma, alpha), tracer);
                 }
             }
             PredictMethod::TdLambda {
@@ -316,8 +411,41 @@ fn episode(
                     Traces::Replacing => 1.0,
                 };
                 let alpha = alphas.next(s);
+                if T::ON {
+                    let target = if step.ends {
+                        Target::Reward {
+                            reward: step.reward,
+                        }
+                    } else {
+                        Target::Bootstrap {
+                            reward: step.reward,
+                            gamma,
+                            next: step.next,
+                            value: next,
+                        }
+                    };
+                    tracer.update(Update::TdError {
+                        entry: Entry::V { state: s },
+                        old: v[s],
+                        target,
+                        delta,
+                        alpha,
+                        trace: traces[s],
+                    });
+                }
                 for &x in &traced {
+                    let old = v[x];
                     v[x] += alpha * delta * traces[x];
+                    if T::ON {
+                        tracer.update(Update::Eligible {
+                            entry: Entry::V { state: x },
+                            old,
+                            alpha,
+                            delta,
+                            trace: traces[x],
+                            new: v[x],
+                        });
+                    }
                 }
             }
             PredictMethod::MonteCarlo { .. } => {}
@@ -333,6 +461,7 @@ fn episode(
         s = step.next;
     }
     let cut = !tr.ended && ep.length < env.limit;
+    tracer.end_episode();
     for &x in &traced {
         traces[x] = 0.0;
     }
@@ -346,18 +475,26 @@ fn episode(
                 // the updates the episode's end leaves: τ from T − n + 1 to T − 1
                 if tau + n > big_t {
                     let alpha = alphas.next(tr.states[tau]);
-                    n_step_update(v, &tr, tau, n, gamma, alpha);
+                    n_step_update(v, &tr, (tau, n), (gamma, alpha), tracer);
                 }
             }
         }
-        PredictMethod::MonteCarlo { visit } => monte_carlo(v, &tr, visit, alphas, gamma),
+        PredictMethod::MonteCarlo { visit } => {
+            monte_carlo(v, &tr, visit, (alphas, gamma), tracer);
+        }
         PredictMethod::TdLambda { .. } => {}
     }
     (ep, false)
 }
 
 /// Monte Carlo prediction from one whole episode, backwards (module doc).
-fn monte_carlo(v: &mut [f64], tr: &Trajectory, visit: Visit, alphas: &mut StepSizes, gamma: f64) {
+fn monte_carlo<T: Tracer>(
+    v: &mut [f64],
+    tr: &Trajectory,
+    visit: Visit,
+    (alphas, gamma): (&mut StepSizes, f64),
+    tracer: T,
+) {
     let big_t = tr.rewards.len();
     // A truncated episode is learned from with its truncated returns, as in control.
     let mut g = 0.0;
@@ -373,7 +510,18 @@ fn monte_carlo(v: &mut [f64], tr: &Trajectory, visit: Visit, alphas: &mut StepSi
             continue;
         }
         let alpha = alphas.next(s);
+        let old = v[s];
         v[s] += alpha * (g - v[s]);
+        if T::ON {
+            tracer.update(Update::Value {
+                entry: Entry::V { state: s },
+                old,
+                alpha,
+                // t is below the episode's length, a u64
+                target: Target::Return { t: t as u64 + 1, g },
+                new: v[s],
+            });
+        }
     }
 }
 

@@ -143,6 +143,9 @@ pub struct Tail {
     pub next: usize,
     pub action: Option<usize>,
     pub value: f64,
+    /// n-step TD: the tail is the state value `V(next)` (`action` is `None`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub state_value: bool,
 }
 
 /// One update, written out the way the lecture writes it.

@@ -26,12 +26,18 @@ pub struct TraceHeader<'a> {
 pub fn trace_text(scenario: &Scenario, header: TraceHeader<'_>, trace: &Trace) -> String {
     let w = Words { scenario };
     let l = header.learner;
+    // A predicting learner says which method and which policy, as the report does.
+    let algorithm = match &l.prediction {
+        Some(p) => format!(
+            "{}, predicting {}",
+            super::text::predict::method(p.method),
+            super::text::predict::target(p)
+        ),
+        None => l.algorithm.name().to_owned(),
+    };
     let mut out = format!(
-        "{} ({}, run {}, seed {})\n",
-        l.name,
-        l.algorithm.name(),
-        header.run,
-        l.seed
+        "{} ({algorithm}, run {}, seed {})\n",
+        l.name, header.run, l.seed
     );
     for line in &trace.log.lines {
         match line {
@@ -327,6 +333,7 @@ impl Words<'_> {
                     Some(tail) => {
                         let read = match tail.action {
                             Some(a) => format!("Q({}, {})", self.state(tail.next), self.action(a)),
+                            None if tail.state_value => format!("V({})", self.state(tail.next)),
                             None => format!("Σ_a π(a|{0}) Q({0}, a)", self.state(tail.next)),
                         };
                         (

@@ -438,3 +438,104 @@ fn dyna_q_traces_the_real_update_then_plans_from_the_experiences_fed() {
 fn trace_prints_the_multi_step_and_planning_updates() {
     assert_cmd_snapshot!(rlscript().args(["trace", "tests/trace/fed_learners.rlgrid"]));
 }
+
+#[test]
+fn a_traced_prediction_is_the_trained_run_for_every_method() {
+    use rlscript::internal::scenario::PredictMethod;
+    let l = load("random_walk.rlgrid");
+    let methods = [
+        PredictMethod::Td { steps: 1 },
+        PredictMethod::Td { steps: 3 },
+        PredictMethod::TdLambda {
+            lambda: 0.8,
+            traces: Traces::Accumulating,
+        },
+        PredictMethod::TdLambda {
+            lambda: 0.5,
+            traces: Traces::Replacing,
+        },
+        PredictMethod::MonteCarlo {
+            visit: Visit::First,
+        },
+        PredictMethod::MonteCarlo {
+            visit: Visit::Every,
+        },
+    ];
+    for method in methods {
+        let mut learner = l.scenario.learners[0].clone();
+        let mut prediction = learner.prediction.clone().expect("td predicts");
+        prediction.method = method;
+        learner.prediction = Some(prediction);
+        learner.max_episodes = 20;
+        learner.runs = 1;
+        learner.seed = 5;
+        let trained = learn::train_with(&l.mdp, &learner, Parallelism::Serial);
+        let traced = learn::trace(&l.mdp, &learner, 0, 40, u64::MAX).expect("traceable");
+        // The reported table is the target policy, `-inf` where no action is allowed in
+        // the trace and 0 in the trained mean.
+        let bits = |q: &[f64]| {
+            q.iter()
+                .map(|x| if x.is_finite() { x.to_bits() } else { 0 })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&traced.q), bits(&trained.mean_q), "{method:?}");
+        assert_eq!(traced.run, trained.runs[0], "{method:?}");
+        assert_eq!(traced.log.steps, 40, "{method:?}");
+        // Every method describes its updates of V.
+        let updates = traced.log.lines.iter().flat_map(|line| match line {
+            TraceLine::Step(step) => step.updates.iter(),
+            TraceLine::EpisodeEnd { updates, .. } => updates.iter(),
+        });
+        assert!(updates.count() > 0, "{method:?}");
+    }
+}
+
+#[test]
+fn td_0_traces_the_book_s_update_of_v() {
+    // The random walk's TD(0) learner, α 0.1, V = 0.5 everywhere, undiscounted.
+    let l = load("random_walk.rlgrid");
+    let trace = learn::trace(&l.mdp, &l.scenario.learners[0], 0, 1000, u64::MAX).unwrap();
+    let steps: Vec<&TraceStep> = trace
+        .log
+        .lines
+        .iter()
+        .filter_map(|line| match line {
+            TraceLine::Step(step) if step.episode == 1 => Some(step),
+            _ => None,
+        })
+        .collect();
+    // From C (state 3), every step pays 0: V(C) ← 0.5 + 0.1·[0 + 1·V(S') − 0.5] = 0.5.
+    let (entry, target, new) = value_update(&steps[0].updates[0]);
+    assert_eq!(entry, Entry::V { state: 3 });
+    assert!(
+        matches!(target, Target::Bootstrap { reward, gamma, value, .. }
+        if reward == 0.0 && gamma == 1.0 && value == 0.5)
+    );
+    close(new, 0.5);
+    // The last step ends the episode: no bootstrap. Left into L pays 0 (0.5 − 0.05),
+    // right into R pays 1 (0.5 + 0.05).
+    let last = steps.last().expect("a step");
+    assert_eq!(last.end, learn::StepEnd::Ended);
+    let (_, target, new) = value_update(&last.updates[0]);
+    match target {
+        Target::Reward { reward: 0.0 } => close(new, 0.45),
+        Target::Reward { reward: 1.0 } => close(new, 0.55),
+        other => panic!("the last step bootstraps: {other:?}"),
+    }
+}
+
+#[test]
+fn trace_prints_a_predicting_learner_s_updates_of_v() {
+    let out = rlscript()
+        .args(["trace", "scenarios/random_walk.rlgrid", "--learner", "mc"])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(
+        text.starts_with("mc (monte-carlo every-visit, predicting the random policy"),
+        "{text}"
+    );
+    assert!(text.contains("end of episode 1: V((0, "), "{text}");
+    assert!(text.contains("(G_1)"), "{text}");
+}
