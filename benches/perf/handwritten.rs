@@ -63,7 +63,7 @@ impl Rng {
 
 /// A fixed map: where a step goes, what it pays, whether it ends the episode.
 pub trait World {
-    const STATES: usize;
+    fn states(&self) -> usize;
     const START: usize;
     const GAMMA: f64;
     const LIMIT: u64;
@@ -139,7 +139,9 @@ impl FrozenLake {
 }
 
 impl World for FrozenLake {
-    const STATES: usize = 64;
+    fn states(&self) -> usize {
+        64
+    }
     const START: usize = 0;
     const GAMMA: f64 = 0.99;
     const LIMIT: u64 = 200;
@@ -162,6 +164,102 @@ impl World for FrozenLake {
         }
         let next = self.next[i][k] as usize;
         let reward = if next == GOAL { 1.0 } else { 0.0 };
+        (next, reward, self.terminal[next])
+    }
+}
+
+/// The slippery lake of `sweep::lake_text` at any size (benchmark 9): start top left, goal
+/// bottom right (1, terminal), holes where `(7r + 13c) mod 29 = 0`, actions left, down,
+/// right, up, each the intended move or either side with 1/3 each, no episode limit
+/// (rlscript's safety cap of a million steps). Compiled as [`FrozenLake`] is: per
+/// state-action up to three distinct successors in increasing order.
+pub struct BigLake {
+    terminal: Vec<bool>,
+    next: Vec<[u32; 3]>,
+    cum: Vec<[f64; 3]>,
+    len: Vec<u8>,
+    goal: usize,
+}
+
+impl BigLake {
+    pub fn new(size: usize) -> BigLake {
+        let n = size * size;
+        let hole = |r: usize, c: usize| (r, c) != (0, 0) && (7 * r + 13 * c).is_multiple_of(29);
+        let mut lake = BigLake {
+            terminal: (0..n)
+                .map(|s| hole(s / size, s % size) || s == n - 1)
+                .collect(),
+            next: vec![[0; 3]; n * ACTIONS],
+            cum: vec![[1.0; 3]; n * ACTIONS],
+            len: vec![0; n * ACTIONS],
+            goal: n - 1,
+        };
+        let delta: [(i64, i64); 4] = [(0, -1), (1, 0), (0, 1), (-1, 0)];
+        let last = size as i64 - 1;
+        for s in 0..n {
+            for a in 0..ACTIONS {
+                let mut targets = [0u32; 3];
+                for (k, b) in [(a + 3) % 4, a, (a + 1) % 4].into_iter().enumerate() {
+                    let r = (s / size) as i64 + delta[b].0;
+                    let c = (s % size) as i64 + delta[b].1;
+                    let (r, c) = if (0..=last).contains(&r) && (0..=last).contains(&c) {
+                        (r, c)
+                    } else {
+                        ((s / size) as i64, (s % size) as i64)
+                    };
+                    #[allow(clippy::cast_possible_truncation)] // a million states fit u32
+                    let t = (r * size as i64 + c) as u32;
+                    targets[k] = t;
+                }
+                targets.sort_unstable();
+                let i = s * ACTIONS + a;
+                let (mut m, mut cum, mut k) = (0, 0.0, 0);
+                while k < 3 {
+                    let mut p = 1.0 / 3.0;
+                    while k + 1 < 3 && targets[k + 1] == targets[k] {
+                        p += 1.0 / 3.0;
+                        k += 1;
+                    }
+                    cum += p;
+                    lake.next[i][m] = targets[k];
+                    lake.cum[i][m] = cum;
+                    m += 1;
+                    k += 1;
+                }
+                lake.cum[i][m - 1] = 1.0;
+                lake.len[i] = m as u8;
+            }
+        }
+        lake
+    }
+}
+
+impl World for BigLake {
+    fn states(&self) -> usize {
+        self.terminal.len()
+    }
+    const START: usize = 0;
+    const GAMMA: f64 = 0.99;
+    const LIMIT: u64 = 1_000_000;
+
+    #[inline]
+    fn terminal(&self, s: usize) -> bool {
+        self.terminal[s]
+    }
+
+    #[inline]
+    fn step(&self, s: usize, a: usize, rng: &mut Rng) -> (usize, f64, bool) {
+        let i = s * ACTIONS + a;
+        let n = self.len[i] as usize;
+        let mut k = 0;
+        if n > 1 {
+            let u = rng.uniform();
+            while k + 1 < n && u >= self.cum[i][k] {
+                k += 1;
+            }
+        }
+        let next = self.next[i][k] as usize;
+        let reward = if next == self.goal { 1.0 } else { 0.0 };
         (next, reward, self.terminal[next])
     }
 }
@@ -202,7 +300,9 @@ impl Cliff {
 }
 
 impl World for Cliff {
-    const STATES: usize = 48;
+    fn states(&self) -> usize {
+        48
+    }
     const START: usize = 36;
     const GAMMA: f64 = 1.0;
     const LIMIT: u64 = 1_000_000;
@@ -253,9 +353,21 @@ pub fn train<W: World, const SARSA: bool>(
     epsilon: f64,
     seed: u64,
 ) -> Trained {
-    let mut rng = Rng::replicate(seed, 0);
-    let mut q = vec![0.0; W::STATES * ACTIONS];
-    for s in 0..W::STATES {
+    train_replicate::<W, SARSA>(world, episodes, (alpha, epsilon), seed, 0)
+}
+
+/// Replicate `replicate` (its own random stream, as rlscript's runs) of [`train`].
+pub fn train_replicate<W: World, const SARSA: bool>(
+    world: &W,
+    episodes: usize,
+    (alpha, epsilon): (f64, f64),
+    seed: u64,
+    replicate: u32,
+) -> Trained {
+    let mut rng = Rng::replicate(seed, replicate);
+    let states = world.states();
+    let mut q = vec![0.0; states * ACTIONS];
+    for s in 0..states {
         if world.terminal(s) {
             q[s * ACTIONS..(s + 1) * ACTIONS].fill(f64::NEG_INFINITY);
         }

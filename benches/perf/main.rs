@@ -13,7 +13,10 @@
 //! 7. `rlscript solve` end to end on the slippery lake of [`sweep`] at 300 x 300, side
 //!    by side with the hand-written value iteration of [`sweep`] doing the same sweeps;
 //! 8. the same solve at 100², 200², 400², 800² and 1000² (time, sweeps, peak memory, time
-//!    per state and sweep), and on the 1000 x 1000 open grid of 4.
+//!    per state and sweep), and on the 1000 x 1000 open grid of 4;
+//! 9. Q-learning `runs 8` of 2000 episodes on that lake at 300 x 300, one thread and all
+//!    cores, side by side with the hand-written loop running the same eight replicates
+//!    one after another, checked to take the same episodes.
 //!
 //! Times are medians of several repetitions. Peak memory is the `VmHWM` line of
 //! `/proc/self/status` read in a child process running just that measurement (Linux
@@ -21,7 +24,8 @@
 //!
 //! Options (after `cargo bench --bench perf --`): `--quick` (fewer repetitions, no
 //! benchmark 8), `--no-callgrind`, `--only WORKLOAD` (run one workload once, for
-//! profilers; `--only solve` and `--only solve-scaling` run benchmarks 7 and 8).
+//! profilers; `--only solve`, `--only solve-scaling` and `--only lake-runs` run benchmarks
+//! 7, 8 and 9).
 
 mod handwritten;
 mod sweep;
@@ -30,7 +34,7 @@ use std::hint::black_box;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
-use handwritten::{Cliff, FrozenLake, Trained};
+use handwritten::{BigLake, Cliff, FrozenLake, Trained};
 use rlscript::internal::learn::{self, Parallelism, TrainResult};
 use rlscript::internal::plan::{self, Sweeps};
 use rlscript::{Limits, Loaded};
@@ -220,6 +224,81 @@ fn main() {
     if !quick {
         solve_scaling();
     }
+    lake_runs(&options);
+}
+
+/// The lake of benchmark 9: its side, the runs and the episodes of each.
+const BIG_LAKE: usize = 300;
+const LAKE_RUNS: u32 = 8;
+const LAKE_EPISODES: usize = 2000;
+
+/// Benchmark 9: Q-learning `runs 8` on the 300 x 300 lake, rlscript on one thread and on
+/// all cores against the hand-written loop's eight replicates in turn.
+fn lake_runs(options: &Options) {
+    let text = format!(
+        "{}{}",
+        sweep::lake_text(BIG_LAKE),
+        learner_block("q", "q-learning", 0.1, LAKE_EPISODES, LAKE_RUNS)
+    );
+    let loaded = load(&text);
+    let learner = &loaded.scenario.learners[0];
+    let world = BigLake::new(BIG_LAKE);
+    let ours = |p: Parallelism| learn::train_with(&loaded.mdp, learner, p);
+    let hand = || -> Vec<Trained> {
+        (0..LAKE_RUNS)
+            .map(|i| {
+                let params = (0.1, 0.1);
+                handwritten::train_replicate::<_, false>(&world, LAKE_EPISODES, params, SEED, i)
+            })
+            .collect()
+    };
+    let serial = ours(Parallelism::Serial);
+    let threads = ours(Parallelism::Auto);
+    assert_eq!(
+        serial.runs, threads.runs,
+        "one thread and all cores disagree"
+    );
+    let by_hand = hand();
+    for (run, h) in serial.runs.iter().zip(&by_hand) {
+        let same = run.steps == h.steps
+            && run.episodes.len() == h.returns.len()
+            && run
+                .episodes
+                .iter()
+                .zip(&h.returns)
+                .all(|(e, r)| e.ret.to_bits() == r.to_bits());
+        assert!(
+            same,
+            "lake runs: the hand-written loop and rlscript disagree"
+        );
+    }
+    let (mut t_serial, mut t_threads, mut t_hand) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..options.reps.min(5) {
+        let start = Instant::now();
+        black_box(ours(Parallelism::Serial));
+        t_serial.push(start.elapsed().as_secs_f64());
+        let start = Instant::now();
+        black_box(ours(Parallelism::Auto));
+        t_threads.push(start.elapsed().as_secs_f64());
+        let start = Instant::now();
+        black_box(hand());
+        t_hand.push(start.elapsed().as_secs_f64());
+    }
+    let (t_serial, t_threads, t_hand) = (median(t_serial), median(t_threads), median(t_hand));
+    let steps = serial.total_steps;
+    println!(
+        "9. q-learning runs {LAKE_RUNS} x {LAKE_EPISODES} episodes on the {BIG_LAKE} x {BIG_LAKE} lake, \
+         {steps} steps (same episodes as the hand-written loop: yes; one thread = all cores: yes):"
+    );
+    println!(
+        "  rlscript one thread {}  all cores {}  hand-written {}  ratio {:.2} (one thread), {:.2} (all cores)",
+        rate(steps, t_serial),
+        rate(steps, t_threads),
+        rate(steps, t_hand),
+        t_hand / t_serial,
+        t_hand / t_threads
+    );
+    println!();
 }
 
 fn describe_machine() {
@@ -315,6 +394,7 @@ fn only(spec: &str) {
     match spec {
         "solve" => return solve_side_by_side(&once),
         "solve-scaling" => return solve_scaling(),
+        "lake-runs" => return lake_runs(&once),
         _ => {}
     }
     let (who, name) = spec.split_once(':').unwrap_or(("rlscript", spec));
