@@ -80,6 +80,8 @@ pub enum ItemKind {
     Scenario(Spanned<String>),
     Description(Spanned<String>),
     Grid(Block),
+    /// `grid after N steps { ... }`: the map from a run's N-th step on.
+    GridAfter(GridAfter),
     Tiles(Vec<TileEntry>),
     /// `legend frozen-lake` / `legend cs188`.
     Legend(Spanned<String>),
@@ -110,6 +112,15 @@ pub struct Block {
     pub lines: Vec<Spanned<String>>,
     /// From the opening `{` to the closing `}`.
     pub span: Span,
+}
+
+/// `grid after 1000 steps { ... }`: a later map of a changing environment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridAfter {
+    /// The run's step count at which this map takes effect.
+    pub after: Number,
+    /// Its rows; the span runs from `grid` to the closing `}`.
+    pub block: Block,
 }
 
 /// `c cliff reward -100 then back to start`.
@@ -355,6 +366,17 @@ pub enum QuantityKind {
     GapToOptimum,
     /// `rms error over WINDOW` (a predicting learner).
     RmsError(Spanned<WindowExpr>),
+    /// `cumulative reward at step N` or `over steps A..B`.
+    CumulativeReward(Spanned<StepsExpr>),
+}
+
+/// The steps of a `cumulative reward` quantity, as written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepsExpr {
+    /// `at step N`: from the run's start to its N-th step.
+    At(Number),
+    /// `over steps A..B`: gained after step A up to step B.
+    Range(Number, Number),
 }
 
 #[derive(Debug, Clone, PartialEq)]

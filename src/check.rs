@@ -13,6 +13,7 @@ pub(crate) mod grid;
 mod hints;
 pub(crate) mod learner;
 mod names;
+mod phases;
 mod predict;
 mod settings;
 mod snapshot;
@@ -140,6 +141,7 @@ impl Checker {
                         st.starts = Some((entries.as_slice(), *span));
                     }
                 }
+                ItemKind::GridAfter(g) => st.later_grids.push(g),
                 ItemKind::Learner(block) => st.learners.push(block),
                 ItemKind::Expect(stmt) => st.expects.push(stmt),
                 ItemKind::QEntry(e) => st.q_entries.push(e),
@@ -174,10 +176,15 @@ impl Checker {
         }
         // Without a valid grid, everything that does not need it is still checked, so a
         // bad grid does not hide the file's other mistakes.
-        let grid = grid_block.and_then(|block| {
+        let mut grid = grid_block.and_then(|block| {
             let exits = legend == Some(Legend::Cs188);
             self.check_grid(block, tiles, &failed, (exits, st.xy), limits)
         });
+        // A changing environment: from here on `grid` holds the final map.
+        let earlier = match (grid.as_mut(), grid_block) {
+            (Some(grid), Some(block)) => self.later_grids(grid, block, &st.later_grids, &failed),
+            _ => None,
+        };
         let actions = match &grid {
             Some(grid) => self.check_actions(top, grid),
             // Without a grid, expectations are checked against the actions as declared.
@@ -211,6 +218,10 @@ impl Checker {
             source,
         );
         let (grid, block) = (grid?, grid_block?);
+        let earlier = earlier?;
+        if !self.earlier_starts(&grid, &earlier, start.as_ref()?) {
+            return None;
+        }
         let goal_cells = goal_cells(&grid);
         Some(Scenario {
             name: st.name.unwrap_or_else(|| default_name.to_owned()),
@@ -235,6 +246,7 @@ impl Checker {
                 goal_cells,
             },
             coords: grid.coords,
+            earlier: earlier.into_iter().map(|e| e.map).collect(),
         })
     }
 
@@ -319,6 +331,8 @@ struct Statements<'f> {
     name: Option<String>,
     description: Option<String>,
     grid_block: Option<&'f ast::Block>,
+    /// `grid after N steps { }` blocks, in file order.
+    later_grids: Vec<&'f ast::GridAfter>,
     tile_entries: &'f [ast::TileEntry],
     legend: Option<Legend>,
     starts: Option<(&'f [ast::StartEntry], Span)>,

@@ -171,6 +171,9 @@ struct View<'a> {
     unbounded: Option<&'a Unbounded>,
     /// A predicting run's RMS error after each episode; empty otherwise.
     errors: &'a [f64],
+    /// The run's cumulative reward every `every` steps ([`crate::learn::Cumulative`]).
+    cumulative: &'a [f64],
+    every: u64,
 }
 
 struct Ctx<'a> {
@@ -317,6 +320,8 @@ impl<'a> Ctx<'a> {
                 gap: self.optimal_gap,
                 unbounded: self.training.optimal.unbounded.as_ref(),
                 errors: &[],
+                cumulative: &[],
+                every: 0,
             }],
             Subject::Learner(i) => {
                 let l = &self.training.learners[i];
@@ -336,6 +341,8 @@ impl<'a> Ctx<'a> {
                         gap: e.gap,
                         unbounded: None,
                         errors: errors.and_then(|x| x.get(k)).map_or(&[], Vec::as_slice),
+                        cumulative: &r.cumulative,
+                        every: l.result.cumulative.every,
                     })
                     .collect()
             }
@@ -529,6 +536,12 @@ impl<'a> Ctx<'a> {
                 None => Observed::Undefined("nothing was trained"),
             },
             Quantity::RmsError(w) => window_mean_of(view.errors, *w, |&x| x),
+            Quantity::CumulativeReward { from, to } => {
+                match (cumulative_at(view, *from), cumulative_at(view, *to)) {
+                    (Some(a), Some(b)) => Observed::Number(b - a),
+                    _ => Observed::Undefined("a run stopped before that step"),
+                }
+            }
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),
                 None if self.starts_unbounded(self.training.optimal.unbounded.as_ref()) => {
@@ -548,6 +561,17 @@ impl<'a> Ctx<'a> {
                 .any(|&(s, p)| p > 0.0 && u.states[s])
         })
     }
+}
+
+/// A run's cumulative reward at `step` (0 at step 0); `None` when the run did not reach it
+/// (the checker allows only points of the curve).
+fn cumulative_at(view: &View<'_>, step: u64) -> Option<f64> {
+    if step == 0 {
+        return Some(0.0);
+    }
+    let every = view.every.max(1);
+    let i = usize::try_from(step / every).ok()?.checked_sub(1)?;
+    view.cumulative.get(i).copied()
 }
 
 /// A number claim on what was observed: it holds only on a number that compares as claimed.

@@ -47,6 +47,8 @@ mod trace;
 mod traces;
 
 #[cfg(test)]
+mod changing_tests;
+#[cfg(test)]
 mod hand_tests;
 #[cfg(test)]
 mod speed;
@@ -68,6 +70,7 @@ use crate::model::Mdp;
 use crate::parallel::Runner;
 use crate::rng::Rng;
 use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
+pub(crate) use run::cumulative_every;
 use run::{Env, drive};
 use std::sync::atomic::AtomicU64;
 
@@ -137,6 +140,57 @@ pub struct RunResult {
     pub steps: u64,
     /// Why the run stopped.
     pub stop: StopReason,
+    /// The run's total reward after steps `every`, `2 * every`, ... of it
+    /// ([`Cumulative::every`]); empty unless the learner stops `until N steps`.
+    pub cumulative: Vec<f64>,
+}
+
+/// The cumulative reward over steps, averaged over runs (Sutton & Barto's Figures 8.4
+/// and 8.5): point `i` is step `(i + 1) * every` of the runs that reached it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Cumulative {
+    /// Steps between points; 0 when nothing was noted (a learner without `until N steps`).
+    pub every: u64,
+    /// How many runs reached the point's step.
+    pub runs: Vec<u32>,
+    /// Their mean total reward at that step.
+    pub mean: Vec<f64>,
+}
+
+impl Cumulative {
+    /// The mean over runs of the cumulative reward at `step` (0 at step 0); `None` when it
+    /// is not a point of the curve or no run reached it.
+    #[must_use]
+    pub fn at(&self, step: u64) -> Option<f64> {
+        if step == 0 {
+            return Some(0.0);
+        }
+        if self.every == 0 || !step.is_multiple_of(self.every) {
+            return None;
+        }
+        let i = usize::try_from(step / self.every - 1).ok()?;
+        self.mean.get(i).copied()
+    }
+
+    fn of(runs: &[RunResult], every: u64) -> Cumulative {
+        let longest = runs.iter().map(|r| r.cumulative.len()).max().unwrap_or(0);
+        let mut c = Cumulative {
+            every,
+            runs: Vec::with_capacity(longest),
+            mean: Vec::with_capacity(longest),
+        };
+        for i in 0..longest {
+            let mut n = 0u32;
+            let mut sum = 0.0;
+            for x in runs.iter().filter_map(|r| r.cumulative.get(i)) {
+                n += 1;
+                sum += x;
+            }
+            c.runs.push(n);
+            c.mean.push(sum / f64::from(n.max(1)));
+        }
+        c
+    }
 }
 
 /// Per-episode statistics over runs; index `e` is episode `e + 1`.
@@ -175,6 +229,8 @@ pub struct TrainResult {
     pub runs: Vec<RunResult>,
     /// Per-episode statistics over the runs.
     pub curves: Curves,
+    /// The cumulative reward over steps, averaged over the runs.
+    pub cumulative: Cumulative,
     /// Environment steps over all runs.
     pub total_steps: u64,
     /// Set for a predicting learner: its target policy, the policy's exact values and the
@@ -310,6 +366,7 @@ fn result_of(
         mean_v: divided(mean_v, runs.len()),
         majority: Majority::of(&runs),
         curves: curves(&runs),
+        cumulative: Cumulative::of(&runs, run::cumulative_every(learner)),
         total_steps: runs.iter().map(|r| r.steps).sum(),
         runs,
         prediction,
@@ -425,7 +482,8 @@ pub fn trace(
         return None;
     }
     let done = AtomicU64::new(0);
-    let env = Env::new(mdp, &done);
+    let view = mdp.learner_view();
+    let env = Env::new(&view, &done).reporting(mdp);
     let recorder = trace::Recorder::new(record);
     let (run, q) = feed::replicate(&env, learner, replicate, &recorder, max_steps)?;
     Some(Trace {
@@ -445,7 +503,17 @@ fn run_replicate(
     max_steps: u64,
     record: Option<&Recording>,
 ) -> (RunResult, Vec<f64>) {
-    let env = Env::new(mdp, episodes_done).recording(record);
+    let model = mdp;
+    let view = model.learner_view();
+    let mdp: &Mdp = &view;
+    let budget = match learner.stop {
+        StopRule::Steps(n) => n.min(max_steps),
+        _ => max_steps,
+    };
+    let env = Env::new(mdp, episodes_done)
+        .recording(record)
+        .reporting(model)
+        .cumulative(cumulative_every(learner), budget);
     if !learner.experiences.is_empty() {
         if let Some(fed) = feed::replicate(&env, learner, replicate, trace::NoTrace, max_steps) {
             return fed;

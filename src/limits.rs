@@ -24,6 +24,9 @@ pub const DEFAULT_MAX_MEMORY: u64 = 4_000_000_000;
 
 /// Steps after which an episode of an MDP without an episode limit is truncated.
 pub const SAFETY_CAP: u64 = 1_000_000;
+/// The most points of a run's cumulative reward curve (`until N steps`): beyond, it is
+/// noted every `N / CUMULATIVE_POINTS`-th step, rounded up.
+pub const CUMULATIVE_POINTS: u64 = 10_000;
 /// Runs trained together before their tables are folded into the mean; any size gives
 /// the same bits, since the fold always goes in run order. The checker's memory estimate
 /// counts the tables of this many runs.

@@ -55,9 +55,11 @@
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
 
 mod bound;
+mod phases;
 mod reach;
 
 pub use bound::outcome_bound;
+pub use phases::EarlierMdp;
 
 /// One possible result of taking an action in a state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,6 +111,10 @@ pub struct Mdp {
     pub intended: Vec<u32>,
     pub discount: f64,
     pub episode_limit: Option<u64>,
+    /// A changing environment (`grid after N steps`): the maps a run steps in before
+    /// this one, each until the run's step count reaches its `until` (`model::phases`).
+    /// This model is the final map; empty when the scenario has one grid.
+    pub earlier: Vec<EarlierMdp>,
 }
 
 impl Mdp {
@@ -156,6 +162,13 @@ pub struct TooLarge {
 /// # Errors
 /// [`TooLarge`] when the outcomes pass `max_outcomes`.
 pub fn compile_within(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> {
+    let mut mdp = compile_map(scenario, max_outcomes)?;
+    mdp.earlier = phases::compile_earlier(scenario, max_outcomes, mdp.outcomes.len() as u64)?;
+    Ok(mdp)
+}
+
+/// The model of the scenario's map `scenario.cells` alone.
+fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> {
     let max_outcomes =
         usize::try_from(max_outcomes.min(u64::from(u32::MAX - 1))).unwrap_or(usize::MAX);
     let n_states = scenario.rows * scenario.cols;
@@ -187,6 +200,7 @@ pub fn compile_within(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, Too
         intended: Vec::with_capacity(n_states * n_actions),
         discount: scenario.discount,
         episode_limit: scenario.episode_limit,
+        earlier: Vec::new(),
     };
     mdp.initial.sort_by_key(|&(s, _)| s);
     mdp.offsets.push(0);

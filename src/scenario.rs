@@ -527,6 +527,21 @@ pub struct Scenario {
     pub spans: SourceSpans,
     /// How cells are named (`cells (x, y) from bottom left`).
     pub coords: Coords,
+    /// A changing environment (`grid after N steps`): the maps a run steps in before the
+    /// final one, in order; empty when the file has one grid. `cells` is the final map,
+    /// the one planners, renderers and expectations about a policy refer to.
+    pub earlier: Vec<EarlierMap>,
+}
+
+/// One map of a changing environment before the final one (`docs/language.md`,
+/// "Changing environments").
+#[derive(Debug, Clone, PartialEq)]
+pub struct EarlierMap {
+    /// Row-major, as [`Scenario::cells`].
+    pub cells: Vec<usize>,
+    /// The run's step count at which the next map takes effect: this map is stepped in
+    /// for the steps before it.
+    pub until: u64,
 }
 
 /// Places in the source that later phases report against.
@@ -639,6 +654,9 @@ pub enum Quantity {
     GapToOptimum,
     /// Mean over runs and over the window of a predicting learner's RMS error per episode.
     RmsError(Window),
+    /// The reward a run collected after its step `from` up to its step `to` (`from` 0:
+    /// from the start), averaged over runs; a learner stopped `until N steps` records it.
+    CumulativeReward { from: u64, to: u64 },
 }
 
 /// A predicate over the greedy path from the start (most likely start cell, argmax moves).

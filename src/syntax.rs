@@ -17,10 +17,10 @@ use pest::{error::ErrorVariant, error::InputLocation};
 use pest_derive::Parser;
 
 use crate::ast::{
-    Block, ClaimExpr, DynamicsExpr, ExpectStmt, ExperienceExpr, File, Item, ItemKind, LearnerBlock,
-    Number, QEntryExpr, QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr,
-    Setting, SettingValue, SnapshotOf, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr,
-    WindowExpr,
+    Block, ClaimExpr, DynamicsExpr, ExpectStmt, ExperienceExpr, File, GridAfter, Item, ItemKind,
+    LearnerBlock, Number, QEntryExpr, QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs,
+    ScheduleExpr, Setting, SettingValue, SnapshotOf, Span, Spanned, StartEntry, StepsExpr,
+    TileEntry, TileReward, WindExpr, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, backticked, suggest};
 use crate::render::describe::LineIndex;
@@ -424,6 +424,12 @@ impl Builder<'_> {
                 let mut block = self.build_raw_block(need(next()));
                 block.span = span;
                 ItemKind::Grid(block)
+            }
+            Rule::grid_after_block => {
+                let after = self.build_number(&need(next()));
+                let mut block = self.build_raw_block(need(next()));
+                block.span = span;
+                ItemKind::GridAfter(GridAfter { after, block })
             }
             Rule::tiles_block => ItemKind::Tiles(self.build_tiles(inner)),
             Rule::legend_stmt => ItemKind::Legend(self.build_word(&need(next()))),
@@ -955,6 +961,9 @@ impl Builder<'_> {
             Rule::q_episodes_to_converge => QuantityKind::EpisodesToConverge,
             Rule::q_gap => QuantityKind::GapToOptimum,
             Rule::q_rms_error => QuantityKind::RmsError(self.build_window(need(parts.next()))),
+            Rule::q_cumulative_reward => {
+                QuantityKind::CumulativeReward(self.build_steps(need(parts.next())))
+            }
             other => unreachable_rule(other),
         };
         QuantityExpr { span, kind }
@@ -972,6 +981,18 @@ impl Builder<'_> {
             _ => WindowExpr::Range(n(0), n(1)),
         };
         Spanned::new(window, span)
+    }
+
+    fn build_steps(&self, pair: Pair<'_, Rule>) -> Spanned<StepsExpr> {
+        let span = self.span(&pair);
+        let rule = pair.as_rule();
+        let numbers: Vec<Number> = pair.into_inner().map(|p| self.build_number(&p)).collect();
+        let n = |i: usize| need(numbers.get(i).cloned());
+        let steps = match rule {
+            Rule::step_at => StepsExpr::At(n(0)),
+            _ => StepsExpr::Range(n(0), n(1)),
+        };
+        Spanned::new(steps, span)
     }
 
     /// Say what is wrong with a line that no statement matched.

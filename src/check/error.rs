@@ -9,6 +9,7 @@
 mod expect;
 mod grid;
 mod learner;
+mod phases;
 mod predict;
 mod settings;
 mod tiles;
@@ -16,6 +17,7 @@ mod tiles;
 pub use expect::ExpectError;
 pub use grid::GridError;
 pub use learner::LearnerError;
+pub use phases::PhaseError;
 pub use predict::PredictError;
 pub use settings::{NumberError, SettingError, Sum};
 pub use tiles::TileError;
@@ -37,6 +39,7 @@ pub enum CheckErrorKind {
     Expect(ExpectError),
     Grid(GridError),
     Learner(LearnerError),
+    Phase(PhaseError),
     Predict(PredictError),
     Number(NumberError),
     Setting(SettingError),
@@ -66,6 +69,7 @@ impl CheckErrorKind {
             CheckErrorKind::Expect(e) => e,
             CheckErrorKind::Grid(e) => e,
             CheckErrorKind::Learner(e) => e,
+            CheckErrorKind::Phase(e) => e,
             CheckErrorKind::Predict(e) => e,
             CheckErrorKind::Number(e) => e,
             CheckErrorKind::Setting(e) => e,
@@ -144,6 +148,12 @@ impl From<LearnerError> for CheckErrorKind {
 impl From<PredictError> for CheckErrorKind {
     fn from(e: PredictError) -> CheckErrorKind {
         CheckErrorKind::Predict(e)
+    }
+}
+
+impl From<PhaseError> for CheckErrorKind {
+    fn from(e: PhaseError) -> CheckErrorKind {
+        CheckErrorKind::Phase(e)
     }
 }
 

@@ -456,6 +456,9 @@ fn quantity(
             super::predict::check_rms_subject(cx, ctx.learners, subject, q.span)?;
             Quantity::RmsError(window(cx, ctx, subject, w)?)
         }
+        QuantityKind::CumulativeReward(steps) => {
+            super::phases::cumulative_quantity(cx, ctx.learners, subject, steps, q.span)?
+        }
     })
 }
 

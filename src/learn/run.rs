@@ -8,13 +8,27 @@
 //! choice: one). The episode ends when the outcome terminates or lands where no
 //! action is allowed; it is truncated (not terminated: TD learners bootstrap) at
 //! `mdp.episode_limit` steps, or at [`SAFETY_CAP`] steps when there is no limit.
+//!
+//! A changing environment (`grid after N steps`, [`Mdp::earlier`]): the run's steps are
+//! counted across episodes, and a step is taken in the map of the steps taken before it
+//! ([`Mdp::map_at`]), so the `N + 1`-th step is the first in the new map. The episode in
+//! progress goes on from the same cell; when that cell is a wall or terminal in the new
+//! map, the episode ends there: learners bootstrap from the cell as at a time limit, the
+//! episode is recorded as ended without success (not truncated), and the next starts
+//! from the start distribution, which every map shares. The
+//! learner's tables are kept; they allow in each state the actions some map allows there
+//! ([`Mdp::learner_view`]).
+//!
+//! The cumulative reward curve: when the learner stops `until N steps`, the run's total
+//! reward so far is noted after every [`cumulative_every`]-th step.
 
+use std::cell::{Cell, RefCell};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::record::Recording;
 use super::table::Watch;
 use super::{Episode, RunResult, StopReason};
-use crate::limits::SAFETY_CAP;
+use crate::limits::{CUMULATIVE_POINTS, SAFETY_CAP};
 use crate::model::{Mdp, Outcome};
 use crate::plan;
 use crate::rng::Rng;
@@ -38,6 +52,23 @@ pub(crate) struct Env<'a> {
     dead_ends: bool,
     /// Where this replicate's tables are recorded (`rlscript watch`); it only reads them.
     record: Option<&'a Recording>,
+    /// The model runs are reported on: `mdp` itself, or in a changing environment the
+    /// final map, whose masks `mdp` (the learner's view) widens.
+    pub reported: &'a Mdp,
+    /// The map the next step is taken in (`mdp` itself without earlier maps).
+    stepping: Cell<&'a Mdp>,
+    /// The environment changes, or the cumulative reward is noted: steps are counted.
+    counting: bool,
+    /// Steps taken in this replicate, over its episodes.
+    clock: Cell<u64>,
+    /// The step count at which the map changes next (`u64::MAX`: never).
+    next_change: Cell<u64>,
+    /// The map changed at the last step.
+    switched: Cell<bool>,
+    /// Note the total reward after every `every`-th step (0: never).
+    every: u64,
+    total: Cell<f64>,
+    points: RefCell<Vec<f64>>,
 }
 
 /// What one step did.
@@ -80,10 +111,83 @@ impl<'a> Env<'a> {
             episodes_done,
             start_cum,
             limit: mdp.episode_limit.unwrap_or(SAFETY_CAP),
-            dead_ends: (0..mdp.n_states)
-                .any(|s| mdp.allowed[s] == 0 && !mdp.terminal[s] && !mdp.wall[s]),
+            dead_ends: std::iter::once(mdp)
+                .chain(mdp.earlier.iter().map(|e| &e.mdp))
+                .any(|m| {
+                    (0..m.n_states).any(|s| m.allowed[s] == 0 && !m.terminal[s] && !m.wall[s])
+                }),
             record: None,
+            reported: mdp,
+            stepping: Cell::new(mdp.map_at(0)),
+            counting: !mdp.earlier.is_empty(),
+            clock: Cell::new(0),
+            next_change: Cell::new(mdp.earlier.first().map_or(u64::MAX, |e| e.until)),
+            switched: Cell::new(false),
+            every: 0,
+            total: Cell::new(0.0),
+            points: RefCell::new(Vec::new()),
         }
+    }
+
+    /// The same environment, noting the cumulative reward after every `every`-th step
+    /// (0: never), for at most `budget` steps.
+    pub fn cumulative(self, every: u64, budget: u64) -> Env<'a> {
+        let points = budget.checked_div(every).unwrap_or(0);
+        Env {
+            counting: self.counting || every != 0,
+            every,
+            points: RefCell::new(Vec::with_capacity(
+                usize::try_from(points.min(CUMULATIVE_POINTS)).unwrap_or(0),
+            )),
+            ..self
+        }
+    }
+
+    /// The same environment, reporting runs on `model` (the final map of which `mdp` is
+    /// the learner's view).
+    pub fn reporting(self, model: &'a Mdp) -> Env<'a> {
+        Env {
+            reported: model,
+            ..self
+        }
+    }
+
+    /// The cumulative reward noted so far.
+    pub fn take_points(&self) -> Vec<f64> {
+        self.points.take()
+    }
+
+    /// After a step paying `reward`: counts it, notes the total, changes the map.
+    #[cold]
+    fn counted(&self, reward: f64) {
+        let clock = self.clock.get() + 1;
+        self.clock.set(clock);
+        if self.every != 0 {
+            let total = self.total.get() + reward;
+            self.total.set(total);
+            if clock.is_multiple_of(self.every) {
+                self.points.borrow_mut().push(total);
+            }
+        }
+        let switched = clock == self.next_change.get();
+        self.switched.set(switched);
+        if switched {
+            self.stepping.set(self.mdp.map_at(clock));
+            let next = self
+                .mdp
+                .earlier
+                .iter()
+                .map(|e| e.until)
+                .find(|&u| u > clock);
+            self.next_change.set(next.unwrap_or(u64::MAX));
+        }
+    }
+
+    /// The map changed under the agent at the last step, which left it on a cell that is
+    /// a wall or terminal in the new map: the episode is cut there.
+    fn stranded(&self, next: usize) -> bool {
+        let map = self.stepping.get();
+        self.switched.get() && (map.wall[next] || map.terminal[next])
     }
 
     /// The same environment, recording the replicate's tables into `record`.
@@ -105,7 +209,17 @@ impl<'a> Env<'a> {
 
     #[inline(always)]
     pub fn step(&self, s: usize, a: usize, rng: &mut Rng) -> Step {
-        let outcomes = self.mdp.outcomes(s, a);
+        let map = self.stepping.get();
+        let step = Self::step_in(map, self.dead_ends, s, a, rng);
+        if self.counting {
+            self.counted(step.reward);
+        }
+        step
+    }
+
+    #[inline(always)]
+    fn step_in(map: &Mdp, dead_ends: bool, s: usize, a: usize, rng: &mut Rng) -> Step {
+        let outcomes = map.outcomes(s, a);
         let o = match outcomes {
             [] => {
                 return Step {
@@ -124,20 +238,20 @@ impl<'a> Env<'a> {
         let reward = if o.reward_dist == Outcome::CONSTANT_REWARD {
             o.reward
         } else {
-            self.sample_reward(o, rng)
+            Self::sample_reward(map, o, rng)
         };
         let next = o.next as usize;
         Step {
             next,
             reward,
-            ends: o.terminated || (self.dead_ends && self.mdp.allowed[next] == 0),
+            ends: o.terminated || (dead_ends && map.allowed[next] == 0),
             success: o.success,
         }
     }
 
     #[cold]
-    fn sample_reward(&self, o: &Outcome, rng: &mut Rng) -> f64 {
-        match self.mdp.reward_dists.get(o.reward_dist as usize) {
+    fn sample_reward(map: &Mdp, o: &Outcome, rng: &mut Rng) -> f64 {
+        match map.reward_dists.get(o.reward_dist as usize) {
             Some(Reward::Constant(r)) => *r,
             Some(Reward::Normal { mean, sd }) => rng.normal(*mean, *sd),
             Some(Reward::Choice(items)) => {
@@ -196,7 +310,7 @@ fn episode<A: Agent>(env: &Env<'_>, agent: &mut A, rng: &mut Rng, budget: u64) -
         ep.ret += step.reward;
         let next = if step.ends {
             Next::Ended
-        } else if ep.length >= stop_at {
+        } else if ep.length >= stop_at || (env.counting && env.stranded(step.next)) {
             Next::Truncated
         } else {
             Next::Continue
@@ -212,8 +326,11 @@ fn episode<A: Agent>(env: &Env<'_>, agent: &mut A, rng: &mut Rng, budget: u64) -
                 break;
             }
             Next::Truncated => {
-                cut = ep.length < env.limit;
-                ep.truncated = !cut;
+                // The step budget cut it (it is not recorded), or the time limit did (it
+                // is truncated), or a change of map did: recorded as ended, no success.
+                let limited = ep.length >= stop_at;
+                cut = limited && ep.length < env.limit;
+                ep.truncated = limited && !cut;
                 break;
             }
         }
@@ -365,10 +482,34 @@ pub(crate) fn drive<A: Agent>(
             break;
         }
     }
-    let (q, v) = agent.finish();
+    let (mut q, v) = agent.finish();
     if let Some(record) = env.record {
         record.finished(episodes.len() as u64, &q);
     }
-    let run = RunResult::from_table(mdp, &q, v, episodes, steps, stop);
+    let reported = env.reported;
+    if !std::ptr::eq(reported, mdp) {
+        // A changing environment's tables are reported on the final map: what its walls
+        // and terminals do not allow is `-inf`, as in any table.
+        for (s, &mask) in reported.allowed.iter().enumerate() {
+            for a in 0..reported.n_actions {
+                if mask & (1 << a) == 0 {
+                    q[s * reported.n_actions + a] = f64::NEG_INFINITY;
+                }
+            }
+        }
+    }
+    let mut run = RunResult::from_table(reported, &q, v, episodes, steps, stop);
+    run.cumulative = env.take_points();
     (run, q)
+}
+
+/// How often a learner's run notes its cumulative reward: every step when its step budget
+/// (`until N steps`) has at most [`CUMULATIVE_POINTS`] steps, else every `N / points`-th
+/// step rounded up; 0 (never) for other stop rules.
+#[must_use]
+pub(crate) fn cumulative_every(learner: &Learner) -> u64 {
+    match learner.stop {
+        StopRule::Steps(n) => n.div_ceil(CUMULATIVE_POINTS).max(1),
+        _ => 0,
+    }
 }

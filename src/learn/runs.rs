@@ -32,6 +32,7 @@ impl RunResult {
             episodes,
             steps,
             stop,
+            cumulative: Vec::new(),
         }
     }
 }
@@ -154,6 +155,7 @@ mod tests {
             episodes: Vec::new(),
             steps: 0,
             stop: StopReason::Episodes,
+            cumulative: Vec::new(),
         }
     }
 

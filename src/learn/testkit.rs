@@ -153,6 +153,7 @@ impl Grid<'_> {
             intended: vec![Mdp::NO_CELL; n * n_actions],
             discount: self.discount,
             episode_limit: self.episode_limit,
+            earlier: Vec::new(),
         }
     }
 }
@@ -250,6 +251,7 @@ pub(crate) fn self_loop(p: f64) -> Mdp {
         intended: vec![Mdp::NO_CELL; 2],
         discount: 1.0,
         episode_limit: None,
+        earlier: Vec::new(),
     }
 }
 

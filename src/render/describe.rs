@@ -123,6 +123,10 @@ pub fn quantity_name(coords: Coords, q: &Quantity) -> String {
         Quantity::EpisodesToConverge => String::from("episodes to converge"),
         Quantity::GapToOptimum => String::from("gap to optimum"),
         Quantity::RmsError(w) => format!("rms error over {}", window_name(*w)),
+        Quantity::CumulativeReward { from: 0, to } => format!("cumulative reward at step {to}"),
+        Quantity::CumulativeReward { from, to } => {
+            format!("cumulative reward over steps {from}..{to}")
+        }
     }
 }
 

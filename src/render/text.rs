@@ -181,6 +181,21 @@ fn header(out: &mut String, scenario: &Scenario, file: &str, width: Option<usize
             .episode_limit
             .map_or(String::new(), |l| format!(", episode limit {l} steps"))
     );
+    // A changing environment: the steps after which the map changes; what is drawn
+    // below is the final map.
+    let changes: Vec<String> = scenario
+        .earlier
+        .iter()
+        .map(|e| e.until.to_string())
+        .collect();
+    let model = if changes.is_empty() {
+        model
+    } else {
+        format!(
+            "{model}; the map changes after {} steps (drawn: the final map)",
+            changes.join(", ")
+        )
+    };
     for line in wrap(&model, width, "  ") {
         let _ = writeln!(out, "{line}");
     }
@@ -365,7 +380,7 @@ fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
     } else {
         last.iter().sum::<f64>() / last.len() as f64
     };
-    let left = [
+    let mut left = vec![
         (String::from("episodes"), episodes.to_string()),
         (String::from("steps"), r.total_steps.to_string()),
         (
@@ -374,6 +389,13 @@ fn figures(lr: &LearnerReport, width: Option<usize>) -> Vec<String> {
         ),
         (format!("mean return, last {tail}"), fixed(last_mean, 2)),
     ];
+    // The last point of the cumulative reward curve (`until N steps`).
+    let c = &r.cumulative;
+    if let Some(&mean) = c.mean.last() {
+        let step = c.every * c.mean.len() as u64;
+        let label = String::from("cumulative reward");
+        left.push((label, format!("{} at step {step}", fixed(mean, 2))));
+    }
     let (lw, vw) = widths(&left);
     let [run] = lr.runs.as_slice() else {
         return left

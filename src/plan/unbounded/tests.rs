@@ -56,6 +56,7 @@ fn model(table: &[[&[Out]; 2]], terminal: &[usize]) -> Mdp {
         intended: vec![Mdp::NO_CELL; n * 2],
         discount: 1.0,
         episode_limit: None,
+        earlier: Vec::new(),
     }
 }
 

@@ -78,11 +78,24 @@ struct LearnerJson<'a> {
     agreement: Vec<Option<Num>>,
     distinct_policies: usize,
     curve: CurveJson,
+    /// The cumulative reward over steps of a learner stopped `until N steps`; left out
+    /// for others.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cumulative_reward: Option<CumulativeJson>,
     evaluation: FiguresJson,
     /// A predicting learner's policy, exact values and error; left out for control.
     #[serde(skip_serializing_if = "Option::is_none")]
     prediction: Option<PredictionJson>,
     expectations: Vec<ExpectationJson>,
+}
+
+/// The mean over runs of the reward collected up to step `(i + 1) * every`, for point `i`.
+#[derive(Debug, Serialize)]
+struct CumulativeJson {
+    every: u64,
+    /// How many runs reached the point's step.
+    runs: Vec<u32>,
+    mean: Vec<Num>,
 }
 
 /// What a predicting learner estimated, and how well.
@@ -326,6 +339,11 @@ fn learner_json<'a>(
             length_sd: nums(&c.length_sd),
             success_rate: nums(&c.success_rate),
         },
+        cumulative_reward: (r.cumulative.every != 0).then(|| CumulativeJson {
+            every: r.cumulative.every,
+            runs: r.cumulative.runs.clone(),
+            mean: nums(&r.cumulative.mean),
+        }),
         evaluation: FiguresJson {
             success_probability: SpreadJson::of(lr.figures.success),
             expected_return: SpreadJson::of(lr.figures.expected_return),
