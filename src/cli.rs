@@ -275,6 +275,10 @@ pub struct RunArgs {
     /// With `--curve-csv`: also write each run's return per episode, a column per run.
     #[arg(long, requires = "curve_csv")]
     pub per_run: bool,
+    /// Also write the cumulative reward over steps of the learners stopped `until N steps`
+    /// to FILE as CSV, `-` for stdout (`docs/json.md`).
+    #[arg(long, value_name = "FILE")]
+    pub cumulative_csv: Option<PathBuf>,
     /// Use this seed for every learner (or the `--learner` ones).
     #[arg(long)]
     pub seed: Option<u64>,

@@ -126,7 +126,8 @@ fn file_names(loaded: &Loaded) -> Vec<(String, String)> {
 }
 
 /// The pictures of a run as `(file name, SVG text)`, in the order they are written:
-/// the curves (only when a learner ran an episode), the learners in declaration order,
+/// the curves (only when a learner ran an episode), the cumulative reward (only when a
+/// learner stopped `until N steps` noted it), the learners in declaration order,
 /// the optimum.
 ///
 /// # Errors
@@ -145,6 +146,9 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
             svg::curves_svg(report, scenario)?,
         ));
     }
+    if let Some(chart) = svg::cumulative_svg(report, scenario)? {
+        out.push((String::from("cumulative.svg"), chart));
+    }
     for lr in &report.training.learners {
         out.push((file_name(&lr.name), svg::learner_svg(scenario, mdp, lr)?));
     }
@@ -158,7 +162,10 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
 /// The file of a learner's picture.
 #[must_use]
 pub fn file_name(learner: &str) -> String {
-    if learner.eq_ignore_ascii_case("curves") {
+    if ["curves", "cumulative"]
+        .iter()
+        .any(|name| learner.eq_ignore_ascii_case(name))
+    {
         format!("learner-{learner}.svg")
     } else {
         format!("{learner}.svg")

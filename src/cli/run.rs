@@ -34,6 +34,9 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> Result<(), C
     if let Some(path) = &args.curve_csv {
         files::prepare(path, Some(&args.file))?;
     }
+    if let Some(path) = &args.cumulative_csv {
+        files::prepare(path, Some(&args.file))?;
+    }
     let parallelism = if args.serial {
         Parallelism::Serial
     } else {
@@ -62,6 +65,10 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> Result<(), C
     }
     if let Some(path) = &args.curve_csv {
         let csv = render::csv::curves_csv_with(&report, args.per_run);
+        files::write_atomically(path, csv.as_bytes(), None)?;
+    }
+    if let Some(path) = &args.cumulative_csv {
+        let csv = render::csv::cumulative_csv(&report);
         files::write_atomically(path, csv.as_bytes(), None)?;
     }
     #[cfg(feature = "svg")]

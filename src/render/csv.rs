@@ -79,3 +79,37 @@ pub fn curves_csv_with(report: &RunReport, per_run: bool) -> String {
     }
     out
 }
+
+/// The cumulative reward over steps (`docs/json.md`): a `step` column, then per learner
+/// stopped `until N steps` the mean over runs of the reward collected up to that step;
+/// one row per step that is a point of some learner's curve, the cell left empty where it
+/// is not that learner's (or no run reached it). Step 0, where every total is 0, first.
+#[must_use]
+pub fn cumulative_csv(report: &RunReport) -> String {
+    let learners: Vec<_> = report
+        .training
+        .learners
+        .iter()
+        .filter(|l| l.result.cumulative.every != 0)
+        .collect();
+    let mut out = String::from("step");
+    for l in &learners {
+        let _ = write!(out, ",{}_cumulative_reward", l.name);
+    }
+    out.push('\n');
+    let mut steps = std::collections::BTreeSet::new();
+    steps.insert(0u64);
+    for l in &learners {
+        let c = &l.result.cumulative;
+        steps.extend((1..=c.mean.len() as u64).map(|k| k * c.every));
+    }
+    for step in steps {
+        let _ = write!(out, "{step}");
+        for l in &learners {
+            let cell = l.result.cumulative.at(step).filter(|x| x.is_finite());
+            let _ = write!(out, ",{}", cell.map_or(String::new(), literal));
+        }
+        out.push('\n');
+    }
+    out
+}

@@ -16,6 +16,7 @@
 //! - `animation.rs`: [`animation_svg`], `rlscript watch`'s greedy path over training.
 
 mod animation;
+mod cumulative;
 mod curves;
 mod grid;
 mod path;
@@ -26,6 +27,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub use animation::animation_svg;
+pub use cumulative::cumulative_svg;
 pub use curves::curves_svg;
 pub use grid::{grid_svg, learner_svg, optimal_svg};
 

@@ -26,6 +26,7 @@
 //! - `prediction`: predicting learners: the random walk's exact values, threads, the binary.
 //! - `trace`: `rlscript trace`, the lecture's worked updates, the same run as `run`.
 
+mod changing;
 mod cli;
 mod corpus;
 mod cs188_async;

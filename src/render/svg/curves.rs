@@ -16,7 +16,7 @@ use crate::scenario::Scenario;
 
 /// Learner colours, in declaration order: the Okabe–Ito palette, distinguishable with
 /// the common colour-vision deficiencies.
-const PALETTE: [RGBColor; 8] = [
+pub(super) const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -279,7 +279,7 @@ fn legend_label(l: &LearnerReport) -> String {
 }
 
 /// Decimals enough to tell ticks apart on an axis spanning `span`.
-fn decimals_for(span: f64) -> usize {
+pub(super) fn decimals_for(span: f64) -> usize {
     if span >= 20.0 {
         0
     } else if span >= 2.0 {
