@@ -82,6 +82,8 @@ pub enum ItemKind {
     Grid(Block),
     /// `grid after N steps { ... }`: the map from a run's N-th step on.
     GridAfter(GridAfter),
+    /// `policy NAME { arrows }`: a policy for learners to `predict`.
+    Policy(PolicyBlock),
     Tiles(Vec<TileEntry>),
     /// `legend frozen-lake` / `legend cs188`.
     Legend(Spanned<String>),
@@ -103,6 +105,13 @@ pub enum ItemKind {
     QEntry(QEntryExpr),
     /// `cells (x, y) from bottom left`: the four words, in order.
     Cells(Vec<Spanned<String>>),
+}
+
+/// `policy NAME { ... }`: a named policy drawn as policy art.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolicyBlock {
+    pub name: Spanned<String>,
+    pub art: Block,
 }
 
 /// The raw lines of a `grid { ... }` or policy-art block, cut into cells later.
