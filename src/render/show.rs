@@ -15,6 +15,32 @@ use crate::scenario::{
     Action, Coords, Dynamics, EntryReward, Reward, Scenario, Slip, Tile, TileKind, Wind,
 };
 
+/// A changing environment's maps before the final one (drawn above), with the steps each
+/// is stepped in.
+fn earlier_maps(out: &mut String, scenario: &Scenario) {
+    let Some(last) = scenario.earlier.last() else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "the map changes: the grid above is stepped in from step {} on; before it",
+        last.until + 1
+    );
+    let mut from = 1;
+    for e in &scenario.earlier {
+        let _ = writeln!(out, "steps {from} to {}:", e.until);
+        let map = Scenario {
+            cells: e.cells.clone(),
+            learners: Vec::new(),
+            expectations: Vec::new(),
+            earlier: Vec::new(),
+            ..scenario.clone()
+        };
+        grid(out, &map);
+        from = e.until + 1;
+    }
+}
+
 /// The scenario as text (see the module doc).
 #[must_use]
 pub fn show(scenario: &Scenario) -> String {
@@ -36,6 +62,7 @@ pub fn show(scenario: &Scenario) -> String {
         plural(scenario.cols, "column")
     );
     grid(&mut out, scenario);
+    earlier_maps(&mut out, scenario);
     out.push_str("\nlegend:\n");
     legend(&mut out, scenario);
 
