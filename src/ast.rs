@@ -215,6 +215,30 @@ pub struct Setting {
     pub key: Spanned<crate::vocab::LearnerSetting>,
     pub span: Span,
     pub value: SettingValue,
+    /// `0.1 to 1.0 by 0.1` or `0.1, 0.5`: the setting is swept. `value` then holds the
+    /// first value written, so a block reads as one point of its sweep.
+    pub sweep: Option<SweepExpr>,
+}
+
+/// The values of a swept setting, as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepExpr {
+    /// The whole form, `0.1 to 1.0 by 0.1`.
+    pub span: Span,
+    pub values: SweepValues,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepValues {
+    /// `FROM to TO by STEP`, both ends included. The texts are kept for the decimals
+    /// the points are rounded to.
+    Range {
+        from: Spanned<(f64, String)>,
+        to: Spanned<(f64, String)>,
+        by: Spanned<(f64, String)>,
+    },
+    /// `0.1, 0.5, 1.0`, each with its text.
+    List(Vec<Spanned<(f64, String)>>),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -309,6 +333,13 @@ pub enum ClaimExpr {
         quantity: QuantityExpr,
         cmp: Spanned<Comparison>,
         rhs: Rhs,
+    },
+    /// `beats sarsa at every step size over last 100 episodes`.
+    SweepBeats {
+        other: Spanned<String>,
+        /// The swept setting as written: `step size`, `epsilon`, ...
+        setting: Spanned<String>,
+        window: Spanned<WindowExpr>,
     },
 }
 

@@ -16,6 +16,7 @@ mod names;
 mod predict;
 mod settings;
 mod snapshot;
+mod sweep;
 mod tables;
 
 pub use budget::{
@@ -24,7 +25,7 @@ pub use budget::{
 };
 pub use error::{
     CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
-    Sum, TileError,
+    Sum, SweepError, TileError,
 };
 pub use grid::{CellToken, cut_rows};
 use std::collections::{BTreeMap, BTreeSet};

@@ -121,6 +121,20 @@ pub enum Observed {
         /// The metrics of the body beyond their tolerance.
         differing: Vec<Metric>,
     },
+    /// `beats B at every SETTING`: each side's mean return over the window (mean over
+    /// runs) at each swept value, and the values where the subject did not beat B.
+    Sweep {
+        /// The swept setting, as the points name it.
+        setting: &'static str,
+        /// The swept values.
+        values: Vec<f64>,
+        /// The subject's figure per value (`None`: no episode in the window).
+        mine: Vec<Option<f64>>,
+        /// The other learner's figure per value.
+        theirs: Vec<Option<f64>>,
+        /// Indices into `values` where the claim does not hold.
+        failing: Vec<usize>,
+    },
     /// `in at least P% of runs`: how many runs held.
     Runs {
         /// Runs for which the claim holds.
@@ -225,6 +239,23 @@ impl<'a> Ctx<'a> {
                 other: None,
             };
         }
+        if let Claim::SweepBeats {
+            mine,
+            theirs,
+            values,
+            setting,
+            window,
+        } = &e.claim
+        {
+            let observed = self.sweep_beats((mine, theirs), values, setting, *window);
+            let passed = matches!(&observed, Observed::Sweep { failing, .. } if failing.is_empty());
+            return ExpectationResult {
+                index,
+                passed,
+                observed,
+                other: None,
+            };
+        }
         let (passed, observed, other) = match (e.in_runs, e.subject) {
             (Some(required), Subject::Learner(_)) => {
                 let views = self.views(e.subject);
@@ -301,6 +332,35 @@ impl<'a> Ctx<'a> {
                 };
                 (holding == views.len(), observed, None)
             }
+        }
+    }
+
+    /// Each side's mean return over `window` at each value, and where `mine` is not higher.
+    fn sweep_beats(
+        &self,
+        (mine, theirs): (&[usize], &[usize]),
+        values: &[f64],
+        setting: &'static str,
+        window: Window,
+    ) -> Observed {
+        let figure = |i: usize| match self.mean_quantity(
+            &self.views(Subject::Learner(i)),
+            &Quantity::MeanReturn(window),
+        ) {
+            Observed::Number(x) => Some(x),
+            _ => None,
+        };
+        let mine: Vec<Option<f64>> = mine.iter().map(|&i| figure(i)).collect();
+        let theirs: Vec<Option<f64>> = theirs.iter().map(|&i| figure(i)).collect();
+        let failing = (0..values.len())
+            .filter(|&k| !matches!((mine[k], theirs[k]), (Some(a), Some(b)) if a > b))
+            .collect();
+        Observed::Sweep {
+            setting,
+            values: values.to_vec(),
+            mine,
+            theirs,
+            failing,
         }
     }
 
@@ -455,6 +515,8 @@ impl<'a> Ctx<'a> {
             Claim::Metrics { lines, .. } => {
                 self.metrics_claim(std::slice::from_ref(view), lines.as_deref())
             }
+            // Judged on whole sweeps in `evaluate`, never run by run.
+            Claim::SweepBeats { .. } => (false, Observed::Undefined("a whole sweep"), None),
             Claim::Optimal => {
                 let actions = self.actions(view);
                 let optimal = &self.views(Subject::Optimal)[0];
@@ -583,7 +645,8 @@ fn uses_optimum(e: &Expectation) -> bool {
             | Claim::ActionAt { .. }
             | Claim::Path(_)
             | Claim::Values { .. }
-            | Claim::PathSnapshot { .. } => false,
+            | Claim::PathSnapshot { .. }
+            | Claim::SweepBeats { .. } => false,
         }
 }
 

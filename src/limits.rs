@@ -22,6 +22,9 @@ pub const DEFAULT_MAX_STATE_SWEEPS: u64 = 2_000_000_000;
 /// The most bytes the model and the kept tables may take.
 pub const DEFAULT_MAX_MEMORY: u64 = 4_000_000_000;
 
+/// The most points one sweep may have (`step size 0.1 to 1.0 by 0.1` has 10).
+pub const MAX_SWEEP_POINTS: u64 = 1000;
+
 /// Steps after which an episode of an MDP without an episode limit is truncated.
 pub const SAFETY_CAP: u64 = 1_000_000;
 /// Runs trained together before their tables are folded into the mean; any size gives

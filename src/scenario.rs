@@ -9,6 +9,9 @@
 
 use crate::ast::Span;
 
+mod sweep;
+pub use sweep::{Sweep, SweepPoint, same_value, sweeps_of};
+
 /// A cell as `(row, col)`, row 0 at the top.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Cell {
@@ -450,6 +453,8 @@ pub struct Learner {
     pub experiences: Vec<Experience>,
     /// Set when the learner predicts a given policy's values instead of learning control.
     pub prediction: Option<Prediction>,
+    /// Set when the learner is one point of a sweep (`sarsa[step size=0.5]`).
+    pub point: Option<SweepPoint>,
 }
 
 /// What a predicting learner estimates, and how (`docs/learners.md`, "Prediction").
@@ -713,6 +718,19 @@ pub enum Claim {
     },
     /// The greedy policy equals the value-iteration policy (ties allowed).
     Optimal,
+    /// `beats B at every SETTING over WINDOW`: at each swept value the subject's point has
+    /// a higher mean return over the window (mean over runs) than B's point of that value.
+    SweepBeats {
+        /// The subject's points, value by value (`Scenario::learners` indices).
+        mine: Vec<usize>,
+        /// The other learner's points, value by value.
+        theirs: Vec<usize>,
+        /// The swept values.
+        values: Vec<f64>,
+        /// The swept setting, as the points name it.
+        setting: &'static str,
+        window: Window,
+    },
     /// `values snapshot { }`: the learned values match the grid of numbers, each within
     /// its written precision. `None`: the body is empty.
     Values {

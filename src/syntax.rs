@@ -19,8 +19,8 @@ use pest_derive::Parser;
 use crate::ast::{
     Block, ClaimExpr, DynamicsExpr, ExpectStmt, ExperienceExpr, File, Item, ItemKind, LearnerBlock,
     Number, QEntryExpr, QuantityExpr, QuantityKind, RewardExpr, RewardExprKind, Rhs, ScheduleExpr,
-    Setting, SettingValue, SnapshotOf, Span, Spanned, StartEntry, TileEntry, TileReward, WindExpr,
-    WindowExpr,
+    Setting, SettingValue, SnapshotOf, Span, Spanned, StartEntry, SweepExpr, SweepValues,
+    TileEntry, TileReward, WindExpr, WindowExpr,
 };
 use crate::diagnostic::{Diagnostic, backticked, suggest};
 use crate::render::describe::LineIndex;
@@ -713,7 +713,7 @@ impl Builder<'_> {
         }
     }
 
-    fn build_setting(&self, pair: Pair<'_, Rule>) -> Setting {
+    fn build_setting<'i>(&self, pair: Pair<'i, Rule>) -> Setting {
         let span = self.span(&pair);
         let rule = pair.as_rule();
         let key = match rule {
@@ -745,6 +745,17 @@ impl Builder<'_> {
             + words
             - 1;
         let key = Spanned::new(key, Span::new(span.start, span.start + key_len));
+        let mut sweep = None;
+        // A swept setting reads as its first value; the sweep is kept beside it.
+        let mut first_of = |p: Pair<'i, Rule>| -> Pair<'i, Rule> {
+            if p.as_rule() != Rule::sweep_values {
+                return p;
+            }
+            let s = self.build_sweep(p.clone());
+            let first = need(p.into_inner().next().and_then(|v| v.into_inner().next()));
+            sweep = Some(s);
+            first
+        };
         let mut inner = pair.into_inner();
         let value = match rule {
             Rule::algorithm_set | Rule::traces_set => {
@@ -757,6 +768,10 @@ impl Builder<'_> {
                         let mut numbers = p.into_inner().map(|n| self.build_number(&n));
                         let reward = need(numbers.next());
                         SettingValue::NamedTries(name, reward, need(numbers.next()))
+                    }
+                    Some(p) if p.as_rule() == Rule::sweep_values => {
+                        let n = self.build_number(&first_of(p));
+                        SettingValue::NamedSchedule(name, Some(ScheduleExpr::Constant(n)))
                     }
                     value => {
                         SettingValue::NamedSchedule(name, value.map(|p| self.build_schedule(p)))
@@ -771,6 +786,9 @@ impl Builder<'_> {
                 match value.as_rule() {
                     Rule::sample_average => SettingValue::SampleAverage(self.span(&value)),
                     Rule::count_step | Rule::power_step => self.build_count_step(value),
+                    Rule::sweep_values => SettingValue::Schedule(ScheduleExpr::Constant(
+                        self.build_number(&first_of(value)),
+                    )),
                     _ => SettingValue::Schedule(self.build_schedule(value)),
                 }
             }
@@ -794,10 +812,40 @@ impl Builder<'_> {
                     .map(|n| self.build_number(&n)),
             },
             _ => SettingValue::Schedule(ScheduleExpr::Constant(
-                self.build_number(&need(inner.next())),
+                self.build_number(&first_of(need(inner.next()))),
             )),
         };
-        Setting { key, span, value }
+        Setting {
+            key,
+            span,
+            value,
+            sweep,
+        }
+    }
+
+    /// `FROM to TO by STEP` or `a, b, c`.
+    fn build_sweep(&self, pair: Pair<'_, Rule>) -> SweepExpr {
+        let span = self.span(&pair);
+        let inner = need(pair.into_inner().next());
+        let range = inner.as_rule() == Rule::sweep_range;
+        let numbers: Vec<Spanned<(f64, String)>> = inner
+            .into_inner()
+            .map(|p| {
+                let n = self.build_number(&p);
+                Spanned::new((n.value, p.as_str().to_owned()), n.span)
+            })
+            .collect();
+        let values = if range {
+            let mut it = numbers.into_iter();
+            SweepValues::Range {
+                from: need(it.next()),
+                to: need(it.next()),
+                by: need(it.next()),
+            }
+        } else {
+            SweepValues::List(numbers)
+        };
+        SweepExpr { span, values }
     }
 
     /// `A/(B + N)` or `1/N^W`.
@@ -928,6 +976,15 @@ impl Builder<'_> {
                 };
                 ClaimExpr::Number { quantity, cmp, rhs }
             }
+            Rule::sweep_beats => ClaimExpr::SweepBeats {
+                other: self.build_word(&need(inner.next())),
+                setting: {
+                    let p = need(inner.next());
+                    let words = p.as_str().split_whitespace().collect::<Vec<_>>().join(" ");
+                    Spanned::new(words, self.span(&p))
+                },
+                window: self.build_window(need(inner.next())),
+            },
             other => unreachable_rule(other),
         }
     }
@@ -1250,7 +1307,8 @@ fn rule_in_words(rule: Rule) -> Option<&'static str> {
     Some(match rule {
         Rule::number => "a number",
         Rule::percent => "a percentage like `90%`",
-        Rule::ident => "a name",
+        Rule::ident | Rule::subject => "a name",
+        Rule::swept_setting => "a swept setting such as `step size`",
         Rule::string => "a quoted string",
         Rule::string_inner => "the rest of the string and `\"`",
         Rule::symbol | Rule::bare_symbol => "a tile symbol",

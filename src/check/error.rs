@@ -11,6 +11,7 @@ mod grid;
 mod learner;
 mod predict;
 mod settings;
+mod sweep;
 mod tiles;
 
 pub use expect::ExpectError;
@@ -18,6 +19,7 @@ pub use grid::GridError;
 pub use learner::LearnerError;
 pub use predict::PredictError;
 pub use settings::{NumberError, SettingError, Sum};
+pub use sweep::SweepError;
 pub use tiles::TileError;
 
 use crate::ast::Span;
@@ -40,6 +42,7 @@ pub enum CheckErrorKind {
     Predict(PredictError),
     Number(NumberError),
     Setting(SettingError),
+    Sweep(SweepError),
     Tile(TileError),
     /// A diagnostic written where it was found: the topics that have no kind enum yet.
     Written(Diagnostic),
@@ -69,6 +72,7 @@ impl CheckErrorKind {
             CheckErrorKind::Predict(e) => e,
             CheckErrorKind::Number(e) => e,
             CheckErrorKind::Setting(e) => e,
+            CheckErrorKind::Sweep(e) => e,
             CheckErrorKind::Tile(e) => e,
             CheckErrorKind::Written(d) => d,
         }
@@ -138,6 +142,12 @@ impl From<Diagnostic> for CheckError {
 impl From<LearnerError> for CheckErrorKind {
     fn from(e: LearnerError) -> CheckErrorKind {
         CheckErrorKind::Learner(e)
+    }
+}
+
+impl From<SweepError> for CheckErrorKind {
+    fn from(e: SweepError) -> CheckErrorKind {
+        CheckErrorKind::Sweep(e)
     }
 }
 

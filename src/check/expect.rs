@@ -5,14 +5,14 @@ use std::collections::BTreeMap;
 
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
-use super::{Checker, ExpectError, Grid};
+use super::{Checker, ExpectError, Grid, SweepError};
 use crate::art;
 use crate::ast::{
     self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, SnapshotOf, Spanned, WindowExpr,
 };
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Learner, PathCheck, PolicyArt, Quantity,
-    StopRule, Subject, TileKind, Window,
+    StopRule, Subject, Sweep, TileKind, Window, same_value, sweeps_of,
 };
 
 /// Tolerance of `==` and `!=` when none is written: float noise, not a real margin.
@@ -27,6 +27,8 @@ struct Context<'a> {
     invalid_learners: &'a [String],
     /// Each learner's index by name, so that many expectations resolve in n log n.
     by_name: BTreeMap<&'a str, usize>,
+    /// The swept learners, in file order.
+    sweeps: Vec<Sweep>,
     source: &'a str,
 }
 
@@ -51,6 +53,7 @@ pub(super) fn check_expectations(
             .enumerate()
             .map(|(i, l)| (l.name.as_str(), i))
             .collect(),
+        sweeps: sweeps_of(learners),
         source,
     };
     stmts
@@ -60,6 +63,33 @@ pub(super) fn check_expectations(
 }
 
 fn check_expect(cx: &mut Checker, ctx: &Context<'_>, stmt: &ExpectStmt) -> Option<Expectation> {
+    if let ClaimExpr::SweepBeats {
+        other,
+        setting,
+        window,
+    } = &stmt.claim
+    {
+        let claim = sweep_beats(cx, ctx, (&stmt.subject, other), setting, window);
+        if let Some(p) = &stmt.in_runs {
+            cx.report(SweepError::WholeSweepInRuns, p.span);
+            return None;
+        }
+        let claim = claim?;
+        let Claim::SweepBeats { mine, .. } = &claim else {
+            return None;
+        };
+        return Some(Expectation {
+            span: stmt.span,
+            text: statement_text(
+                ctx.source
+                    .get(stmt.span.start..stmt.span.end)
+                    .unwrap_or_default(),
+            ),
+            subject: Subject::Learner(mine[0]),
+            in_runs: None,
+            claim,
+        });
+    }
     let subject = subject(cx, ctx, &stmt.subject)?;
     let in_runs = match &stmt.in_runs {
         Some(p) => {
@@ -97,7 +127,30 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     if let Some(&i) = ctx.by_name.get(name.value.as_str()) {
         return Some(Subject::Learner(i));
     }
+    if let Some((base, _)) = name.value.split_once('[') {
+        if ctx.invalid_learners.iter().any(|n| n == base) {
+            return None;
+        }
+        if let Some(sweep) = ctx.sweeps.iter().find(|s| s.of == base) {
+            return point(cx, ctx, sweep, name).map(Subject::Learner);
+        }
+        if ctx.by_name.contains_key(base) {
+            let not_swept = SweepError::NotSwept {
+                name: base.to_owned(),
+            };
+            cx.report(not_swept, name.span);
+            return None;
+        }
+    }
     if ctx.invalid_learners.contains(&name.value) {
+        return None;
+    }
+    if let Some(sweep) = ctx.sweeps.iter().find(|s| s.of == name.value) {
+        let needs = SweepError::NeedsPoint {
+            name: name.value.clone(),
+            example: ctx.learners[sweep.learners[0]].name.clone(),
+        };
+        cx.report(needs, name.span);
         return None;
     }
     let known = ctx
@@ -112,6 +165,104 @@ fn subject(cx: &mut Checker, ctx: &Context<'_>, name: &Spanned<String>) -> Optio
     };
     cx.report(unknown, name.span);
     None
+}
+
+/// The point `NAME[setting=value]` of `sweep`, matched by setting and value (so
+/// `step size=0.50` is the point `step size=0.5`); a miss names the nearest point.
+fn point(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    sweep: &Sweep,
+    name: &Spanned<String>,
+) -> Option<usize> {
+    let inside = name
+        .value
+        .split_once('[')
+        .and_then(|(_, rest)| rest.strip_suffix(']'))
+        .unwrap_or_default();
+    let (setting, value) = inside.split_once('=').unwrap_or((inside, ""));
+    let setting = setting.split_whitespace().collect::<Vec<_>>().join(" ");
+    let value = value.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let nearest = match value {
+        Some(v) if setting == sweep.setting => {
+            if let Some(k) = sweep.values.iter().position(|&x| same_value(x, v)) {
+                return Some(sweep.learners[k]);
+            }
+            (0..sweep.values.len())
+                .min_by(|&a, &b| {
+                    (sweep.values[a] - v)
+                        .abs()
+                        .total_cmp(&(sweep.values[b] - v).abs())
+                })
+                .unwrap_or(0)
+        }
+        _ => 0,
+    };
+    let unknown = SweepError::UnknownPoint {
+        name: name.value.clone(),
+        nearest: ctx.learners[sweep.learners[nearest]].name.clone(),
+    };
+    cx.report(unknown, name.span);
+    None
+}
+
+/// `A beats B at every SETTING over WINDOW`: both sweeps of `SETTING` over the same values.
+fn sweep_beats(
+    cx: &mut Checker,
+    ctx: &Context<'_>,
+    (mine, theirs): (&Spanned<String>, &Spanned<String>),
+    setting: &Spanned<String>,
+    window: &Spanned<WindowExpr>,
+) -> Option<Claim> {
+    let mut side = |name: &Spanned<String>| -> Option<&Sweep> {
+        if let Some(sweep) = ctx.sweeps.iter().find(|s| s.of == name.value) {
+            return Some(sweep);
+        }
+        if !ctx.invalid_learners.contains(&name.value) {
+            if ctx.by_name.contains_key(name.value.as_str()) {
+                let not_swept = SweepError::NotSwept {
+                    name: name.value.clone(),
+                };
+                cx.report(not_swept, name.span);
+            } else {
+                subject(cx, ctx, name);
+            }
+        }
+        None
+    };
+    let (a, b) = (side(mine), side(theirs));
+    let (a, b) = (a?, b?);
+    for sweep in [a, b] {
+        if sweep.setting != setting.value {
+            let detail = format!(
+                "`{}` sweeps `{}`, not `{}`",
+                sweep.of, sweep.setting, setting.value
+            );
+            cx.report(SweepError::Mismatch { detail }, setting.span);
+            return None;
+        }
+    }
+    let same = a.values.len() == b.values.len()
+        && a.values
+            .iter()
+            .zip(&b.values)
+            .all(|(&x, &y)| same_value(x, y));
+    if !same {
+        let detail = format!("`{}` and `{}` sweep different values", a.of, b.of);
+        cx.report(SweepError::Mismatch { detail }, theirs.span);
+        return None;
+    }
+    let mut w = None;
+    for &i in a.learners.iter().chain(&b.learners) {
+        w = Some(self::window(cx, ctx, Subject::Learner(i), window)?);
+    }
+    Some(Claim::SweepBeats {
+        mine: a.learners.clone(),
+        theirs: b.learners.clone(),
+        values: a.values.clone(),
+        setting: a.setting,
+        window: w?,
+    })
 }
 
 fn claim(
@@ -179,6 +330,8 @@ fn claim(
         ClaimExpr::Number { quantity, cmp, rhs } => {
             number_claim(cx, ctx, subject, quantity, cmp.value, rhs)?
         }
+        // Checked before the subject, in `check_expect`.
+        ClaimExpr::SweepBeats { .. } => return None,
     })
 }
 

@@ -52,6 +52,25 @@ pub(super) fn check_learners(
             cx.report(twice, block.name.span);
             continue;
         }
+        if let Some(points) = super::sweep::expand(cx, block) {
+            // A mistake of one point is that of every point (or of its value alone): the
+            // points after it are not checked, so it is reported once.
+            let valid = !points.is_empty()
+                && points.into_iter().all(|(point, at)| {
+                    let Some(mut learner) = check_learner(cx, &point, scenario_discount) else {
+                        return false;
+                    };
+                    learner.point = Some(at);
+                    learners.push(learner);
+                    true
+                });
+            declared.insert(&block.name.value, block.name.span);
+            if !valid {
+                learners.retain(|l| l.point.as_ref().is_none_or(|p| p.of != block.name.value));
+                invalid.push(block.name.value.clone());
+            }
+            continue;
+        }
         match check_learner(cx, block, scenario_discount) {
             Some(learner) => {
                 declared.insert(&block.name.value, learner.name_span);
@@ -119,6 +138,7 @@ fn check_learner(
         initial_entries: Vec::new(),
         experiences: Vec::new(),
         prediction: prediction?,
+        point: None,
     })
 }
 

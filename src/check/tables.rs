@@ -33,11 +33,11 @@ pub(super) fn check_tables(
     let shared: Vec<QEntry> = top.iter().filter_map(|e| entry(cx, ctx, e)).collect();
     // Each valid learner by where its block names it: a lookup per block keeps this
     // n log n, and a second block of the same name (reported) finds no learner.
-    let by_block: BTreeMap<usize, usize> = learners
-        .iter()
-        .enumerate()
-        .map(|(i, l)| (l.name_span.start, i))
-        .collect();
+    // The points of a sweep share their block's name span, so a block may have several.
+    let mut by_block: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for (i, l) in learners.iter().enumerate() {
+        by_block.entry(l.name_span.start).or_default().push(i);
+    }
     for block in blocks {
         let own: Vec<QEntry> = block
             .entries
@@ -49,11 +49,12 @@ pub(super) fn check_tables(
             .iter()
             .filter_map(|e| experience(cx, ctx, e))
             .collect();
-        let Some(&i) = by_block.get(&block.name.span.start) else {
+        let Some(points) = by_block.get(&block.name.span.start) else {
             continue;
         };
-        let learner = &mut learners[i];
+        let i = points[0];
         if let Some(first) = block.experiences.first() {
+            let learner = &learners[i];
             if !crate::learn::can_be_fed(&learner.algorithm) {
                 cx.error(
                     Diagnostic::error(
@@ -69,8 +70,10 @@ pub(super) fn check_tables(
         }
         // Only a file without errors gets a scenario; one with (the budget's) copies nothing.
         if cx.errors.is_empty() {
-            learner.initial_entries = merged(&shared, &own);
-            learner.experiences = fed;
+            for &i in points {
+                learners[i].initial_entries = merged(&shared, &own);
+                learners[i].experiences.clone_from(&fed);
+            }
         }
     }
 }

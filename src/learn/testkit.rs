@@ -277,5 +277,6 @@ pub(crate) fn learner(
         initial_entries: Vec::new(),
         experiences: Vec::new(),
         prediction: None,
+        point: None,
     }
 }

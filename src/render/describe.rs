@@ -222,6 +222,24 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         Claim::PathSnapshot { .. } => String::from("the greedy path drawn in the file"),
         Claim::Metrics { lines: None, .. } => String::from("a metrics snapshot (empty)"),
         Claim::Metrics { .. } => String::from("the metrics written in the file"),
+        Claim::SweepBeats {
+            theirs,
+            setting,
+            window,
+            ..
+        } => {
+            let other = scenario.learners[theirs[0]]
+                .point
+                .as_ref()
+                .map_or("", |p| p.of.as_str());
+            format!(
+                "beats `{other}` at every {setting} in {}",
+                quantity_name(
+                    scenario.coords,
+                    &crate::scenario::Quantity::MeanReturn(*window)
+                )
+            )
+        }
     };
     match e.in_runs {
         Some(p) => format!("{claim} in at least {}% of runs", percent(p)),
@@ -279,6 +297,13 @@ pub fn observed(o: &Observed) -> String {
             runs,
             required,
         } => format!("{holding} of {runs} runs, needed {}%", percent(*required)),
+        Observed::Sweep {
+            setting,
+            values,
+            mine,
+            theirs,
+            failing,
+        } => sweep_observed(setting, values, (mine, theirs), failing),
         Observed::EveryRun {
             holding,
             runs,
@@ -292,6 +317,36 @@ pub fn observed(o: &Observed) -> String {
             ),
         },
     }
+}
+
+/// A sweep comparison: where it failed, each value with both sides' figures.
+fn sweep_observed(
+    setting: &str,
+    values: &[f64],
+    (mine, theirs): (&[Option<f64>], &[Option<f64>]),
+    failing: &[usize],
+) -> String {
+    let side = |x: Option<f64>| x.map_or_else(|| String::from("no value"), claim);
+    if failing.is_empty() {
+        return format!("held at all {} values of {setting}", values.len());
+    }
+    let at: Vec<String> = failing
+        .iter()
+        .map(|&k| {
+            format!(
+                "{} ({} vs {})",
+                literal(values[k]),
+                side(mine[k]),
+                side(theirs[k])
+            )
+        })
+        .collect();
+    format!(
+        "not at {} of {} values of {setting}: {}",
+        failing.len(),
+        values.len(),
+        at.join(", ")
+    )
 }
 
 /// A schedule as the file writes it.

@@ -222,7 +222,8 @@ fn describe(observed: &Observed) -> String {
         }
         other @ (Observed::Values { .. }
         | Observed::PathDrawn { .. }
-        | Observed::Metrics { .. }) => describe::observed(other),
+        | Observed::Metrics { .. }
+        | Observed::Sweep { .. }) => describe::observed(other),
     }
 }
 
