@@ -43,10 +43,12 @@ use crate::plan::Evaluation;
 
 mod solve;
 mod spread;
+mod sweep;
 mod train;
 
 pub use solve::{SolveError, SolveOptions, Solved};
 pub use spread::{Figures, Spread, episode_length};
+pub use sweep::{INTERIM_EPISODES, SweepLine, SweepTable, tables as sweep_tables};
 pub use train::{TrainOptions, Training};
 
 /// One learner after training.

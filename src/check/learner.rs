@@ -56,10 +56,11 @@ pub(super) fn check_learners(
             // A mistake of one point is that of every point (or of its value alone): the
             // points after it are not checked, so it is reported once.
             let valid = !points.is_empty()
-                && points.into_iter().all(|(point, at)| {
+                && points.into_iter().all(|(point, at, name)| {
                     let Some(mut learner) = check_learner(cx, &point, scenario_discount) else {
                         return false;
                     };
+                    learner.name = name;
                     learner.point = Some(at);
                     learners.push(learner);
                     true

@@ -14,12 +14,13 @@ use crate::render::number::literal;
 use crate::scenario::{SweepPoint, same_value};
 use crate::vocab::LearnerSetting as Key;
 
-/// The block's points, each with its block and place, or `None` when the block sweeps
-/// nothing. An empty list: the sweep itself was a mistake (reported).
-pub(super) fn expand(
-    cx: &mut Checker,
-    block: &LearnerBlock,
-) -> Option<Vec<(LearnerBlock, SweepPoint)>> {
+/// One point of a sweep: its block (named as the swept block, so defaults that read the
+/// name still apply), its place and its name.
+pub(super) type Point = (LearnerBlock, SweepPoint, String);
+
+/// The block's points, or `None` when the block sweeps nothing. An empty list: the sweep
+/// itself was a mistake (reported).
+pub(super) fn expand(cx: &mut Checker, block: &LearnerBlock) -> Option<Vec<Point>> {
     let mut swept = block
         .settings
         .iter()
@@ -48,7 +49,6 @@ pub(super) fn expand(
         .map(|(index, (value, span))| {
             let mut point = block.clone();
             let name = format!("{}[{label}={}]", block.name.value, literal(value));
-            point.name = Spanned::new(name, block.name.span);
             let number = Spanned::new(value, span);
             let s = &mut point.settings[at];
             s.sweep = None;
@@ -64,7 +64,7 @@ pub(super) fn expand(
                 value,
                 index,
             };
-            (point, point_of)
+            (point, point_of, name)
         })
         .collect();
     Some(points)

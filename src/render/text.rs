@@ -14,6 +14,7 @@
 mod curve;
 mod grid;
 pub(crate) mod predict;
+mod sweep;
 
 // For the terminal views (`tui`): the same curve and heat map as the report.
 #[cfg(feature = "tui")]
@@ -71,12 +72,22 @@ pub fn run_report_with(
         &report.training.optimal_evaluation,
         options,
     );
-    let sections: Vec<Vec<String>> = scenario
+    // A sweep's points are summed up in its table, not drawn one by one.
+    let mut sections: Vec<Vec<String>> = scenario
         .learners
         .iter()
         .zip(&report.training.learners)
+        .filter(|(learner, _)| learner.point.is_none())
         .map(|(learner, lr)| learner_section(scenario, mdp, learner, lr, options))
         .collect();
+    for table in crate::report::sweep_tables(scenario, &report.training) {
+        let runs: Vec<u32> = table
+            .lines
+            .iter()
+            .flat_map(|l| l.learners.iter().map(|&i| scenario.learners[i].runs))
+            .collect();
+        sections.push(sweep::lines(&table, &runs));
+    }
     for group in side_by_side(&sections, options.width) {
         for line in group {
             let _ = writeln!(out, "{line}");

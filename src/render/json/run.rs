@@ -20,10 +20,58 @@ struct RunJson<'a> {
     scenario: ScenarioJson<'a>,
     optimal: OptimalJson<'a>,
     learners: Vec<LearnerJson<'a>>,
+    /// The sweep tables (`report::SweepTable`); left out when nothing is swept.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    sweeps: Vec<SweepJson>,
     /// Expectations the command line's overrides left out, in file order.
     skipped: Vec<SkippedJson>,
     passed: bool,
     warnings: Vec<WarningJson>,
+}
+
+/// Sweeps of one setting over the same values: per learner, its points' names and
+/// figures, value by value.
+#[derive(Debug, Serialize)]
+struct SweepJson {
+    setting: &'static str,
+    values: Vec<Num>,
+    learners: Vec<SweepLineJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct SweepLineJson {
+    name: String,
+    points: Vec<String>,
+    interim_episodes: Vec<usize>,
+    asymptotic_episodes: Vec<usize>,
+    interim: Vec<Option<Num>>,
+    asymptotic: Vec<Option<Num>>,
+}
+
+fn sweeps(scenario: &Scenario, report: &RunReport) -> Vec<SweepJson> {
+    crate::report::sweep_tables(scenario, &report.training)
+        .into_iter()
+        .map(|t| SweepJson {
+            setting: t.setting,
+            values: t.values.iter().map(|&v| Num(v)).collect(),
+            learners: t
+                .lines
+                .into_iter()
+                .map(|l| SweepLineJson {
+                    points: l
+                        .learners
+                        .iter()
+                        .map(|&i| scenario.learners[i].name.clone())
+                        .collect(),
+                    name: l.of,
+                    interim_episodes: l.interim_episodes,
+                    asymptotic_episodes: l.asymptotic_episodes,
+                    interim: l.interim.into_iter().map(|x| x.map(Num)).collect(),
+                    asymptotic: l.asymptotic.into_iter().map(|x| x.map(Num)).collect(),
+                })
+                .collect(),
+        })
+        .collect()
 }
 
 /// A warning of the run ([`crate::render::warnings`]).
@@ -245,6 +293,7 @@ fn build<'a>(
             .enumerate()
             .map(|(i, (learner, lr))| learner_json(mdp, learner, lr, about(Subject::Learner(i))))
             .collect(),
+        sweeps: sweeps(scenario, report),
         skipped: scenario
             .skipped
             .iter()
