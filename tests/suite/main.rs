@@ -51,6 +51,7 @@ mod review;
 mod scenarios;
 mod snapshot_kinds;
 mod stale_snapshot;
+mod sweeps;
 mod test_command;
 mod test_formats;
 #[cfg(feature = "test-watch")]
