@@ -18,6 +18,7 @@ mod policies;
 mod predict;
 mod settings;
 mod snapshot;
+mod sweep;
 mod tables;
 
 pub use budget::{
@@ -26,7 +27,7 @@ pub use budget::{
 };
 pub use error::{
     CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
-    Sum, TileError,
+    Sum, SweepError, TileError,
 };
 pub use grid::{CellToken, cut_rows};
 use std::collections::{BTreeMap, BTreeSet};

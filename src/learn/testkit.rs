@@ -279,5 +279,6 @@ pub(crate) fn learner(
         initial_entries: Vec::new(),
         experiences: Vec::new(),
         prediction: None,
+        point: None,
     }
 }
