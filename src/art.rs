@@ -32,6 +32,8 @@ impl Action {
             Action::UpLeft => '↖',
             Action::Stay => 'o',
             Action::Exit => 'x',
+            // Named actions are drawn by name, never in art (a `states` file has none).
+            Action::Named(_) => '?',
         }
     }
 

@@ -80,6 +80,8 @@ pub enum ItemKind {
     Scenario(Spanned<String>),
     Description(Spanned<String>),
     Grid(Block),
+    /// `states { ... }`: an explicit MDP instead of a grid.
+    States(StatesBlock),
     Tiles(Vec<TileEntry>),
     /// `legend frozen-lake` / `legend cs188`.
     Legend(Spanned<String>),
@@ -110,6 +112,66 @@ pub struct Block {
     pub lines: Vec<Spanned<String>>,
     /// From the opening `{` to the closing `}`.
     pub span: Span,
+}
+
+/// `states { ... }`: its lines in order, and its span from `states` to `}`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatesBlock {
+    pub lines: Vec<StateLine>,
+    pub span: Span,
+}
+
+/// One line of a `states` block.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateLine {
+    /// `A start 0.5`, `end terminal`, `G goal`.
+    Declare {
+        span: Span,
+        name: Spanned<String>,
+        flags: Vec<StateFlag>,
+    },
+    /// `A left -> B reward 0, ...`.
+    Move {
+        span: Span,
+        state: Spanned<String>,
+        action: Spanned<String>,
+        outcomes: Vec<OutcomeExpr>,
+    },
+}
+
+/// What a declaration line says about its state.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateFlag {
+    /// `start`, with its probability when written.
+    Start(Span, Option<Number>),
+    Terminal(Span),
+    Goal(Span),
+}
+
+/// `0.8 B reward 1`: one outcome of a state's action.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutcomeExpr {
+    pub span: Span,
+    pub probability: Option<Number>,
+    pub next: Spanned<String>,
+    pub reward: Option<RewardExpr>,
+}
+
+/// Where an expectation looks: a cell of the grid, or a state of `states` by name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Place {
+    Cell(Spanned<(Number, Number)>),
+    Name(Spanned<String>),
+}
+
+impl Place {
+    #[must_use]
+    pub fn span(&self) -> Span {
+        match self {
+            Place::Cell(c) => c.span,
+            Place::Name(n) => n.span,
+        }
+    }
 }
 
 /// `c cliff reward -100 then back to start`.
@@ -296,7 +358,7 @@ pub enum ClaimExpr {
     },
     /// `action at (r, c) is up`.
     ActionAt {
-        cell: Spanned<(Number, Number)>,
+        cell: Place,
         action: Spanned<String>,
     },
     PathReachesGoal(Span),
@@ -350,7 +412,7 @@ pub enum QuantityKind {
     SuccessRate(Spanned<WindowExpr>),
     SuccessProbability,
     ExpectedReturn,
-    Value(Spanned<(Number, Number)>),
+    Value(Place),
     EpisodesToConverge,
     GapToOptimum,
     /// `rms error over WINDOW` (a predicting learner).

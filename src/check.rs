@@ -16,6 +16,7 @@ mod names;
 mod predict;
 mod settings;
 mod snapshot;
+mod states;
 mod tables;
 
 pub use budget::{
@@ -24,7 +25,7 @@ pub use budget::{
 };
 pub use error::{
     CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
-    Sum, TileError,
+    StatesError, Sum, TileError,
 };
 pub use grid::{CellToken, cut_rows};
 use std::collections::{BTreeMap, BTreeSet};
@@ -125,6 +126,11 @@ impl Checker {
                         st.grid_block = Some(block);
                     }
                 }
+                ItemKind::States(block) => {
+                    if self.first("states", *keyword) {
+                        st.states_block = Some((block, *keyword));
+                    }
+                }
                 ItemKind::Tiles(entries) => {
                     if self.first("tiles", *keyword) {
                         st.tile_entries = entries;
@@ -169,16 +175,45 @@ impl Checker {
             learner::check_learners(self, &st.learners, discount);
         let step_reward = top.step_reward.clone().unwrap_or(Reward::Constant(0.0));
         self.check_plus_step(&tiles, &step_reward);
-        if grid_block.is_none() {
+        let states_block = st.states_block;
+        if let (Some(block), Some((_, keyword))) = (grid_block, states_block) {
+            self.report(StatesError::GridAndStates { grid: block.span }, keyword);
+        }
+        if grid_block.is_none() && states_block.is_none() {
             self.report(GridError::NoGrid, Span::new(0, 0));
         }
+        // A `states` block is checked into a one-row grid; its own spans stand in for the
+        // grid block's.
+        let states = states_block
+            .filter(|_| grid_block.is_none())
+            .and_then(|(block, _)| self.check_states(block));
+        let states_span = states_block.map(|(block, _)| ast::Block {
+            lines: Vec::new(),
+            span: block.span,
+        });
+        let grid_block = grid_block.or(states_span.as_ref());
         // Without a valid grid, everything that does not need it is still checked, so a
         // bad grid does not hide the file's other mistakes.
-        let grid = grid_block.and_then(|block| {
-            let exits = legend == Some(Legend::Cs188);
-            self.check_grid(block, tiles, &failed, (exits, st.xy), limits)
-        });
+        let (grid, explicit, explicit_start, explicit_actions) = match states {
+            Some(states) => (
+                Some(states.grid),
+                Some(states.explicit),
+                Some(states.start),
+                Some(states.actions),
+            ),
+            None if states_block.is_some() => (None, None, None, None),
+            None => (
+                grid_block.and_then(|block| {
+                    let exits = legend == Some(Legend::Cs188);
+                    self.check_grid(block, tiles, &failed, (exits, st.xy), limits)
+                }),
+                None,
+                None,
+                None,
+            ),
+        };
         let actions = match &grid {
+            Some(_) if explicit_actions.is_some() => explicit_actions,
             Some(grid) => self.check_actions(top, grid),
             // Without a grid, expectations are checked against the actions as declared.
             None => Some(
@@ -201,7 +236,10 @@ impl Checker {
             &mut learners,
         );
         let dynamics = self.check_dynamics(top, grid.as_ref());
-        let start = self.start_of(st.starts, grid.as_ref().zip(grid_block), source);
+        let start = match explicit_start {
+            Some(start) => Some(start),
+            None => self.start_of(st.starts, grid.as_ref().zip(grid_block), source),
+        };
         let expectations = expect::check_expectations(
             self,
             &st.expects,
@@ -235,6 +273,7 @@ impl Checker {
                 goal_cells,
             },
             coords: grid.coords,
+            explicit,
         })
     }
 
@@ -319,6 +358,8 @@ struct Statements<'f> {
     name: Option<String>,
     description: Option<String>,
     grid_block: Option<&'f ast::Block>,
+    /// `states { }` and its keyword.
+    states_block: Option<(&'f ast::StatesBlock, Span)>,
     tile_entries: &'f [ast::TileEntry],
     legend: Option<Legend>,
     starts: Option<(&'f [ast::StartEntry], Span)>,
@@ -394,6 +435,8 @@ pub(crate) struct Grid {
     pub spans: Vec<Span>,
     /// How the file names cells: [`Grid::cell`] reads them so.
     pub coords: Coords,
+    /// A `states` block's state names, state `s` the cell `(0, s)`; empty for a grid.
+    pub names: Vec<String>,
 }
 
 impl Grid {
@@ -407,6 +450,34 @@ impl Grid {
             row: row as usize,
             col: col as usize,
         })
+    }
+
+    /// The cell an expectation names: `(r, c)` in a grid, a state's name in a `states`
+    /// file (the other form reported).
+    pub fn place(&self, cx: &mut Checker, place: &ast::Place) -> Option<Cell> {
+        match (place, self.names.is_empty()) {
+            (ast::Place::Cell(cell), true) => self.cell(cx, cell),
+            (ast::Place::Name(name), false) => {
+                let found = self.names.iter().position(|n| *n == name.value);
+                if found.is_none() {
+                    let unknown = StatesError::UnknownState {
+                        name: name.value.clone(),
+                        known: self.names.clone(),
+                    };
+                    cx.report(unknown, name.span);
+                }
+                found.map(|col| Cell { row: 0, col })
+            }
+            (ast::Place::Cell(cell), false) => {
+                cx.report(StatesError::CellInStates, cell.span);
+                None
+            }
+            (ast::Place::Name(name), true) => {
+                let name = name.value.clone();
+                cx.report(StatesError::NameInGrid { name }, place.span());
+                None
+            }
+        }
     }
 
     /// Report a cell outside the grid; the cell when it is inside.
@@ -476,6 +547,7 @@ impl Checker {
             cells,
             spans: rows.iter().flatten().map(|t| t.span).collect(),
             coords,
+            names: Vec::new(),
         };
         self.check_teleports(&grid, &tiles);
         tables::teleports_to_rows(&mut grid.tiles, coords);

@@ -55,6 +55,7 @@
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
 
 mod bound;
+mod explicit;
 mod reach;
 
 pub use bound::outcome_bound;
@@ -158,6 +159,9 @@ pub struct TooLarge {
 pub fn compile_within(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> {
     let max_outcomes =
         usize::try_from(max_outcomes.min(u64::from(u32::MAX - 1))).unwrap_or(usize::MAX);
+    if let Some(explicit) = &scenario.explicit {
+        return explicit::compile(scenario, explicit, max_outcomes);
+    }
     let n_states = scenario.rows * scenario.cols;
     let n_actions = scenario.actions.len();
     let mut rewards = RewardTable::new(scenario);

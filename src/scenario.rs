@@ -65,6 +65,9 @@ pub enum Action {
     Stay,
     /// CS188's exit: the only action on an exit cell, and only there.
     Exit,
+    /// An action of a `states` block, by its name (interned once per process, so that an
+    /// action stays `Copy` and names itself: [`Action::named`]). It has no direction.
+    Named(&'static str),
 }
 
 impl Action {
@@ -93,7 +96,7 @@ impl Action {
             Action::DownRight => (1, 1),
             Action::DownLeft => (1, -1),
             Action::UpLeft => (-1, -1),
-            Action::Stay | Action::Exit => (0, 0),
+            Action::Stay | Action::Exit | Action::Named(_) => (0, 0),
         }
     }
 
@@ -112,6 +115,7 @@ impl Action {
             Action::DownRight => Action::UpRight,
             Action::Stay => Action::Stay,
             Action::Exit => Action::Exit,
+            Action::Named(name) => Action::Named(name),
         }
     }
 
@@ -527,6 +531,36 @@ pub struct Scenario {
     pub spans: SourceSpans,
     /// How cells are named (`cells (x, y) from bottom left`).
     pub coords: Coords,
+    /// A `states` block's MDP, when the file has one instead of a grid. The grid is then
+    /// one row of one cell per state (`(0, s)`): a floor, start, goal or hole cell as the
+    /// state is declared, so that what reads tiles (terminal, success, starts) reads it.
+    pub explicit: Option<Explicit>,
+}
+
+/// The states of a `states` block, and every outcome of their actions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explicit {
+    /// State `s`'s name, in the order the block first writes them.
+    pub names: Vec<String>,
+    /// Per state, per action index (of [`Scenario::actions`]): its outcomes, empty when the
+    /// state does not have that action.
+    pub moves: Vec<Vec<Vec<ExplicitOutcome>>>,
+}
+
+/// One outcome of an explicit state's action: `P[s][a]`'s `(p, s', r)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExplicitOutcome {
+    pub prob: f64,
+    pub next: usize,
+    pub reward: Reward,
+}
+
+impl Explicit {
+    /// The state named `name`.
+    #[must_use]
+    pub fn state(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
 }
 
 /// Places in the source that later phases report against.
@@ -543,6 +577,22 @@ impl Scenario {
     #[must_use]
     pub fn tile_at(&self, cell: Cell) -> &Tile {
         &self.tiles[self.cells[cell.row * self.cols + cell.col]]
+    }
+
+    /// How the file names `cell`: `(r, c)` as `cells` says, or a `states` block's name.
+    #[must_use]
+    pub fn place_name(&self, cell: Cell) -> String {
+        match &self.explicit {
+            Some(explicit) => explicit
+                .names
+                .get(cell.col)
+                .cloned()
+                .unwrap_or_else(|| String::from("?")),
+            None => {
+                let (a, b) = self.coords.written(cell);
+                format!("({a}, {b})")
+            }
+        }
     }
 
     #[must_use]

@@ -92,6 +92,8 @@ pub enum Context {
     TopLevel,
     Tiles,
     Start,
+    /// Inside `states { }`.
+    States,
     Learner,
 }
 
@@ -103,6 +105,7 @@ impl Context {
                 "scenario",
                 "description",
                 "grid",
+                "states",
                 "tiles",
                 "legend",
                 "start",
@@ -132,7 +135,7 @@ impl Context {
                 words.extend(["Q", "experience"]);
                 words
             }
-            Context::Tiles | Context::Start => Vec::new(),
+            Context::Tiles | Context::Start | Context::States => Vec::new(),
         }
     }
 
@@ -141,6 +144,7 @@ impl Context {
             Context::TopLevel => Rule::statement_strict,
             Context::Tiles => Rule::tile_strict,
             Context::Start => Rule::start_strict,
+            Context::States => Rule::state_strict,
             Context::Learner => Rule::setting_strict,
         }
     }
@@ -150,6 +154,7 @@ impl Context {
             Context::TopLevel => "statement",
             Context::Tiles => "tile",
             Context::Start => "start entry",
+            Context::States => "state line",
             Context::Learner => "learner setting",
         }
     }
@@ -190,7 +195,7 @@ impl From<SyntaxError> for Diagnostic {
                 match suggestion {
                     Some(s) => d.with_help(format!("did you mean `{s}`?")),
                     None if context == Context::TopLevel => d.with_help(
-                        "a statement starts with one of `scenario`, `grid`, `tiles`, `legend`, \
+                        "a statement starts with one of `scenario`, `grid`, `states`, `tiles`, `legend`, \
                          `start`, `step reward`, `bump reward`, `actions`, `dynamics`, `stay probability`, \
                          `wind`, `discount`, `episode limit`, `learner`, `expect`, `Q(...) =`, `cells`.",
                     ),
@@ -426,6 +431,10 @@ impl Builder<'_> {
                 ItemKind::Grid(block)
             }
             Rule::tiles_block => ItemKind::Tiles(self.build_tiles(inner)),
+            Rule::states_block => ItemKind::States(crate::ast::StatesBlock {
+                lines: self.build_states(inner),
+                span,
+            }),
             Rule::legend_stmt => ItemKind::Legend(self.build_word(&need(next()))),
             Rule::start_block => ItemKind::Start(self.build_starts(inner)),
             Rule::step_reward_stmt => ItemKind::StepReward(self.build_reward(need(next()))),
@@ -558,6 +567,83 @@ impl Builder<'_> {
             tiles.push(entry);
         }
         tiles
+    }
+
+    fn build_place(&self, pair: Pair<'_, Rule>) -> crate::ast::Place {
+        let inner = need(pair.into_inner().next());
+        match inner.as_rule() {
+            Rule::cell => crate::ast::Place::Cell(self.build_cell(inner)),
+            _ => crate::ast::Place::Name(self.build_word(&inner)),
+        }
+    }
+
+    fn build_states(
+        &mut self,
+        pairs: pest::iterators::Pairs<'_, Rule>,
+    ) -> Vec<crate::ast::StateLine> {
+        let mut lines = Vec::new();
+        for pair in pairs {
+            let span = self.span(&pair);
+            match pair.as_rule() {
+                Rule::bad_inner_line => self.explain(&pair, Context::States),
+                // Reported with the whole block (`Builder::unclosed`).
+                Rule::unclosed => {}
+                Rule::state_move => {
+                    let mut inner = pair.into_inner();
+                    let state = self.build_word(&need(inner.next()));
+                    let action = self.build_word(&need(inner.next()));
+                    let outcomes = inner.map(|o| self.build_outcome(o)).collect();
+                    lines.push(crate::ast::StateLine::Move {
+                        span,
+                        state,
+                        action,
+                        outcomes,
+                    });
+                }
+                Rule::state_decl => {
+                    let mut inner = pair.into_inner();
+                    let name = self.build_word(&need(inner.next()));
+                    let flags = inner
+                        .map(|flag| {
+                            let flag = need(flag.into_inner().next());
+                            let at = self.span(&flag);
+                            match flag.as_rule() {
+                                Rule::state_start => crate::ast::StateFlag::Start(
+                                    at,
+                                    flag.into_inner().next().map(|p| self.build_number(&p)),
+                                ),
+                                Rule::state_terminal => crate::ast::StateFlag::Terminal(at),
+                                _ => crate::ast::StateFlag::Goal(at),
+                            }
+                        })
+                        .collect();
+                    lines.push(crate::ast::StateLine::Declare { span, name, flags });
+                }
+                other => unreachable_rule(other),
+            }
+        }
+        lines
+    }
+
+    fn build_outcome(&self, pair: Pair<'_, Rule>) -> crate::ast::OutcomeExpr {
+        let span = self.span(&pair);
+        let mut probability = None;
+        let mut next = None;
+        let mut reward = None;
+        for part in pair.into_inner() {
+            match part.as_rule() {
+                Rule::number => probability = Some(self.build_number(&part)),
+                Rule::ident => next = Some(self.build_word(&part)),
+                _ => reward = Some(self.build_reward(part)),
+            }
+        }
+        crate::ast::OutcomeExpr {
+            span,
+            probability,
+            // The grammar requires the next state's name.
+            next: next.unwrap_or_else(|| Spanned::new(String::new(), span)),
+            reward,
+        }
     }
 
     fn build_starts(&mut self, pairs: pest::iterators::Pairs<'_, Rule>) -> Vec<StartEntry> {
@@ -899,7 +985,7 @@ impl Builder<'_> {
                 }
             }
             Rule::action_at => ClaimExpr::ActionAt {
-                cell: self.build_cell(need(inner.next())),
+                cell: self.build_place(need(inner.next())),
                 action: self.build_word(&need(inner.next())),
             },
             Rule::path_reaches => ClaimExpr::PathReachesGoal(span),
@@ -951,7 +1037,7 @@ impl Builder<'_> {
             }
             Rule::q_success_probability => QuantityKind::SuccessProbability,
             Rule::q_expected_return => QuantityKind::ExpectedReturn,
-            Rule::q_value => QuantityKind::Value(self.build_cell(need(parts.next()))),
+            Rule::q_value => QuantityKind::Value(self.build_place(need(parts.next()))),
             Rule::q_episodes_to_converge => QuantityKind::EpisodesToConverge,
             Rule::q_gap => QuantityKind::GapToOptimum,
             Rule::q_rms_error => QuantityKind::RmsError(self.build_window(need(parts.next()))),

@@ -158,7 +158,25 @@ impl Action {
             Action::UpLeft => "up-left",
             Action::Stay => "stay",
             Action::Exit => "exit",
+            Action::Named(name) => name,
         }
+    }
+
+    /// The action of a `states` block named `name`. Names are interned once per process,
+    /// in a set that only grows: a long-lived process (the language server) keeps each
+    /// distinct name it has seen, at most [`crate::limits`]' name length apiece.
+    #[must_use]
+    pub fn named(name: &str) -> Action {
+        use std::collections::BTreeSet;
+        use std::sync::{Mutex, PoisonError};
+        static NAMES: Mutex<BTreeSet<&'static str>> = Mutex::new(BTreeSet::new());
+        let mut names = NAMES.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(&known) = names.get(name) {
+            return Action::Named(known);
+        }
+        let leaked: &'static str = Box::leak(name.to_owned().into_boxed_str());
+        names.insert(leaked);
+        Action::Named(leaked)
     }
 
     /// The parse form: the action of a name.

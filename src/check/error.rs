@@ -11,6 +11,7 @@ mod grid;
 mod learner;
 mod predict;
 mod settings;
+mod states;
 mod tiles;
 
 pub use expect::ExpectError;
@@ -18,6 +19,7 @@ pub use grid::GridError;
 pub use learner::LearnerError;
 pub use predict::PredictError;
 pub use settings::{NumberError, SettingError, Sum};
+pub use states::StatesError;
 pub use tiles::TileError;
 
 use crate::ast::Span;
@@ -40,6 +42,7 @@ pub enum CheckErrorKind {
     Predict(PredictError),
     Number(NumberError),
     Setting(SettingError),
+    States(StatesError),
     Tile(TileError),
     /// A diagnostic written where it was found: the topics that have no kind enum yet.
     Written(Diagnostic),
@@ -69,6 +72,7 @@ impl CheckErrorKind {
             CheckErrorKind::Predict(e) => e,
             CheckErrorKind::Number(e) => e,
             CheckErrorKind::Setting(e) => e,
+            CheckErrorKind::States(e) => e,
             CheckErrorKind::Tile(e) => e,
             CheckErrorKind::Written(d) => d,
         }
@@ -168,6 +172,12 @@ impl From<NumberError> for CheckErrorKind {
 impl From<SettingError> for CheckErrorKind {
     fn from(e: SettingError) -> CheckErrorKind {
         CheckErrorKind::Setting(e)
+    }
+}
+
+impl From<StatesError> for CheckErrorKind {
+    fn from(e: StatesError) -> CheckErrorKind {
+        CheckErrorKind::States(e)
     }
 }
 

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use super::grid::cut_rows;
 use super::settings::{count, finite, integer};
-use super::{Checker, ExpectError, Grid};
+use super::{Checker, ExpectError, Grid, StatesError};
 use crate::art;
 use crate::ast::{
     self, ClaimExpr, ExpectStmt, QuantityExpr, QuantityKind, Rhs, SnapshotOf, Spanned, WindowExpr,
@@ -120,6 +120,12 @@ fn claim(
     subject: Subject,
     claim: &ClaimExpr,
 ) -> Option<Claim> {
+    if let Some((form, span)) = grid_only(claim) {
+        if ctx.grid.is_some_and(|g| !g.names.is_empty()) {
+            cx.report(StatesError::NeedsGrid { form }, span);
+            return None;
+        }
+    }
     Some(match claim {
         ClaimExpr::Policy { snapshot, art } => {
             let cells = if art.lines.is_empty() {
@@ -142,11 +148,11 @@ fn claim(
         ClaimExpr::ActionAt { cell, action } => {
             let a = action_name(cx, ctx, action);
             let grid = ctx.grid?;
-            let c = grid.cell(cx, cell)?;
+            let c = grid.place(cx, cell)?;
             let a = a?;
             if !grid.tile(c).kind.is_state() {
                 let symbol = grid.tile(c).symbol.clone();
-                cx.report(ExpectError::NoActionOn { symbol }, cell.span);
+                cx.report(ExpectError::NoActionOn { symbol }, cell.span());
                 return None;
             }
             Claim::ActionAt { cell: c, action: a }
@@ -179,6 +185,34 @@ fn claim(
         ClaimExpr::Number { quantity, cmp, rhs } => {
             number_claim(cx, ctx, subject, quantity, cmp.value, rhs)?
         }
+    })
+}
+
+/// The claims that draw or walk the map, which a file of named states does not have: the
+/// form's words and where it is written.
+fn grid_only(claim: &ClaimExpr) -> Option<(&'static str, ast::Span)> {
+    Some(match claim {
+        ClaimExpr::Policy { snapshot, art } => {
+            let form = if *snapshot {
+                "policy snapshot"
+            } else {
+                "policy"
+            };
+            (form, art.span)
+        }
+        ClaimExpr::Snapshot {
+            kind: SnapshotOf::Values,
+            body,
+        } => ("values snapshot", body.span),
+        ClaimExpr::Snapshot {
+            kind: SnapshotOf::Path,
+            body,
+        } => ("path snapshot", body.span),
+        ClaimExpr::PathReachesGoal(span) => ("path reaches goal", *span),
+        ClaimExpr::PathLength(cmp, _) => ("path length", cmp.span),
+        ClaimExpr::PathAvoids(what) => ("path avoids", what.span),
+        ClaimExpr::PathIs(moves) => ("path is", moves.span),
+        _ => return None,
     })
 }
 
@@ -267,7 +301,11 @@ fn number_claim(
 }
 
 fn action_name(cx: &mut Checker, ctx: &Context<'_>, word: &Spanned<String>) -> Option<Action> {
-    let found = Action::from_name(&word.value).or_else(|| Action::from_alias(&word.value));
+    // A `states` file's actions are its own names, found among the declared ones.
+    let named = ctx.actions.iter().find(|a| a.name() == word.value).copied();
+    let found = named
+        .or_else(|| Action::from_name(&word.value))
+        .or_else(|| Action::from_alias(&word.value));
     match found {
         Some(a) if ctx.actions.contains(&a) => Some(a),
         _ => {
@@ -426,11 +464,11 @@ fn quantity(
         QuantityKind::ExpectedReturn => Quantity::ExpectedReturn,
         QuantityKind::Value(cell) => {
             let grid = ctx.grid?;
-            let c = grid.cell(cx, cell)?;
+            let c = grid.place(cx, cell)?;
             if matches!(grid.tile(c).kind, TileKind::Wall) {
                 // A wall is no state: its "value" would be a 0 that any claim could match.
                 let symbol = grid.tile(c).symbol.clone();
-                cx.report(ExpectError::WallHasNoValue { symbol }, cell.span);
+                cx.report(ExpectError::WallHasNoValue { symbol }, cell.span());
                 return None;
             }
             Quantity::Value(c)

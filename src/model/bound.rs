@@ -15,6 +15,9 @@ use crate::scenario::{Action, Scenario, TileKind};
 /// At most this many outcomes: what `compile(scenario).outcomes.len()` cannot exceed.
 #[must_use]
 pub fn outcome_bound(scenario: &Scenario) -> u64 {
+    if let Some(explicit) = &scenario.explicit {
+        return super::explicit::outcome_bound(explicit);
+    }
     let builder = Builder::new(scenario);
     let moves: Vec<Action> = scenario
         .actions

@@ -93,6 +93,7 @@ fn opens_block(line: &str) -> Option<Option<Context>> {
     match first_word(line) {
         "tiles" => Some(Some(Context::Tiles)),
         "start" => Some(Some(Context::Start)),
+        "states" => Some(Some(Context::States)),
         "learner" => Some(Some(Context::Learner)),
         "grid" | "expect" => Some(None),
         _ => None,

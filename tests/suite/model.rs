@@ -131,6 +131,7 @@ impl Build {
                 skipped: Vec::new(),
                 spans: SourceSpans::default(),
                 coords: Default::default(),
+                explicit: None,
             },
         }
     }

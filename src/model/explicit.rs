@@ -1,0 +1,131 @@
+//! A `states` block's MDP: [`Explicit`] -> [`Mdp`], its outcomes as written.
+//!
+//! State `s` is the `s`-th state of the block (the cell `(0, s)` of its one-row grid);
+//! action `a` is the `a`-th action name. A state allows the actions it writes; a terminal
+//! (or goal) state has none. Each outcome `p s' reward R` is one [`Outcome`]: the mean of R
+//! as its reward, R's distribution interned in [`Mdp::reward_dists`] when it is random,
+//! terminated when `s'` is terminal, a success when `s'` is a goal. Outcomes are sorted by
+//! `(next, reward)` as the grid's are (the checker refused two with the same next state and
+//! reward), so `cum` is cumulative with the last exactly 1. No outcome sends an episode back
+//! to the start: an explicit MDP writes that as an outcome leading to the start state.
+//! What the greedy path walks (`intended`) is each action's most probable next state.
+
+use super::{Mdp, Outcome, TooLarge, offset, state_u32};
+use crate::scenario::{Explicit, Reward, Scenario, TileKind};
+
+/// At most this many outcomes: what `compile(scenario).outcomes.len()` is.
+#[must_use]
+pub fn outcome_bound(explicit: &Explicit) -> u64 {
+    explicit
+        .moves
+        .iter()
+        .flatten()
+        .map(|o| o.len() as u64)
+        .sum()
+}
+
+pub(super) fn compile(
+    scenario: &Scenario,
+    explicit: &Explicit,
+    max_outcomes: usize,
+) -> Result<Mdp, TooLarge> {
+    let n_states = explicit.names.len();
+    let n_actions = scenario.actions.len();
+    let kinds: Vec<&TileKind> = (0..n_states)
+        .map(|s| &scenario.tiles[scenario.cells[s]].kind)
+        .collect();
+    let mut initial: Vec<(usize, f64)> = scenario
+        .start
+        .0
+        .iter()
+        .map(|(cell, p)| (cell.col, *p))
+        .collect();
+    initial.sort_by_key(|&(s, _)| s);
+    let mut mdp = Mdp {
+        rows: 1,
+        cols: n_states,
+        n_states,
+        n_actions,
+        actions: scenario.actions.clone(),
+        initial,
+        terminal: kinds.iter().map(|k| k.is_terminal()).collect(),
+        wall: vec![false; n_states],
+        allowed: Vec::with_capacity(n_states),
+        offsets: Vec::with_capacity(n_states * n_actions + 1),
+        outcomes: Vec::new(),
+        reward_dists: Vec::new(),
+        intended: Vec::with_capacity(n_states * n_actions),
+        discount: scenario.discount,
+        episode_limit: scenario.episode_limit,
+    };
+    mdp.offsets.push(0);
+    for (s, per_action) in explicit.moves.iter().enumerate() {
+        let mut allowed = 0u16;
+        for (a, list) in per_action.iter().enumerate() {
+            if mdp.outcomes.len() + list.len() > max_outcomes {
+                return Err(TooLarge {
+                    outcomes: (mdp.outcomes.len() + list.len()) as u64,
+                    states: s,
+                });
+            }
+            if !list.is_empty() {
+                // The checker allows at most 16 action names, the width of the mask.
+                allowed |= 1u16
+                    .checked_shl(u32::try_from(a).unwrap_or(u32::MAX))
+                    .unwrap_or(0);
+            }
+            let first = mdp.outcomes.len();
+            for o in list {
+                let dist = match &o.reward {
+                    Reward::Constant(_) => Outcome::CONSTANT_REWARD,
+                    random => intern(&mut mdp.reward_dists, random),
+                };
+                mdp.outcomes.push(Outcome {
+                    prob: o.prob,
+                    cum: 0.0,
+                    reward: o.reward.mean(),
+                    next: state_u32(o.next),
+                    reward_dist: dist,
+                    terminated: mdp.terminal[o.next],
+                    success: matches!(kinds[o.next], TileKind::Goal),
+                });
+            }
+            let written = &mut mdp.outcomes[first..];
+            written.sort_by(|x, y| {
+                x.next
+                    .cmp(&y.next)
+                    .then(x.reward.total_cmp(&y.reward))
+                    .then(x.reward_dist.cmp(&y.reward_dist))
+            });
+            let mut cum = 0.0;
+            for o in written.iter_mut() {
+                cum += o.prob;
+                o.cum = cum;
+            }
+            if let Some(last) = written.last_mut() {
+                last.cum = 1.0;
+            }
+            let likeliest = written
+                .iter()
+                .fold(None::<&Outcome>, |best, o| match best {
+                    Some(b) if b.prob >= o.prob => Some(b),
+                    _ => Some(o),
+                })
+                .map_or(Mdp::NO_CELL, |o| o.next);
+            mdp.intended.push(likeliest);
+            mdp.offsets.push(offset(mdp.outcomes.len()));
+        }
+        mdp.allowed.push(allowed);
+    }
+    Ok(mdp)
+}
+
+/// The index of `reward` in `dists`, added the first time it is seen.
+fn intern(dists: &mut Vec<Reward>, reward: &Reward) -> u32 {
+    let i = dists.iter().position(|d| d == reward).unwrap_or_else(|| {
+        dists.push(reward.clone());
+        dists.len() - 1
+    });
+    // Invariant: at most one distribution per outcome, and the outcomes fit in u32.
+    u32::try_from(i).expect("reward distributions fit in u32")
+}
