@@ -417,6 +417,14 @@ pub enum QuantityKind {
     GapToOptimum,
     /// `rms error over WINDOW` (a predicting learner).
     RmsError(Spanned<WindowExpr>),
+    /// `rate of ACTION at PLACE over WINDOW`.
+    ActionRate {
+        action: Spanned<String>,
+        at: Place,
+        window: Spanned<WindowExpr>,
+    },
+    /// `optimal action rate over WINDOW`.
+    OptimalActionRate(Spanned<WindowExpr>),
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -529,6 +529,37 @@ impl<'a> Ctx<'a> {
                 None => Observed::Undefined("nothing was trained"),
             },
             Quantity::RmsError(w) => window_mean_of(view.errors, *w, |&x| x),
+            Quantity::ActionRate {
+                action,
+                state,
+                window,
+            } => {
+                let s = self.scenario.state_of(*state);
+                let a = self.mdp.actions.iter().position(|x| x == action);
+                let from_s: Vec<&Episode> = window_slice(view.episodes, *window)
+                    .iter()
+                    .filter(|e| e.start as usize == s)
+                    .collect();
+                if from_s.is_empty() {
+                    return Observed::Undefined("no episode of the window started there");
+                }
+                let took = from_s
+                    .iter()
+                    .filter(|e| a.is_some_and(|a| usize::from(e.first) == a))
+                    .count();
+                Observed::Number(took as f64 / from_s.len() as f64)
+            }
+            Quantity::OptimalActionRate(w) => window_mean(view, *w, |e| {
+                let best = self
+                    .optimal_best
+                    .get(e.start as usize)
+                    .copied()
+                    .unwrap_or(0);
+                let optimal = e.first != Episode::NO_ACTION
+                    && u32::from(e.first) < 16
+                    && best & (1 << e.first) != 0;
+                f64::from(u8::from(optimal))
+            }),
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),
                 None if self.starts_unbounded(self.training.optimal.unbounded.as_ref()) => {
@@ -662,17 +693,22 @@ fn window_mean(view: &View<'_>, w: Window, f: impl Fn(&Episode) -> f64) -> Obser
     window_mean_of(view.episodes, w, f)
 }
 
-/// The mean of `f` over the items of `episodes` (one per episode) in the window.
-fn window_mean_of<T>(episodes: &[T], w: Window, f: impl Fn(&T) -> f64) -> Observed {
-    let mut total = 0.0;
-    let mut n = 0usize;
+/// The items of `episodes` (one per episode) in the window.
+fn window_slice<T>(episodes: &[T], w: Window) -> &[T] {
     let len = episodes.len() as u64;
     let (from, to) = match w {
         Window::Last(k) => (len.saturating_sub(k), len),
         Window::First(k) => (0, k.min(len)),
         Window::Range { first, last } => ((first - 1).min(len), last.min(len)),
     };
-    for e in &episodes[from as usize..to as usize] {
+    &episodes[from as usize..to as usize]
+}
+
+/// The mean of `f` over the items of `episodes` (one per episode) in the window.
+fn window_mean_of<T>(episodes: &[T], w: Window, f: impl Fn(&T) -> f64) -> Observed {
+    let mut total = 0.0;
+    let mut n = 0usize;
+    for e in window_slice(episodes, w) {
         total += f(e);
         n += 1;
     }

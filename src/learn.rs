@@ -82,6 +82,29 @@ pub struct Episode {
     pub success: bool,
     /// The episode was cut at the episode limit (or [`crate::limits::SAFETY_CAP`]), not terminated.
     pub truncated: bool,
+    /// The state the episode started in.
+    pub start: u32,
+    /// The first action it took there ([`Episode::NO_ACTION`] when it took none, or when
+    /// a predicting learner followed its policy): a bandit's pull, Example 6.7's `left`.
+    pub first: u16,
+}
+
+impl Episode {
+    /// [`Episode::first`] of an episode that took no action of its own.
+    pub const NO_ACTION: u16 = u16::MAX;
+
+    /// An episode starting in `start` before its first step.
+    #[must_use]
+    pub fn starting(start: usize) -> Episode {
+        Episode {
+            ret: 0.0,
+            length: 0,
+            success: false,
+            truncated: false,
+            start: u32::try_from(start).unwrap_or(u32::MAX),
+            first: Episode::NO_ACTION,
+        }
+    }
 }
 
 /// Why a run stopped. Episodes are counted from 1: `Converged { episode: 40 }` means

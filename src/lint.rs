@@ -52,7 +52,7 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
                     "rlgrid::lint::unbounded_return",
                     format!(
                         "discount 1 and a loop that pays forever from {}: returns grow without bound",
-                        crate::render::describe::cell(scenario.coords, scenario.cell_of(s))
+                        scenario.place_name(scenario.cell_of(s))
                     ),
                     scenario.spans.discount.unwrap_or(scenario.spans.grid),
                 )

@@ -689,6 +689,16 @@ pub enum Quantity {
     GapToOptimum,
     /// Mean over runs and over the window of a predicting learner's RMS error per episode.
     RmsError(Window),
+    /// The share of the window's episodes started in `state` whose first action was
+    /// `action`.
+    ActionRate {
+        action: Action,
+        state: Cell,
+        window: Window,
+    },
+    /// The share of the window's episodes whose first action was one of the optimum's
+    /// best actions in their start state.
+    OptimalActionRate(Window),
 }
 
 /// A predicate over the greedy path from the start (most likely start cell, argmax moves).

@@ -1041,6 +1041,14 @@ impl Builder<'_> {
             Rule::q_episodes_to_converge => QuantityKind::EpisodesToConverge,
             Rule::q_gap => QuantityKind::GapToOptimum,
             Rule::q_rms_error => QuantityKind::RmsError(self.build_window(need(parts.next()))),
+            Rule::q_action_rate => QuantityKind::ActionRate {
+                action: self.build_word(&need(parts.next())),
+                at: self.build_place(need(parts.next())),
+                window: self.build_window(need(parts.next())),
+            },
+            Rule::q_optimal_action_rate => {
+                QuantityKind::OptimalActionRate(self.build_window(need(parts.next())))
+            }
             other => unreachable_rule(other),
         };
         QuantityExpr { span, kind }

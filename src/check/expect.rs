@@ -494,6 +494,23 @@ fn quantity(
             super::predict::check_rms_subject(cx, ctx.learners, subject, q.span)?;
             Quantity::RmsError(window(cx, ctx, subject, w)?)
         }
+        QuantityKind::ActionRate {
+            action,
+            at,
+            window: w,
+        } => {
+            let a = action_name(cx, ctx, action);
+            let state = ctx.grid?.place(cx, at);
+            let w = window(cx, ctx, subject, w)?;
+            Quantity::ActionRate {
+                action: a?,
+                state: state?,
+                window: w,
+            }
+        }
+        QuantityKind::OptimalActionRate(w) => {
+            Quantity::OptimalActionRate(window(cx, ctx, subject, w)?)
+        }
     })
 }
 

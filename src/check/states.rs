@@ -114,7 +114,11 @@ impl Checker {
             }
             match self.outcomes(outcomes, &names) {
                 Some(list) => moves[s].push((a, list, action.span)),
-                None => ok = false,
+                // Kept, empty, so that a second line of the action is still reported.
+                None => {
+                    moves[s].push((a, Vec::new(), action.span));
+                    ok = false;
+                }
             }
         }
         if actions.len() > MAX_ACTIONS {

@@ -139,6 +139,8 @@ fn opens_block(tokens: &[Token<'_>]) -> Option<Block> {
         return Some(Block::Written);
     }
     Some(match code.first() {
+        // A `states` line's words are its own: kept as written, trimmed and indented.
+        Some(Token::Word("states")) => Block::Written,
         Some(Token::Word("tiles")) => Block::Legend,
         Some(Token::Word("start")) => Block::Start,
         Some(Token::Word("learner")) => Block::Settings,

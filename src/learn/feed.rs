@@ -101,12 +101,8 @@ fn feed<A: Agent>(
         agent.begin_episode(episodes.len() as u64);
         given.set(Some(list[i].action));
         agent.first_action(list[i].state, rng);
-        let mut ep = Episode {
-            ret: 0.0,
-            length: 0,
-            success: false,
-            truncated: false,
-        };
+        let mut ep = Episode::starting(list[i].state);
+        ep.first = u16::try_from(list[i].action).unwrap_or(Episode::NO_ACTION);
         loop {
             let e = list[i];
             let step = Step {

@@ -251,12 +251,7 @@ fn episode(
 ) -> (Episode, bool) {
     let mdp = env.mdp;
     let mut s = env.start(rng);
-    let mut ep = Episode {
-        ret: 0.0,
-        length: 0,
-        success: false,
-        truncated: false,
-    };
+    let mut ep = Episode::starting(s);
     let mut tr = Trajectory {
         states: vec![s],
         rewards: Vec::new(),

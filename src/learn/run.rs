@@ -176,18 +176,15 @@ pub(crate) trait Agent {
 fn episode<A: Agent>(env: &Env<'_>, agent: &mut A, rng: &mut Rng, budget: u64) -> (Episode, bool) {
     let allowed = &env.mdp.allowed;
     let mut s = env.start(rng);
-    let mut ep = Episode {
-        ret: 0.0,
-        length: 0,
-        success: false,
-        truncated: false,
-    };
+    let mut ep = Episode::starting(s);
     if allowed.get(s).is_none_or(|&m| m == 0) || env.limit == 0 {
         ep.truncated = env.limit == 0;
         agent.end_episode(true);
         return (ep, false);
     }
     let mut a = agent.first_action(s, rng);
+    // At most 16 actions: the index fits.
+    ep.first = u16::try_from(a).unwrap_or(Episode::NO_ACTION);
     let mut cut = false;
     let stop_at = env.limit.min(budget);
     loop {

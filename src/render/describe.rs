@@ -112,17 +112,30 @@ pub fn window_name(w: Window) -> String {
 }
 
 #[must_use]
-pub fn quantity_name(coords: Coords, q: &Quantity) -> String {
+pub fn quantity_name(scenario: &Scenario, q: &Quantity) -> String {
     match q {
         Quantity::MeanReturn(w) => format!("mean return over {}", window_name(*w)),
         Quantity::MeanLength(w) => format!("mean length over {}", window_name(*w)),
         Quantity::SuccessRate(w) => format!("success rate over {}", window_name(*w)),
         Quantity::SuccessProbability => String::from("success probability"),
         Quantity::ExpectedReturn => String::from("expected return"),
-        Quantity::Value(c) => format!("value at {}", cell(coords, *c)),
+        Quantity::Value(c) => format!("value at {}", scenario.place_name(*c)),
         Quantity::EpisodesToConverge => String::from("episodes to converge"),
         Quantity::GapToOptimum => String::from("gap to optimum"),
         Quantity::RmsError(w) => format!("rms error over {}", window_name(*w)),
+        Quantity::ActionRate {
+            action,
+            state,
+            window,
+        } => format!(
+            "rate of {} at {} over {}",
+            action.name(),
+            scenario.place_name(*state),
+            window_name(*window)
+        ),
+        Quantity::OptimalActionRate(w) => {
+            format!("optimal action rate over {}", window_name(*w))
+        }
     }
 }
 
@@ -130,7 +143,7 @@ pub fn quantity_name(coords: Coords, q: &Quantity) -> String {
 /// only when it is wider than a tie).
 #[must_use]
 pub fn number_claim(
-    coords: Coords,
+    scenario: &Scenario,
     quantity: &Quantity,
     cmp: Comparison,
     value: f64,
@@ -143,7 +156,7 @@ pub fn number_claim(
     };
     format!(
         "{} {} {}{within}",
-        quantity_name(coords, quantity),
+        quantity_name(scenario, quantity),
         cmp.symbol(),
         claim(value)
     )
@@ -161,10 +174,10 @@ pub fn versus_claim(
 ) -> String {
     format!(
         "{} {} {} {}",
-        quantity_name(scenario.coords, quantity),
+        quantity_name(scenario, quantity),
         cmp.symbol(),
         subject_name(scenario, other),
-        quantity_name(scenario.coords, other_quantity)
+        quantity_name(scenario, other_quantity)
     )
 }
 
@@ -177,7 +190,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
             cmp,
             value,
             tolerance,
-        } => number_claim(scenario.coords, quantity, *cmp, *value, *tolerance),
+        } => number_claim(scenario, quantity, *cmp, *value, *tolerance),
         Claim::Versus {
             quantity,
             cmp,
@@ -198,11 +211,7 @@ pub fn expected(scenario: &Scenario, e: &Expectation) -> String {
         ),
         Claim::Policy { .. } => String::from("the greedy policy drawn in the file"),
         Claim::ActionAt { cell, action } => {
-            format!(
-                "`{}` at {}",
-                action.name(),
-                self::cell(scenario.coords, *cell)
-            )
+            format!("`{}` at {}", action.name(), scenario.place_name(*cell))
         }
         Claim::Path(check) => match check {
             PathCheck::ReachesGoal => String::from("path reaches a goal"),

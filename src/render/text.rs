@@ -14,6 +14,7 @@
 mod curve;
 mod grid;
 pub(crate) mod predict;
+mod states;
 
 // For the terminal views (`tui`): the same curve and heat map as the report.
 #[cfg(feature = "tui")]
@@ -27,7 +28,7 @@ use crate::expect::ExpectationResult;
 use crate::learn::{Majority, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Method, Solution};
-use crate::render::describe::{LineIndex, cell, observed, plural};
+use crate::render::describe::{LineIndex, observed, plural};
 use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
 use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
@@ -170,12 +171,17 @@ fn header(out: &mut String, scenario: &Scenario, file: &str, width: Option<usize
         super::terminal::visible(&scenario.name),
         super::terminal::visible(file)
     );
+    let layout = match &scenario.explicit {
+        Some(explicit) => plural(explicit.names.len(), "state"),
+        None => format!("{} x {} grid", scenario.rows, scenario.cols),
+    };
+    let dynamics = match &scenario.explicit {
+        Some(_) => String::from("outcomes as written"),
+        None => super::show::declared(&scenario.dynamics),
+    };
     let model = format!(
-        "  {} x {} grid, actions {}, {}, discount {}{}",
-        scenario.rows,
-        scenario.cols,
+        "  {layout}, actions {}, {dynamics}, discount {}{}",
         actions.join(" "),
-        super::show::declared(&scenario.dynamics),
         fixed(scenario.discount, 2),
         scenario
             .episode_limit
@@ -293,7 +299,12 @@ const LISTED_WIDTH: usize = 78;
 /// policies and the cells where the fewest runs agree.
 fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
     let mut lines = vec![format!(
-        "  arrows: majority of {} runs, ? where none has over half; values: mean V",
+        "  {}: majority of {} runs, ? where none has over half; values: mean V",
+        if scenario.explicit.is_some() {
+            "actions"
+        } else {
+            "arrows"
+        },
         m.runs
     )];
     let distinct = m.distinct();
@@ -313,10 +324,13 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
     let mut count = 0;
     for &s in split.iter().take(LISTED_CELLS) {
         let Some(a) = m.policy[s] else { continue };
+        let drawn = match scenario.explicit {
+            Some(_) => mdp.actions[a].name().to_owned(),
+            None => mdp.actions[a].glyph().to_string(),
+        };
         let item = format!(
-            " {} {} {} of {}",
-            cell(scenario.coords, scenario.cell_of(s)),
-            mdp.actions[a].glyph(),
+            " {} {drawn} {} of {}",
+            scenario.place_name(scenario.cell_of(s)),
             m.agreeing[s],
             m.runs
         );
@@ -331,7 +345,14 @@ fn agreement(scenario: &Scenario, mdp: &Mdp, m: &Majority) -> Vec<String> {
     }
     lines.push(format!(
         "  {distinct} distinct greedy policies; runs disagree at {}{}",
-        plural(split.len(), "cell"),
+        plural(
+            split.len(),
+            if scenario.explicit.is_some() {
+                "state"
+            } else {
+                "cell"
+            }
+        ),
         if split.len() > count {
             "; the fewest agree at"
         } else {

@@ -99,7 +99,7 @@ fn failure_parts(
                 format!(
                     "expected `{}` at {}, the greedy action there is {got}.",
                     action.name(),
-                    describe::cell(loaded.scenario.coords, *cell)
+                    loaded.scenario.place_name(*cell)
                 ),
                 String::new(),
             )
@@ -113,7 +113,7 @@ fn failure_parts(
                 tolerance,
             },
         ) => {
-            let expected = number_claim(loaded.scenario.coords, quantity, *cmp, *value, *tolerance);
+            let expected = number_claim(&loaded.scenario, quantity, *cmp, *value, *tolerance);
             match observed {
                 Observed::Number(x) => (
                     format!("actual {}", claim(*x)),
@@ -239,7 +239,7 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
     } else {
         let end = path.cells.last().copied().unwrap_or(0);
         let c = loaded.scenario.cell_of(end);
-        let at = describe::cell(loaded.scenario.coords, c);
+        let at = loaded.scenario.place_name(c);
         format!("it ends at {at} without reaching a goal")
     };
     let label = format!("the greedy path is `{}` ({n} moves)", moves(path));
@@ -260,7 +260,7 @@ fn path_failure(loaded: &Loaded, path: &GreedyPath, check: &PathCheck) -> (Strin
             match at {
                 Some(c) => format!(
                     "expected the path to avoid `{name}`, it enters {}.",
-                    describe::cell(loaded.scenario.coords, c)
+                    loaded.scenario.place_name(c)
                 ),
                 None => format!("expected the path to avoid `{name}`; {ending}."),
             }

@@ -43,6 +43,9 @@ pub fn marked_lines(
     color: bool,
     width: Option<usize>,
 ) -> Vec<String> {
+    if let Some(explicit) = &scenario.explicit {
+        return super::states::lines(scenario, explicit, mdp, policy, marked, v);
+    }
     if scenario.rows > MAX_DRAWN_ROWS || scenario.cols > MAX_DRAWN_COLS {
         return vec![format!(
             "  ({} x {} grid: too large to draw; use --format json)",

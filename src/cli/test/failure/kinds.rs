@@ -98,7 +98,7 @@ pub(super) fn values(
                 String::from("no value")
             };
             // The cell as the file names cells (`cells (x, y) from bottom left`, or the default).
-            let at = crate::render::describe::cell(scenario.coords, at);
+            let at = scenario.place_name(at);
             Some(format!("  {at}  {} → {new}", old_cells.get(s)?))
         })
         .collect();
