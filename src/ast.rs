@@ -342,6 +342,8 @@ pub struct ExpectStmt {
     pub in_runs: Option<Number>,
 }
 
+// One per `expect` statement, never copied in bulk: boxing would only add noise.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum ClaimExpr {
     /// `policy { art }` or `policy snapshot { art }`.

@@ -409,3 +409,23 @@ fn ucb1_and_the_exploration_function_drive_q_learning_to_the_goal() {
         }
     }
 }
+
+#[test]
+fn q_learning_maxes_over_the_next_states_own_actions_in_a_states_file() {
+    // Actions [go, stop]: A has only `go` (to B, reward 0), B only `stop` (ends, -1).
+    // α 0.5, γ 1, greedy. Episode 1: Q(A, go) = 0 + 0.5·[0 + max_B Q − 0] = 0, with
+    // max_B over B's own action `stop` only (Q 0); Q(B, stop) = 0.5·(−1) = −0.5.
+    // Episode 2: Q(A, go) = 0.5·[0 + (−0.5)] = −0.25 (a max over every action would
+    // take B's unavailable `go` at 0 and leave 0); Q(B, stop) = −0.5 + 0.5·(−1 + 0.5) = −0.75.
+    let source =
+        "states {\n  A start\n  A go -> B reward 0\n  B stop -> end reward -1\n  end terminal\n}\n";
+    let loaded = crate::load_str(source, "per-state.rlgrid", crate::Limits::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mdp = &loaded.mdp;
+    assert_eq!((mdp.n_states, mdp.n_actions), (3, 2));
+    assert_eq!(mdp.allowed, vec![0b01, 0b10, 0]);
+    let mut l = hand_learner(mdp, Algorithm::QLearning, 2);
+    l.discount = 1.0;
+    let q = q_after(mdp, &l);
+    close(&[q[0], q[3]], &[-0.25, -0.75]);
+}

@@ -8,7 +8,8 @@
 //! `(next, reward)` as the grid's are (the checker refused two with the same next state and
 //! reward), so `cum` is cumulative with the last exactly 1. No outcome sends an episode back
 //! to the start: an explicit MDP writes that as an outcome leading to the start state.
-//! What the greedy path walks (`intended`) is each action's most probable next state.
+//! What the greedy path walks (`intended`) is each action's most probable next state. An
+//! outcome of probability 0 is dropped.
 
 use super::{Mdp, Outcome, TooLarge, offset, state_u32};
 use crate::scenario::{Explicit, Reward, Scenario, TileKind};
@@ -68,14 +69,15 @@ pub(super) fn compile(
                     states: s,
                 });
             }
-            if !list.is_empty() {
+            if list.iter().any(|o| o.prob > 0.0) {
                 // The checker allows at most 16 action names, the width of the mask.
                 allowed |= 1u16
                     .checked_shl(u32::try_from(a).unwrap_or(u32::MAX))
                     .unwrap_or(0);
             }
             let first = mdp.outcomes.len();
-            for o in list {
+            // An outcome of probability 0 never happens: it is not stored.
+            for o in list.iter().filter(|o| o.prob > 0.0) {
                 let dist = match &o.reward {
                     Reward::Constant(_) => Outcome::CONSTANT_REWARD,
                     random => intern(&mut mdp.reward_dists, random),
