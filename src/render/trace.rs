@@ -7,7 +7,6 @@
 
 use serde::Serialize;
 
-use super::describe::cell;
 use super::json::{Num, nums};
 use super::number::{compact, worked};
 use crate::learn::{Choice, Entry, Policy, StepEnd, Target, Trace, TraceLine, TraceStep, Update};
@@ -65,7 +64,7 @@ struct Words<'a> {
 
 impl Words<'_> {
     fn state(&self, s: usize) -> String {
-        cell(self.scenario.coords, self.scenario.cell_of(s))
+        self.scenario.place_name(self.scenario.cell_of(s))
     }
 
     fn action(&self, a: usize) -> &'static str {
