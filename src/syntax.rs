@@ -106,6 +106,7 @@ impl Context {
                 "description",
                 "grid",
                 "states",
+                "policy",
                 "tiles",
                 "legend",
                 "start",
@@ -429,6 +430,11 @@ impl Builder<'_> {
                 let mut block = self.build_raw_block(need(next()));
                 block.span = span;
                 ItemKind::Grid(block)
+            }
+            Rule::policy_block => {
+                let name = self.build_word(&need(next()));
+                let art = self.build_raw_block(need(next()));
+                ItemKind::Policy(crate::ast::PolicyBlock { name, art })
             }
             Rule::tiles_block => ItemKind::Tiles(self.build_tiles(inner)),
             Rule::states_block => ItemKind::States(crate::ast::StatesBlock {

@@ -95,7 +95,7 @@ fn opens_block(line: &str) -> Option<Option<Context>> {
         "start" => Some(Some(Context::Start)),
         "states" => Some(Some(Context::States)),
         "learner" => Some(Some(Context::Learner)),
-        "grid" | "expect" => Some(None),
+        "grid" | "policy" | "expect" => Some(None),
         _ => None,
     }
 }
