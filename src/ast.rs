@@ -82,6 +82,8 @@ pub enum ItemKind {
     Grid(Block),
     /// `grid after N steps { ... }`: the map from a run's N-th step on.
     GridAfter(GridAfter),
+    /// `states { ... }`: an explicit MDP instead of a grid.
+    States(StatesBlock),
     /// `policy NAME { arrows }`: a policy for learners to `predict`.
     Policy(PolicyBlock),
     Tiles(Vec<TileEntry>),
@@ -130,6 +132,66 @@ pub struct GridAfter {
     pub after: Number,
     /// Its rows; the span runs from `grid` to the closing `}`.
     pub block: Block,
+}
+
+/// `states { ... }`: its lines in order, and its span from `states` to `}`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatesBlock {
+    pub lines: Vec<StateLine>,
+    pub span: Span,
+}
+
+/// One line of a `states` block.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateLine {
+    /// `A start 0.5`, `end terminal`, `G goal`.
+    Declare {
+        span: Span,
+        name: Spanned<String>,
+        flags: Vec<StateFlag>,
+    },
+    /// `A left -> B reward 0, ...`.
+    Move {
+        span: Span,
+        state: Spanned<String>,
+        action: Spanned<String>,
+        outcomes: Vec<OutcomeExpr>,
+    },
+}
+
+/// What a declaration line says about its state.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateFlag {
+    /// `start`, with its probability when written.
+    Start(Span, Option<Number>),
+    Terminal(Span),
+    Goal(Span),
+}
+
+/// `0.8 B reward 1`: one outcome of a state's action.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutcomeExpr {
+    pub span: Span,
+    pub probability: Option<Number>,
+    pub next: Spanned<String>,
+    pub reward: Option<RewardExpr>,
+}
+
+/// Where an expectation looks: a cell of the grid, or a state of `states` by name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Place {
+    Cell(Spanned<(Number, Number)>),
+    Name(Spanned<String>),
+}
+
+impl Place {
+    #[must_use]
+    pub fn span(&self) -> Span {
+        match self {
+            Place::Cell(c) => c.span,
+            Place::Name(n) => n.span,
+        }
+    }
 }
 
 /// `c cliff reward -100 then back to start`.
@@ -324,6 +386,8 @@ pub struct ExpectStmt {
     pub in_runs: Option<Number>,
 }
 
+// One per `expect` statement, never copied in bulk: boxing would only add noise.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum ClaimExpr {
     /// `policy { art }` or `policy snapshot { art }`.
@@ -340,7 +404,7 @@ pub enum ClaimExpr {
     },
     /// `action at (r, c) is up`.
     ActionAt {
-        cell: Spanned<(Number, Number)>,
+        cell: Place,
         action: Spanned<String>,
     },
     PathReachesGoal(Span),
@@ -401,13 +465,21 @@ pub enum QuantityKind {
     SuccessRate(Spanned<WindowExpr>),
     SuccessProbability,
     ExpectedReturn,
-    Value(Spanned<(Number, Number)>),
+    Value(Place),
     EpisodesToConverge,
     GapToOptimum,
     /// `rms error over WINDOW` (a predicting learner).
     RmsError(Spanned<WindowExpr>),
     /// `cumulative reward at step N` or `over steps A..B`.
     CumulativeReward(Spanned<StepsExpr>),
+    /// `rate of ACTION at PLACE over WINDOW`.
+    ActionRate {
+        action: Spanned<String>,
+        at: Place,
+        window: Spanned<WindowExpr>,
+    },
+    /// `optimal action rate over WINDOW`.
+    OptimalActionRate(Spanned<WindowExpr>),
 }
 
 /// The steps of a `cumulative reward` quantity, as written.

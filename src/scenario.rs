@@ -68,6 +68,9 @@ pub enum Action {
     Stay,
     /// CS188's exit: the only action on an exit cell, and only there.
     Exit,
+    /// An action of a `states` block, by its name (interned once per process, so that an
+    /// action stays `Copy` and names itself: [`Action::named`]). It has no direction.
+    Named(&'static str),
 }
 
 impl Action {
@@ -96,7 +99,7 @@ impl Action {
             Action::DownRight => (1, 1),
             Action::DownLeft => (1, -1),
             Action::UpLeft => (-1, -1),
-            Action::Stay | Action::Exit => (0, 0),
+            Action::Stay | Action::Exit | Action::Named(_) => (0, 0),
         }
     }
 
@@ -115,6 +118,7 @@ impl Action {
             Action::DownRight => Action::UpRight,
             Action::Stay => Action::Stay,
             Action::Exit => Action::Exit,
+            Action::Named(name) => Action::Named(name),
         }
     }
 
@@ -543,6 +547,10 @@ pub struct Scenario {
     /// final one, in order; empty when the file has one grid. `cells` is the final map,
     /// the one planners, renderers and expectations about a policy refer to.
     pub earlier: Vec<EarlierMap>,
+    /// A `states` block's MDP, when the file has one instead of a grid. The grid is then
+    /// one row of one cell per state (`(0, s)`): a floor, start, goal or hole cell as the
+    /// state is declared, so that what reads tiles (terminal, success, starts) reads it.
+    pub explicit: Option<Explicit>,
 }
 
 /// One map of a changing environment before the final one (`docs/language.md`,
@@ -554,6 +562,32 @@ pub struct EarlierMap {
     /// The run's step count at which the next map takes effect: this map is stepped in
     /// for the steps before it.
     pub until: u64,
+}
+
+/// The states of a `states` block, and every outcome of their actions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explicit {
+    /// State `s`'s name, in the order the block first writes them.
+    pub names: Vec<String>,
+    /// Per state, per action index (of [`Scenario::actions`]): its outcomes, empty when the
+    /// state does not have that action.
+    pub moves: Vec<Vec<Vec<ExplicitOutcome>>>,
+}
+
+/// One outcome of an explicit state's action: `P[s][a]`'s `(p, s', r)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExplicitOutcome {
+    pub prob: f64,
+    pub next: usize,
+    pub reward: Reward,
+}
+
+impl Explicit {
+    /// The state named `name`.
+    #[must_use]
+    pub fn state(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
 }
 
 /// Places in the source that later phases report against.
@@ -570,6 +604,22 @@ impl Scenario {
     #[must_use]
     pub fn tile_at(&self, cell: Cell) -> &Tile {
         &self.tiles[self.cells[cell.row * self.cols + cell.col]]
+    }
+
+    /// How the file names `cell`: `(r, c)` as `cells` says, or a `states` block's name.
+    #[must_use]
+    pub fn place_name(&self, cell: Cell) -> String {
+        match &self.explicit {
+            Some(explicit) => explicit
+                .names
+                .get(cell.col)
+                .cloned()
+                .unwrap_or_else(|| String::from("?")),
+            None => {
+                let (a, b) = self.coords.written(cell);
+                format!("({a}, {b})")
+            }
+        }
     }
 
     #[must_use]
@@ -669,6 +719,16 @@ pub enum Quantity {
     /// The reward a run collected after its step `from` up to its step `to` (`from` 0:
     /// from the start), averaged over runs; a learner stopped `until N steps` records it.
     CumulativeReward { from: u64, to: u64 },
+    /// The share of the window's episodes started in `state` whose first action was
+    /// `action`.
+    ActionRate {
+        action: Action,
+        state: Cell,
+        window: Window,
+    },
+    /// The share of the window's episodes whose first action was one of the optimum's
+    /// best actions in their start state.
+    OptimalActionRate(Window),
 }
 
 /// A predicate over the greedy path from the start (most likely start cell, argmax moves).

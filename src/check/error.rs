@@ -12,6 +12,7 @@ mod learner;
 mod phases;
 mod predict;
 mod settings;
+mod states;
 mod sweep;
 mod tiles;
 
@@ -21,6 +22,7 @@ pub use learner::LearnerError;
 pub use phases::PhaseError;
 pub use predict::PredictError;
 pub use settings::{NumberError, SettingError, Sum};
+pub use states::StatesError;
 pub use sweep::SweepError;
 pub use tiles::TileError;
 
@@ -45,6 +47,7 @@ pub enum CheckErrorKind {
     Predict(PredictError),
     Number(NumberError),
     Setting(SettingError),
+    States(StatesError),
     Sweep(SweepError),
     Tile(TileError),
     /// A diagnostic written where it was found: the topics that have no kind enum yet.
@@ -76,6 +79,7 @@ impl CheckErrorKind {
             CheckErrorKind::Predict(e) => e,
             CheckErrorKind::Number(e) => e,
             CheckErrorKind::Setting(e) => e,
+            CheckErrorKind::States(e) => e,
             CheckErrorKind::Sweep(e) => e,
             CheckErrorKind::Tile(e) => e,
             CheckErrorKind::Written(d) => d,
@@ -188,6 +192,12 @@ impl From<NumberError> for CheckErrorKind {
 impl From<SettingError> for CheckErrorKind {
     fn from(e: SettingError) -> CheckErrorKind {
         CheckErrorKind::Setting(e)
+    }
+}
+
+impl From<StatesError> for CheckErrorKind {
+    fn from(e: StatesError) -> CheckErrorKind {
+        CheckErrorKind::States(e)
     }
 }
 

@@ -132,6 +132,7 @@ impl Build {
                 spans: SourceSpans::default(),
                 coords: Default::default(),
                 earlier: Vec::new(),
+                explicit: None,
             },
         }
     }
