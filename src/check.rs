@@ -230,7 +230,8 @@ impl Checker {
             self.report(both, keyword);
         }
         let earlier = match (grid.as_mut(), grid_block) {
-            (Some(_), _) if states_block.is_some() => None,
+            // A states file has no earlier maps (a later grid was reported above).
+            (Some(_), _) if states_block.is_some() => Some(Vec::new()),
             (Some(grid), Some(block)) => self.later_grids(grid, block, &st.later_grids, &failed),
             _ => None,
         };

@@ -125,8 +125,25 @@ pub fn load_str(source: &str, file_name: &str, limits: Limits) -> Result<Loaded,
                 limits,
             })
         }
-        _ => Err(LoadError::Invalid(diagnostics(items))),
+        _ => {
+            if !items.iter().any(Diagnostic::is_error) {
+                items.push(silent_rejection(source));
+            }
+            Err(LoadError::Invalid(diagnostics(items)))
+        }
     }
+}
+
+/// What a file rejected without an error says: a check that gives up must report why,
+/// and when one does not (a bug), the user still gets a diagnostic and exit code 2
+/// rather than a silent failure.
+fn silent_rejection(source: &str) -> Diagnostic {
+    Diagnostic::error(
+        "rlgrid::check::internal",
+        "the checker rejected this file without saying why",
+        ast::Span::new(0, source.chars().next().map_or(0, char::len_utf8)),
+    )
+    .with_help("this is a bug in rlscript: please report it with the file")
 }
 
 /// How many outcomes the model may have: what the tables leave of `--max-memory`.

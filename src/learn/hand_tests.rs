@@ -420,7 +420,7 @@ fn q_learning_maxes_over_the_next_states_own_actions_in_a_states_file() {
     let source =
         "states {\n  A start\n  A go -> B reward 0\n  B stop -> end reward -1\n  end terminal\n}\n";
     let loaded = crate::load_str(source, "per-state.rlgrid", crate::Limits::default())
-        .unwrap_or_else(|e| panic!("{e}"));
+        .unwrap_or_else(|e| panic!("{e:?}"));
     let mdp = &loaded.mdp;
     assert_eq!((mdp.n_states, mdp.n_actions), (3, 2));
     assert_eq!(mdp.allowed, vec![0b01, 0b10, 0]);
