@@ -33,10 +33,10 @@ mod snapshots;
 pub use snapshots::drawn_path;
 
 use crate::Loaded;
-use crate::learn::{Episode, StopReason, best_actions};
+use crate::learn::{Episode, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Unbounded};
-use crate::report::{Spread, Training};
+use crate::report::{Spread, Training, took_optimal};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Metric, PathCheck, Quantity, Scenario,
     Subject, TileKind, Window,
@@ -203,18 +203,7 @@ struct Ctx<'a> {
 #[must_use]
 pub fn evaluate(loaded: &Loaded, training: &Training) -> Vec<ExpectationResult> {
     let mdp = &loaded.mdp;
-    let n = mdp.n_actions;
-    let unbounded = training.optimal.unbounded.as_ref();
-    let optimal_best = (0..mdp.n_states)
-        .map(|s| match unbounded.filter(|u| u.states[s]) {
-            // Where the return is unbounded, the optimal actions are those that keep
-            // collecting, not the (infinite) maxima of Q.
-            Some(u) => (0..n)
-                .filter(|&a| mdp.is_allowed(s, a) && u.is_optimal(s, a))
-                .fold(0u16, |mask, a| mask | (1 << a)),
-            None => best_actions(&training.optimal.q[s * n..(s + 1) * n], mdp.allowed[s]),
-        })
-        .collect();
+    let optimal_best = crate::report::optimal_actions(mdp, training);
     let optimal_return = training.optimal_evaluation.return_in_episode();
     let ctx = Ctx {
         scenario: &loaded.scenario,
@@ -625,15 +614,7 @@ impl<'a> Ctx<'a> {
                 Observed::Number(took as f64 / from_s.len() as f64)
             }
             Quantity::OptimalActionRate(w) => window_mean(view, *w, |e| {
-                let best = self
-                    .optimal_best
-                    .get(e.start as usize)
-                    .copied()
-                    .unwrap_or(0);
-                let optimal = e.first != Episode::NO_ACTION
-                    && u32::from(e.first) < 16
-                    && best & (1 << e.first) != 0;
-                f64::from(u8::from(optimal))
+                f64::from(u8::from(took_optimal(&self.optimal_best, e)))
             }),
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),

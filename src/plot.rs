@@ -1,11 +1,13 @@
 //! Writing the pictures of a run to a directory: a [`RunReport`] and its scenario in,
 //! SVG files out (drawn by [`crate::render::svg`]).
 //!
-//! The files are `curves.svg` (every learner's learning curve), `<learner>.svg` per
-//! learner and `optimal.svg` (the value-iteration optimum). Learner names are letters,
-//! digits, `-` and `_`, so they are safe file names; `optimal` is reserved by the
-//! checker, and a learner named `curves` (in any case) is written to `learner-curves.svg`
-//! so it cannot overwrite the chart. Two pictures whose names differ only in case would be
+//! The files are `curves.svg` (every learner's learning curve), `cumulative.svg` (the
+//! cumulative reward over steps), `optimal-action.svg` (a `states` file's % optimal
+//! action), `sweep-SETTING.svg` per swept setting, `<learner>.svg` per learner and
+//! `optimal.svg` (the value-iteration optimum). Learner names are letters, digits, `-`
+//! and `_`, so they are safe file names; `optimal` is reserved by the checker, and a
+//! learner named like a chart (`curves`, `sweep-x`, in any case) is written to
+//! `learner-curves.svg` so it cannot overwrite the chart. Two pictures whose names differ only in case would be
 //! one file on a case-insensitive file system: [`prepare`] refuses them before training,
 //! with every other reason a picture could not be written. Each file is written with
 //! [`crate::files::write_atomically`], so a reader never sees half a picture.
@@ -119,16 +121,41 @@ fn file_names(loaded: &Loaded) -> Vec<(String, String)> {
         .iter()
         .map(|l| (file_name(&l.name), format!("learner `{}`", l.name)));
     let optimum = (String::from("optimal.svg"), String::from("the optimum"));
+    let mut charts = vec![(
+        String::from("cumulative.svg"),
+        String::from("the cumulative reward"),
+    )];
+    if loaded.scenario.explicit.is_some() {
+        charts.push((
+            String::from(OPTIMAL_ACTION),
+            String::from("the % optimal action"),
+        ));
+    }
+    for sweep in loaded.scenario.sweeps() {
+        let what = format!("the sweep of `{}`", sweep.setting);
+        charts.push((sweep_file_name(sweep.setting), what));
+    }
+    charts.dedup_by(|a, b| a.0 == b.0);
     std::iter::once(chart)
+        .chain(charts)
         .chain(learners)
         .chain(std::iter::once(optimum))
         .collect()
 }
 
+/// The % optimal action chart, drawn for a `states` file (a bandit's Figure 2.2).
+const OPTIMAL_ACTION: &str = "optimal-action.svg";
+
+/// The chart of the sweeps of `setting`: `sweep-step-size.svg`.
+fn sweep_file_name(setting: &str) -> String {
+    format!("sweep-{}.svg", setting.replace(' ', "-"))
+}
+
 /// The pictures of a run as `(file name, SVG text)`, in the order they are written:
 /// the curves (only when a learner ran an episode), the cumulative reward (only when a
-/// learner stopped `until N steps` noted it), the learners in declaration order,
-/// the optimum.
+/// learner stopped `until N steps` noted it), the % optimal action (a `states` file whose
+/// learners chose actions), one chart per swept setting, the learners in declaration
+/// order, the optimum.
 ///
 /// # Errors
 /// When a picture cannot be drawn.
@@ -149,6 +176,19 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
     if let Some(chart) = svg::cumulative_svg(report, scenario)? {
         out.push((String::from("cumulative.svg"), chart));
     }
+    if scenario.explicit.is_some() {
+        if let Some(chart) = svg::optimal_action_svg(report, scenario, mdp)? {
+            out.push((String::from(OPTIMAL_ACTION), chart));
+        }
+    }
+    for table in crate::report::sweep_tables(scenario, &report.training) {
+        let file = sweep_file_name(table.setting);
+        // Two tables of one setting (swept over different values) share its file name:
+        // the first is drawn.
+        if !out.iter().any(|(name, _)| *name == file) {
+            out.push((file, svg::sweep_svg(&table, scenario)?));
+        }
+    }
     for lr in &report.training.learners {
         out.push((file_name(&lr.name), svg::learner_svg(scenario, mdp, lr)?));
     }
@@ -162,10 +202,9 @@ pub fn pictures(loaded: &Loaded, report: &RunReport) -> Result<Vec<(String, Stri
 /// The file of a learner's picture.
 #[must_use]
 pub fn file_name(learner: &str) -> String {
-    if ["curves", "cumulative"]
-        .iter()
-        .any(|name| learner.eq_ignore_ascii_case(name))
-    {
+    let lower = learner.to_ascii_lowercase();
+    let chart = ["curves", "cumulative", "optimal-action"].contains(&lower.as_str());
+    if chart || lower.starts_with("sweep-") {
         format!("learner-{learner}.svg")
     } else {
         format!("{learner}.svg")

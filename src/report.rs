@@ -41,11 +41,13 @@ use crate::expect::{self, ExpectationResult};
 use crate::learn::TrainResult;
 use crate::plan::Evaluation;
 
+mod optimal_action;
 mod solve;
 mod spread;
 mod sweep;
 mod train;
 
+pub use optimal_action::{optimal_action_curve, optimal_actions, took_optimal};
 pub use solve::{SolveError, SolveOptions, Solved};
 pub use spread::{Figures, Spread, episode_length};
 pub use sweep::{INTERIM_EPISODES, SweepLine, SweepTable, tables as sweep_tables};

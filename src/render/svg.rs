@@ -12,14 +12,18 @@
 //!
 //! - `curves.rs`: [`curves_svg`], the chart of the learning curves;
 //! - `grid.rs`: [`grid_svg`] and its two uses, [`learner_svg`] and [`optimal_svg`];
-//! - `path.rs`: greedy paths as lines, drawn on the value maps and in
-//! - `animation.rs`: [`animation_svg`], `rlscript watch`'s greedy path over training.
+//! - `path.rs`: greedy paths as lines, drawn on the value maps and in the animation;
+//! - `animation.rs`: [`animation_svg`], `rlscript watch`'s greedy path over training;
+//! - `lines.rs`: the line chart that `cumulative.rs` ([`cumulative_svg`]) and `rates.rs`
+//!   ([`optimal_action_svg`], [`sweep_svg`]) fill in.
 
 mod animation;
 mod cumulative;
 mod curves;
 mod grid;
+mod lines;
 mod path;
+mod rates;
 #[cfg(test)]
 mod tests;
 
@@ -30,6 +34,7 @@ pub use animation::animation_svg;
 pub use cumulative::cumulative_svg;
 pub use curves::curves_svg;
 pub use grid::{grid_svg, learner_svg, optimal_svg};
+pub use rates::{optimal_action_svg, sweep_svg};
 
 /// A picture could not be drawn (plotters reported an error while drawing into memory).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

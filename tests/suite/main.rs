@@ -15,6 +15,7 @@
 //! - `review`: `test --review` in a pseudo-terminal, keys typed; `test_watch`: `test --watch`
 //!   as a child process, a file edited under it.
 //! - `test_formats`: `test --format junit` parsed back, `test --partition K/N` shares.
+//! - `charts`: the sweep and % optimal action charts of `run --plot`.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
@@ -27,6 +28,7 @@
 //! - `trace`: `rlscript trace`, the lecture's worked updates, the same run as `run`.
 
 mod changing;
+mod charts;
 mod cli;
 mod corpus;
 mod cs188_async;
