@@ -302,7 +302,11 @@ impl Checker {
             expectations,
             skipped: Vec::new(),
             spans: SourceSpans {
-                grid: block.span,
+                // The final map's block: the model is compiled from it.
+                grid: st
+                    .later_grids
+                    .last()
+                    .map_or(block.span, |later| later.block.span),
                 discount: top.discount.as_ref().map(|d| d.span),
                 goal_cells,
             },

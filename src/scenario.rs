@@ -593,6 +593,7 @@ impl Explicit {
 /// Places in the source that later phases report against.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SourceSpans {
+    /// The block of the grid the model is compiled from: the last `grid after`, if any.
     pub grid: Span,
     pub discount: Option<Span>,
     /// `(state, span of its cell)` for every goal and success exit (one paying more than

@@ -142,3 +142,68 @@ fn a_drawn_policy_is_followed_where_drawn_and_uniform_at_its_question_marks() {
         assert!((got - want).abs() < 1e-9, "{got} against {want}");
     }
 }
+
+/// A corridor whose wall opens after 300 steps, predicted by TD(0) under the random policy.
+const OPENING: &str = "scenario \"opening\"
+grid {
+  S.#.G
+  .....
+}
+grid after 300 steps {
+  S...G
+  .....
+}
+tiles {
+  . floor
+  S start
+  G goal reward 1
+  \"#\" wall
+}
+step reward -0.1
+discount 0.9
+learner td {
+  predict random
+  algorithm td
+  step size 0.1
+  episodes 60
+  runs 4
+}
+";
+
+#[test]
+fn a_predicting_learner_in_a_changing_map_is_measured_against_the_final_map() {
+    let changing = rlscript::load_str(OPENING, "opening.rlgrid", Limits::default()).unwrap();
+    // The same file with the final map only.
+    let final_only = OPENING.replace(
+        "grid {\n  S.#.G\n  .....\n}\ngrid after 300 steps {",
+        "grid {",
+    );
+    assert_ne!(final_only, OPENING);
+    let final_only = rlscript::load_str(&final_only, "final.rlgrid", Limits::default()).unwrap();
+    let learner = &changing.scenario.learners[0];
+    let moving = train_with(&changing.mdp, learner, Parallelism::Serial);
+    let fixed = train_with(
+        &final_only.mdp,
+        &final_only.scenario.learners[0],
+        Parallelism::Serial,
+    );
+    let (p, q) = (
+        moving.prediction.as_ref().unwrap(),
+        fixed.prediction.as_ref().unwrap(),
+    );
+    // The exact values the error is measured against are the final map's, bit for bit.
+    assert_eq!(p.truth, q.truth);
+    assert_eq!(p.policy, q.policy);
+    // The runs did walk the first map: the same seeds give other episodes than in the
+    // final map alone.
+    let lengths = |r: &rlscript::TrainResult| -> Vec<u64> {
+        r.runs[0].episodes.iter().map(|e| e.length).collect()
+    };
+    assert_ne!(lengths(&moving), lengths(&fixed));
+    // Once the map has changed, the error shrinks as in a fixed map: the last episodes'
+    // mean error is below the first ones'.
+    let mean = |xs: &[f64]| xs.iter().sum::<f64>() / xs.len() as f64;
+    let e = &p.rms_error;
+    assert_eq!(e.len(), 60);
+    assert!(mean(&e[50..]) < mean(&e[..5]), "{e:?}");
+}
