@@ -110,8 +110,9 @@ impl Rng {
 #[inline]
 #[must_use]
 pub fn box_muller(u1: f64, u2: f64, mean: f64, sd: f64) -> f64 {
-    let radius = (-2.0 * (1.0 - u1).ln()).sqrt();
-    mean + sd * radius * (std::f64::consts::TAU * u2).cos()
+    // `libm`, not `f64::ln`/`cos`: those are the platform's, and differ between targets.
+    let radius = (-2.0 * libm::log(1.0 - u1)).sqrt();
+    mean + sd * radius * libm::cos(std::f64::consts::TAU * u2)
 }
 
 #[cfg(test)]

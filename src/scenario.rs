@@ -303,10 +303,27 @@ impl Schedule {
                 }
             }
             Schedule::Exponential { from, rate, floor } => {
-                let v = from * rate.powi(episode.min(i32::MAX as u64) as i32);
+                let v = from * powi(rate, episode.min(i32::MAX as u64));
                 v.max(floor)
             }
         }
+    }
+}
+
+/// `x` to the power `n` by squaring and multiplying, in the order LLVM's `powi` runtime
+/// (`__powidf2`) uses, written out so that every target computes the same bits: the
+/// intrinsic may be folded or lowered differently from one target to the next.
+fn powi(mut x: f64, mut n: u64) -> f64 {
+    let mut product = 1.0;
+    loop {
+        if n & 1 != 0 {
+            product *= x;
+        }
+        n >>= 1;
+        if n == 0 {
+            return product;
+        }
+        x *= x;
     }
 }
 
@@ -977,4 +994,23 @@ pub struct Expectation {
     /// `in at least P% of runs`: evaluated per run, holds when the fraction of runs is at least this.
     pub in_runs: Option<f64>,
     pub claim: Claim,
+}
+
+#[cfg(test)]
+mod powi_tests {
+    /// The written-out power gives the intrinsic's bits on this target: decay schedules
+    /// are unchanged by it.
+    #[test]
+    fn powi_is_the_intrinsic_s_square_and_multiply() {
+        for x in [0.99, 0.999, 0.5, 1.0001, 0.123_456_789, 3.0] {
+            for n in [0u64, 1, 2, 3, 7, 100, 1023, 4096, 65_535, 1_000_000] {
+                let n32 = i32::try_from(n).unwrap();
+                assert_eq!(
+                    super::powi(x, n).to_bits(),
+                    x.powi(n32).to_bits(),
+                    "{x}^{n}"
+                );
+            }
+        }
+    }
 }

@@ -141,7 +141,8 @@ pub(crate) fn softmax_weights(
     let mut sum = 0.0;
     for (a, w) in weights.iter_mut().enumerate().take(row.len()) {
         *w = if mask & (1 << a) != 0 {
-            ((row[a] - top) / temperature).exp()
+            // `libm::exp`: the same bits on every target (`f64::exp` is the platform's).
+            libm::exp((row[a] - top) / temperature)
         } else {
             0.0
         };
@@ -391,7 +392,7 @@ fn ucb_candidates(
         return untried;
     }
     // exact below 2^53 choices
-    let log_t = (t as f64).ln();
+    let log_t = libm::log(t as f64);
     for a in crate::plan::mask_actions(mask) {
         scores[a] = row[a] + c * (log_t / counts[a] as f64).sqrt();
     }

@@ -43,7 +43,8 @@ impl Source {
     fn counted(&self, n: f64) -> f64 {
         match *self {
             Source::Count(a, b) => a / (b + n),
-            Source::Power(omega) => n.powf(omega).recip(),
+            // `libm::pow`: the same bits on every target (`f64::powf` is the platform's).
+            Source::Power(omega) => libm::pow(n, omega).recip(),
             Source::SampleAverage | Source::Schedule(_) => n.recip(),
         }
     }
