@@ -160,6 +160,10 @@ pub enum Command {
         /// (default 1e-10); with `--iterations`, prioritized sweeping's θ (default 1e-5).
         #[arg(long)]
         tolerance: Option<f64>,
+        /// In a changing environment, solve the K-th map (1: the first `grid`) as if it
+        /// never changed; the default is the final map.
+        #[arg(long, value_name = "K")]
+        map: Option<usize>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
         /// No progress bar.
@@ -346,6 +350,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
             iterations,
             method,
             tolerance,
+            map,
             format,
             quiet,
         } => {
@@ -359,7 +364,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
                 bar: show_bar(*quiet),
                 ..*ctx
             };
-            solve::solve(&ctx, file, &options, *format)
+            solve::solve(&ctx, file, &options, *map, *format)
         }
         Command::Run(args) => run::run(ctx, cli.color, args),
         Command::Test {

@@ -60,6 +60,37 @@ pub struct Loaded {
     pub limits: Limits,
 }
 
+impl Loaded {
+    /// The maps of a changing environment (`grid after N steps`), 1 for a fixed one.
+    #[must_use]
+    pub fn maps(&self) -> usize {
+        self.mdp.earlier.len() + 1
+    }
+
+    /// The scenario as it is during its `k`-th map (1: the first grid; [`Loaded::maps`]:
+    /// the final one, the scenario itself), as a fixed environment of that map alone:
+    /// for `solve --map K`. `None` when there is no such map.
+    #[must_use]
+    pub fn map(&self, k: usize) -> Option<Loaded> {
+        if k == self.maps() {
+            return Some(self.clone());
+        }
+        let earlier = self.mdp.earlier.get(k.checked_sub(1)?)?;
+        let cells = self.scenario.earlier.get(k - 1)?.cells.clone();
+        let scenario = Scenario {
+            cells,
+            earlier: Vec::new(),
+            ..self.scenario.clone()
+        };
+        Some(Loaded {
+            scenario,
+            mdp: earlier.mdp.clone(),
+            warnings: self.warnings.clone(),
+            limits: self.limits,
+        })
+    }
+}
+
 /// Parse, check and compile a scenario from its text. `file_name` is only used in
 /// diagnostics and as the scenario's name when the file gives none.
 ///

@@ -85,3 +85,56 @@ fn one_thread_and_all_threads_give_the_same_curve() {
         threads["learners"][0]["mean_q"]
     );
 }
+
+#[test]
+fn solve_map_k_solves_each_map_of_the_blocking_maze_as_if_it_never_changed() {
+    let maze = "scenarios/blocking_maze.rlgrid";
+    // The first map's short path on the right: 10 steps from the start to the goal. The
+    // final map's long way round on the left: 16.
+    let (first, code) = run(&["solve", maze, "--map", "1", "--quiet"]);
+    assert_eq!(code, 0, "{first}");
+    assert!(first.starts_with("blocking maze (scenarios/blocking_maze.rlgrid, map 1 of 2)\n"));
+    assert!(first.contains("expected length 10.00"), "{first}");
+    assert!(!first.contains("the map changes"), "{first}");
+    let (last, code) = run(&["solve", maze, "--map", "2", "--quiet"]);
+    assert_eq!(code, 0);
+    assert!(last.contains("expected length 16.00"), "{last}");
+    // The final map is what `solve` solves without `--map`: the same report but the title.
+    let (plain, _) = run(&["solve", maze, "--quiet"]);
+    let body = |s: &str| s.split_once('\n').unwrap().1.to_owned();
+    assert_eq!(body(&plain), body(&last));
+    let v = json(&["solve", maze, "--map", "1", "--format", "json", "--quiet"]);
+    let w = json(&["solve", maze, "--format", "json", "--quiet"]);
+    assert_ne!(v, w, "the maps' optima differ");
+}
+
+#[test]
+fn solve_map_k_past_the_maps_is_a_usage_error() {
+    for (file, k, says) in [
+        (
+            "scenarios/blocking_maze.rlgrid",
+            "3",
+            "the file has 2 maps; give a map from 1 to 2",
+        ),
+        (
+            "scenarios/blocking_maze.rlgrid",
+            "0",
+            "give a map from 1 to 2",
+        ),
+        (
+            "scenarios/cliff_walking.rlgrid",
+            "2",
+            "one map (it does not change)",
+        ),
+    ] {
+        let out = Command::new(get_cargo_bin("rlscript"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["solve", file, "--map", k])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(says), "{stderr}");
+        assert!(out.stdout.is_empty());
+    }
+}
