@@ -2,9 +2,12 @@
 //!
 //! Takes a scenario, gives the grid as art, the legend in words (rewards included), the
 //! actions in order, the dynamics in words, discount, step and bump rewards, episode
-//! limit and start distribution. No colours, no widths that depend on the terminal:
+//! limit and start distribution; for a `states` file, the states by name with their
+//! actions' outcomes (`show/states.rs`). No colours, no widths that depend on the terminal:
 //! the same scenario always gives the same text. Numbers are compact (`0.8`, `-100`,
 //! `1/3`; see [`number`]).
+
+mod states;
 
 use std::fmt::Write;
 
@@ -51,6 +54,13 @@ pub fn show(scenario: &Scenario) -> String {
             let _ = writeln!(out, "  {}", visible(line));
         }
     }
+    if let Some(explicit) = &scenario.explicit {
+        states::states(&mut out, scenario, explicit);
+        actions(&mut out, scenario);
+        settings(&mut out, scenario);
+        let _ = writeln!(out, "start: {}", states::start(scenario, explicit));
+        return out;
+    }
     let convention = match scenario.coords {
         Coords::RowCol => "cells are (row, col), row 0 at the top",
         Coords::XyFromBottom { .. } => "cells are (x, y), y 0 at the bottom",
@@ -66,13 +76,7 @@ pub fn show(scenario: &Scenario) -> String {
     out.push_str("\nlegend:\n");
     legend(&mut out, scenario);
 
-    let names: Vec<String> = scenario
-        .actions
-        .iter()
-        .enumerate()
-        .map(|(i, a)| format!("{i} {}", a.name()))
-        .collect();
-    let _ = writeln!(out, "\nactions: {}", names.join(", "));
+    actions(&mut out, scenario);
     let _ = writeln!(out, "dynamics: {}", dynamics(&scenario.dynamics));
     if let Some(wind) = &scenario.dynamics.wind {
         winds(&mut out, wind);
@@ -83,14 +87,30 @@ pub fn show(scenario: &Scenario) -> String {
         |r| format!("{} (a move blocked by a wall or the edge)", reward(r)),
     );
     let _ = writeln!(out, "bump reward: {bump}");
+    settings(&mut out, scenario);
+    let _ = writeln!(out, "start: {}", start(scenario));
+    out
+}
+
+/// The actions in order, with their indices.
+fn actions(out: &mut String, scenario: &Scenario) {
+    let names: Vec<String> = scenario
+        .actions
+        .iter()
+        .enumerate()
+        .map(|(i, a)| format!("{i} {}", visible(a.name())))
+        .collect();
+    let _ = writeln!(out, "\nactions: {}", names.join(", "));
+}
+
+/// The discount and the episode limit.
+fn settings(out: &mut String, scenario: &Scenario) {
     let _ = writeln!(out, "discount: {}", compact(scenario.discount));
     let limit = scenario.episode_limit.map_or_else(
         || "none".to_string(),
         |l| format!("{l} steps (truncates, does not terminate)"),
     );
     let _ = writeln!(out, "episode limit: {limit}");
-    let _ = writeln!(out, "start: {}", start(scenario));
-    out
 }
 
 /// The grid as written: single-character symbols side by side, longer ones in

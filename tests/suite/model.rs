@@ -1319,6 +1319,21 @@ fn show_snapshots() {
     }
 }
 
+/// A `states` file is shown by its state names and outcomes, not as its inner one-row grid.
+#[test]
+fn show_of_a_states_file() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/corpus/ok_states_mdp.rlgrid"
+    );
+    let source = std::fs::read_to_string(path).unwrap();
+    let loaded =
+        rlscript::load_str(&source, "ok_states_mdp.rlgrid", rlscript::Limits::default()).unwrap();
+    let text = show(&loaded.scenario);
+    assert!(!text.contains("grid:"), "{text}");
+    insta::assert_snapshot!("show_states_mdp", text);
+}
+
 #[test]
 fn export_round_trips_through_json() {
     let scenarios = [
