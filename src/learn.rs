@@ -72,12 +72,14 @@ use crate::rng::Rng;
 use crate::scenario::{Algorithm, Exploration, Learner, StopRule};
 pub(crate) use run::cumulative_every;
 use run::{Env, drive};
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicU64;
 
 /// One training episode as it happened (behaviour policy, online).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Episode {
     /// The undiscounted sum of the episode's rewards.
+    #[serde(with = "crate::exact")]
     pub ret: f64,
     /// Steps taken.
     pub length: u64,
@@ -112,7 +114,7 @@ impl Episode {
 
 /// Why a run stopped. Episodes are counted from 1: `Converged { episode: 40 }` means
 /// the rule held after the 40th episode, which was the last one run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StopReason {
     /// `max_episodes` episodes were run.
     Episodes,
@@ -136,7 +138,7 @@ pub enum StopReason {
 }
 
 /// What the reported tables hold.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TableKind {
     /// Action values Q(s, a).
     ActionValues,
@@ -148,9 +150,10 @@ pub enum TableKind {
 
 /// One replicate, as it is kept after training (its table is folded into
 /// [`TrainResult::mean_q`] and dropped).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
     /// Per state; 0 on terminal and wall states.
+    #[serde(with = "crate::exact::vec")]
     pub v: Vec<f64>,
     /// The greedy policy of the run's final table; `None` on terminal and wall states.
     pub policy: Vec<Option<usize>>,
@@ -165,18 +168,20 @@ pub struct RunResult {
     pub stop: StopReason,
     /// The run's total reward after steps `every`, `2 * every`, ... of it
     /// ([`Cumulative::every`]); empty unless the learner stops `until N steps`.
+    #[serde(with = "crate::exact::vec")]
     pub cumulative: Vec<f64>,
 }
 
 /// The cumulative reward over steps, averaged over runs (Sutton & Barto's Figures 8.4
 /// and 8.5): point `i` is step `(i + 1) * every` of the runs that reached it.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Cumulative {
     /// Steps between points; 0 when nothing was noted (a learner without `until N steps`).
     pub every: u64,
     /// How many runs reached the point's step.
     pub runs: Vec<u32>,
     /// Their mean total reward at that step.
+    #[serde(with = "crate::exact::vec")]
     pub mean: Vec<f64>,
 }
 
@@ -217,34 +222,42 @@ impl Cumulative {
 }
 
 /// Per-episode statistics over runs; index `e` is episode `e + 1`.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Curves {
     /// How many runs have this episode.
     pub runs: Vec<u32>,
     /// Mean return of the episode over those runs.
+    #[serde(with = "crate::exact::vec")]
     pub return_mean: Vec<f64>,
     /// Sample standard deviation (divisor `n - 1`); 0 when one run has the episode.
+    #[serde(with = "crate::exact::vec")]
     pub return_sd: Vec<f64>,
     /// Mean length of the episode in steps.
+    #[serde(with = "crate::exact::vec")]
     pub length_mean: Vec<f64>,
     /// Sample standard deviation of the length (divisor `n - 1`).
+    #[serde(with = "crate::exact::vec")]
     pub length_sd: Vec<f64>,
     /// Fraction of those runs whose episode reached a goal.
+    #[serde(with = "crate::exact::vec")]
     pub success_rate: Vec<f64>,
 }
 
 /// The result of training one learner.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrainResult {
     /// What the reported tables hold.
     pub table: TableKind,
     /// The discount the learner used.
+    #[serde(with = "crate::exact")]
     pub discount: f64,
     /// A statistic: the entrywise mean over runs of the runs' final tables (flat
     /// `s * n_actions + a`, `-inf` where the action is not allowed; Double Q's table is
     /// `(Q1 + Q2) / 2`). With one run, that run's table. No policy is read from it.
+    #[serde(with = "crate::exact::vec")]
     pub mean_q: Vec<f64>,
     /// The mean over runs of the runs' state values ([`RunResult::v`]).
+    #[serde(with = "crate::exact::vec")]
     pub mean_v: Vec<f64>,
     /// The runs' greedy policies summed up per state.
     pub majority: Majority,
@@ -261,6 +274,7 @@ pub struct TrainResult {
     pub prediction: Option<predict::PredictionResult>,
     /// Wall-clock seconds of training; varies from run to run, never snapshot it. Always 0
     /// on `wasm32-unknown-unknown`, which has no clock.
+    #[serde(with = "crate::exact")]
     pub wall_time: f64,
 }
 

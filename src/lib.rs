@@ -99,6 +99,8 @@ mod check;
 #[doc(hidden)]
 mod cli;
 mod diagnostic;
+#[doc(hidden)]
+mod exact;
 mod expect;
 #[doc(hidden)]
 mod files;

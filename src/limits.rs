@@ -37,7 +37,7 @@ pub const CHUNK: u32 = 32;
 
 /// Limits on what a file may ask for, so that bad input cannot exhaust memory or time.
 /// Each is documented in `docs/language.md` ("Limits") and has a command-line flag.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Limits {
     /// Cells of the grid (`--max-cells`).
     pub max_cells: usize,

@@ -24,7 +24,7 @@ use crate::scenario::{Claim, Expectation, Skipped, Subject};
 use crate::{Limits, LoadError, Loaded};
 
 /// What the command line asks to change.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Overrides {
     pub seed: Option<u64>,
     pub episodes: Option<u64>,

@@ -35,16 +35,20 @@ use crate::rng::Rng;
 use crate::scenario::{Learner, PredictMethod, Prediction, TargetPolicy, Traces, Visit};
 
 /// What a predicting learner's training adds to its [`super::TrainResult`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PredictionResult {
     /// `π(a | s)`, flat `s * n_actions + a` (0 where not allowed).
+    #[serde(with = "crate::exact::vec")]
     pub policy: Vec<f64>,
     /// The exact `v_π` with the learner's discount; `None` where undefined (a loop that
     /// may never end at discount 1).
+    #[serde(with = "crate::exact::vec_option")]
     pub truth: Vec<Option<f64>>,
     /// Per episode, the mean over the runs that have it of their RMS error.
+    #[serde(with = "crate::exact::vec")]
     pub rms_error: Vec<f64>,
     /// Per run, its RMS error after each of its episodes.
+    #[serde(with = "crate::exact::vec_vec")]
     pub run_errors: Vec<Vec<f64>>,
 }
 

@@ -51,7 +51,7 @@ pub(crate) fn best_actions(q_row: &[f64], mask: u16) -> u16 {
 }
 
 /// The runs' greedy policies summed up per state.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Majority {
     /// Per state, the action most runs' greedy policies take (the first in declared
     /// order among equally common ones); `None` where no run has a choice.
