@@ -20,6 +20,7 @@ mod export;
 mod fmt;
 #[cfg(feature = "lsp")]
 mod lsp;
+mod merge;
 mod output;
 #[cfg(feature = "tui")]
 mod play;
@@ -168,6 +169,9 @@ pub enum Command {
     },
     /// Train every learner, report, and check the expectations (exit 1 if one fails).
     Run(RunArgs),
+    /// Join the parts that `run --partition K/N` wrote into the report of the whole run:
+    /// the same report as `run`, and the same exit code (1 if an expectation fails).
+    Merge(MergeArgs),
     /// Train every learner and write SVG pictures of the run, without the text report.
     #[cfg(feature = "svg")]
     Plot {
@@ -262,23 +266,13 @@ pub struct RunArgs {
     /// Run replicates one after the other on one thread (the result is the same).
     #[arg(long)]
     pub serial: bool,
-    /// `text` (the report) or `json` (every table and curve; `docs/json.md`).
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.
-    #[cfg(feature = "svg")]
-    #[arg(long, value_name = "DIR")]
-    pub plot: Option<PathBuf>,
-    /// Also write the averaged learning curves to FILE as CSV, `-` for stdout (`docs/json.md`).
-    #[arg(long, value_name = "FILE")]
-    pub curve_csv: Option<PathBuf>,
-    /// With `--curve-csv`: also write each run's return per episode, a column per run.
-    #[arg(long, requires = "curve_csv")]
-    pub per_run: bool,
-    /// Also write the cumulative reward over steps of the learners stopped `until N steps`
-    /// to FILE as CSV, `-` for stdout (`docs/json.md`).
-    #[arg(long, value_name = "FILE")]
-    pub cumulative_csv: Option<PathBuf>,
+    /// Train only partition K of N of the learners (learner i, in file order with every
+    /// point of a sweep, when i mod N = K - 1) and write that part as JSON for
+    /// `rlscript merge`.
+    #[arg(long, value_name = "K/N")]
+    pub partition: Option<Partition>,
+    #[command(flatten)]
+    pub output: ReportArgs,
     /// Use this seed for every learner (or the `--learner` ones).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -298,6 +292,44 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// The arguments of `rlscript merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The scenario the parts ran, unchanged since.
+    pub file: PathBuf,
+    /// The parts, one per partition, in any order.
+    #[arg(required = true, value_name = "PART")]
+    pub parts: Vec<PathBuf>,
+    /// Evaluate the runs' policies on one thread (the result is the same).
+    #[arg(long)]
+    pub serial: bool,
+    #[command(flatten)]
+    pub output: ReportArgs,
+}
+
+/// What `run` and `merge` write: the report, its CSV files and its pictures.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// `text` (the report) or `json` (every table and curve; `docs/json.md`); with
+    /// `--partition`, only `json`, the part.
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+    /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.
+    #[cfg(feature = "svg")]
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Also write the averaged learning curves to FILE as CSV, `-` for stdout (`docs/json.md`).
+    #[arg(long, value_name = "FILE")]
+    pub curve_csv: Option<PathBuf>,
+    /// With `--curve-csv`: also write each run's return per episode, a column per run.
+    #[arg(long, requires = "curve_csv")]
+    pub per_run: bool,
+    /// Also write the cumulative reward over steps of the learners stopped `until N steps`
+    /// to FILE as CSV, `-` for stdout (`docs/json.md`).
+    #[arg(long, value_name = "FILE")]
+    pub cumulative_csv: Option<PathBuf>,
     /// Width of the text report in columns: learners are drawn side by side when they fit,
     /// values below the arrows (abbreviated) when they do not fit beside them.
     /// Default: the terminal's width (`COLUMNS`), or one after another when stdout is not a terminal.
@@ -362,6 +394,7 @@ fn execute(cli: &Cli, ctx: &Ctx) -> Result<(), CliError> {
             solve::solve(&ctx, file, &options, *format)
         }
         Command::Run(args) => run::run(ctx, cli.color, args),
+        Command::Merge(args) => merge::merge(ctx, cli.color, args),
         Command::Test {
             paths,
             update,

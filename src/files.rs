@@ -31,9 +31,9 @@ use std::time::SystemTime;
 mod error;
 mod platform;
 
-pub use error::FileError;
 pub(crate) use error::reason;
 pub(crate) use error::shown;
+pub use error::{FileError, render_unplaced};
 use platform::{Stdio, hard_links, identity, is_device_or_fifo, keep_owner, stdio_of, sync_dir};
 
 /// A file's length and modification time, taken before it is read.

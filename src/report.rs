@@ -41,11 +41,19 @@ use crate::expect::{self, ExpectationResult};
 use crate::learn::TrainResult;
 use crate::plan::Evaluation;
 
+mod merge;
+mod partial;
+mod partition;
 mod solve;
 mod spread;
 mod sweep;
 mod train;
 
+pub use merge::{Agreed, MergeError, agree};
+pub use partial::{
+    PARTIAL_FORMAT, PARTIAL_VERSION, PartialLearner, PartialReport, RunOptions, source_sha256,
+};
+pub use partition::Partition;
 pub use solve::{SolveError, SolveOptions, Solved};
 pub use spread::{Figures, Spread, episode_length};
 pub use sweep::{INTERIM_EPISODES, SweepLine, SweepTable, tables as sweep_tables};

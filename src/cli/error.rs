@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use crate::LoadError;
 use crate::diagnostic::{Diagnostics, Style};
 use crate::files::FileError;
-use crate::report::SolveError;
+use crate::report::{MergeError, SolveError};
 
 use super::output::{err, errln, stdout_failed};
 
@@ -25,6 +25,8 @@ pub enum CliError {
     Solve(SolveError),
     /// An output file that cannot be written.
     Write(FileError),
+    /// `merge`'s parts that are not the whole of one run, or cannot be merged exactly.
+    Merge(MergeError),
     /// The pictures of `--plot` or `plot` that cannot be written.
     #[cfg(feature = "svg")]
     Plot(crate::plot::PlotError),
@@ -51,6 +53,7 @@ impl CliError {
             | CliError::Overrides(_)
             | CliError::Solve(_)
             | CliError::Write(_)
+            | CliError::Merge(_)
             | CliError::Stopped(_)
             | CliError::Invalid => 2,
             #[cfg(feature = "svg")]
@@ -75,6 +78,7 @@ impl CliError {
             CliError::Solve(e) => errln(&format!("error: {e}")),
             CliError::Stopped(why) => errln(&format!("error: {why}")),
             CliError::Write(e) => err(&e.render(style)),
+            CliError::Merge(e) => err(&e.render(style)),
             #[cfg(feature = "svg")]
             CliError::Plot(e) => err(&e.render(style)),
             CliError::Invalid | CliError::Failed | CliError::NotFormatted => {}
@@ -91,6 +95,12 @@ impl From<LoadError> for CliError {
 impl From<FileError> for CliError {
     fn from(e: FileError) -> Self {
         CliError::Write(e)
+    }
+}
+
+impl From<MergeError> for CliError {
+    fn from(e: MergeError) -> Self {
+        CliError::Merge(e)
     }
 }
 

@@ -18,13 +18,12 @@
 use std::path::{Path, PathBuf};
 
 mod failure;
-mod partition;
 mod review;
 mod review_term;
 #[cfg(feature = "test-watch")]
 mod watch;
 
-pub use partition::Partition;
+pub use crate::report::Partition;
 
 use super::collect::collect;
 use failure::failure;

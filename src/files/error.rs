@@ -67,17 +67,7 @@ impl FileError {
     /// Rendered like the other diagnostics (it has no place in a source file to point at).
     #[must_use]
     pub fn render(&self, style: Style) -> String {
-        let theme = match style {
-            Style::Plain => GraphicalTheme::unicode_nocolor(),
-            Style::Color => GraphicalTheme::unicode(),
-        };
-        let mut out = String::new();
-        // Writing into a String cannot fail.
-        let _ = GraphicalReportHandler::new_themed(theme)
-            .with_width(100)
-            .with_links(false)
-            .render_report(&mut out, self);
-        out
+        render_unplaced(self, style)
     }
 
     pub(super) fn io(path: &Path, error: io::Error) -> FileError {
@@ -110,6 +100,22 @@ impl FileError {
             help: help.to_owned(),
         }
     }
+}
+
+/// A diagnostic that points at no place in a source file, drawn as miette draws the others.
+#[must_use]
+pub fn render_unplaced(diagnostic: &dyn miette::Diagnostic, style: Style) -> String {
+    let theme = match style {
+        Style::Plain => GraphicalTheme::unicode_nocolor(),
+        Style::Color => GraphicalTheme::unicode(),
+    };
+    let mut out = String::new();
+    // Writing into a String cannot fail.
+    let _ = GraphicalReportHandler::new_themed(theme)
+        .with_width(100)
+        .with_links(false)
+        .render_report(&mut out, diagnostic);
+    out
 }
 
 /// The OS's words for an error, without the error number that varies by platform.

@@ -1,4 +1,5 @@
-//! Machine-readable output: the JSON of `run`, `solve` and `test` with `--format json`,
+//! Machine-readable output: the JSON of `run`, `solve` and `test` with `--format json`
+//! (and the parts `run --partition` writes for `merge`, `partial`, whose numbers are exact),
 //! built from serde structs (schema [`SCHEMA`], every field documented in `docs/json.md`).
 //!
 //! Conventions: states are numbered row-major as in `rlscript export`; actions are named
@@ -6,9 +7,11 @@
 //! `+inf` of an unbounded optimal return, listed in `unbounded`) or undefined (the
 //! return of a policy that never ends) is `null`, since JSON has no infinity. Wall-clock time appears only as `train_seconds`.
 
+mod partial;
 mod run;
 mod test;
 
+pub use partial::partial_json;
 pub use run::{run_json, run_value};
 pub use test::{TestExpectation, TestFile, TestReport};
 

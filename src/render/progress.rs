@@ -10,7 +10,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::Loaded;
 use crate::learn::Parallelism;
-use crate::report::{Progress, TrainOptions, Training};
+use crate::overrides::Overrides;
+use crate::report::{PartialReport, Partition, Progress, TrainOptions, Training};
 
 /// Train every learner of `loaded` ([`Loaded::train`]), with the bar when `show`.
 pub fn train(show: bool, loaded: &Loaded, parallelism: Parallelism) -> Training {
@@ -33,6 +34,39 @@ pub fn train(show: bool, loaded: &Loaded, parallelism: Parallelism) -> Training 
             })
         },
     )
+}
+
+/// Train the learners of `partition` ([`Loaded::train_partition`]), with the bar when
+/// `show`; `overrides` is recorded in the part.
+pub fn train_partition(
+    show: bool,
+    loaded: &Loaded,
+    parallelism: Parallelism,
+    partition: Partition,
+    overrides: Overrides,
+) -> PartialReport {
+    let progress = Progress::default();
+    let held = |i: &usize| partition.holds(*i);
+    let learners = &loaded.scenario.learners;
+    let names: Vec<String> = (0..learners.len())
+        .filter(held)
+        .map(|i| learners[i].name.clone())
+        .collect();
+    let total = (0..learners.len())
+        .filter(held)
+        .map(|i| {
+            learners[i]
+                .max_episodes
+                .saturating_mul(u64::from(learners[i].runs.max(1)))
+        })
+        .fold(0, u64::saturating_add);
+    let options = TrainOptions {
+        parallelism,
+        progress: Some(&progress),
+    };
+    with_bar(show, total, &names, &progress, || {
+        loaded.train_partition(partition, &options, overrides)
+    })
 }
 
 /// Training shorter than this shows no bar.

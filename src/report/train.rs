@@ -56,7 +56,6 @@ impl Loaded {
     /// Solve the model, then train and evaluate every learner.
     #[must_use]
     pub fn train(&self, options: &TrainOptions) -> Training {
-        let mdp = &self.mdp;
         let parallelism = options.parallelism;
         let unwatched = Progress::default();
         let progress = options.progress.unwrap_or(&unwatched);
@@ -65,33 +64,21 @@ impl Loaded {
         // The learners share the step budget in file order: each gets what the ones before it
         // left, which the seeds fix, so the split does not depend on the threads.
         let mut steps_left = self.limits.max_steps;
-        let learners = self
-            .scenario
-            .learners
-            .iter()
-            .enumerate()
-            .map(|(index, learner)| {
+        let learners = (0..self.scenario.learners.len())
+            .map(|index| {
                 let budget = steps_left;
-                let result =
-                    learn::train_within(mdp, learner, parallelism, &progress.episodes_done, budget);
+                let result = self.train_learner(index, options, budget);
                 steps_left = steps_left.saturating_sub(result.total_steps);
-                let step_cap_hits = step_cap_hits(mdp, &result);
-                warnings.extend(learner_warnings(index, &result, budget, step_cap_hits));
                 progress.learners_done.fetch_add(1, Ordering::Relaxed);
-                let runs = evaluate_runs(self, &result, &optimum.evaluation, parallelism);
-                if runs.iter().any(|r| !r.evaluation.converged) {
-                    warnings.push(RunWarning::Evaluation {
-                        learner: Some(index),
-                    });
-                }
-                LearnerReport {
-                    name: learner.name.clone(),
-                    algorithm: learner.algorithm.name(),
-                    figures: Figures::of(&runs),
+                let evaluation = &optimum.evaluation;
+                self.learner_report(
+                    index,
                     result,
-                    runs,
-                    step_cap_hits,
-                }
+                    budget,
+                    evaluation,
+                    parallelism,
+                    &mut warnings,
+                )
             })
             .collect();
         Training {
@@ -101,6 +88,52 @@ impl Loaded {
             optimal_evaluation: optimum.evaluation,
             learners,
             warnings,
+        }
+    }
+
+    /// Train learner `index` within `budget` steps (what the learners before it left).
+    pub(super) fn train_learner(
+        &self,
+        index: usize,
+        options: &TrainOptions,
+        budget: u64,
+    ) -> TrainResult {
+        let unwatched = Progress::default();
+        let progress = options.progress.unwrap_or(&unwatched);
+        let learner = &self.scenario.learners[index];
+        let (mdp, parallelism) = (&self.mdp, options.parallelism);
+        learn::train_within(mdp, learner, parallelism, &progress.episodes_done, budget)
+    }
+
+    /// The report of learner `index` trained within `budget` steps: the exact evaluation
+    /// of its runs' policies against the optimum's `optimal`, their figures; its warnings
+    /// are added to `warnings`. `merge` builds a report from partial ones with it too, so
+    /// that both give the same bits.
+    pub(super) fn learner_report(
+        &self,
+        index: usize,
+        result: TrainResult,
+        budget: u64,
+        optimal: &Evaluation,
+        parallelism: Parallelism,
+        warnings: &mut Vec<RunWarning>,
+    ) -> LearnerReport {
+        let learner = &self.scenario.learners[index];
+        let step_cap_hits = step_cap_hits(&self.mdp, &result);
+        warnings.extend(learner_warnings(index, &result, budget, step_cap_hits));
+        let runs = evaluate_runs(self, &result, optimal, parallelism);
+        if runs.iter().any(|r| !r.evaluation.converged) {
+            warnings.push(RunWarning::Evaluation {
+                learner: Some(index),
+            });
+        }
+        LearnerReport {
+            name: learner.name.clone(),
+            algorithm: learner.algorithm.name(),
+            figures: Figures::of(&runs),
+            result,
+            runs,
+            step_cap_hits,
         }
     }
 }

@@ -15,6 +15,7 @@
 //! - `review`: `test --review` in a pseudo-terminal, keys typed; `test_watch`: `test --watch`
 //!   as a child process, a file edited under it.
 //! - `test_formats`: `test --format junit` parsed back, `test --partition K/N` shares.
+//! - `partition`: `run --partition K/N` and `merge` give the single run's report exactly.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
@@ -43,6 +44,7 @@ mod many_runs;
 mod model;
 mod numbers;
 mod output;
+mod partition;
 #[cfg(feature = "tui")]
 mod play;
 mod prediction;

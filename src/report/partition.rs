@@ -1,10 +1,11 @@
-//! `rlscript test --partition K/N`: a deterministic share of the files, as nextest's
-//! `--partition count:K/N`, so that a CI matrix or a job array spreads a suite over machines.
+//! `--partition K/N`: a deterministic share, as nextest's `--partition count:K/N`, so that a
+//! CI matrix or a job array spreads the work over machines: of the sorted files for
+//! `rlscript test`, of the learners in file order (every point of a sweep) for `run`.
 
 use std::str::FromStr;
 
-/// Partition `index` (1-based) of `count`: file `i` of the sorted list (0-based) belongs to
-/// partition `i mod count + 1`, so the partitions are disjoint and together hold every file.
+/// Partition `index` (1-based) of `count`: item `i` of the list (0-based) belongs to
+/// partition `i mod count + 1`, so the partitions are disjoint and together hold every item.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Partition {
     index: usize,
@@ -12,7 +13,27 @@ pub struct Partition {
 }
 
 impl Partition {
-    /// Whether the file at `position` of the sorted list belongs to this partition.
+    /// Partition `index` of `count`; `None` unless `1 <= index <= count`.
+    #[must_use]
+    pub fn new(index: usize, count: usize) -> Option<Partition> {
+        (1..=count)
+            .contains(&index)
+            .then_some(Partition { index, count })
+    }
+
+    /// K, from 1.
+    #[must_use]
+    pub fn index(self) -> usize {
+        self.index
+    }
+
+    /// N.
+    #[must_use]
+    pub fn count(self) -> usize {
+        self.count
+    }
+
+    /// Whether the item at `position` of the list belongs to this partition.
     #[must_use]
     pub fn holds(self, position: usize) -> bool {
         position % self.count + 1 == self.index
@@ -26,11 +47,19 @@ impl Partition {
     }
 }
 
+impl std::fmt::Display for Partition {
+    /// `K/N`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
 impl FromStr for Partition {
     type Err = String;
 
     /// `K/N` or `count:K/N`, with 1 <= K <= N.
     fn from_str(text: &str) -> Result<Partition, String> {
+        // `K/N`, and nextest's spelling of the same.
         let bad = || {
             format!(
                 "`{text}` is not a partition: write `K/N` (or `count:K/N`) with 1 <= K <= N, such as `2/3`"
@@ -40,10 +69,7 @@ impl FromStr for Partition {
         let (k, n) = share.split_once('/').ok_or_else(bad)?;
         let index: usize = k.parse().map_err(|_| bad())?;
         let count: usize = n.parse().map_err(|_| bad())?;
-        if index == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Partition { index, count })
+        Partition::new(index, count).ok_or_else(bad)
     }
 }
 
