@@ -315,3 +315,89 @@ fn same_run(learner: &Learner, result: &TrainResult, had: u64, budget: u64) -> b
     };
     own_budget || result.runs.iter().all(|r| r.steps < share)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Limits;
+    use crate::overrides::Overrides;
+    use crate::report::{RunWarning, TrainOptions};
+
+    /// Exploring a corridor takes far more steps than the checker's lower bound, so small
+    /// budgets pass the check and still stop learners; the third learner has its own
+    /// `until N steps` and two runs, which share the budget.
+    const CORRIDOR: &str = "grid {\n  S........G\n}\ntiles {\n  S start\n  . floor\n  \
+        G goal reward 1\n}\ndiscount 0.9\n\
+        learner a {\n  algorithm q-learning\n  exploration epsilon-greedy 0.5\n  episodes 20\n}\n\
+        learner b {\n  algorithm sarsa\n  exploration epsilon-greedy 0.5\n  episodes 20\n}\n\
+        learner c {\n  algorithm q-learning\n  exploration epsilon-greedy 0.5\n  \
+        episodes 40\n  runs 2\n  until 150 steps\n}\n\
+        learner d {\n  algorithm sarsa\n  exploration epsilon-greedy 0.3\n  episodes 10\n}\n";
+
+    /// What must be equal: each learner's training (without its wall-clock time) and the
+    /// warnings.
+    fn essence(training: &Training) -> (Vec<TrainResult>, Vec<RunWarning>) {
+        let results = training
+            .learners
+            .iter()
+            .map(|l| TrainResult {
+                wall_time: 0.0,
+                ..l.result.clone()
+            })
+            .collect();
+        (results, training.warnings.clone())
+    }
+
+    #[test]
+    fn a_merge_is_the_single_run_or_refused_whatever_the_budget() {
+        let options = TrainOptions::new(Parallelism::Serial);
+        let (mut merged, mut refused, mut differing) = (0, 0, 0);
+        for max_steps in (800..4000).step_by(97).chain([u64::MAX]) {
+            let limits = Limits {
+                max_steps,
+                ..Limits::default()
+            };
+            let loaded = crate::load_str(CORRIDOR, "corridor.rlgrid", limits).expect("valid");
+            let single = essence(&loaded.train(&options));
+            // What each learner gets in the single run: what the ones before it left.
+            let true_budgets: Vec<u64> = (0..single.0.len())
+                .map(|i| {
+                    let used: u64 = single.0[..i].iter().map(|r| r.total_steps).sum();
+                    max_steps.saturating_sub(used)
+                })
+                .collect();
+            for count in 1..=4 {
+                let parts: Vec<(String, PartialReport)> = (1..=count)
+                    .map(|k| {
+                        let p = Partition::new(k, count).expect("1 <= k <= count");
+                        let part = loaded.train_partition(p, &options, Overrides::default());
+                        (format!("{k}"), part)
+                    })
+                    .collect();
+                agree(&parts).expect("the parts of one run agree");
+                let budgets_differ = parts
+                    .iter()
+                    .flat_map(|(_, p)| &p.learners)
+                    .any(|l| l.budget != true_budgets[l.index]);
+                match loaded.merge(parts, Parallelism::Serial) {
+                    Ok(training) => {
+                        assert_eq!(essence(&training), single, "{max_steps} in {count}");
+                        merged += 1;
+                        differing += usize::from(budgets_differ);
+                    }
+                    Err(MergeError::StepBudget { .. }) => {
+                        assert_ne!(max_steps, u64::MAX, "no run comes near an unbounded budget");
+                        refused += 1;
+                    }
+                    Err(e) => panic!("{max_steps} in {count}: {e}"),
+                }
+            }
+        }
+        // Both outcomes happen, and merges with a part's budget above the true one too.
+        assert!(
+            merged > 20 && refused > 5,
+            "{merged} merged, {refused} refused"
+        );
+        assert!(differing > 10, "{differing}");
+    }
+}

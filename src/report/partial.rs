@@ -128,9 +128,20 @@ impl PartialReport {
     /// Text that is not JSON, JSON that is not a partial report (another format, another
     /// version), or a partial report that is malformed.
     pub fn from_json(text: &str) -> Result<PartialReport, String> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("it is not JSON ({e})"))?;
-        match value.get("format").and_then(serde_json::Value::as_str) {
+        // The marker first, without building the whole document as a `Value`: a part can
+        // be tens of megabytes.
+        #[derive(Deserialize)]
+        struct Header {
+            format: Option<String>,
+            version: Option<serde_json::Value>,
+        }
+        let header: Header = serde_json::from_str(text).map_err(|e| match e.classify() {
+            serde_json::error::Category::Data => {
+                format!("it is JSON but not the output of `run --partition` ({e})")
+            }
+            _ => format!("it is not JSON ({e})"),
+        })?;
+        match header.format.as_deref() {
             Some(PARTIAL_FORMAT) => {}
             Some(other) => return Err(format!("its format is `{other}`, not `{PARTIAL_FORMAT}`")),
             None => {
@@ -139,17 +150,17 @@ impl PartialReport {
                 ));
             }
         }
-        match value.get("version").and_then(serde_json::Value::as_u64) {
-            Some(v) if v == u64::from(PARTIAL_VERSION) => {}
-            v => {
-                let v = v.map_or_else(|| "missing".to_owned(), |v| v.to_string());
-                return Err(format!(
-                    "its version is {v}; this rlscript reads version {PARTIAL_VERSION}"
-                ));
-            }
+        let version = header.version.as_ref().and_then(serde_json::Value::as_u64);
+        if version != Some(u64::from(PARTIAL_VERSION)) {
+            let v = header
+                .version
+                .map_or_else(|| "missing".to_owned(), |v| v.to_string());
+            return Err(format!(
+                "its version is {v}; this rlscript reads version {PARTIAL_VERSION}"
+            ));
         }
         let part: PartialReport =
-            serde_json::from_value(value).map_err(|e| format!("it is malformed ({e})"))?;
+            serde_json::from_str(text).map_err(|e| format!("it is malformed ({e})"))?;
         if Partition::new(part.index, part.count).is_none() {
             return Err(format!(
                 "its partition {}/{} is not one of 1/N to N/N",
@@ -186,6 +197,12 @@ mod tests {
             (
                 "{\"format\": \"rlscript-partial-run\", \"version\": 1}",
                 "malformed",
+            ),
+            ("[1, 2]", "not the output of `run --partition`"),
+            ("{\"format\": 3}", "not the output of `run --partition`"),
+            (
+                "{\"format\": \"rlscript-partial-run\"}",
+                "version is missing",
             ),
         ];
         for (text, why) in cases {
