@@ -312,8 +312,8 @@ pub struct MergeArgs {
 /// What `run` and `merge` write: the report, its CSV files and its pictures.
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
-    /// `text` (the report) or `json` (every table and curve; `docs/json.md`); with
-    /// `--partition`, only `json`, the part.
+    /// `text` (the report) or `json` (every table and curve; `docs/json.md`). A part of
+    /// `run --partition` is JSON of its own, and `text` is refused there.
     #[arg(long, value_enum)]
     pub format: Option<Format>,
     /// Also write SVG pictures (learning curves, value maps with policy arrows) into DIR.

@@ -32,7 +32,7 @@ pub enum MergeError {
     #[error("`{part}` is not a part of this run: {why}")]
     #[diagnostic(
         code(rlgrid::merge::not_a_part),
-        help("give the JSON files that `rlscript run --partition K/N --format json` wrote.")
+        help("give the JSON files that `rlscript run FILE --partition K/N` wrote.")
     )]
     NotAPart {
         /// The part as named.
@@ -187,8 +187,9 @@ pub fn agree(parts: &[(String, PartialReport)]) -> Result<Agreed, MergeError> {
             first: first_name.clone(),
             missing: missing.join(", "),
             help: format!(
-                "run `rlscript run {} --partition {one} --format json` and give its output too.",
-                first.file
+                "run `rlscript run {} --partition {one}{}` and give its output too.",
+                first.file,
+                first.options.flags()
             ),
         });
     }

@@ -35,6 +35,55 @@ pub struct RunOptions {
     pub limits: Limits,
 }
 
+impl RunOptions {
+    /// The command line's flags that give these options, each with a space before it
+    /// (`--max-*` only where it is not the default), quoted for a POSIX shell.
+    #[must_use]
+    pub fn flags(&self) -> String {
+        let o = &self.overrides;
+        let mut flags: Vec<(&str, String)> = Vec::new();
+        for (flag, value) in [
+            ("--seed", o.seed),
+            ("--episodes", o.episodes),
+            ("--runs", o.runs),
+        ] {
+            if let Some(v) = value {
+                flags.push((flag, v.to_string()));
+            }
+        }
+        flags.extend(o.set.iter().map(|s| ("--set", s.clone())));
+        flags.extend(o.learners.iter().map(|l| ("--learner", l.clone())));
+        let (l, d) = (&self.limits, Limits::default());
+        for (flag, value, default) in [
+            ("--max-cells", l.max_cells as u64, d.max_cells as u64),
+            ("--max-steps", l.max_steps, d.max_steps),
+            ("--max-episodes", l.max_episodes, d.max_episodes),
+            ("--max-sweeps", l.max_sweeps, d.max_sweeps),
+            ("--max-input-bytes", l.max_input_bytes, d.max_input_bytes),
+            ("--max-state-sweeps", l.max_state_sweeps, d.max_state_sweeps),
+            ("--max-memory", l.max_memory, d.max_memory),
+        ] {
+            if value != default {
+                flags.push((flag, value.to_string()));
+            }
+        }
+        flags
+            .into_iter()
+            .map(|(flag, value)| format!(" {flag} {}", shell_word(&value)))
+            .collect()
+    }
+}
+
+/// `word` as one word of a POSIX shell: as it is when it is plain, else in single quotes.
+fn shell_word(word: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_.,=/:+@%".contains(c);
+    if !word.is_empty() && word.chars().all(plain) {
+        word.to_owned()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
+}
+
 /// One part of a run: the learners of partition `index` of `count`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PartialReport {
@@ -181,6 +230,31 @@ mod tests {
         assert_eq!(
             source_sha256("abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    #[test]
+    fn the_options_are_written_back_as_flags() {
+        let mut options = RunOptions {
+            overrides: Overrides::default(),
+            limits: Limits::default(),
+        };
+        assert_eq!(options.flags(), "");
+        options.overrides = Overrides {
+            seed: Some(3),
+            episodes: None,
+            runs: Some(2),
+            set: vec![
+                String::from("sarsa.step size=0.3"),
+                String::from("q.seed=1"),
+            ],
+            learners: vec![String::from("it's")],
+        };
+        options.limits.max_steps = 1000;
+        assert_eq!(
+            options.flags(),
+            " --seed 3 --runs 2 --set 'sarsa.step size=0.3' --set q.seed=1 \
+             --learner 'it'\\''s' --max-steps 1000"
         );
     }
 

@@ -158,8 +158,10 @@ fn assert_refused(out: &Out, code: &str, words: &[&str]) {
     assert!(out.stdout.is_empty(), "{}", out.stdout);
     assert!(out.stderr.contains(code), "{}", out.stderr);
     assert!(out.stderr.contains("help:"), "{}", out.stderr);
+    // miette wraps the message and the help at 100 columns.
+    let flat = out.stderr.split_whitespace().collect::<Vec<_>>().join(" ");
     for w in words {
-        assert!(out.stderr.contains(w), "`{w}` in {}", out.stderr);
+        assert!(flat.contains(w), "`{w}` in {}", out.stderr);
     }
 }
 
@@ -171,7 +173,7 @@ fn parts_that_are_not_the_whole_of_one_run_are_refused() {
     assert_refused(
         &missing,
         "rlgrid::merge::missing_part",
-        &["2/3", "--partition 2/3"],
+        &["2/3", "--partition 2/3 --episodes 20`"],
     );
     let twice = merge(UNSWEPT, &[&p[0], &p[1], &p[0], &p[2]], &[]);
     assert_refused(&twice, "rlgrid::merge::duplicate_part", &["partition 1/3"]);
