@@ -16,6 +16,7 @@
 //!   as a child process, a file edited under it.
 //! - `test_formats`: `test --format junit` parsed back, `test --partition K/N` shares.
 //! - `charts`: the sweep and % optimal action charts of `run --plot`.
+//! - `partition`: `run --partition K/N` and `merge` give the single run's report exactly.
 //! - `files`: the file system under `--update`, `--curve-csv`, `--plot`, `check` and `test DIR`.
 //! - `limits`: the limits on work and memory, up front and while training or solving.
 //! - `growth`: `check`, `run` and `test` take time linear in the size of the file.
@@ -45,6 +46,7 @@ mod many_runs;
 mod model;
 mod numbers;
 mod output;
+mod partition;
 #[cfg(feature = "tui")]
 mod play;
 mod prediction;
