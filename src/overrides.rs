@@ -48,8 +48,9 @@ pub struct Applied {
     pub loaded: Loaded,
 }
 
-/// One setting line to write: `(learner index, key, value)`.
-type Edit = (usize, String, String);
+/// One setting line to write: `(learner block's name, key, value)`. A sweep's points share
+/// their block, so an edit of it applies to every point.
+type Edit = (String, String, String);
 
 /// Apply `overrides` to a loaded file.
 ///
@@ -86,18 +87,26 @@ pub fn apply(
     }
     let mut edits: Vec<Edit> = Vec::new();
     for &i in &selected {
+        let block = block_name(&loaded.scenario.learners[i]);
         for (key, value) in [
             ("seed", overrides.seed),
             ("episodes", overrides.episodes),
             ("runs", overrides.runs),
         ] {
             if let Some(v) = value {
-                edits.push((i, key.to_owned(), v.to_string()));
+                edits.push((block.to_owned(), key.to_owned(), v.to_string()));
             }
         }
     }
+    let mut blocks: Vec<&str> = Vec::new();
+    for learner in &loaded.scenario.learners {
+        let block = block_name(learner);
+        if !blocks.contains(&block) {
+            blocks.push(block);
+        }
+    }
     for arg in &overrides.set {
-        match parse_set(arg, &names) {
+        match parse_set(arg, &blocks) {
             Ok(edit) => edits.push(edit),
             Err(d) => errors.push(d),
         }
@@ -115,7 +124,7 @@ pub fn apply(
 }
 
 /// Parse `LEARNER.SETTING=VALUE`; the setting's words may be joined by `_` or `-`.
-fn parse_set(arg: &str, names: &[&str]) -> Result<Edit, Diagnostics> {
+fn parse_set(arg: &str, blocks: &[&str]) -> Result<Edit, Diagnostics> {
     let whole = Span::new(0, arg.len());
     let bad = |message: &str| {
         one(
@@ -126,11 +135,16 @@ fn parse_set(arg: &str, names: &[&str]) -> Result<Edit, Diagnostics> {
                 .with_help("write e.g. `--set \"sarsa.step size=0.3\"` or `--set q-learning.exploration=epsilon-greedy 0.2`."),
         )
     };
-    let (target, value) = arg
-        .split_once('=')
+    // A sweep point's name, `sarsa[step size=0.1]`, has its own `=` and `.`: the
+    // separators are looked for after its `]`.
+    let skip = arg.find(']').map_or(0, |i| i + 1);
+    let (target, value) = arg[skip..]
+        .find('=')
+        .map(|i| (&arg[..skip + i], &arg[skip + i + 1..]))
         .ok_or_else(|| bad("`--set` needs `=` between the setting and its value"))?;
-    let (name, key) = target
-        .split_once('.')
+    let (name, key) = target[skip..]
+        .find('.')
+        .map(|i| (&target[..skip + i], &target[skip + i + 1..]))
         .ok_or_else(|| bad("`--set` needs the learner's name, a `.`, then the setting"))?;
     if value.contains(['\n', '\r']) {
         return Err(bad("the value of `--set` must be on one line"));
@@ -143,15 +157,29 @@ fn parse_set(arg: &str, names: &[&str]) -> Result<Edit, Diagnostics> {
     if key.is_empty() || value.trim().is_empty() {
         return Err(bad("`--set` needs a setting and a value"));
     }
-    let Some(i) = names.iter().position(|n| *n == name) else {
-        return Err(unknown_learner(
-            "--set",
-            arg,
-            Span::new(0, name.len()),
-            names,
-        ));
+    let Some(block) = blocks.iter().find(|b| **b == name) else {
+        let span = Span::new(0, name.len());
+        if let Some((of, _)) = name.split_once('[').filter(|(of, _)| blocks.contains(of)) {
+            return Err(one(
+                "--set",
+                arg,
+                Diagnostic::error(
+                    "rlgrid::cli::bad_override",
+                    format!(
+                        "`{name}` is a point of the sweep `{of}`: its settings are the block's"
+                    ),
+                    span,
+                )
+                .with_label("a sweep point")
+                .with_help(format!(
+                    "set it on the block, for every point: `--set \"{of}.{key}={}\"`.",
+                    value.trim()
+                )),
+            ));
+        }
+        return Err(unknown_learner("--set", arg, span, blocks));
     };
-    Ok((i, key, value.trim().to_owned()))
+    Ok(((*block).to_owned(), key, value.trim().to_owned()))
 }
 
 fn one(flag: &str, arg: &str, d: Diagnostic) -> Diagnostics {
@@ -186,7 +214,7 @@ fn with_edits(
     limits: Limits,
 ) -> Result<Loaded, Vec<Diagnostics>> {
     let source = &loaded.warnings.source;
-    let mut edited = edit_source(source, edits, &loaded);
+    let mut edited = edit_source(source, edits);
     let name = format!("{} (with overrides)", loaded.warnings.file_name);
     let mut result = crate::load_str(&edited, &name, limits);
     if let Err(LoadError::Invalid(d)) = &result {
@@ -197,6 +225,7 @@ fn with_edits(
         }
     }
     match result {
+        Ok(copy) if !same_learners(&loaded, &copy) => Err(vec![changed_learners(&loaded, edits)]),
         Ok(copy) => {
             for (learner, new) in loaded
                 .scenario
@@ -226,6 +255,57 @@ fn with_edits(
             )],
         }]),
     }
+}
+
+/// The block a learner is written in: its own name, or for a sweep's point the sweep's.
+fn block_name(learner: &crate::scenario::Learner) -> &str {
+    learner
+        .point
+        .as_ref()
+        .map_or(learner.name.as_str(), |p| p.of.as_str())
+}
+
+/// Whether the edited copy has the file's learners, by name and in order: an override
+/// may change a setting, not which learners (or sweep points) there are.
+fn same_learners(loaded: &Loaded, copy: &Loaded) -> bool {
+    let names = |l: &Loaded| -> Vec<String> {
+        l.scenario.learners.iter().map(|x| x.name.clone()).collect()
+    };
+    names(loaded) == names(copy)
+}
+
+/// A `--set` that made or unmade a sweep: the points the expectations and the report
+/// name would no longer be the file's.
+fn changed_learners(loaded: &Loaded, edits: &[Edit]) -> Diagnostics {
+    let squash = |k: &str| k.replace(' ', "");
+    let sweeps = loaded.scenario.sweeps();
+    // The edit of a swept setting, else the last `--set` (`--seed` and the like cannot
+    // make a sweep).
+    let culprit = edits
+        .iter()
+        .find(|(block, key, _)| {
+            sweeps
+                .iter()
+                .any(|w| w.of == *block && squash(w.setting) == squash(key))
+        })
+        .or_else(|| {
+            edits
+                .iter()
+                .rev()
+                .find(|(_, key, _)| !["seed", "episodes", "runs"].contains(&key.as_str()))
+        });
+    let arg = culprit.map_or_else(
+        || String::from("--set"),
+        |(block, key, value)| format!("{block}.{key}={value}"),
+    );
+    let d = Diagnostic::error(
+        "rlgrid::cli::bad_override",
+        "this override changes which learners the file has (a sweep made or undone)",
+        Span::new(0, arg.len()),
+    )
+    .with_label("changes the learners")
+    .with_help("an override changes a setting of each learner as it is; to sweep, or to stop sweeping, edit the file.");
+    one("--set", &arg, d)
 }
 
 /// When every error of the edited copy lies in `expect` statements: for each of those
@@ -286,8 +366,8 @@ fn skip(loaded: &mut Loaded, reasons: &[(usize, Span, String)]) {
 }
 
 /// The source with every edit written into its learner's block; the last edit of a
-/// `(learner, key)` wins.
-fn edit_source(source: &str, edits: &[Edit], loaded: &Loaded) -> String {
+/// `(block, key)` wins, so the points of a sweep add one line to their block, not one each.
+fn edit_source(source: &str, edits: &[Edit]) -> String {
     let (file, _) = crate::syntax::parse(source);
     let blocks: Vec<_> = file
         .items
@@ -303,8 +383,7 @@ fn edit_source(source: &str, edits: &[Edit], loaded: &Loaded) -> String {
         if edits[n + 1..].iter().any(|(j, k, _)| j == i && k == key) {
             continue;
         }
-        let name = &loaded.scenario.learners[*i].name;
-        let Some((span, block)) = blocks.iter().find(|(_, b)| &b.name.value == name) else {
+        let Some((span, block)) = blocks.iter().find(|(_, b)| &b.name.value == i) else {
             continue;
         };
         let line = format!("{key} {value}");
