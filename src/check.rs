@@ -479,7 +479,7 @@ pub(crate) struct Grid {
     /// How the file names cells: [`Grid::cell`] reads them so.
     pub coords: Coords,
     /// A `states` block's state names, state `s` the cell `(0, s)`; empty for a grid.
-    pub names: Vec<String>,
+    pub names: states::StateNames,
 }
 
 impl Grid {
@@ -501,13 +501,9 @@ impl Grid {
         match (place, self.names.is_empty()) {
             (ast::Place::Cell(cell), true) => self.cell(cx, cell),
             (ast::Place::Name(name), false) => {
-                let found = self.names.iter().position(|n| *n == name.value);
+                let found = self.names.get(&name.value);
                 if found.is_none() {
-                    let unknown = StatesError::UnknownState {
-                        name: name.value.clone(),
-                        known: self.names.clone(),
-                    };
-                    cx.report(unknown, name.span);
+                    cx.report(self.names.unknown(&name.value), name.span);
                 }
                 found.map(|col| Cell { row: 0, col })
             }
@@ -590,7 +586,7 @@ impl Checker {
             cells,
             spans: rows.iter().flatten().map(|t| t.span).collect(),
             coords,
-            names: Vec::new(),
+            names: states::StateNames::default(),
         };
         self.check_teleports(&grid, &tiles);
         tables::teleports_to_rows(&mut grid.tiles, coords);

@@ -8,6 +8,7 @@
 //! and a `floor` cell otherwise.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use super::error::StatesError;
 use super::settings::{check_reward, probability};
@@ -37,6 +38,58 @@ struct Decl {
     start: Option<(Span, Option<f64>)>,
     terminal: Option<Span>,
     goal: bool,
+}
+
+/// A `states` block's names, looked up by name in logarithmic time (a file of many states
+/// and outcomes checks in time linear in its size), and shared by the unknown-name
+/// diagnostics.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StateNames {
+    list: Arc<[String]>,
+    index: BTreeMap<String, usize>,
+    /// Unknown names reported so far: the first [`LISTED_UNKNOWN`] get the list in
+    /// their help.
+    unknown: std::cell::Cell<usize>,
+}
+
+/// Unknown state names whose help suggests or lists the known ones.
+const LISTED_UNKNOWN: usize = 50;
+
+impl StateNames {
+    fn new(names: &[String]) -> StateNames {
+        StateNames {
+            list: names.into(),
+            index: names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.clone(), i))
+                .collect(),
+            unknown: std::cell::Cell::new(0),
+        }
+    }
+
+    pub(crate) fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    pub(crate) fn get(&self, name: &str) -> Option<usize> {
+        self.index.get(name).copied()
+    }
+
+    /// The diagnostic for `name`, which is not a state.
+    pub(crate) fn unknown(&self, name: &str) -> StatesError {
+        let seen = self.unknown.get();
+        self.unknown.set(seen + 1);
+        let known = if seen < LISTED_UNKNOWN {
+            Arc::clone(&self.list)
+        } else {
+            Arc::from(Vec::new())
+        };
+        StatesError::UnknownState {
+            name: name.to_owned(),
+            known,
+        }
+    }
 }
 
 /// Tile indices of the one-row grid.
@@ -70,6 +123,7 @@ impl Checker {
             self.report(StatesError::NoStates, block.span);
             return None;
         }
+        let lookup = StateNames::new(&names);
         let mut actions: Vec<&str> = Vec::new();
         let mut moves: Vec<Vec<(usize, Vec<ExplicitOutcome>, Span)>> =
             (0..names.len()).map(|_| Vec::new()).collect();
@@ -112,7 +166,7 @@ impl Checker {
                 ok = false;
                 continue;
             }
-            match self.outcomes(outcomes, &names) {
+            match self.outcomes(outcomes, &lookup) {
                 Some(list) => moves[s].push((a, list, action.span)),
                 // Kept, empty, so that a second line of the action is still reported.
                 None => {
@@ -173,7 +227,7 @@ impl Checker {
             cells,
             spans: decls.iter().map(|d| d.first).collect(),
             coords: Coords::RowCol,
-            names: names.clone(),
+            names: lookup,
         };
         Some(States {
             grid,
@@ -248,20 +302,16 @@ impl Checker {
     fn outcomes(
         &mut self,
         outcomes: &[OutcomeExpr],
-        names: &[String],
+        names: &StateNames,
     ) -> Option<Vec<ExplicitOutcome>> {
         let mut list: Vec<ExplicitOutcome> = Vec::new();
         let mut ok = true;
         let alone = outcomes.len() == 1;
         let mut total = 0.0;
         for o in outcomes {
-            let next = names.iter().position(|n| *n == o.next.value);
+            let next = names.get(&o.next.value);
             if next.is_none() {
-                let unknown = StatesError::UnknownState {
-                    name: o.next.value.clone(),
-                    known: names.to_vec(),
-                };
-                self.report(unknown, o.next.span);
+                self.report(names.unknown(&o.next.value), o.next.span);
                 ok = false;
             }
             let prob = match &o.probability {

@@ -11,6 +11,8 @@
 //! What the greedy path walks (`intended`) is each action's most probable next state. An
 //! outcome of probability 0 is dropped.
 
+use std::collections::BTreeMap;
+
 use super::{Mdp, Outcome, TooLarge, offset, state_u32};
 use crate::scenario::{Explicit, Reward, Scenario, TileKind};
 
@@ -62,6 +64,7 @@ pub(super) fn compile(
         earlier: Vec::new(),
     };
     mdp.offsets.push(0);
+    let mut interned = BTreeMap::new();
     for (s, per_action) in explicit.moves.iter().enumerate() {
         let mut allowed = 0u16;
         for (a, list) in per_action.iter().enumerate() {
@@ -82,7 +85,7 @@ pub(super) fn compile(
             for o in list.iter().filter(|o| o.prob > 0.0) {
                 let dist = match &o.reward {
                     Reward::Constant(_) => Outcome::CONSTANT_REWARD,
-                    random => intern(&mut mdp.reward_dists, random),
+                    random => intern(&mut mdp.reward_dists, &mut interned, random),
                 };
                 mdp.outcomes.push(Outcome {
                     prob: o.prob,
@@ -124,12 +127,25 @@ pub(super) fn compile(
     Ok(mdp)
 }
 
-/// The index of `reward` in `dists`, added the first time it is seen.
-fn intern(dists: &mut Vec<Reward>, reward: &Reward) -> u32 {
-    let i = dists.iter().position(|d| d == reward).unwrap_or_else(|| {
+/// The index of `reward` in `dists`, added the first time it is seen; `seen` finds it by
+/// its numbers in logarithmic time (a scan of `dists` would make many distinct rewards
+/// quadratic).
+fn intern(dists: &mut Vec<Reward>, seen: &mut BTreeMap<Vec<u64>, u32>, reward: &Reward) -> u32 {
+    *seen.entry(key(reward)).or_insert_with(|| {
         dists.push(reward.clone());
-        dists.len() - 1
-    });
-    // Invariant: at most one distribution per outcome, and the outcomes fit in u32.
-    u32::try_from(i).expect("reward distributions fit in u32")
+        // Invariant: at most one distribution per outcome, and the outcomes fit in u32.
+        u32::try_from(dists.len() - 1).expect("reward distributions fit in u32")
+    })
+}
+
+/// A reward's numbers as bits, equal exactly when the rewards are (`-0.0` is `0.0`).
+fn key(reward: &Reward) -> Vec<u64> {
+    let bits = |x: f64| (x + 0.0).to_bits();
+    match reward {
+        Reward::Constant(v) => vec![0, bits(*v)],
+        Reward::Normal { mean, sd } => vec![1, bits(*mean), bits(*sd)],
+        Reward::Choice(items) => std::iter::once(2)
+            .chain(items.iter().flat_map(|&(v, p)| [bits(v), bits(p)]))
+            .collect(),
+    }
 }

@@ -238,3 +238,47 @@ fn run_and_test_grow_linearly_in_expectations() {
         &command("test"),
     );
 }
+
+/// A `states` chain of `n` states: each goes on with its own random reward, or back.
+fn states_chain(n: usize, next: &dyn Fn(usize) -> String) -> String {
+    let mut text = String::from("states {\n  s0 start\n");
+    for i in 0..n {
+        text.push_str(&format!("  s{i} go -> {} reward normal({i}, 1)\n", next(i)));
+        text.push_str(&format!("  s{i} back -> s0 reward -1\n"));
+    }
+    // Discounted: at discount 1 the loops back pay forever, and the lint that finds such a
+    // loop is what the time would measure.
+    text.push_str(&format!("  s{n} terminal\n}}\ndiscount 0.9\n"));
+    text
+}
+
+#[test]
+fn states_files_grow_linearly() {
+    let shapes: [(&str, Box<Make>, usize); 3] = [
+        (
+            "states and distinct rewards",
+            Box::new(|n| states_chain(n, &|i| format!("s{}", i + 1))),
+            500,
+        ),
+        (
+            "outcomes to unknown states",
+            Box::new(|n| states_chain(n, &|i| format!("x{i}"))),
+            500,
+        ),
+        (
+            "expectations naming states",
+            Box::new(|n| {
+                let mut text = states_chain(n, &|i| format!("s{}", i + 1));
+                for i in 0..n {
+                    text.push_str(&format!("expect optimal value at s{i} > -1000\n"));
+                    text.push_str(&format!("expect optimal value at y{i} > -1000\n"));
+                }
+                text
+            }),
+            250,
+        ),
+    ];
+    for (shape, make, n) in &shapes {
+        assert_linear(shape, make, *n, &check);
+    }
+}

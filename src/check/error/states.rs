@@ -23,7 +23,12 @@ pub enum StatesError {
     /// A flag written twice on one line, or `terminal` with `goal`.
     DuplicateFlag { flag: &'static str },
     /// An outcome's next state that no line declares.
-    UnknownState { name: String, known: Vec<String> },
+    /// `known` lists the states for the help; empty past the first few unknown names, so
+    /// that many of them do not each copy and scan a long list.
+    UnknownState {
+        name: String,
+        known: std::sync::Arc<[String]>,
+    },
     /// An action of a terminal state.
     ActionOfTerminal { state: String, declared: Span },
     /// A start state that is terminal.
@@ -159,9 +164,13 @@ impl Render for StatesError {
             ),
             StatesError::UnknownState { name, known } => {
                 let known: Vec<&str> = known.iter().map(String::as_str).collect();
-                let d = did_you_mean_or_list(name, &known, "the states are");
+                let d = if known.is_empty() {
+                    String::new()
+                } else {
+                    did_you_mean_or_list(name, &known, "the states are") + " "
+                };
                 format!(
-                    "{d} A state is declared by a line of its own (`{name} terminal`) or by one of its actions."
+                    "{d}A state is declared by a line of its own (`{name} terminal`) or by one of its actions."
                 )
             }
             StatesError::ActionOfTerminal { .. } => {
