@@ -58,22 +58,29 @@ pub(crate) fn play(ctx: &Ctx, args: &PlayArgs) -> Result<(), CliError> {
 }
 
 /// Draw, read a key, hand it on, until the game quits. While the terminal is too small
-/// for the grid only quitting is passed on: a move would not be seen.
+/// for the grid only quitting is passed on: a move would not be seen. A key is judged by
+/// the screen that was drawn when it came, not by the size the terminal has by the time it
+/// is read, and the too-small screen says that it was not taken.
 fn play_loop(screen: &mut Screen, game: &mut PlayState) -> std::io::Result<()> {
+    let (width, height) = play_view::needed(game);
+    let fits = |area: ratatui::layout::Size| area.width >= width && area.height >= height;
     loop {
-        screen
+        if fits(screen.terminal().size()?) && game.note == Some(play_view::KEY_NOT_TAKEN) {
+            game.note = None;
+        }
+        let drawn = screen
             .terminal()
-            .draw(|frame| play_view::draw(frame, game))?;
+            .draw(|frame| play_view::draw(frame, game))?
+            .area;
         if game.quit {
             return Ok(());
         }
-        let size = screen.terminal().size()?;
-        let (width, height) = play_view::needed(game);
-        let fits = size.width >= width && size.height >= height;
+        let fitted = fits(drawn.as_size());
         if let Event::Key(key) = event::read()? {
             match key_of(key) {
-                Some(key) if fits || key == Key::Char('q') => game.press(key),
-                _ => {}
+                Some(key) if fitted || key == Key::Char('q') => game.press(key),
+                Some(_) => game.note = Some(play_view::KEY_NOT_TAKEN),
+                None => {}
             }
         }
     }

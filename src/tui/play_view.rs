@@ -37,7 +37,7 @@ pub fn draw(frame: &mut Frame, game: &PlayState) {
     let area = frame.area();
     let (width, height) = needed(game);
     if area.width < width || area.height < height {
-        too_small(frame, area, width, height);
+        too_small(frame, game, area, (width, height));
         return;
     }
     let [title, body, help] = Layout::vertical([
@@ -84,12 +84,19 @@ pub fn needed(game: &PlayState) -> (u16, u16) {
     (width, height)
 }
 
-fn too_small(frame: &mut Frame, area: Rect, width: u16, height: u16) {
-    let text = format!(
+/// The note of a key pressed on the too-small screen: the game did not take it.
+pub const KEY_NOT_TAKEN: &str = "That key was not taken: the game waits for a larger window.";
+
+fn too_small(frame: &mut Frame, game: &PlayState, area: Rect, (width, height): (u16, u16)) {
+    let mut text = format!(
         "This terminal is {}x{}; this grid needs at least {width}x{height} (columns x rows). \
          Make the window larger, or press q to quit.",
         area.width, area.height
     );
+    if game.note == Some(KEY_NOT_TAKEN) {
+        text.push(' ');
+        text.push_str(KEY_NOT_TAKEN);
+    }
     frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }), area);
 }
 

@@ -174,6 +174,11 @@ fn a_terminal_too_small_for_the_grid_gets_a_message() {
     let small = screen(&game, 40, 12);
     assert!(!small.contains('┌'), "no grid is drawn: {small}");
     insta::assert_snapshot!("too_small", small);
+    // A key refused there (the loop sets the note) is said to be refused.
+    let mut refused = game;
+    refused.note = Some(play_view::KEY_NOT_TAKEN);
+    let small = screen(&refused, 40, 12);
+    assert!(small.contains("That key was not taken"), "{small}");
 }
 
 /// The mystery key of `action`.
@@ -373,6 +378,9 @@ fn a_key_pressed_while_the_terminal_is_too_small_does_not_move() {
     let mut played = Played::start("tests/cli/corridor.rlgrid", 40, 24);
     played.wait_for("larger", 0);
     played.press(RIGHT);
+    // The key is read (and refused) before the window grows: resizing sooner would race
+    // the program's read of it.
+    played.wait_for("taken:", 0);
     let before = played.shown().len();
     played.master.resize(pty_size(80, 24)).expect("resized");
     played.wait_for("quit", before);
