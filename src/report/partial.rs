@@ -143,7 +143,7 @@ impl Loaded {
             .filter(|&i| partition.holds(i))
             .map(|index| {
                 let budget = steps_left;
-                let result = self.train_learner(index, train, budget);
+                let result = self.train_learner(index, train.parallelism, progress, budget);
                 steps_left = steps_left.saturating_sub(result.total_steps);
                 progress.learners_done.fetch_add(1, Ordering::Relaxed);
                 PartialLearner {

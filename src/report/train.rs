@@ -67,7 +67,7 @@ impl Loaded {
         let learners = (0..self.scenario.learners.len())
             .map(|index| {
                 let budget = steps_left;
-                let result = self.train_learner(index, options, budget);
+                let result = self.train_learner(index, parallelism, progress, budget);
                 steps_left = steps_left.saturating_sub(result.total_steps);
                 progress.learners_done.fetch_add(1, Ordering::Relaxed);
                 let evaluation = &optimum.evaluation;
@@ -91,18 +91,24 @@ impl Loaded {
         }
     }
 
-    /// Train learner `index` within `budget` steps (what the learners before it left).
+    /// Train learner `index` within `budget` steps (what the learners before it left),
+    /// counting its episodes on in `progress` (one counter for the whole run, so that a
+    /// watcher sees it rise to the total of every learner's).
     pub(super) fn train_learner(
         &self,
         index: usize,
-        options: &TrainOptions,
+        parallelism: Parallelism,
+        progress: &Progress,
         budget: u64,
     ) -> TrainResult {
-        let unwatched = Progress::default();
-        let progress = options.progress.unwrap_or(&unwatched);
         let learner = &self.scenario.learners[index];
-        let (mdp, parallelism) = (&self.mdp, options.parallelism);
-        learn::train_within(mdp, learner, parallelism, &progress.episodes_done, budget)
+        learn::train_within(
+            &self.mdp,
+            learner,
+            parallelism,
+            &progress.episodes_done,
+            budget,
+        )
     }
 
     /// The report of learner `index` trained within `budget` steps: the exact evaluation
@@ -217,4 +223,30 @@ fn evaluate_runs(
         .iter()
         .map(|&c| evaluated[c as usize].clone())
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::Ordering;
+
+    use super::{Progress, TrainOptions};
+    use crate::learn::Parallelism;
+
+    /// One counter for the run: it ends at every learner's episodes, not at the last one's
+    /// (the playground's progress bar and the CLI's read it).
+    #[test]
+    fn the_progress_counts_every_learner_s_episodes_in_one_counter() {
+        let source = "grid {\n  S.G\n}\ntiles {\n  S start\n  . floor\n  G goal\n}\nlearner a {\n  algorithm q-learning\n  episodes 7\n  runs 2\n}\nlearner b {\n  algorithm sarsa\n  episodes 5\n  runs 3\n}\n";
+        let loaded = crate::load_str(source, "two.rlgrid", crate::Limits::default())
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        let progress = Progress::default();
+        let options = TrainOptions {
+            parallelism: Parallelism::Serial,
+            progress: Some(&progress),
+        };
+        let _ = loaded.train(&options);
+        assert_eq!(Progress::total_episodes(&loaded), 7 * 2 + 5 * 3);
+        assert_eq!(progress.episodes_done.load(Ordering::Relaxed), 29);
+        assert_eq!(progress.learners_done.load(Ordering::Relaxed), 2);
+    }
 }
