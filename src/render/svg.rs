@@ -49,6 +49,28 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for SvgEr
 
 const FONT: &str = "sans-serif";
 
+/// A chart's title and the grey note under it, across the top 64 pixels of `root`: the
+/// area below them, for the chart itself.
+fn header<'b>(
+    root: &DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    title: String,
+    note: String,
+) -> Result<DrawingArea<SVGBackend<'b>, plotters::coord::Shift>, SvgError> {
+    let (head, body) = root.split_vertically(64);
+    let centre = i32::try_from(root.dim_in_pixel().0 / 2).unwrap_or(0);
+    head.draw(&Text::new(
+        title,
+        (centre, 20),
+        text_style(20.0, BLACK, HPos::Center),
+    ))?;
+    head.draw(&Text::new(
+        note,
+        (centre, 46),
+        text_style(13.0, RGBColor(80, 80, 80), HPos::Center),
+    ))?;
+    Ok(body)
+}
+
 /// Text of `size` (plotters' units) in `colour`, centred vertically on its anchor.
 fn text_style(size: f64, colour: RGBColor, h: HPos) -> TextStyle<'static> {
     TextStyle {

@@ -6,9 +6,8 @@ use std::fmt::Write;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::HPos;
 
-use super::{FONT, SvgError, text_style};
+use super::{FONT, SvgError};
 use crate::render::describe::plural;
 use crate::render::number::fixed;
 use crate::report::{LearnerReport, RunReport};
@@ -55,18 +54,8 @@ pub fn curves_svg(report: &RunReport, scenario: &Scenario) -> Result<String, Svg
     {
         let root = SVGBackend::with_string(&mut buf, (W, H)).into_drawing_area();
         root.fill(&WHITE)?;
-        let (head, body) = root.split_vertically(64);
-        let centre = i32::try_from(W / 2).unwrap_or(0);
-        head.draw(&Text::new(
-            format!("{} — learning curves", scenario.name),
-            (centre, 20),
-            text_style(20.0, BLACK, HPos::Center),
-        ))?;
-        head.draw(&Text::new(
-            curves_note(&data),
-            (centre, 46),
-            text_style(13.0, RGBColor(80, 80, 80), HPos::Center),
-        ))?;
+        let title = format!("{} — learning curves", scenario.name);
+        let body = super::header(&root, title, curves_note(&data))?;
         draw_curves(&body, &data)?;
         root.present()?;
     }

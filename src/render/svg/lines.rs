@@ -4,10 +4,9 @@
 
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
-use plotters::style::text_anchor::HPos;
 
 use super::curves::{PALETTE, decimals_for};
-use super::{FONT, SvgError, text_style};
+use super::{FONT, SvgError};
 use crate::render::number::fixed;
 
 const W: u32 = 900;
@@ -64,18 +63,7 @@ impl LineChart {
         {
             let root = SVGBackend::with_string(&mut buf, (W, H)).into_drawing_area();
             root.fill(&WHITE)?;
-            let (head, body) = root.split_vertically(64);
-            let centre = i32::try_from(W / 2).unwrap_or(0);
-            head.draw(&Text::new(
-                self.title.clone(),
-                (centre, 20),
-                text_style(20.0, BLACK, HPos::Center),
-            ))?;
-            head.draw(&Text::new(
-                self.note.clone(),
-                (centre, 46),
-                text_style(13.0, RGBColor(80, 80, 80), HPos::Center),
-            ))?;
+            let body = super::header(&root, self.title.clone(), self.note.clone())?;
             let mut chart = ChartBuilder::on(&body)
                 .margin_left(16)
                 .margin_right(28)
