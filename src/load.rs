@@ -183,7 +183,7 @@ fn outcome_budget(scenario: &Scenario, limits: Limits) -> u64 {
     let actions = scenario.actions.len() as u64;
     let tables = check::kept_bytes(states, actions, &scenario.learners)
         .saturating_add(check::model_bytes_without_outcomes(states, actions));
-    limits.max_memory.saturating_sub(tables) / std::mem::size_of::<model::Outcome>() as u64
+    limits.max_memory.saturating_sub(tables) / model::outcome_bytes(scenario)
 }
 
 /// The `grid` keyword: where a diagnostic about the whole grid points.
@@ -194,7 +194,7 @@ pub(crate) fn grid_keyword(scenario: &Scenario) -> ast::Span {
 
 /// The model may have `outcomes` outcomes, more than the memory limit leaves room for.
 fn model_too_large(scenario: &Scenario, outcomes: u64, limits: Limits) -> Diagnostic {
-    let bytes = std::mem::size_of::<model::Outcome>() as u64;
+    let bytes = model::outcome_bytes(scenario);
     Diagnostic::error(
         "rlgrid::check::memory_limit",
         format!(

@@ -2,9 +2,9 @@
 //!
 //! States are numbered row-major, `row * cols + col`, row 0 at the top; a wall is a
 //! state that is never entered. For every state and action the outcomes are stored in
-//! flat arrays (compressed rows indexed by `state * n_actions + action`) with their
-//! cumulative probabilities, so learners sample a step with one uniform draw and a
-//! short scan: no allocation, hashing or dispatch per step.
+//! flat arrays (compressed rows indexed by `state * n_actions + action`, 16 bytes an
+//! outcome: `store`) with their cumulative probabilities, so learners sample a step with
+//! one uniform draw and a short scan: no allocation, hashing or dispatch per step.
 //!
 //! # The rules of the language
 //!
@@ -53,16 +53,20 @@
 //! and one scratch buffer is reused for every state and action.
 
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
+use store::TooManyRewards;
 
 mod bound;
 mod explicit;
 mod phases;
 mod reach;
+mod store;
 
 pub use bound::outcome_bound;
 pub use phases::EarlierMdp;
+pub use store::{Iter as OutcomeIter, OutcomeList, Outcomes};
 
-/// One possible result of taking an action in a state.
+/// One possible result of taking an action in a state, as it is read (the model keeps it
+/// in 16 bytes: `store`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
     pub prob: f64,
@@ -102,7 +106,7 @@ pub struct Mdp {
     pub allowed: Vec<u16>,
     /// `offsets[s * n_actions + a] .. offsets[s * n_actions + a + 1]` indexes `outcomes`.
     pub offsets: Vec<u32>,
-    pub outcomes: Vec<Outcome>,
+    pub outcomes: Outcomes,
     /// Distributions of stochastic rewards, sampled by learners.
     pub reward_dists: Vec<Reward>,
     /// Per `s * n_actions + a`: the cell the intended move enters (no slip, the wind at its
@@ -124,9 +128,10 @@ impl Mdp {
     /// The outcomes of action `a` in state `s` (empty when `a` is not allowed there).
     #[inline]
     #[must_use]
-    pub fn outcomes(&self, s: usize, a: usize) -> &[Outcome] {
+    pub fn outcomes(&self, s: usize, a: usize) -> OutcomeList<'_> {
         let i = s * self.n_actions + a;
-        &self.outcomes[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        self.outcomes
+            .list(self.offsets[i] as usize..self.offsets[i + 1] as usize)
     }
 
     #[inline]
@@ -139,6 +144,19 @@ impl Mdp {
     pub fn allowed_actions(&self, s: usize) -> impl Iterator<Item = usize> + '_ {
         (0..self.n_actions).filter(move |&a| self.is_allowed(s, a))
     }
+}
+
+/// The most bytes one outcome of `scenario`'s model takes, for the memory limit: a grid's
+/// outcomes share the few probabilities and rewards its tiles make, so theirs are the
+/// packed 16; a `states` block may give every outcome numbers of its own.
+#[must_use]
+pub fn outcome_bytes(scenario: &Scenario) -> u64 {
+    let bytes = if scenario.explicit.is_some() {
+        Outcomes::WORST_BYTES
+    } else {
+        Outcomes::PACKED_BYTES
+    };
+    bytes as u64
 }
 
 /// Compile a checked scenario into its exact MDP (the rules are in the module doc).
@@ -194,7 +212,7 @@ fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> 
         offsets: Vec::with_capacity(n_states * n_actions + 1),
         // An upper bound before merging (cliff fan-out aside), within the cap; untouched
         // capacity costs no memory on the platforms we ship.
-        outcomes: Vec::with_capacity(
+        outcomes: Outcomes::with_capacity(
             n_states
                 .saturating_mul(n_actions)
                 .saturating_mul(raw_per_action)
@@ -210,6 +228,7 @@ fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> 
     mdp.offsets.push(0);
 
     let mut scratch: Vec<Raw> = Vec::with_capacity(raw_per_action.max(builder.starts.len()));
+    let mut merged: Vec<Outcome> = Vec::with_capacity(scratch.capacity());
     for s in 0..n_states {
         let kind = &builder.kinds[s];
         mdp.wall.push(matches!(kind, TileKind::Wall));
@@ -235,7 +254,10 @@ fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> 
                     states: s,
                 });
             }
-            push_merged(&mut scratch, &mut mdp.outcomes);
+            push_merged(&mut scratch, &mut merged, &mut mdp.outcomes).map_err(|_| TooLarge {
+                outcomes: (mdp.outcomes.len() + scratch.len()) as u64,
+                states: s,
+            })?;
             mdp.offsets.push(offset(mdp.outcomes.len()));
         }
         mdp.allowed.push(allowed);
@@ -276,11 +298,16 @@ impl Raw {
     }
 }
 
-/// Sort the raw outcomes canonically, merge identical ones and append them to `out`.
-fn push_merged(scratch: &mut [Raw], out: &mut Vec<Outcome>) {
+/// Sort the raw outcomes canonically, merge identical ones and append them to `out`
+/// (through `merged`, a buffer reused for every state and action).
+fn push_merged(
+    scratch: &mut [Raw],
+    merged: &mut Vec<Outcome>,
+    out: &mut Outcomes,
+) -> Result<(), TooManyRewards> {
     // Most actions of large deterministic grids have one outcome: it is certain.
     if let [only] = scratch {
-        out.push(Outcome {
+        return out.try_push(Outcome {
             prob: 1.0,
             cum: 1.0,
             reward: only.reward,
@@ -289,7 +316,6 @@ fn push_merged(scratch: &mut [Raw], out: &mut Vec<Outcome>) {
             terminated: only.terminated,
             success: only.success,
         });
-        return;
     }
     // The key holds every merged field, so identical outcomes end up adjacent and the
     // order does not depend on the sort's stability.
@@ -301,7 +327,7 @@ fn push_merged(scratch: &mut [Raw], out: &mut Vec<Outcome>) {
             .then(x.dist.cmp(&y.dist))
             .then(x.success.cmp(&y.success))
     });
-    let first = out.len();
+    merged.clear();
     let mut cum = 0.0;
     let mut i = 0;
     while i < scratch.len() {
@@ -313,7 +339,7 @@ fn push_merged(scratch: &mut [Raw], out: &mut Vec<Outcome>) {
             i += 1;
         }
         cum += prob;
-        out.push(Outcome {
+        merged.push(Outcome {
             prob,
             cum,
             reward: head.reward,
@@ -325,16 +351,13 @@ fn push_merged(scratch: &mut [Raw], out: &mut Vec<Outcome>) {
     }
     // The slip table sums to 1, so a lone outcome is certain; rounding in the sum of
     // its parts (0.6 + 0.1 + ...) must not make it 0.9999999999999999.
-    if out.len() == first + 1 {
-        if let Some(last) = out.last_mut() {
-            last.prob = 1.0;
-        }
+    if let [only] = merged.as_mut_slice() {
+        only.prob = 1.0;
     }
-    if out.len() > first {
-        if let Some(last) = out.last_mut() {
-            last.cum = 1.0;
-        }
+    if let Some(last) = merged.last_mut() {
+        last.cum = 1.0;
     }
+    merged.iter().try_for_each(|&o| out.try_push(o))
 }
 
 /// A resolved reward: the mean and the index of its distribution.

@@ -71,7 +71,7 @@ pub fn step(mdp: &Mdp, s: usize, a: usize, u: f64, draw: impl FnMut() -> f64) ->
     let next = o.next as usize;
     Transition {
         next,
-        reward: reward(mdp, o, draw),
+        reward: reward(mdp, &o, draw),
         prob: o.prob,
         terminated: o.terminated || mdp.allowed[next] == 0,
         success: o.success,
@@ -82,12 +82,11 @@ pub fn step(mdp: &Mdp, s: usize, a: usize, u: f64, draw: impl FnMut() -> f64) ->
 /// probability `cum` passes `u`, as the training loop picks it; `None` when `a` is not
 /// allowed in `s` (or is no action at all).
 #[must_use]
-pub fn outcome(mdp: &Mdp, s: usize, a: usize, u: f64) -> Option<&Outcome> {
+pub fn outcome(mdp: &Mdp, s: usize, a: usize, u: f64) -> Option<Outcome> {
     if a >= mdp.n_actions {
         return None;
     }
-    let outcomes = mdp.outcomes(s, a);
-    outcomes.iter().find(|o| u < o.cum).or(outcomes.last())
+    mdp.outcomes(s, a).pick(u)
 }
 
 /// The reward of outcome `o`: its constant, or a draw from its distribution.

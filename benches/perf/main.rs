@@ -595,8 +595,8 @@ fn child(what: &str) {
     let mdp = &loaded.mdp;
     if what == "compile" {
         let pairs = mdp.n_states * mdp.n_actions;
-        let outcome = std::mem::size_of::<rlscript::internal::model::Outcome>();
-        let bytes = mdp.outcomes.len() * outcome
+        let outcome = rlscript::internal::model::Outcomes::PACKED_BYTES;
+        let bytes = mdp.outcomes.bytes()
             + (mdp.offsets.len() + mdp.intended.len()) * 4
             + mdp.n_states * (2 + 1 + 1);
         #[allow(clippy::cast_precision_loss)]

@@ -219,26 +219,19 @@ impl<'a> Env<'a> {
 
     #[inline(always)]
     fn step_in(map: &Mdp, dead_ends: bool, s: usize, a: usize, rng: &mut Rng) -> Step {
-        let outcomes = map.outcomes(s, a);
-        let o = match outcomes {
-            [] => {
-                return Step {
-                    next: s,
-                    reward: 0.0,
-                    ends: true,
-                    success: false,
-                };
-            }
-            [o] => o,
-            [.., last] => {
-                let u = rng.uniform();
-                outcomes.iter().find(|o| u < o.cum).unwrap_or(last)
-            }
+        // One outcome is certain: no draw.
+        let Some(o) = map.outcomes(s, a).take(|| rng.uniform()) else {
+            return Step {
+                next: s,
+                reward: 0.0,
+                ends: true,
+                success: false,
+            };
         };
         let reward = if o.reward_dist == Outcome::CONSTANT_REWARD {
             o.reward
         } else {
-            Self::sample_reward(map, o, rng)
+            Self::sample_reward(map, o.reward_dist, o.reward, rng)
         };
         let next = o.next as usize;
         Step {
@@ -250,8 +243,8 @@ impl<'a> Env<'a> {
     }
 
     #[cold]
-    fn sample_reward(map: &Mdp, o: &Outcome, rng: &mut Rng) -> f64 {
-        match map.reward_dists.get(o.reward_dist as usize) {
+    fn sample_reward(map: &Mdp, dist: u32, mean: f64, rng: &mut Rng) -> f64 {
+        match map.reward_dists.get(dist as usize) {
             Some(Reward::Constant(r)) => *r,
             Some(Reward::Normal { mean, sd }) => rng.normal(*mean, *sd),
             Some(Reward::Choice(items)) => {
@@ -262,9 +255,9 @@ impl<'a> Env<'a> {
                         return value;
                     }
                 }
-                items.last().map_or(o.reward, |&(value, _)| value)
+                items.last().map_or(mean, |&(value, _)| value)
             }
-            None => o.reward,
+            None => mean,
         }
     }
 }

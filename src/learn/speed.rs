@@ -29,7 +29,8 @@ fn hand_q_learning(mdp: &crate::model::Mdp, episodes: u64, seed: u64) -> (Vec<f6
             } else {
                 explore::greedy(&q[s * na..(s + 1) * na], 0b1111, &mut rng)
             };
-            let o = &mdp.outcomes(s, a)[0];
+            // The cliff is deterministic: every allowed action has one outcome.
+            let o = mdp.outcomes(s, a).first().expect("a deterministic outcome");
             let next = o.next as usize;
             steps += 1;
             let target = if o.terminated {

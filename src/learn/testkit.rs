@@ -147,7 +147,7 @@ impl Grid<'_> {
                 })
                 .collect(),
             offsets,
-            outcomes,
+            outcomes: outcomes.into(),
             reward_dists: Vec::new(),
             // Hand-built models have no geometry for greedy paths.
             intended: vec![Mdp::NO_CELL; n * n_actions],
@@ -206,8 +206,7 @@ pub(crate) fn greedy_path(mdp: &Mdp, policy: &[Option<usize>], cap: usize) -> Ve
         let o = mdp
             .outcomes(s, a)
             .iter()
-            .max_by(|x, y| x.prob.total_cmp(&y.prob))
-            .copied();
+            .max_by(|x, y| x.prob.total_cmp(&y.prob));
         let Some(o) = o else { break };
         s = o.next as usize;
         if path.contains(&s) {
@@ -246,7 +245,7 @@ pub(crate) fn self_loop(p: f64) -> Mdp {
         wall: vec![false, false],
         allowed: vec![1, 0],
         offsets: vec![0, 2, 2],
-        outcomes: vec![out(p, p, 0, false), out(1.0 - p, 1.0, 1, true)],
+        outcomes: vec![out(p, p, 0, false), out(1.0 - p, 1.0, 1, true)].into(),
         reward_dists: Vec::new(),
         intended: vec![Mdp::NO_CELL; 2],
         discount: 1.0,

@@ -402,8 +402,18 @@ fn episode_limit_truncates_and_curves_count_runs() {
 fn stochastic_rewards_are_sampled() {
     let mut mdp = testkit::self_loop(0.0);
     mdp.reward_dists = vec![crate::scenario::Reward::Normal { mean: 2.0, sd: 1.0 }];
-    mdp.outcomes[1].reward = 2.0;
-    mdp.outcomes[1].reward_dist = 0;
+    let ends = mdp
+        .outcomes(0, 0)
+        .get(1)
+        .expect("the self-loop's second outcome");
+    mdp.outcomes.set(
+        1,
+        crate::model::Outcome {
+            reward: 2.0,
+            reward_dist: 0,
+            ..ends
+        },
+    );
     let mut l = learner(
         &mdp,
         Algorithm::MonteCarlo {

@@ -13,7 +13,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{Mdp, Outcome, TooLarge, offset, state_u32};
+use super::{Mdp, Outcome, Outcomes, TooLarge, offset, state_u32};
 use crate::scenario::{Explicit, Reward, Scenario, TileKind};
 
 /// At most this many outcomes: what `compile(scenario).outcomes.len()` is.
@@ -55,7 +55,7 @@ pub(super) fn compile(
         wall: vec![false; n_states],
         allowed: Vec::with_capacity(n_states),
         offsets: Vec::with_capacity(n_states * n_actions + 1),
-        outcomes: Vec::new(),
+        outcomes: Outcomes::default(),
         reward_dists: Vec::new(),
         intended: Vec::with_capacity(n_states * n_actions),
         discount: scenario.discount,
@@ -80,14 +80,14 @@ pub(super) fn compile(
                     .checked_shl(u32::try_from(a).unwrap_or(u32::MAX))
                     .unwrap_or(0);
             }
-            let first = mdp.outcomes.len();
             // An outcome of probability 0 never happens: it is not stored.
+            let mut written: Vec<Outcome> = Vec::with_capacity(list.len());
             for o in list.iter().filter(|o| o.prob > 0.0) {
                 let dist = match &o.reward {
                     Reward::Constant(_) => Outcome::CONSTANT_REWARD,
                     random => intern(&mut mdp.reward_dists, &mut interned, random),
                 };
-                mdp.outcomes.push(Outcome {
+                written.push(Outcome {
                     prob: o.prob,
                     cum: 0.0,
                     reward: o.reward.mean(),
@@ -97,7 +97,6 @@ pub(super) fn compile(
                     success: matches!(kinds[o.next], TileKind::Goal),
                 });
             }
-            let written = &mut mdp.outcomes[first..];
             written.sort_by(|x, y| {
                 x.next
                     .cmp(&y.next)
@@ -105,7 +104,7 @@ pub(super) fn compile(
                     .then(x.reward_dist.cmp(&y.reward_dist))
             });
             let mut cum = 0.0;
-            for o in written.iter_mut() {
+            for o in &mut written {
                 cum += o.prob;
                 o.cum = cum;
             }
@@ -119,6 +118,12 @@ pub(super) fn compile(
                     _ => Some(o),
                 })
                 .map_or(Mdp::NO_CELL, |o| o.next);
+            for o in written {
+                mdp.outcomes.try_push(o).map_err(|_| TooLarge {
+                    outcomes: (mdp.outcomes.len() + list.len()) as u64,
+                    states: s,
+                })?;
+            }
             mdp.intended.push(likeliest);
             mdp.offsets.push(offset(mdp.outcomes.len()));
         }

@@ -106,7 +106,7 @@ impl<'a> Graph<'a> {
             for s in (0..n).filter(|&s| g.acts(s)) {
                 for a in g.actions(s) {
                     for o in mdp.outcomes(s, a) {
-                        if o.prob > 0.0 && !g.ends(o) {
+                        if o.prob > 0.0 && !g.ends(&o) {
                             f(o.next as usize, s * mdp.n_actions + a);
                         }
                     }
@@ -149,7 +149,7 @@ impl<'a> Graph<'a> {
         self.mdp
             .outcomes(s, a)
             .iter()
-            .all(|o| o.prob == 0.0 || self.ends(o) || in_y[o.next as usize])
+            .all(|o| o.prob == 0.0 || self.ends(&o) || in_y[o.next as usize])
     }
 
     /// The first candidate action of `s` that is safe and may end the episode or
@@ -161,7 +161,7 @@ impl<'a> Graph<'a> {
                     .mdp
                     .outcomes(s, a)
                     .iter()
-                    .any(|o| o.prob > 0.0 && (self.ends(o) || joined[o.next as usize]))
+                    .any(|o| o.prob > 0.0 && (self.ends(&o) || joined[o.next as usize]))
         })
     }
 
@@ -181,7 +181,7 @@ impl<'a> Graph<'a> {
                             .mdp
                             .outcomes(s, a)
                             .iter()
-                            .any(|o| o.prob > 0.0 && self.ends(o))
+                            .any(|o| o.prob > 0.0 && self.ends(&o))
                 });
                 if seed {
                     in_x[s] = true;

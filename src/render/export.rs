@@ -114,7 +114,7 @@ struct Transitions<'a>(&'a Mdp);
 impl Serialize for Transitions<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mdp = self.0;
-        let outcome = |o: &Outcome| (Num(o.prob), o.next, Num(o.reward), o.terminated);
+        let outcome = |o: Outcome| (Num(o.prob), o.next, Num(o.reward), o.terminated);
         let state = |st: usize| {
             (0..mdp.n_actions)
                 .map(|a| mdp.outcomes(st, a).iter().map(outcome).collect::<Vec<_>>())

@@ -162,7 +162,7 @@ fn a_million_cells_load() {
     assert!(loaded.warnings.items.is_empty());
     // Spot checks: the corner moves and the goal.
     let up = 0;
-    assert_eq!(loaded.mdp.outcomes(0, up)[0].next, 0);
+    assert_eq!(loaded.mdp.outcomes(0, up).get(0).unwrap().next, 0);
     assert!(loaded.mdp.terminal[n * n - 1]);
 }
 

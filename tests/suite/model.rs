@@ -211,7 +211,7 @@ fn check_invariants(mdp: &Mdp) {
                 let _ = i;
             }
             assert_eq!(outcomes.last().unwrap().cum, 1.0);
-            for pair in outcomes.windows(2) {
+            for pair in outcomes.to_vec().windows(2) {
                 let key = |o: &Outcome| (o.next, o.terminated);
                 assert!(key(&pair[0]) <= key(&pair[1]), "({s}, {a}) not sorted");
                 let same = pair[0].next == pair[1].next
@@ -681,7 +681,7 @@ fn check_cs188(grid: &[&str], noise: f64, living: f64) {
         assert!(!mdp.terminal[s]);
         if let Ok(reward) = symbol.parse::<f64>() {
             assert_eq!(mdp.allowed[s], 1 << 4, "exit cell {s} allows only exit");
-            let got = mdp.outcomes(s, 4);
+            let got = mdp.outcomes(s, 4).to_vec();
             assert_eq!(got.len(), 1);
             let want = cs188_transitions(grid, noise, living, x, y, "exit");
             assert_eq!(want, vec![(None, 1.0, reward)]);
@@ -1132,15 +1132,15 @@ fn stochastic_rewards_use_the_mean_and_keep_the_distribution() {
             Reward::Choice(vec![(-1.0, 0.5), (-11.0, 0.5)]),
         ]
     );
-    let o = mdp.outcomes(1, 1)[0];
+    let o = mdp.outcomes(1, 1).get(0).unwrap();
     assert_eq!(
         (o.next, o.reward, o.reward_dist, o.terminated),
         (2, 9.0, 2, true)
     );
     assert!(o.success);
-    let o = mdp.outcomes(0, 2)[0];
+    let o = mdp.outcomes(0, 2).get(0).unwrap();
     assert_eq!((o.next, o.reward, o.reward_dist), (3, -5.0, 1));
-    let o = mdp.outcomes(3, 1)[0];
+    let o = mdp.outcomes(3, 1).get(0).unwrap();
     assert_eq!((o.next, o.reward, o.reward_dist), (4, -6.0, 3));
     // Constant rewards stay constant.
     let scenario = Build::new(&["S.G"], cs188_free_legend()).done();

@@ -149,7 +149,7 @@ fn sample_return(
             &mut draw,
             &mut outcomes.iter().enumerate().map(|(i, o)| (o.prob, i)),
         );
-        let o = &outcomes[i];
+        let o = outcomes.get(i).unwrap();
         total += weight * o.reward;
         weight *= discount;
         if o.terminated {

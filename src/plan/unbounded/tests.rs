@@ -51,7 +51,7 @@ fn model(table: &[[&[Out]; 2]], terminal: &[usize]) -> Mdp {
         wall: vec![false; n],
         allowed,
         offsets,
-        outcomes,
+        outcomes: outcomes.into(),
         reward_dists: Vec::new(),
         intended: vec![Mdp::NO_CELL; n * 2],
         discount: 1.0,
