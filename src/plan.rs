@@ -309,12 +309,31 @@ pub fn ties(value: f64, best: f64) -> bool {
 #[inline]
 #[must_use]
 pub fn greedy_action(q_row: &[f64], mask: u16) -> Option<usize> {
+    greedy_of(mask, best_of_row(q_row, mask).1)
+}
+
+/// The best value of one Q row over the actions in `mask` (NaN entries never count;
+/// `-inf` when none does) and the mask of the actions that tie with it ([`ties`]).
+#[inline]
+#[must_use]
+pub fn best_of_row(q_row: &[f64], mask: u16) -> (f64, u16) {
     let best = mask_actions(mask)
         .map(|a| q_row[a])
         .filter(|x| !x.is_nan())
         .fold(f64::NEG_INFINITY, f64::max);
-    mask_actions(mask)
-        .find(|&a| ties(q_row[a], best))
+    let tied = mask_actions(mask)
+        .filter(|&a| ties(q_row[a], best))
+        .fold(0, |m, a| m | (1 << a));
+    (best, tied)
+}
+
+/// The greedy action among the actions `tied` with the best of `mask`: the first in
+/// declared order, or the first of `mask` when none ties (every entry NaN).
+#[inline]
+#[must_use]
+pub fn greedy_of(mask: u16, tied: u16) -> Option<usize> {
+    mask_actions(tied)
+        .next()
         .or_else(|| mask_actions(mask).next())
 }
 
@@ -343,9 +362,8 @@ pub fn v_from_q(mdp: &Mdp, q: &[f64]) -> Vec<f64> {
             if mask == 0 || mdp.terminal[s] || mdp.wall[s] {
                 0.0
             } else {
-                mask_actions(mask)
-                    .map(|a| q[s * n_actions + a])
-                    .fold(f64::NEG_INFINITY, f64::max)
+                // The best that NaN entries do not count in: `f64::max` ignores them.
+                best_of_row(&q[s * n_actions..(s + 1) * n_actions], mask).0
             }
         })
         .collect()

@@ -22,13 +22,31 @@ impl RunResult {
         steps: u64,
         stop: StopReason,
     ) -> RunResult {
+        // One pass over the table for the three things read from it (it is as large as
+        // the model, and this runs once a replicate): what `plan::v_from_q`,
+        // `plan::greedy_policy` and `best_actions` read, row by row.
         let n = mdp.n_actions;
+        let mut values = Vec::with_capacity(if v.is_none() { mdp.n_states } else { 0 });
+        let mut policy = Vec::with_capacity(mdp.n_states);
+        let mut best = Vec::with_capacity(mdp.n_states);
+        for (s, row) in q.chunks_exact(n.max(1)).take(mdp.n_states).enumerate() {
+            let mask = mdp.allowed[s];
+            let (top, tied) = plan::best_of_row(row, mask);
+            let closed = mdp.terminal[s] || mdp.wall[s];
+            if v.is_none() {
+                values.push(if mask == 0 || closed { 0.0 } else { top });
+            }
+            policy.push(if closed {
+                None
+            } else {
+                plan::greedy_of(mask, tied)
+            });
+            best.push(tied);
+        }
         RunResult {
-            v: v.unwrap_or_else(|| plan::v_from_q(mdp, q)),
-            policy: plan::greedy_policy(mdp, q),
-            best: (0..mdp.n_states)
-                .map(|s| best_actions(&q[s * n..(s + 1) * n], mdp.allowed[s]))
-                .collect(),
+            v: v.unwrap_or(values),
+            policy,
+            best,
             episodes,
             steps,
             stop,
@@ -41,13 +59,7 @@ impl RunResult {
 /// a mask (the actions an expectation accepts as greedy).
 #[must_use]
 pub(crate) fn best_actions(q_row: &[f64], mask: u16) -> u16 {
-    let best = plan::mask_actions(mask)
-        .map(|a| q_row[a])
-        .filter(|x| !x.is_nan())
-        .fold(f64::NEG_INFINITY, f64::max);
-    plan::mask_actions(mask)
-        .filter(|&a| plan::ties(q_row[a], best))
-        .fold(0, |m, a| m | (1 << a))
+    plan::best_of_row(q_row, mask).1
 }
 
 /// The runs' greedy policies summed up per state.
