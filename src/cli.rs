@@ -311,6 +311,10 @@ pub struct MergeArgs {
     pub serial: bool,
     #[command(flatten)]
     pub output: ReportArgs,
+    /// No progress bar: `merge` draws none (it trains nothing), and takes `--quiet` so that
+    /// a script can give it the flags it gave `run`.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// What `run` and `merge` write: the report, its CSV files and its pictures.

@@ -49,7 +49,8 @@ pub(crate) fn run(ctx: &Ctx, color: ColorChoice, args: &RunArgs) -> Result<(), C
     write(ctx, color, l, &report, &args.output)
 }
 
-/// A part is JSON for `merge`, which writes the report, its CSV files and pictures.
+/// A part is JSON for `merge`, which writes the report (laid out to `--width`), its CSV
+/// files and pictures.
 fn refuse_with_partition(output: &ReportArgs) -> Result<(), CliError> {
     #[cfg(feature = "svg")]
     let plot = output.plot.is_some();
@@ -63,6 +64,9 @@ fn refuse_with_partition(output: &ReportArgs) -> Result<(), CliError> {
         "--curve-csv"
     } else if output.cumulative_csv.is_some() {
         "--cumulative-csv"
+    } else if output.width.is_some() {
+        // The width of the text report: a part has none to lay out.
+        "--width"
     } else {
         return Ok(());
     };

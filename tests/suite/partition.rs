@@ -253,6 +253,8 @@ fn run_partition_refuses_a_bad_share_and_the_whole_run_outputs() {
         &["--format", "text"][..],
         &["--curve-csv", "curves.csv"],
         &["--plot", "plots"],
+        // The width of the text report, which only `merge` writes.
+        &["--width", "100"],
     ] {
         let mut args = vec!["run", UNSWEPT, "--partition", "1/2"];
         args.extend_from_slice(flag);
@@ -260,7 +262,33 @@ fn run_partition_refuses_a_bad_share_and_the_whole_run_outputs() {
         assert_eq!(out.code, Some(2), "{flag:?}");
         assert!(out.stdout.is_empty());
         assert!(out.stderr.contains("`rlscript merge"), "{}", out.stderr);
+        assert!(
+            out.stderr.contains(&format!("`{}", flag[0])),
+            "{}",
+            out.stderr
+        );
     }
+}
+
+#[test]
+fn merge_takes_the_report_flags_of_run_and_its_quiet() {
+    let dir = tempfile::tempdir().unwrap();
+    let written = parts(dir.path(), UNSWEPT, 2, &["--episodes", "50"]);
+    let given: Vec<&PathBuf> = written.iter().collect();
+    let single = rlscript(&["run", UNSWEPT, "--episodes", "50", "--width", "200", "-q"]);
+    for quiet in ["--quiet", "-q"] {
+        let merged = merge(UNSWEPT, &given, &["--width", "200", quiet]);
+        assert_eq!(merged.code, single.code, "{quiet}: {}", merged.stderr);
+        assert_eq!(merged.stderr, single.stderr);
+        assert_eq!(merged.stdout, single.stdout, "{quiet}");
+    }
+    // The width reaches the merged report as it does the single run's: two learners side
+    // by side at 200 columns, one after the other at 60.
+    let narrow = merge(UNSWEPT, &given, &["--width", "60"]);
+    assert_eq!(narrow.code, single.code, "{}", narrow.stderr);
+    assert_ne!(narrow.stdout, single.stdout);
+    let single_narrow = rlscript(&["run", UNSWEPT, "--episodes", "50", "--width", "60", "-q"]);
+    assert_eq!(narrow.stdout, single_narrow.stdout);
 }
 
 /// A corridor where exploring takes more steps than the checker's lower bound: a small
