@@ -101,12 +101,23 @@ pub enum ItemKind {
     Discount(Number),
     /// `episode limit N steps`.
     EpisodeLimit(Number),
+    /// `sweep windows first K last K`: what the sweep tables average.
+    SweepWindows(SweepWindowsExpr),
     Learner(LearnerBlock),
     Expect(ExpectStmt),
     /// `Q((r, c), action) = v` for every learner.
     QEntry(QEntryExpr),
     /// `cells (x, y) from bottom left`: the four words, in order.
     Cells(Vec<Spanned<String>>),
+}
+
+/// `sweep windows first K last K`, either part left out when not written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepWindowsExpr {
+    /// The episodes of the interim window (`first K`).
+    pub first: Option<Number>,
+    /// The episodes of the asymptotic window (`last K`).
+    pub last: Option<Number>,
 }
 
 /// `policy NAME { ... }`: a named policy drawn as policy art.

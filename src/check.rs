@@ -298,6 +298,7 @@ impl Checker {
             dynamics: dynamics?,
             discount,
             episode_limit: top.episode_limit,
+            sweep_windows: top.sweep_windows,
             learners,
             expectations,
             skipped: Vec::new(),
@@ -308,6 +309,8 @@ impl Checker {
                     .last()
                     .map_or(block.span, |later| later.block.span),
                 discount: top.discount.as_ref().map(|d| d.span),
+                sweep_first: top.sweep_spans.0,
+                sweep_last: top.sweep_spans.1,
                 goal_cells,
             },
             coords: grid.coords,

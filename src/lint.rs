@@ -2,16 +2,16 @@
 //! the compiled model (reachability follows the model's own outcomes, not a second
 //! reading of the dynamics).
 
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, backticked};
 use crate::model::Mdp;
 use crate::scenario::{Scenario, TileKind};
 
-/// Warnings: no terminal reachable from the start, goals that cannot be reached, and
-/// discount 1 without a reachable terminal.
+/// Warnings: no terminal reachable from the start, goals that cannot be reached,
+/// discount 1 without a reachable terminal, and sweep windows longer than a sweep's episodes.
 #[must_use]
 pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
     let reached = mdp.reachable(None);
-    let mut warnings = Vec::new();
+    let mut warnings = sweep_windows(scenario);
     // Reached terminal states first: on a large grid that spares a pass over every
     // outcome (a goal is reachable in almost every scenario).
     let ends = (0..mdp.n_states).any(|s| reached[s] && mdp.terminal[s])
@@ -89,6 +89,66 @@ pub fn lint(scenario: &Scenario, mdp: &Mdp) -> Vec<Diagnostic> {
         }
     }
     warnings
+}
+
+/// A declared sweep window longer than the episodes the points of a sweep train (at most):
+/// the table then averages all of them, which is allowed (overrides and stop rules change
+/// the episodes, not the file) but is not what the window says. One warning per window,
+/// naming every sweep too short for it.
+fn sweep_windows(scenario: &Scenario) -> Vec<Diagnostic> {
+    let windows = scenario.sweep_windows;
+    let spans = &scenario.spans;
+    let sweeps = scenario.sweeps();
+    let mut warnings = Vec::new();
+    for (end, window, span) in [
+        ("first", windows.first, spans.sweep_first),
+        ("last", windows.last, spans.sweep_last),
+    ] {
+        let (Some(k), Some(span)) = (window, span) else {
+            continue;
+        };
+        // Per sweep, the most episodes one of its points may train.
+        let short: Vec<(&str, u64)> = sweeps
+            .iter()
+            .map(|w| {
+                let most = w
+                    .learners
+                    .iter()
+                    .map(|&i| scenario.learners[i].max_episodes);
+                (w.of.as_str(), most.max().unwrap_or(0))
+            })
+            .filter(|&(_, n)| n < k as u64)
+            .collect();
+        let Some(fewest) = short.iter().map(|&(_, n)| n).min() else {
+            continue;
+        };
+        let of = if short.iter().all(|&(_, n)| n == fewest) {
+            let names: Vec<&str> = short.iter().map(|&(of, _)| of).collect();
+            format!("the {} of {}", episodes(fewest), backticked(names))
+        } else {
+            let named = short
+                .iter()
+                .map(|(of, n)| format!("`{of}` ({})", episodes(*n)));
+            format!("the episodes of {}", named.collect::<Vec<_>>().join(", "))
+        };
+        warnings.push(
+            Diagnostic::warning(
+                "rlgrid::lint::long_sweep_window",
+                format!("the sweep window `{end} {k}` is longer than {of}"),
+                span,
+            )
+            .with_label(format!("more than {}", episodes(fewest)))
+            .with_help(format!(
+                "the sweep table averages all the episodes of those points instead; declare `{end} {fewest}` or fewer, or train more `episodes`."
+            )),
+        );
+    }
+    warnings
+}
+
+/// `1 episode`, `300 episodes`.
+fn episodes(n: u64) -> String {
+    crate::render::describe::plural(usize::try_from(n).unwrap_or(usize::MAX), "episode")
 }
 
 /// States entered by some outcome from a reached state (or started in): one pass, so

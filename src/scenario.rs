@@ -10,7 +10,7 @@
 use crate::ast::Span;
 
 mod sweep;
-pub use sweep::{Sweep, SweepPoint, same_value, sweeps_of};
+pub use sweep::{INTERIM_EPISODES, Sweep, SweepPoint, SweepWindows, same_value, sweeps_of};
 
 /// A cell as `(row, col)`, row 0 at the top.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -551,6 +551,8 @@ pub struct Scenario {
     pub discount: f64,
     /// Time limit in steps: truncates, never terminates.
     pub episode_limit: Option<u64>,
+    /// What the sweep tables average (`sweep windows`).
+    pub sweep_windows: SweepWindows,
     pub learners: Vec<Learner>,
     pub expectations: Vec<Expectation>,
     /// Expectations left out of this run, in file order; only command-line overrides
@@ -613,6 +615,10 @@ pub struct SourceSpans {
     /// The block of the grid the model is compiled from: the last `grid after`, if any.
     pub grid: Span,
     pub discount: Option<Span>,
+    /// The numbers of `sweep windows first K last K`, as written: what a lint about a
+    /// window longer than a point's episodes points at.
+    pub sweep_first: Option<Span>,
+    pub sweep_last: Option<Span>,
     /// `(state, span of its cell)` for every goal and success exit (one paying more than
     /// 0), in state order: the cells a lint warns about when they cannot be reached.
     pub goal_cells: Vec<(usize, Span)>,

@@ -118,6 +118,8 @@ impl Context {
                 "wind",
                 "discount",
                 "episode",
+                // sweeps (issue #15)
+                "sweep",
                 "learner",
                 "expect",
                 // trace (issue #13)
@@ -198,7 +200,7 @@ impl From<SyntaxError> for Diagnostic {
                     None if context == Context::TopLevel => d.with_help(
                         "a statement starts with one of `scenario`, `grid`, `states`, `tiles`, `legend`, \
                          `start`, `step reward`, `bump reward`, `actions`, `dynamics`, `stay probability`, \
-                         `wind`, `discount`, `episode limit`, `learner`, `expect`, `Q(...) =`, `cells`.",
+                         `wind`, `discount`, `episode limit`, `sweep windows`, `learner`, `expect`, `Q(...) =`, `cells`.",
                     ),
                     None if context == Context::Learner => d.with_help(format!(
                         "a learner setting is one of {}, or a `Q(...) =` entry or an `experience`.",
@@ -457,6 +459,7 @@ impl Builder<'_> {
             Rule::wind_stmt => ItemKind::Wind(self.build_wind(inner)),
             Rule::discount_stmt => ItemKind::Discount(self.build_number(&need(next()))),
             Rule::limit_stmt => ItemKind::EpisodeLimit(self.build_number(&need(next()))),
+            Rule::sweep_windows_stmt => ItemKind::SweepWindows(self.build_sweep_windows(inner)),
             Rule::learner_block => ItemKind::Learner(self.build_learner(inner)),
             Rule::expect_stmt => ItemKind::Expect(self.build_expect(span, inner)),
             Rule::q_entry => ItemKind::QEntry(self.build_q_entry(span, inner)),
@@ -468,6 +471,27 @@ impl Builder<'_> {
             span,
             kind,
         }
+    }
+
+    /// `first K` and `last K` of `sweep windows`, each a rule around its number.
+    fn build_sweep_windows(
+        &self,
+        parts: pest::iterators::Pairs<'_, Rule>,
+    ) -> crate::ast::SweepWindowsExpr {
+        let mut windows = crate::ast::SweepWindowsExpr {
+            first: None,
+            last: None,
+        };
+        for part in parts {
+            let rule = part.as_rule();
+            let n = self.build_number(&need(part.into_inner().next()));
+            match rule {
+                Rule::sweep_first => windows.first = Some(n),
+                Rule::sweep_last => windows.last = Some(n),
+                other => unreachable_rule(other),
+            }
+        }
+        windows
     }
 
     /// The first word of a statement: what its diagnostics point at.

@@ -1,10 +1,10 @@
 //! Checking the scenario's own settings: legend entries, rewards, actions, dynamics, wind,
-//! discount and the episode limit.
+//! discount, the episode limit and the sweep windows.
 
 use super::{Checker, Grid, NumberError, SettingError, Sum, TileError};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::scenario::{
-    Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, Tile, TileKind, Wind,
+    Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, SweepWindows, Tile, TileKind, Wind,
 };
 use crate::vocab::TileKindName;
 
@@ -20,6 +20,9 @@ pub(crate) struct TopSettings {
     pub wind_row: Option<(Action, Vec<i64>, bool, Span)>,
     pub discount: Option<Spanned<f64>>,
     pub episode_limit: Option<u64>,
+    /// `sweep windows`, with the spans of its two numbers.
+    pub sweep_windows: SweepWindows,
+    pub sweep_spans: (Option<Span>, Option<Span>),
 }
 
 impl Checker {
@@ -69,6 +72,24 @@ impl Checker {
             ItemKind::EpisodeLimit(n) => {
                 if self.first("episode limit", keyword) {
                     top.episode_limit = count(self, n, "an episode limit");
+                }
+            }
+            ItemKind::SweepWindows(w) => {
+                if self.first("sweep windows", keyword) {
+                    // A window too long for a point's episodes is the lint's: overrides
+                    // (`--episodes`) and stop rules change the episodes, not the file.
+                    let mut window = |n: &Option<Number>| {
+                        let k = count(self, n.as_ref()?, "a sweep window")?;
+                        Some(usize::try_from(k).unwrap_or(usize::MAX))
+                    };
+                    top.sweep_windows = SweepWindows {
+                        first: window(&w.first),
+                        last: window(&w.last),
+                    };
+                    top.sweep_spans = (
+                        w.first.as_ref().map(|n| n.span),
+                        w.last.as_ref().map(|n| n.span),
+                    );
                 }
             }
             _ => {}

@@ -364,6 +364,14 @@ mod tests {
     }
 
     #[test]
+    fn spaces_the_sweep_windows_as_every_statement_and_keeps_their_order() {
+        let source = "sweep   windows\tlast 500  first   100   # the table\n";
+        let expected = "sweep windows last 500 first 100 # the table\n";
+        assert_eq!(format(source).unwrap(), expected);
+        assert_eq!(format(expected).unwrap(), expected);
+    }
+
+    #[test]
     fn refuses_a_file_with_syntax_errors() {
         let errors = format("scenario \"x\"\ngird {\n}\n").unwrap_err();
         assert_eq!(errors[0].code, "rlgrid::syntax::unknown_statement");

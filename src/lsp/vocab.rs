@@ -98,6 +98,12 @@ pub(crate) const STATEMENTS: &[Entry] = &[
         "`episode limit N steps`: episodes are cut (not ended) after N steps",
         None,
     ),
+    // sweeps (issue #15)
+    entry(
+        "sweep windows",
+        "`sweep windows first K last K`: the episodes a sweep table's interim and asymptotic figures average",
+        Some("`first 100`, and the last half of each point's episodes"),
+    ),
     entry(
         "learner",
         "`learner NAME {`: a learner and its settings",

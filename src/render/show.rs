@@ -103,7 +103,7 @@ fn actions(out: &mut String, scenario: &Scenario) {
     let _ = writeln!(out, "\nactions: {}", names.join(", "));
 }
 
-/// The discount and the episode limit.
+/// The discount, the episode limit, and the sweep windows when the file declares them.
 fn settings(out: &mut String, scenario: &Scenario) {
     let _ = writeln!(out, "discount: {}", compact(scenario.discount));
     let limit = scenario.episode_limit.map_or_else(
@@ -111,6 +111,17 @@ fn settings(out: &mut String, scenario: &Scenario) {
         |l| format!("{l} steps (truncates, does not terminate)"),
     );
     let _ = writeln!(out, "episode limit: {limit}");
+    let windows = scenario.sweep_windows;
+    if windows.declared() {
+        let first = windows.first.unwrap_or(crate::scenario::INTERIM_EPISODES);
+        let last = windows
+            .last
+            .map_or_else(|| "the last half".to_string(), |k| format!("the last {k}"));
+        let _ = writeln!(
+            out,
+            "sweep windows: the first {first} episodes (interim), {last} (asymptotic)"
+        );
+    }
 }
 
 /// The grid as written: single-character symbols side by side, longer ones in

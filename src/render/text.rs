@@ -15,7 +15,7 @@ mod curve;
 mod grid;
 pub(crate) mod predict;
 mod states;
-mod sweep;
+pub(crate) mod sweep;
 
 // For the terminal views (`tui`): the same curve and heat map as the report.
 #[cfg(feature = "tui")]

@@ -1,14 +1,15 @@
 //! The summary of a scenario's sweeps, as Sutton & Barto's Figure 6.3 draws it: for each
 //! swept value, each learner's interim performance (the mean return per episode over its
-//! first [`INTERIM_EPISODES`] episodes) and asymptotic performance (over the last half of
-//! its episodes, rounded up, past most of the learning), both averaged over runs. Sweeps of the same setting over the same values
+//! first episodes) and asymptotic performance (over its last ones, past most of the
+//! learning), both averaged over runs. The windows are the file's `sweep windows`
+//! ([`SweepWindows`]; by default the first [`INTERIM_EPISODES`] and the last half, rounded
+//! up), cut to the episodes a point ran. Sweeps of the same setting over the same values
 //! share one table, a column pair per learner. Data only: `render` draws it.
 
 use super::Training;
-use crate::scenario::{Scenario, same_value};
+use crate::scenario::{Scenario, SweepWindows, same_value};
 
-/// The episodes the interim performance averages (the book's Figure 6.3: the first 100).
-pub const INTERIM_EPISODES: usize = 100;
+pub use crate::scenario::INTERIM_EPISODES;
 
 /// Sweeps of one setting over the same values.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,6 +20,8 @@ pub struct SweepTable {
     pub values: Vec<f64>,
     /// One line per swept learner, in file order.
     pub lines: Vec<SweepLine>,
+    /// The windows the figures average, as the file declares them.
+    pub windows: SweepWindows,
 }
 
 /// One swept learner of a [`SweepTable`].
@@ -30,7 +33,7 @@ pub struct SweepLine {
     pub learners: Vec<usize>,
     /// Per value, the mean return per episode over the first episodes (`None`: none run).
     pub interim: Vec<Option<f64>>,
-    /// Per value, the mean return per episode over the last half of the episodes.
+    /// Per value, the mean return per episode over the last episodes.
     pub asymptotic: Vec<Option<f64>>,
     /// Per value, the episodes the interim mean covers (the first ones).
     pub interim_episodes: Vec<usize>,
@@ -41,6 +44,7 @@ pub struct SweepLine {
 /// The sweep tables of a trained scenario, in the order of their first learner.
 #[must_use]
 pub fn tables(scenario: &Scenario, training: &Training) -> Vec<SweepTable> {
+    let windows: SweepWindows = scenario.sweep_windows;
     let mut out: Vec<SweepTable> = Vec::new();
     for sweep in scenario.sweeps() {
         let mean = |xs: &[f64]| (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64);
@@ -53,17 +57,14 @@ pub fn tables(scenario: &Scenario, training: &Training) -> Vec<SweepTable> {
             learners: sweep.learners.clone(),
             interim: curves
                 .clone()
-                .map(|c| mean(&c[..c.len().min(INTERIM_EPISODES)]))
+                .map(|c| mean(&c[..windows.interim(c.len())]))
                 .collect(),
             asymptotic: curves
                 .clone()
-                .map(|c| mean(&c[c.len() - c.len().div_ceil(2)..]))
+                .map(|c| mean(&c[c.len() - windows.asymptotic(c.len())..]))
                 .collect(),
-            interim_episodes: curves
-                .clone()
-                .map(|c| c.len().min(INTERIM_EPISODES))
-                .collect(),
-            asymptotic_episodes: curves.map(|c| c.len().div_ceil(2)).collect(),
+            interim_episodes: curves.clone().map(|c| windows.interim(c.len())).collect(),
+            asymptotic_episodes: curves.map(|c| windows.asymptotic(c.len())).collect(),
         };
         let same = |t: &SweepTable| {
             t.setting == sweep.setting
@@ -79,6 +80,7 @@ pub fn tables(scenario: &Scenario, training: &Training) -> Vec<SweepTable> {
                 setting: sweep.setting,
                 values: sweep.values,
                 lines: vec![line],
+                windows,
             }),
         }
     }

@@ -4,6 +4,42 @@
 
 use super::{Learner, Scenario};
 
+/// The episodes the interim performance averages by default (the book's Figure 6.3: the
+/// first 100).
+pub const INTERIM_EPISODES: usize = 100;
+
+/// The episodes the sweep tables average (`sweep windows first K last K`): the interim
+/// performance over a point's first episodes, the asymptotic over its last ones. A window
+/// longer than the episodes a point ran averages all of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SweepWindows {
+    /// `first K`; `None`: the first [`INTERIM_EPISODES`].
+    pub first: Option<usize>,
+    /// `last K`; `None`: the last half of the episodes, rounded up.
+    pub last: Option<usize>,
+}
+
+impl SweepWindows {
+    /// How many of `episodes` the interim figure averages.
+    #[must_use]
+    pub fn interim(self, episodes: usize) -> usize {
+        episodes.min(self.first.unwrap_or(INTERIM_EPISODES))
+    }
+
+    /// How many of `episodes` (the last ones) the asymptotic figure averages.
+    #[must_use]
+    pub fn asymptotic(self, episodes: usize) -> usize {
+        self.last
+            .map_or_else(|| episodes.div_ceil(2), |k| episodes.min(k))
+    }
+
+    /// Whether the file declared either window.
+    #[must_use]
+    pub fn declared(self) -> bool {
+        self.first.is_some() || self.last.is_some()
+    }
+}
+
 /// Where a learner sits in its sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepPoint {

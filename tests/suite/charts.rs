@@ -38,6 +38,22 @@ fn texts(svg: &str) -> Vec<String> {
 }
 
 #[test]
+fn a_sweep_chart_names_the_declared_windows() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, names) = plot("tests/corpus/ok_sweep_windows.rlgrid", dir.path(), &[]);
+    assert_eq!(code, Some(0));
+    let svg = std::fs::read_to_string(dir.path().join("sweep-step-size.svg")).unwrap();
+    let texts = texts(&svg);
+    // `sweep windows first 5 last 10`; the default note says "the last half".
+    let note = "mean return per episode at each step size: over the last 10 episodes (solid) and the first 5 episodes (dashed), averaged over runs";
+    assert!(texts.iter().any(|t| t == note), "{names:?} {texts:?}");
+    assert!(
+        texts.iter().any(|t| t == "sarsa interim (first 5)"),
+        "{texts:?}"
+    );
+}
+
+#[test]
 fn a_sweep_gets_a_chart_per_setting_with_a_solid_and_a_dashed_line_per_learner() {
     let dir = tempfile::tempdir().unwrap();
     let (code, names) = plot("tests/corpus/ok_sweep_step_sizes.rlgrid", dir.path(), &[]);
@@ -56,6 +72,8 @@ fn a_sweep_gets_a_chart_per_setting_with_a_solid_and_a_dashed_line_per_learner()
     for expected in [
         "sarsa asymptotic",
         "sarsa interim (first 30)",
+        // No `sweep windows`: the default windows, named as before they could be declared.
+        "mean return per episode at each step size: over the last half of the episodes (solid) and the first ones (dashed), averaged over runs",
         "step size",
         "0.50",
         "1.00",

@@ -336,6 +336,19 @@ fn summary(sc: &Scenario, mdp: &Mdp) -> String {
     if let Some(limit) = sc.episode_limit {
         let _ = writeln!(w, "episode limit: {limit} steps");
     }
+    // Only when declared, so that the summaries of the other files stay as they were.
+    let windows = sc.sweep_windows;
+    if windows.declared() {
+        let k = |k: Option<usize>, default: &str| {
+            k.map_or_else(|| default.to_owned(), |k| k.to_string())
+        };
+        let _ = writeln!(
+            w,
+            "sweep windows: first {}, last {}",
+            k(windows.first, "(default)"),
+            k(windows.last, "(default: half)")
+        );
+    }
     for l in &sc.learners {
         let _ = writeln!(w, "learner {}:", l.name);
         let _ = writeln!(w, "  algorithm: {}", algorithm(&l.algorithm));

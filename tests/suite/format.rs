@@ -143,6 +143,7 @@ fn piece() -> impl Strategy<Value = String> {
     prop_oneof![
         blank().prop_map(|b| format!("scenario{b}\"a  b\"")),
         (blank(), blank()).prop_map(|(a, b)| format!("step{a}reward{b}-1   # c")),
+        (blank(), blank()).prop_map(|(a, b)| format!("sweep{a}windows last{b}10{a}first 5  # w")),
         (blank(), blank()).prop_map(|(a, b)| format!("{a}grid {{\n{b}S .{a}.\n . {b}G .\n}}")),
         Just("grid {\n  S.G\n\n}".to_owned()),
         (blank(), blank()).prop_map(|(a, b)| format!(

@@ -126,6 +126,7 @@ impl Build {
                 dynamics: deterministic(),
                 discount: 1.0,
                 episode_limit: None,
+                sweep_windows: Default::default(),
                 learners: Vec::new(),
                 expectations: Vec::new(),
                 skipped: Vec::new(),

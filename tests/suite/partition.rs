@@ -109,6 +109,12 @@ fn three_parts_of_a_sweep_merge_into_the_single_run() {
 }
 
 #[test]
+fn parts_of_a_sweep_with_declared_windows_merge_into_the_single_run() {
+    // `sweep windows first 5 last 10`: the merged table averages the windows the file says.
+    assert_merge_is_the_run("tests/corpus/ok_sweep_windows.rlgrid", 2, &[2, 1], &[]);
+}
+
+#[test]
 fn parts_of_an_unswept_scenario_merge_into_the_single_run_with_its_options() {
     // Two learners in three parts: the third part holds none, and is still needed.
     let options = ["--seed", "7", "--episodes", "200", "--runs", "3"];

@@ -182,3 +182,77 @@ fn a_set_on_a_point_or_on_the_swept_setting_is_refused_with_what_to_write() {
         assert!(stderr.contains(says), "{set}: {stderr}");
     }
 }
+
+/// `(interim, asymptotic)` of `learners[i]`'s mean-return curve, by hand: the mean over its
+/// first `first` episodes and over its last `last`.
+fn by_hand(json: &serde_json::Value, i: usize, first: usize, last: usize) -> (f64, f64) {
+    let curve: Vec<f64> = json["learners"][i]["curve"]["return_mean"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let mean = |xs: &[f64]| xs.iter().sum::<f64>() / xs.len() as f64;
+    (mean(&curve[..first]), mean(&curve[curve.len() - last..]))
+}
+
+#[test]
+fn declared_sweep_windows_are_what_the_table_averages() {
+    // `sweep windows first 5 last 10`, 30 episodes: by default the first 30 and the last 15.
+    let file = "tests/corpus/ok_sweep_windows.rlgrid";
+    let source = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let undeclared = dir.path().join("undeclared.rlgrid");
+    let without = source.replace("sweep windows first 5 last 10\n", "");
+    assert_ne!(without, source);
+    std::fs::write(&undeclared, &without).unwrap();
+    for (path, first, last) in [(file, 5, 10), (undeclared.to_str().unwrap(), 30, 15)] {
+        let (code, stdout) = run(&["run", path, "--format", "json", "-q"]);
+        assert_eq!(code, Some(0), "{stdout}");
+        let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        let line = &json["sweeps"][0]["learners"][0];
+        assert_eq!(line["interim_episodes"], serde_json::json!([first, first]));
+        assert_eq!(line["asymptotic_episodes"], serde_json::json!([last, last]));
+        let (code, text) = run(&["run", path, "-q"]);
+        assert_eq!(code, Some(0), "{text}");
+        let header = format!("  interim: first {first} episodes; asymptotic: last {last} episodes");
+        assert!(text.lines().any(|l| l == header), "{header}\n{text}");
+        for (k, value) in ["0.5", "1"].iter().enumerate() {
+            let (interim, asymptotic) = by_hand(&json, k, first, last);
+            let reported = (
+                line["interim"][k].as_f64().unwrap(),
+                line["asymptotic"][k].as_f64().unwrap(),
+            );
+            assert!(
+                (interim - reported.0).abs() < 1e-9,
+                "{interim} vs {reported:?}"
+            );
+            assert!(
+                (asymptotic - reported.1).abs() < 1e-9,
+                "{asymptotic} vs {reported:?}"
+            );
+            // The text table's row of that value, its figures to two decimals.
+            let row: Vec<&str> = text
+                .lines()
+                .skip_while(|l| *l != header)
+                .find(|l| l.split_whitespace().next() == Some(value))
+                .unwrap_or_else(|| panic!("no row {value}:\n{text}"))
+                .split_whitespace()
+                .collect();
+            assert_eq!(
+                row[1..],
+                [format!("{interim:.2}"), format!("{asymptotic:.2}")],
+                "{path}"
+            );
+        }
+    }
+    // Fewer episodes than a window (`--episodes 8`): the table averages all of them.
+    let (code, stdout) = run(&["run", file, "--episodes", "8", "--format", "json", "-q"]);
+    assert_eq!(code, Some(0), "{stdout}");
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let line = &json["sweeps"][0]["learners"][0];
+    assert_eq!(line["interim_episodes"], serde_json::json!([5, 5]));
+    assert_eq!(line["asymptotic_episodes"], serde_json::json!([8, 8]));
+    let (_, asymptotic) = by_hand(&json, 0, 5, 8);
+    assert!((line["asymptotic"][0].as_f64().unwrap() - asymptotic).abs() < 1e-9);
+}

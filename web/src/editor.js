@@ -11,7 +11,7 @@ const KEYWORDS = new Set(
     'until temperature decay policy snapshot optimal path length value at mean return over last in of ' +
     'least reaches avoids success gap optimum then back to plus with every per runs converged converge within ' +
     'metrics expected cells from bottom top left experience Q planning lambda traces kappa theta ucb optimistic tries ' +
-    'predict td rms error after cumulative beats by states terminal goal rate').split(' '),
+    'predict td rms error after cumulative beats by states terminal goal rate sweep windows first').split(' '),
 );
 
 /** A stream highlighter: comments, strings, numbers, keywords; grid and policy-art rows as cells. */

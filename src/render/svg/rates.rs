@@ -124,10 +124,29 @@ pub fn sweep_svg(table: &SweepTable, scenario: &Scenario) -> Result<String, SvgE
     let x_decimals = (0..=6u8)
         .find(|&d| exact(i32::from(d)))
         .map_or(3, usize::from);
+    // Declared windows are named as the text report's header names them; the default
+    // note is the same words as before windows could be declared.
+    let over = if table.windows.declared() {
+        use crate::render::text::sweep::episodes;
+        let the = |words: String| {
+            if words.starts_with("the ") {
+                words
+            } else {
+                format!("the {words}")
+            }
+        };
+        format!(
+            "{} (solid) and {} (dashed)",
+            the(episodes(table, |l| &l.asymptotic_episodes, "last")),
+            the(episodes(table, |l| &l.interim_episodes, "first")),
+        )
+    } else {
+        String::from("the last half of the episodes (solid) and the first ones (dashed)")
+    };
     let chart = LineChart {
         title: format!("{} — sweep of {}", scenario.name, table.setting),
         note: format!(
-            "mean return per episode at each {}: over the last half of the episodes (solid) and the first ones (dashed), averaged over runs",
+            "mean return per episode at each {}: over {over}, averaged over runs",
             table.setting
         ),
         x_desc: table.setting,

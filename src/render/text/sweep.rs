@@ -6,17 +6,26 @@ use crate::render::describe::plural;
 use crate::render::number::{fixed, literal};
 use crate::report::{INTERIM_EPISODES, SweepLine, SweepTable};
 
-/// `first 100 episodes` when every point averages as many, else what the rule is.
-fn episodes(table: &SweepTable, of: impl Fn(&SweepLine) -> &Vec<usize>, end: &str) -> String {
+/// `first 100 episodes` when every point averages as many, else what the rule is: the
+/// window declared (or the default), cut to the episodes a point ran.
+pub(crate) fn episodes(
+    table: &SweepTable,
+    of: impl Fn(&SweepLine) -> &Vec<usize>,
+    end: &str,
+) -> String {
     let mut all = table.lines.iter().flat_map(|l| of(l).iter().copied());
     let first = all.next().unwrap_or(0);
     if all.all(|n| n == first) {
         return format!("{end} {}", plural(first, "episode"));
     }
-    if end == "first" {
-        format!("first {INTERIM_EPISODES} episodes (or all)")
+    let declared = if end == "first" {
+        Some(table.windows.first.unwrap_or(INTERIM_EPISODES))
     } else {
-        String::from("the last half of the episodes")
+        table.windows.last
+    };
+    match declared {
+        Some(k) => format!("{end} {} (or all)", plural(k, "episode")),
+        None => String::from("the last half of the episodes"),
     }
 }
 
