@@ -102,3 +102,40 @@ pub fn sweeps_of(learners: &[Learner]) -> Vec<Sweep> {
 pub fn same_value(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SweepWindows;
+
+    #[test]
+    fn windows_default_to_the_first_100_and_the_last_half_and_are_cut_to_the_episodes() {
+        let default = SweepWindows::default();
+        assert!(!default.declared());
+        // 1001 episodes: the last half rounded up is 501.
+        assert_eq!(
+            (default.interim(1001), default.asymptotic(1001)),
+            (100, 501)
+        );
+        assert_eq!((default.interim(30), default.asymptotic(30)), (30, 15));
+        assert_eq!((default.interim(0), default.asymptotic(0)), (0, 0));
+        let declared = SweepWindows {
+            first: Some(5),
+            last: Some(500),
+        };
+        assert!(declared.declared());
+        assert_eq!(
+            (declared.interim(1000), declared.asymptotic(1000)),
+            (5, 500)
+        );
+        assert_eq!((declared.interim(3), declared.asymptotic(300)), (3, 300));
+        // One part declared: the other keeps its default.
+        let last_only = SweepWindows {
+            first: None,
+            last: Some(10),
+        };
+        assert_eq!(
+            (last_only.interim(1000), last_only.asymptotic(1000)),
+            (100, 10)
+        );
+    }
+}
