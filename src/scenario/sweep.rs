@@ -4,6 +4,42 @@
 
 use super::{Learner, Scenario};
 
+/// The episodes the interim performance averages by default (the book's Figure 6.3: the
+/// first 100).
+pub const INTERIM_EPISODES: usize = 100;
+
+/// The episodes the sweep tables average (`sweep windows first K last K`): the interim
+/// performance over a point's first episodes, the asymptotic over its last ones. A window
+/// longer than the episodes a point ran averages all of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SweepWindows {
+    /// `first K`; `None`: the first [`INTERIM_EPISODES`].
+    pub first: Option<usize>,
+    /// `last K`; `None`: the last half of the episodes, rounded up.
+    pub last: Option<usize>,
+}
+
+impl SweepWindows {
+    /// How many of `episodes` the interim figure averages.
+    #[must_use]
+    pub fn interim(self, episodes: usize) -> usize {
+        episodes.min(self.first.unwrap_or(INTERIM_EPISODES))
+    }
+
+    /// How many of `episodes` (the last ones) the asymptotic figure averages.
+    #[must_use]
+    pub fn asymptotic(self, episodes: usize) -> usize {
+        self.last
+            .map_or_else(|| episodes.div_ceil(2), |k| episodes.min(k))
+    }
+
+    /// Whether the file declared either window.
+    #[must_use]
+    pub fn declared(self) -> bool {
+        self.first.is_some() || self.last.is_some()
+    }
+}
+
 /// Where a learner sits in its sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepPoint {
@@ -65,4 +101,41 @@ pub fn sweeps_of(learners: &[Learner]) -> Vec<Sweep> {
 #[must_use]
 pub fn same_value(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SweepWindows;
+
+    #[test]
+    fn windows_default_to_the_first_100_and_the_last_half_and_are_cut_to_the_episodes() {
+        let default = SweepWindows::default();
+        assert!(!default.declared());
+        // 1001 episodes: the last half rounded up is 501.
+        assert_eq!(
+            (default.interim(1001), default.asymptotic(1001)),
+            (100, 501)
+        );
+        assert_eq!((default.interim(30), default.asymptotic(30)), (30, 15));
+        assert_eq!((default.interim(0), default.asymptotic(0)), (0, 0));
+        let declared = SweepWindows {
+            first: Some(5),
+            last: Some(500),
+        };
+        assert!(declared.declared());
+        assert_eq!(
+            (declared.interim(1000), declared.asymptotic(1000)),
+            (5, 500)
+        );
+        assert_eq!((declared.interim(3), declared.asymptotic(300)), (3, 300));
+        // One part declared: the other keeps its default.
+        let last_only = SweepWindows {
+            first: None,
+            last: Some(10),
+        };
+        assert_eq!(
+            (last_only.interim(1000), last_only.asymptotic(1000)),
+            (100, 10)
+        );
+    }
 }

@@ -109,6 +109,12 @@ fn three_parts_of_a_sweep_merge_into_the_single_run() {
 }
 
 #[test]
+fn parts_of_a_sweep_with_declared_windows_merge_into_the_single_run() {
+    // `sweep windows first 5 last 10`: the merged table averages the windows the file says.
+    assert_merge_is_the_run("tests/corpus/ok_sweep_windows.rlgrid", 2, &[2, 1], &[]);
+}
+
+#[test]
 fn parts_of_an_unswept_scenario_merge_into_the_single_run_with_its_options() {
     // Two learners in three parts: the third part holds none, and is still needed.
     let options = ["--seed", "7", "--episodes", "200", "--runs", "3"];
@@ -253,6 +259,8 @@ fn run_partition_refuses_a_bad_share_and_the_whole_run_outputs() {
         &["--format", "text"][..],
         &["--curve-csv", "curves.csv"],
         &["--plot", "plots"],
+        // The width of the text report, which only `merge` writes.
+        &["--width", "100"],
     ] {
         let mut args = vec!["run", UNSWEPT, "--partition", "1/2"];
         args.extend_from_slice(flag);
@@ -260,7 +268,33 @@ fn run_partition_refuses_a_bad_share_and_the_whole_run_outputs() {
         assert_eq!(out.code, Some(2), "{flag:?}");
         assert!(out.stdout.is_empty());
         assert!(out.stderr.contains("`rlscript merge"), "{}", out.stderr);
+        assert!(
+            out.stderr.contains(&format!("`{}", flag[0])),
+            "{}",
+            out.stderr
+        );
     }
+}
+
+#[test]
+fn merge_takes_the_report_flags_of_run_and_its_quiet() {
+    let dir = tempfile::tempdir().unwrap();
+    let written = parts(dir.path(), UNSWEPT, 2, &["--episodes", "50"]);
+    let given: Vec<&PathBuf> = written.iter().collect();
+    let single = rlscript(&["run", UNSWEPT, "--episodes", "50", "--width", "200", "-q"]);
+    for quiet in ["--quiet", "-q"] {
+        let merged = merge(UNSWEPT, &given, &["--width", "200", quiet]);
+        assert_eq!(merged.code, single.code, "{quiet}: {}", merged.stderr);
+        assert_eq!(merged.stderr, single.stderr);
+        assert_eq!(merged.stdout, single.stdout, "{quiet}");
+    }
+    // The width reaches the merged report as it does the single run's: two learners side
+    // by side at 200 columns, one after the other at 60.
+    let narrow = merge(UNSWEPT, &given, &["--width", "60"]);
+    assert_eq!(narrow.code, single.code, "{}", narrow.stderr);
+    assert_ne!(narrow.stdout, single.stdout);
+    let single_narrow = rlscript(&["run", UNSWEPT, "--episodes", "50", "--width", "60", "-q"]);
+    assert_eq!(narrow.stdout, single_narrow.stdout);
 }
 
 /// A corridor where exploring takes more steps than the checker's lower bound: a small
