@@ -2,7 +2,7 @@
 //!
 //! States are numbered row-major, `row * cols + col`, row 0 at the top; a wall is a
 //! state that is never entered. For every state and action the outcomes are stored in
-//! flat arrays (compressed rows indexed by `state * n_actions + action`, 16 bytes an
+//! flat arrays (compressed rows indexed by `state * n_actions + action`, 8 bytes an
 //! outcome: `store`) with their cumulative probabilities, so learners sample a step with
 //! one uniform draw and a short scan: no allocation, hashing or dispatch per step.
 //!
@@ -53,7 +53,6 @@
 //! and one scratch buffer is reused for every state and action.
 
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
-use store::TooManyRewards;
 
 mod bound;
 mod explicit;
@@ -66,7 +65,7 @@ pub use phases::EarlierMdp;
 pub use store::{Iter as OutcomeIter, OutcomeList, Outcomes};
 
 /// One possible result of taking an action in a state, as it is read (the model keeps it
-/// in 16 bytes: `store`).
+/// in 8 bytes: `store`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
     pub prob: f64,
@@ -254,10 +253,7 @@ fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> 
                     states: s,
                 });
             }
-            push_merged(&mut scratch, &mut merged, &mut mdp.outcomes).map_err(|_| TooLarge {
-                outcomes: (mdp.outcomes.len() + scratch.len()) as u64,
-                states: s,
-            })?;
+            push_merged(&mut scratch, &mut merged, &mut mdp.outcomes);
             mdp.offsets.push(offset(mdp.outcomes.len()));
         }
         mdp.allowed.push(allowed);
@@ -300,14 +296,10 @@ impl Raw {
 
 /// Sort the raw outcomes canonically, merge identical ones and append them to `out`
 /// (through `merged`, a buffer reused for every state and action).
-fn push_merged(
-    scratch: &mut [Raw],
-    merged: &mut Vec<Outcome>,
-    out: &mut Outcomes,
-) -> Result<(), TooManyRewards> {
+fn push_merged(scratch: &mut [Raw], merged: &mut Vec<Outcome>, out: &mut Outcomes) {
     // Most actions of large deterministic grids have one outcome: it is certain.
     if let [only] = scratch {
-        return out.try_push(Outcome {
+        out.push(Outcome {
             prob: 1.0,
             cum: 1.0,
             reward: only.reward,
@@ -316,6 +308,7 @@ fn push_merged(
             terminated: only.terminated,
             success: only.success,
         });
+        return;
     }
     // The key holds every merged field, so identical outcomes end up adjacent and the
     // order does not depend on the sort's stability.
@@ -357,7 +350,9 @@ fn push_merged(
     if let Some(last) = merged.last_mut() {
         last.cum = 1.0;
     }
-    merged.iter().try_for_each(|&o| out.try_push(o))
+    for &o in merged.iter() {
+        out.push(o);
+    }
 }
 
 /// A resolved reward: the mean and the index of its distribution.

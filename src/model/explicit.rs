@@ -119,10 +119,7 @@ pub(super) fn compile(
                 })
                 .map_or(Mdp::NO_CELL, |o| o.next);
             for o in written {
-                mdp.outcomes.try_push(o).map_err(|_| TooLarge {
-                    outcomes: (mdp.outcomes.len() + list.len()) as u64,
-                    states: s,
-                })?;
+                mdp.outcomes.push(o);
             }
             mdp.intended.push(likeliest);
             mdp.offsets.push(offset(mdp.outcomes.len()));

@@ -1,17 +1,17 @@
-//! How the model keeps its outcomes: 16 bytes each, instead of the 40 of an [`Outcome`].
+//! How the model keeps its outcomes: 8 bytes each, instead of the 40 of an [`Outcome`].
 //!
-//! A model has millions of outcomes but few distinct numbers in them: a slippery grid's
-//! probabilities are 1/3 and its rewards 0 and 1. So an outcome is stored as four `u32`s
-//! (its next state, and indices into a table of the distinct probabilities and
-//! cumulative probabilities and one of the distinct rewards, with the termination and
-//! success flags in the reward index's top bits), and the tables hold the very `f64`s the
-//! compiler made, so every figure computed from a model is bit for bit what it was with
-//! the 40-byte outcomes. Learners step through these 16 bytes (issue #16: the 300 x 300
-//! lake's outcomes are 43 MB at 40 bytes, past every cache, and a step is a miss into
-//! them); everyone else reads decoded [`Outcome`]s through [`OutcomeList`].
+//! A model has millions of outcomes but few distinct kinds of them: every outcome of a
+//! slippery lake is "probability 1/3, cumulative 1/3, 2/3 or 1, reward 0 or 1, ending or
+//! not". So an outcome is stored as its next state and the index of its kind (its
+//! probability, cumulative probability, reward, reward distribution and flags) in a table
+//! of the distinct kinds, which holds the very `f64`s the compiler made: every figure
+//! computed from a model is bit for bit what it was with the 40-byte outcomes. Learners
+//! step through these 8 bytes (issue #16); everyone else reads decoded [`Outcome`]s
+//! through [`OutcomeList`].
 //!
-//! Values are interned in first-seen order, so a model's tables do not depend on
-//! anything but the order its outcomes were pushed in.
+//! Kinds are interned in first-seen order, so a model's table does not depend on anything
+//! but the order its outcomes were pushed in. A `states` block may give every outcome a
+//! kind of its own: then the table is as long as the outcomes ([`Outcomes::WORST_BYTES`]).
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -22,61 +22,69 @@ use super::Outcome;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Packed {
     next: u32,
-    /// Index into [`Outcomes::numbers`] of its probability.
-    prob: u32,
-    /// Index into [`Outcomes::numbers`] of its cumulative probability.
-    cum: u32,
-    /// Index into [`Outcomes::pays`] in the low 30 bits, and the two flags.
-    pay: u32,
+    /// Index into [`Outcomes::kinds`].
+    kind: u32,
 }
 
-const TERMINATED: u32 = 1 << 31;
-const SUCCESS: u32 = 1 << 30;
-const PAY_INDEX: u32 = SUCCESS - 1;
-
-/// A reward as an outcome pays it: its mean and its distribution's index.
+/// Everything about an outcome but where it leads.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Pay {
+struct Kind {
+    prob: f64,
+    cum: f64,
     reward: f64,
-    dist: u32,
+    reward_dist: u32,
+    terminated: bool,
+    success: bool,
+}
+
+/// A kind by its bits, equal exactly when the kinds are (`-0.0` is not `0.0`).
+type KindKey = (u64, u64, u64, u32, u8);
+
+impl Kind {
+    fn of(o: &Outcome) -> Kind {
+        Kind {
+            prob: o.prob,
+            cum: o.cum,
+            reward: o.reward,
+            reward_dist: o.reward_dist,
+            terminated: o.terminated,
+            success: o.success,
+        }
+    }
+
+    fn key(&self) -> KindKey {
+        let flags = u8::from(self.terminated) | u8::from(self.success) << 1;
+        (
+            self.prob.to_bits(),
+            self.cum.to_bits(),
+            self.reward.to_bits(),
+            self.reward_dist,
+            flags,
+        )
+    }
 }
 
 /// The outcomes of a model, in the order they were pushed.
 #[derive(Clone, Default)]
 pub struct Outcomes {
     packed: Vec<Packed>,
-    /// The distinct probabilities and cumulative probabilities, one table for both.
-    numbers: Vec<f64>,
-    pays: Vec<Pay>,
-    /// Where each number and pay is in its table, by its bits.
-    number_index: HashMap<u64, u32, Mixed>,
-    pay_index: HashMap<(u64, u32), u32, Mixed>,
+    /// The distinct kinds, in first-seen order.
+    kinds: Vec<Kind>,
+    /// Where each kind is in `kinds`.
+    index: HashMap<KindKey, u32, Mixed>,
 }
 
-/// More distinct rewards than the packed index holds (2^30): compiling such a model fails
-/// as a model too large does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TooManyRewards;
-
 impl Outcomes {
-    /// The bytes one outcome takes, whatever its numbers (the tables aside).
+    /// The bytes one outcome takes, whatever its numbers (the table aside).
     pub const PACKED_BYTES: usize = std::mem::size_of::<Packed>();
 
-    /// The most bytes one outcome can take with its share of the tables, when each of
-    /// its numbers is new: two numbers and a pay, each in its table (whose capacity may
-    /// have just doubled) and in its index (a hash table at least 7/16 full after it
-    /// doubled, so three slots an entry, each with a byte of control).
+    /// The most bytes one outcome can take with its share of the table, when its kind is
+    /// new: the kind in the table (whose capacity may have just doubled) and in its index
+    /// (a hash table at least 7/16 full after it doubled, so three slots an entry, each
+    /// with a byte of control).
     pub const WORST_BYTES: usize = Self::PACKED_BYTES
-        + 2 * (2 * 8 + 3 * (std::mem::size_of::<(u64, u32)>() + 1))
-        + (2 * std::mem::size_of::<Pay>() + 3 * (std::mem::size_of::<((u64, u32), u32)>() + 1));
-
-    /// The bytes the outcomes and their tables take (the indices aside).
-    #[must_use]
-    pub fn bytes(&self) -> usize {
-        self.packed.len() * Self::PACKED_BYTES
-            + self.numbers.len() * 8
-            + self.pays.len() * std::mem::size_of::<Pay>()
-    }
+        + 2 * std::mem::size_of::<Kind>()
+        + 3 * (std::mem::size_of::<(KindKey, u32)>() + 1);
 
     #[must_use]
     pub fn with_capacity(n: usize) -> Outcomes {
@@ -96,26 +104,22 @@ impl Outcomes {
         self.packed.is_empty()
     }
 
-    /// Appends `o`.
-    ///
-    /// # Errors
-    /// [`TooManyRewards`] when `o` would be the model's 2^30-th distinct reward.
-    pub fn try_push(&mut self, o: Outcome) -> Result<(), TooManyRewards> {
-        let packed = self.pack(o)?;
-        self.packed.push(packed);
-        Ok(())
+    /// The bytes the outcomes and their table take (the index aside).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.packed.len() * Self::PACKED_BYTES + self.kinds.len() * std::mem::size_of::<Kind>()
     }
 
-    /// Appends `o`, for models built by hand (tests), which never have 2^30 rewards.
+    /// Appends `o`.
     pub fn push(&mut self, o: Outcome) {
-        // Invariant: a hand-built model has far fewer than 2^30 distinct rewards.
-        self.try_push(o).expect("fewer than 2^30 distinct rewards");
+        let kind = self.kind(Kind::of(&o));
+        self.packed.push(Packed { next: o.next, kind });
     }
 
     /// Replaces the `i`-th outcome by `o`, for models edited by hand (tests).
     pub fn set(&mut self, i: usize, o: Outcome) {
-        // Invariant: as in `push`.
-        self.packed[i] = self.pack(o).expect("fewer than 2^30 distinct rewards");
+        let kind = self.kind(Kind::of(&o));
+        self.packed[i] = Packed { next: o.next, kind };
     }
 
     /// Every outcome, in order.
@@ -133,53 +137,28 @@ impl Outcomes {
         }
     }
 
-    fn pack(&mut self, o: Outcome) -> Result<Packed, TooManyRewards> {
-        let prob = self.number(o.prob);
-        let cum = self.number(o.cum);
-        let pay = self.pay(o.reward, o.reward_dist)?;
-        let flags = if o.terminated { TERMINATED } else { 0 } | if o.success { SUCCESS } else { 0 };
-        Ok(Packed {
-            next: o.next,
-            prob,
-            cum,
-            pay: pay | flags,
+    fn kind(&mut self, kind: Kind) -> u32 {
+        let kinds = &mut self.kinds;
+        *self.index.entry(kind.key()).or_insert_with(|| {
+            kinds.push(kind);
+            // Invariant: at most one kind per outcome, and a model's outcomes are fewer
+            // than `u32::MAX` (`compile_within` caps them so the row offsets fit).
+            u32::try_from(kinds.len() - 1).expect("kinds fit in u32")
         })
-    }
-
-    fn number(&mut self, x: f64) -> u32 {
-        let numbers = &mut self.numbers;
-        *self.number_index.entry(x.to_bits()).or_insert_with(|| {
-            numbers.push(x);
-            // Invariant: at most two numbers per outcome, and the outcomes fit in u32.
-            u32::try_from(numbers.len() - 1).expect("numbers fit in u32")
-        })
-    }
-
-    fn pay(&mut self, reward: f64, dist: u32) -> Result<u32, TooManyRewards> {
-        if let Some(&i) = self.pay_index.get(&(reward.to_bits(), dist)) {
-            return Ok(i);
-        }
-        let i = u32::try_from(self.pays.len())
-            .ok()
-            .filter(|&i| i <= PAY_INDEX)
-            .ok_or(TooManyRewards)?;
-        self.pays.push(Pay { reward, dist });
-        self.pay_index.insert((reward.to_bits(), dist), i);
-        Ok(i)
     }
 
     #[inline]
     fn decode(&self, p: Packed) -> Outcome {
-        // Invariant: `pack` made every index, into tables that only grow.
-        let pay = self.pays[(p.pay & PAY_INDEX) as usize];
+        // Invariant: `kind` made every index, into a table that only grows.
+        let k = self.kinds[p.kind as usize];
         Outcome {
-            prob: self.numbers[p.prob as usize],
-            cum: self.numbers[p.cum as usize],
-            reward: pay.reward,
+            prob: k.prob,
+            cum: k.cum,
+            reward: k.reward,
             next: p.next,
-            reward_dist: pay.dist,
-            terminated: p.pay & TERMINATED != 0,
-            success: p.pay & SUCCESS != 0,
+            reward_dist: k.reward_dist,
+            terminated: k.terminated,
+            success: k.success,
         }
     }
 }
@@ -204,7 +183,7 @@ impl FromIterator<Outcome> for Outcomes {
 /// first-seen order, so equal outcomes are equal packed).
 impl PartialEq for Outcomes {
     fn eq(&self, other: &Outcomes) -> bool {
-        self.packed == other.packed && self.numbers == other.numbers && self.pays == other.pays
+        self.packed == other.packed && self.kinds == other.kinds
     }
 }
 
@@ -275,26 +254,26 @@ impl<'a> OutcomeList<'a> {
     /// the only one, with no draw, or the one `draw`'s uniform picks as [`Self::pick`].
     #[inline]
     pub(crate) fn take(&self, draw: impl FnOnce() -> f64) -> Option<Taken> {
+        let kinds = &self.store.kinds;
         let p = match self.packed {
             [] => return None,
             [only] => only,
             [.., last] => {
                 let u = draw();
-                let numbers = &self.store.numbers;
                 self.packed
                     .iter()
-                    .find(|p| u < numbers[p.cum as usize])
+                    .find(|p| u < kinds[p.kind as usize].cum)
                     .unwrap_or(last)
             }
         };
         // Invariant: as in `decode`.
-        let pay = self.store.pays[(p.pay & PAY_INDEX) as usize];
+        let k = kinds[p.kind as usize];
         Some(Taken {
             next: p.next,
-            reward: pay.reward,
-            reward_dist: pay.dist,
-            terminated: p.pay & TERMINATED != 0,
-            success: p.pay & SUCCESS != 0,
+            reward: k.reward,
+            reward_dist: k.reward_dist,
+            terminated: k.terminated,
+            success: k.success,
         })
     }
 
@@ -311,11 +290,11 @@ impl<'a> OutcomeList<'a> {
     #[inline]
     #[must_use]
     pub fn pick(&self, u: f64) -> Option<Outcome> {
-        let numbers = &self.store.numbers;
+        let kinds = &self.store.kinds;
         let found = self
             .packed
             .iter()
-            .find(|p| u < numbers[p.cum as usize])
+            .find(|p| u < kinds[p.kind as usize].cum)
             .or(self.packed.last());
         found.map(|&p| self.store.decode(p))
     }
@@ -363,11 +342,10 @@ impl DoubleEndedIterator for Iter<'_> {
 
 impl ExactSizeIterator for Iter<'_> {}
 
-/// A hasher for the bits of `f64`s and `u32`s: the interning tables are looked up once
-/// per outcome pushed, and SipHash, the standard one, made compiling the 1000 x 1000
-/// lake's twelve million outcomes measurably slower. Keys come from the model, and
-/// splitmix64's finaliser spreads them over all 64 bits (floats such as 0.5 differ only in
-/// their top bits).
+/// A hasher for kinds: the table is looked up once per outcome pushed, and SipHash, the
+/// standard one, made compiling the 1000 x 1000 grid's twelve million outcomes measurably
+/// slower. Keys come from the model, and splitmix64's finaliser spreads them over all 64
+/// bits (floats such as 0.5 differ only in their top bits).
 #[derive(Default, Clone, Copy)]
 struct MixHasher(u64);
 
@@ -413,53 +391,52 @@ mod tests {
     }
 
     #[test]
-    fn an_outcome_packs_into_16_bytes_and_reads_back_bit_for_bit() {
-        assert_eq!(Outcomes::PACKED_BYTES, 16);
+    fn an_outcome_packs_into_8_bytes_and_reads_back_bit_for_bit() {
+        assert_eq!(Outcomes::PACKED_BYTES, 8);
         let third = 1.0 / 3.0;
         let written = vec![
             outcome(third, third, -0.0, 0),
             outcome(third, third + third, 0.0, 1),
             outcome(third, 1.0, 1.0, 2),
             outcome(1.0, 1.0, 0.1 + 0.2, 1),
+            // The first one's kind, to another state.
+            outcome(third, third, -0.0, 7),
         ];
         let store = Outcomes::from(written.clone());
-        let read: Vec<Outcome> = store.list(0..4).iter().collect();
+        let read: Vec<Outcome> = store.iter().collect();
+        assert_eq!(read.len(), written.len());
         for (w, r) in written.iter().zip(&read) {
             assert_eq!(w.prob.to_bits(), r.prob.to_bits());
             assert_eq!(w.cum.to_bits(), r.cum.to_bits());
             // -0.0 and 0.0 are different rewards to the bit.
             assert_eq!(w.reward.to_bits(), r.reward.to_bits());
             assert_eq!(
-                (w.next, w.terminated, w.success),
-                (r.next, r.terminated, r.success)
+                (w.next, w.reward_dist, w.terminated, w.success),
+                (r.next, r.reward_dist, r.terminated, r.success)
             );
         }
-        // 1/3, 2/3 and 1 once each; -0.0, 0, 1 and 0.30000000000000004.
-        assert_eq!(store.numbers.len(), 3);
-        assert_eq!(store.pays.len(), 4);
+        // The last outcome shares the first one's kind.
+        assert_eq!(store.kinds.len(), 4);
+        assert_eq!(store.packed[4].kind, store.packed[0].kind);
     }
 
-    /// What the store has allocated: its vectors' capacities and its indices' slots
-    /// (a hash table of capacity c has at most 8c/7 + 1 slots).
+    /// What the store has allocated: its vectors' capacities and its index's slots (a
+    /// hash table of capacity c has at most 8c/7 + 1 slots).
     fn allocated(store: &Outcomes) -> usize {
         let slots = |c: usize| c * 8 / 7 + 1;
         store.packed.capacity() * Outcomes::PACKED_BYTES
-            + store.numbers.capacity() * 8
-            + store.pays.capacity() * std::mem::size_of::<Pay>()
-            + slots(store.number_index.capacity()) * (std::mem::size_of::<(u64, u32)>() + 1)
-            + slots(store.pay_index.capacity()) * (std::mem::size_of::<((u64, u32), u32)>() + 1)
+            + store.kinds.capacity() * std::mem::size_of::<Kind>()
+            + slots(store.index.capacity()) * (std::mem::size_of::<(KindKey, u32)>() + 1)
     }
 
     #[test]
-    fn outcomes_with_numbers_of_their_own_take_at_most_the_worst_bytes() {
-        assert_eq!(Outcomes::WORST_BYTES, 257);
+    fn outcomes_with_kinds_of_their_own_take_at_most_the_worst_bytes() {
+        assert_eq!(Outcomes::WORST_BYTES, 195);
         let mut store = Outcomes::default();
         let mut most = 0.0f64;
         for i in 1..=40_000u32 {
             let x = f64::from(i) / 65_536.0;
-            let mut o = outcome(x, x + 2.0, x - 1.0, i);
-            o.reward_dist = i;
-            store.push(o);
+            store.push(outcome(x, x, x, i));
             // The first few allocations are rounded up to a few entries: a bound that
             // matters for a large model need not hold for a handful of outcomes.
             if i >= 1024 {
@@ -472,8 +449,8 @@ mod tests {
             most <= Outcomes::WORST_BYTES as f64,
             "{most} bytes an outcome"
         );
-        // Every number and pay was new.
-        assert_eq!((store.numbers.len(), store.pays.len()), (80_000, 40_000));
+        // Every kind was new.
+        assert_eq!(store.kinds.len(), 40_000);
     }
 
     #[test]
