@@ -237,7 +237,16 @@ pub struct StartEntry {
 #[derive(Debug, Clone, PartialEq)]
 pub enum RewardExprKind {
     Constant(f64),
-    Normal { mean: Number, sd: Number },
+    Normal {
+        mean: Number,
+        sd: Number,
+    },
+    /// `normal(drawn R, sd)`: a normal whose mean each run draws once from `R`, spanned from
+    /// `drawn` to the end of `R`.
+    DrawnNormal {
+        mean: Box<RewardExpr>,
+        sd: Number,
+    },
     Choice(Vec<(Number, Number)>),
 }
 

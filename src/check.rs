@@ -27,8 +27,8 @@ pub use budget::{
     shortest_episode,
 };
 pub use error::{
-    CheckError, CheckErrorKind, ExpectError, GridError, LearnerError, NumberError, SettingError,
-    StatesError, Sum, SweepError, TileError,
+    CheckError, CheckErrorKind, DrawnMisuse, ExpectError, GridError, LearnerError, NumberError,
+    SettingError, StatesError, Sum, SweepError, TileError,
 };
 pub use grid::{CellToken, cut_rows};
 use std::collections::{BTreeMap, BTreeSet};

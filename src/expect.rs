@@ -36,7 +36,7 @@ use crate::Loaded;
 use crate::learn::{Episode, StopReason};
 use crate::model::Mdp;
 use crate::plan::{Evaluation, Unbounded};
-use crate::report::{Spread, Training, took_optimal};
+use crate::report::{Spread, Training, run_optimal, took_optimal};
 use crate::scenario::{
     Action, ArtCell, Claim, Comparison, Expectation, Metric, PathCheck, Quantity, Scenario,
     Subject, TileKind, Window,
@@ -174,6 +174,9 @@ pub struct ExpectationResult {
 struct View<'a> {
     /// Per state, the mask of actions that count as greedy.
     best: &'a [u16],
+    /// Per state, the mask of the optimal actions: the optimum's, or a run's own
+    /// problem's when the model draws per run ([`run_optimal`]).
+    optimal: &'a [u16],
     v: &'a [f64],
     policy: &'a [Option<usize>],
     episodes: &'a [Episode],
@@ -361,6 +364,7 @@ impl<'a> Ctx<'a> {
         match subject {
             Subject::Optimal => vec![View {
                 best: &self.optimal_best,
+                optimal: &self.optimal_best,
                 v: &self.training.optimal.v,
                 policy: &self.training.optimal.policy,
                 episodes: &[],
@@ -382,6 +386,7 @@ impl<'a> Ctx<'a> {
                     .enumerate()
                     .map(|(k, (r, e))| View {
                         best: &r.best,
+                        optimal: run_optimal(&self.optimal_best, r),
                         v: &r.v,
                         policy: &r.policy,
                         episodes: &r.episodes,
@@ -614,7 +619,7 @@ impl<'a> Ctx<'a> {
                 Observed::Number(took as f64 / from_s.len() as f64)
             }
             Quantity::OptimalActionRate(w) => window_mean(view, *w, |e| {
-                f64::from(u8::from(took_optimal(&self.optimal_best, e)))
+                f64::from(u8::from(took_optimal(view.optimal, e)))
             }),
             Quantity::GapToOptimum => match view.gap {
                 Some(g) => Observed::Number(g),

@@ -170,6 +170,11 @@ pub struct RunResult {
     /// ([`Cumulative::every`]); empty unless the learner stops `until N steps`.
     #[serde(with = "crate::exact::vec")]
     pub cumulative: Vec<f64>,
+    /// Per state, the mask of the best actions of the run's own problem when the model
+    /// draws its rewards' means per run ([`Mdp::problem`]); empty otherwise, when the
+    /// optimum's best actions are the run's.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub optimal: Vec<u16>,
 }
 
 /// The cumulative reward over steps, averaged over runs (Sutton & Barto's Figures 8.4
@@ -515,6 +520,8 @@ pub fn trace(
     max_steps: u64,
 ) -> Option<Trace> {
     let recorder = trace::Recorder::new(record);
+    let problem = mdp.problem(learner.seed, replicate);
+    let mdp = problem.as_ref().unwrap_or(mdp);
     if let Some(p) = &learner.prediction {
         let (run, q) = predict::traced(mdp, learner, p, replicate, &recorder, max_steps);
         return Some(Trace {
@@ -537,6 +544,42 @@ pub fn trace(
 /// One replicate: the algorithm and exploration are chosen here, once, so each
 /// combination gets its own monomorphised episode loop.
 fn run_replicate(
+    mdp: &Mdp,
+    learner: &Learner,
+    replicate: u32,
+    episodes_done: &AtomicU64,
+    max_steps: u64,
+    record: Option<&Recording>,
+) -> (RunResult, Vec<f64>) {
+    // A model without draws is stepped in as it is: no copy.
+    let Some(problem) = mdp.problem(learner.seed, replicate) else {
+        return run_in(mdp, learner, replicate, episodes_done, max_steps, record);
+    };
+    let (mut run, q) = run_in(
+        &problem,
+        learner,
+        replicate,
+        episodes_done,
+        max_steps,
+        record,
+    );
+    run.optimal = problem_optimal(&problem);
+    (run, q)
+}
+
+/// Per state, the best actions of a run's own problem, solved exactly by value iteration
+/// (a drawn model is a `states` block: a few states, solved in a few sweeps).
+fn problem_optimal(problem: &Mdp) -> Vec<u16> {
+    let solution =
+        crate::plan::value_iteration(problem, problem.discount, crate::plan::Sweeps::default());
+    let n = problem.n_actions;
+    (0..problem.n_states)
+        .map(|s| best_actions(&solution.q[s * n..(s + 1) * n], problem.allowed[s]))
+        .collect()
+}
+
+/// One replicate in `mdp`, the model itself or the run's own problem.
+fn run_in(
     mdp: &Mdp,
     learner: &Learner,
     replicate: u32,

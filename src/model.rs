@@ -56,12 +56,14 @@ use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
 use store::TooManyRewards;
 
 mod bound;
+mod draws;
 mod explicit;
 mod phases;
 mod reach;
 mod store;
 
 pub use bound::outcome_bound;
+pub use draws::Draw;
 pub use phases::EarlierMdp;
 pub use store::{Iter as OutcomeIter, OutcomeList, Outcomes};
 
@@ -120,6 +122,9 @@ pub struct Mdp {
     /// this one, each until the run's step count reaches its `until` (`model::phases`).
     /// This model is the final map; empty when the scenario has one grid.
     pub earlier: Vec<EarlierMdp>,
+    /// The rewards whose mean each run draws (`normal(drawn R, sd)`, a `states` block's
+    /// only); this model pays their average problem's means ([`Mdp::problem`]).
+    pub draws: Vec<Draw>,
 }
 
 impl Mdp {
@@ -223,6 +228,7 @@ fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> 
         discount: scenario.discount,
         episode_limit: scenario.episode_limit,
         earlier: Vec::new(),
+        draws: Vec::new(),
     };
     mdp.initial.sort_by_key(|&(s, _)| s);
     mdp.offsets.push(0);

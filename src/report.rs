@@ -51,7 +51,7 @@ mod sweep;
 mod train;
 
 pub use merge::{Agreed, MergeError, agree};
-pub use optimal_action::{optimal_action_curve, optimal_actions, took_optimal};
+pub use optimal_action::{optimal_action_curve, optimal_actions, run_optimal, took_optimal};
 pub use partial::{
     PARTIAL_FORMAT, PARTIAL_VERSION, PartialLearner, PartialReport, RunOptions, source_sha256,
 };

@@ -18,6 +18,11 @@
 //! whose stream is `i * 2^64 + s` (so every `(s, i)` pair has its own stream, and
 //! distinct pairs can never produce the same sequence) and whose starting state is
 //! two outputs of splitmix64 started at `s ^ (i * 0x9E37_79B9_7F4A_7C15)`.
+//!
+//! Problems: the rewards run `i` draws once before it starts (`drawn` means,
+//! [`crate::model::Mdp::problem`]) come from [`Rng::problem`]`(s, i)`, whose stream is
+//! `2^127 + i * 2^64 + s`: never a replicate's, so drawing a problem leaves the run's
+//! learning stream as it is without draws.
 
 use rand::RngCore;
 use rand_pcg::Pcg64;
@@ -53,6 +58,20 @@ impl Rng {
         let lo = splitmix64(&mut x);
         let state = (u128::from(hi) << 64) | u128::from(lo);
         let stream = (u128::from(replicate) << 64) | u128::from(seed);
+        Rng {
+            inner: Pcg64::new(state, stream),
+        }
+    }
+
+    /// The generator of the problem replicate `replicate` of a learner with seed `seed`
+    /// draws ([`crate::model::Mdp::problem`]): a stream apart from every replicate's.
+    #[must_use]
+    pub fn problem(seed: u64, replicate: u32) -> Rng {
+        let mut x = !(seed ^ u64::from(replicate).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let hi = splitmix64(&mut x);
+        let lo = splitmix64(&mut x);
+        let state = (u128::from(hi) << 64) | u128::from(lo);
+        let stream = (1u128 << 127) | (u128::from(replicate) << 64) | u128::from(seed);
         Rng {
             inner: Pcg64::new(state, stream),
         }

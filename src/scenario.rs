@@ -598,10 +598,25 @@ pub struct Explicit {
 pub struct ExplicitOutcome {
     pub prob: f64,
     pub next: usize,
+    /// The reward of the average problem: with a drawn mean, the normal about `drawn`'s mean.
     pub reward: Reward,
+    /// `normal(drawn R, sd)`: `R`, the distribution each run draws this reward's mean from
+    /// ([`crate::model::Draw`]); `None` when the reward is the same in every run.
+    pub drawn: Option<Reward>,
 }
 
 impl Explicit {
+    /// How many rewards have a mean each run draws (`normal(drawn R, sd)`).
+    #[must_use]
+    pub fn drawn(&self) -> usize {
+        self.moves
+            .iter()
+            .flatten()
+            .flatten()
+            .filter(|o| o.drawn.is_some())
+            .count()
+    }
+
     /// The state named `name`.
     #[must_use]
     pub fn state(&self, name: &str) -> Option<usize> {

@@ -714,9 +714,17 @@ impl Builder<'_> {
             Rule::number => RewardExprKind::Constant(parse_number(inner.as_str())),
             Rule::reward_normal => {
                 let mut parts = inner.into_inner();
-                let mean = self.build_number(&need(parts.next()));
+                let first = need(parts.next());
                 let sd = self.build_number(&need(parts.next()));
-                RewardExprKind::Normal { mean, sd }
+                if first.as_rule() == Rule::drawn_mean {
+                    let span = self.span(&first);
+                    let drawn = self.build_reward(need(first.into_inner().next()));
+                    let mean = Box::new(RewardExpr { span, ..drawn });
+                    RewardExprKind::DrawnNormal { mean, sd }
+                } else {
+                    let mean = self.build_number(&first);
+                    RewardExprKind::Normal { mean, sd }
+                }
             }
             Rule::reward_choice => RewardExprKind::Choice(
                 inner
@@ -1460,6 +1468,7 @@ fn rule_in_words(rule: Rule) -> Option<&'static str> {
         Rule::cell => "a cell `(row, col)`",
         Rule::cmp => "a comparison (`==`, `!=`, `<`, `<=`, `>`, `>=`)",
         Rule::reward | Rule::reward_normal | Rule::reward_choice => "a reward",
+        Rule::drawn_mean => "a drawn mean such as `drawn normal(0, 1)`",
         Rule::schedule => "a value or a schedule",
         Rule::raw_block => "`{` at the end of the line",
         Rule::raw_line => "a row",

@@ -21,7 +21,7 @@ pub use grid::GridError;
 pub use learner::LearnerError;
 pub use phases::PhaseError;
 pub use predict::PredictError;
-pub use settings::{NumberError, SettingError, Sum};
+pub use settings::{DrawnMisuse, NumberError, SettingError, Sum};
 pub use states::StatesError;
 pub use sweep::SweepError;
 pub use tiles::TileError;

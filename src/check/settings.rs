@@ -1,7 +1,7 @@
 //! Checking the scenario's own settings: legend entries, rewards, actions, dynamics, wind,
 //! discount, the episode limit and the sweep windows.
 
-use super::{Checker, Grid, NumberError, SettingError, Sum, TileError};
+use super::{Checker, DrawnMisuse, Grid, NumberError, SettingError, Sum, TileError};
 use crate::ast::{self, DynamicsExpr, ItemKind, Number, RewardExprKind, Span, Spanned};
 use crate::scenario::{
     Action, Cell, Declared, Dynamics, EntryReward, Reward, Slip, SweepWindows, Tile, TileKind, Wind,
@@ -430,6 +430,10 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
             }
             Some(Reward::Normal { mean, sd: s })
         }
+        RewardExprKind::DrawnNormal { mean, .. } => {
+            cx.report(SettingError::Drawn(DrawnMisuse::OutsideStates), mean.span);
+            None
+        }
         RewardExprKind::Choice(items) => {
             let mut out = Vec::new();
             for (v, p) in items {
@@ -444,6 +448,40 @@ pub(crate) fn check_reward(cx: &mut Checker, r: &ast::RewardExpr) -> Option<Rewa
             Some(Reward::Choice(out))
         }
     }
+}
+
+/// A `states` block's reward: what [`check_reward`] allows, or `normal(drawn R, sd)`, a
+/// normal whose mean each run draws once from `R`. Returns the average problem's reward
+/// (the normal about `R`'s mean) and `R` when the mean is drawn.
+pub(crate) fn check_outcome_reward(
+    cx: &mut Checker,
+    r: &ast::RewardExpr,
+) -> Option<(Reward, Option<Reward>)> {
+    let RewardExprKind::DrawnNormal { mean, sd } = &r.kind else {
+        return check_reward(cx, r).map(|reward| (reward, None));
+    };
+    match &mean.kind {
+        RewardExprKind::DrawnNormal { mean: inner, .. } => {
+            cx.report(SettingError::Drawn(DrawnMisuse::Nested), inner.span);
+            return None;
+        }
+        RewardExprKind::Constant(_) => {
+            cx.report(SettingError::Drawn(DrawnMisuse::Constant), mean.span);
+            return None;
+        }
+        RewardExprKind::Normal { .. } | RewardExprKind::Choice(_) => {}
+    }
+    let from = check_reward(cx, mean)?;
+    let s = bounded(cx, sd, "a standard deviation")?;
+    if s <= 0.0 {
+        cx.report(SettingError::NonPositiveSd, sd.span);
+        return None;
+    }
+    let average = Reward::Normal {
+        mean: from.mean(),
+        sd: s,
+    };
+    Some((average, Some(from)))
 }
 
 /// The largest size of a reward, an initial value or a real-valued setting. Returns are

@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::error::StatesError;
-use super::settings::{check_reward, probability};
+use super::settings::{check_outcome_reward, probability};
 use super::{Checker, Grid};
 use crate::ast::{self, OutcomeExpr, Span, StateFlag, StateLine};
 use crate::scenario::{
@@ -323,21 +323,29 @@ impl Checker {
                 }
             };
             let reward = match &o.reward {
-                Some(r) => check_reward(self, r),
-                None => Some(Reward::Constant(0.0)),
+                Some(r) => check_outcome_reward(self, r),
+                None => Some((Reward::Constant(0.0), None)),
             };
-            let (Some(next), Some(prob), Some(reward)) = (next, prob, reward) else {
+            let (Some(next), Some(prob), Some((reward, drawn))) = (next, prob, reward) else {
                 ok = false;
                 continue;
             };
-            if list.iter().any(|x| x.next == next && x.reward == reward) {
+            if list
+                .iter()
+                .any(|x| x.next == next && x.reward == reward && x.drawn == drawn)
+            {
                 let name = o.next.value.clone();
                 self.report(StatesError::DuplicateOutcome { name }, o.span);
                 ok = false;
                 continue;
             }
             total += prob;
-            list.push(ExplicitOutcome { prob, next, reward });
+            list.push(ExplicitOutcome {
+                prob,
+                next,
+                reward,
+                drawn,
+            });
         }
         if !ok {
             return None;

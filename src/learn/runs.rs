@@ -51,6 +51,7 @@ impl RunResult {
             steps,
             stop,
             cumulative: Vec::new(),
+            optimal: Vec::new(),
         }
     }
 }
@@ -168,6 +169,7 @@ mod tests {
             steps: 0,
             stop: StopReason::Episodes,
             cumulative: Vec::new(),
+            optimal: Vec::new(),
         }
     }
 

@@ -154,6 +154,7 @@ impl Grid<'_> {
             discount: self.discount,
             episode_limit: self.episode_limit,
             earlier: Vec::new(),
+            draws: Vec::new(),
         }
     }
 }
@@ -251,6 +252,7 @@ pub(crate) fn self_loop(p: f64) -> Mdp {
         discount: 1.0,
         episode_limit: None,
         earlier: Vec::new(),
+        draws: Vec::new(),
     }
 }
 

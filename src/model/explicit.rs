@@ -10,10 +10,14 @@
 //! to the start: an explicit MDP writes that as an outcome leading to the start state.
 //! What the greedy path walks (`intended`) is each action's most probable next state. An
 //! outcome of probability 0 is dropped.
+//!
+//! A reward with a drawn mean (`normal(drawn R, sd)`) is the average problem's normal about
+//! `R`'s mean, in a distribution of its own (never shared, as each run redraws it), and a
+//! [`Draw`] in [`Mdp::draws`] saying where it is: [`Mdp::problem`] redraws them per run.
 
 use std::collections::BTreeMap;
 
-use super::{Mdp, Outcome, Outcomes, TooLarge, offset, state_u32};
+use super::{Draw, Mdp, Outcome, Outcomes, TooLarge, offset, state_u32};
 use crate::scenario::{Explicit, Reward, Scenario, TileKind};
 
 /// At most this many outcomes: what `compile(scenario).outcomes.len()` is.
@@ -62,6 +66,7 @@ pub(super) fn compile(
         episode_limit: scenario.episode_limit,
         // A states file has one map: `grid after` needs a grid.
         earlier: Vec::new(),
+        draws: Vec::new(),
     };
     mdp.offsets.push(0);
     let mut interned = BTreeMap::new();
@@ -81,13 +86,19 @@ pub(super) fn compile(
                     .unwrap_or(0);
             }
             // An outcome of probability 0 never happens: it is not stored.
-            let mut written: Vec<Outcome> = Vec::with_capacity(list.len());
+            let mut written: Vec<(Outcome, Option<&Reward>)> = Vec::with_capacity(list.len());
             for o in list.iter().filter(|o| o.prob > 0.0) {
-                let dist = match &o.reward {
-                    Reward::Constant(_) => Outcome::CONSTANT_REWARD,
-                    random => intern(&mut mdp.reward_dists, &mut interned, random),
+                let dist = match (&o.reward, &o.drawn) {
+                    (Reward::Constant(_), None) => Outcome::CONSTANT_REWARD,
+                    (random, None) => intern(&mut mdp.reward_dists, &mut interned, random),
+                    (average, Some(_)) => {
+                        mdp.reward_dists.push(average.clone());
+                        // Invariant: at most one distribution per outcome, as in `intern`.
+                        u32::try_from(mdp.reward_dists.len() - 1)
+                            .expect("reward distributions fit in u32")
+                    }
                 };
-                written.push(Outcome {
+                let outcome = Outcome {
                     prob: o.prob,
                     cum: 0.0,
                     reward: o.reward.mean(),
@@ -95,30 +106,41 @@ pub(super) fn compile(
                     reward_dist: dist,
                     terminated: mdp.terminal[o.next],
                     success: matches!(kinds[o.next], TileKind::Goal),
-                });
+                };
+                written.push((outcome, o.drawn.as_ref()));
             }
-            written.sort_by(|x, y| {
+            written.sort_by(|(x, _), (y, _)| {
                 x.next
                     .cmp(&y.next)
                     .then(x.reward.total_cmp(&y.reward))
                     .then(x.reward_dist.cmp(&y.reward_dist))
             });
             let mut cum = 0.0;
-            for o in &mut written {
+            for (o, _) in &mut written {
                 cum += o.prob;
                 o.cum = cum;
             }
-            if let Some(last) = written.last_mut() {
+            if let Some((last, _)) = written.last_mut() {
                 last.cum = 1.0;
             }
             let likeliest = written
                 .iter()
+                .map(|(o, _)| o)
                 .fold(None::<&Outcome>, |best, o| match best {
                     Some(b) if b.prob >= o.prob => Some(b),
                     _ => Some(o),
                 })
                 .map_or(Mdp::NO_CELL, |o| o.next);
-            for o in written {
+            for (o, drawn) in written {
+                let dist = mdp.reward_dists.get(o.reward_dist as usize);
+                if let (Some(from), Some(Reward::Normal { sd, .. })) = (drawn, dist) {
+                    mdp.draws.push(Draw {
+                        outcome: mdp.outcomes.len(),
+                        dist: o.reward_dist,
+                        sd: *sd,
+                        from: from.clone(),
+                    });
+                }
                 mdp.outcomes.try_push(o).map_err(|_| TooLarge {
                     outcomes: (mdp.outcomes.len() + list.len()) as u64,
                     states: s,

@@ -112,7 +112,8 @@ impl Outcomes {
         self.try_push(o).expect("fewer than 2^30 distinct rewards");
     }
 
-    /// Replaces the `i`-th outcome by `o`, for models edited by hand (tests).
+    /// Replaces the `i`-th outcome by `o`: a run's own problem ([`super::Mdp::problem`]),
+    /// models edited by hand (tests).
     pub fn set(&mut self, i: usize, o: Outcome) {
         // Invariant: as in `push`.
         self.packed[i] = self.pack(o).expect("fewer than 2^30 distinct rewards");

@@ -32,7 +32,7 @@ use crate::plan::{Evaluation, Method, Solution};
 use crate::render::describe::{LineIndex, observed, plural};
 use crate::render::number::{fixed, scientific};
 use crate::report::{LearnerReport, RunEvaluation, RunReport, Spread, episode_length};
-use crate::scenario::{Exploration, Learner, Scenario, Schedule, StepSize};
+use crate::scenario::{Explicit, Exploration, Learner, Scenario, Schedule, StepSize};
 
 /// Columns between learners drawn side by side.
 const GAP: usize = 4;
@@ -215,6 +215,17 @@ fn header(out: &mut String, scenario: &Scenario, file: &str, width: Option<usize
     };
     for line in wrap(&model, width, "  ") {
         let _ = writeln!(out, "{line}");
+    }
+    let drawn = scenario.explicit.as_ref().map_or(0, Explicit::drawn);
+    if drawn > 0 {
+        let note = format!(
+            "  a new problem per run: {} drawn once per run; the optimum and each run's greedy \
+             policy are of the average problem, the optimal action rate of each run's own",
+            plural(drawn, "reward mean")
+        );
+        for line in wrap(&note, width, "  ") {
+            let _ = writeln!(out, "{line}");
+        }
     }
     out.push('\n');
 }

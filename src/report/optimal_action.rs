@@ -1,10 +1,12 @@
 //! How often a learner's first action of an episode was an optimal one: Sutton & Barto's
 //! "% optimal action" (Figure 2.2, lower plot). The optimal actions are the optimum's, per
-//! state; the expectation `optimal action rate over WINDOW` and the chart
-//! `optimal-action.svg` both read them from here.
+//! state, or, when the model draws its rewards' means per run (the ten-armed testbed), each
+//! run's own problem's ([`crate::learn::RunResult::optimal`]): [`run_optimal`] chooses. The
+//! expectation `optimal action rate over WINDOW` and the chart `optimal-action.svg` both
+//! read them from here.
 
 use super::Training;
-use crate::learn::{Episode, TrainResult, best_actions};
+use crate::learn::{Episode, RunResult, TrainResult, best_actions};
 use crate::model::Mdp;
 
 /// Per state, a mask of the optimum's best actions (bit `a` for action `a`).
@@ -24,6 +26,17 @@ pub fn optimal_actions(mdp: &Mdp, training: &Training) -> Vec<u16> {
         .collect()
 }
 
+/// The optimal actions a run's episodes are scored against: its own problem's when it had
+/// one, else `best`, the optimum's ([`optimal_actions`]).
+#[must_use]
+pub fn run_optimal<'a>(best: &'a [u16], run: &'a RunResult) -> &'a [u16] {
+    if run.optimal.is_empty() {
+        best
+    } else {
+        &run.optimal
+    }
+}
+
 /// Whether the episode's first action was one of the optimal actions of its start state
 /// (`false` when it took none of its own).
 #[must_use]
@@ -32,7 +45,8 @@ pub fn took_optimal(best: &[u16], e: &Episode) -> bool {
     e.first != Episode::NO_ACTION && u32::from(e.first) < 16 && mask & (1 << e.first) != 0
 }
 
-/// Per episode, the fraction of the runs that have it whose first action was optimal;
+/// Per episode, the fraction of the runs that have it whose first action was optimal (for
+/// its run: [`run_optimal`]);
 /// `None` when the learner chose no action of its own (a predicting learner follows its
 /// policy) or ran no episode.
 #[must_use]
@@ -49,9 +63,11 @@ pub fn optimal_action_curve(best: &[u16], result: &TrainResult) -> Option<Vec<f6
     let curve = (0..longest)
         .map(|i| {
             let (mut n, mut optimal) = (0u32, 0u32);
-            for e in runs.iter().filter_map(|r| r.episodes.get(i)) {
-                n += 1;
-                optimal += u32::from(took_optimal(best, e));
+            for r in runs {
+                if let Some(e) = r.episodes.get(i) {
+                    n += 1;
+                    optimal += u32::from(took_optimal(run_optimal(best, r), e));
+                }
             }
             // Every index below the longest run's length is some run's episode: n ≥ 1.
             f64::from(optimal) / f64::from(n.max(1))

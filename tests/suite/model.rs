@@ -1335,6 +1335,25 @@ fn show_of_a_states_file() {
     insta::assert_snapshot!("show_states_mdp", text);
 }
 
+/// A drawn mean is shown as what each run draws it from.
+#[test]
+fn show_of_a_drawn_mean() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/ten_armed_testbed.rlgrid"
+    );
+    let source = std::fs::read_to_string(path).unwrap();
+    let loaded =
+        rlscript::load_str(&source, "ten_armed_testbed.rlgrid", Default::default()).unwrap();
+    let text = show(&loaded.scenario);
+    assert!(
+        text.contains(
+            "arm1 -> done, reward normal(mean drawn per run from normal(mean 0, sd 1), sd 1)"
+        ),
+        "{text}"
+    );
+}
+
 #[test]
 fn export_round_trips_through_json() {
     let scenarios = [

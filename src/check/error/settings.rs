@@ -56,6 +56,19 @@ pub enum SettingError {
     },
     DuplicateStart,
     EmptyStart,
+    /// `drawn` misused: outside a `states` block's reward, nested, or drawing a constant.
+    Drawn(DrawnMisuse),
+}
+
+/// How a `drawn` mean was misused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrawnMisuse {
+    /// In a grid's reward (a tile, the step or bump reward): those are the same every run.
+    OutsideStates,
+    /// `drawn normal(drawn ..., sd)`.
+    Nested,
+    /// `drawn 3`: a number is not a distribution to draw from.
+    Constant,
 }
 
 /// What a sum of probabilities is of.
@@ -85,6 +98,7 @@ impl Render for SettingError {
             SettingError::NonPositiveSd => "rlgrid::check::out_of_range",
             SettingError::BadStart { .. } => "rlgrid::check::bad_start",
             SettingError::EmptyStart => "rlgrid::check::empty_start",
+            SettingError::Drawn(_) => "rlgrid::check::drawn_reward",
         }
     }
 
@@ -129,6 +143,15 @@ impl Render for SettingError {
             }
             SettingError::DuplicateStart => String::from("this start cell is listed twice"),
             SettingError::EmptyStart => String::from("the `start` block lists no cells"),
+            SettingError::Drawn(DrawnMisuse::OutsideStates) => {
+                String::from("a `drawn` mean is allowed only in a `states` block's rewards")
+            }
+            SettingError::Drawn(DrawnMisuse::Nested) => {
+                String::from("a `drawn` mean cannot itself have a `drawn` mean")
+            }
+            SettingError::Drawn(DrawnMisuse::Constant) => {
+                String::from("`drawn` needs a distribution to draw from, not a number")
+            }
         }
     }
 
@@ -137,6 +160,7 @@ impl Render for SettingError {
             SettingError::DuplicateStatement { .. } => String::from("given again here"),
             SettingError::UnknownAction { .. } => String::from("not an action"),
             SettingError::BadStart { kind, .. } => format!("{kind} tile"),
+            SettingError::Drawn(_) => String::from("drawn here"),
             _ => return None,
         })
     }
@@ -176,6 +200,17 @@ impl Render for SettingError {
             SettingError::NonPositiveSd => {
                 String::from("use a number above 0, or a constant reward.")
             }
+            SettingError::Drawn(DrawnMisuse::OutsideStates) => String::from(
+                "a grid's rewards are the same in every run: write the mean as a number, or \
+                 write the problem as a `states` block (a bandit: `bandit arm1 -> done reward \
+                 normal(drawn normal(0, 1), 1)`).",
+            ),
+            SettingError::Drawn(DrawnMisuse::Nested) => String::from(
+                "draw the mean from a plain distribution: `normal(drawn normal(0, 1), 1)`.",
+            ),
+            SettingError::Drawn(DrawnMisuse::Constant) => String::from(
+                "write the mean itself, `normal(3, 1)`, or draw it: `normal(drawn normal(3, 1), 1)`.",
+            ),
             SettingError::BadStart { .. } => String::from(
                 "start cells must be tiles the agent acts on: not a wall, cliff, goal, hole or exit.",
             ),

@@ -57,6 +57,7 @@ fn model(table: &[[&[Out]; 2]], terminal: &[usize]) -> Mdp {
         discount: 1.0,
         episode_limit: None,
         earlier: Vec::new(),
+        draws: Vec::new(),
     }
 }
 

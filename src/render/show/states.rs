@@ -6,7 +6,7 @@ use std::fmt::Write;
 
 use super::{reward, visible};
 use crate::render::number::compact;
-use crate::scenario::{Cell, Explicit, ExplicitOutcome, Scenario, TileKind};
+use crate::scenario::{Cell, Explicit, ExplicitOutcome, Reward, Scenario, TileKind};
 
 /// The states block in words: one line per state, then one per action of it.
 pub(super) fn states(out: &mut String, scenario: &Scenario, explicit: &Explicit) {
@@ -44,7 +44,7 @@ pub(super) fn states(out: &mut String, scenario: &Scenario, explicit: &Explicit)
 fn outcome_list(names: &[String], outcomes: &[ExplicitOutcome]) -> String {
     let name = |o: &ExplicitOutcome| names.get(o.next).map_or("?", String::as_str).to_owned();
     if let [one] = outcomes {
-        return format!("{}, reward {}", visible(&name(one)), reward(&one.reward));
+        return format!("{}, reward {}", visible(&name(one)), paid(one));
     }
     let list: Vec<String> = outcomes
         .iter()
@@ -53,11 +53,24 @@ fn outcome_list(names: &[String], outcomes: &[ExplicitOutcome]) -> String {
                 "{} {} reward {}",
                 compact(o.prob),
                 visible(&name(o)),
-                reward(&o.reward)
+                paid(o)
             )
         })
         .collect();
     list.join("; ")
+}
+
+/// An outcome's reward: `normal(mean 0, sd 1)`, or with a drawn mean
+/// `normal(mean drawn per run from normal(mean 0, sd 1), sd 1)`.
+fn paid(o: &ExplicitOutcome) -> String {
+    match (&o.drawn, &o.reward) {
+        (Some(from), Reward::Normal { sd, .. }) => format!(
+            "normal(mean drawn per run from {}, sd {})",
+            reward(from),
+            compact(*sd)
+        ),
+        _ => reward(&o.reward),
+    }
 }
 
 /// The start states by name: `A`, `uniform over A, B`, or `A 0.75, B 0.25`.
