@@ -172,6 +172,19 @@ learner q {{
         assert!(bests.contains(&0b01) && bests.contains(&0b10), "{bests:?}");
     }
 
+    #[test]
+    fn the_problems_do_not_depend_on_the_threads() {
+        let loaded = bandit(
+            "normal(drawn normal(0, 1), 1)",
+            "normal(drawn choice(-1 with 0.5, 1 with 0.5), 1)",
+        );
+        let learner = &loaded.scenario.learners[0];
+        let serial = train_with(&loaded.mdp, learner, Parallelism::Serial);
+        let threads = train_with(&loaded.mdp, learner, Parallelism::Threads(3));
+        assert_eq!(serial.runs, threads.runs);
+        assert!(serial.runs.iter().all(|r| r.optimal.len() == 2));
+    }
+
     /// Replicate `replicate` of `learner` on `mdp`.
     fn run_alone(mdp: &super::Mdp, learner: &Learner, replicate: u32) -> RunResult {
         let runs = Learner {

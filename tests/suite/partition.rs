@@ -123,6 +123,14 @@ fn parts_of_an_unswept_scenario_merge_into_the_single_run_with_its_options() {
 }
 
 #[test]
+fn parts_of_a_new_problem_per_run_merge_into_the_single_run() {
+    // Each run's optimal actions are its own problem's: they travel in the parts, and the
+    // merged optimal action rates are the single run's.
+    let options = ["--episodes", "300", "--runs", "40"];
+    assert_merge_is_the_run("scenarios/ten_armed_testbed.rlgrid", 2, &[2, 1], &options);
+}
+
+#[test]
 fn a_merge_exits_1_when_the_single_run_does() {
     // Three episodes are too few for the file's expectations.
     assert_merge_is_the_run(UNSWEPT, 2, &[1, 2], &["--episodes", "3"]);
