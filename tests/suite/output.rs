@@ -343,3 +343,28 @@ fn test_draws_at_most_fifty_failures_of_a_file() {
     assert!(stderr.ends_with("sixty.rlgrid`, not shown\n"), "{stderr}");
     assert!(stderr.contains("and 10 more diagnostics in `"), "{stderr}");
 }
+
+/// A file that draws a new problem per run says how many means it draws, in the text report
+/// and the JSON; a file with one problem says nothing of it.
+#[test]
+fn a_new_problem_per_run_is_noted_in_the_report_and_the_json() {
+    let run = |file: &str, json: bool| {
+        let mut cmd = rlscript();
+        cmd.args(["run", file, "--runs", "2", "--episodes", "300"]);
+        if json {
+            cmd.args(["--format", "json"]);
+        }
+        let out = cmd.output().unwrap();
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let testbed = "scenarios/ten_armed_testbed.rlgrid";
+    assert!(
+        run(testbed, false).contains("a new problem per run: 10 reward means drawn once per run")
+    );
+    assert!(run(testbed, true).contains("\"drawn_means\":10"));
+    let fixed = "scenarios/maximization_bias.rlgrid";
+    assert!(!run(fixed, false).contains("a new problem per run"));
+    let json = run(fixed, true);
+    assert!(json.contains("\"episode_limit\":null"), "{json}");
+    assert!(!json.contains("drawn_means"));
+}

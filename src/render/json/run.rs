@@ -99,6 +99,10 @@ struct ScenarioJson<'a> {
     actions: Vec<&'static str>,
     discount: Num,
     episode_limit: Option<u64>,
+    /// How many reward means each run draws (`normal(drawn R, sd)`); left out when none:
+    /// then every run has the file's one problem.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    drawn_means: Option<usize>,
 }
 
 #[derive(Debug, Serialize)]
@@ -293,6 +297,11 @@ fn build<'a>(
             actions: scenario.actions.iter().map(|a| a.name()).collect(),
             discount: Num(scenario.discount),
             episode_limit: scenario.episode_limit,
+            drawn_means: scenario
+                .explicit
+                .as_ref()
+                .map(crate::scenario::Explicit::drawn)
+                .filter(|&n| n > 0),
         },
         optimal: OptimalJson {
             solved: Solved::new(mdp, &report.training.optimal),
