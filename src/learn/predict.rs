@@ -41,7 +41,8 @@ pub struct PredictionResult {
     #[serde(with = "crate::exact::vec")]
     pub policy: Vec<f64>,
     /// The exact `v_π` with the learner's discount; `None` where undefined (a loop that
-    /// may never end at discount 1).
+    /// may never end at discount 1). With a new problem per run, the average problem's:
+    /// each run's error is against its own problem's `v_π`.
     #[serde(with = "crate::exact::vec_option")]
     pub truth: Vec<Option<f64>>,
     /// Per episode, the mean over the runs that have it of their RMS error.
@@ -104,12 +105,18 @@ pub(crate) fn train(
     let done: Vec<(RunResult, Vec<f64>)> = runner.map(0..n, |i| {
         // replicate indices come from a u32 count of runs
         let i = i as u32;
-        let env = Env::new(mdp, episodes_done);
+        // A new problem per run (`Mdp::problem`): the run learns in its own problem and
+        // its error is measured against that problem's true values.
+        let problem = mdp.problem(learner.seed, i);
+        let own_truth = problem
+            .as_ref()
+            .map(|m| plan::evaluate(m, learner.discount, Policy::Stochastic(&policy)).values);
+        let env = Env::new(problem.as_ref().unwrap_or(mdp), episodes_done);
         let (run, errors, _) = replicate(
             &env,
             learner,
             (prediction.method, &policy),
-            &truth,
+            own_truth.as_deref().unwrap_or(&truth),
             i,
             share,
             NoTrace,

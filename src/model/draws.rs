@@ -185,6 +185,44 @@ learner q {{
         assert!(serial.runs.iter().all(|r| r.optimal.len() == 2));
     }
 
+    #[test]
+    fn a_predicting_run_is_scored_against_its_own_problem() {
+        let source = "states {
+  A start
+  A go -> end reward normal(drawn normal(0, 3), 0.001)
+  end terminal
+}
+learner td {
+  algorithm td
+  predict random
+  step size 1
+  episodes 3
+  runs 4
+}
+";
+        let loaded = crate::load_str(source, "p.rlgrid", Limits::default())
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        let learner = &loaded.scenario.learners[0];
+        let result = train_with(&loaded.mdp, learner, Parallelism::Serial);
+        let prediction = result.prediction.expect("a predicting learner");
+        // TD(0) with step size 1 learns V(A) = its one pull's reward after the first
+        // episode: its own problem's mean to within the pull's sd 0.001, nowhere near the
+        // average problem's 0 (its means are drawn with sd 3).
+        for (i, (run, errors)) in result.runs.iter().zip(&prediction.run_errors).enumerate() {
+            let replicate = u32::try_from(i).expect("4 runs");
+            let problem = loaded.mdp.problem(learner.seed, replicate).expect("draws");
+            let own = rewards(&problem)[0];
+            assert!(own.abs() > 0.01, "{own}");
+            assert!(
+                (run.v[0] - own).abs() < 0.01,
+                "run {i}: {} for {own}",
+                run.v[0]
+            );
+            assert!(errors.iter().all(|&e| e < 0.01), "{errors:?}");
+        }
+        assert_eq!(prediction.truth[0], Some(0.0));
+    }
+
     /// Replicate `replicate` of `learner` on `mdp`.
     fn run_alone(mdp: &super::Mdp, learner: &Learner, replicate: u32) -> RunResult {
         let runs = Learner {
