@@ -44,7 +44,9 @@
 //!      episode there (success on a goal); landing on anything else (exit and teleport
 //!      cells included) is an ordinary step, their special action comes next.
 //! - **Stochastic rewards**: an outcome's `reward` is the mean; `reward_dist` indexes
-//!   [`Mdp::reward_dists`], identical distributions shared, in first-seen order.
+//!   [`Mdp::reward_dists`], identical distributions shared, in first-seen order. A `states`
+//!   block's reward with a mean drawn per run has a distribution of its own and a [`Draw`]
+//!   (`model::draws`): this model is the average problem, [`Mdp::problem`] a run's.
 //! - Outcomes with the same next state, reward, reward distribution, termination and
 //!   success are merged, then sorted by (next, terminated, reward); `cum` is cumulative
 //!   with the last one exactly 1.
