@@ -44,7 +44,9 @@
 //!      episode there (success on a goal); landing on anything else (exit and teleport
 //!      cells included) is an ordinary step, their special action comes next.
 //! - **Stochastic rewards**: an outcome's `reward` is the mean; `reward_dist` indexes
-//!   [`Mdp::reward_dists`], identical distributions shared, in first-seen order.
+//!   [`Mdp::reward_dists`], identical distributions shared, in first-seen order. A `states`
+//!   block's reward with a mean drawn per run has a distribution of its own and a [`Draw`]
+//!   (`model::draws`): this model is the average problem, [`Mdp::problem`] a run's.
 //! - Outcomes with the same next state, reward, reward distribution, termination and
 //!   success are merged, then sorted by (next, terminated, reward); `cum` is cumulative
 //!   with the last one exactly 1.
@@ -55,12 +57,14 @@
 use crate::scenario::{Action, EntryReward, Reward, Scenario, Slip, TileKind};
 
 mod bound;
+mod draws;
 mod explicit;
 mod phases;
 mod reach;
 mod store;
 
 pub use bound::outcome_bound;
+pub use draws::Draw;
 pub use phases::EarlierMdp;
 pub use store::{Iter as OutcomeIter, OutcomeList, Outcomes};
 
@@ -119,6 +123,9 @@ pub struct Mdp {
     /// this one, each until the run's step count reaches its `until` (`model::phases`).
     /// This model is the final map; empty when the scenario has one grid.
     pub earlier: Vec<EarlierMdp>,
+    /// The rewards whose mean each run draws (`normal(drawn R, sd)`, a `states` block's
+    /// only); this model pays their average problem's means ([`Mdp::problem`]).
+    pub draws: Vec<Draw>,
 }
 
 impl Mdp {
@@ -222,6 +229,7 @@ fn compile_map(scenario: &Scenario, max_outcomes: u64) -> Result<Mdp, TooLarge> 
         discount: scenario.discount,
         episode_limit: scenario.episode_limit,
         earlier: Vec::new(),
+        draws: Vec::new(),
     };
     mdp.initial.sort_by_key(|&(s, _)| s);
     mdp.offsets.push(0);

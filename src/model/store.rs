@@ -116,7 +116,8 @@ impl Outcomes {
         self.packed.push(Packed { next: o.next, kind });
     }
 
-    /// Replaces the `i`-th outcome by `o`, for models edited by hand (tests).
+    /// Replaces the `i`-th outcome by `o`: a run's own problem ([`super::Mdp::problem`]),
+    /// models edited by hand (tests).
     pub fn set(&mut self, i: usize, o: Outcome) {
         let kind = self.kind(Kind::of(&o));
         self.packed[i] = Packed { next: o.next, kind };
