@@ -219,8 +219,9 @@ fn header(out: &mut String, scenario: &Scenario, file: &str, width: Option<usize
     let drawn = scenario.explicit.as_ref().map_or(0, Explicit::drawn);
     if drawn > 0 {
         let note = format!(
-            "  a new problem per run: {} drawn once per run; the optimum and each run's greedy \
-             policy are of the average problem, the optimal action rate of each run's own",
+            "  a new problem per run: {} drawn once per run; the optimum is the average \
+             problem's, each run's greedy policy and optimal action rate are measured in \
+             its own problem",
             plural(drawn, "reward mean")
         );
         for line in wrap(&note, width, "  ") {

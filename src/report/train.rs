@@ -127,7 +127,11 @@ impl Loaded {
         let learner = &self.scenario.learners[index];
         let step_cap_hits = step_cap_hits(&self.mdp, &result);
         warnings.extend(learner_warnings(index, &result, budget, step_cap_hits));
-        let runs = evaluate_runs(self, &result, optimal, parallelism);
+        let runs = if self.mdp.draws.is_empty() {
+            evaluate_runs(self, &result, optimal, parallelism)
+        } else {
+            evaluate_in_own_problems(self, learner, &result, parallelism)
+        };
         if runs.iter().any(|r| !r.evaluation.converged) {
             warnings.push(RunWarning::Evaluation {
                 learner: Some(index),
@@ -182,7 +186,7 @@ fn step_cap_hits(mdp: &crate::model::Mdp, result: &TrainResult) -> u64 {
 }
 
 /// The evaluation of every run's greedy policy (a predicting learner's: its target
-/// policy): each distinct policy is evaluated once.
+/// policy): each distinct policy is evaluated once (all runs step in the model itself).
 fn evaluate_runs(
     loaded: &Loaded,
     result: &TrainResult,
@@ -225,6 +229,48 @@ fn evaluate_runs(
         .collect()
 }
 
+/// With a new problem per run ([`crate::model::Mdp::problem`]): every run's greedy
+/// policy (or target policy) evaluated in its own problem, its gap against that problem's
+/// optimum. A drawn model is a `states` block, small: each run's problem is solved.
+fn evaluate_in_own_problems(
+    loaded: &Loaded,
+    learner: &crate::scenario::Learner,
+    result: &TrainResult,
+    parallelism: Parallelism,
+) -> Vec<RunEvaluation> {
+    let work = loaded.limits.max_state_sweeps;
+    let sweeps = plan::Sweeps {
+        max_sweeps: loaded.limits.sweep_cap(loaded.mdp.n_states),
+        ..plan::Sweeps::default()
+    };
+    let one = |run: usize| {
+        // Run indices are replicate indices, which are `u32`.
+        let replicate = u32::try_from(run).unwrap_or(u32::MAX);
+        let problem = loaded.mdp.problem(learner.seed, replicate);
+        let mdp = problem.as_ref().unwrap_or(&loaded.mdp);
+        let policy = match &result.prediction {
+            Some(p) => Policy::Stochastic(&p.policy),
+            None => Policy::Deterministic(&result.runs[run].policy),
+        };
+        let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
+        let best = plan::value_iteration(mdp, mdp.discount, sweeps);
+        let optimal =
+            plan::evaluate_within(mdp, mdp.discount, Policy::Deterministic(&best.policy), work);
+        let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
+            (Some(best), Some(got)) => Some(best - got),
+            _ => None,
+        };
+        RunEvaluation {
+            evaluation: Evaluation {
+                values: Vec::new(),
+                ..evaluation
+            },
+            gap,
+        }
+    };
+    Runner::new(parallelism).map(0..result.runs.len(), one)
+}
+
 #[cfg(test)]
 mod tests {
     use std::sync::atomic::Ordering;
@@ -248,5 +294,32 @@ mod tests {
         assert_eq!(Progress::total_episodes(&loaded), 7 * 2 + 5 * 3);
         assert_eq!(progress.episodes_done.load(Ordering::Relaxed), 29);
         assert_eq!(progress.learners_done.load(Ordering::Relaxed), 2);
+    }
+
+    /// With a new problem per run, a run's greedy policy is worth, in its own problem, the
+    /// mean of the arm it pulls, and its gap is to that problem's best arm: not the
+    /// average problem's 0 (every arm's mean is drawn about 0).
+    #[test]
+    fn each_run_s_greedy_policy_is_evaluated_in_its_own_problem() {
+        let source = "states {\n  bandit start\n  bandit a -> done reward normal(drawn normal(0, 1), 1)\n  bandit b -> done reward normal(drawn normal(0, 1), 1)\n  bandit c -> done reward normal(drawn normal(0, 1), 1)\n  done terminal\n}\nlearner q {\n  algorithm q-learning\n  exploration epsilon-greedy 0.1\n  step size 1/N\n  episodes 30\n  runs 6\n  seed 4\n}\n";
+        let loaded = crate::load_str(source, "bandit.rlgrid", crate::Limits::default())
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        let training = loaded.train(&TrainOptions::new(Parallelism::Serial));
+        let report = &training.learners[0];
+        assert_eq!(report.runs.len(), 6);
+        let mut gaps = 0.0;
+        for (i, (run, evaluated)) in report.result.runs.iter().zip(&report.runs).enumerate() {
+            let problem = loaded.mdp.problem(4, i as u32).expect("the file draws");
+            let mean = |a: usize| problem.outcomes(0, a).first().map(|o| o.reward);
+            let arm = run.policy[0].expect("the bandit state has a greedy arm");
+            let best = (0..3).filter_map(mean).fold(f64::NEG_INFINITY, f64::max);
+            let got = evaluated.evaluation.expected_return.expect("a bandit ends");
+            assert_eq!(Some(got), mean(arm), "run {i}");
+            let gap = evaluated.gap.expect("defined");
+            assert!((gap - (best - got)).abs() < 1e-12, "run {i}: {gap}");
+            gaps += gap;
+        }
+        // The average problem's arms all pay 0: there every gap would be 0.
+        assert!(gaps > 0.0, "no run pulls a worse arm than its best: {gaps}");
     }
 }
