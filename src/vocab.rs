@@ -163,20 +163,16 @@ impl Action {
     }
 
     /// The action of a `states` block named `name`. Names are interned once per process,
-    /// in a set that only grows: a long-lived process (the language server) keeps each
-    /// distinct name it has seen, at most [`crate::limits`]' name length apiece.
+    /// in a set that only grows (so an action stays `Copy` and names itself): a long-lived
+    /// process (the language server) keeps each distinct name it has seen, at most
+    /// [`NAME_BYTES`] of them in all. `None` once a new name would pass that: the checker
+    /// says so, and a new process starts afresh.
     #[must_use]
-    pub fn named(name: &str) -> Action {
-        use std::collections::BTreeSet;
+    pub fn named(name: &str) -> Option<Action> {
         use std::sync::{Mutex, PoisonError};
-        static NAMES: Mutex<BTreeSet<&'static str>> = Mutex::new(BTreeSet::new());
+        static NAMES: Mutex<Names> = Mutex::new(Names::new());
         let mut names = NAMES.lock().unwrap_or_else(PoisonError::into_inner);
-        if let Some(&known) = names.get(name) {
-            return Action::Named(known);
-        }
-        let leaked: &'static str = Box::leak(name.to_owned().into_boxed_str());
-        names.insert(leaked);
-        Action::Named(leaked)
+        names.intern(name, NAME_BYTES).map(Action::Named)
     }
 
     /// The parse form: the action of a name.
@@ -791,9 +787,60 @@ impl LearnerSetting {
     }
 }
 
+/// The most bytes of distinct action names one process keeps ([`Action::named`]): far
+/// more than any editing session types (a million names of 16 letters), and a bound on a
+/// language server that never stops.
+pub const NAME_BYTES: usize = 16 << 20;
+
+/// The interned action names of a process, and their bytes.
+struct Names {
+    set: std::collections::BTreeSet<&'static str>,
+    bytes: usize,
+}
+
+impl Names {
+    const fn new() -> Names {
+        Names {
+            set: std::collections::BTreeSet::new(),
+            bytes: 0,
+        }
+    }
+
+    /// `name`, kept for the life of the process; `None` when a new name would take the
+    /// names past `budget` bytes.
+    fn intern(&mut self, name: &str, budget: usize) -> Option<&'static str> {
+        if let Some(&known) = self.set.get(name) {
+            return Some(known);
+        }
+        let bytes = self
+            .bytes
+            .checked_add(name.len())
+            .filter(|&b| b <= budget)?;
+        let leaked: &'static str = Box::leak(name.to_owned().into_boxed_str());
+        self.set.insert(leaked);
+        self.bytes = bytes;
+        Some(leaked)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interned_names_stop_at_their_byte_budget_and_known_names_still_intern() {
+        let mut names = Names::new();
+        let first = names.intern("left", 10).expect("4 of 10 bytes");
+        assert_eq!(first, "left");
+        // The same name again costs nothing and is the same string.
+        assert!(std::ptr::eq(names.intern("left", 10).unwrap(), first));
+        assert_eq!(names.intern("right", 10), Some("right"));
+        // 9 bytes kept: a new name of 2 would pass 10.
+        assert_eq!(names.intern("up", 10), None);
+        assert_eq!(names.intern("u", 10), Some("u"));
+        assert_eq!(names.intern("right", 10), Some("right"));
+        assert_eq!(names.bytes, 10);
+    }
     use crate::check::learner::{
         DEFAULT_EPISODES, DEFAULT_EPSILON, DEFAULT_POLICY_STEP_SIZE, DEFAULT_STEP_SIZE,
     };

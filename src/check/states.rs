@@ -197,7 +197,19 @@ impl Checker {
         if !ok {
             return None;
         }
-        let actions: Vec<Action> = actions.into_iter().map(Action::named).collect();
+        let Some(actions) = actions
+            .into_iter()
+            .map(Action::named)
+            .collect::<Option<Vec<Action>>>()
+        else {
+            self.report(
+                StatesError::TooManyNames {
+                    bytes: crate::vocab::NAME_BYTES,
+                },
+                Span::new(block.span.start, block.span.start + "states".len()),
+            );
+            return None;
+        };
         let moves: Vec<Vec<Vec<ExplicitOutcome>>> = moves
             .into_iter()
             .map(|list| {

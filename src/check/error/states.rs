@@ -47,6 +47,8 @@ pub enum StatesError {
     Sum { total: f64, start: bool },
     /// More distinct action names than the model's action masks hold.
     TooManyActions { count: usize, max: usize },
+    /// This process has kept as many bytes of distinct action names as it keeps.
+    TooManyNames { bytes: usize },
     /// A state no start can reach.
     Unreachable { state: String },
     /// A cell `(r, c)` in a file of named states.
@@ -74,7 +76,9 @@ impl Render for StatesError {
             StatesError::NoStart | StatesError::MixedStart => "rlgrid::check::no_start",
             StatesError::MissingProbability => "rlgrid::check::missing_probability",
             StatesError::Sum { .. } => "rlgrid::check::probabilities_sum",
-            StatesError::TooManyActions { .. } => "rlgrid::check::limit",
+            StatesError::TooManyActions { .. } | StatesError::TooManyNames { .. } => {
+                "rlgrid::check::limit"
+            }
             StatesError::Unreachable { .. } => "rlgrid::check::unreachable_state",
             StatesError::CellInStates | StatesError::NameInGrid { .. } => {
                 "rlgrid::check::bad_place"
@@ -123,6 +127,10 @@ impl Render for StatesError {
             StatesError::TooManyActions { count, max } => {
                 format!("the states have {count} distinct actions, at most {max} are allowed")
             }
+            StatesError::TooManyNames { bytes } => format!(
+                "this process has kept {} MiB of distinct action names, the most it keeps",
+                bytes >> 20
+            ),
             StatesError::Unreachable { state } => {
                 format!("state `{state}` cannot be reached from a start state")
             }
@@ -200,6 +208,9 @@ impl Render for StatesError {
             }
             StatesError::TooManyActions { .. } => String::from(
                 "a state's actions are its own, but all states together name at most 16: reuse names across states (`a1`, `a2`, ...).",
+            ),
+            StatesError::TooManyNames { .. } => String::from(
+                "action names are kept for the life of the process (the language server): restart it.",
             ),
             StatesError::Unreachable { .. } => String::from(
                 "remove the state, or add an outcome that leads to it (or make it a start state).",
