@@ -203,30 +203,39 @@ fn evaluate_runs(
     }
     let mdp = &loaded.mdp;
     let work = loaded.limits.max_state_sweeps;
-    let one = |&run: &usize| {
-        // A predicting learner follows its target policy, whatever its values say.
-        let policy = match &result.prediction {
-            Some(p) => Policy::Stochastic(&p.policy),
-            None => Policy::Deterministic(&result.runs[run].policy),
-        };
-        let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
-        let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
-            (Some(best), Some(got)) => Some(best - got),
-            _ => None,
-        };
-        RunEvaluation {
-            evaluation: Evaluation {
-                values: Vec::new(),
-                ..evaluation
-            },
-            gap,
-        }
-    };
+    let one = |&run: &usize| evaluate_run(mdp, result, run, optimal, work);
     let evaluated = Runner::new(parallelism).map(0..leaders.len(), |k| one(&leaders[k]));
     class
         .iter()
         .map(|&c| evaluated[c as usize].clone())
         .collect()
+}
+
+/// Run `run`'s greedy policy (a predicting learner's: its target policy, whatever its
+/// values say) evaluated in `mdp`, and its gap to `optimal`.
+fn evaluate_run(
+    mdp: &crate::model::Mdp,
+    result: &TrainResult,
+    run: usize,
+    optimal: &Evaluation,
+    work: u64,
+) -> RunEvaluation {
+    let policy = match &result.prediction {
+        Some(p) => Policy::Stochastic(&p.policy),
+        None => Policy::Deterministic(&result.runs[run].policy),
+    };
+    let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
+    let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
+        (Some(best), Some(got)) => Some(best - got),
+        _ => None,
+    };
+    RunEvaluation {
+        evaluation: Evaluation {
+            values: Vec::new(),
+            ..evaluation
+        },
+        gap,
+    }
 }
 
 /// With a new problem per run ([`crate::model::Mdp::problem`]): every run's greedy
@@ -248,25 +257,10 @@ fn evaluate_in_own_problems(
         let replicate = u32::try_from(run).unwrap_or(u32::MAX);
         let problem = loaded.mdp.problem(learner.seed, replicate);
         let mdp = problem.as_ref().unwrap_or(&loaded.mdp);
-        let policy = match &result.prediction {
-            Some(p) => Policy::Stochastic(&p.policy),
-            None => Policy::Deterministic(&result.runs[run].policy),
-        };
-        let evaluation = plan::evaluate_within(mdp, mdp.discount, policy, work);
         let best = plan::value_iteration(mdp, mdp.discount, sweeps);
         let optimal =
             plan::evaluate_within(mdp, mdp.discount, Policy::Deterministic(&best.policy), work);
-        let gap = match (optimal.return_in_episode(), evaluation.return_in_episode()) {
-            (Some(best), Some(got)) => Some(best - got),
-            _ => None,
-        };
-        RunEvaluation {
-            evaluation: Evaluation {
-                values: Vec::new(),
-                ..evaluation
-            },
-            gap,
-        }
+        evaluate_run(mdp, result, run, &optimal, work)
     };
     Runner::new(parallelism).map(0..result.runs.len(), one)
 }
