@@ -35,6 +35,9 @@ const SMOOTHING: usize = 8;
 /// Stop once the largest residual is below this, relative to the values' size (at
 /// least 1): then one Gauss-Seidel sweep changes no value by more than about that.
 const TOLERANCE: f64 = 1e-14;
+/// From this many iterations of a cycle on, at each power of two, the tolerance is
+/// rescaled to the size of the iterate so far (see [`gmres`]).
+const SCALE_CHECK: usize = 16;
 
 /// The component's system in compressed rows, the diagonal included, columns sorted.
 struct System {
@@ -266,7 +269,7 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
         for (wi, bi) in w.iter_mut().zip(&sys.b) {
             *wi = bi - *wi;
         }
-        let tolerance = TOLERANCE * norm_inf(&x).max(1.0);
+        let mut tolerance = TOLERANCE * norm_inf(&x).max(1.0);
         let size = norm_inf(&w);
         // Converged, or a whole cycle that did not halve the residual: rounding rules.
         if size <= tolerance || size >= 0.5 * last || size.is_nan() || !work.spend(n) {
@@ -316,6 +319,17 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
             g[k + 1] = -sn[k] * g[k];
             g[k] *= cs[k];
             k += 1;
+            if k.is_power_of_two() && k >= SCALE_CHECK {
+                // The cycle started from `x` (from 0, often): the values it is making
+                // may be thousands of times larger, and so may be the rounding floor
+                // of the estimate below. Read their size from the iterate so far.
+                step(sys, lu, &h, &g, k, &basis, &mut w, &mut z, &mut scratch);
+                let size = x
+                    .iter()
+                    .zip(&z)
+                    .fold(0.0, |m: f64, (a, b)| m.max((a + b).abs()));
+                tolerance = tolerance.max(TOLERANCE * size);
+            }
             // `|g[k]|` is the residual's 2-norm: as small as one with every entry at
             // the tolerance, the cycle ends and the true residual decides.
             let estimate = g[k].abs();
@@ -323,23 +337,7 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
                 break;
             }
         }
-        // The least-squares step: solve the triangle `h y = g`, then `x += M^-1 V y`.
-        let mut y = g[..k].to_vec();
-        for i in (0..k).rev() {
-            let tail: f64 = (i + 1..k).map(|j| h[i][j] * y[j]).sum();
-            y[i] = if h[i][i] == 0.0 {
-                0.0
-            } else {
-                (y[i] - tail) / h[i][i]
-            };
-        }
-        w.fill(0.0);
-        for (yi, v) in y.iter().zip(&basis) {
-            for (wj, vj) in w.iter_mut().zip(v) {
-                *wj += yi * vj;
-            }
-        }
-        sys.smooth(lu, &w, &mut z, &mut scratch);
+        step(sys, lu, &h, &g, k, &basis, &mut w, &mut z, &mut scratch);
         for (xi, zi) in x.iter_mut().zip(&z) {
             *xi += zi;
         }
@@ -348,4 +346,36 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
         }
     }
     x
+}
+
+/// The least-squares step of the first `k` iterations of a cycle: solves the triangle
+/// `h y = g`, then `z = M^-1 V y` (the correction to the cycle's start); `w` is scratch.
+#[allow(clippy::too_many_arguments)] // the cycle's own state, passed rather than bundled
+fn step(
+    sys: &System,
+    lu: &[f64],
+    h: &[Vec<f64>],
+    g: &[f64],
+    k: usize,
+    basis: &[Vec<f64>],
+    w: &mut [f64],
+    z: &mut [f64],
+    scratch: &mut [Vec<f64>; 2],
+) {
+    let mut y = g[..k].to_vec();
+    for i in (0..k).rev() {
+        let tail: f64 = (i + 1..k).map(|j| h[i][j] * y[j]).sum();
+        y[i] = if h[i][i] == 0.0 {
+            0.0
+        } else {
+            (y[i] - tail) / h[i][i]
+        };
+    }
+    w.fill(0.0);
+    for (yi, v) in y.iter().zip(basis) {
+        for (wj, vj) in w.iter_mut().zip(v) {
+            *wj += yi * vj;
+        }
+    }
+    sys.smooth(lu, w, z, scratch);
 }
