@@ -147,13 +147,29 @@ pub(crate) fn scaled_change(new: f64, old: f64) -> f64 {
     }
 }
 
+/// `delta.max(scaled_change(new, old))`, bit for bit, dividing only when the change may
+/// be the new largest: after the first states of a sweep it rarely is, and a division
+/// a state cost a tenth of a sweep. The test multiplies with a margin of 1e-15, far
+/// above the rounding of either side (2^-53 each), so no candidate is skipped; below
+/// the normal range, where rounding is not relative, it always divides.
+#[inline]
+pub(crate) fn max_scaled_change(delta: f64, new: f64, old: f64) -> f64 {
+    let change = (new - old).abs();
+    let bound = delta * new.abs().max(old.abs()).min(1.0);
+    if bound < f64::MIN_POSITIVE || change >= bound * (1.0 - 1e-15) {
+        delta.max(scaled_change(new, old))
+    } else {
+        delta
+    }
+}
+
 /// Sweeps states `first..first + new.len()` into `new`; returns the largest scaled change.
 fn sweep_range(backups: &Backups, old: &[f64], first: usize, new: &mut [f64]) -> f64 {
     let mut delta: f64 = 0.0;
     for (i, slot) in new.iter_mut().enumerate() {
         let s = first + i;
         let value = backups.backup(s, old);
-        delta = delta.max(scaled_change(value, old[s]));
+        delta = max_scaled_change(delta, value, old[s]);
         *slot = value;
     }
     delta

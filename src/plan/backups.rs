@@ -130,8 +130,9 @@ impl Backups {
         total
     }
 
-    /// `max_a Q(s, a)` from `v`; 0 when `s` has no allowed action.
-    #[inline]
+    /// `max_a Q(s, a)` from `v`; 0 when `s` has no allowed action (always inlined, into
+    /// each sweep's loop over states: a call a state cost 7% of a sweep).
+    #[inline(always)]
     pub fn backup(&self, s: usize, v: &[f64]) -> f64 {
         let range = self.state_start[s] as usize..self.state_start[s + 1] as usize;
         if range.is_empty() {

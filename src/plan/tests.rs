@@ -596,3 +596,44 @@ fn success_from_a_previous_check_agrees_with_a_fresh_solve() {
     }
     assert!(success_in_episode(&mdp, &stuck) < success_in_episode(&mdp, &vi.policy));
 }
+
+#[test]
+fn the_largest_scaled_change_divides_only_when_needed_and_agrees_bit_for_bit() {
+    // Values of every size, signs, zero, subnormal and infinite, as sweeps meet them.
+    let mut values = vec![
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE,
+        f64::MIN_POSITIVE / 3.0,
+        5e-324,
+        1e-300,
+        -100.0,
+    ];
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    for _ in 0..2000 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        // A random exponent and mantissa: magnitudes from 1e-308 to 1e308.
+        let v = f64::from_bits(x & 0x7fef_ffff_ffff_ffff);
+        values.push(if x & 1 == 0 { v } else { -v });
+        // Near neighbours, whose changes are tiny relative to them.
+        values.push(v * (1.0 + 1e-12));
+    }
+    let mut checked = 0;
+    for (i, &new) in values.iter().enumerate() {
+        for &old in values.iter().skip(i % 7).step_by(97) {
+            for delta in [0.0, 1e-12, 1e-3, 0.5, 1.0, scaled_change(new, old)] {
+                let direct = delta.max(scaled_change(new, old));
+                let fast = max_scaled_change(delta, new, old);
+                assert_eq!(direct.to_bits(), fast.to_bits(), "{delta} {new} {old}");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100_000, "{checked}");
+}
