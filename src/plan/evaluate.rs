@@ -12,7 +12,8 @@
 //! [`krylov::KRYLOV_STATES`] states or more first gets a start from a preconditioned
 //! Krylov solve (`krylov`), so the sweeps that follow only confirm and polish it:
 //! undiscounted quantities on a large slippery grid would otherwise take tens of
-//! thousands of sweeps.
+//! thousands of sweeps. A smaller component gets the same start once
+//! [`SLOW_SWEEPS`] sweeps have not converged, then the rest of its sweeps.
 //!
 //! The work is bounded ([`evaluate_within`]): Gauss-Seidel sweeps and the steps of the
 //! push-forward below each cost one unit per state they visit, and once the budget is
@@ -34,6 +35,10 @@ use crate::model::Mdp;
 
 /// Cap on Gauss-Seidel sweeps over one component.
 pub const MAX_COMPONENT_SWEEPS: u64 = 1_000_000;
+/// Sweeps after which a component below [`krylov::KRYLOV_STATES`] states is slow
+/// enough for a Krylov start (`solve_from`): a component that converges in fewer
+/// keeps the exact numbers of plain Gauss-Seidel.
+const SLOW_SWEEPS: u64 = 10_000;
 const RELATIVE_TOLERANCE: f64 = 1e-13;
 
 /// A policy to evaluate.
@@ -289,11 +294,28 @@ fn solve_from(
         } else if let [s] = comp {
             x[*s as usize] = single(chain, *s as usize, g, &cost, &x);
         } else {
-            if comp.len() >= krylov_states {
+            let large = comp.len() >= krylov_states;
+            if large {
                 local.resize(n, u32::MAX);
                 krylov::start(chain, comp, g, &cost, &mut x, &mut local, work);
             }
-            converged &= gauss_seidel(chain, comp, g, &cost, &mut x, work);
+            // A small component the chain leaves slowly (a loop of near ties, say,
+            // left once in 500 000 steps) gets the Krylov start too once plain sweeps
+            // have shown that they are slow, and then the rest of the sweeps.
+            let rescue = !large && krylov_states != usize::MAX;
+            let first = if rescue {
+                SLOW_SWEEPS
+            } else {
+                MAX_COMPONENT_SWEEPS
+            };
+            let mut ok = gauss_seidel(chain, comp, g, &cost, &mut x, work, first);
+            if !ok && rescue {
+                local.resize(n, u32::MAX);
+                krylov::start(chain, comp, g, &cost, &mut x, &mut local, work);
+                let rest = MAX_COMPONENT_SWEEPS - SLOW_SWEEPS;
+                ok = gauss_seidel(chain, comp, g, &cost, &mut x, work, rest);
+            }
+            converged &= ok;
         }
     }
     let values = x
@@ -332,7 +354,8 @@ fn single(chain: &Chain, s: usize, g: f64, cost: &impl Fn(&Edge) -> f64, x: &[f6
     }
 }
 
-/// Gauss-Seidel sweeps over one component; false when it ran out of sweeps.
+/// At most `sweeps` Gauss-Seidel sweeps over one component; false when it ran out of
+/// sweeps or work.
 fn gauss_seidel(
     chain: &Chain,
     comp: &[u32],
@@ -340,8 +363,9 @@ fn gauss_seidel(
     cost: &impl Fn(&Edge) -> f64,
     x: &mut [f64],
     work: &mut Work,
+    sweeps: u64,
 ) -> bool {
-    for _ in 0..MAX_COMPONENT_SWEEPS {
+    for _ in 0..sweeps {
         if !work.spend(comp.len()) {
             return false;
         }

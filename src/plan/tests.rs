@@ -637,3 +637,31 @@ fn the_largest_scaled_change_divides_only_when_needed_and_agrees_bit_for_bit() {
     }
     assert!(checked > 100_000, "{checked}");
 }
+
+#[test]
+fn a_small_component_left_once_in_1e8_steps_is_solved_not_swept_out() {
+    // Two states that pass the episode back and forth, leaving to the goal once in 1e8
+    // steps: Gauss-Seidel shrinks the error by 1 - 2e-8 a sweep, so its million sweeps
+    // cannot converge. After its first sweeps the component gets the Krylov start.
+    let source = "scenario \"slow loop\"\nstates {\n  a start\n  \
+                  a go -> 0.99999999 b, 0.00000001 done\n  b go -> a\n  done goal\n}\n\
+                  discount 1\n";
+    let loaded = crate::load_str(source, "slow.rlgrid", crate::Limits::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mdp = &loaded.mdp;
+    let policy = [Some(0), Some(0), None];
+    let budget = DEFAULT_MAX_STATE_SWEEPS;
+    let plain =
+        evaluate::evaluate_with(mdp, 1.0, Policy::Deterministic(&policy), budget, usize::MAX);
+    assert!(!plain.converged);
+    let ev = evaluate_within(mdp, 1.0, Policy::Deterministic(&policy), budget);
+    assert!(ev.converged);
+    // From `a`: L_a = 1 + (1 - e) L_b and L_b = 1 + L_a, so L_a = (2 - e) / e.
+    let e = 1e-8;
+    let length = ev.expected_length.expect("the goal is reached");
+    assert!(close(length, (2.0 - e) / e, 1e-6 * length), "{length}");
+    // The system is as ill-conditioned as the loop is slow: in `f64`,
+    // 1 - 0.99999999 = 1.000000005e-8, so the success of the stored numbers is itself
+    // 1 - 5e-9.
+    assert!(close(ev.success, 1.0, 1e-7), "{}", ev.success);
+}
