@@ -26,7 +26,7 @@
 use std::collections::BTreeSet;
 
 use super::backups::Backups;
-use super::{SweepProgress, Sweeps, scaled_change};
+use super::{SweepProgress, Sweeps, max_scaled_change, scaled_change};
 use crate::model::Mdp;
 
 /// CS188's default θ of prioritized sweeping.
@@ -58,7 +58,6 @@ pub(super) fn in_place(
     sweeps: Sweeps,
     progress: Option<&SweepProgress>,
 ) -> (u64, bool) {
-    let cycle = cs188_cycle(mdp);
     let update = |v: &mut [f64], slot: Option<usize>| -> f64 {
         match slot {
             Some(s) if backups.has_pairs(s) => {
@@ -71,6 +70,7 @@ pub(super) fn in_place(
         }
     };
     if sweeps.tolerance <= 0.0 {
+        let cycle = cs188_cycle(mdp);
         let len = cycle.len() as u64;
         for i in 0..sweeps.max_sweeps {
             // `i % len` < `len`, a `usize` length.
@@ -84,10 +84,7 @@ pub(super) fn in_place(
     }
     start_from_below(backups, v, discount);
     for pass in 0..sweeps.max_sweeps {
-        let mut delta: f64 = 0.0;
-        for s in sweeping_order(mdp.rows, mdp.cols, pass) {
-            delta = delta.max(update(v, Some(s)));
-        }
+        let delta = sweeping_pass(backups, v, mdp.rows, mdp.cols, pass);
         SweepProgress::record(progress, pass + 1, delta);
         if delta < sweeps.tolerance {
             return (pass + 1, true);
@@ -99,19 +96,29 @@ pub(super) fn in_place(
     (sweeps.max_sweeps, false)
 }
 
-/// The states of pass `pass` to tolerance, where the order is free (the fixpoint is the
-/// same): the four orders of the fast sweeping method (Zhao, 2005), rows top down or
-/// bottom up, each row left to right or right to left, in turn. On a grid whose
-/// optimal paths go one way a pass in that direction carries a value across the whole
-/// grid, whatever the corner of the goal. Each row is read as it lies in memory: CS188's
-/// column order strides a row a step, a cache miss a state on a large grid (174 ns a
-/// state at 1000 x 1000).
-fn sweeping_order(rows: usize, cols: usize, pass: u64) -> impl Iterator<Item = usize> {
-    let (down, right) =
-        [(true, true), (false, false), (true, false), (false, true)][(pass % 4) as usize];
-    let row_order = move |i: usize| if down { i } else { rows - 1 - i };
-    let col_order = move |j: usize| if right { j } else { cols - 1 - j };
-    (0..rows).flat_map(move |i| (0..cols).map(move |j| row_order(i) * cols + col_order(j)))
+/// Pass `pass` to tolerance, in place; returns the largest scaled change. The order is
+/// free there (the fixpoint is the same): the four orders of the fast sweeping method
+/// (Zhao, 2005) in turn, rows top down or bottom up, each row left to right or right
+/// to left. On a grid whose optimal paths go one way a pass in that direction carries
+/// a value across the whole grid, whatever the corner of the goal. Each row is read as
+/// it lies in memory: CS188's column order strides a row a step, a cache miss a state
+/// on a large grid (174 ns a state at 1000 x 1000).
+fn sweeping_pass(backups: &Backups, v: &mut [f64], rows: usize, cols: usize, pass: u64) -> f64 {
+    const ORDERS: [(bool, bool); 4] = [(true, true), (false, false), (true, false), (false, true)];
+    let (down, right) = ORDERS[(pass % 4) as usize];
+    let mut delta: f64 = 0.0;
+    for i in 0..rows {
+        let row = if down { i } else { rows - 1 - i };
+        for j in 0..cols {
+            let s = row * cols + if right { j } else { cols - 1 - j };
+            if backups.has_pairs(s) {
+                let value = backups.backup(s, v);
+                delta = max_scaled_change(delta, value, v[s]);
+                v[s] = value;
+            }
+        }
+    }
+    delta
 }
 
 /// To tolerance with discount below 1, in-place passes start every state with an
