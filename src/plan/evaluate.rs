@@ -140,16 +140,24 @@ pub(super) fn evaluate_with(
         solve(&chain, &comps, g, cost, &mut work, krylov_states)
     };
     let (values, ok_v) = quantity(discount, &|e| e.reward);
-    let (success, ok_s) = quantity(1.0, &success_cost);
-    let (length, ok_l) = quantity(1.0, &|_| 1.0);
+    // Only the start's success and length are kept: each table (16 bytes a state) is
+    // dropped as soon as it is read, before the next quantity's solve.
+    let (success, ok_s) = {
+        let (x, ok) = quantity(1.0, &success_cost);
+        (from_start(mdp, &x).unwrap_or(0.0), ok)
+    };
+    let (expected_length, ok_l) = {
+        let (x, ok) = quantity(1.0, &|_| 1.0);
+        (from_start(mdp, &x), ok)
+    };
     let within_limit = mdp
         .episode_limit
         .map(|limit| horizon(mdp, &chain, discount, limit, &mut work));
     let ok_h = within_limit.as_ref().is_none_or(|(_, ok)| *ok);
     Evaluation {
         expected_return: from_start(mdp, &values),
-        success: from_start(mdp, &success).unwrap_or(0.0),
-        expected_length: from_start(mdp, &length),
+        success,
+        expected_length,
         values,
         within_limit: within_limit.map(|(h, _)| h),
         converged: ok_v && ok_s && ok_l && ok_h,
