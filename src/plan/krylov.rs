@@ -253,8 +253,13 @@ fn residual(sys: &System, x: &[f64]) -> f64 {
 /// Restarted GMRES, preconditioned on the right (Saad and Schultz, 1986), from `x`:
 /// the residual never grows, whatever the matrix. Iteration `k` of a cycle costs a
 /// product, a preconditioner solve and `k` orthogonalisations, charged as `3 + k / 8`
-/// sweeps (a vector update costs about an eighth of a state's backup). It stops at the tolerance, when a cycle fails to halve the residual (it
-/// stalls, or rounding is reached), or at the cap.
+/// sweeps (a vector update costs about an eighth of a state's backup). It stops at the
+/// tolerance, when a cycle fails to halve the residual (it stalls, or rounding is
+/// reached), or at the cap. The tolerance is relative to the values' size: a cycle from
+/// `x = 0` reads their size from its iterate at iterations [`SCALE_CHECK`], twice that,
+/// and so on (charged as an iteration each), since the estimate of a cycle asked for a
+/// tolerance far below rounding only stagnates (150 iterations instead of 32 for the
+/// expected length on a 300 x 300 lake).
 fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -> Vec<f64> {
     let m = RESTART.min(BASIS_VALUES / n.max(1)).max(MIN_RESTART).min(n);
     let mut basis: Vec<Vec<f64>> = vec![vec![0.0; n]; m + 1];
@@ -320,6 +325,10 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
             g[k] *= cs[k];
             k += 1;
             if k.is_power_of_two() && k >= SCALE_CHECK {
+                // As much work as an iteration: charged as one.
+                if !work.spend((3 + k / 8) * n) {
+                    break;
+                }
                 // The cycle started from `x` (from 0, often): the values it is making
                 // may be thousands of times larger, and so may be the rounding floor
                 // of the estimate below. Read their size from the iterate so far.
