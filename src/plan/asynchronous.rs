@@ -11,7 +11,7 @@
 //!   on slot `i mod (cells + 1)` of that cycle, `V(s) = max_a Q(s, a)` from the current
 //!   `V`; an update of the idle slot or a terminal cell changes nothing but counts.
 //!   To tolerance, whole passes over the grid take the fast sweeping method's four
-//!   orders in turn (`sweeping_order`), from a lower bound of `V*` (below 1 discount;
+//!   orders in turn (`sweeping_pass`), from a lower bound of `V*` (below 1 discount;
 //!   see `start_from_below`) until a pass settles by the stopping rule of [`super`].
 //! - **Prioritized**: every state with an action is queued with priority its Bellman
 //!   error `|max_a Q(s, a) - V(s)|`, in CS188's order; then each update pops the state
