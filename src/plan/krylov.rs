@@ -290,6 +290,8 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
         g.fill(0.0);
         g[0] = beta;
         let mut k = 0;
+        // The `k` whose least-squares step `z` holds, if any (a rescaling computed it).
+        let mut stepped = None;
         while k < m && iterations < MAX_ITERATIONS && work.spend((3 + k / 8) * n) {
             iterations += 1;
             sys.smooth(lu, &basis[k], &mut z, &mut scratch);
@@ -333,6 +335,7 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
                 // may be thousands of times larger, and so may be the rounding floor
                 // of the estimate below. Read their size from the iterate so far.
                 step(sys, lu, &h, &g, k, &basis, &mut w, &mut z, &mut scratch);
+                stepped = Some(k);
                 let size = x
                     .iter()
                     .zip(&z)
@@ -346,7 +349,10 @@ fn gmres(sys: &System, lu: &[f64], mut x: Vec<f64>, n: usize, work: &mut Work) -
                 break;
             }
         }
-        step(sys, lu, &h, &g, k, &basis, &mut w, &mut z, &mut scratch);
+        // A cycle that ends at a rescaling has its step already.
+        if stepped != Some(k) {
+            step(sys, lu, &h, &g, k, &basis, &mut w, &mut z, &mut scratch);
+        }
         for (xi, zi) in x.iter_mut().zip(&z) {
             *xi += zi;
         }
