@@ -150,11 +150,9 @@ impl Predecessors {
     fn of(backups: &Backups, n_states: usize) -> Predecessors {
         let mut edges: Vec<(u32, u32)> = Vec::new();
         for s in 0..n_states {
-            for (p, _) in backups.pairs(s) {
-                // State indices fit u32, as the backups' own do.
-                #[allow(clippy::cast_possible_truncation)]
-                edges.extend(backups.terms(p).map(|(_, next)| (next as u32, s as u32)));
-            }
+            // State indices fit u32, as the backups' own do.
+            #[allow(clippy::cast_possible_truncation)]
+            edges.extend(backups.successors(s).iter().map(|&next| (next, s as u32)));
         }
         edges.sort_unstable();
         edges.dedup();
