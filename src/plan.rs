@@ -155,7 +155,11 @@ pub(crate) fn scaled_change(new: f64, old: f64) -> f64 {
 #[inline]
 pub(crate) fn max_scaled_change(delta: f64, new: f64, old: f64) -> f64 {
     let change = (new - old).abs();
-    let bound = delta * new.abs().max(old.abs()).min(1.0);
+    // Values are never NaN (only a change may be), so plain comparisons give what
+    // `f64::max` and `f64::min` would, without their NaN handling's instructions.
+    let (a, b) = (new.abs(), old.abs());
+    let larger = if a > b { a } else { b };
+    let bound = delta * if larger < 1.0 { larger } else { 1.0 };
     if bound < f64::MIN_POSITIVE || change >= bound * (1.0 - 1e-15) {
         delta.max(scaled_change(new, old))
     } else {
