@@ -415,3 +415,107 @@ pub fn train_replicate<W: World, const SARSA: bool>(
     }
     Trained { q, returns, steps }
 }
+
+/// One replicate's place in [`train_lockstep`].
+struct Stream {
+    rng: Rng,
+    q: Vec<f64>,
+    returns: Vec<f64>,
+    steps: u64,
+    s: usize,
+    a: usize,
+    ret: f64,
+    length: u64,
+}
+
+/// The replicates `runs` of Q-learning's [`train_replicate`], stepped in lockstep: one
+/// step of each run in turn, so that the CPU overlaps the runs' chains of dependent
+/// loads and updates (issue #16's stretch target). Each run makes the very steps and
+/// draws it makes alone, so the results are the same bit for bit (benchmark 9 checks).
+pub fn train_lockstep<W: World>(
+    world: &W,
+    episodes: usize,
+    (alpha, epsilon): (f64, f64),
+    seed: u64,
+    runs: std::ops::Range<u32>,
+) -> Vec<Trained> {
+    let start = |st: &mut Stream| {
+        st.s = W::START;
+        st.a = act(
+            &st.q[W::START * ACTIONS..(W::START + 1) * ACTIONS],
+            epsilon,
+            &mut st.rng,
+        );
+        st.ret = 0.0;
+        st.length = 0;
+    };
+    let mut streams: Vec<Stream> = runs
+        .map(|i| {
+            let mut q = vec![0.0; world.states() * ACTIONS];
+            for s in (0..world.states()).filter(|&s| world.terminal(s)) {
+                q[s * ACTIONS..(s + 1) * ACTIONS].fill(f64::NEG_INFINITY);
+            }
+            let mut st = Stream {
+                rng: Rng::replicate(seed, i),
+                q,
+                returns: Vec::with_capacity(episodes),
+                steps: 0,
+                s: 0,
+                a: 0,
+                ret: 0.0,
+                length: 0,
+            };
+            start(&mut st);
+            st
+        })
+        .collect();
+    let mut live = if episodes == 0 { 0 } else { streams.len() };
+    let mut finished = vec![episodes == 0; streams.len()];
+    while live > 0 {
+        for (st, finished) in streams.iter_mut().zip(&mut finished) {
+            if *finished {
+                continue;
+            }
+            let (next, reward, done) = world.step(st.s, st.a, &mut st.rng);
+            st.length += 1;
+            st.ret += reward;
+            let i = st.s * ACTIONS + st.a;
+            let ended = if done {
+                st.q[i] += alpha * (reward - st.q[i]);
+                true
+            } else {
+                let row = next * ACTIONS..(next + 1) * ACTIONS;
+                let best = st.q[row.clone()]
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max);
+                st.q[i] += alpha * (reward + W::GAMMA * best - st.q[i]);
+                let cut = st.length >= W::LIMIT;
+                if !cut {
+                    st.a = act(&st.q[row], epsilon, &mut st.rng);
+                    st.s = next;
+                }
+                cut
+            };
+            if !ended {
+                continue;
+            }
+            st.steps += st.length;
+            st.returns.push(st.ret);
+            if st.returns.len() == episodes {
+                *finished = true;
+                live -= 1;
+                continue;
+            }
+            start(st);
+        }
+    }
+    streams
+        .into_iter()
+        .map(|st| Trained {
+            q: st.q,
+            returns: st.returns,
+            steps: st.steps,
+        })
+        .collect()
+}

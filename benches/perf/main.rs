@@ -16,7 +16,8 @@
 //!    per state and sweep), and on the 1000 x 1000 open grid of 4;
 //! 9. Q-learning `runs 8` of 2000 episodes on that lake at 300 x 300, one thread and all
 //!    cores, side by side with the hand-written loop running the same eight replicates
-//!    one after another, checked to take the same episodes.
+//!    one after another, checked to take the same episodes; and the hand-written loop
+//!    stepping the eight in lockstep (issue #16's stretch target), checked bit for bit.
 //!
 //! Times are medians of several repetitions. Peak memory is the `VmHWM` line of
 //! `/proc/self/status` read in a child process running just that measurement (Linux
@@ -233,7 +234,8 @@ const LAKE_RUNS: u32 = 8;
 const LAKE_EPISODES: usize = 2000;
 
 /// Benchmark 9: Q-learning `runs 8` on the 300 x 300 lake, rlscript on one thread and on
-/// all cores against the hand-written loop's eight replicates in turn.
+/// all cores against the hand-written loop's eight replicates in turn, and the
+/// hand-written loop's eight in lockstep against the same in turn.
 fn lake_runs(options: &Options) {
     let text = format!(
         "{}{}",
@@ -272,7 +274,28 @@ fn lake_runs(options: &Options) {
             "lake runs: the hand-written loop and rlscript disagree"
         );
     }
+    let lockstep =
+        || handwritten::train_lockstep(&world, LAKE_EPISODES, (0.1, 0.1), SEED, 0..LAKE_RUNS);
+    let in_lockstep = lockstep();
+    let same_runs = in_lockstep.len() == by_hand.len()
+        && in_lockstep.iter().zip(&by_hand).all(|(l, h)| {
+            l.steps == h.steps
+                && l.returns.len() == h.returns.len()
+                && l.returns
+                    .iter()
+                    .zip(&h.returns)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+                && l.q
+                    .iter()
+                    .zip(&h.q)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        });
+    assert!(
+        same_runs,
+        "lake runs: lockstep and one run at a time disagree"
+    );
     let (mut t_serial, mut t_threads, mut t_hand) = (Vec::new(), Vec::new(), Vec::new());
+    let mut t_lockstep = Vec::new();
     for _ in 0..options.reps.min(5) {
         let start = Instant::now();
         black_box(ours(Parallelism::Serial));
@@ -283,8 +306,12 @@ fn lake_runs(options: &Options) {
         let start = Instant::now();
         black_box(hand());
         t_hand.push(start.elapsed().as_secs_f64());
+        let start = Instant::now();
+        black_box(lockstep());
+        t_lockstep.push(start.elapsed().as_secs_f64());
     }
     let (t_serial, t_threads, t_hand) = (median(t_serial), median(t_threads), median(t_hand));
+    let t_lockstep = median(t_lockstep);
     let steps = serial.total_steps;
     println!(
         "9. q-learning runs {LAKE_RUNS} x {LAKE_EPISODES} episodes on the {BIG_LAKE} x {BIG_LAKE} lake, \
@@ -297,6 +324,11 @@ fn lake_runs(options: &Options) {
         rate(steps, t_hand),
         t_hand / t_serial,
         t_hand / t_threads
+    );
+    println!(
+        "  hand-written, the {LAKE_RUNS} runs in lockstep (same runs bit for bit: yes) {}  ratio to one run at a time {:.2}",
+        rate(steps, t_lockstep),
+        t_hand / t_lockstep
     );
     println!();
 }
