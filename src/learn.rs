@@ -42,6 +42,7 @@ mod run;
 mod runs;
 mod sweeping;
 mod table;
+mod tables;
 mod td;
 mod trace;
 mod traces;
@@ -74,6 +75,7 @@ pub(crate) use run::cumulative_every;
 use run::{Env, drive};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicU64;
+use tables::{Spares, Sum, add_into};
 
 /// One training episode as it happened (behaviour policy, online).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -357,25 +359,27 @@ pub fn train_recording(
         let (runs, prediction) = predict::train(mdp, learner, p, &runner, episodes_done, share);
         return result_of(learner, runs, Vec::new(), Some(prediction), started);
     }
+    // Each run's table is folded into the sum as soon as every earlier run's is, and its
+    // buffer then serves a later run (`tables`): on one thread, two buffers serve all runs.
+    let spares = Spares::default();
+    let sum = Sum::new(&spares);
     let one = |i: u32| {
         let record = record.filter(|_| i == 0);
-        run_replicate(mdp, learner, i, episodes_done, share, record)
+        let (run, q) = run_replicate(mdp, learner, i, episodes_done, share, record, &spares);
+        sum.add(i, q);
+        run
     };
     let runner = Runner::new(parallelism);
     // Replicate indices are `u32`, so each index of the range fits back into one.
-    let chunk = |from: u32, to: u32| -> Vec<(RunResult, Vec<f64>)> {
+    let chunk = |from: u32, to: u32| -> Vec<RunResult> {
         runner.map(from as usize..to as usize, |i| one(i as u32))
     };
-    // The full tables of at most one chunk of runs exist at once; they are summed in run
-    // order, so the mean's bits do not depend on the threads.
+    // The full tables of at most one chunk of runs exist at once.
     let mut runs: Vec<RunResult> = Vec::with_capacity(n as usize);
-    let mut q_sum: Vec<f64> = Vec::new();
     for from in (0..n).step_by(CHUNK as usize) {
-        for (run, q) in chunk(from, n.min(from.saturating_add(CHUNK))) {
-            add_into(&mut q_sum, &q);
-            runs.push(run);
-        }
+        runs.extend(chunk(from, n.min(from.saturating_add(CHUNK))));
     }
+    let q_sum = sum.total();
     result_of(learner, runs, q_sum, None, started)
 }
 
@@ -445,6 +449,8 @@ pub(crate) struct Setup<'a> {
     pub learner: &'a Learner,
     /// The stop rule reads the change watch.
     pub watch: bool,
+    /// Buffers of finished runs' tables, which new tables are filled in.
+    pub spares: &'a Spares,
 }
 
 /// Expands `$body` once per exploration type, with `$e` bound to the explorer.
@@ -533,7 +539,8 @@ pub fn trace(
     let done = AtomicU64::new(0);
     let view = mdp.learner_view();
     let env = Env::new(&view, &done).reporting(mdp);
-    let (run, q) = feed::replicate(&env, learner, replicate, &recorder, max_steps)?;
+    let spares = Spares::default();
+    let (run, q) = feed::replicate(&env, learner, replicate, &recorder, max_steps, &spares)?;
     Some(Trace {
         log: trace::tidy(recorder.finish()),
         run,
@@ -550,10 +557,19 @@ fn run_replicate(
     episodes_done: &AtomicU64,
     max_steps: u64,
     record: Option<&Recording>,
+    spares: &Spares,
 ) -> (RunResult, Vec<f64>) {
     // A model without draws is stepped in as it is: no copy.
     let Some(problem) = mdp.problem(learner.seed, replicate) else {
-        return run_in(mdp, learner, replicate, episodes_done, max_steps, record);
+        return run_in(
+            mdp,
+            learner,
+            replicate,
+            episodes_done,
+            max_steps,
+            record,
+            spares,
+        );
     };
     let (mut run, q) = run_in(
         &problem,
@@ -562,6 +578,7 @@ fn run_replicate(
         episodes_done,
         max_steps,
         record,
+        spares,
     );
     run.optimal = problem_optimal(&problem);
     (run, q)
@@ -586,6 +603,7 @@ fn run_in(
     episodes_done: &AtomicU64,
     max_steps: u64,
     record: Option<&Recording>,
+    spares: &Spares,
 ) -> (RunResult, Vec<f64>) {
     let model = mdp;
     let view = model.learner_view();
@@ -599,7 +617,9 @@ fn run_in(
         .reporting(model)
         .cumulative(cumulative_every(learner), budget);
     if !learner.experiences.is_empty() {
-        if let Some(fed) = feed::replicate(&env, learner, replicate, trace::NoTrace, max_steps) {
+        if let Some(fed) =
+            feed::replicate(&env, learner, replicate, trace::NoTrace, max_steps, spares)
+        {
             return fed;
         }
     }
@@ -608,6 +628,7 @@ fn run_in(
         mdp,
         learner,
         watch: matches!(learner.stop, StopRule::Converged { .. }),
+        spares,
     };
     let rng = &mut rng;
     let exploration = &learner.exploration;
@@ -669,18 +690,6 @@ fn run_in(
         // Invariant: the checker gives every `td` learner a `predict` policy, and
         // `train_recording` hands those to `predict` before any replicate runs here.
         Algorithm::Td => unreachable!("a td learner without a prediction"),
-    }
-}
-
-/// Adds `table` entrywise into `sum` (a copy of it when `sum` is empty). Called in run
-/// order, so the mean's bits do not depend on the threads.
-fn add_into(sum: &mut Vec<f64>, table: &[f64]) {
-    if sum.is_empty() {
-        sum.extend_from_slice(table);
-    } else {
-        for (s, x) in sum.iter_mut().zip(table) {
-            *s += x;
-        }
     }
 }
 

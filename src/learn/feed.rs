@@ -13,6 +13,7 @@ use std::cell::Cell;
 
 use super::explore::{self, Explore};
 use super::run::{Agent, Env, Next, Step, drive};
+use super::tables::Spares;
 use super::trace::{Policy, Traced, Tracer};
 use super::{
     Episode, RunResult, Setup, StopReason, dyna, monte_carlo, nstep, policy_gradient, sweeping, td,
@@ -173,6 +174,7 @@ pub(crate) fn replicate<T: Tracer>(
     replicate: u32,
     tracer: T,
     max_steps: u64,
+    spares: &Spares,
 ) -> Option<(RunResult, Vec<f64>)> {
     let mdp = env.mdp;
     let rng = &mut Rng::replicate(learner.seed, replicate);
@@ -180,6 +182,7 @@ pub(crate) fn replicate<T: Tracer>(
         mdp,
         learner,
         watch: matches!(learner.stop, StopRule::Converged { .. }),
+        spares,
     };
     let given = Cell::new(None);
     let fed = !learner.experiences.is_empty();

@@ -100,6 +100,7 @@ fn n_step_expected_sarsa_bootstraps_from_the_policy_s_mean() {
         mdp: &mdp,
         learner: &l,
         watch: false,
+        spares: &Spares::default(),
     };
     let mut rng = Rng::new(3);
     let mut agent = nstep::NStep::new(&setup, explore::Uniform, 2, true, &mut rng);
@@ -194,6 +195,7 @@ fn traces_after(
         mdp,
         learner: &l,
         watch: false,
+        spares: &Spares::default(),
     };
     let mut agent =
         traces::Eligibility::new(&setup, explore::Greedy, params, watkins, &mut Rng::new(0));
@@ -214,6 +216,7 @@ fn dyna_q_replays_its_model_n_times_per_step() {
         mdp: &mdp,
         learner: &l,
         watch: false,
+        spares: &Spares::default(),
     };
     let mut rng = Rng::new(0);
     let mut agent = dyna::Dyna::new(&setup, explore::Greedy, 2, None, &mut rng);
@@ -239,6 +242,7 @@ fn dyna_q_plus_plans_untried_actions_with_its_bonus() {
         mdp: &mdp,
         learner: &l,
         watch: false,
+        spares: &Spares::default(),
     };
     for seed in 0..8 {
         let mut rng = Rng::new(seed);

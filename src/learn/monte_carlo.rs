@@ -50,7 +50,7 @@ impl<'a, E: Explore, T: Tracer> MonteCarlo<'a, E, T> {
         let len = mdp.n_states * mdp.n_actions;
         MonteCarlo {
             mdp,
-            q: initial_table(mdp, setup.learner, rng),
+            q: initial_table(mdp, setup.learner, rng, setup.spares),
             n_actions: mdp.n_actions,
             alpha: StepSizes::new(&setup.learner.step_size, len),
             gamma: setup.learner.discount,

@@ -11,6 +11,7 @@
 //!   allowed hold `-inf`; terminal and wall states hold no value (V = 0, never
 //!   bootstrapped).
 
+use super::tables::Spares;
 use crate::model::Mdp;
 use crate::rng::Rng;
 use crate::scenario::{InitialValues, Learner, Schedule, StepSize};
@@ -125,21 +126,21 @@ fn draw(init: &InitialValues, rng: &mut Rng) -> f64 {
     }
 }
 
-/// A fresh action-value table: `-inf` where not allowed, `init` elsewhere.
-pub(crate) fn initial_q(mdp: &Mdp, init: &InitialValues, rng: &mut Rng) -> Vec<f64> {
-    let mut q = vec![f64::NEG_INFINITY; mdp.n_states * mdp.n_actions];
-    for s in 0..mdp.n_states {
-        for a in crate::plan::mask_actions(mdp.allowed[s]) {
-            q[s * mdp.n_actions + a] = draw(init, rng);
-        }
-    }
-    q
-}
-
-/// A learner's fresh action-value table: [`initial_q`], then its declared entries
+/// A learner's fresh action-value table, in a spare buffer when there is one:
+/// `-inf` where not allowed, the initial values elsewhere, then its declared entries
 /// (after every draw, so they leave the draws of the other entries unchanged).
-pub(crate) fn initial_table(mdp: &Mdp, learner: &Learner, rng: &mut Rng) -> Vec<f64> {
-    let mut q = initial_q(mdp, &learner.initial, rng);
+pub(crate) fn initial_table(
+    mdp: &Mdp,
+    learner: &Learner,
+    rng: &mut Rng,
+    spares: &Spares,
+) -> Vec<f64> {
+    let mut q = spares.take();
+    match learner.initial {
+        // A constant needs no draw: its loop has no call in it.
+        InitialValues::Constant(c) => fill_q(&mut q, mdp, || c),
+        ref init => fill_q(&mut q, mdp, || draw(init, rng)),
+    }
     for e in &learner.initial_entries {
         // An action that is not allowed there (an exit cell's moves) keeps its -inf.
         if let Some(x) = q
@@ -152,14 +153,29 @@ pub(crate) fn initial_table(mdp: &Mdp, learner: &Learner, rng: &mut Rng) -> Vec<
     q
 }
 
-/// A fresh preference table: `-inf` where not allowed, 0 elsewhere (the uniform policy).
-pub(crate) fn initial_preferences(mdp: &Mdp) -> Vec<f64> {
-    let mut q = vec![f64::NEG_INFINITY; mdp.n_states * mdp.n_actions];
-    for s in 0..mdp.n_states {
-        for a in crate::plan::mask_actions(mdp.allowed[s]) {
-            q[s * mdp.n_actions + a] = 0.0;
+/// Makes `q` an action-value table of `mdp`, `-inf` where not allowed and `value()`
+/// elsewhere, called in state order and within a state in action order: one pass over
+/// every entry, so a recycled buffer of the right length is overwritten in place (no
+/// fresh pages) and ends up with the same bits as a fresh one.
+fn fill_q(q: &mut Vec<f64>, mdp: &Mdp, mut value: impl FnMut() -> f64) {
+    let n = mdp.n_actions;
+    q.resize(mdp.n_states * n, f64::NEG_INFINITY);
+    for (row, &mask) in q.chunks_exact_mut(n.max(1)).zip(&mdp.allowed) {
+        for (a, x) in row.iter_mut().enumerate() {
+            // A mask has a bit per action, and there are at most 16.
+            *x = if u32::from(mask) >> a & 1 == 1 {
+                value()
+            } else {
+                f64::NEG_INFINITY
+            };
         }
     }
+}
+
+/// A fresh preference table: `-inf` where not allowed, 0 elsewhere (the uniform policy).
+pub(crate) fn initial_preferences(mdp: &Mdp) -> Vec<f64> {
+    let mut q = Vec::new();
+    fill_q(&mut q, mdp, || 0.0);
     q
 }
 
@@ -232,5 +248,72 @@ mod size {
             std::mem::size_of::<super::Source>()
                 <= std::mem::size_of::<Option<crate::scenario::Schedule>>()
         );
+    }
+}
+
+#[cfg(test)]
+mod recycling {
+    use super::*;
+    use crate::learn::testkit;
+    use crate::scenario::{Algorithm, QEntry};
+
+    /// A table filled in a spare buffer, stale and of any length, has the bits of one
+    /// filled fresh and draws as much from the run's PRNG.
+    #[test]
+    fn a_recycled_buffer_gives_the_fresh_table_s_bits() {
+        let mut mdp = testkit::small();
+        // A state allowing some actions only, next to the wall and the goal, which allow none.
+        mdp.allowed[1] = 0b0101;
+        let mut learner = testkit::learner(&mdp, Algorithm::QLearning);
+        learner.initial_entries = vec![
+            QEntry {
+                state: 0,
+                action: 2,
+                value: 7.5,
+            },
+            // Not allowed there: stays -inf.
+            QEntry {
+                state: 1,
+                action: 1,
+                value: 3.0,
+            },
+        ];
+        for initial in [
+            InitialValues::Constant(0.5),
+            InitialValues::Uniform {
+                low: -1.0,
+                high: 1.0,
+            },
+        ] {
+            learner.initial = initial;
+            let filled = |spares: &Spares| {
+                let mut rng = Rng::new(9);
+                let q = initial_table(&mdp, &learner, &mut rng, spares);
+                let bits: Vec<u64> = q.iter().map(|x| x.to_bits()).collect();
+                (bits, rng.uniform())
+            };
+            let (fresh, next) = filled(&Spares::default());
+            let n = mdp.n_actions;
+            assert_eq!(fresh.len(), mdp.n_states * n);
+            assert_eq!(f64::from_bits(fresh[2]), 7.5);
+            assert!(f64::from_bits(fresh[n]).is_finite());
+            assert_eq!(f64::from_bits(fresh[n + 1]), f64::NEG_INFINITY);
+            let none = (0..mdp.n_states).find(|&s| mdp.allowed[s] == 0);
+            let s = none.expect("the small grid has a wall");
+            assert!(
+                fresh[s * n..][..n]
+                    .iter()
+                    .all(|&x| f64::from_bits(x) == f64::NEG_INFINITY)
+            );
+            for stale in [0, fresh.len() - 3, fresh.len(), fresh.len() + 5] {
+                let spares = Spares::default();
+                spares.give(vec![f64::NAN; stale]);
+                assert_eq!(
+                    filled(&spares),
+                    (fresh.clone(), next),
+                    "{stale} stale entries"
+                );
+            }
+        }
     }
 }

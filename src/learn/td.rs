@@ -83,7 +83,7 @@ impl<'a, E: Explore, W: Width, T: Tracer> Core<'a, E, W, T> {
         let len = mdp.n_states * mdp.n_actions;
         Core {
             mdp,
-            q: initial_table(mdp, setup.learner, rng),
+            q: initial_table(mdp, setup.learner, rng, setup.spares),
             width,
             alpha: StepSizes::new(&setup.learner.step_size, len),
             gamma: setup.learner.discount,
@@ -348,7 +348,7 @@ impl<'a, E: Explore, W: Width> DoubleQ<'a, E, W> {
 impl<'a, E: Explore, W: Width, T: Tracer> DoubleQ<'a, E, W, T> {
     pub fn traced(setup: &Setup<'a>, explore: E, width: W, rng: &mut Rng, trace: T) -> Self {
         let core = Core::new(setup, explore, width, rng, trace);
-        let q2 = initial_table(setup.mdp, setup.learner, rng);
+        let q2 = initial_table(setup.mdp, setup.learner, rng, setup.spares);
         let alpha2 = StepSizes::new(&setup.learner.step_size, q2.len());
         DoubleQ { core, q2, alpha2 }
     }

@@ -170,6 +170,45 @@ fn results_are_identical_across_runs_and_threads() {
     }
 }
 
+/// Runs trained one after the other fill their tables in the buffers of earlier runs'
+/// (`tables`): each is still the run trained alone, in a fresh table, and the mean is
+/// their tables' sum in run order.
+#[test]
+fn runs_in_recycled_tables_are_the_runs_trained_alone() {
+    let mdp = testkit::cliff();
+    for algorithm in [
+        Algorithm::QLearning,
+        Algorithm::DoubleQ,
+        Algorithm::MonteCarlo {
+            visit: Visit::Every,
+        },
+    ] {
+        let mut l = learner(&mdp, algorithm);
+        l.runs = 4;
+        l.max_episodes = 30;
+        l.initial = InitialValues::Uniform {
+            low: -1.0,
+            high: 0.0,
+        };
+        l.initial_entries = vec![crate::scenario::QEntry {
+            state: 0,
+            action: 1,
+            value: 2.0,
+        }];
+        l.seed = 7;
+        let trained = train_with(&mdp, &l, Parallelism::Serial);
+        let mut sum: Vec<f64> = Vec::new();
+        for i in 0..l.runs {
+            let alone = trace(&mdp, &l, i, 0, u64::MAX).expect("an acting learner");
+            assert_eq!(trained.runs[i as usize], alone.run, "run {i}");
+            tables::add_into(&mut sum, &alone.q);
+        }
+        let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let mean: Vec<f64> = sum.iter().map(|x| x / f64::from(l.runs)).collect();
+        assert_eq!(bits(&trained.mean_q), bits(&mean));
+    }
+}
+
 /// A tiny grid every learner should solve: the goal (+1) 3 moves away, discount
 /// 0.9. (Rewards in [0, 1] keep REINFORCE stable at the default policy step size.)
 fn tiny() -> crate::model::Mdp {
