@@ -33,6 +33,7 @@
 
 mod dyna;
 mod explore;
+mod majority;
 mod monte_carlo;
 mod nstep;
 mod policy_gradient;
@@ -58,9 +59,9 @@ pub(crate) mod testkit;
 #[cfg(test)]
 mod tests;
 
+pub use majority::Majority;
 pub use record::{Recording, TableSnapshot};
 pub use run::EPISODE_OBSERVER;
-pub use runs::Majority;
 pub(crate) use runs::best_actions;
 pub use trace::{
     Choice, Entry, Policy, StepEnd, Tail, Target, TraceLine, TraceLog, TraceStep, Update,
