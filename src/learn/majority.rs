@@ -71,14 +71,26 @@ impl Majority {
 /// Each run's policy a byte a state: 0 for `None`, `a + 1` for `Some(a)`. `None` when an
 /// action does not fit.
 fn compact(runs: &[RunResult]) -> Option<Vec<Vec<u8>>> {
-    runs.iter()
+    let mut fits = true;
+    let codes = runs
+        .iter()
         .map(|r| {
+            // A plain map (no early exit), which collects without a check per entry.
             r.policy
                 .iter()
-                .map(|&a| a.map_or(Some(0), |a| u8::try_from(a).ok()?.checked_add(1)))
+                .map(|&a| match a {
+                    None => 0,
+                    Some(a) => {
+                        fits &= a < 255;
+                        // Truncates only an action that does not fit, and then `fits`
+                        // is false.
+                        (a as u8).wrapping_add(1)
+                    }
+                })
                 .collect()
         })
-        .collect()
+        .collect();
+    fits.then_some(codes)
 }
 
 /// The choice a byte of [`compact`] stands for.
