@@ -69,28 +69,24 @@ impl Majority {
 }
 
 /// Each run's policy a byte a state: 0 for `None`, `a + 1` for `Some(a)`. `None` when an
-/// action does not fit.
+/// action does not fit (254 and above).
 fn compact(runs: &[RunResult]) -> Option<Vec<Vec<u8>>> {
-    let mut fits = true;
-    let codes = runs
+    // A plain map, which the compiler vectorises (a flag set in it, or an early exit, made
+    // it several times slower); 255 marks what does not fit, found afterwards in the bytes.
+    let codes: Vec<Vec<u8>> = runs
         .iter()
         .map(|r| {
-            // A plain map (no early exit), which collects without a check per entry.
             r.policy
                 .iter()
                 .map(|&a| match a {
                     None => 0,
-                    Some(a) => {
-                        fits &= a < 255;
-                        // Truncates only an action that does not fit, and then `fits`
-                        // is false.
-                        (a as u8).wrapping_add(1)
-                    }
+                    // At most 254 + 1: the cast does not truncate.
+                    Some(a) => a.min(254) as u8 + 1,
                 })
                 .collect()
         })
         .collect();
-    fits.then_some(codes)
+    codes.iter().all(|c| !c.contains(&u8::MAX)).then_some(codes)
 }
 
 /// The choice a byte of [`compact`] stands for.
@@ -221,12 +217,13 @@ mod tests {
 
     #[test]
     fn a_byte_stands_for_one_choice() {
-        for a in [None, Some(0), Some(15), Some(254)] {
+        for a in [None, Some(0), Some(15), Some(253)] {
             let runs = [run(&[a])];
             let codes = compact(&runs).expect("fits a byte");
             assert_eq!(decode(codes[0][0]), a);
         }
-        assert!(compact(&[run(&[Some(255)])]).is_none());
+        assert!(compact(&[run(&[Some(254)])]).is_none());
+        assert!(compact(&[run(&[Some(0)]), run(&[Some(usize::MAX)])]).is_none());
     }
 
     #[test]
