@@ -561,19 +561,10 @@ fn run_replicate(
     spares: &Spares,
 ) -> (RunResult, Vec<f64>) {
     // A model without draws is stepped in as it is: no copy.
-    let Some(problem) = mdp.problem(learner.seed, replicate) else {
-        return run_in(
-            mdp,
-            learner,
-            replicate,
-            episodes_done,
-            max_steps,
-            record,
-            spares,
-        );
-    };
+    let problem = mdp.problem(learner.seed, replicate);
+    let model = problem.as_ref().unwrap_or(mdp);
     let (mut run, q) = run_in(
-        &problem,
+        model,
         learner,
         replicate,
         episodes_done,
@@ -581,7 +572,9 @@ fn run_replicate(
         record,
         spares,
     );
-    run.optimal = problem_optimal(&problem);
+    if let Some(problem) = &problem {
+        run.optimal = problem_optimal(problem);
+    }
     (run, q)
 }
 

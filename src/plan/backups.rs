@@ -478,22 +478,7 @@ mod tests {
     #[test]
     fn states_share_shapes_and_list_each_successor_once() {
         // A 20 x 20 lake with the benchmark's holes, `(7r + 13c) mod 29 = 0`.
-        let rows: Vec<String> = (0..20)
-            .map(|r| {
-                (0..20)
-                    .map(|c| match (r, c) {
-                        (0, 0) => 'S',
-                        (19, 19) => 'G',
-                        _ if (7 * r + 13 * c) % 29 == 0 => 'H',
-                        _ => '.',
-                    })
-                    .collect()
-            })
-            .collect();
-        let map: Vec<&str> = rows.iter().map(String::as_str).collect();
-        let mut g = Grid::new(&map);
-        g.slip = 2.0 / 3.0;
-        let mdp = g.build();
+        let mdp = crate::plan::tests::holey_lake(20);
         let backups = Backups::new(&mdp, 0.99);
         // Inner cells share one shape; edges, corners and cells beside holes and the goal
         // add a few (17 on the 300 x 300 lake).

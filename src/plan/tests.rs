@@ -448,7 +448,7 @@ fn v_k_policy_takes_cs188s_exact_argmax() {
 
 /// A `size` x `size` slippery lake with holes where `(7r + 13c) mod 29 = 0`, as in the
 /// performance benchmark: under its optimal policy most states form one component.
-fn holey_lake(size: usize) -> crate::model::Mdp {
+pub(super) fn holey_lake(size: usize) -> crate::model::Mdp {
     let rows: Vec<String> = (0..size)
         .map(|r| {
             (0..size)
