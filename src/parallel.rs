@@ -67,36 +67,38 @@ impl Runner {
         }
     }
 
-    /// The largest of `f(first, chunk)` over `items` cut into chunks of `size` (`first` is
-    /// the chunk's first index), and 0 for none. A maximum does not depend on the order
-    /// it is taken in, so the threads cannot change it.
-    pub(crate) fn max_over_chunks<T: Send>(
+    /// The largest of `f(first, a_chunk, b_chunk)` over `a` cut into chunks of `a_size`
+    /// and `b` into as many chunks of `b_size` (`first` is the `a` chunk's first index),
+    /// and 0 for none. A maximum does not depend on the order it is taken in, so the
+    /// threads cannot change it.
+    pub(crate) fn max_over_chunks<A: Send, B: Send>(
         &self,
-        items: &mut [T],
-        size: usize,
-        f: impl Fn(usize, &mut [T]) -> f64 + Sync + Send,
+        (a, a_size): (&mut [A], usize),
+        (b, b_size): (&mut [B], usize),
+        f: impl Fn(usize, &mut [A], &mut [B]) -> f64 + Sync + Send,
     ) -> f64 {
-        let chunks_max = |items: &mut [T]| {
-            items
-                .chunks_mut(size)
+        debug_assert_eq!(a.len().div_ceil(a_size), b.len().div_ceil(b_size));
+        let chunks_max = |a: &mut [A], b: &mut [B]| {
+            a.chunks_mut(a_size)
+                .zip(b.chunks_mut(b_size))
                 .enumerate()
-                .map(|(c, chunk)| f(c * size, chunk))
+                .map(|(c, (x, y))| f(c * a_size, x, y))
                 .fold(0.0, f64::max)
         };
         #[cfg(feature = "parallel")]
-        let par_chunks_max = |items: &mut [T]| {
-            items
-                .par_chunks_mut(size)
+        let par_chunks_max = |a: &mut [A], b: &mut [B]| {
+            a.par_chunks_mut(a_size)
+                .zip(b.par_chunks_mut(b_size))
                 .enumerate()
-                .map(|(c, chunk)| f(c * size, chunk))
+                .map(|(c, (x, y))| f(c * a_size, x, y))
                 .reduce(|| 0.0, f64::max)
         };
         match &self.mode {
-            Mode::Serial => chunks_max(items),
+            Mode::Serial => chunks_max(a, b),
             #[cfg(feature = "parallel")]
-            Mode::Global => par_chunks_max(items),
+            Mode::Global => par_chunks_max(a, b),
             #[cfg(feature = "parallel")]
-            Mode::Pool(pool) => pool.install(|| par_chunks_max(items)),
+            Mode::Pool(pool) => pool.install(|| par_chunks_max(a, b)),
         }
     }
 }
@@ -132,16 +134,23 @@ mod tests {
                 (0..100).map(|i| i * i).collect::<Vec<_>>()
             );
             // Each chunk's last index less its first: 63 for full chunks of 64, so the
-            // maximum is 63 only when every chunk is told its own first index.
+            // maximum is 63 only when every chunk is told its own first index. The
+            // second slice's chunks of 4 go with them: chunk `c` gets items `4c..`.
             let mut items: Vec<f64> = (0..1000).map(f64::from).collect();
-            let max = runner.max_over_chunks(&mut items, 64, |first, chunk| {
-                chunk.iter_mut().for_each(|x| *x += 1.0);
-                chunk.last().map_or(0.0, |&x| x - 1.0 - first as f64)
+            let mut owners = vec![0usize; 1000usize.div_ceil(16)];
+            let max = runner.max_over_chunks((&mut items, 64), (&mut owners, 4), |first, a, b| {
+                a.iter_mut().for_each(|x| *x += 1.0);
+                b.iter_mut().for_each(|o| *o = first);
+                a.last().map_or(0.0, |&x| x - 1.0 - first as f64)
             });
             assert_eq!(max, 63.0, "{p:?}");
             assert!(
                 items.iter().enumerate().all(|(i, &x)| x == i as f64 + 1.0),
                 "{p:?}: every item was visited once"
+            );
+            assert!(
+                owners.iter().enumerate().all(|(i, &o)| o == i / 4 * 64),
+                "{p:?}: each chunk of the second slice went with its own"
             );
         }
     }

@@ -54,6 +54,7 @@ mod end_components;
 mod evaluate;
 mod krylov;
 mod proper;
+mod settled;
 mod sweeps;
 mod unbounded;
 
@@ -71,6 +72,7 @@ use crate::model::Mdp;
 use crate::parallel::Runner;
 use crate::scenario::Action;
 use backups::Backups;
+use settled::Segments;
 
 /// Two values closer than this (absolute, relative below magnitude 1: see
 /// [`tie_margin`]) are a tie for greedy extraction.
@@ -167,14 +169,32 @@ pub(crate) fn max_scaled_change(delta: f64, new: f64, old: f64) -> f64 {
     }
 }
 
-/// Sweeps states `first..first + new.len()` into `new`; returns the largest scaled change.
-fn sweep_range(backups: &Backups, old: &[f64], first: usize, new: &mut [f64]) -> f64 {
+/// Sweeps states `first..first + new.len()` into `new`, one segment of `segments` (all
+/// states as one row) a flag of `changed`, skipping a segment when nothing it reads
+/// changed in the sweep before (`changed_before`): its values are the same bits again,
+/// and `new` still holds them from that sweep (`settled`). Returns the largest scaled
+/// change.
+fn sweep_range(
+    backups: &Backups,
+    segments: &Segments,
+    (old, changed_before): (&[f64], &[bool]),
+    first: usize,
+    new: &mut [f64],
+    changed: &mut [bool],
+) -> f64 {
     let mut delta: f64 = 0.0;
-    for (i, slot) in new.iter_mut().enumerate() {
-        let s = first + i;
-        let value = backups.backup(s, old);
-        delta = max_scaled_change(delta, value, old[s]);
-        *slot = value;
+    for (k, flag) in changed.iter_mut().enumerate() {
+        let g = first / settled::SEGMENT + k;
+        *flag = false;
+        if !segments.reads_a_change(g, changed_before) {
+            continue;
+        }
+        for s in segments.states(g) {
+            let value = backups.backup(s, old);
+            *flag |= settled::moved(value, old[s]);
+            delta = max_scaled_change(delta, value, old[s]);
+            new[s - first] = value;
+        }
     }
     delta
 }
@@ -193,15 +213,28 @@ pub(crate) fn underflowed(backups: &Backups, v: &[f64]) -> bool {
     })
 }
 
-/// One synchronous sweep `new = T(old)`; returns the largest scaled change.
-fn sweep(backups: &Backups, old: &[f64], new: &mut [f64]) -> f64 {
-    const CHUNK: usize = 1 << 12;
-    if new.len() < PARALLEL_STATES {
-        return sweep_range(backups, old, 0, new);
-    }
-    Runner::new(Parallelism::Auto).max_over_chunks(new, CHUNK, |first, chunk| {
-        sweep_range(backups, old, first, chunk)
-    })
+/// One synchronous sweep `new = T(old)`, `new` holding the sweep before `old` (or
+/// `old` itself) and `changed_before` flagging the segments it changed in; flags in
+/// `changed` the segments this one changes, and returns the largest scaled change.
+fn sweep(
+    backups: &Backups,
+    segments: &Segments,
+    old: (&[f64], &[bool]),
+    new: &mut [f64],
+    changed: &mut [bool],
+) -> f64 {
+    // A whole number of segments, so that a chunk's flags are its own.
+    const CHUNK: usize = 64 * settled::SEGMENT;
+    let runner = if new.len() < PARALLEL_STATES {
+        Runner::new(Parallelism::Serial)
+    } else {
+        Runner::new(Parallelism::Auto)
+    };
+    runner.max_over_chunks(
+        (new, CHUNK),
+        (changed, CHUNK / settled::SEGMENT),
+        |first, new, changed| sweep_range(backups, segments, old, first, new, changed),
+    )
 }
 
 /// Value iteration from `V_0 = 0` by `sweeps.method`.
@@ -270,11 +303,22 @@ fn synchronous(
     sweeps: Sweeps,
     progress: Option<&SweepProgress>,
 ) -> (u64, bool) {
+    let segments = Segments::new(backups, v.len(), v.len());
     let mut next = v.clone();
+    // Before the first sweep every segment counts as changed: all are swept.
+    let mut changed_before = vec![true; segments.count()];
+    let mut changed = vec![false; segments.count()];
     let mut iterations = 0;
     while iterations < sweeps.max_sweeps {
-        let delta = sweep(backups, v, &mut next);
+        let delta = sweep(
+            backups,
+            &segments,
+            (v, &changed_before),
+            &mut next,
+            &mut changed,
+        );
         std::mem::swap(v, &mut next);
+        std::mem::swap(&mut changed_before, &mut changed);
         iterations += 1;
         SweepProgress::record(progress, iterations, delta);
         if delta < sweeps.tolerance {

@@ -26,6 +26,7 @@
 use std::collections::BTreeSet;
 
 use super::backups::Backups;
+use super::settled::{self, Segments, Stamps};
 use super::{SweepProgress, Sweeps, max_scaled_change, scaled_change};
 use crate::model::Mdp;
 
@@ -83,8 +84,10 @@ pub(super) fn in_place(
         return (sweeps.max_sweeps, false);
     }
     start_from_below(backups, v, discount);
+    let segments = Segments::new(backups, v.len(), mdp.cols);
+    let mut stamps = Stamps::new(segments.count());
     for pass in 0..sweeps.max_sweeps {
-        let delta = sweeping_pass(backups, v, mdp.rows, mdp.cols, pass);
+        let delta = sweeping_pass(backups, (&segments, &mut stamps), v, mdp.rows, pass);
         SweepProgress::record(progress, pass + 1, delta);
         if delta < sweeps.tolerance {
             return (pass + 1, true);
@@ -103,19 +106,42 @@ pub(super) fn in_place(
 /// a value across the whole grid, whatever the corner of the goal. Each row is read as
 /// it lies in memory: CS188's column order strides a row a step, a cache miss a state
 /// on a large grid (174 ns a state at 1000 x 1000).
-fn sweeping_pass(backups: &Backups, v: &mut [f64], rows: usize, cols: usize, pass: u64) -> f64 {
+fn sweeping_pass(
+    backups: &Backups,
+    (segments, stamps): (&Segments, &mut Stamps),
+    v: &mut [f64],
+    rows: usize,
+    pass: u64,
+) -> f64 {
     const ORDERS: [(bool, bool); 4] = [(true, true), (false, false), (true, false), (false, true)];
     let (down, right) = ORDERS[(pass % 4) as usize];
+    let per_row = segments.per_row();
     let mut delta: f64 = 0.0;
     for i in 0..rows {
         let row = if down { i } else { rows - 1 - i };
-        for j in 0..cols {
-            let s = row * cols + if right { j } else { cols - 1 - j };
-            if backups.has_pairs(s) {
-                let value = backups.backup(s, v);
-                delta = max_scaled_change(delta, value, v[s]);
-                v[s] = value;
+        for j in 0..per_row {
+            let g = row * per_row + if right { j } else { per_row - 1 - j };
+            // A segment whose reads are as they were when it last backed up to the same
+            // bits would do so again (`settled`): skipping it changes no value.
+            if !stamps.reads_a_change(segments, g) {
+                continue;
             }
+            let mut moved = false;
+            let states = segments.states(g);
+            for k in 0..states.len() {
+                let s = if right {
+                    states.start + k
+                } else {
+                    states.end - 1 - k
+                };
+                if backups.has_pairs(s) {
+                    let value = backups.backup(s, v);
+                    moved |= settled::moved(value, v[s]);
+                    delta = max_scaled_change(delta, value, v[s]);
+                    v[s] = value;
+                }
+            }
+            stamps.record(g, moved);
         }
     }
     delta
@@ -128,7 +154,7 @@ fn sweeping_pass(backups: &Backups, v: &mut [f64], rows: usize, cols: usize, pas
 /// negative rewards, two states that point at each other look better than the goal
 /// and fall only by a factor gamma a pass, so passes did no better than sweeps (746
 /// against 841 on a 300 x 300 grid with reward -1 a step). The fixpoint is the same.
-fn start_from_below(backups: &Backups, v: &mut [f64], discount: f64) {
+pub(super) fn start_from_below(backups: &Backups, v: &mut [f64], discount: f64) {
     if discount >= 1.0 {
         return;
     }
