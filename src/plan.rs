@@ -54,6 +54,7 @@ mod end_components;
 mod evaluate;
 mod krylov;
 mod proper;
+mod queue;
 mod settled;
 mod sweeps;
 mod unbounded;

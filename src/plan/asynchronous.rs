@@ -23,9 +23,8 @@
 //!   tolerance, the error is measured as the stopping rule measures a change, and it
 //!   settles when the queue is empty.
 
-use std::collections::BTreeSet;
-
 use super::backups::Backups;
+use super::queue::Queue;
 use super::settled::{self, Segments, Stamps};
 use super::{SweepProgress, Sweeps, max_scaled_change, scaled_change};
 use crate::model::Mdp;
@@ -200,49 +199,6 @@ impl Predecessors {
     }
 }
 
-/// A priority as a key that sorts the largest error first (a total order on `f64`).
-fn key(error: f64) -> u64 {
-    let bits = (-error).to_bits();
-    if bits >> 63 == 1 {
-        !bits
-    } else {
-        bits | 1 << 63
-    }
-}
-
-/// CS188's `util.PriorityQueue` of states: `(priority, count)` keys, `update` lowers
-/// a queued state's key only when the new one sorts first and keeps its count.
-struct Queue {
-    heap: BTreeSet<(u64, u64, usize)>,
-    queued: Vec<Option<(u64, u64)>>,
-    count: u64,
-}
-
-impl Queue {
-    fn update(&mut self, s: usize, error: f64) {
-        let k = key(error);
-        match self.queued[s] {
-            Some((old, _)) if old <= k => {}
-            Some((old, count)) => {
-                self.heap.remove(&(old, count, s));
-                self.heap.insert((k, count, s));
-                self.queued[s] = Some((k, count));
-            }
-            None => {
-                self.heap.insert((k, self.count, s));
-                self.queued[s] = Some((k, self.count));
-                self.count += 1;
-            }
-        }
-    }
-
-    fn pop(&mut self) -> Option<usize> {
-        let (_, _, s) = self.heap.pop_first()?;
-        self.queued[s] = None;
-        Some(s)
-    }
-}
-
 /// Prioritized sweeping (module docs); returns the updates made and whether the queue
 /// emptied.
 pub(super) fn prioritized(
@@ -271,11 +227,7 @@ pub(super) fn prioritized(
     // A pinned `+inf` state (unbounded return) is never queued: its error is NaN.
     let plannable = |v: &[f64], s: usize| backups.has_pairs(s) && v[s].is_finite();
     let predecessors = Predecessors::of(backups, mdp.n_states);
-    let mut queue = Queue {
-        heap: BTreeSet::new(),
-        queued: vec![None; mdp.n_states],
-        count: 0,
-    };
+    let mut queue = Queue::new(mdp.n_states);
     for s in cs188_cycle(mdp).into_iter().flatten() {
         if plannable(v, s) {
             queue.update(s, error(v, s));
@@ -304,5 +256,5 @@ pub(super) fn prioritized(
             }
         }
     }
-    (updates, !exactly && queue.heap.is_empty())
+    (updates, !exactly && queue.is_empty())
 }
