@@ -171,31 +171,45 @@ pub(crate) fn max_scaled_change(delta: f64, new: f64, old: f64) -> f64 {
 }
 
 /// Sweeps states `first..first + new.len()` into `new`, one segment of `segments` (all
-/// states as one row) a flag of `changed`, skipping a segment when nothing it reads
-/// changed in the sweep before (`changed_before`): its values are the same bits again,
-/// and `new` still holds them from that sweep (`settled`). Returns the largest scaled
-/// change.
+/// states as one row) a [`settled::Status`] of `status`, from `old` and the statuses of
+/// its segments (`status_before`). A segment is skipped when nothing it reads moved: its
+/// values are the same bits again, and `new` still holds them from the sweep before. A
+/// segment of one shape that reads only one value is backed up once (`settled`).
+/// Returns the largest scaled change.
 fn sweep_range(
     backups: &Backups,
     segments: &Segments,
-    (old, changed_before): (&[f64], &[bool]),
+    (old, status_before): (&[f64], &[settled::Status]),
     first: usize,
     new: &mut [f64],
-    changed: &mut [bool],
+    status: &mut [settled::Status],
 ) -> f64 {
     let mut delta: f64 = 0.0;
-    for (k, flag) in changed.iter_mut().enumerate() {
+    for (k, status) in status.iter_mut().enumerate() {
         let g = first / settled::SEGMENT + k;
-        *flag = false;
-        if !segments.reads_a_change(g, changed_before) {
+        if !segments.reads_a_change(g, status_before) {
+            *status = status_before[g] & settled::LEVEL;
             continue;
         }
-        for s in segments.states(g) {
+        let states = segments.states(g);
+        let local = states.start - first..states.end - first;
+        if segments.reads_one_value(g, status_before, old) {
+            let value = backups.backup(states.start, old);
+            delta = max_scaled_change(delta, value, old[states.start]);
+            new[local].fill(value);
+            let moved = settled::moved(value, old[states.start]);
+            *status = settled::LEVEL | if moved { settled::MOVED } else { 0 };
+            continue;
+        }
+        let (mut moved, mut level) = (false, true);
+        for s in states {
             let value = backups.backup(s, old);
-            *flag |= settled::moved(value, old[s]);
+            moved |= settled::moved(value, old[s]);
             delta = max_scaled_change(delta, value, old[s]);
             new[s - first] = value;
+            level &= value.to_bits() == new[local.start].to_bits();
         }
+        *status = if moved { settled::MOVED } else { 0 } | if level { settled::LEVEL } else { 0 };
     }
     delta
 }
@@ -215,14 +229,14 @@ pub(crate) fn underflowed(backups: &Backups, v: &[f64]) -> bool {
 }
 
 /// One synchronous sweep `new = T(old)`, `new` holding the sweep before `old` (or
-/// `old` itself) and `changed_before` flagging the segments it changed in; flags in
-/// `changed` the segments this one changes, and returns the largest scaled change.
+/// `old` itself) and `old`'s statuses those of its segments in the sweep that made it;
+/// writes this sweep's statuses to `status`, and returns the largest scaled change.
 fn sweep(
     backups: &Backups,
     segments: &Segments,
-    old: (&[f64], &[bool]),
+    old: (&[f64], &[settled::Status]),
     new: &mut [f64],
-    changed: &mut [bool],
+    status: &mut [settled::Status],
 ) -> f64 {
     // A whole number of segments, so that a chunk's flags are its own.
     const CHUNK: usize = 64 * settled::SEGMENT;
@@ -233,8 +247,8 @@ fn sweep(
     };
     runner.max_over_chunks(
         (new, CHUNK),
-        (changed, CHUNK / settled::SEGMENT),
-        |first, new, changed| sweep_range(backups, segments, old, first, new, changed),
+        (status, CHUNK / settled::SEGMENT),
+        |first, new, status| sweep_range(backups, segments, old, first, new, status),
     )
 }
 
@@ -306,20 +320,21 @@ fn synchronous(
 ) -> (u64, bool) {
     let segments = Segments::new(backups, v.len(), v.len());
     let mut next = v.clone();
-    // Before the first sweep every segment counts as changed: all are swept.
-    let mut changed_before = vec![true; segments.count()];
-    let mut changed = vec![false; segments.count()];
+    // Before the first sweep every segment counts as moved (and none as level): all are
+    // swept.
+    let mut status_before = vec![settled::MOVED; segments.count()];
+    let mut status = vec![0; segments.count()];
     let mut iterations = 0;
     while iterations < sweeps.max_sweeps {
         let delta = sweep(
             backups,
             &segments,
-            (v, &changed_before),
+            (v, &status_before),
             &mut next,
-            &mut changed,
+            &mut status,
         );
         std::mem::swap(v, &mut next);
-        std::mem::swap(&mut changed_before, &mut changed);
+        std::mem::swap(&mut status_before, &mut status);
         iterations += 1;
         SweepProgress::record(progress, iterations, delta);
         if delta < sweeps.tolerance {

@@ -299,6 +299,12 @@ impl Backups {
         self.pairs.iter().map(|p| p.reward).fold(0.0, f64::min)
     }
 
+    /// Whether states `s` and `t` have one shape: the same pairs, rewards and terms, so
+    /// that from successors of equal values they back up to the same bits.
+    pub fn same_shape(&self, s: usize, t: usize) -> bool {
+        self.states[s].shape == self.states[t].shape
+    }
+
     /// Whether state `s` has an allowed action (terminal and wall states have none).
     #[inline]
     pub fn has_pairs(&self, s: usize) -> bool {

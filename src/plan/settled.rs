@@ -10,6 +10,12 @@
 //! The test is made per [`Segments`]: states cut into runs of [`SEGMENT`] within rows,
 //! each with the list of segments its states read (itself among them). A check per
 //! state would cost as much as the backup it saves.
+//!
+//! Synchronous sweeps also know which segments hold a single value ([`LEVEL`]). A
+//! segment whose states share one shape and read only level segments of its own value
+//! gets one value for all: each of its backups sums the same numbers in the same order.
+//! Far from the goal of an open floor with a step cost, every state holds
+//! `-(1 - gamma^k) / (1 - gamma)` after `k` sweeps, so one backup does for 64 states there.
 
 use std::ops::Range;
 
@@ -18,7 +24,7 @@ use super::backups::Backups;
 /// States in a segment: enough that the check (a flag per segment read, about 8 on a
 /// grid) is small beside the segment's backups, few enough that the states near the
 /// edge of the settled region do not keep many settled ones busy.
-pub(super) const SEGMENT: usize = 64;
+pub(super) const SEGMENT: usize = 32;
 
 /// The states cut into segments: each row of `width` states (the grid's rows for the
 /// in-place passes, all states as one row for synchronous sweeps) into runs of
@@ -30,6 +36,8 @@ pub(super) struct Segments {
     /// Segment `g` reads `reads[start[g]..start[g + 1]]`, sorted, itself included.
     start: Vec<usize>,
     reads: Vec<u32>,
+    /// Whether segment `g` has states, all of one shape.
+    one_shape: Vec<bool>,
 }
 
 impl Segments {
@@ -43,6 +51,7 @@ impl Segments {
             per_row: width.div_ceil(SEGMENT),
             start: vec![0],
             reads: Vec::new(),
+            one_shape: Vec::new(),
         };
         let mut read = Vec::new();
         for g in 0..segments.count() {
@@ -62,6 +71,10 @@ impl Segments {
             #[allow(clippy::cast_possible_truncation)]
             segments.reads.extend(read.iter().map(|&g| g as u32));
             segments.start.push(segments.reads.len());
+            let states = segments.states(g);
+            let one =
+                !states.is_empty() && states.clone().all(|s| backups.same_shape(s, states.start));
+            segments.one_shape.push(one);
         }
         segments
     }
@@ -97,12 +110,31 @@ impl Segments {
             .map(|&r| r as usize)
     }
 
-    /// Whether segment `g` reads a segment that `changed` flags.
+    /// Whether segment `g` reads a segment that `status` says [`MOVED`].
     #[inline]
-    pub(super) fn reads_a_change(&self, g: usize, changed: &[bool]) -> bool {
-        self.reads(g).any(|r| changed[r])
+    pub(super) fn reads_a_change(&self, g: usize, status: &[Status]) -> bool {
+        self.reads(g).any(|r| status[r] & MOVED != 0)
+    }
+
+    /// Whether segment `g`'s states share one shape and read only segments that `status`
+    /// says are [`LEVEL`] at `g`'s own value in `v`: then one backup gives them all.
+    #[inline]
+    pub(super) fn reads_one_value(&self, g: usize, status: &[Status], v: &[f64]) -> bool {
+        if !self.one_shape[g] {
+            return false;
+        }
+        let value = v[self.states(g).start].to_bits();
+        self.reads(g)
+            .all(|r| status[r] & LEVEL != 0 && v[self.states(r).start].to_bits() == value)
     }
 }
+
+/// A segment's state after a synchronous sweep: [`MOVED`], [`LEVEL`], both or neither.
+pub(super) type Status = u8;
+/// A value of the segment moved in the sweep.
+pub(super) const MOVED: Status = 1;
+/// Every state of the segment holds one value (by its bits).
+pub(super) const LEVEL: Status = 2;
 
 /// Whether a backup moved a value: by its bits, so that a skipped state is one whose
 /// backup would give exactly the bits it holds (`-0.0` and `0.0` differ in a product's
@@ -309,6 +341,39 @@ mod tests {
         assert!(!stamps.reads_a_change(&segments, g));
         stamps.record(read, true);
         assert!(stamps.reads_a_change(&segments, g));
+    }
+
+    /// A segment of one shape reads one value only when every segment it reads is level
+    /// at its own value; a level segment it does not read changes nothing.
+    #[test]
+    fn one_value_needs_every_read_segment_level_at_the_same_value() {
+        let mdp = open_grid(4 * SEGMENT);
+        let segments = Segments::new(&Backups::new(&mdp, 0.9), mdp.n_states, mdp.n_states);
+        // The second segment of the third row: interior states only, of one shape.
+        let g = 2 * 4 + 1;
+        assert!(segments.one_shape[g] && !segments.one_shape[0]);
+        let mut status = vec![LEVEL; segments.count()];
+        let mut v = vec![-3.0; mdp.n_states];
+        assert!(segments.reads_one_value(g, &status, &v));
+        let unread = (0..segments.count())
+            .find(|r| !segments.reads(g).any(|x| x == *r))
+            .unwrap();
+        v[segments.states(unread)].fill(-2.0);
+        assert!(segments.reads_one_value(g, &status, &v));
+        for read in segments.reads(g).filter(|&r| r != g) {
+            let mut other = v.clone();
+            other[segments.states(read)].fill(-2.0);
+            assert!(
+                !segments.reads_one_value(g, &status, &other),
+                "read {read} differs"
+            );
+            status[read] = MOVED;
+            assert!(
+                !segments.reads_one_value(g, &status, &v),
+                "read {read} is not level"
+            );
+            status[read] = LEVEL;
+        }
     }
 
     /// Every segment lists each segment one of its states continues to, and itself;
