@@ -190,23 +190,13 @@ mod tests {
     use super::*;
     use crate::learn::testkit::Grid;
     use crate::model::Mdp;
-    use crate::plan::tests::holey_lake;
+    use crate::plan::tests::{holey_lake, square_map};
     use crate::plan::{Sweeps, asynchronous, max_scaled_change, synchronous};
 
     /// An open `size` x `size` grid, noise 0.2 and -1 a step, goal bottom right: every
     /// value moves from the first sweep, and the goal's neighbourhood settles first.
     fn open_grid(size: usize) -> Mdp {
-        let rows: Vec<String> = (0..size)
-            .map(|r| {
-                (0..size)
-                    .map(|c| match (r, c) {
-                        (0, 0) => 'S',
-                        _ if r == size - 1 && c == size - 1 => 'G',
-                        _ => '.',
-                    })
-                    .collect()
-            })
-            .collect();
+        let rows = square_map(size, |_, _| '.');
         let map: Vec<&str> = rows.iter().map(String::as_str).collect();
         let mut g = Grid::new(&map);
         g.slip = 0.2;

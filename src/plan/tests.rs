@@ -446,21 +446,29 @@ fn v_k_policy_takes_cs188s_exact_argmax() {
     assert_eq!(sol.policy, cs188_policy(&mdp, &sol.q));
 }
 
-/// A `size` x `size` slippery lake with holes where `(7r + 13c) mod 29 = 0`, as in the
-/// performance benchmark: under its optimal policy most states form one component.
-pub(super) fn holey_lake(size: usize) -> crate::model::Mdp {
-    let rows: Vec<String> = (0..size)
+/// The rows of a `size` x `size` map: start top left, goal bottom right, `cell(r, c)`
+/// elsewhere.
+pub(super) fn square_map(size: usize, cell: impl Fn(usize, usize) -> char) -> Vec<String> {
+    (0..size)
         .map(|r| {
             (0..size)
                 .map(|c| match (r, c) {
                     (0, 0) => 'S',
                     _ if r == size - 1 && c == size - 1 => 'G',
-                    _ if (7 * r + 13 * c) % 29 == 0 => 'H',
-                    _ => '.',
+                    _ => cell(r, c),
                 })
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// A `size` x `size` slippery lake with holes where `(7r + 13c) mod 29 = 0`, as in the
+/// performance benchmark: under its optimal policy most states form one component.
+pub(super) fn holey_lake(size: usize) -> crate::model::Mdp {
+    let rows = square_map(
+        size,
+        |r, c| if (7 * r + 13 * c) % 29 == 0 { 'H' } else { '.' },
+    );
     let map: Vec<&str> = rows.iter().map(String::as_str).collect();
     let mut g = Grid::new(&map);
     g.slip = 2.0 / 3.0;
