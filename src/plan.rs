@@ -228,9 +228,9 @@ pub(crate) fn underflowed(backups: &Backups, v: &[f64]) -> bool {
     })
 }
 
-/// One synchronous sweep `new = T(old)`, `new` holding the sweep before `old` (or
-/// `old` itself) and `old`'s statuses those of its segments in the sweep that made it;
-/// writes this sweep's statuses to `status`, and returns the largest scaled change.
+/// One synchronous sweep `new = T(old)`. `old` comes with its segments' statuses from
+/// the sweep that made it, and `new` holds the sweep before that (or `old` itself).
+/// Writes this sweep's statuses to `status`; returns the largest scaled change.
 fn sweep(
     backups: &Backups,
     segments: &Segments,

@@ -23,7 +23,8 @@ use super::backups::Backups;
 
 /// States in a segment: enough that the check (a flag per segment read, about 8 on a
 /// grid) is small beside the segment's backups, few enough that the states near the
-/// edge of the settled region do not keep many settled ones busy.
+/// edge of the settled region do not keep many settled ones busy. On the open 1000 x 1000
+/// grid 32 beat 16, 64 and 128 (`docs/performance.md`, "Skipping what has settled").
 pub(super) const SEGMENT: usize = 32;
 
 /// The states cut into segments: each row of `width` states (the grid's rows for the
