@@ -1020,15 +1020,18 @@ pub struct Expectation {
 #[cfg(test)]
 mod powi_tests {
     /// The written-out power gives the intrinsic's bits on this target: decay schedules
-    /// are unchanged by it.
+    /// are unchanged by it. The intrinsic's arguments go through `black_box`: an
+    /// optimised build folds `powi` of constants at compile time, with bits of its own, and
+    /// the test would compare with that instead of the intrinsic's run-time bits.
     #[test]
     fn powi_is_the_intrinsic_s_square_and_multiply() {
+        use std::hint::black_box;
         for x in [0.99, 0.999, 0.5, 1.0001, 0.123_456_789, 3.0] {
             for n in [0u64, 1, 2, 3, 7, 100, 1023, 4096, 65_535, 1_000_000] {
                 let n32 = i32::try_from(n).unwrap();
                 assert_eq!(
                     super::powi(x, n).to_bits(),
-                    x.powi(n32).to_bits(),
+                    black_box(x).powi(black_box(n32)).to_bits(),
                     "{x}^{n}"
                 );
             }
