@@ -12,7 +12,8 @@
 //! [`krylov::KRYLOV_STATES`] states or more first gets a start from a preconditioned
 //! Krylov solve (`krylov`), so the sweeps that follow only confirm and polish it:
 //! undiscounted quantities on a large slippery grid would otherwise take tens of
-//! thousands of sweeps. A smaller component gets the same start once
+//! thousands of sweeps. Its sweeps visit its states in the Krylov start's order
+//! (`krylov::order`), in memory order. A smaller component gets the same start once
 //! [`SLOW_SWEEPS`] sweeps have not converged, then the rest of its sweeps.
 //!
 //! The work is bounded ([`evaluate_within`]): Gauss-Seidel sweeps and the steps of the
@@ -303,10 +304,17 @@ fn solve_from(
             x[*s as usize] = single(chain, *s as usize, g, &cost, &x);
         } else {
             let large = comp.len() >= krylov_states;
-            if large {
+            // A large component is swept in the Krylov start's order (`krylov::order`);
+            // a small one keeps the graph search's, and plain Gauss-Seidel's numbers.
+            let ordered;
+            let comp = if large {
+                ordered = krylov::order(comp);
                 local.resize(n, u32::MAX);
-                krylov::start(chain, comp, g, &cost, &mut x, &mut local, work);
-            }
+                krylov::start(chain, &ordered, g, &cost, &mut x, &mut local, work);
+                &ordered
+            } else {
+                comp
+            };
             // A small component the chain leaves slowly (a loop of near ties, say,
             // left once in 500 000 steps) gets the Krylov start too once plain sweeps
             // have shown that they are slow, and then the rest of the sweeps.
@@ -319,7 +327,8 @@ fn solve_from(
             let mut ok = gauss_seidel(chain, comp, g, &cost, &mut x, work, first);
             if !ok && rescue {
                 local.resize(n, u32::MAX);
-                krylov::start(chain, comp, g, &cost, &mut x, &mut local, work);
+                let order = krylov::order(comp);
+                krylov::start(chain, &order, g, &cost, &mut x, &mut local, work);
                 let rest = MAX_COMPONENT_SWEEPS - SLOW_SWEEPS;
                 ok = gauss_seidel(chain, comp, g, &cost, &mut x, work, rest);
             }

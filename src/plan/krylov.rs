@@ -48,27 +48,36 @@ struct System {
     b: Vec<f64>,
 }
 
-/// Improves `x` on the states of `comp` towards the solution of
+/// The states of a component in the order its Krylov start factors them, and its
+/// sweeps visit them: descending state numbers, the grid's rows from the bottom up.
+/// ILU(0) works best in the grid's natural order, and a sweep in memory order reads
+/// its states' edges and values in runs (the graph search's order jumps about: on an
+/// 800 x 800 lake a sweep of it cost three times as much).
+pub(crate) fn order(comp: &[u32]) -> Vec<u32> {
+    let mut order = comp.to_vec();
+    order.sort_unstable_by(|a, b| b.cmp(a));
+    order
+}
+
+/// Improves `x` on the states of a component towards the solution of
 /// `x(s) = sum_e p_e (c_e + g x(s'_e))`, with `x` outside the component already final.
-/// `local` is scratch of one slot per chain state, `u32::MAX` everywhere, left so.
+/// `order` is the component's [`order`]. `local` is scratch of one slot per chain
+/// state, `u32::MAX` everywhere, left so.
 #[allow(clippy::cast_possible_truncation)] // local indices fit u32 as state numbers do
 pub(crate) fn start(
     chain: &Chain,
-    comp: &[u32],
+    order: &[u32],
     g: f64,
     cost: &impl Fn(&Edge) -> f64,
     x: &mut [f64],
     local: &mut [u32],
     work: &mut Work,
 ) {
-    // Row-major state order: ILU(0) works best in the grid's natural order.
-    let mut order = comp.to_vec();
-    order.sort_unstable_by(|a, b| b.cmp(a));
     for (i, &s) in order.iter().enumerate() {
         local[s as usize] = i as u32;
     }
-    let system = System::build(chain, &order, g, cost, x, local);
-    for &s in &order {
+    let system = System::build(chain, order, g, cost, x, local);
+    for &s in order {
         local[s as usize] = u32::MAX;
     }
     if !work.spend(order.len()) {
