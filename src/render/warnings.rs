@@ -76,7 +76,7 @@ pub fn words(warning: &RunWarning, names: &[&str]) -> Words {
                 ),
                 None => "the exact evaluation of the optimal policy did not converge".to_owned(),
             },
-            help: "its success probability, return and length are approximate; raise the work budget with `--max-state-sweeps`.".to_owned(),
+            help: "its success probability, return and length are where the evaluation stopped, and may be far from the exact figures; raise the work budget with `--max-state-sweeps`.".to_owned(),
             learner: learner.map(name),
         },
     }
