@@ -13,7 +13,8 @@
 //! 7. `rlscript solve` end to end on the slippery lake of [`sweep`] at 300 x 300, side
 //!    by side with the hand-written value iteration of [`sweep`] doing the same sweeps;
 //! 8. the same solve at 100², 200², 400², 800² and 1000² (time, sweeps, peak memory, time
-//!    per state and sweep), and on the 1000 x 1000 open grid of 4;
+//!    per state and sweep), and on the 1000 x 1000 open grid of 4, its in-place solve
+//!    beside the hand-written in-place loop of [`sweep`] doing the same passes;
 //! 9. Q-learning `runs 8` of 2000 episodes on that lake at 300 x 300, one thread and all
 //!    cores, side by side with the hand-written loop running the same eight replicates
 //!    one after another, checked to take the same episodes; and the hand-written loop
@@ -784,6 +785,26 @@ fn solve_side_by_side(options: &Options) {
     println!();
 }
 
+/// The hand-written in-place loop on the open grid, for the passes `solved` made: what
+/// the passes alone cost on one thread, without the library.
+fn in_place_side_by_side(solved: &Solved) {
+    let field = sweep::Field::new(GRID);
+    let (v, own) = sweep::in_place(&field, 0.99, 1e-10, 100_000);
+    let (start, cpu) = (Instant::now(), cpu_seconds());
+    black_box(sweep::in_place(black_box(&field), 0.99, 0.0, solved.sweeps));
+    let (seconds, cpu) = (start.elapsed().as_secs_f64(), cpu_seconds() - cpu);
+    let expected = solved
+        .report
+        .split_once("expected return ")
+        .and_then(|(_, rest)| rest.split(',').next())
+        .unwrap_or("unknown");
+    println!(
+        "    hand-written in-place loop, the same {} passes: {seconds:.2} s (CPU {cpu:.2} s); \
+         alone it settles after {own} passes with V(start) {:.4} (the solve's expected return {expected})",
+        solved.sweeps, v[0]
+    );
+}
+
 /// Benchmark 8: the solve at growing sizes, and on the open 1000 x 1000 grid.
 fn solve_scaling() {
     println!("8. `rlscript solve` end to end at scale (one run each):");
@@ -813,6 +834,9 @@ fn solve_scaling() {
             "  open {GRID}², noise 0.2, {method}: {:.2} s (CPU {:.2} s), {} sweeps, peak memory {}",
             solved.seconds, solved.cpu, solved.sweeps, solved.peak
         );
+        if method == "in-place" {
+            in_place_side_by_side(&solved);
+        }
     }
     let solved = solve_child_by(&sweep::lake_text(1000), "in-place");
     println!(

@@ -1,5 +1,6 @@
-//! The hand-written planning baseline: synchronous (Jacobi) value iteration on the
-//! slippery lake of [`lake_text`], in plain Rust over flat arrays, without the library.
+//! The hand-written planning baselines, in plain Rust over flat arrays, without the
+//! library: synchronous (Jacobi) value iteration on the slippery lake of [`lake_text`],
+//! and in-place value iteration on the open field of benchmark 4 ([`in_place`]).
 //!
 //! The lake is FrozenLake at scale: `size` x `size`, start top left, goal bottom right
 //! (reward 1, terminal), holes where `(7r + 13c) mod 29 = 0` (terminal, 0), every other
@@ -105,6 +106,95 @@ pub fn value_iteration(lake: &Lake, gamma: f64, tolerance: f64, sweeps: u64) -> 
             new[s] = best;
         }
         std::mem::swap(&mut v, &mut new);
+        done += 1;
+        if delta < tolerance {
+            break;
+        }
+    }
+    (v, done)
+}
+
+/// The open field of benchmark 4 (`big_grid` in `main.rs`): `size` x `size`, goal bottom
+/// right (terminal, worth 0), -1 a step (a bump too), CS188's noise 0.2: the intended
+/// move with probability 0.8 and each move at right angles with 0.1; off the grid stays.
+pub struct Field {
+    size: usize,
+    /// Per state, 4 actions x 3 next states: intended, then the two at right angles.
+    next: Vec<u32>,
+    terminal: Vec<bool>,
+}
+
+impl Field {
+    pub fn new(size: usize) -> Field {
+        let n = size * size;
+        let mut field = Field {
+            size,
+            next: Vec::with_capacity(n * 12),
+            terminal: vec![false; n],
+        };
+        field.terminal[n - 1] = true;
+        // up, right, down, left as (dr, dc): the file's `actions up right down left`.
+        let moves: [(isize, isize); 4] = [(-1, 0), (0, 1), (1, 0), (0, -1)];
+        for r in 0..size {
+            for c in 0..size {
+                for a in 0..4 {
+                    for b in [a, (a + 3) % 4, (a + 1) % 4] {
+                        let (dr, dc) = moves[b];
+                        let (nr, nc) = (r.wrapping_add_signed(dr), c.wrapping_add_signed(dc));
+                        let s = if nr < size && nc < size {
+                            nr * size + nc
+                        } else {
+                            r * size + c
+                        };
+                        #[allow(clippy::cast_possible_truncation)] // a million states fit u32
+                        field.next.push(s as u32);
+                    }
+                }
+            }
+        }
+        field
+    }
+}
+
+/// In-place value iteration on the field as `rlscript solve --method in-place` runs it:
+/// from the lower bound `-1 / (1 - gamma)`, whole passes in the fast sweeping method's
+/// four orders in turn (rows top down or bottom up, each row left to right or right to
+/// left), `passes` at most, stopping once no value changes by `tolerance` times its
+/// magnitude (at most 1). Returns `V` and the passes made.
+pub fn in_place(field: &Field, gamma: f64, tolerance: f64, passes: u64) -> (Vec<f64>, u64) {
+    const ORDERS: [(bool, bool); 4] = [(true, true), (false, false), (true, false), (false, true)];
+    let size = field.size;
+    let low = -1.0 / (1.0 - gamma);
+    let mut v: Vec<f64> = field
+        .terminal
+        .iter()
+        .map(|&t| if t { 0.0 } else { low })
+        .collect();
+    let mut done = 0;
+    while done < passes {
+        let (down, right) = ORDERS[(done % 4) as usize];
+        let mut delta: f64 = 0.0;
+        for i in 0..size {
+            let r = if down { i } else { size - 1 - i };
+            for j in 0..size {
+                let s = r * size + if right { j } else { size - 1 - j };
+                if field.terminal[s] {
+                    continue;
+                }
+                let mut best = f64::NEG_INFINITY;
+                for a in 0..4 {
+                    let t = &field.next[s * 12 + a * 3..s * 12 + a * 3 + 3];
+                    let future =
+                        0.8 * v[t[0] as usize] + 0.1 * v[t[1] as usize] + 0.1 * v[t[2] as usize];
+                    best = best.max(-1.0 + gamma * future);
+                }
+                let change = (best - v[s]).abs();
+                if change > 0.0 {
+                    delta = delta.max(change / best.abs().max(v[s].abs()).min(1.0));
+                }
+                v[s] = best;
+            }
+        }
         done += 1;
         if delta < tolerance {
             break;
