@@ -18,6 +18,19 @@ fn cell(size: usize, r: usize, c: usize) -> u8 {
     }
 }
 
+/// The state a move `(dr, dc)` from cell `(r, c)` lands in: off the grid it stays.
+fn landing(size: usize, r: usize, c: usize, (dr, dc): (isize, isize)) -> u32 {
+    let (nr, nc) = (r.wrapping_add_signed(dr), c.wrapping_add_signed(dc));
+    let s = if nr < size && nc < size {
+        nr * size + nc
+    } else {
+        r * size + c
+    };
+    #[allow(clippy::cast_possible_truncation)] // a million states fit u32
+    let s = s as u32;
+    s
+}
+
 /// The lake as a scenario file for `rlscript solve`.
 pub fn lake_text(size: usize) -> String {
     let mut text = String::with_capacity(size * (size + 6) + 200);
@@ -58,15 +71,7 @@ impl Lake {
                 lake.reward[r * size + c] = if kind == b'G' { 1.0 } else { 0.0 };
                 for a in 0..4 {
                     for b in [(a + 3) % 4, a, (a + 1) % 4] {
-                        let (dr, dc) = moves[b];
-                        let (nr, nc) = (r.wrapping_add_signed(dr), c.wrapping_add_signed(dc));
-                        let s = if nr < size && nc < size {
-                            nr * size + nc
-                        } else {
-                            r * size + c
-                        };
-                        #[allow(clippy::cast_possible_truncation)] // a million states fit u32
-                        lake.next.push(s as u32);
+                        lake.next.push(landing(size, r, c, moves[b]));
                     }
                 }
             }
@@ -139,15 +144,7 @@ impl Field {
             for c in 0..size {
                 for a in 0..4 {
                     for b in [a, (a + 3) % 4, (a + 1) % 4] {
-                        let (dr, dc) = moves[b];
-                        let (nr, nc) = (r.wrapping_add_signed(dr), c.wrapping_add_signed(dc));
-                        let s = if nr < size && nc < size {
-                            nr * size + nc
-                        } else {
-                            r * size + c
-                        };
-                        #[allow(clippy::cast_possible_truncation)] // a million states fit u32
-                        field.next.push(s as u32);
+                        field.next.push(landing(size, r, c, moves[b]));
                     }
                 }
             }
